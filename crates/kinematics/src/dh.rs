@@ -1,0 +1,331 @@
+//! Denavit-Hartenberg kinematic chains.
+//!
+//! Two conventions:
+//!
+//! * [`DhConvention::Standard`] (Denavit & Hartenberg 1955, as in Spong):
+//!   `ᶦ⁻¹Tᵢ = Rz(θᵢ) · Tz(dᵢ) · Tx(aᵢ) · Rx(αᵢ)`.
+//! * [`DhConvention::Modified`] (Craig 1986):
+//!   `ᶦ⁻¹Tᵢ = Rx(αᵢ₋₁) · Tx(aᵢ₋₁) · Rz(θᵢ) · Tz(dᵢ)`, where the row of joint `i`
+//!   holds `aᵢ₋₁, αᵢ₋₁`.
+//!
+//! Each joint maps the controller's joint value `q` to the DH variable by
+//! `θ = sign·q + offset` (revolute, `d` fixed) or `d = sign·q + offset`
+//! (prismatic, `θ` fixed). The sign and offset absorb the difference between
+//! the direction and zero a robot maker uses and the DH frames.
+//!
+//! `base_from_flange = base_from_link0 · ⁰T₁ · … · ⁿ⁻¹Tₙ` and
+//! `base_from_tcp = base_from_flange · flange_from_tcp`. Lengths in mm, angles
+//! in rad.
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+
+use crate::KinematicsError;
+
+/// Which Denavit-Hartenberg convention the parameters of a chain follow.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DhConvention {
+    /// `Rz(θ) Tz(d) Tx(a) Rx(α)`.
+    Standard,
+    /// Craig's `Rx(α) Tx(a) Rz(θ) Tz(d)`.
+    Modified,
+}
+
+/// Whether a joint rotates (its value moves `θ`) or slides (it moves `d`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointKind {
+    /// Joint value in rad, added to `θ`.
+    Revolute,
+    /// Joint value in mm, added to `d`.
+    Prismatic,
+}
+
+/// One joint of a DH chain.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DhJoint {
+    /// Link length `a` (mm).
+    pub a: f64,
+    /// Link twist `α` (rad).
+    pub alpha: f64,
+    /// Link offset `d` (mm); the fixed part for a prismatic joint.
+    pub d: f64,
+    /// Joint angle `θ` (rad); the fixed part for a revolute joint (usually 0,
+    /// the zero shift belongs in `offset`).
+    pub theta: f64,
+    /// Added to the joint's variable after the sign: `sign·q + offset`.
+    pub offset: f64,
+    /// `+1.0` or `−1.0`: the maker's positive direction relative to the DH axis.
+    pub sign: f64,
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// Allowed range `[min, max]` of the controller's joint value `q`
+    /// (rad or mm), if limited.
+    pub limits: Option<(f64, f64)>,
+}
+
+impl DhJoint {
+    /// A revolute joint with sign `+1`, no offset and no limits.
+    ///
+    /// ```
+    /// let j = weldscan_kinematics::DhJoint::revolute(260.0, -std::f64::consts::FRAC_PI_2, 675.0);
+    /// assert_eq!(j.sign, 1.0);
+    /// ```
+    pub fn revolute(a: f64, alpha: f64, d: f64) -> Self {
+        Self {
+            a,
+            alpha,
+            d,
+            theta: 0.0,
+            offset: 0.0,
+            sign: 1.0,
+            kind: JointKind::Revolute,
+            limits: None,
+        }
+    }
+
+    /// A prismatic joint with sign `+1`, no offset and no limits.
+    ///
+    /// ```
+    /// let j = weldscan_kinematics::DhJoint::prismatic(0.0, 0.0, 0.0);
+    /// assert_eq!(j.kind, weldscan_kinematics::JointKind::Prismatic);
+    /// ```
+    pub fn prismatic(a: f64, alpha: f64, theta: f64) -> Self {
+        Self {
+            a,
+            alpha,
+            d: 0.0,
+            theta,
+            offset: 0.0,
+            sign: 1.0,
+            kind: JointKind::Prismatic,
+            limits: None,
+        }
+    }
+
+    /// The same joint with `sign` and `offset` set.
+    pub fn with_sign_offset(mut self, sign: f64, offset: f64) -> Self {
+        self.sign = sign;
+        self.offset = offset;
+        self
+    }
+
+    /// The same joint with limits on `q`.
+    pub fn with_limits(mut self, min: f64, max: f64) -> Self {
+        self.limits = Some((min, max));
+        self
+    }
+
+    /// `(θ, d)` for joint value `q`.
+    fn theta_d(&self, q: f64) -> (f64, f64) {
+        let v = self.sign * q + self.offset;
+        match self.kind {
+            JointKind::Revolute => (self.theta + v, self.d),
+            JointKind::Prismatic => (self.theta, self.d + v),
+        }
+    }
+
+    /// The transform from this joint's link frame to the previous one,
+    /// `ᶦ⁻¹Tᵢ`, for joint value `q`, in the given convention.
+    ///
+    /// ```
+    /// use weldscan_kinematics::{DhConvention, DhJoint};
+    /// let j = DhJoint::revolute(100.0, 0.0, 50.0);
+    /// let t = j.transform(std::f64::consts::FRAC_PI_2, DhConvention::Standard);
+    /// assert!((t.translation.vector - nalgebra::Vector3::new(0.0, 100.0, 50.0)).norm() < 1e-12);
+    /// ```
+    pub fn transform(&self, q: f64, convention: DhConvention) -> Isometry3<f64> {
+        let (theta, d) = self.theta_d(q);
+        let (st, ct) = theta.sin_cos();
+        let (sa, ca) = self.alpha.sin_cos();
+        let (ht_s, ht_c) = (0.5 * theta).sin_cos();
+        let (ha_s, ha_c) = (0.5 * self.alpha).sin_cos();
+        match convention {
+            DhConvention::Standard => {
+                // Rz(θ)·Rx(α) as a quaternion product, (a cos θ, a sin θ, d).
+                let q = nalgebra::Quaternion::new(ht_c * ha_c, ht_c * ha_s, ht_s * ha_s, ht_s * ha_c);
+                Isometry3::from_parts(
+                    Translation3::new(self.a * ct, self.a * st, d),
+                    UnitQuaternion::new_unchecked(q),
+                )
+            }
+            DhConvention::Modified => {
+                // Rx(α)·Rz(θ), (a, −d sin α, d cos α).
+                let q = nalgebra::Quaternion::new(ha_c * ht_c, ha_s * ht_c, -ha_s * ht_s, ha_c * ht_s);
+                Isometry3::from_parts(
+                    Translation3::new(self.a, -d * sa, d * ca),
+                    UnitQuaternion::new_unchecked(q),
+                )
+            }
+        }
+    }
+}
+
+/// A serial chain of DH joints with a base and a tool transform.
+///
+/// ```
+/// use weldscan_kinematics::{DhChain, DhConvention, DhJoint};
+/// use nalgebra::Isometry3;
+/// // Planar two-link arm, 300 mm and 200 mm links.
+/// let chain = DhChain::new(
+///     DhConvention::Standard,
+///     vec![DhJoint::revolute(300.0, 0.0, 0.0), DhJoint::revolute(200.0, 0.0, 0.0)],
+///     Isometry3::identity(),
+///     Isometry3::identity(),
+/// )?;
+/// let base_from_flange = chain.base_from_flange(&[0.0, std::f64::consts::FRAC_PI_2])?;
+/// assert!((base_from_flange.translation.vector - nalgebra::Vector3::new(300.0, 200.0, 0.0)).norm() < 1e-12);
+/// # Ok::<(), weldscan_kinematics::KinematicsError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct DhChain {
+    convention: DhConvention,
+    joints: Vec<DhJoint>,
+    base_from_link0: Isometry3<f64>,
+    flange_from_tcp: Isometry3<f64>,
+}
+
+impl DhChain {
+    /// A chain from its joints (first to last), the pose of link frame 0 in
+    /// the base frame and the tool centre point in the flange frame.
+    ///
+    /// Errors: no joints, non-finite parameters, a sign other than ±1, or
+    /// limits with `min > max`.
+    pub fn new(
+        convention: DhConvention,
+        joints: Vec<DhJoint>,
+        base_from_link0: Isometry3<f64>,
+        flange_from_tcp: Isometry3<f64>,
+    ) -> Result<Self, KinematicsError> {
+        if joints.is_empty() {
+            return Err(KinematicsError::EmptyChain);
+        }
+        for (i, j) in joints.iter().enumerate() {
+            let finite = [j.a, j.alpha, j.d, j.theta, j.offset, j.sign]
+                .iter()
+                .all(|v| v.is_finite());
+            if !finite || j.sign.abs() != 1.0 {
+                return Err(KinematicsError::NonFinite {
+                    what: "DH parameter (or a joint sign other than ±1)",
+                });
+            }
+            if let Some((min, max)) = j.limits
+                && !(min.is_finite() && max.is_finite() && min <= max)
+            {
+                return Err(KinematicsError::InvalidLimits { joint: i, min, max });
+            }
+        }
+        for (what, p) in [("base_from_link0", &base_from_link0), ("flange_from_tcp", &flange_from_tcp)] {
+            if p.translation.vector.iter().chain(p.rotation.coords.iter()).any(|v| !v.is_finite()) {
+                return Err(KinematicsError::NonFinite { what });
+            }
+        }
+        Ok(Self {
+            convention,
+            joints,
+            base_from_link0,
+            flange_from_tcp,
+        })
+    }
+
+    /// The chain's DH convention.
+    pub fn convention(&self) -> DhConvention {
+        self.convention
+    }
+
+    /// The joints, first to last.
+    pub fn joints(&self) -> &[DhJoint] {
+        &self.joints
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The tool centre point in the flange frame.
+    pub fn flange_from_tcp(&self) -> &Isometry3<f64> {
+        &self.flange_from_tcp
+    }
+
+    /// The same chain with another tool (TCP) offset.
+    pub fn with_tool(mut self, flange_from_tcp: Isometry3<f64>) -> Self {
+        self.flange_from_tcp = flange_from_tcp;
+        self
+    }
+
+    /// Checks the number, finiteness and limits of joint values.
+    pub fn check_joints(&self, q: &[f64]) -> Result<(), KinematicsError> {
+        if q.len() != self.joints.len() {
+            return Err(KinematicsError::JointCount {
+                expected: self.joints.len(),
+                got: q.len(),
+            });
+        }
+        for (i, (j, &v)) in self.joints.iter().zip(q).enumerate() {
+            if !v.is_finite() {
+                return Err(KinematicsError::NonFinite { what: "joint value" });
+            }
+            if let Some((min, max)) = j.limits
+                && !(min..=max).contains(&v)
+            {
+                return Err(KinematicsError::JointLimit {
+                    joint: i,
+                    value: v,
+                    min,
+                    max,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Forward kinematics: `base_from_flange` (the last link frame) for joint
+    /// values `q`, after checking them with [`DhChain::check_joints`].
+    pub fn base_from_flange(&self, q: &[f64]) -> Result<Isometry3<f64>, KinematicsError> {
+        self.check_joints(q)?;
+        Ok(self
+            .joints
+            .iter()
+            .zip(q)
+            .fold(self.base_from_link0, |acc, (j, &v)| acc * j.transform(v, self.convention)))
+    }
+
+    /// Forward kinematics of the tool centre point: `base_from_tcp`.
+    pub fn base_from_tcp(&self, q: &[f64]) -> Result<Isometry3<f64>, KinematicsError> {
+        Ok(self.base_from_flange(q)? * self.flange_from_tcp)
+    }
+
+    /// `base_from_link_i` for every link frame `i = 0 … n` (frame 0 is the
+    /// chain's base, frame `n` the flange): `n + 1` poses.
+    pub fn base_from_links(&self, q: &[f64]) -> Result<Vec<Isometry3<f64>>, KinematicsError> {
+        self.check_joints(q)?;
+        let mut frames = Vec::with_capacity(q.len() + 1);
+        let mut acc = self.base_from_link0;
+        frames.push(acc);
+        for (j, &v) in self.joints.iter().zip(q) {
+            acc *= j.transform(v, self.convention);
+            frames.push(acc);
+        }
+        Ok(frames)
+    }
+}
+
+/// The joint axis (z of link frame `i − 1` in the standard convention, of
+/// link frame `i` in the modified one) in the base frame, for Jacobian-style
+/// uses; `frames` as returned by [`DhChain::base_from_links`].
+///
+/// ```
+/// use weldscan_kinematics::{joint_axis, DhChain, DhConvention, DhJoint};
+/// use nalgebra::Isometry3;
+/// let chain = DhChain::new(DhConvention::Standard, vec![DhJoint::revolute(1.0, 0.0, 0.0)],
+///     Isometry3::identity(), Isometry3::identity())?;
+/// let frames = chain.base_from_links(&[0.3])?;
+/// assert_eq!(joint_axis(&frames, 0, DhConvention::Standard), Some(nalgebra::Vector3::z()));
+/// # Ok::<(), weldscan_kinematics::KinematicsError>(())
+/// ```
+pub fn joint_axis(frames: &[Isometry3<f64>], joint: usize, convention: DhConvention) -> Option<Vector3<f64>> {
+    let frame = match convention {
+        DhConvention::Standard => frames.get(joint)?,
+        DhConvention::Modified => frames.get(joint + 1)?,
+    };
+    Some(frame.rotation * Vector3::z())
+}
