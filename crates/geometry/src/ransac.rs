@@ -1,0 +1,314 @@
+//! A generic robust estimator: RANSAC (Fischler & Bolles 1981) and MSAC
+//! (Torr & Zisserman 2000) scoring, an adaptive number of iterations from a
+//! confidence level, and local optimisation of each new best model on its
+//! inliers (LO-RANSAC, Chum, Matas & Kittler 2003).
+//!
+//! A model implements [`Model`]: a minimal-sample constructor, a
+//! least-squares fit to many data and a residual. [`ransac`] does the rest.
+
+use rand::rngs::Xoshiro256PlusPlus;
+use rand::{RngExt, SeedableRng};
+
+use crate::{GeometryError, ResidualStats};
+
+/// A model that can be estimated robustly.
+pub trait Model: Sized {
+    /// One datum (a point, a correspondence, …).
+    type Datum: Clone;
+    /// Size of a minimal sample.
+    const SAMPLE_SIZE: usize;
+    /// The model through a minimal sample (`SAMPLE_SIZE` data); `None` when
+    /// the sample is degenerate.
+    fn from_sample(sample: &[Self::Datum]) -> Option<Self>;
+    /// Least-squares fit to at least `SAMPLE_SIZE` data; `None` when
+    /// degenerate.
+    fn fit(data: &[Self::Datum]) -> Option<Self>;
+    /// Non-negative residual of one datum (e.g. a distance, mm).
+    fn residual(&self, datum: &Self::Datum) -> f64;
+}
+
+/// How the inlier threshold is set.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Threshold {
+    /// A fixed residual bound (same unit as the residual).
+    Fixed(f64),
+    /// `mean |r| + sigmas · std(|r|)` of the residuals of a least-squares
+    /// fit to all the data, as in the 2019 study. Suited to data with few
+    /// outliers; with many, a fixed threshold is safer.
+    MeanPlusSigma {
+        /// Number of standard deviations.
+        sigmas: f64,
+    },
+}
+
+/// How hypotheses are scored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scoring {
+    /// Inlier count; ties broken by the inliers' squared residuals.
+    Ransac,
+    /// Truncated quadratic cost `Σ min(r², t²)`, lower is better.
+    Msac,
+}
+
+/// Settings of [`ransac`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RansacParams {
+    /// Inlier threshold.
+    pub threshold: Threshold,
+    /// Scoring of hypotheses.
+    pub scoring: Scoring,
+    /// Probability (0, 1) of drawing at least one outlier-free sample, which
+    /// sets the adaptive iteration count `log(1 − p) / log(1 − wˢ)`.
+    pub confidence: f64,
+    /// Upper bound of iterations (samples drawn, degenerate ones included).
+    pub max_iterations: usize,
+    /// Lower bound of iterations, whatever the adaptive count says.
+    pub min_iterations: usize,
+    /// Refits on the inliers after each new best model (0 disables local
+    /// optimisation; the final model is still refitted once).
+    pub local_optimization: usize,
+    /// Inliers a model needs to be accepted; at least the sample size.
+    pub min_inliers: usize,
+    /// Seed of the random sampler.
+    pub seed: u64,
+}
+
+impl Default for RansacParams {
+    /// 1 mm fixed threshold, MSAC, 99.9 % confidence, 10–10 000 iterations,
+    /// 3 local refits, seed 0.
+    fn default() -> Self {
+        Self {
+            threshold: Threshold::Fixed(1.0),
+            scoring: Scoring::Msac,
+            confidence: 0.999,
+            max_iterations: 10_000,
+            min_iterations: 10,
+            local_optimization: 3,
+            min_inliers: 0,
+            seed: 0,
+        }
+    }
+}
+
+/// The outcome of [`ransac`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RansacResult<M> {
+    /// The model refitted on its inliers.
+    pub model: M,
+    /// Indices of the inliers, increasing.
+    pub inliers: Vec<usize>,
+    /// The inlier threshold used.
+    pub threshold: f64,
+    /// Samples drawn.
+    pub iterations: usize,
+    /// Statistics of the inliers' residuals.
+    pub inlier_stats: ResidualStats,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Score {
+    inliers: usize,
+    cost: f64,
+}
+
+impl Score {
+    fn better_than(&self, other: &Score, scoring: Scoring) -> bool {
+        match scoring {
+            Scoring::Ransac => self.inliers > other.inliers || (self.inliers == other.inliers && self.cost < other.cost),
+            Scoring::Msac => self.cost < other.cost,
+        }
+    }
+}
+
+fn score<M: Model>(model: &M, data: &[M::Datum], t: f64, scoring: Scoring) -> Score {
+    let t2 = t * t;
+    let (mut inliers, mut cost) = (0usize, 0.0);
+    for d in data {
+        let r = model.residual(d);
+        let r2 = r * r;
+        if r <= t {
+            inliers += 1;
+            cost += r2;
+        } else if scoring == Scoring::Msac {
+            cost += t2;
+        }
+    }
+    // A NaN residual must not win: treat the model as worthless.
+    if cost.is_nan() {
+        cost = f64::INFINITY;
+    }
+    Score { inliers, cost }
+}
+
+fn inliers_of<M: Model>(model: &M, data: &[M::Datum], t: f64, out: &mut Vec<usize>) {
+    out.clear();
+    out.extend(data.iter().enumerate().filter(|(_, d)| model.residual(d) <= t).map(|(i, _)| i));
+}
+
+fn check_params(p: &RansacParams) -> Result<(), GeometryError> {
+    let invalid = |name, value, reason| Err(GeometryError::InvalidParameter { name, value, reason });
+    match p.threshold {
+        Threshold::Fixed(t) if !(t.is_finite() && t > 0.0) => return invalid("threshold", t, "must be finite and > 0"),
+        Threshold::MeanPlusSigma { sigmas } if !(sigmas.is_finite() && sigmas >= 0.0) => {
+            return invalid("sigmas", sigmas, "must be finite and ≥ 0");
+        }
+        _ => {}
+    }
+    if !(p.confidence > 0.0 && p.confidence < 1.0) {
+        return invalid("confidence", p.confidence, "must be in (0, 1)");
+    }
+    if p.max_iterations == 0 || p.min_iterations > p.max_iterations {
+        return invalid(
+            "max_iterations",
+            p.max_iterations as f64,
+            "must be ≥ 1 and ≥ min_iterations",
+        );
+    }
+    Ok(())
+}
+
+/// Iterations needed for `confidence` given inlier ratio `w` and sample size `s`.
+fn needed_iterations(confidence: f64, w: f64, s: usize) -> usize {
+    let ws = w.powi(s as i32);
+    if ws >= 1.0 - 1e-12 {
+        return 1;
+    }
+    if ws <= 0.0 {
+        return usize::MAX;
+    }
+    let n = (1.0 - confidence).ln() / (1.0 - ws).ln();
+    if n.is_finite() { n.ceil().max(1.0) as usize } else { usize::MAX }
+}
+
+fn derived_threshold<M: Model>(data: &[M::Datum], sigmas: f64) -> Result<f64, GeometryError> {
+    let model = M::fit(data).ok_or(GeometryError::Degenerate {
+        what: "least-squares fit to all data (for the threshold) failed",
+        measure: 0.0,
+    })?;
+    let stats = ResidualStats::from_iter(data.iter().map(|d| model.residual(d)))?;
+    // The residuals are non-negative, so `mean` is mean |r|.
+    let t = stats.mean + sigmas * stats.std_dev;
+    if t > 0.0 {
+        Ok(t)
+    } else {
+        // A perfect fit: every datum is an inlier at any positive threshold.
+        Ok(f64::MIN_POSITIVE)
+    }
+}
+
+/// Robust estimation of a [`Model`] from `data`.
+///
+/// Errors: fewer data than `max(SAMPLE_SIZE, min_inliers)`, invalid
+/// parameters, or no hypothesis with `min_inliers` inliers
+/// ([`GeometryError::NoConsensus`]).
+///
+/// ```
+/// use nalgebra::Point3;
+/// use weldscan_geometry::{ransac, PlaneModel, RansacParams, Threshold};
+/// let mut pts: Vec<Point3<f64>> = (0..100)
+///     .map(|i| Point3::new((i % 10) as f64, (i / 10) as f64, 2.0))
+///     .collect();
+/// pts.push(Point3::new(0.0, 0.0, 50.0)); // an outlier
+/// let params = RansacParams { threshold: Threshold::Fixed(0.1), ..Default::default() };
+/// let result = ransac::<PlaneModel>(&pts, &params)?;
+/// assert_eq!(result.inliers.len(), 100);
+/// assert!((result.model.distance - 2.0).abs() < 1e-9);
+/// # Ok::<(), weldscan_geometry::GeometryError>(())
+/// ```
+pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<RansacResult<M>, GeometryError> {
+    check_params(params)?;
+    let s = M::SAMPLE_SIZE;
+    let min_inliers = params.min_inliers.max(s);
+    if data.len() < min_inliers {
+        return Err(GeometryError::TooFewPoints {
+            what: "robust estimation",
+            got: data.len(),
+            need: min_inliers,
+        });
+    }
+    let t = match params.threshold {
+        Threshold::Fixed(t) => t,
+        Threshold::MeanPlusSigma { sigmas } => derived_threshold::<M>(data, sigmas)?,
+    };
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(params.seed);
+    let mut sample: Vec<M::Datum> = Vec::with_capacity(s);
+    let mut indices: Vec<usize> = Vec::with_capacity(s);
+    let mut inlier_idx: Vec<usize> = Vec::new();
+    let mut gathered: Vec<M::Datum> = Vec::new();
+    let mut best: Option<(M, Score)> = None;
+    let mut needed = params.max_iterations;
+    let mut iterations = 0;
+
+    while iterations < params.max_iterations && (iterations < params.min_iterations || iterations < needed) {
+        iterations += 1;
+        indices.clear();
+        while indices.len() < s {
+            let i = rng.random_range(0..data.len());
+            if !indices.contains(&i) {
+                indices.push(i);
+            }
+        }
+        sample.clear();
+        sample.extend(indices.iter().map(|&i| data[i].clone()));
+        let Some(model) = M::from_sample(&sample) else {
+            continue;
+        };
+        let sc = score(&model, data, t, params.scoring);
+        if best.as_ref().is_some_and(|(_, b)| !sc.better_than(b, params.scoring)) {
+            continue;
+        }
+        let (mut model, mut sc) = (model, sc);
+        // Local optimisation: refit on the inliers while that improves the score.
+        for _ in 0..params.local_optimization {
+            inliers_of(&model, data, t, &mut inlier_idx);
+            if inlier_idx.len() < s {
+                break;
+            }
+            gathered.clear();
+            gathered.extend(inlier_idx.iter().map(|&i| data[i].clone()));
+            let Some(refit) = M::fit(&gathered) else { break };
+            let rs = score(&refit, data, t, params.scoring);
+            if !rs.better_than(&sc, params.scoring) {
+                break;
+            }
+            (model, sc) = (refit, rs);
+        }
+        let w = sc.inliers as f64 / data.len() as f64;
+        needed = needed_iterations(params.confidence, w, s);
+        best = Some((model, sc));
+    }
+
+    let Some((mut model, mut sc)) = best else {
+        return Err(GeometryError::NoConsensus {
+            best_inliers: 0,
+            need: min_inliers,
+        });
+    };
+    // Final refit on the inliers (kept only if it does not make things worse).
+    inliers_of(&model, data, t, &mut inlier_idx);
+    if inlier_idx.len() >= s {
+        gathered.clear();
+        gathered.extend(inlier_idx.iter().map(|&i| data[i].clone()));
+        if let Some(refit) = M::fit(&gathered) {
+            let rs = score(&refit, data, t, params.scoring);
+            if !sc.better_than(&rs, params.scoring) {
+                (model, sc) = (refit, rs);
+                inliers_of(&model, data, t, &mut inlier_idx);
+            }
+        }
+    }
+    if sc.inliers < min_inliers {
+        return Err(GeometryError::NoConsensus {
+            best_inliers: sc.inliers,
+            need: min_inliers,
+        });
+    }
+    let inlier_stats = ResidualStats::from_iter(inlier_idx.iter().map(|&i| model.residual(&data[i])))?;
+    Ok(RansacResult {
+        model,
+        inliers: inlier_idx,
+        threshold: t,
+        iterations,
+        inlier_stats,
+    })
+}
