@@ -1,1 +1,60 @@
-//! x
+//! # weldscan
+//!
+//! Turns a line-laser triangulation sensor on an industrial robot into a
+//! calibrated 3-D instrument for robotic multi-pass welding. This facade
+//! re-exports the workspace crates and holds what joins them: readers of
+//! recorded robot data, and (as the chain grows) calibration files and the
+//! end-to-end pipeline.
+//!
+//! | crate | re-exported as | owns |
+//! | --- | --- | --- |
+//! | `weldscan-kinematics` | [`kinematics`] | rotations, Euler / KUKA A-B-C, quaternions, poses, DH chains, KR16-2 |
+//! | `weldscan-geometry` | [`geometry`] | lines, planes, fits, RANSAC, plane segmentation |
+//!
+//! Conventions (all crates): `f64`, millimetres, radians; transforms are
+//! `nalgebra::Isometry3<f64>` named `a_from_b`; pixels have (0, 0) at the
+//! centre of the top-left pixel.
+//!
+//! ```
+//! use weldscan::kinematics::KukaKr16_2;
+//! let q = [1.056, -1.221, 1.737, 0.146, -0.400, -0.193];
+//! let base_from_flange = KukaKr16_2::nominal().base_from_flange(&q)?;
+//! assert!(base_from_flange.translation.vector.norm() > 1000.0); // mm
+//! # Ok::<(), weldscan::kinematics::KinematicsError>(())
+//! ```
+
+pub mod recording;
+
+use std::path::PathBuf;
+
+pub use weldscan_geometry as geometry;
+pub use weldscan_kinematics as kinematics;
+
+/// Errors of the facade: file access and parsing, and those of the crates.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// A file's content is malformed.
+    #[error("{path}:{line}: {message}")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line number.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// From `weldscan-kinematics`.
+    #[error(transparent)]
+    Kinematics(#[from] weldscan_kinematics::KinematicsError),
+    /// From `weldscan-geometry`.
+    #[error(transparent)]
+    Geometry(#[from] weldscan_geometry::GeometryError),
+}

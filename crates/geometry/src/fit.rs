@@ -108,10 +108,7 @@ pub fn fit_plane_tls(points: &[Point3<f64>]) -> Result<Plane, GeometryError> {
 /// Flips `n` so that its first non-negligible component among z, y, x is
 /// positive.
 fn orient(n: Vector3<f64>) -> Vector3<f64> {
-    let key = [n.z, n.y, n.x]
-        .into_iter()
-        .find(|c| c.abs() > 1e-12)
-        .unwrap_or(1.0);
+    let key = [n.z, n.y, n.x].into_iter().find(|c| c.abs() > 1e-12).unwrap_or(1.0);
     if key < 0.0 { -n } else { n }
 }
 

@@ -87,10 +87,7 @@ pub fn intersect_line_plane(line: &Line3, plane: &Plane) -> LinePlaneIntersectio
         };
     }
     let t = -dist / denom;
-    LinePlaneIntersection::Point {
-        point: line.at(t),
-        t,
-    }
+    LinePlaneIntersection::Point { point: line.at(t), t }
 }
 
 /// Intersection of a ray and a plane.

@@ -49,8 +49,8 @@ pub use fit::{
     principal_axes,
 };
 pub use intersect::{
-    COINCIDENCE_TOLERANCE, LinePlaneIntersection, PARALLEL_TOLERANCE, PlanePlaneIntersection,
-    RayPlaneIntersection, intersect_line_plane, intersect_planes, intersect_ray_plane,
+    COINCIDENCE_TOLERANCE, LinePlaneIntersection, PARALLEL_TOLERANCE, PlanePlaneIntersection, RayPlaneIntersection,
+    intersect_line_plane, intersect_planes, intersect_ray_plane,
 };
 pub use models::{Line2Model, Line3Model, PlaneModel};
 pub use primitives::{Line2, Line3, MIN_LENGTH, Plane, Ray3};

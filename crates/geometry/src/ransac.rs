@@ -114,7 +114,9 @@ struct Score {
 impl Score {
     fn better_than(&self, other: &Score, scoring: Scoring) -> bool {
         match scoring {
-            Scoring::Ransac => self.inliers > other.inliers || (self.inliers == other.inliers && self.cost < other.cost),
+            Scoring::Ransac => {
+                self.inliers > other.inliers || (self.inliers == other.inliers && self.cost < other.cost)
+            }
             Scoring::Msac => self.cost < other.cost,
         }
     }
@@ -142,7 +144,12 @@ fn score<M: Model>(model: &M, data: &[M::Datum], t: f64, scoring: Scoring) -> Sc
 
 fn inliers_of<M: Model>(model: &M, data: &[M::Datum], t: f64, out: &mut Vec<usize>) {
     out.clear();
-    out.extend(data.iter().enumerate().filter(|(_, d)| model.residual(d) <= t).map(|(i, _)| i));
+    out.extend(
+        data.iter()
+            .enumerate()
+            .filter(|(_, d)| model.residual(d) <= t)
+            .map(|(i, _)| i),
+    );
 }
 
 fn check_params(p: &RansacParams) -> Result<(), GeometryError> {
@@ -177,7 +184,11 @@ fn needed_iterations(confidence: f64, w: f64, s: usize) -> usize {
         return usize::MAX;
     }
     let n = (1.0 - confidence).ln() / (1.0 - ws).ln();
-    if n.is_finite() { n.ceil().max(1.0) as usize } else { usize::MAX }
+    if n.is_finite() {
+        n.ceil().max(1.0) as usize
+    } else {
+        usize::MAX
+    }
 }
 
 fn derived_threshold<M: Model>(data: &[M::Datum], sigmas: f64) -> Result<f64, GeometryError> {

@@ -38,8 +38,7 @@ impl ResidualStats {
     pub fn from_iter(residuals: impl IntoIterator<Item = f64>) -> Result<Self, GeometryError> {
         // Welford's update for mean and variance: no cancellation when the
         // mean is large compared with the spread.
-        let (mut n, mut mean, mut m2, mut sum_abs, mut sum_sq, mut max_abs) =
-            (0usize, 0.0, 0.0, 0.0, 0.0, 0.0f64);
+        let (mut n, mut mean, mut m2, mut sum_abs, mut sum_sq, mut max_abs) = (0usize, 0.0, 0.0, 0.0, 0.0, 0.0f64);
         for r in residuals {
             if !r.is_finite() {
                 return Err(GeometryError::NonFinite { what: "residual" });

@@ -19,7 +19,9 @@ fn gauss(rng: &mut Xoshiro256PlusPlus) -> f64 {
 fn noisy_plane(plane: &Plane, n: usize, sigma: f64, outliers: f64, seed: u64) -> (Vec<Point3<f64>>, Vec<bool>) {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
     let nrm = plane.normal.into_inner();
-    let u = nrm.cross(&if nrm.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() }).normalize();
+    let u = nrm
+        .cross(&if nrm.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() })
+        .normalize();
     let v = nrm.cross(&u);
     let o = plane.origin_point();
     (0..n)
@@ -130,7 +132,12 @@ fn scorings_and_derived_threshold_agree_at_low_outlier_rate() {
         (Threshold::MeanPlusSigma { sigmas: 1.0 }, Scoring::Msac, 0.01),
     ] {
         let (pts, is_inlier) = noisy_plane(&truth, 5000, 0.1, outliers, 9);
-        let params = RansacParams { threshold, scoring, seed: 3, ..Default::default() };
+        let params = RansacParams {
+            threshold,
+            scoring,
+            seed: 3,
+            ..Default::default()
+        };
         let fit = ransac::<Plane>(&pts, &params).unwrap();
         let angle = fit.model.normal.dot(&truth.normal).abs().min(1.0).acos().to_degrees();
         assert!(angle < 0.01, "{threshold:?} {scoring:?}: {angle}°");
@@ -144,15 +151,25 @@ fn scorings_and_derived_threshold_agree_at_low_outlier_rate() {
 fn same_seed_same_result() {
     let truth = Plane::from_point_normal(&Point3::new(0.0, 0.0, 10.0), &Vector3::z()).unwrap();
     let (pts, _) = noisy_plane(&truth, 2000, 0.1, 0.5, 1);
-    let params = RansacParams { threshold: Threshold::Fixed(0.3), seed: 77, ..Default::default() };
-    assert_eq!(ransac::<Plane>(&pts, &params).unwrap(), ransac::<Plane>(&pts, &params).unwrap());
+    let params = RansacParams {
+        threshold: Threshold::Fixed(0.3),
+        seed: 77,
+        ..Default::default()
+    };
+    assert_eq!(
+        ransac::<Plane>(&pts, &params).unwrap(),
+        ransac::<Plane>(&pts, &params).unwrap()
+    );
 }
 
 #[test]
 fn line_models_reject_outliers() {
     let mut pts: Vec<_> = (0..100).map(|i| Point3::new(i as f64, 2.0 * i as f64, 5.0)).collect();
     pts.extend((0..30).map(|i| Point3::new(i as f64, -40.0, 90.0 - i as f64)));
-    let params = RansacParams { threshold: Threshold::Fixed(0.01), ..Default::default() };
+    let params = RansacParams {
+        threshold: Threshold::Fixed(0.01),
+        ..Default::default()
+    };
     let fit = ransac::<Line3>(&pts, &params).unwrap();
     assert_eq!(fit.inliers, (0..100).collect::<Vec<_>>());
     let pts2: Vec<_> = pts.iter().map(|p| Point2::new(p.x, p.y)).collect();
@@ -175,12 +192,20 @@ fn segmentation_finds_groove_like_planes() {
         }
     }
     let params = SegmentParams {
-        ransac: RansacParams { threshold: Threshold::Fixed(0.05), ..Default::default() },
+        ransac: RansacParams {
+            threshold: Threshold::Fixed(0.05),
+            ..Default::default()
+        },
         min_inliers: 100,
         max_planes: 5,
     };
     let seg = segment_planes(&pts, &params).unwrap();
-    assert_eq!(seg.planes.len(), 3, "{:?}", seg.planes.iter().map(|p| p.inliers.len()).collect::<Vec<_>>());
+    assert_eq!(
+        seg.planes.len(),
+        3,
+        "{:?}",
+        seg.planes.iter().map(|p| p.inliers.len()).collect::<Vec<_>>()
+    );
     let total: usize = seg.planes.iter().map(|p| p.inliers.len()).sum();
     assert_eq!(total + seg.unassigned.len(), pts.len());
     let flank = seg.planes.iter().find(|p| p.plane.normal.x.abs() > 0.5).unwrap();
@@ -190,37 +215,96 @@ fn segmentation_finds_groove_like_planes() {
 #[test]
 fn bad_input_is_a_typed_error() {
     let p = Point3::origin();
-    assert!(matches!(fit_plane_tls(&[]), Err(GeometryError::TooFewPoints { got: 0, need: 3, .. })));
-    assert!(matches!(fit_plane_tls(&[p, p]), Err(GeometryError::TooFewPoints { .. })));
     assert!(matches!(
-        fit_plane_tls(&[p, Point3::new(1.0, 1.0, 1.0), Point3::new(2.0, 2.0, 2.0), Point3::new(3.0, 3.0, 3.0)]),
+        fit_plane_tls(&[]),
+        Err(GeometryError::TooFewPoints { got: 0, need: 3, .. })
+    ));
+    assert!(matches!(
+        fit_plane_tls(&[p, p]),
+        Err(GeometryError::TooFewPoints { .. })
+    ));
+    assert!(matches!(
+        fit_plane_tls(&[
+            p,
+            Point3::new(1.0, 1.0, 1.0),
+            Point3::new(2.0, 2.0, 2.0),
+            Point3::new(3.0, 3.0, 3.0)
+        ]),
         Err(GeometryError::Degenerate { .. })
     ));
     assert!(matches!(
         fit_plane_tls(&[p, Point3::new(f64::NAN, 0.0, 0.0), Point3::new(0.0, 1.0, 0.0)]),
         Err(GeometryError::NonFinite { .. })
     ));
-    let vertical = [p, Point3::new(0.0, 0.0, 1.0), Point3::new(1.0, 1.0, 0.0), Point3::new(1.0, 1.0, 5.0)];
+    let vertical = [
+        p,
+        Point3::new(0.0, 0.0, 1.0),
+        Point3::new(1.0, 1.0, 0.0),
+        Point3::new(1.0, 1.0, 5.0),
+    ];
     assert!(matches!(fit_plane_z(&vertical), Err(GeometryError::Degenerate { .. })));
-    assert!(matches!(fit_line2_tls(&[Point2::origin(); 4]), Err(GeometryError::Degenerate { .. })));
+    assert!(matches!(
+        fit_line2_tls(&[Point2::origin(); 4]),
+        Err(GeometryError::Degenerate { .. })
+    ));
     assert!(matches!(fit_line3_tls(&[p; 4]), Err(GeometryError::Degenerate { .. })));
-    assert!(matches!(Plane::from_abcd([0.0, 0.0, 0.0, 1.0]), Err(GeometryError::ZeroLength { .. })));
-    assert!(matches!(Line3::new(p, Vector3::zeros()), Err(GeometryError::ZeroLength { .. })));
-    assert!(matches!(Ray3::new(Point3::new(f64::INFINITY, 0.0, 0.0), Vector3::z()), Err(GeometryError::NonFinite { .. })));
-    assert!(matches!(ResidualStats::from_residuals(&[]), Err(GeometryError::TooFewPoints { .. })));
-    assert!(matches!(ResidualStats::from_residuals(&[f64::NAN]), Err(GeometryError::NonFinite { .. })));
-    let params = RansacParams { threshold: Threshold::Fixed(-1.0), ..Default::default() };
+    assert!(matches!(
+        Plane::from_abcd([0.0, 0.0, 0.0, 1.0]),
+        Err(GeometryError::ZeroLength { .. })
+    ));
+    assert!(matches!(
+        Line3::new(p, Vector3::zeros()),
+        Err(GeometryError::ZeroLength { .. })
+    ));
+    assert!(matches!(
+        Ray3::new(Point3::new(f64::INFINITY, 0.0, 0.0), Vector3::z()),
+        Err(GeometryError::NonFinite { .. })
+    ));
+    assert!(matches!(
+        ResidualStats::from_residuals(&[]),
+        Err(GeometryError::TooFewPoints { .. })
+    ));
+    assert!(matches!(
+        ResidualStats::from_residuals(&[f64::NAN]),
+        Err(GeometryError::NonFinite { .. })
+    ));
+    let params = RansacParams {
+        threshold: Threshold::Fixed(-1.0),
+        ..Default::default()
+    };
     let pts = [p, Point3::new(1.0, 0.0, 0.0), Point3::new(0.0, 1.0, 0.0)];
-    assert!(matches!(ransac::<Plane>(&pts, &params), Err(GeometryError::InvalidParameter { name: "threshold", .. })));
-    let params = RansacParams { confidence: 1.0, ..Default::default() };
-    assert!(matches!(ransac::<Plane>(&pts, &params), Err(GeometryError::InvalidParameter { .. })));
-    assert!(matches!(ransac::<Plane>(&pts[..2], &RansacParams::default()), Err(GeometryError::TooFewPoints { .. })));
+    assert!(matches!(
+        ransac::<Plane>(&pts, &params),
+        Err(GeometryError::InvalidParameter { name: "threshold", .. })
+    ));
+    let params = RansacParams {
+        confidence: 1.0,
+        ..Default::default()
+    };
+    assert!(matches!(
+        ransac::<Plane>(&pts, &params),
+        Err(GeometryError::InvalidParameter { .. })
+    ));
+    assert!(matches!(
+        ransac::<Plane>(&pts[..2], &RansacParams::default()),
+        Err(GeometryError::TooFewPoints { .. })
+    ));
     // All collinear: every sample is degenerate.
     let line: Vec<_> = (0..50).map(|i| Point3::new(i as f64, 0.0, 0.0)).collect();
-    assert!(matches!(ransac::<Plane>(&line, &RansacParams::default()), Err(GeometryError::NoConsensus { .. })));
-    let params = RansacParams { min_inliers: 40, threshold: Threshold::Fixed(0.01), ..Default::default() };
+    assert!(matches!(
+        ransac::<Plane>(&line, &RansacParams::default()),
+        Err(GeometryError::NoConsensus { .. })
+    ));
+    let params = RansacParams {
+        min_inliers: 40,
+        threshold: Threshold::Fixed(0.01),
+        ..Default::default()
+    };
     let (scattered, _) = noisy_plane(&Plane::from_abcd([0.0, 0.0, 1.0, 0.0]).unwrap(), 50, 0.0, 1.0, 4);
-    assert!(matches!(ransac::<Plane>(&scattered, &params), Err(GeometryError::NoConsensus { .. })));
+    assert!(matches!(
+        ransac::<Plane>(&scattered, &params),
+        Err(GeometryError::NoConsensus { .. })
+    ));
 }
 
 #[test]
@@ -232,7 +316,10 @@ fn parallel_and_coincident_cases_are_explicit() {
     assert_eq!(intersect_ray_plane(&ray, &plane), RayPlaneIntersection::Contained);
     let ray = Ray3::new(Point3::new(0.0, 0.0, 12.0), Vector3::y()).unwrap();
     assert_eq!(intersect_ray_plane(&ray, &plane), RayPlaneIntersection::Parallel);
-    assert_eq!(intersect_planes(&plane, &plane.flipped()), PlanePlaneIntersection::Coincident);
+    assert_eq!(
+        intersect_planes(&plane, &plane.flipped()),
+        PlanePlaneIntersection::Coincident
+    );
     let other = Plane::from_abcd([0.0, 0.0, 2.0, 4.0]).unwrap();
     assert_eq!(intersect_planes(&plane, &other), PlanePlaneIntersection::Parallel);
     let a = Line2::through(&Point2::origin(), &Point2::new(1.0, 0.0)).unwrap();

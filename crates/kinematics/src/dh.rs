@@ -17,9 +17,10 @@
 //! `base_from_tcp = base_from_flange · flange_from_tcp`. Lengths in mm, angles
 //! in rad.
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
 use crate::KinematicsError;
+use crate::quaternion::shepperd;
 
 /// Which Denavit-Hartenberg convention the parameters of a chain follow.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -133,15 +134,20 @@ impl DhJoint {
     /// assert!((t.translation.vector - nalgebra::Vector3::new(0.0, 100.0, 50.0)).norm() < 1e-12);
     /// ```
     pub fn transform(&self, q: f64, convention: DhConvention) -> Isometry3<f64> {
+        self.transform_with(&TwistTrig::new(self.alpha), q, convention)
+    }
+
+    /// [`DhJoint::transform`] with the twist's sines and cosines given: one
+    /// `sin_cos` per call (of `θ/2`; `sin θ`, `cos θ` follow from it).
+    fn transform_with(&self, twist: &TwistTrig, q: f64, convention: DhConvention) -> Isometry3<f64> {
         let (theta, d) = self.theta_d(q);
-        let (st, ct) = theta.sin_cos();
-        let (sa, ca) = self.alpha.sin_cos();
-        let (ht_s, ht_c) = (0.5 * theta).sin_cos();
-        let (ha_s, ha_c) = (0.5 * self.alpha).sin_cos();
+        let (hs, hc) = (0.5 * theta).sin_cos();
+        let (st, ct) = (2.0 * hs * hc, 1.0 - 2.0 * hs * hs);
+        let TwistTrig { sa, ca, hsa, hca } = *twist;
         match convention {
             DhConvention::Standard => {
                 // Rz(θ)·Rx(α) as a quaternion product, (a cos θ, a sin θ, d).
-                let q = nalgebra::Quaternion::new(ht_c * ha_c, ht_c * ha_s, ht_s * ha_s, ht_s * ha_c);
+                let q = Quaternion::new(hc * hca, hc * hsa, hs * hsa, hs * hca);
                 Isometry3::from_parts(
                     Translation3::new(self.a * ct, self.a * st, d),
                     UnitQuaternion::new_unchecked(q),
@@ -149,13 +155,111 @@ impl DhJoint {
             }
             DhConvention::Modified => {
                 // Rx(α)·Rz(θ), (a, −d sin α, d cos α).
-                let q = nalgebra::Quaternion::new(ha_c * ht_c, ha_s * ht_c, -ha_s * ht_s, ha_c * ht_s);
+                let q = Quaternion::new(hca * hc, hsa * hc, -hsa * hs, hca * hs);
                 Isometry3::from_parts(
                     Translation3::new(self.a, -d * sa, d * ca),
                     UnitQuaternion::new_unchecked(q),
                 )
             }
         }
+    }
+}
+
+/// A pose as rotation matrix columns and translation, for composing a chain
+/// with column operations (about half the work of quaternion products).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Frame {
+    c0: Vector3<f64>,
+    c1: Vector3<f64>,
+    c2: Vector3<f64>,
+    p: Vector3<f64>,
+}
+
+impl Frame {
+    fn from_isometry(iso: &Isometry3<f64>) -> Self {
+        let r = iso.rotation.to_rotation_matrix();
+        let m = r.matrix();
+        Self {
+            c0: m.column(0).into_owned(),
+            c1: m.column(1).into_owned(),
+            c2: m.column(2).into_owned(),
+            p: iso.translation.vector,
+        }
+    }
+
+    fn to_isometry(&self) -> Isometry3<f64> {
+        // Products of exact rotations stay orthonormal to rounding, so the
+        // quaternion needs no normalisation.
+        let q = shepperd(&Matrix3::from_columns(&[self.c0, self.c1, self.c2]));
+        Isometry3::from_parts(Translation3::from(self.p), UnitQuaternion::new_unchecked(q))
+    }
+
+    /// `self ← self · Rz(θ)`.
+    fn rotate_z(&mut self, s: f64, c: f64) {
+        let (c0, c1) = (self.c0, self.c1);
+        self.c0 = c0 * c + c1 * s;
+        self.c1 = c1 * c - c0 * s;
+    }
+
+    /// `self ← self · Rx(α)`.
+    fn rotate_x(&mut self, s: f64, c: f64) {
+        let (c1, c2) = (self.c1, self.c2);
+        self.c1 = c1 * c + c2 * s;
+        self.c2 = c2 * c - c1 * s;
+    }
+
+    /// `self ← self · ᶦ⁻¹Tᵢ(q)`.
+    fn append(&mut self, j: &DhJoint, tw: &TwistTrig, q: f64, convention: DhConvention) {
+        let (theta, d) = j.theta_d(q);
+        let (st, ct) = theta.sin_cos();
+        match convention {
+            // Zero lengths and twists (half the parameters of a typical
+            // arm) are skipped: predictable branches, less arithmetic.
+            DhConvention::Standard => {
+                // Rz(θ) Tz(d) Tx(a) Rx(α)
+                self.rotate_z(st, ct);
+                if j.a != 0.0 {
+                    self.p += self.c0 * j.a;
+                }
+                if d != 0.0 {
+                    self.p += self.c2 * d;
+                }
+                if tw.sa != 0.0 || tw.ca != 1.0 {
+                    self.rotate_x(tw.sa, tw.ca);
+                }
+            }
+            DhConvention::Modified => {
+                // Rx(α) Tx(a) Rz(θ) Tz(d)
+                if j.a != 0.0 {
+                    self.p += self.c0 * j.a;
+                }
+                if tw.sa != 0.0 || tw.ca != 1.0 {
+                    self.rotate_x(tw.sa, tw.ca);
+                }
+                self.rotate_z(st, ct);
+                if d != 0.0 {
+                    self.p += self.c2 * d;
+                }
+            }
+        }
+    }
+}
+
+/// Sines and cosines of a link twist `α` and of `α/2`, computed once per
+/// chain.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct TwistTrig {
+    sa: f64,
+    ca: f64,
+    hsa: f64,
+    hca: f64,
+}
+
+impl TwistTrig {
+    fn new(alpha: f64) -> Self {
+        let (sa, ca) = alpha.sin_cos();
+        let (hsa, hca) = (0.5 * alpha).sin_cos();
+        Self { sa, ca, hsa, hca }
     }
 }
 
@@ -179,6 +283,8 @@ impl DhJoint {
 pub struct DhChain {
     convention: DhConvention,
     joints: Vec<DhJoint>,
+    twists: Vec<TwistTrig>,
+    base_frame: Frame,
     base_from_link0: Isometry3<f64>,
     flange_from_tcp: Isometry3<f64>,
 }
@@ -213,14 +319,25 @@ impl DhChain {
                 return Err(KinematicsError::InvalidLimits { joint: i, min, max });
             }
         }
-        for (what, p) in [("base_from_link0", &base_from_link0), ("flange_from_tcp", &flange_from_tcp)] {
-            if p.translation.vector.iter().chain(p.rotation.coords.iter()).any(|v| !v.is_finite()) {
+        for (what, p) in [
+            ("base_from_link0", &base_from_link0),
+            ("flange_from_tcp", &flange_from_tcp),
+        ] {
+            if p.translation
+                .vector
+                .iter()
+                .chain(p.rotation.coords.iter())
+                .any(|v| !v.is_finite())
+            {
                 return Err(KinematicsError::NonFinite { what });
             }
         }
+        let twists = joints.iter().map(|j| TwistTrig::new(j.alpha)).collect();
         Ok(Self {
             convention,
             joints,
+            twists,
+            base_frame: Frame::from_isometry(&base_from_link0),
             base_from_link0,
             flange_from_tcp,
         })
@@ -260,6 +377,14 @@ impl DhChain {
                 got: q.len(),
             });
         }
+        // One cheap pass; the error is located only when something is wrong.
+        let all_ok = self.joints.iter().zip(q).all(|(j, &v)| match j.limits {
+            Some((min, max)) => v >= min && v <= max,
+            None => v.is_finite(),
+        });
+        if all_ok {
+            return Ok(());
+        }
         for (i, (j, &v)) in self.joints.iter().zip(q).enumerate() {
             if !v.is_finite() {
                 return Err(KinematicsError::NonFinite { what: "joint value" });
@@ -282,11 +407,11 @@ impl DhChain {
     /// values `q`, after checking them with [`DhChain::check_joints`].
     pub fn base_from_flange(&self, q: &[f64]) -> Result<Isometry3<f64>, KinematicsError> {
         self.check_joints(q)?;
-        Ok(self
-            .joints
-            .iter()
-            .zip(q)
-            .fold(self.base_from_link0, |acc, (j, &v)| acc * j.transform(v, self.convention)))
+        let mut acc = self.base_frame;
+        for ((j, tw), &v) in self.joints.iter().zip(&self.twists).zip(q) {
+            acc.append(j, tw, v, self.convention);
+        }
+        Ok(acc.to_isometry())
     }
 
     /// Forward kinematics of the tool centre point: `base_from_tcp`.
@@ -299,11 +424,11 @@ impl DhChain {
     pub fn base_from_links(&self, q: &[f64]) -> Result<Vec<Isometry3<f64>>, KinematicsError> {
         self.check_joints(q)?;
         let mut frames = Vec::with_capacity(q.len() + 1);
-        let mut acc = self.base_from_link0;
-        frames.push(acc);
-        for (j, &v) in self.joints.iter().zip(q) {
-            acc *= j.transform(v, self.convention);
-            frames.push(acc);
+        let mut acc = self.base_frame;
+        frames.push(self.base_from_link0);
+        for ((j, tw), &v) in self.joints.iter().zip(&self.twists).zip(q) {
+            acc.append(j, tw, v, self.convention);
+            frames.push(acc.to_isometry());
         }
         Ok(frames)
     }

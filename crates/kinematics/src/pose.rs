@@ -45,11 +45,7 @@ pub fn pose_from_matrix(m: &Matrix4<f64>, tolerance: f64) -> Result<Isometry3<f6
     }
     let row = [m[(3, 0)], m[(3, 1)], m[(3, 2)], m[(3, 3)]];
     let expected = [0.0, 0.0, 0.0, 1.0];
-    if row
-        .iter()
-        .zip(expected)
-        .any(|(v, e)| (v - e).abs() > tolerance)
-    {
+    if row.iter().zip(expected).any(|(v, e)| (v - e).abs() > tolerance) {
         return Err(KinematicsError::NotHomogeneous { row });
     }
     let r: Matrix3<f64> = m.fixed_view::<3, 3>(0, 0).into_owned();
@@ -71,9 +67,7 @@ pub fn pose_from_parts(
     tolerance: f64,
 ) -> Result<Isometry3<f64>, KinematicsError> {
     if translation.iter().any(|v| !v.is_finite()) {
-        return Err(KinematicsError::NonFinite {
-            what: "translation",
-        });
+        return Err(KinematicsError::NonFinite { what: "translation" });
     }
     let r = rotation_from_matrix(rotation, tolerance)?;
     Ok(Isometry3::from_parts(

@@ -20,44 +20,53 @@ use crate::KinematicsError;
 /// assert!((q.i - 1.0).abs() < 1e-15 && q.w.abs() < 1e-15);
 /// ```
 pub fn quaternion_from_rotation(r: &Rotation3<f64>) -> UnitQuaternion<f64> {
-    let m = r.matrix();
+    UnitQuaternion::new_normalize(shepperd(r.matrix()))
+}
+
+/// Shepperd's method without the final normalisation (the caller knows `m`
+/// is orthonormal to rounding, or normalises): `w ≥ 0`.
+pub(crate) fn shepperd(m: &nalgebra::Matrix3<f64>) -> Quaternion<f64> {
     let (m00, m11, m22) = (m[(0, 0)], m[(1, 1)], m[(2, 2)]);
     let tr = m00 + m11 + m22;
     let (w, x, y, z) = if tr >= m00 && tr >= m11 && tr >= m22 {
         let s = 2.0 * (1.0 + tr).sqrt();
+        let k = 1.0 / s;
         (
             0.25 * s,
-            (m[(2, 1)] - m[(1, 2)]) / s,
-            (m[(0, 2)] - m[(2, 0)]) / s,
-            (m[(1, 0)] - m[(0, 1)]) / s,
+            (m[(2, 1)] - m[(1, 2)]) * k,
+            (m[(0, 2)] - m[(2, 0)]) * k,
+            (m[(1, 0)] - m[(0, 1)]) * k,
         )
     } else if m00 >= m11 && m00 >= m22 {
         let s = 2.0 * (1.0 + m00 - m11 - m22).sqrt();
+        let k = 1.0 / s;
         (
-            (m[(2, 1)] - m[(1, 2)]) / s,
+            (m[(2, 1)] - m[(1, 2)]) * k,
             0.25 * s,
-            (m[(0, 1)] + m[(1, 0)]) / s,
-            (m[(0, 2)] + m[(2, 0)]) / s,
+            (m[(0, 1)] + m[(1, 0)]) * k,
+            (m[(0, 2)] + m[(2, 0)]) * k,
         )
     } else if m11 >= m22 {
         let s = 2.0 * (1.0 + m11 - m00 - m22).sqrt();
+        let k = 1.0 / s;
         (
-            (m[(0, 2)] - m[(2, 0)]) / s,
-            (m[(0, 1)] + m[(1, 0)]) / s,
+            (m[(0, 2)] - m[(2, 0)]) * k,
+            (m[(0, 1)] + m[(1, 0)]) * k,
             0.25 * s,
-            (m[(1, 2)] + m[(2, 1)]) / s,
+            (m[(1, 2)] + m[(2, 1)]) * k,
         )
     } else {
         let s = 2.0 * (1.0 + m22 - m00 - m11).sqrt();
+        let k = 1.0 / s;
         (
-            (m[(1, 0)] - m[(0, 1)]) / s,
-            (m[(0, 2)] + m[(2, 0)]) / s,
-            (m[(1, 2)] + m[(2, 1)]) / s,
+            (m[(1, 0)] - m[(0, 1)]) * k,
+            (m[(0, 2)] + m[(2, 0)]) * k,
+            (m[(1, 2)] + m[(2, 1)]) * k,
             0.25 * s,
         )
     };
-    let sign = if w < 0.0 { -1.0 } else { 1.0 };
-    UnitQuaternion::new_normalize(Quaternion::new(sign * w, sign * x, sign * y, sign * z))
+    let q = Quaternion::new(w, x, y, z);
+    if w < 0.0 { -q } else { q }
 }
 
 /// The rotation matrix of a unit quaternion.

@@ -64,10 +64,7 @@ pub fn rot_z(angle: f64) -> Rotation3<f64> {
 /// assert!(rotation_from_matrix(&mirror, ROTATION_TOLERANCE).is_err());
 /// # Ok::<(), weldscan_kinematics::KinematicsError>(())
 /// ```
-pub fn rotation_from_matrix(
-    m: &Matrix3<f64>,
-    tolerance: f64,
-) -> Result<Rotation3<f64>, KinematicsError> {
+pub fn rotation_from_matrix(m: &Matrix3<f64>, tolerance: f64) -> Result<Rotation3<f64>, KinematicsError> {
     if m.iter().any(|v| !v.is_finite()) {
         return Err(KinematicsError::NonFinite {
             what: "rotation matrix",

@@ -96,17 +96,11 @@ pub fn log_so3(r: &Rotation3<f64>) -> Vector3<f64> {
     let one_minus_cos = 1.0 - cos_t;
     let sym = (m + m.transpose()) * 0.5;
     // Column with the largest diagonal element gives the best-conditioned axis.
-    let i = (0..3)
-        .max_by(|&a, &b| sym[(a, a)].total_cmp(&sym[(b, b)]))
-        .unwrap_or(0);
+    let i = (0..3).max_by(|&a, &b| sym[(a, a)].total_cmp(&sym[(b, b)])).unwrap_or(0);
     let ki = ((sym[(i, i)] - cos_t) / one_minus_cos).max(0.0).sqrt();
     let mut k = Vector3::zeros();
     for j in 0..3 {
-        k[j] = if j == i {
-            ki
-        } else {
-            sym[(i, j)] / (one_minus_cos * ki)
-        };
+        k[j] = if j == i { ki } else { sym[(i, j)] / (one_minus_cos * ki) };
     }
     k /= k.norm();
     let sign_from_skew = k.dot(&w);

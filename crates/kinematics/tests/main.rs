@@ -18,9 +18,7 @@ fn rotation() -> impl Strategy<Value = nalgebra::Rotation3<f64>> {
 }
 
 fn pose() -> impl Strategy<Value = Isometry3<f64>> {
-    (rotation(), vec3(1000.0)).prop_map(|(r, t)| {
-        Isometry3::from_parts(t.into(), quaternion_from_rotation(&r))
-    })
+    (rotation(), vec3(1000.0)).prop_map(|(r, t)| Isometry3::from_parts(t.into(), quaternion_from_rotation(&r)))
 }
 
 proptest! {
@@ -228,12 +226,22 @@ fn chain_rejects_bad_joint_values() {
         Err(KinematicsError::NonFinite { .. })
     ));
     assert_eq!(
-        DhChain::new(DhConvention::Standard, vec![], Isometry3::identity(), Isometry3::identity()),
+        DhChain::new(
+            DhConvention::Standard,
+            vec![],
+            Isometry3::identity(),
+            Isometry3::identity()
+        ),
         Err(KinematicsError::EmptyChain)
     );
     let bad = DhJoint::revolute(1.0, 0.0, 0.0).with_limits(1.0, -1.0);
     assert!(matches!(
-        DhChain::new(DhConvention::Standard, vec![bad], Isometry3::identity(), Isometry3::identity()),
+        DhChain::new(
+            DhConvention::Standard,
+            vec![bad],
+            Isometry3::identity(),
+            Isometry3::identity()
+        ),
         Err(KinematicsError::InvalidLimits { joint: 0, .. })
     ));
 }

@@ -1,0 +1,107 @@
+//! Readers for recorded robot data in the layout of the kr16-vgroove-2019
+//! data set: CSV files with a header row, one pose per row, the top three
+//! rows of a 4 × 4 flange pose as `r11,r12,r13,tx,r21,…,tz` and optionally
+//! joint values `q1…q6` (rad).
+//!
+//! Translations in these files are in **metres**; the readers convert them
+//! to millimetres, once, here ([`METRES_TO_MM`]).
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Isometry3, Matrix3, Vector3};
+use weldscan_kinematics::{ROTATION_TOLERANCE, pose_from_parts};
+
+use crate::Error;
+
+/// Millimetres per metre.
+pub const METRES_TO_MM: f64 = 1000.0;
+
+/// One recorded robot pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotPoseRecord {
+    /// The row's identifier (`view` or `snap` column), as in the file (1-based).
+    pub id: usize,
+    /// Joint values A1…A6 (rad), when the file has `q1…q6`.
+    pub joints: Option<[f64; 6]>,
+    /// The recorded flange pose, translation converted to mm.
+    pub base_from_flange: Isometry3<f64>,
+}
+
+/// Reads a pose CSV file (see the module docs). The identifier column is
+/// the first column (`view` or `snap`).
+///
+/// Errors: unreadable file, missing columns, unparsable numbers, rotation
+/// blocks that are not rotations.
+pub fn read_robot_poses(path: &Path) -> Result<Vec<RobotPoseRecord>, Error> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_robot_poses(&text, path)
+}
+
+fn parse_error(path: &Path, line: usize, message: String) -> Error {
+    Error::Parse {
+        path: PathBuf::from(path),
+        line,
+        message,
+    }
+}
+
+/// Parses the text of a pose CSV file; `path` is only used in errors.
+pub fn parse_robot_poses(text: &str, path: &Path) -> Result<Vec<RobotPoseRecord>, Error> {
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let (_, header) = lines.next().ok_or_else(|| parse_error(path, 1, "empty file".into()))?;
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let col = |name: &str| names.iter().position(|n| *n == name);
+    let need = |name: &str| col(name).ok_or_else(|| parse_error(path, 1, format!("missing column {name}")));
+    let rot_cols: Vec<usize> = ["r11", "r12", "r13", "r21", "r22", "r23", "r31", "r32", "r33"]
+        .iter()
+        .map(|n| need(n))
+        .collect::<Result<_, _>>()?;
+    let t_cols = [need("tx")?, need("ty")?, need("tz")?];
+    let q_cols: Option<Vec<usize>> = (1..=6).map(|i| col(&format!("q{i}"))).collect();
+    let mut out = Vec::new();
+    for (i, line) in lines {
+        let line_no = i + 1;
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        if fields.len() != names.len() {
+            return Err(parse_error(
+                path,
+                line_no,
+                format!("{} fields, header has {}", fields.len(), names.len()),
+            ));
+        }
+        let num = |c: usize| {
+            fields[c]
+                .parse::<f64>()
+                .map_err(|e| parse_error(path, line_no, format!("column {}: {e}", names[c])))
+        };
+        let id = fields[0]
+            .parse::<usize>()
+            .map_err(|e| parse_error(path, line_no, format!("identifier: {e}")))?;
+        let mut r = Matrix3::zeros();
+        for (k, &c) in rot_cols.iter().enumerate() {
+            r[(k / 3, k % 3)] = num(c)?;
+        }
+        let t = Vector3::new(num(t_cols[0])?, num(t_cols[1])?, num(t_cols[2])?) * METRES_TO_MM;
+        let base_from_flange =
+            pose_from_parts(&r, &t, ROTATION_TOLERANCE).map_err(|e| parse_error(path, line_no, e.to_string()))?;
+        let joints = match &q_cols {
+            Some(cols) => {
+                let mut q = [0.0; 6];
+                for (k, &c) in cols.iter().enumerate() {
+                    q[k] = num(c)?;
+                }
+                Some(q)
+            }
+            None => None,
+        };
+        out.push(RobotPoseRecord {
+            id,
+            joints,
+            base_from_flange,
+        });
+    }
+    Ok(out)
+}

@@ -1,0 +1,6 @@
+//! Integration tests of the weldscan workspace (one binary, one module per
+//! concern). Tests on the real recording find it through `WELDSCAN_DATA`.
+
+mod common;
+mod kr16_robot;
+mod recording;

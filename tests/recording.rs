@@ -1,0 +1,42 @@
+//! The pose-file reader on synthetic text: units and errors.
+
+use std::path::Path;
+
+use weldscan::Error;
+use weldscan::recording::parse_robot_poses;
+
+const HEADER: &str = "view,q1,q2,q3,q4,q5,q6,r11,r12,r13,tx,r21,r22,r23,ty,r31,r32,r33,tz";
+
+#[test]
+fn metres_become_millimetres() {
+    let text = format!("{HEADER}\n3,0,0,0,0,0,0,1,0,0,0.5,0,1,0,-0.25,0,0,1,1.5\n");
+    let poses = parse_robot_poses(&text, Path::new("mem")).unwrap();
+    assert_eq!(poses[0].id, 3);
+    assert_eq!(
+        poses[0].base_from_flange.translation.vector,
+        nalgebra::Vector3::new(500.0, -250.0, 1500.0)
+    );
+}
+
+#[test]
+fn malformed_files_name_the_problem() {
+    let path = Path::new("mem");
+    assert!(matches!(parse_robot_poses("", path), Err(Error::Parse { line: 1, .. })));
+    assert!(matches!(
+        parse_robot_poses("view,r11\n1,0\n", path),
+        Err(Error::Parse { line: 1, .. })
+    ));
+    let short = format!("{HEADER}\n1,0,0\n");
+    assert!(matches!(
+        parse_robot_poses(&short, path),
+        Err(Error::Parse { line: 2, .. })
+    ));
+    let bad_num = format!("{HEADER}\n1,0,0,0,0,0,0,1,0,0,x,0,1,0,0,0,0,1,0\n");
+    assert!(matches!(
+        parse_robot_poses(&bad_num, path),
+        Err(Error::Parse { line: 2, .. })
+    ));
+    let not_rotation = format!("{HEADER}\n1,0,0,0,0,0,0,2,0,0,0,0,1,0,0,0,0,1,0\n");
+    let err = parse_robot_poses(&not_rotation, path).unwrap_err();
+    assert!(err.to_string().contains("not a rotation"), "{err}");
+}
