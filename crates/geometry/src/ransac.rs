@@ -67,6 +67,10 @@ pub struct RansacParams {
     /// Refits on the inliers after each new best model (0 disables local
     /// optimisation; the final model is still refitted once).
     pub local_optimization: usize,
+    /// Largest number of inliers each local-optimisation refit uses (a
+    /// random subset when there are more; Lebeda, Matas & Chum 2012). The
+    /// final refit always uses every inlier.
+    pub lo_max_points: usize,
     /// Inliers a model needs to be accepted; at least the sample size.
     pub min_inliers: usize,
     /// Seed of the random sampler.
@@ -75,7 +79,7 @@ pub struct RansacParams {
 
 impl Default for RansacParams {
     /// 1 mm fixed threshold, MSAC, 99.9 % confidence, 10–10 000 iterations,
-    /// 3 local refits, seed 0.
+    /// 3 local refits on at most 5000 inliers each, seed 0.
     fn default() -> Self {
         Self {
             threshold: Threshold::Fixed(1.0),
@@ -84,6 +88,7 @@ impl Default for RansacParams {
             max_iterations: 10_000,
             min_iterations: 10,
             local_optimization: 3,
+            lo_max_points: 5000,
             min_inliers: 0,
             seed: 0,
         }
@@ -196,7 +201,7 @@ fn derived_threshold<M: Model>(data: &[M::Datum], sigmas: f64) -> Result<f64, Ge
         what: "least-squares fit to all data (for the threshold) failed",
         measure: 0.0,
     })?;
-    let stats = ResidualStats::from_iter(data.iter().map(|d| model.residual(d)))?;
+    let stats = ResidualStats::from_values(data.iter().map(|d| model.residual(d)))?;
     // The residuals are non-negative, so `mean` is mean |r|.
     let t = stats.mean + sigmas * stats.std_dev;
     if t > 0.0 {
@@ -276,7 +281,12 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
                 break;
             }
             gathered.clear();
-            gathered.extend(inlier_idx.iter().map(|&i| data[i].clone()));
+            if inlier_idx.len() > params.lo_max_points.max(s) {
+                let k = params.lo_max_points.max(s);
+                gathered.extend((0..k).map(|_| data[inlier_idx[rng.random_range(0..inlier_idx.len())]].clone()));
+            } else {
+                gathered.extend(inlier_idx.iter().map(|&i| data[i].clone()));
+            }
             let Some(refit) = M::fit(&gathered) else { break };
             let rs = score(&refit, data, t, params.scoring);
             if !rs.better_than(&sc, params.scoring) {
@@ -314,7 +324,7 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
             need: min_inliers,
         });
     }
-    let inlier_stats = ResidualStats::from_iter(inlier_idx.iter().map(|&i| model.residual(&data[i])))?;
+    let inlier_stats = ResidualStats::from_values(inlier_idx.iter().map(|&i| model.residual(&data[i])))?;
     Ok(RansacResult {
         model,
         inliers: inlier_idx,

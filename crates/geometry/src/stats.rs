@@ -31,11 +31,11 @@ pub struct ResidualStats {
 impl ResidualStats {
     /// Statistics of `residuals`; errors on an empty slice or non-finite values.
     pub fn from_residuals(residuals: &[f64]) -> Result<Self, GeometryError> {
-        Self::from_iter(residuals.iter().copied())
+        Self::from_values(residuals.iter().copied())
     }
 
     /// Statistics of residuals given by an iterator.
-    pub fn from_iter(residuals: impl IntoIterator<Item = f64>) -> Result<Self, GeometryError> {
+    pub fn from_values(residuals: impl IntoIterator<Item = f64>) -> Result<Self, GeometryError> {
         // Welford's update for mean and variance: no cancellation when the
         // mean is large compared with the spread.
         let (mut n, mut mean, mut m2, mut sum_abs, mut sum_sq, mut max_abs) = (0usize, 0.0, 0.0, 0.0, 0.0, 0.0f64);

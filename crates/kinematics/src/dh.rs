@@ -187,7 +187,7 @@ impl Frame {
         }
     }
 
-    fn to_isometry(&self) -> Isometry3<f64> {
+    fn to_isometry(self) -> Isometry3<f64> {
         // Products of exact rotations stay orthonormal to rounding, so the
         // quaternion needs no normalisation.
         let q = shepperd(&Matrix3::from_columns(&[self.c0, self.c1, self.c2]));
