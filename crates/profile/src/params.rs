@@ -1,0 +1,134 @@
+//! Settings and per-column results.
+
+/// How a stripe's sub-pixel row is computed from its run of pixels.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Method {
+    /// Row of the maximum. `plateau_centre = false`: the first maximum (what
+    /// the camera reports when saturated); `true`: the midpoint of the first
+    /// and last pixel holding the maximum value.
+    Max {
+        /// Report the centre of a flat (saturated) top instead of its first pixel.
+        plateau_centre: bool,
+    },
+    /// Midpoint of the left and right threshold crossings, each interpolated
+    /// linearly between the pixels on either side; width = their distance.
+    Threshold,
+    /// Centre of gravity `Σ (I − b)·v / Σ (I − b)` of the run's pixels.
+    Cog {
+        /// Background level `b` subtracted before weighting.
+        background: Background,
+    },
+    /// Parabola through the logarithms of the maximum and its two
+    /// neighbours (exact for a sampled Gaussian).
+    GaussianThreePoint,
+    /// Least-squares fit of `A·exp(−(v − μ)²/(2s²)) + B` to the run and
+    /// `margin` pixels either side (Gauss-Newton from the centre of gravity).
+    GaussianFit {
+        /// Extra pixels either side of the run included in the fit.
+        margin: usize,
+    },
+}
+
+/// Background subtracted in [`Method::Cog`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Background {
+    /// None: plain centre of gravity of the run (the camera's COG mode).
+    None,
+    /// Subtract the intensity threshold.
+    Threshold,
+    /// Subtract a fixed level (sample units).
+    Level(f64),
+}
+
+/// Which stripe to report when a column holds several runs above threshold.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PeakPolicy {
+    /// Highest peak intensity (ties: larger intensity sum).
+    Strongest,
+    /// Most pixels above threshold (ties: higher peak).
+    Widest,
+    /// Nearest to the row found in the previous valid column (tracking);
+    /// the strongest when there is none, or none within `max_jump` rows.
+    NearestToPrevious {
+        /// Largest accepted jump (rows) from the previous column's row.
+        max_jump: f64,
+    },
+}
+
+/// Settings of [`crate::ProfileExtractor`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProfileParams {
+    /// Sub-pixel method.
+    pub method: Method,
+    /// Intensity threshold (sample units): pixels `≥ threshold` belong to a
+    /// stripe.
+    pub threshold: u32,
+    /// Area of interest; `None` for the whole image.
+    pub aoi: Option<crate::Aoi>,
+    /// Multiple-peak policy.
+    pub peak_policy: PeakPolicy,
+    /// Narrowest accepted run (pixels above threshold).
+    pub min_width: usize,
+    /// Widest accepted run.
+    pub max_width: usize,
+}
+
+impl Default for ProfileParams {
+    /// COG without background subtraction, threshold 120 (as the recorded
+    /// camera), whole image, strongest peak, runs of 1 to 64 pixels.
+    fn default() -> Self {
+        Self {
+            method: Method::Cog {
+                background: Background::None,
+            },
+            threshold: 120,
+            aoi: None,
+            peak_policy: PeakPolicy::Strongest,
+            min_width: 1,
+            max_width: 64,
+        }
+    }
+}
+
+/// Why a column has no valid stripe.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ColumnStatus {
+    /// A stripe was found.
+    Valid,
+    /// The column is outside the area of interest.
+    #[default]
+    OutsideAoi,
+    /// No pixel reached the threshold.
+    NoStripe,
+    /// Every run was narrower than `min_width`.
+    TooNarrow,
+    /// Every run was wider than `max_width`.
+    TooWide,
+    /// The sub-pixel estimate failed (flat or non-Gaussian data, estimate
+    /// outside the run).
+    FitFailed,
+}
+
+/// The stripe found in one column.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ColumnResult {
+    /// Valid, or the reason it is not.
+    pub status: ColumnStatus,
+    /// Sub-pixel row (0 = centre of the top image row); 0 when invalid.
+    pub row: f64,
+    /// Peak intensity of the chosen run (sample units).
+    pub intensity: f64,
+    /// Stripe width (pixels): threshold-crossing distance for
+    /// [`Method::Threshold`], `2·√(2 ln 2)·s` (FWHM) for the Gaussian fit, the
+    /// run length otherwise.
+    pub width: f64,
+    /// Runs above threshold seen in the column (all, including rejected ones).
+    pub peaks: u16,
+}
+
+impl ColumnResult {
+    /// `status == Valid`.
+    pub fn is_valid(&self) -> bool {
+        self.status == ColumnStatus::Valid
+    }
+}
