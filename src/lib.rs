@@ -10,6 +10,7 @@
 //! | --- | --- | --- |
 //! | `weldscan-kinematics` | [`kinematics`] | rotations, Euler / KUKA A-B-C, quaternions, poses, DH chains, KR16-2 |
 //! | `weldscan-geometry` | [`geometry`] | lines, planes, fits, RANSAC, plane segmentation |
+//! | `weldscan-profile` | [`profile`] | laser-stripe centre per image column |
 //!
 //! Conventions (all crates): `f64`, millimetres, radians; transforms are
 //! `nalgebra::Isometry3<f64>` named `a_from_b`; pixels have (0, 0) at the
@@ -29,6 +30,7 @@ use std::path::PathBuf;
 
 pub use weldscan_geometry as geometry;
 pub use weldscan_kinematics as kinematics;
+pub use weldscan_profile as profile;
 
 /// Errors of the facade: file access and parsing, and those of the crates.
 #[derive(Debug, thiserror::Error)]

@@ -3,4 +3,5 @@
 
 mod common;
 mod kr16_robot;
+mod profile_real;
 mod recording;

@@ -293,7 +293,7 @@ fn invalid_columns_name_the_reason() {
         },
     );
     assert_eq!((r.status, r.peaks), (ColumnStatus::TooNarrow, 1));
-    let r = one_column(&vec![0u8; 20], ProfileParams::default());
+    let r = one_column(&[0u8; 20], ProfileParams::default());
     assert_eq!(r.status, ColumnStatus::NoStripe);
     // a peak on the image border has no neighbour for the log-parabola
     let mut edge = vec![0u8; 20];
