@@ -45,9 +45,24 @@
 //!
 //! ## Accuracy
 //!
-//! See `tests/main.rs` (`accuracy_table`) for the RMS error of every method
-//! on synthetic pixel-integrated Gaussian stripes; the table it prints is
-//! reproduced in the README.
+//! RMS error (px) on synthetic stripes: pixel-integrated Gaussian beam of
+//! peak 220 DN on a 10 DN background, 8-bit, Gaussian noise 0 or 5 DN,
+//! threshold 40, 2000 columns at random sub-pixel rows. Computed, printed and
+//! checked by `accuracy_table` in this crate's `tests/main.rs`:
+//!
+//! | method | σ 1, 0 DN | σ 1, 5 DN | σ 2, 0 DN | σ 2, 5 DN | σ 3, 0 DN | σ 3, 5 DN |
+//! | --- | --- | --- | --- | --- | --- | --- |
+//! | MAX | 0.2884 | 0.2900 | 0.2880 | 0.3191 | 0.2871 | 0.4137 |
+//! | MAX plateau centre | 0.2860 | 0.2882 | 0.2721 | 0.3113 | 0.2546 | 0.3996 |
+//! | TRSH | 0.0394 | 0.0658 | 0.0116 | 0.1005 | 0.0092 | 0.1504 |
+//! | COG (camera semantics) | 0.0709 | 0.0777 | 0.0733 | 0.0821 | 0.0747 | 0.0920 |
+//! | COG − threshold | 0.0076 | 0.0310 | 0.0027 | 0.0400 | 0.0029 | 0.0487 |
+//! | 3-point log-parabola | 0.0026 | 0.0326 | 0.0058 | 0.0989 | 0.0129 | 0.2131 |
+//! | Gaussian least squares | 0.0015 | 0.0266 | 0.0020 | 0.0344 | 0.0023 | 0.0427 |
+//!
+//! Plain COG keeps the background pedestal and the asymmetric cut at the
+//! threshold in its weights (≈ 0.07 px bias here); [`Background::Threshold`]
+//! removes most of it.
 
 mod error;
 mod extract;
