@@ -1,0 +1,519 @@
+//! Camera calibration from views of a planar target: Zhang initialisation,
+//! then Levenberg-Marquardt refinement of the camera and all view poses,
+//! exploiting the block structure (each view's 6 pose parameters couple only
+//! to the camera's: the normal equations are reduced to the camera block by
+//! the Schur complement, Triggs et al. 2000).
+
+use nalgebra::{
+    DMatrix, DVector, Isometry3, Matrix3, Matrix6, Point2, Point3, SMatrix, Translation3, Vector2, Vector3, Vector6,
+};
+use weldscan_kinematics::{exp_so3, hat, quaternion_from_rotation};
+
+use crate::{Camera, CameraError, Distortion, N_CAMERA_PARAMS, homography_dlt, pose_from_homography, zhang_intrinsics};
+
+/// One view of a planar target: corresponding board-plane points (mm, the
+/// board frame's z = 0 plane) and detected pixels.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanarView {
+    /// Points on the target plane (mm).
+    pub object: Vec<Point2<f64>>,
+    /// Their pixels in the image (0-based).
+    pub image: Vec<Point2<f64>>,
+}
+
+/// Which distortion coefficients are estimated (the others stay 0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DistortionModel {
+    /// No distortion.
+    None,
+    /// `k1, k2` (MATLAB's default; the 2019 reference).
+    K1K2,
+    /// `k1, k2, k3`.
+    K1K2K3,
+    /// `k1, k2, p1, p2`.
+    K1K2Tangential,
+    /// `k1, k2, p1, p2, k3` (OpenCV's default).
+    Full,
+}
+
+/// Settings of [`calibrate`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CalibrationParams {
+    /// Distortion coefficients to estimate.
+    pub distortion: DistortionModel,
+    /// Estimate the skew (otherwise fixed at 0).
+    pub estimate_skew: bool,
+    /// Keep `fy / fx` at its initial value.
+    pub fix_aspect_ratio: bool,
+    /// Keep the principal point at the image centre `((w − 1)/2, (h − 1)/2)`.
+    pub fix_principal_point: bool,
+    /// Huber loss threshold (px) on each corner's residual norm; `None` for
+    /// plain least squares.
+    pub huber_px: Option<f64>,
+    /// Levenberg-Marquardt iteration limit.
+    pub max_iterations: usize,
+    /// Fewest views accepted.
+    pub min_views: usize,
+}
+
+impl Default for CalibrationParams {
+    /// k1, k2; no skew; free aspect ratio and principal point; least
+    /// squares; 100 iterations; at least 3 views.
+    fn default() -> Self {
+        Self {
+            distortion: DistortionModel::K1K2,
+            estimate_skew: false,
+            fix_aspect_ratio: false,
+            fix_principal_point: false,
+            huber_px: None,
+            max_iterations: 100,
+            min_views: 3,
+        }
+    }
+}
+
+/// Reprojection statistics of one view.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ViewReport {
+    /// Mean Euclidean reprojection error (px).
+    pub mean_error_px: f64,
+    /// RMS reprojection error (px).
+    pub rms_error_px: f64,
+    /// Residual `projected − observed` per corner (px).
+    pub residuals: Vec<Vector2<f64>>,
+    /// Standard errors of the pose: rotation vector (rad, 3) then
+    /// translation (mm, 3).
+    pub pose_standard_errors: [f64; 6],
+}
+
+/// The outcome of [`calibrate`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Calibration {
+    /// The calibrated camera.
+    pub camera: Camera,
+    /// `camera_from_board` per view, in input order.
+    pub camera_from_board: Vec<Isometry3<f64>>,
+    /// Mean Euclidean reprojection error over all corners (px).
+    pub mean_error_px: f64,
+    /// RMS reprojection error over all corners (px).
+    pub rms_error_px: f64,
+    /// Per-view statistics.
+    pub views: Vec<ViewReport>,
+    /// Standard errors of the camera parameters in [`Camera::params`] order
+    /// (0 for fixed parameters), from the covariance `σ² (JᵀJ)⁻¹` at the
+    /// solution with `σ² = Σ r² / (2N − p)`.
+    pub standard_errors: [f64; N_CAMERA_PARAMS],
+    /// Views whose mean error stands out (above both twice the median view
+    /// error and median + 3 robust σ), 0-based.
+    pub outlier_views: Vec<usize>,
+    /// Levenberg-Marquardt iterations done.
+    pub iterations: usize,
+}
+
+/// The linear map from free parameters θ to the 10 camera parameters:
+/// `p = p₀ + M θ` (columns of M).
+fn parameter_map(params: &CalibrationParams, p0: &[f64; N_CAMERA_PARAMS]) -> Vec<[f64; N_CAMERA_PARAMS]> {
+    let unit = |i: usize| {
+        let mut c = [0.0; N_CAMERA_PARAMS];
+        c[i] = 1.0;
+        c
+    };
+    let mut cols = Vec::new();
+    if params.fix_aspect_ratio {
+        let mut c = unit(0);
+        c[1] = p0[1] / p0[0];
+        cols.push(c);
+    } else {
+        cols.push(unit(0));
+        cols.push(unit(1));
+    }
+    if !params.fix_principal_point {
+        cols.push(unit(2));
+        cols.push(unit(3));
+    }
+    if params.estimate_skew {
+        cols.push(unit(4));
+    }
+    let dist: &[usize] = match params.distortion {
+        DistortionModel::None => &[],
+        DistortionModel::K1K2 => &[5, 6],
+        DistortionModel::K1K2K3 => &[5, 6, 9],
+        DistortionModel::K1K2Tangential => &[5, 6, 7, 8],
+        DistortionModel::Full => &[5, 6, 7, 8, 9],
+    };
+    cols.extend(dist.iter().map(|&i| unit(i)));
+    cols
+}
+
+struct Normal {
+    u: DMatrix<f64>,
+    gc: DVector<f64>,
+    w: Vec<SMatrix<f64, { N_CAMERA_PARAMS }, 6>>,
+    v: Vec<Matrix6<f64>>,
+    gp: Vec<Vector6<f64>>,
+    cost: f64,
+}
+
+fn huber_weight(norm: f64, delta: Option<f64>) -> f64 {
+    match delta {
+        Some(d) if norm > d => d / norm,
+        _ => 1.0,
+    }
+}
+
+/// Robust cost `Σ ρ(‖r‖)` with `ρ` quadratic (½ r²) or Huber.
+fn rho(norm: f64, delta: Option<f64>) -> f64 {
+    match delta {
+        Some(d) if norm > d => d * (norm - 0.5 * d),
+        _ => 0.5 * norm * norm,
+    }
+}
+
+fn object_point(p: &Point2<f64>) -> Point3<f64> {
+    Point3::new(p.x, p.y, 0.0)
+}
+
+fn evaluate_cost(camera: &Camera, poses: &[Isometry3<f64>], views: &[PlanarView], huber: Option<f64>) -> Option<f64> {
+    let mut cost = 0.0;
+    for (pose, view) in poses.iter().zip(views) {
+        for (o, obs) in view.object.iter().zip(&view.image) {
+            let pix = camera.project(&(pose * object_point(o))).ok()?;
+            cost += rho((pix - obs).norm(), huber);
+        }
+    }
+    cost.is_finite().then_some(cost)
+}
+
+fn normal_equations(
+    camera: &Camera,
+    poses: &[Isometry3<f64>],
+    views: &[PlanarView],
+    m: &DMatrix<f64>,
+    huber: Option<f64>,
+) -> Result<Normal, CameraError> {
+    let k = m.ncols();
+    let mut u = DMatrix::<f64>::zeros(k, k);
+    let mut gc = DVector::<f64>::zeros(k);
+    let mut w_blocks = Vec::with_capacity(views.len());
+    let mut v_blocks = Vec::with_capacity(views.len());
+    let mut gp = Vec::with_capacity(views.len());
+    let mut cost = 0.0;
+    // Full-parameter accumulators, reduced by M at the end (M is 10 × k).
+    let mut u_full = SMatrix::<f64, N_CAMERA_PARAMS, N_CAMERA_PARAMS>::zeros();
+    let mut g_full = SMatrix::<f64, N_CAMERA_PARAMS, 1>::zeros();
+    for (pose, view) in poses.iter().zip(views) {
+        let mut w = SMatrix::<f64, N_CAMERA_PARAMS, 6>::zeros();
+        let mut v = Matrix6::<f64>::zeros();
+        let mut g = Vector6::<f64>::zeros();
+        for (o, obs) in view.object.iter().zip(&view.image) {
+            let pc = pose * object_point(o);
+            let (pix, jx, jc) = camera.project_with_jacobians(&pc)?;
+            let r = pix - obs;
+            let wt = huber_weight(r.norm(), huber);
+            cost += rho(r.norm(), huber);
+            // Left perturbation: X = exp(δ) R P + t + δt, ∂X/∂δ = −[R P]×.
+            let rp = pc.coords - pose.translation.vector;
+            let mut jpose = SMatrix::<f64, 3, 6>::zeros();
+            jpose.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-hat(&rp)));
+            jpose.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
+            let jp = jx * jpose; // 2 × 6
+            u_full += jc.transpose() * jc * wt;
+            g_full += jc.transpose() * r * wt;
+            w += jc.transpose() * jp * wt;
+            v += jp.transpose() * jp * wt;
+            g += jp.transpose() * r * wt;
+        }
+        let mw = m.transpose() * DMatrix::from_column_slice(N_CAMERA_PARAMS, 6, w.as_slice());
+        w_blocks.push(SMatrix::<f64, N_CAMERA_PARAMS, 6>::from_fn(|i, j| {
+            if i < k { mw[(i, j)] } else { 0.0 }
+        }));
+        v_blocks.push(v);
+        gp.push(g);
+    }
+    let uf = DMatrix::from_column_slice(N_CAMERA_PARAMS, N_CAMERA_PARAMS, u_full.as_slice());
+    u += m.transpose() * uf * m;
+    gc += m.transpose() * DVector::from_column_slice(g_full.as_slice());
+    Ok(Normal {
+        u,
+        gc,
+        w: w_blocks,
+        v: v_blocks,
+        gp,
+        cost,
+    })
+}
+
+/// Solves the damped normal equations by the Schur complement; returns the
+/// camera step (k) and the pose steps (6 each).
+fn solve_step(n: &Normal, k: usize, lambda: f64) -> Option<(DVector<f64>, Vec<Vector6<f64>>)> {
+    let mut s = n.u.clone();
+    for i in 0..k {
+        s[(i, i)] += lambda * n.u[(i, i)].max(1e-12);
+    }
+    let mut rhs = -n.gc.clone();
+    let mut v_inv = Vec::with_capacity(n.v.len());
+    for ((w, v), g) in n.w.iter().zip(&n.v).zip(&n.gp) {
+        let mut vd = *v;
+        for i in 0..6 {
+            vd[(i, i)] += lambda * v[(i, i)].max(1e-12);
+        }
+        let vi = vd.try_inverse()?;
+        let wk = w.rows(0, k);
+        let wvi = wk * vi;
+        s -= &wvi * wk.transpose();
+        rhs += &wvi * g;
+        v_inv.push(vi);
+    }
+    let dc = s.cholesky()?.solve(&rhs);
+    let dp =
+        n.w.iter()
+            .zip(&v_inv)
+            .zip(&n.gp)
+            .map(|((w, vi), g)| {
+                let wk = w.rows(0, k);
+                let t = -(g + wk.transpose() * &dc);
+                vi * Vector6::from_column_slice(t.as_slice())
+            })
+            .collect();
+    Some((dc, dp))
+}
+
+fn apply_pose_step(pose: &Isometry3<f64>, d: &Vector6<f64>) -> Isometry3<f64> {
+    let dr = exp_so3(&Vector3::new(d[0], d[1], d[2]));
+    let r = dr * pose.rotation.to_rotation_matrix();
+    Isometry3::from_parts(
+        Translation3::from(pose.translation.vector + Vector3::new(d[3], d[4], d[5])),
+        quaternion_from_rotation(&r),
+    )
+}
+
+fn check_views(views: &[PlanarView], min_views: usize) -> Result<(), CameraError> {
+    if views.len() < min_views.max(1) {
+        return Err(CameraError::TooFewViews {
+            got: views.len(),
+            need: min_views.max(1),
+        });
+    }
+    for (i, v) in views.iter().enumerate() {
+        if v.object.len() != v.image.len() {
+            return Err(CameraError::CountMismatch {
+                view: i,
+                object: v.object.len(),
+                image: v.image.len(),
+            });
+        }
+        if v.object.len() < 4 {
+            return Err(CameraError::TooFewPoints {
+                what: "calibration view",
+                got: v.object.len(),
+                need: 4,
+            });
+        }
+        if v.object
+            .iter()
+            .chain(&v.image)
+            .any(|p| !(p.x.is_finite() && p.y.is_finite()))
+        {
+            return Err(CameraError::NonFinite {
+                what: "calibration points",
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Calibrates a camera from views of a planar target (Zhang initialisation
+/// with zero distortion, then joint Levenberg-Marquardt refinement).
+///
+/// Errors: fewer than `min_views` views, mismatched or non-finite points,
+/// degenerate view sets (boards all parallel), failed refinement.
+pub fn calibrate(
+    views: &[PlanarView],
+    image_size: (usize, usize),
+    params: &CalibrationParams,
+) -> Result<Calibration, CameraError> {
+    check_views(views, params.min_views)?;
+    if let Some(d) = params.huber_px
+        && !(d.is_finite() && d > 0.0)
+    {
+        return Err(CameraError::InvalidParameter {
+            name: "huber_px",
+            value: d,
+            reason: "must be finite and > 0",
+        });
+    }
+    let homographies: Vec<Matrix3<f64>> = views
+        .iter()
+        .map(|v| homography_dlt(&v.object, &v.image))
+        .collect::<Result<_, _>>()?;
+    let mut intr = zhang_intrinsics(&homographies, image_size, !params.estimate_skew)?;
+    if params.fix_principal_point {
+        intr.cx = 0.5 * (image_size.0 as f64 - 1.0);
+        intr.cy = 0.5 * (image_size.1 as f64 - 1.0);
+    }
+    let camera0 = Camera::new(intr, Distortion::default(), image_size)?;
+    let k = camera0.k_matrix();
+    let poses: Vec<Isometry3<f64>> = homographies
+        .iter()
+        .map(|h| pose_from_homography(h, &k))
+        .collect::<Result<_, _>>()?;
+    refine(views, camera0, poses, params)
+}
+
+/// Levenberg-Marquardt refinement of a camera and view poses from given
+/// starting values (the second stage of [`calibrate`]).
+pub fn refine(
+    views: &[PlanarView],
+    camera0: Camera,
+    poses0: Vec<Isometry3<f64>>,
+    params: &CalibrationParams,
+) -> Result<Calibration, CameraError> {
+    check_views(views, params.min_views)?;
+    if poses0.len() != views.len() {
+        return Err(CameraError::TooFewViews {
+            got: poses0.len(),
+            need: views.len(),
+        });
+    }
+    let p0 = camera0.params();
+    let cols = parameter_map(params, &p0);
+    let k = cols.len();
+    let m = DMatrix::from_fn(N_CAMERA_PARAMS, k, |i, j| cols[j][i]);
+    let mut camera = camera0;
+    let mut poses = poses0;
+    let huber = params.huber_px;
+    let mut lambda = 1e-3;
+    let mut iterations = 0;
+    let mut normal = normal_equations(&camera, &poses, views, &m, huber)?;
+    while iterations < params.max_iterations {
+        iterations += 1;
+        let mut improved = false;
+        for _ in 0..12 {
+            let Some((dc, dp)) = solve_step(&normal, k, lambda) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let delta = &m * &dc;
+            let mut p = camera.params();
+            for (pi, d) in p.iter_mut().zip(delta.iter()) {
+                *pi += d;
+            }
+            let trial_cam = camera.with_params(&p);
+            if trial_cam.intrinsics.fx <= 0.0 || trial_cam.intrinsics.fy <= 0.0 {
+                lambda *= 10.0;
+                continue;
+            }
+            let trial_poses: Vec<Isometry3<f64>> = poses.iter().zip(&dp).map(|(q, d)| apply_pose_step(q, d)).collect();
+            match evaluate_cost(&trial_cam, &trial_poses, views, huber) {
+                Some(c) if c < normal.cost => {
+                    let rel = (normal.cost - c) / normal.cost.max(1e-300);
+                    camera = trial_cam;
+                    poses = trial_poses;
+                    lambda = (lambda / 3.0).max(1e-12);
+                    normal = normal_equations(&camera, &poses, views, &m, huber)?;
+                    improved = rel > 1e-14;
+                    break;
+                }
+                _ => lambda *= 4.0,
+            }
+        }
+        if !improved {
+            break;
+        }
+    }
+    report(views, camera, poses, &normal, &m, iterations)
+}
+
+fn report(
+    views: &[PlanarView],
+    camera: Camera,
+    poses: Vec<Isometry3<f64>>,
+    normal: &Normal,
+    m: &DMatrix<f64>,
+    iterations: usize,
+) -> Result<Calibration, CameraError> {
+    let k = m.ncols();
+    let mut per_view = Vec::with_capacity(views.len());
+    let (mut sum, mut sum2, mut n) = (0.0, 0.0, 0usize);
+    for (pose, view) in poses.iter().zip(views) {
+        let residuals: Vec<Vector2<f64>> = view
+            .object
+            .iter()
+            .zip(&view.image)
+            .map(|(o, obs)| camera.project(&(pose * object_point(o))).map(|p| p - obs))
+            .collect::<Result<_, _>>()?;
+        let e: Vec<f64> = residuals.iter().map(|r| r.norm()).collect();
+        sum += e.iter().sum::<f64>();
+        sum2 += e.iter().map(|x| x * x).sum::<f64>();
+        n += e.len();
+        per_view.push(ViewReport {
+            mean_error_px: e.iter().sum::<f64>() / e.len() as f64,
+            rms_error_px: (e.iter().map(|x| x * x).sum::<f64>() / e.len() as f64).sqrt(),
+            residuals,
+            pose_standard_errors: [0.0; 6],
+        });
+    }
+    // Covariance at the solution (undamped, unweighted by the loss).
+    let dof = (2 * n) as f64 - (k + 6 * views.len()) as f64;
+    let sigma2 = if dof > 0.0 { sum2 / dof } else { f64::NAN };
+    let mut standard_errors = [0.0; N_CAMERA_PARAMS];
+    let mut s = normal.u.clone();
+    let mut v_inv = Vec::with_capacity(views.len());
+    for (w, v) in normal.w.iter().zip(&normal.v) {
+        let vi = v.try_inverse().ok_or(CameraError::RefinementFailed {
+            reason: "a view's pose block is singular",
+        })?;
+        let wk = w.rows(0, k);
+        s -= &(wk * vi) * wk.transpose();
+        v_inv.push(vi);
+    }
+    let s_inv = s.try_inverse().ok_or(CameraError::RefinementFailed {
+        reason: "camera parameters are not determined by these views",
+    })?;
+    let cov_p = m * &s_inv * m.transpose() * sigma2;
+    for (i, se) in standard_errors.iter_mut().enumerate() {
+        *se = cov_p[(i, i)].max(0.0).sqrt();
+    }
+    for ((rep, w), vi) in per_view.iter_mut().zip(&normal.w).zip(&v_inv) {
+        let wk = w.rows(0, k);
+        let b = wk.transpose() * &s_inv * wk;
+        let cov = vi + vi * Matrix6::from_column_slice(b.as_slice()) * vi;
+        for i in 0..6 {
+            rep.pose_standard_errors[i] = (cov[(i, i)] * sigma2).max(0.0).sqrt();
+        }
+    }
+    let outlier_views = outliers(&per_view.iter().map(|v| v.mean_error_px).collect::<Vec<_>>());
+    Ok(Calibration {
+        camera,
+        camera_from_board: poses,
+        mean_error_px: sum / n as f64,
+        rms_error_px: (sum2 / n as f64).sqrt(),
+        views: per_view,
+        standard_errors,
+        outlier_views,
+        iterations,
+    })
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn outliers(errors: &[f64]) -> Vec<usize> {
+    let mut e = errors.to_vec();
+    let med = median(&mut e);
+    let mut dev: Vec<f64> = errors.iter().map(|x| (x - med).abs()).collect();
+    let mad = 1.4826 * median(&mut dev);
+    errors
+        .iter()
+        .enumerate()
+        .filter(|(_, x)| **x > 2.0 * med && **x > med + 3.0 * mad)
+        .map(|(i, _)| i)
+        .collect()
+}

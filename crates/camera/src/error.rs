@@ -1,0 +1,109 @@
+//! The error type of this crate.
+
+/// Everything that can go wrong in `weldscan-camera`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CameraError {
+    /// An input contained NaN or an infinite value.
+    #[error("{what} is not finite")]
+    NonFinite {
+        /// Which input.
+        what: &'static str,
+    },
+    /// A point is at or behind the camera (`Z ≤ 0`) and cannot be projected.
+    #[error("point has depth Z = {z} mm: it must be in front of the camera")]
+    BehindCamera {
+        /// Its depth.
+        z: f64,
+    },
+    /// Iterative undistortion did not reach the tolerance.
+    #[error("undistortion of pixel ({u:.3}, {v:.3}) did not converge (residual {residual_px:.3e} px)")]
+    UndistortNoConvergence {
+        /// Pixel column.
+        u: f64,
+        /// Pixel row.
+        v: f64,
+        /// Remaining reprojection residual (px).
+        residual_px: f64,
+    },
+    /// Invalid intrinsics (non-positive focal length, …).
+    #[error("invalid intrinsics: {reason}")]
+    InvalidIntrinsics {
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// Too few point correspondences.
+    #[error("{what} needs at least {need} points, got {got}")]
+    TooFewPoints {
+        /// The operation.
+        what: &'static str,
+        /// Points given.
+        got: usize,
+        /// Points needed.
+        need: usize,
+    },
+    /// Too few usable views for calibration.
+    #[error("calibration needs at least {need} views with a detected board, got {got}")]
+    TooFewViews {
+        /// Views given.
+        got: usize,
+        /// Views needed.
+        need: usize,
+    },
+    /// Object and image point lists differ in length.
+    #[error("view {view}: {object} object points but {image} image points")]
+    CountMismatch {
+        /// 0-based view index.
+        view: usize,
+        /// Object points.
+        object: usize,
+        /// Image points.
+        image: usize,
+    },
+    /// Views of different image sizes.
+    #[error("view {view} is {got:?} pixels, the first view is {expected:?}")]
+    ImageSizeMismatch {
+        /// 0-based view index.
+        view: usize,
+        /// Its size.
+        got: (usize, usize),
+        /// The first view's size.
+        expected: (usize, usize),
+    },
+    /// The geometry does not determine the quantity (collinear points, all
+    /// boards parallel, …).
+    #[error("degenerate geometry: {what} (measure {measure:.3e})")]
+    Degenerate {
+        /// What is degenerate.
+        what: &'static str,
+        /// The measure that fell below its tolerance.
+        measure: f64,
+    },
+    /// The Levenberg-Marquardt refinement failed.
+    #[error("refinement failed: {reason}")]
+    RefinementFailed {
+        /// Why.
+        reason: &'static str,
+    },
+    /// An image buffer does not match its stated size.
+    #[error("image buffer has {got} bytes, {width} × {height} needs {need}")]
+    BadImage {
+        /// Bytes given.
+        got: usize,
+        /// Bytes needed.
+        need: usize,
+        /// Width.
+        width: usize,
+        /// Height.
+        height: usize,
+    },
+    /// A parameter out of range.
+    #[error("parameter {name} = {value} is invalid: {reason}")]
+    InvalidParameter {
+        /// Name.
+        name: &'static str,
+        /// Value.
+        value: f64,
+        /// Valid range.
+        reason: &'static str,
+    },
+}
