@@ -11,6 +11,7 @@
 //! | `weldscan-kinematics` | [`kinematics`] | rotations, Euler / KUKA A-B-C, quaternions, poses, DH chains, KR16-2 |
 //! | `weldscan-geometry` | [`geometry`] | lines, planes, fits, RANSAC, plane segmentation |
 //! | `weldscan-profile` | [`profile`] | laser-stripe centre per image column |
+//! | `weldscan-camera` | [`camera`] | lens model, Zhang calibration, checkerboard detection |
 //!
 //! Conventions (all crates): `f64`, millimetres, radians; transforms are
 //! `nalgebra::Isometry3<f64>` named `a_from_b`; pixels have (0, 0) at the
@@ -24,10 +25,12 @@
 //! # Ok::<(), weldscan::kinematics::KinematicsError>(())
 //! ```
 
+pub mod calibration_file;
 pub mod recording;
 
 use std::path::PathBuf;
 
+pub use weldscan_camera as camera;
 pub use weldscan_geometry as geometry;
 pub use weldscan_kinematics as kinematics;
 pub use weldscan_profile as profile;
@@ -56,6 +59,9 @@ pub enum Error {
     /// From `weldscan-kinematics`.
     #[error(transparent)]
     Kinematics(#[from] weldscan_kinematics::KinematicsError),
+    /// From `weldscan-camera`.
+    #[error(transparent)]
+    Camera(#[from] weldscan_camera::CameraError),
     /// From `weldscan-geometry`.
     #[error(transparent)]
     Geometry(#[from] weldscan_geometry::GeometryError),

@@ -40,12 +40,14 @@
 //! ```
 
 mod calibrate;
+pub mod detect;
 mod error;
 mod homography;
 mod model;
 mod zhang;
 
 pub use calibrate::{Calibration, CalibrationParams, DistortionModel, PlanarView, ViewReport, calibrate, refine};
+pub use detect::{Checkerboard, DetectError, DetectParams, GrayImage, detect_checkerboard};
 pub use error::CameraError;
 pub use homography::homography_dlt;
 pub use model::{CAMERA_PARAM_NAMES, Camera, Distortion, Intrinsics, N_CAMERA_PARAMS, UNDISTORT_TOLERANCE_PX};

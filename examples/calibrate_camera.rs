@@ -1,0 +1,277 @@
+//! Calibrates a camera from a folder of checkerboard images.
+//!
+//! ```text
+//! cargo run --release --example calibrate_camera -- --images DIR --board 10x6 --square 20 [--model k1k2|full] [--out camera.json] [--json]
+//! ```
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use serde_json::json;
+use weldscan::calibration_file::CameraFile;
+use weldscan::camera::{
+    CAMERA_PARAM_NAMES, CalibrationParams, DetectParams, DistortionModel, GrayImage, PlanarView, calibrate,
+    detect_checkerboard,
+};
+
+const HELP: &str = "\
+calibrate_camera: Zhang calibration from checkerboard images
+
+USAGE:
+    calibrate_camera --images DIR --board COLSxROWS --square MM [--model k1k2|full]
+                     [--out camera.json] [--json]
+
+OPTIONS:
+    --images DIR   folder of PNG/JPEG images (sorted by name; all the same size)
+    --board CxR    inner corners, e.g. 10x6
+    --square MM    square size in mm
+    --model M      k1k2 (default) or full (k1, k2, p1, p2, k3)
+    --out FILE     write a versioned camera file (weldscan-camera, version 1)
+    --json         print one JSON object on stdout: fx, fy, cx, cy, skew,
+                   distortion [k1,k2,p1,p2,k3], mean_reprojection_error_px,
+                   rms_reprojection_error_px, standard_errors {name: value},
+                   outlier_views, corners_left_out (disturbed corners, e.g. under
+                   the laser line), detect_seconds, calibrate_seconds, and views:
+                   [{image, found, reason, reprojection_error_px,
+                     camera_from_board: {rotation (3x3 rows), translation_mm}}]
+    -h, --help     this text
+
+Pixels are 0-based (MATLAB's principal point is ours + 1).";
+
+struct Args {
+    images: PathBuf,
+    cols: usize,
+    rows: usize,
+    square: f64,
+    model: DistortionModel,
+    out: Option<PathBuf>,
+    json: bool,
+}
+
+fn parse_args() -> Result<Option<Args>, String> {
+    let (mut images, mut board, mut square, mut out) = (None, None, None, None);
+    let (mut model, mut json) = (DistortionModel::K1K2, false);
+    let mut it = std::env::args().skip(1);
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "-h" | "--help" => return Ok(None),
+            "--images" => images = Some(PathBuf::from(it.next().ok_or("--images needs a folder")?)),
+            "--board" => board = Some(it.next().ok_or("--board needs COLSxROWS")?),
+            "--square" => {
+                let s = it.next().ok_or("--square needs a value")?;
+                square = Some(s.parse::<f64>().map_err(|e| format!("--square {s:?}: {e}"))?);
+            }
+            "--model" => {
+                model = match it.next().as_deref() {
+                    Some("k1k2") => DistortionModel::K1K2,
+                    Some("full") => DistortionModel::Full,
+                    other => return Err(format!("unknown --model {other:?}: k1k2 or full")),
+                }
+            }
+            "--out" => out = Some(PathBuf::from(it.next().ok_or("--out needs a file")?)),
+            "--json" => json = true,
+            other => return Err(format!("unknown argument {other:?} (see --help)")),
+        }
+    }
+    let board = board.ok_or("missing --board (see --help)")?;
+    let (c, r) = board.split_once('x').ok_or("--board must look like 10x6")?;
+    let cols = c.parse().map_err(|e| format!("--board columns: {e}"))?;
+    let rows = r.parse().map_err(|e| format!("--board rows: {e}"))?;
+    let square = square.ok_or("missing --square (see --help)")?;
+    if !(square.is_finite() && square > 0.0) {
+        return Err("--square must be positive".into());
+    }
+    Ok(Some(Args {
+        images: images.ok_or("missing --images (see --help)")?,
+        cols,
+        rows,
+        square,
+        model,
+        out,
+        json,
+    }))
+}
+
+fn list_images(dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.extension()
+                .and_then(|e| e.to_str())
+                .is_some_and(|e| matches!(e.to_ascii_lowercase().as_str(), "png" | "jpg" | "jpeg"))
+        })
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return Err(format!("no PNG or JPEG images in {}", dir.display()));
+    }
+    Ok(files)
+}
+
+fn run(args: &Args) -> Result<(), String> {
+    let files = list_images(&args.images)?;
+    let detect_params = DetectParams::new(args.cols, args.rows);
+    let mut views = Vec::new();
+    let mut records = Vec::new();
+    let mut size = None;
+    let mut detect_seconds = 0.0;
+    let mut suspects = 0usize;
+    for (k, path) in files.iter().enumerate() {
+        eprint!("\rdetecting {}/{}: {}   ", k + 1, files.len(), path.display());
+        std::io::stderr().flush().ok();
+        let img = image::open(path)
+            .map_err(|e| format!("{}: {e}", path.display()))?
+            .into_luma8();
+        let (w, h) = (img.width() as usize, img.height() as usize);
+        if *size.get_or_insert((w, h)) != (w, h) {
+            return Err(format!(
+                "{} is {w} × {h}, the first image is {:?}",
+                path.display(),
+                size
+            ));
+        }
+        let gray = GrayImage::new(img.as_raw(), w, h, w).map_err(|e| e.to_string())?;
+        let t = Instant::now();
+        let found = detect_checkerboard(&gray, &detect_params);
+        detect_seconds += t.elapsed().as_secs_f64();
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        match found {
+            Ok(board) => {
+                records.push((name, None, Some(views.len())));
+                let (object, image) = board.usable(args.square);
+                suspects += board.corners.len() - object.len();
+                views.push(PlanarView { object, image });
+            }
+            Err(e) => records.push((name, Some(e.to_string()), None)),
+        }
+    }
+    eprintln!(
+        "\rdetected the board in {} of {} images; {suspects} corners left out as disturbed{:20}",
+        views.len(),
+        files.len(),
+        ""
+    );
+    let size = size.ok_or("no images")?;
+    let params = CalibrationParams {
+        distortion: args.model,
+        ..Default::default()
+    };
+    let t = Instant::now();
+    let cal = calibrate(&views, size, &params).map_err(|e| e.to_string())?;
+    let calibrate_seconds = t.elapsed().as_secs_f64();
+    if let Some(out) = &args.out {
+        CameraFile::from_camera(&cal.camera, Some(cal.mean_error_px))
+            .save(out)
+            .map_err(|e| e.to_string())?;
+    }
+    let i = cal.camera.intrinsics;
+    let d = cal.camera.distortion.to_array();
+    if args.json {
+        let view_json: Vec<_> = records
+            .iter()
+            .map(|(name, reason, idx)| match idx {
+                Some(v) => {
+                    let pose = cal.camera_from_board[*v];
+                    let r = pose.rotation.to_rotation_matrix();
+                    let m = r.matrix();
+                    json!({
+                        "image": name, "found": true, "reason": null,
+                        "reprojection_error_px": cal.views[*v].mean_error_px,
+                        "camera_from_board": {
+                            "rotation": [[m[(0,0)], m[(0,1)], m[(0,2)]], [m[(1,0)], m[(1,1)], m[(1,2)]], [m[(2,0)], m[(2,1)], m[(2,2)]]],
+                            "translation_mm": [pose.translation.vector.x, pose.translation.vector.y, pose.translation.vector.z],
+                        }
+                    })
+                }
+                None => json!({"image": name, "found": false, "reason": reason, "reprojection_error_px": null, "camera_from_board": null}),
+            })
+            .collect();
+        let se: serde_json::Map<String, serde_json::Value> = CAMERA_PARAM_NAMES
+            .iter()
+            .zip(cal.standard_errors)
+            .map(|(n, v)| (n.to_string(), json!(v)))
+            .collect();
+        let outliers: Vec<&str> = cal
+            .outlier_views
+            .iter()
+            .map(|&v| {
+                records
+                    .iter()
+                    .find(|r| r.2 == Some(v))
+                    .map(|r| r.0.as_str())
+                    .unwrap_or("")
+            })
+            .collect();
+        let doc = json!({
+            "fx": i.fx, "fy": i.fy, "cx": i.cx, "cy": i.cy, "skew": i.skew,
+            "distortion": d,
+            "mean_reprojection_error_px": cal.mean_error_px,
+            "rms_reprojection_error_px": cal.rms_error_px,
+            "standard_errors": se,
+            "outlier_views": outliers,
+            "corners_left_out": suspects,
+            "detect_seconds": detect_seconds,
+            "calibrate_seconds": calibrate_seconds,
+            "views": view_json,
+        });
+        println!("{doc}");
+    } else {
+        println!("views used: {} of {}", views.len(), files.len());
+        for (name, reason, idx) in &records {
+            match idx {
+                Some(v) => println!("  {name}: {:.4} px", cal.views[*v].mean_error_px),
+                None => println!("  {name}: not used ({})", reason.as_deref().unwrap_or("")),
+            }
+        }
+        println!(
+            "fx {:.3} ± {:.3} px, fy {:.3} ± {:.3} px",
+            i.fx, cal.standard_errors[0], i.fy, cal.standard_errors[1]
+        );
+        println!(
+            "cx {:.3} ± {:.3} px, cy {:.3} ± {:.3} px (0-based), skew {:.4}",
+            i.cx, cal.standard_errors[2], i.cy, cal.standard_errors[3], i.skew
+        );
+        println!(
+            "distortion k1 {:.5} k2 {:.5} p1 {:.6} p2 {:.6} k3 {:.5}",
+            d[0], d[1], d[2], d[3], d[4]
+        );
+        println!(
+            "reprojection error: mean {:.4} px, RMS {:.4} px",
+            cal.mean_error_px, cal.rms_error_px
+        );
+        if !cal.outlier_views.is_empty() {
+            println!("views that stand out: {:?}", cal.outlier_views);
+        }
+        println!(
+            "time: detection {:.3} s, calibration {:.3} s (decoding excluded)",
+            detect_seconds, calibrate_seconds
+        );
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match parse_args() {
+        Ok(None) => {
+            println!("{HELP}");
+            ExitCode::SUCCESS
+        }
+        Ok(Some(args)) => match run(&args) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        },
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

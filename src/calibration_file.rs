@@ -1,0 +1,133 @@
+//! Versioned calibration files (JSON).
+//!
+//! A camera file holds the intrinsics and distortion in weldscan's 0-based
+//! pixel convention:
+//!
+//! ```json
+//! { "format": "weldscan-camera", "version": 1, "image_size": [2048, 1088],
+//!   "fx": 3026.4, "fy": 3029.8, "cx": 1038.8, "cy": 569.45, "skew": 0.0,
+//!   "distortion": [-0.0468, 0.370, 0.0, 0.0, 0.0],
+//!   "mean_reprojection_error_px": 0.19 }
+//! ```
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+use weldscan_camera::{Camera, Distortion, Intrinsics};
+
+use crate::Error;
+
+/// The `format` field of a camera file.
+pub const CAMERA_FORMAT: &str = "weldscan-camera";
+/// The current camera file version.
+pub const CAMERA_VERSION: u32 = 1;
+
+/// The content of a camera calibration file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CameraFile {
+    /// Always [`CAMERA_FORMAT`].
+    pub format: String,
+    /// File version ([`CAMERA_VERSION`]).
+    pub version: u32,
+    /// `[width, height]` in pixels.
+    pub image_size: [usize; 2],
+    /// Focal length along u (px).
+    pub fx: f64,
+    /// Focal length along v (px).
+    pub fy: f64,
+    /// Principal point column (px, 0-based).
+    pub cx: f64,
+    /// Principal point row (px, 0-based).
+    pub cy: f64,
+    /// Skew (px).
+    pub skew: f64,
+    /// `[k1, k2, p1, p2, k3]`.
+    pub distortion: [f64; 5],
+    /// Mean reprojection error of the calibration (px), if known.
+    pub mean_reprojection_error_px: Option<f64>,
+}
+
+impl CameraFile {
+    /// The file content for a camera.
+    pub fn from_camera(camera: &Camera, mean_reprojection_error_px: Option<f64>) -> Self {
+        let i = camera.intrinsics;
+        Self {
+            format: CAMERA_FORMAT.into(),
+            version: CAMERA_VERSION,
+            image_size: [camera.image_size.0, camera.image_size.1],
+            fx: i.fx,
+            fy: i.fy,
+            cx: i.cx,
+            cy: i.cy,
+            skew: i.skew,
+            distortion: camera.distortion.to_array(),
+            mean_reprojection_error_px,
+        }
+    }
+
+    /// The camera it describes (validated).
+    pub fn camera(&self) -> Result<Camera, Error> {
+        Ok(Camera::new(
+            Intrinsics {
+                fx: self.fx,
+                fy: self.fy,
+                cx: self.cx,
+                cy: self.cy,
+                skew: self.skew,
+            },
+            Distortion::from_array(self.distortion),
+            (self.image_size[0], self.image_size[1]),
+        )?)
+    }
+
+    /// Writes the file as pretty JSON.
+    pub fn save(&self, path: &Path) -> Result<(), Error> {
+        let text = serde_json::to_string_pretty(self).map_err(|e| Error::Parse {
+            path: path.to_path_buf(),
+            line: 0,
+            message: e.to_string(),
+        })?;
+        std::fs::write(path, text).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })
+    }
+
+    /// Reads and checks a camera file (format name and version).
+    ///
+    /// ```
+    /// use weldscan::calibration_file::CameraFile;
+    /// let text = r#"{"format":"weldscan-camera","version":1,"image_size":[640,480],"fx":500.0,"fy":500.0,
+    ///   "cx":319.5,"cy":239.5,"skew":0.0,"distortion":[0.0,0.0,0.0,0.0,0.0],"mean_reprojection_error_px":null}"#;
+    /// let file = CameraFile::parse(text, std::path::Path::new("mem"))?;
+    /// assert_eq!(file.camera()?.intrinsics.fx, 500.0);
+    /// # Ok::<(), weldscan::Error>(())
+    /// ```
+    pub fn parse(text: &str, path: &Path) -> Result<Self, Error> {
+        let err = |line: usize, message: String| Error::Parse {
+            path: path.to_path_buf(),
+            line,
+            message,
+        };
+        let file: Self = serde_json::from_str(text).map_err(|e| err(e.line(), e.to_string()))?;
+        if file.format != CAMERA_FORMAT {
+            return Err(err(1, format!("format {:?}, expected {CAMERA_FORMAT:?}", file.format)));
+        }
+        if file.version != CAMERA_VERSION {
+            return Err(err(
+                1,
+                format!("version {}, this build reads {CAMERA_VERSION}", file.version),
+            ));
+        }
+        Ok(file)
+    }
+
+    /// Reads a camera file from disk.
+    pub fn load(path: &Path) -> Result<Self, Error> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(&text, path)
+    }
+}
