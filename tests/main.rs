@@ -1,6 +1,7 @@
 //! Integration tests of the weldscan workspace (one binary, one module per
 //! concern). Tests on the real recording find it through `WELDSCAN_DATA`.
 
+mod camera_real;
 mod common;
 mod kr16_robot;
 mod profile_real;

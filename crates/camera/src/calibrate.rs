@@ -264,7 +264,11 @@ fn solve_step(n: &Normal, k: usize, lambda: f64) -> Option<(DVector<f64>, Vec<Ve
         rhs += &wvi * g;
         v_inv.push(vi);
     }
-    let dc = s.cholesky()?.solve(&rhs);
+    let dc = if k == 0 {
+        DVector::zeros(0)
+    } else {
+        s.cholesky()?.solve(&rhs)
+    };
     let dp =
         n.w.iter()
             .zip(&v_inv)
@@ -516,4 +520,65 @@ fn outliers(errors: &[f64]) -> Vec<usize> {
         .filter(|(_, x)| **x > 2.0 * med && **x > med + 3.0 * mad)
         .map(|(i, _)| i)
         .collect()
+}
+
+/// Pose of a planar target seen by a calibrated camera: homography of the
+/// undistorted points for a start, then Levenberg-Marquardt on the 6 pose
+/// parameters minimising the reprojection error. Returns `camera_from_board`
+/// and the mean reprojection error (px).
+///
+/// ```
+/// use nalgebra::{Isometry3, Point2, Point3, Vector3};
+/// use weldscan_camera::*;
+/// let cam = Camera::new(Intrinsics { fx: 3000.0, fy: 3000.0, cx: 1024.0, cy: 544.0, skew: 0.0 },
+///     Distortion { k1: -0.05, k2: 0.3, ..Default::default() }, (2048, 1088))?;
+/// let truth = Isometry3::new(Vector3::new(-80.0, -40.0, 550.0), Vector3::new(0.3, -0.2, 0.1));
+/// let object: Vec<Point2<f64>> = (0..60).map(|i| Point2::new((i % 10) as f64 * 20.0, (i / 10) as f64 * 20.0)).collect();
+/// let image = object.iter().map(|p| cam.project(&(truth * Point3::new(p.x, p.y, 0.0)))).collect::<Result<_, _>>()?;
+/// let (pose, err) = planar_target_pose(&cam, &PlanarView { object, image })?;
+/// assert!((pose.translation.vector - truth.translation.vector).norm() < 1e-6 && err < 1e-6);
+/// # Ok::<(), CameraError>(())
+/// ```
+pub fn planar_target_pose(camera: &Camera, view: &PlanarView) -> Result<(Isometry3<f64>, f64), CameraError> {
+    check_views(std::slice::from_ref(view), 1)?;
+    let normalized: Vec<Point2<f64>> = view
+        .image
+        .iter()
+        .map(|p| camera.undistort_normalized(p).map(Point2::from))
+        .collect::<Result<_, _>>()?;
+    let h = homography_dlt(&view.object, &normalized)?;
+    let mut poses = vec![pose_from_homography(&h, &Matrix3::identity())?];
+    let views = std::slice::from_ref(view);
+    let m = DMatrix::<f64>::zeros(N_CAMERA_PARAMS, 0);
+    let mut normal = normal_equations(camera, &poses, views, &m, None)?;
+    let mut lambda = 1e-3;
+    for _ in 0..50 {
+        let mut improved = false;
+        for _ in 0..12 {
+            let Some((_, dp)) = solve_step(&normal, 0, lambda) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let trial = vec![apply_pose_step(&poses[0], &dp[0])];
+            match evaluate_cost(camera, &trial, views, None) {
+                Some(c) if c < normal.cost => {
+                    improved = (normal.cost - c) > 1e-15 * normal.cost;
+                    poses = trial;
+                    lambda = (lambda / 3.0).max(1e-12);
+                    normal = normal_equations(camera, &poses, views, &m, None)?;
+                    break;
+                }
+                _ => lambda *= 4.0,
+            }
+        }
+        if !improved {
+            break;
+        }
+    }
+    let pose = poses[0];
+    let mut total = 0.0;
+    for (o, obs) in view.object.iter().zip(&view.image) {
+        total += (camera.project(&(pose * object_point(o)))? - obs).norm();
+    }
+    Ok((pose, total / view.object.len() as f64))
 }

@@ -25,6 +25,15 @@ pub enum CameraError {
         /// Remaining reprojection residual (px).
         residual_px: f64,
     },
+    /// The pixel lies where the distortion model folds back (beyond its
+    /// invertible region): it has no ray.
+    #[error("pixel ({u:.3}, {v:.3}) is outside the region where the distortion model is invertible")]
+    UndistortOutsideModel {
+        /// Pixel column.
+        u: f64,
+        /// Pixel row.
+        v: f64,
+    },
     /// Invalid intrinsics (non-positive focal length, …).
     #[error("invalid intrinsics: {reason}")]
     InvalidIntrinsics {
@@ -58,16 +67,6 @@ pub enum CameraError {
         object: usize,
         /// Image points.
         image: usize,
-    },
-    /// Views of different image sizes.
-    #[error("view {view} is {got:?} pixels, the first view is {expected:?}")]
-    ImageSizeMismatch {
-        /// 0-based view index.
-        view: usize,
-        /// Its size.
-        got: (usize, usize),
-        /// The first view's size.
-        expected: (usize, usize),
     },
     /// The geometry does not determine the quantity (collinear points, all
     /// boards parallel, …).

@@ -46,9 +46,13 @@ mod homography;
 mod model;
 mod zhang;
 
-pub use calibrate::{Calibration, CalibrationParams, DistortionModel, PlanarView, ViewReport, calibrate, refine};
+pub use calibrate::{
+    Calibration, CalibrationParams, DistortionModel, PlanarView, ViewReport, calibrate, planar_target_pose, refine,
+};
 pub use detect::{Checkerboard, DetectError, DetectParams, GrayImage, detect_checkerboard};
 pub use error::CameraError;
 pub use homography::homography_dlt;
-pub use model::{CAMERA_PARAM_NAMES, Camera, Distortion, Intrinsics, N_CAMERA_PARAMS, UNDISTORT_TOLERANCE_PX};
+pub use model::{
+    CAMERA_PARAM_NAMES, Camera, Distortion, Intrinsics, N_CAMERA_PARAMS, ParamJacobian, UNDISTORT_TOLERANCE_PX,
+};
 pub use zhang::{pose_from_homography, zhang_intrinsics};

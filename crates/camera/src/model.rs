@@ -71,6 +71,9 @@ impl Distortion {
 /// `fx, fy, cx, cy, skew, k1, k2, p1, p2, k3`.
 pub const N_CAMERA_PARAMS: usize = 10;
 
+/// `∂(u, v)/∂params` of one projection (2 × [`N_CAMERA_PARAMS`]).
+pub type ParamJacobian = SMatrix<f64, 2, N_CAMERA_PARAMS>;
+
 /// Names of the camera parameters, in [`Camera::params`] order.
 pub const CAMERA_PARAM_NAMES: [&str; N_CAMERA_PARAMS] = ["fx", "fy", "cx", "cy", "skew", "k1", "k2", "p1", "p2", "k3"];
 
@@ -193,7 +196,7 @@ impl Camera {
     }
 
     /// Pixel of distorted normalised coordinates.
-    fn to_pixel(&self, xd: &Vector2<f64>) -> Point2<f64> {
+    fn pixel_of(&self, xd: &Vector2<f64>) -> Point2<f64> {
         let i = &self.intrinsics;
         Point2::new(i.fx * xd.x + i.skew * xd.y + i.cx, i.fy * xd.y + i.cy)
     }
@@ -207,7 +210,7 @@ impl Camera {
         if p.z <= 0.0 {
             return Err(CameraError::BehindCamera { z: p.z });
         }
-        Ok(self.to_pixel(&self.distort(p.x / p.z, p.y / p.z)))
+        Ok(self.pixel_of(&self.distort(p.x / p.z, p.y / p.z)))
     }
 
     /// Projection with analytic Jacobians: the pixel, `∂(u, v)/∂X` (2 × 3)
@@ -215,7 +218,7 @@ impl Camera {
     pub fn project_with_jacobians(
         &self,
         p: &Point3<f64>,
-    ) -> Result<(Point2<f64>, Matrix2x3<f64>, SMatrix<f64, 2, N_CAMERA_PARAMS>), CameraError> {
+    ) -> Result<(Point2<f64>, Matrix2x3<f64>, ParamJacobian), CameraError> {
         let pixel = self.project(p)?;
         let (x, y) = (p.x / p.z, p.y / p.z);
         let i = &self.intrinsics;
@@ -279,6 +282,15 @@ impl Camera {
         }
         let err = self.distort(xy.x, xy.y) - target;
         let residual_px = (err.x * i.fx).hypot(err.y * i.fy);
+        // A root beyond the fold of the distortion (where the model maps
+        // backwards) is not the pixel's ray.
+        let d = &self.distortion;
+        let r2 = xy.norm_squared();
+        let radial = 1.0 + r2 * (d.k1 + r2 * (d.k2 + r2 * d.k3));
+        let radial_slope = 1.0 + r2 * (3.0 * d.k1 + r2 * (5.0 * d.k2 + 7.0 * r2 * d.k3)); // d(r·radial)/dr
+        if radial <= 0.0 || radial_slope <= 0.0 || self.distort_jacobian(xy.x, xy.y).determinant() <= 0.0 {
+            return Err(CameraError::UndistortOutsideModel { u: pixel.x, v: pixel.y });
+        }
         if residual_px.is_finite() && residual_px <= UNDISTORT_TOLERANCE_PX {
             Ok(xy)
         } else {
@@ -293,7 +305,7 @@ impl Camera {
     /// The undistorted pixel (the same `K`, no distortion) of a pixel.
     pub fn undistort_pixel(&self, pixel: &Point2<f64>) -> Result<Point2<f64>, CameraError> {
         let xy = self.undistort_normalized(pixel)?;
-        Ok(self.to_pixel(&xy))
+        Ok(self.pixel_of(&xy))
     }
 
     /// The unit ray (camera frame) through a pixel.
