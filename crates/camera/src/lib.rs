@@ -44,6 +44,7 @@ pub mod detect;
 mod error;
 mod homography;
 mod model;
+mod undistort_map;
 mod zhang;
 
 pub use calibrate::{
@@ -55,4 +56,5 @@ pub use homography::homography_dlt;
 pub use model::{
     CAMERA_PARAM_NAMES, Camera, Distortion, Intrinsics, N_CAMERA_PARAMS, ParamJacobian, UNDISTORT_TOLERANCE_PX,
 };
+pub use undistort_map::UndistortMap;
 pub use zhang::{pose_from_homography, zhang_intrinsics};

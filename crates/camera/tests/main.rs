@@ -422,3 +422,22 @@ fn bad_input_is_a_typed_error() {
         Err(DetectError::Input(_))
     ));
 }
+
+#[test]
+fn undistortion_map_points_at_the_distorted_pixel() {
+    let cam = rig_camera();
+    let map = UndistortMap::new(&cam);
+    for (u, v) in [(0usize, 0usize), (1024, 544), (2047, 1087), (300, 900)] {
+        let s = map.source[v * 2048 + u];
+        // the source position is where the ideal pixel's ray lands with distortion
+        let ideal = Point2::new(u as f64, v as f64);
+        let k_inv = cam.k_matrix().try_inverse().unwrap();
+        let ray = k_inv * Vector3::new(ideal.x, ideal.y, 1.0);
+        let p = cam.project(&Point3::from(ray * 100.0)).unwrap();
+        assert!((p.x - s.x as f64).abs() < 1e-3 && (p.y - s.y as f64).abs() < 1e-3);
+        // and undistorting that source pixel gives the ideal pixel back
+        let back = cam.undistort_pixel(&Point2::new(s.x as f64, s.y as f64)).unwrap();
+        assert!((back - ideal).norm() < 1e-2);
+    }
+    assert!(matches!(map.remap(&[0u8; 10]), Err(CameraError::BadImage { .. })));
+}
