@@ -1,0 +1,166 @@
+//! Analytic and bad-input tests of weldscan-laser.
+
+use nalgebra::{Isometry3, Point2, Point3, Vector3};
+use proptest::prelude::*;
+use weldscan_camera::{Camera, Distortion, Intrinsics};
+use weldscan_geometry::Plane;
+use weldscan_laser::*;
+
+fn camera() -> Camera {
+    Camera::new(
+        Intrinsics {
+            fx: 3026.0,
+            fy: 3030.0,
+            cx: 1038.0,
+            cy: 569.0,
+            skew: 0.0,
+        },
+        Distortion {
+            k1: -0.047,
+            k2: 0.37,
+            ..Default::default()
+        },
+        (2048, 1088),
+    )
+    .unwrap()
+}
+
+fn laser() -> Plane {
+    Plane::from_point_normal(&Point3::new(0.0, 0.0, 678.0), &Vector3::new(0.007, 0.916, 0.401)).unwrap()
+}
+
+/// The stripe a board at `pose` shows: per column, the row where the board
+/// point lies on the laser plane (bisection on the exact model).
+fn stripe(cam: &Camera, plane: &Plane, pose: &Isometry3<f64>) -> Vec<Point2<f64>> {
+    let n = pose.rotation * Vector3::z();
+    let d = n.dot(&pose.translation.vector);
+    (0..2048)
+        .step_by(4)
+        .filter_map(|u| {
+            let f = |v: f64| {
+                let xy = cam.undistort_normalized(&Point2::new(u as f64, v)).ok()?;
+                let ray = Vector3::new(xy.x, xy.y, 1.0);
+                Some(plane.signed_distance(&Point3::from(ray * (d / n.dot(&ray)))))
+            };
+            let (mut lo, mut hi) = (0.0f64, 1087.0f64);
+            let (flo, fhi) = (f(lo)?, f(hi)?);
+            if flo.signum() == fhi.signum() {
+                return None;
+            }
+            for _ in 0..60 {
+                let m = 0.5 * (lo + hi);
+                if f(m)?.signum() == flo.signum() { lo = m } else { hi = m }
+            }
+            Some(Point2::new(u as f64, 0.5 * (lo + hi)))
+        })
+        .collect()
+}
+
+fn board_pose(a: f64, b: f64) -> Isometry3<f64> {
+    let r = weldscan_kinematics::exp_so3(&Vector3::new(a, b, 0.02));
+    let t = Vector3::new(0.0, 40.0, 600.0) - r * Vector3::new(90.0, 50.0, 0.0);
+    Isometry3::from_parts(t.into(), weldscan_kinematics::quaternion_from_rotation(&r))
+}
+
+#[test]
+fn exact_stripes_give_the_exact_plane() {
+    let (cam, truth) = (camera(), laser());
+    let views: Vec<LaserView> = [(0.2, 0.1), (-0.25, 0.05), (0.1, -0.3), (-0.1, 0.25)]
+        .iter()
+        .map(|&(a, b)| {
+            let pose = board_pose(a, b);
+            LaserView {
+                stripe: stripe(&cam, &truth, &pose),
+                camera_from_board: pose,
+            }
+        })
+        .collect();
+    let params = PlaneCalibrationParams::for_checkerboard(10, 6, 20.0);
+    let cal = calibrate_plane(&cam, &views, &params).unwrap();
+    let angle = cal.plane.normal.dot(&truth.normal).min(1.0).acos().to_degrees();
+    assert!(angle < 1e-6, "{angle}°");
+    assert!((cal.plane.distance - truth.distance).abs() < 1e-6);
+    assert!(
+        cal.views
+            .iter()
+            .all(|v| v.used && v.held_out_mean_abs_residual_mm < 1e-6)
+    );
+}
+
+#[test]
+fn fast_path_agrees_with_the_exact_path_to_1_um() {
+    let sensor = LaserSensor::new(camera(), laser());
+    let fast = ProfileTriangulator::new(sensor).unwrap();
+    let mut worst: f64 = 0.0;
+    for k in 0..40 {
+        // rows at awkward sub-pixel positions over the whole image
+        let rows: Vec<f64> = (0..2048)
+            .map(|u| ((u * 37 + k * 101) % 1087) as f64 + 0.137 * (k % 7) as f64)
+            .collect();
+        let mut out = vec![None; 2048];
+        fast.triangulate(&rows, &mut out).unwrap();
+        for (u, (v, p)) in rows.iter().zip(&out).enumerate() {
+            let exact = sensor.triangulate(&Point2::new(u as f64, *v)).unwrap();
+            match (exact, p) {
+                (Some(e), Some(f)) => worst = worst.max((e - f).norm()),
+                (None, None) => {}
+                other => panic!("column {u}: {other:?}"),
+            }
+        }
+    }
+    eprintln!("fast path vs exact: worst {:.3e} mm", worst);
+    assert!(worst < 1e-3, "{worst} mm");
+}
+
+proptest! {
+    #[test]
+    fn triangulated_points_lie_on_the_plane_and_the_ray(u in 0.0..2047.0f64, v in 0.0..1087.0f64) {
+        let sensor = LaserSensor::new(camera(), laser());
+        if let Some(p) = sensor.triangulate(&Point2::new(u, v)).unwrap() {
+            prop_assert!(sensor.plane.signed_distance(&p).abs() < 1e-9);
+            let back = sensor.camera.project(&p).unwrap();
+            prop_assert!((back - Point2::new(u, v)).norm() < 1e-6);
+        }
+    }
+}
+
+#[test]
+fn bad_input_is_a_typed_error() {
+    let (cam, truth) = (camera(), laser());
+    let sensor = LaserSensor::new(cam, truth);
+    assert!(matches!(
+        sensor.triangulate(&Point2::new(3000.0, 10.0)),
+        Err(LaserError::PixelOutsideImage { .. })
+    ));
+    // a ray in the laser plane itself is parallel to it: no point
+    let edge = Plane::from_point_normal(&Point3::origin(), &Vector3::new(0.0, 1.0, 0.0)).unwrap();
+    let s2 = LaserSensor::new(cam, Plane { distance: 1e-9, ..edge });
+    assert_eq!(s2.triangulate(&Point2::new(1038.0, 569.0)).unwrap(), None);
+    let params = PlaneCalibrationParams::for_checkerboard(10, 6, 20.0);
+    let pose = board_pose(0.2, 0.1);
+    let one = vec![LaserView {
+        stripe: stripe(&cam, &truth, &pose),
+        camera_from_board: pose,
+    }];
+    assert!(matches!(
+        calibrate_plane(&cam, &one, &params),
+        Err(LaserError::TooFewViews { got: 1, need: 2 })
+    ));
+    // two views of the same board pose: all points on one line
+    let same = vec![one[0].clone(), one[0].clone()];
+    assert!(matches!(
+        calibrate_plane(&cam, &same, &params),
+        Err(LaserError::Degenerate { .. })
+    ));
+    let mut outside = one[0].clone();
+    outside.stripe.push(Point2::new(-5.0, 3.0));
+    assert!(matches!(
+        calibrate_plane(&cam, &[outside, one[0].clone()], &params),
+        Err(LaserError::PixelOutsideImage { view: 0, .. })
+    ));
+    let fast = ProfileTriangulator::new(sensor).unwrap();
+    assert!(matches!(
+        fast.triangulate(&[0.0; 10], &mut [None; 10]),
+        Err(LaserError::InvalidParameter { .. })
+    ));
+}
