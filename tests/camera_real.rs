@@ -1,8 +1,6 @@
 //! Camera calibration of the 18 kr16-vgroove-2019 images against the MATLAB
 //! reference recorded with them.
 
-use weldscan::camera::{CalibrationParams, DetectParams, GrayImage, PlanarView, calibrate, detect_checkerboard};
-
 use crate::common::data_dir;
 
 #[test]
@@ -19,21 +17,9 @@ fn calibration_of_the_18_images_beats_the_2019_reference() {
     let (m_cx, m_cy) = (k[0][2].as_f64().unwrap() - 1.0, k[1][2].as_f64().unwrap() - 1.0);
     let m_se_fx = reference["focal_length_standard_error_px"][0].as_f64().unwrap();
 
-    let mut views = Vec::new();
-    let mut left_out = 0;
-    for view in 1..=18 {
-        let img = image::open(cal_dir.join(format!("images/{view:02}.png")))
-            .unwrap()
-            .into_luma8();
-        let (w, h) = (img.width() as usize, img.height() as usize);
-        let gray = GrayImage::new(img.as_raw(), w, h, w).unwrap();
-        let board =
-            detect_checkerboard(&gray, &DetectParams::new(10, 6)).unwrap_or_else(|e| panic!("view {view}: {e}"));
-        let (object, image) = board.usable(20.0);
-        left_out += 60 - object.len();
-        views.push(PlanarView { object, image });
-    }
-    let cal = calibrate(&views, (2048, 1088), &CalibrationParams::default()).unwrap();
+    let rec = crate::common::recording_camera(&dir);
+    let left_out: usize = rec.views.iter().map(|v| 60 - v.object.len()).sum();
+    let cal = &rec.calibration;
     let i = cal.camera.intrinsics;
     eprintln!(
         "18/18 boards; {left_out} of 1080 corners left out as disturbed; mean {:.4} px, RMS {:.4} px; \

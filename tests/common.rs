@@ -26,3 +26,61 @@ pub fn data_dir(test: &str) -> Option<PathBuf> {
     eprintln!("{message}");
     None
 }
+
+use std::sync::OnceLock;
+
+use weldscan::camera::{
+    Calibration, CalibrationParams, DetectParams, GrayImage, PlanarView, calibrate, detect_checkerboard,
+};
+
+/// The recording's camera calibration (18 images, 10 × 6 board, 20 mm,
+/// k1 k2), computed once per test binary.
+pub struct RecordingCamera {
+    /// The planar views used (suspect corners left out).
+    pub views: Vec<PlanarView>,
+    /// The calibration.
+    pub calibration: Calibration,
+}
+
+/// The shared camera calibration of the recording at `dir` (the folder
+/// holding kr16-vgroove-2019).
+pub fn recording_camera(dir: &std::path::Path) -> &'static RecordingCamera {
+    static CELL: OnceLock<RecordingCamera> = OnceLock::new();
+    CELL.get_or_init(|| {
+        let cal_dir = dir.join("kr16-vgroove-2019/calibration");
+        let mut views = Vec::new();
+        for view in 1..=18 {
+            let img = image::open(cal_dir.join(format!("images/{view:02}.png")))
+                .unwrap()
+                .into_luma8();
+            let (w, h) = (img.width() as usize, img.height() as usize);
+            let gray = GrayImage::new(img.as_raw(), w, h, w).unwrap();
+            let board =
+                detect_checkerboard(&gray, &DetectParams::new(10, 6)).unwrap_or_else(|e| panic!("view {view}: {e}"));
+            let (object, image) = board.usable(20.0);
+            views.push(PlanarView { object, image });
+        }
+        let calibration = calibrate(&views, (2048, 1088), &CalibrationParams::default()).unwrap();
+        RecordingCamera {
+            boards,
+            views,
+            calibration,
+        }
+    })
+}
+
+/// The camera's own stripe profile `laser/NN.csv` of view `view` (1-based):
+/// `(u, v)` for columns with a stripe (`v ≠ 0`), rows as recorded.
+pub fn camera_stripe(dir: &std::path::Path, view: usize) -> Vec<nalgebra::Point2<f64>> {
+    let path = dir.join(format!("kr16-vgroove-2019/calibration/laser/{view:02}.csv"));
+    std::fs::read_to_string(&path)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .filter_map(|l| {
+            let (u, v) = l.split_once(',')?;
+            let v: f64 = v.trim().parse().ok()?;
+            (v != 0.0).then(|| nalgebra::Point2::new(u.trim().parse().unwrap(), v))
+        })
+        .collect()
+}

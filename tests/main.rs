@@ -4,5 +4,6 @@
 mod camera_real;
 mod common;
 mod kr16_robot;
+mod laser_real;
 mod profile_real;
 mod recording;

@@ -1,23 +1,9 @@
 //! Our COG extraction against the camera's own on-chip COG on the 18
 //! calibration images of the kr16-vgroove-2019 recording.
 
-use std::path::Path;
-
 use weldscan::profile::{Background, ColumnResult, ImageView, Method, PeakPolicy, ProfileExtractor, ProfileParams};
 
 use crate::common::data_dir;
-
-fn camera_profile(path: &Path) -> Vec<(usize, f64)> {
-    let text = std::fs::read_to_string(path).unwrap();
-    text.lines()
-        .skip(1)
-        .filter_map(|l| {
-            let (u, v) = l.split_once(',')?;
-            let v: f64 = v.trim().parse().ok()?;
-            (v != 0.0).then(|| (u.trim().parse().unwrap(), v))
-        })
-        .collect()
-}
 
 #[test]
 fn cog_agrees_with_the_cameras_on_chip_cog() {
@@ -50,7 +36,8 @@ fn cog_agrees_with_the_cameras_on_chip_cog() {
         let image = ImageView::new(img.as_raw(), w, h, w).unwrap();
         let mut out = vec![ColumnResult::default(); w];
         extractor.extract(&image, &mut out).unwrap();
-        for (u, v_cam) in camera_profile(&cal.join(format!("laser/{view:02}.csv"))) {
+        for p in crate::common::camera_stripe(&dir, view) {
+            let (u, v_cam) = (p.x as usize, p.y);
             camera_valid += 1;
             if out[u].is_valid() {
                 both_valid += 1;

@@ -212,22 +212,22 @@ pub fn refine_jointly(
         let mut jtj = DMatrix::<f64>::zeros(np, np);
         let mut jtr = DVector::<f64>::zeros(np);
         let (mut r0, mut rp, mut rm) = (Vec::new(), Vec::new(), Vec::new());
-        for i in 0..nv {
-            problem.view_residuals(i, &poses[i], &plane, &mut r0);
+        for (i, pose) in poses.iter().enumerate() {
+            problem.view_residuals(i, pose, &plane, &mut r0);
             let m = r0.len();
             // columns: 6 pose parameters of view i, then 3 plane parameters
             let mut cols: Vec<(usize, Vec<f64>)> = Vec::with_capacity(9);
             for k in 0..6 {
-                problem.view_residuals(i, &perturb_pose(&poses[i], k, h), &plane, &mut rp);
-                problem.view_residuals(i, &perturb_pose(&poses[i], k, -h), &plane, &mut rm);
+                problem.view_residuals(i, &perturb_pose(pose, k, h), &plane, &mut rp);
+                problem.view_residuals(i, &perturb_pose(pose, k, -h), &plane, &mut rm);
                 cols.push((6 * i + k, (0..m).map(|j| (rp[j] - rm[j]) / (2.0 * h)).collect()));
             }
             for k in 0..3 {
                 let mut d = [0.0; 3];
                 d[k] = h;
-                problem.view_residuals(i, &poses[i], &perturb_plane(&plane, &d), &mut rp);
+                problem.view_residuals(i, pose, &perturb_plane(&plane, &d), &mut rp);
                 d[k] = -h;
-                problem.view_residuals(i, &poses[i], &perturb_plane(&plane, &d), &mut rm);
+                problem.view_residuals(i, pose, &perturb_plane(&plane, &d), &mut rm);
                 cols.push((6 * nv + k, (0..m).map(|j| (rp[j] - rm[j]) / (2.0 * h)).collect()));
             }
             for (a, ca) in &cols {
