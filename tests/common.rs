@@ -61,11 +61,7 @@ pub fn recording_camera(dir: &std::path::Path) -> &'static RecordingCamera {
             views.push(PlanarView { object, image });
         }
         let calibration = calibrate(&views, (2048, 1088), &CalibrationParams::default()).unwrap();
-        RecordingCamera {
-            boards,
-            views,
-            calibration,
-        }
+        RecordingCamera { views, calibration }
     })
 }
 
