@@ -131,3 +131,86 @@ impl CameraFile {
         Self::parse(&text, path)
     }
 }
+
+/// The `format` field of a sensor file.
+pub const SENSOR_FORMAT: &str = "weldscan-sensor";
+/// The current sensor file version.
+pub const SENSOR_VERSION: u32 = 1;
+
+/// The content of a laser-sensor file: the camera and the laser plane in
+/// its frame (`normal · x = distance_mm`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SensorFile {
+    /// Always [`SENSOR_FORMAT`].
+    pub format: String,
+    /// File version ([`SENSOR_VERSION`]).
+    pub version: u32,
+    /// The camera.
+    pub camera: CameraFile,
+    /// Unit normal of the laser plane (camera frame).
+    pub normal: [f64; 3],
+    /// Distance of the plane from the camera centre (mm).
+    pub distance_mm: f64,
+    /// Mean |point-to-plane residual| of the calibration (mm), if known.
+    pub mean_abs_residual_mm: Option<f64>,
+}
+
+impl SensorFile {
+    /// The file content for a sensor.
+    pub fn from_sensor(sensor: &weldscan_laser::LaserSensor, mean_abs_residual_mm: Option<f64>) -> Self {
+        let n = sensor.plane.normal;
+        Self {
+            format: SENSOR_FORMAT.into(),
+            version: SENSOR_VERSION,
+            camera: CameraFile::from_camera(&sensor.camera, None),
+            normal: [n.x, n.y, n.z],
+            distance_mm: sensor.plane.distance,
+            mean_abs_residual_mm,
+        }
+    }
+
+    /// The sensor it describes (validated).
+    pub fn sensor(&self) -> Result<weldscan_laser::LaserSensor, Error> {
+        let camera = self.camera.camera()?;
+        let [a, b, c] = self.normal;
+        let plane = weldscan_geometry::Plane::from_abcd([a, b, c, -self.distance_mm])?;
+        Ok(weldscan_laser::LaserSensor::new(camera, plane))
+    }
+
+    /// Writes the file as pretty JSON.
+    pub fn save(&self, path: &Path) -> Result<(), Error> {
+        let text = serde_json::to_string_pretty(self).map_err(|e| Error::Parse {
+            path: path.to_path_buf(),
+            line: 0,
+            message: e.to_string(),
+        })?;
+        std::fs::write(path, text).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })
+    }
+
+    /// Reads and checks a sensor file (format name and version).
+    pub fn load(path: &Path) -> Result<Self, Error> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let err = |line: usize, message: String| Error::Parse {
+            path: path.to_path_buf(),
+            line,
+            message,
+        };
+        let file: Self = serde_json::from_str(&text).map_err(|e| err(e.line(), e.to_string()))?;
+        if file.format != SENSOR_FORMAT || file.version != SENSOR_VERSION {
+            return Err(err(
+                1,
+                format!(
+                    "{} version {}, expected {SENSOR_FORMAT} version {SENSOR_VERSION}",
+                    file.format, file.version
+                ),
+            ));
+        }
+        Ok(file)
+    }
+}

@@ -12,6 +12,7 @@
 //! | `weldscan-geometry` | [`geometry`] | lines, planes, fits, RANSAC, plane segmentation |
 //! | `weldscan-profile` | [`profile`] | laser-stripe centre per image column |
 //! | `weldscan-camera` | [`camera`] | lens model, Zhang calibration, checkerboard detection |
+//! | `weldscan-laser` | [`laser`] | laser-plane calibration, `LaserSensor` |
 //!
 //! Conventions (all crates): `f64`, millimetres, radians; transforms are
 //! `nalgebra::Isometry3<f64>` named `a_from_b`; pixels have (0, 0) at the
@@ -63,6 +64,9 @@ pub enum Error {
     /// From `weldscan-camera`.
     #[error(transparent)]
     Camera(#[from] weldscan_camera::CameraError),
+    /// From `weldscan-laser`.
+    #[error(transparent)]
+    Laser(#[from] weldscan_laser::LaserError),
     /// From `weldscan-geometry`.
     #[error(transparent)]
     Geometry(#[from] weldscan_geometry::GeometryError),
