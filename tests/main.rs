@@ -3,6 +3,7 @@
 
 mod camera_real;
 mod common;
+mod handeye_real;
 mod kr16_robot;
 mod laser_real;
 mod profile_real;

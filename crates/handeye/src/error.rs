@@ -1,0 +1,52 @@
+//! The error type of this crate.
+
+/// Everything that can go wrong in `weldscan-handeye`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum HandEyeError {
+    /// Fewer views than needed.
+    #[error("hand-eye calibration needs at least {need} views, got {got}")]
+    TooFewViews {
+        /// Views given.
+        got: usize,
+        /// Views needed.
+        need: usize,
+    },
+    /// Robot and camera pose lists differ in length.
+    #[error("{robot} robot poses but {camera} camera poses")]
+    CountMismatch {
+        /// Robot poses.
+        robot: usize,
+        /// Camera poses.
+        camera: usize,
+    },
+    /// A pose contains NaN or infinite values.
+    #[error("pose of view {view} is not finite")]
+    NonFinite {
+        /// 0-based view.
+        view: usize,
+    },
+    /// The motions do not determine X (too few usable pairs, or all
+    /// rotation axes parallel).
+    #[error("degenerate motions: {reason} (condition {condition:.3e})")]
+    DegenerateMotion {
+        /// Why.
+        reason: &'static str,
+        /// The conditioning figure (smallest / largest singular value of the
+        /// rotation-axis scatter).
+        condition: f64,
+    },
+    /// No consistent set of views was found.
+    #[error("no consensus: the best hypothesis agrees with {best} views, {need} needed")]
+    NoConsensus {
+        /// Views that agreed.
+        best: usize,
+        /// Views needed.
+        need: usize,
+    },
+    /// A numerical routine failed.
+    #[error("numerical failure: {what}")]
+    Numerical {
+        /// What failed.
+        what: &'static str,
+    },
+}

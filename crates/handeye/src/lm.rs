@@ -1,0 +1,57 @@
+//! A small Levenberg-Marquardt minimiser with central-difference Jacobians
+//! for the few-parameter problems of this crate (6 or 12 unknowns).
+
+use nalgebra::{DMatrix, DVector};
+
+/// Minimises `Σ r(p)²` from `p0`; returns the parameters and the final cost.
+pub fn minimise(p0: &[f64], residuals: impl Fn(&[f64]) -> Vec<f64>, max_iterations: usize) -> (Vec<f64>, f64) {
+    let n = p0.len();
+    let mut p = p0.to_vec();
+    let mut r = residuals(&p);
+    let mut cost: f64 = r.iter().map(|x| x * x).sum();
+    let mut lambda = 1e-3;
+    let h = 1e-7;
+    for _ in 0..max_iterations {
+        let m = r.len();
+        let mut j = DMatrix::<f64>::zeros(m, n);
+        for k in 0..n {
+            let (mut a, mut b) = (p.clone(), p.clone());
+            a[k] += h;
+            b[k] -= h;
+            let (ra, rb) = (residuals(&a), residuals(&b));
+            for i in 0..m {
+                j[(i, k)] = (ra[i] - rb[i]) / (2.0 * h);
+            }
+        }
+        let jtj = j.transpose() * &j;
+        let jtr = j.transpose() * DVector::from_column_slice(&r);
+        let mut improved = false;
+        for _ in 0..10 {
+            let mut a = jtj.clone();
+            for k in 0..n {
+                a[(k, k)] += lambda * jtj[(k, k)].max(1e-12);
+            }
+            let Some(chol) = a.cholesky() else {
+                lambda *= 10.0;
+                continue;
+            };
+            let step = chol.solve(&(-&jtr));
+            let trial: Vec<f64> = p.iter().zip(step.iter()).map(|(x, d)| x + d).collect();
+            let rt = residuals(&trial);
+            let c: f64 = rt.iter().map(|x| x * x).sum();
+            if c < cost {
+                improved = cost - c > 1e-14 * cost;
+                p = trial;
+                r = rt;
+                cost = c;
+                lambda = (lambda / 3.0).max(1e-12);
+                break;
+            }
+            lambda *= 4.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    (p, cost)
+}
