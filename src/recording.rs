@@ -33,11 +33,7 @@ pub struct RobotPoseRecord {
 /// Errors: unreadable file, missing columns, unparsable numbers, rotation
 /// blocks that are not rotations.
 pub fn read_robot_poses(path: &Path) -> Result<Vec<RobotPoseRecord>, Error> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    parse_robot_poses(&text, path)
+    read_robot_poses_scaled(path, METRES_TO_MM)
 }
 
 fn parse_error(path: &Path, line: usize, message: String) -> Error {
@@ -48,8 +44,24 @@ fn parse_error(path: &Path, line: usize, message: String) -> Error {
     }
 }
 
-/// Parses the text of a pose CSV file; `path` is only used in errors.
+/// Parses the text of a pose CSV file with translations in metres; `path`
+/// is only used in errors.
 pub fn parse_robot_poses(text: &str, path: &Path) -> Result<Vec<RobotPoseRecord>, Error> {
+    parse_robot_poses_scaled(text, path, METRES_TO_MM)
+}
+
+/// Reads a pose CSV file whose translations are in a unit with
+/// `unit_to_mm` millimetres per unit (1000 for metres, 1 for mm).
+pub fn read_robot_poses_scaled(path: &Path, unit_to_mm: f64) -> Result<Vec<RobotPoseRecord>, Error> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_robot_poses_scaled(&text, path, unit_to_mm)
+}
+
+/// [`parse_robot_poses`] for translations with `unit_to_mm` mm per unit.
+pub fn parse_robot_poses_scaled(text: &str, path: &Path, unit_to_mm: f64) -> Result<Vec<RobotPoseRecord>, Error> {
     let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
     let (_, header) = lines.next().ok_or_else(|| parse_error(path, 1, "empty file".into()))?;
     let names: Vec<&str> = header.split(',').map(str::trim).collect();
@@ -84,7 +96,7 @@ pub fn parse_robot_poses(text: &str, path: &Path) -> Result<Vec<RobotPoseRecord>
         for (k, &c) in rot_cols.iter().enumerate() {
             r[(k / 3, k % 3)] = num(c)?;
         }
-        let t = Vector3::new(num(t_cols[0])?, num(t_cols[1])?, num(t_cols[2])?) * METRES_TO_MM;
+        let t = Vector3::new(num(t_cols[0])?, num(t_cols[1])?, num(t_cols[2])?) * unit_to_mm;
         let base_from_flange =
             pose_from_parts(&r, &t, ROTATION_TOLERANCE).map_err(|e| parse_error(path, line_no, e.to_string()))?;
         let joints = match &q_cols {

@@ -1,0 +1,213 @@
+//! Hand-eye calibration (eye-in-hand) from board images and robot poses.
+//!
+//! ```text
+//! cargo run --release --example calibrate_hand_eye -- --camera camera.json --robot robot_poses.csv --images DIR [--robot-units m|mm] [--method park|tsai|daniilidis|andreff|refined|reprojection] [--out handeye.json] [--json]
+//! ```
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use nalgebra::Isometry3;
+use serde_json::json;
+use weldscan::calibration_file::CameraFile;
+use weldscan::camera::{DetectParams, GrayImage, PlanarView, detect_checkerboard, planar_target_pose};
+use weldscan::handeye::{
+    HandEyeParams, Method, Refinement, board_half_turn, calibrate_hand_eye, chain_reprojection_error, turn_view,
+};
+use weldscan::recording::read_robot_poses_scaled;
+
+const HELP: &str = "\
+calibrate_hand_eye: flange_from_camera from board images and robot flange poses
+
+USAGE:
+    calibrate_hand_eye --camera camera.json --robot robot_poses.csv --images DIR
+                       [--board COLSxROWS] [--square MM] [--robot-units m|mm]
+                       [--method park|tsai|daniilidis|andreff|refined|reprojection]
+                       [--out handeye.json] [--json]
+
+OPTIONS:
+    --camera FILE       camera file written by calibrate_camera --out
+    --robot FILE        flange poses, one row per view, in the layout of
+                        kr16-vgroove-2019/calibration/robot_poses.csv (view, [q1..q6],
+                        r11 r12 r13 tx r21 r22 r23 ty r31 r32 r33 tz)
+    --images DIR        the board images, sorted by name, one per robot row
+    --board CxR         inner corners (default 10x6)
+    --square MM         square size (default 20)
+    --robot-units U     unit of the robot translations: m (default) or mm
+    --method M          park, tsai, daniilidis, andreff: that closed form alone;
+                        refined (default): Park-Martin then AX = ZB refinement on SE(3);
+                        reprojection: Park-Martin then AX = ZB by corner reprojection
+    --out FILE          write {format: weldscan-handeye, version: 1, flange_from_camera}
+    --json              print one JSON object: method, flange_from_camera {rotation,
+                        translation_mm}, base_from_board, views: [{view, used, reason,
+                        turned, board_origin_deviation_mm, chain_reprojection_error_px}],
+                        pairs_used, pairs_left_out, conditioning
+    -h, --help          this text
+
+Views whose board pose disagrees with the others are left out and named.";
+
+fn pose_json(p: &Isometry3<f64>) -> serde_json::Value {
+    let r = p.rotation.to_rotation_matrix();
+    let m = r.matrix();
+    json!({
+        "rotation": [[m[(0,0)], m[(0,1)], m[(0,2)]], [m[(1,0)], m[(1,1)], m[(1,2)]], [m[(2,0)], m[(2,1)], m[(2,2)]]],
+        "translation_mm": [p.translation.vector.x, p.translation.vector.y, p.translation.vector.z],
+    })
+}
+
+fn run() -> Result<bool, String> {
+    let (mut camera, mut robot, mut images, mut out) = (None, None, None, None);
+    let (mut cols, mut rows, mut square, mut to_mm) = (10usize, 6usize, 20.0f64, 1000.0f64);
+    let (mut method_name, mut json_out) = ("refined".to_string(), false);
+    let mut it = std::env::args().skip(1);
+    while let Some(a) = it.next() {
+        let mut val = |n: &str| it.next().ok_or(format!("{n} needs a value"));
+        match a.as_str() {
+            "-h" | "--help" => {
+                println!("{HELP}");
+                return Ok(true);
+            }
+            "--camera" => camera = Some(PathBuf::from(val("--camera")?)),
+            "--robot" => robot = Some(PathBuf::from(val("--robot")?)),
+            "--images" => images = Some(PathBuf::from(val("--images")?)),
+            "--out" => out = Some(PathBuf::from(val("--out")?)),
+            "--board" => {
+                let b = val("--board")?;
+                let (c, r) = b.split_once('x').ok_or("--board must look like 10x6")?;
+                cols = c.parse().map_err(|e| format!("--board: {e}"))?;
+                rows = r.parse().map_err(|e| format!("--board: {e}"))?;
+            }
+            "--square" => square = val("--square")?.parse().map_err(|e| format!("--square: {e}"))?,
+            "--robot-units" => {
+                to_mm = match val("--robot-units")?.as_str() {
+                    "m" => 1000.0,
+                    "mm" => 1.0,
+                    other => return Err(format!("--robot-units {other:?}: m or mm")),
+                }
+            }
+            "--method" => method_name = val("--method")?,
+            "--json" => json_out = true,
+            other => return Err(format!("unknown argument {other:?} (see --help)")),
+        }
+    }
+    let (method, refinement) = match method_name.as_str() {
+        "park" => (Method::ParkMartin, Refinement::None),
+        "tsai" => (Method::TsaiLenz, Refinement::None),
+        "daniilidis" => (Method::Daniilidis, Refinement::None),
+        "andreff" => (Method::Andreff, Refinement::None),
+        "refined" => (Method::ParkMartin, Refinement::AxZb),
+        "reprojection" => (Method::ParkMartin, Refinement::Reprojection),
+        other => return Err(format!("unknown --method {other:?} (see --help)")),
+    };
+    let camera = CameraFile::load(&camera.ok_or("missing --camera")?)
+        .and_then(|f| f.camera())
+        .map_err(|e| e.to_string())?;
+    let robot = read_robot_poses_scaled(&robot.ok_or("missing --robot")?, to_mm).map_err(|e| e.to_string())?;
+    let images = images.ok_or("missing --images (the board poses come from the images)")?;
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&images)
+        .map_err(|e| format!("{}: {e}", images.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.extension()
+                .and_then(|e| e.to_str())
+                .is_some_and(|e| matches!(e, "png" | "jpg" | "jpeg"))
+        })
+        .collect();
+    files.sort();
+    if files.len() != robot.len() {
+        return Err(format!("{} images but {} robot poses", files.len(), robot.len()));
+    }
+    let (mut a, mut b, mut views, mut ids) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut skipped = Vec::new();
+    for (path, rec) in files.iter().zip(&robot) {
+        let img = image::open(path)
+            .map_err(|e| format!("{}: {e}", path.display()))?
+            .into_luma8();
+        let (w, h) = (img.width() as usize, img.height() as usize);
+        let gray = GrayImage::new(img.as_raw(), w, h, w).map_err(|e| e.to_string())?;
+        match detect_checkerboard(&gray, &DetectParams::new(cols, rows)) {
+            Ok(board) => {
+                let (object, image) = board.usable(square);
+                let view = PlanarView { object, image };
+                let (pose, _) = planar_target_pose(&camera, &view).map_err(|e| e.to_string())?;
+                a.push(rec.base_from_flange);
+                b.push(pose);
+                views.push(view);
+                ids.push(rec.id);
+            }
+            Err(e) => skipped.push(json!({"view": rec.id, "used": false, "reason": format!("no board: {e}")})),
+        }
+    }
+    let board_turn = ((cols + 1) % 2 == (rows + 1) % 2).then(|| board_half_turn(cols, rows, square));
+    let params = HandEyeParams {
+        method,
+        refinement,
+        board_turn,
+        ..Default::default()
+    };
+    let he = calibrate_hand_eye(&a, &b, &params, Some((&camera, &views))).map_err(|e| e.to_string())?;
+    let chain: Vec<f64> = (0..a.len())
+        .map(|i| {
+            let v = turn_view(&views[i], he.views[i].turned, &params);
+            chain_reprojection_error(&he.flange_from_camera, &he.base_from_board, &camera, &a[i], &v)
+        })
+        .collect();
+    if let Some(path) = &out {
+        let doc = json!({"format": "weldscan-handeye", "version": 1, "flange_from_camera": pose_json(&he.flange_from_camera)});
+        std::fs::write(path, serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    if json_out {
+        let mut view_json: Vec<serde_json::Value> = he
+            .views
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                json!({"view": ids[i], "used": v.used, "reason": v.reason, "turned": v.turned,
+                       "board_origin_deviation_mm": v.board_origin_deviation_mm,
+                       "chain_reprojection_error_px": chain[i]})
+            })
+            .collect();
+        view_json.extend(skipped);
+        println!(
+            "{}",
+            json!({"method": method_name, "flange_from_camera": pose_json(&he.flange_from_camera),
+                   "base_from_board": pose_json(&he.base_from_board), "views": view_json,
+                   "pairs_used": he.pairs.0, "pairs_left_out": he.pairs.1, "conditioning": he.conditioning})
+        );
+    } else {
+        let t = he.flange_from_camera.translation.vector;
+        println!(
+            "method {method_name}: flange_from_camera translation ({:.3}, {:.3}, {:.3}) mm",
+            t.x, t.y, t.z
+        );
+        println!("{}", he.flange_from_camera.to_homogeneous());
+        for (i, v) in he.views.iter().enumerate() {
+            match &v.reason {
+                None => println!(
+                    "  view {}: used, board origin {:.3} mm from the median, chain reprojection {:.3} px",
+                    ids[i], v.board_origin_deviation_mm, chain[i]
+                ),
+                Some(r) => println!("  view {}: left out ({r})", ids[i]),
+            }
+        }
+        for s in &skipped {
+            println!("  view {}: {}", s["view"], s["reason"]);
+        }
+        println!(
+            "motion pairs used {}, left out {} (rotation limits); conditioning {:.3}",
+            he.pairs.0, he.pairs.1, he.conditioning
+        );
+    }
+    Ok(true)
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(_) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
