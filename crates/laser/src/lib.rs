@@ -52,6 +52,7 @@
 //! ```
 
 mod calibrate;
+pub mod design;
 mod error;
 mod joint;
 mod sensor;

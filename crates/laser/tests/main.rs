@@ -164,3 +164,57 @@ fn bad_input_is_a_typed_error() {
         Err(LaserError::InvalidParameter { .. })
     ));
 }
+
+#[test]
+fn design_figures_of_the_2019_rig() {
+    use weldscan_laser::design::*;
+    let o = Optics::rig_2019();
+    let (w, h) = o.sensor_mm();
+    assert!((w - 11.264).abs() < 1e-12 && (h - 5.984).abs() < 1e-12);
+    let fov = o.field_of_view(500.0).unwrap();
+    assert!((fov.horizontal.to_degrees() - 38.78).abs() < 0.01);
+    assert!((fov.vertical.to_degrees() - 21.18).abs() < 0.01);
+    assert!((fov.width_mm - 11.264 * 484.0 / 16.0).abs() < 1e-9);
+    assert!((o.mm_per_pixel(500.0).unwrap() - 0.0055 * 484.0 / 16.0).abs() < 1e-12);
+    let (full, usable) = laser_line_length(45f64.to_radians(), 500.0, 0.8).unwrap();
+    assert!((full - 414.21).abs() < 0.01 && (usable - 331.37).abs() < 0.01);
+    assert!((fan_for_line_length(full, 500.0).unwrap().to_degrees() - 45.0).abs() < 1e-9);
+    assert!((nominal_triangulation_angle(325.0, 500.0).unwrap().to_degrees() - 33.02).abs() < 0.01);
+    let (near, far) = o.depth_of_field(500.0, 1.4, 0.011).unwrap();
+    assert!(near < 500.0 && far > 500.0 && far.is_finite());
+    assert!(o.magnification(10.0).is_err());
+    assert!(laser_line_length(0.0, 500.0, 0.8).is_err());
+    assert!(depth_resolution_small_angle(0.17, 0.0).is_err());
+    // root of a 90° V-groove (flanks 45° from the normal)
+    let q = std::f64::consts::FRAC_PI_4;
+    assert_eq!(root_visibility(q, q, 0.0, 0.4), (true, true));
+    assert_eq!(root_visibility(q, q, 0.0, 0.9), (true, false));
+}
+
+#[test]
+fn propagated_depth_noise_agrees_with_monte_carlo() {
+    use rand::rngs::Xoshiro256PlusPlus;
+    use rand::{RngExt, SeedableRng};
+    let sensor = LaserSensor::new(camera(), laser());
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(8);
+    for (u, v) in [(1024.0, 544.0), (200.0, 100.0), (1900.0, 1000.0)] {
+        let sigma = 0.1;
+        let (dz, _) = weldscan_laser::design::depth_noise(&sensor, u, v, sigma).unwrap();
+        let z0 = sensor.triangulate(&Point2::new(u, v)).unwrap().unwrap().z;
+        let n = 20000;
+        let var = (0..n)
+            .map(|_| {
+                let u1: f64 = rng.random_range(f64::EPSILON..1.0);
+                let g = (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * rng.random::<f64>()).cos();
+                let z = sensor.triangulate(&Point2::new(u, v + sigma * g)).unwrap().unwrap().z;
+                (z - z0).powi(2)
+            })
+            .sum::<f64>()
+            / n as f64;
+        let mc = var.sqrt();
+        assert!(
+            (dz / mc - 1.0).abs() < 0.05,
+            "({u}, {v}): propagated {dz} vs Monte-Carlo {mc}"
+        );
+    }
+}
