@@ -1,0 +1,251 @@
+//! Rendered checkerboard images with exact corner positions.
+
+use nalgebra::{Isometry3, Point2, Point3, Vector3};
+use rand::rngs::Xoshiro256PlusPlus;
+use rand::{RngExt, SeedableRng};
+use weldscan_camera::Camera;
+
+use crate::SimError;
+
+/// A printed checkerboard: `cols × rows` inner corners, squares of
+/// `square_mm`, on a white sheet extending `margin_mm` beyond the squares.
+/// Board frame: corner (0, 0) at the origin, x along columns, y along rows,
+/// z = x × y into the board.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoardTarget {
+    /// Inner corners along x.
+    pub cols: usize,
+    /// Inner corners along y.
+    pub rows: usize,
+    /// Square size (mm).
+    pub square_mm: f64,
+    /// White margin beyond the outer squares (mm).
+    pub margin_mm: f64,
+}
+
+impl BoardTarget {
+    /// The 2019 board: 10 × 6 inner corners, 20 mm, 20 mm margin.
+    pub fn board_2019() -> Self {
+        Self {
+            cols: 10,
+            rows: 6,
+            square_mm: 20.0,
+            margin_mm: 20.0,
+        }
+    }
+
+    /// Albedo (0 dark … 1 white) at board-plane point `(x, y)`, `None` off the sheet.
+    pub fn albedo(&self, x: f64, y: f64) -> Option<f64> {
+        let s = self.square_mm;
+        let (x0, y0) = (-s - self.margin_mm, -s - self.margin_mm);
+        let (x1, y1) = (
+            self.cols as f64 * s + self.margin_mm,
+            self.rows as f64 * s + self.margin_mm,
+        );
+        if !(x0..=x1).contains(&x) || !(y0..=y1).contains(&y) {
+            return None;
+        }
+        let (i, j) = ((x / s).floor() + 1.0, (y / s).floor() + 1.0);
+        let printed = (0.0..=self.cols as f64).contains(&i) && (0.0..=self.rows as f64).contains(&j);
+        Some(if printed && (i as i64 + j as i64) % 2 == 0 {
+            0.08
+        } else {
+            0.92
+        })
+    }
+
+    /// The inner corners in board coordinates, row-major.
+    pub fn corners(&self) -> Vec<Point2<f64>> {
+        (0..self.cols * self.rows)
+            .map(|k| {
+                Point2::new(
+                    (k % self.cols) as f64 * self.square_mm,
+                    (k / self.cols) as f64 * self.square_mm,
+                )
+            })
+            .collect()
+    }
+}
+
+/// Settings of [`render_board`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoardParams {
+    /// Samples per pixel along each axis (anti-aliasing).
+    pub supersample: usize,
+    /// Brightness of white paper (DN).
+    pub white: f64,
+    /// Background level off the sheet (DN).
+    pub background: f64,
+    /// Vignetting: brightness falls by this fraction at the image corners.
+    pub vignetting: f64,
+    /// Gaussian blur σ (px), 0 for none.
+    pub blur_px: f64,
+    /// Noise σ (DN).
+    pub noise: f64,
+    /// Seed of the noise.
+    pub seed: u64,
+}
+
+impl Default for BoardParams {
+    /// 4 × 4 supersampling, white 220 DN, background 40 DN, 15 % vignetting,
+    /// no blur, 2 DN noise.
+    fn default() -> Self {
+        Self {
+            supersample: 4,
+            white: 220.0,
+            background: 40.0,
+            vignetting: 0.15,
+            blur_px: 0.0,
+            noise: 2.0,
+            seed: 0,
+        }
+    }
+}
+
+/// A rendered board view: 8-bit image and the exact corner pixels.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BoardImage {
+    /// Width.
+    pub width: usize,
+    /// Height.
+    pub height: usize,
+    /// Samples, row-major.
+    pub data: Vec<u8>,
+    /// Exact corner pixels (with lens distortion), row-major.
+    pub corners: Vec<Point2<f64>>,
+}
+
+/// Undistorted normalised coordinates for every pixel centre of a camera,
+/// row-major: the expensive part of rendering, computed once per camera.
+pub fn ray_table(camera: &Camera) -> Result<Vec<[f64; 2]>, SimError> {
+    let (w, h) = camera.image_size;
+    let mut out = Vec::with_capacity(w * h);
+    for v in 0..h {
+        for u in 0..w {
+            let xy = camera.undistort_normalized(&Point2::new(u as f64, v as f64))?;
+            out.push([xy.x, xy.y]);
+        }
+    }
+    Ok(out)
+}
+
+/// Renders the board at `camera_from_board`. `rays` is [`ray_table`] of the
+/// camera (rays of sub-pixel samples are interpolated bilinearly in it).
+pub fn render_board(
+    camera: &Camera,
+    rays: &[[f64; 2]],
+    target: &BoardTarget,
+    camera_from_board: &Isometry3<f64>,
+    params: &BoardParams,
+) -> Result<BoardImage, SimError> {
+    let (w, h) = camera.image_size;
+    if rays.len() != w * h {
+        return Err(SimError::InvalidParameter {
+            name: "rays",
+            value: rays.len() as f64,
+            reason: "must be ray_table(camera)",
+        });
+    }
+    if params.supersample == 0 {
+        return Err(SimError::InvalidParameter {
+            name: "supersample",
+            value: 0.0,
+            reason: "must be ≥ 1",
+        });
+    }
+    let n = camera_from_board.rotation * Vector3::z();
+    let d = n.dot(&camera_from_board.translation.vector);
+    let board_from_camera = camera_from_board.inverse();
+    let ss = params.supersample;
+    let step = 1.0 / ss as f64;
+    let ray_at = |u: f64, v: f64| -> [f64; 2] {
+        let (u, v) = (u.clamp(0.0, (w - 1) as f64), v.clamp(0.0, (h - 1) as f64));
+        let (u0, v0) = ((u.floor() as usize).min(w - 2), (v.floor() as usize).min(h - 2));
+        let (a, b) = (u - u0 as f64, v - v0 as f64);
+        let r = |x: usize, y: usize| rays[y * w + x];
+        let (p00, p10, p01, p11) = (r(u0, v0), r(u0 + 1, v0), r(u0, v0 + 1), r(u0 + 1, v0 + 1));
+        let mix = |k: usize| (1.0 - b) * ((1.0 - a) * p00[k] + a * p10[k]) + b * ((1.0 - a) * p01[k] + a * p11[k]);
+        [mix(0), mix(1)]
+    };
+    let (cx, cy) = (0.5 * (w as f64 - 1.0), 0.5 * (h as f64 - 1.0));
+    let rmax2 = cx * cx + cy * cy;
+    let mut img = vec![0f64; w * h];
+    for v in 0..h {
+        for u in 0..w {
+            let mut acc = 0.0;
+            for sy in 0..ss {
+                for sx in 0..ss {
+                    let (pu, pv) = (
+                        u as f64 - 0.5 + step * (sx as f64 + 0.5),
+                        v as f64 - 0.5 + step * (sy as f64 + 0.5),
+                    );
+                    let [x, y] = ray_at(pu, pv);
+                    let ray = Vector3::new(x, y, 1.0);
+                    let denom = n.dot(&ray);
+                    let albedo = if denom.abs() > 1e-12 && d / denom > 0.0 {
+                        let pb = board_from_camera * Point3::from(ray * (d / denom));
+                        target.albedo(pb.x, pb.y)
+                    } else {
+                        None
+                    };
+                    acc += match albedo {
+                        Some(a) => a * params.white,
+                        None => params.background,
+                    };
+                }
+            }
+            let r2 = ((u as f64 - cx).powi(2) + (v as f64 - cy).powi(2)) / rmax2;
+            img[v * w + u] = acc / (ss * ss) as f64 * (1.0 - params.vignetting * r2);
+        }
+    }
+    if params.blur_px > 0.0 {
+        img = blur(&img, w, h, params.blur_px);
+    }
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(params.seed);
+    let k = params.noise * 3f64.sqrt(); // four uniforms: σ = √(4/12) = 1/√3
+    let data = img
+        .iter()
+        .map(|&v| {
+            let s: f64 = (0..4).map(|_| rng.random::<f64>()).sum::<f64>() - 2.0;
+            (v + k * s).round().clamp(0.0, 255.0) as u8
+        })
+        .collect();
+    let corners = target
+        .corners()
+        .iter()
+        .map(|c| camera.project(&(camera_from_board * Point3::new(c.x, c.y, 0.0))))
+        .collect::<Result<_, _>>()?;
+    Ok(BoardImage {
+        width: w,
+        height: h,
+        data,
+        corners,
+    })
+}
+
+/// Separable Gaussian blur with clamped borders.
+fn blur(img: &[f64], w: usize, h: usize, sigma: f64) -> Vec<f64> {
+    let r = (3.0 * sigma).ceil() as i64;
+    let kernel: Vec<f64> = (-r..=r).map(|i| (-0.5 * (i as f64 / sigma).powi(2)).exp()).collect();
+    let norm: f64 = kernel.iter().sum();
+    let pass = |src: &[f64], horizontal: bool| -> Vec<f64> {
+        let mut out = vec![0.0; w * h];
+        for y in 0..h as i64 {
+            for x in 0..w as i64 {
+                let mut s = 0.0;
+                for (k, kv) in kernel.iter().enumerate() {
+                    let o = k as i64 - r;
+                    let (xx, yy) = if horizontal {
+                        ((x + o).clamp(0, w as i64 - 1), y)
+                    } else {
+                        (x, (y + o).clamp(0, h as i64 - 1))
+                    };
+                    s += kv * src[yy as usize * w + xx as usize];
+                }
+                out[y as usize * w + x as usize] = s / norm;
+            }
+        }
+        out
+    };
+    pass(&pass(img, true), false)
+}
