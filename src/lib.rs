@@ -37,6 +37,7 @@ pub use weldscan_handeye as handeye;
 pub use weldscan_kinematics as kinematics;
 pub use weldscan_laser as laser;
 pub use weldscan_profile as profile;
+pub use weldscan_sim as sim;
 
 /// Errors of the facade: file access and parsing, and those of the crates.
 #[derive(Debug, thiserror::Error)]

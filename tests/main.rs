@@ -8,3 +8,4 @@ mod kr16_robot;
 mod laser_real;
 mod profile_real;
 mod recording;
+mod sim_chain;

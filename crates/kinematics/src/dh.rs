@@ -454,3 +454,130 @@ pub fn joint_axis(frames: &[Isometry3<f64>], joint: usize, convention: DhConvent
     };
     Some(frame.rotation * Vector3::z())
 }
+
+/// Settings of [`DhChain::inverse_kinematics`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkParams {
+    /// Stop when the position error is below this (mm) …
+    pub position_tolerance: f64,
+    /// … and the rotation error below this (rad).
+    pub rotation_tolerance: f64,
+    /// Iteration limit.
+    pub max_iterations: usize,
+}
+
+impl Default for IkParams {
+    /// 1e-9 mm, 1e-12 rad, 200 iterations.
+    fn default() -> Self {
+        Self {
+            position_tolerance: 1e-9,
+            rotation_tolerance: 1e-12,
+            max_iterations: 200,
+        }
+    }
+}
+
+impl DhChain {
+    /// Numerical inverse kinematics of the flange: joint values near `q0`
+    /// with `base_from_flange(q) = target`, by damped least squares
+    /// (Levenberg-Marquardt) on the pose error, with central-difference
+    /// Jacobians. It finds the solution in the branch of `q0`; limits are
+    /// checked on the result. Errors: non-finite input, no convergence
+    /// ([`KinematicsError::IkNoConvergence`]), or a result outside the limits.
+    ///
+    /// ```
+    /// use weldscan_kinematics::{IkParams, KukaKr16_2};
+    /// let robot = KukaKr16_2::nominal();
+    /// let q = [1.0, -1.2, 1.7, 0.1, -0.4, -0.2];
+    /// let target = robot.base_from_flange(&q)?;
+    /// let start = [0.9, -1.1, 1.6, 0.0, -0.3, -0.1];
+    /// let back = robot.chain().inverse_kinematics(&target, &start, &IkParams::default())?;
+    /// assert!(back.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-9));
+    /// # Ok::<(), weldscan_kinematics::KinematicsError>(())
+    /// ```
+    pub fn inverse_kinematics(
+        &self,
+        target: &Isometry3<f64>,
+        q0: &[f64],
+        params: &IkParams,
+    ) -> Result<Vec<f64>, KinematicsError> {
+        if q0.len() != self.dof() {
+            return Err(KinematicsError::JointCount {
+                expected: self.dof(),
+                got: q0.len(),
+            });
+        }
+        if q0.iter().any(|v| !v.is_finite()) || target.translation.vector.iter().any(|v| !v.is_finite()) {
+            return Err(KinematicsError::NonFinite { what: "IK input" });
+        }
+        let fk = |q: &[f64]| -> Isometry3<f64> {
+            let mut acc = self.base_frame;
+            for ((j, tw), &v) in self.joints.iter().zip(&self.twists).zip(q) {
+                acc.append(j, tw, v, self.convention);
+            }
+            acc.to_isometry()
+        };
+        let error = |q: &[f64]| -> nalgebra::Vector6<f64> {
+            let e = target.inverse() * fk(q);
+            let w = crate::log_so3(&e.rotation.to_rotation_matrix());
+            let t = e.translation.vector;
+            nalgebra::Vector6::new(t.x, t.y, t.z, w.x * 1000.0, w.y * 1000.0, w.z * 1000.0)
+        };
+        let n = self.dof();
+        let mut q = q0.to_vec();
+        let mut e = error(&q);
+        let mut lambda = 1e-3;
+        for _ in 0..params.max_iterations {
+            let pos = e.fixed_rows::<3>(0).norm();
+            let rot = e.fixed_rows::<3>(3).norm() / 1000.0;
+            if pos < params.position_tolerance && rot < params.rotation_tolerance {
+                break;
+            }
+            let mut jac = nalgebra::DMatrix::<f64>::zeros(6, n);
+            for k in 0..n {
+                let (mut a, mut b) = (q.clone(), q.clone());
+                a[k] += 1e-7;
+                b[k] -= 1e-7;
+                let d = (error(&a) - error(&b)) / 2e-7;
+                jac.set_column(k, &d);
+            }
+            let jtj = jac.transpose() * &jac;
+            let jte = jac.transpose() * nalgebra::DVector::from_column_slice(e.as_slice());
+            let mut improved = false;
+            for _ in 0..10 {
+                let mut a = jtj.clone();
+                for k in 0..n {
+                    a[(k, k)] += lambda * (1.0 + jtj[(k, k)]);
+                }
+                let Some(chol) = a.cholesky() else {
+                    lambda *= 10.0;
+                    continue;
+                };
+                let step = chol.solve(&(-&jte));
+                let trial: Vec<f64> = q.iter().zip(step.iter()).map(|(x, d)| x + d).collect();
+                let et = error(&trial);
+                if et.norm() < e.norm() {
+                    q = trial;
+                    e = et;
+                    lambda = (lambda / 3.0).max(1e-15);
+                    improved = true;
+                    break;
+                }
+                lambda *= 4.0;
+            }
+            if !improved {
+                break;
+            }
+        }
+        let pos = e.fixed_rows::<3>(0).norm();
+        let rot = e.fixed_rows::<3>(3).norm() / 1000.0;
+        if pos > params.position_tolerance.max(1e-6) || rot > params.rotation_tolerance.max(1e-9) {
+            return Err(KinematicsError::IkNoConvergence {
+                position_error: pos,
+                rotation_error: rot,
+            });
+        }
+        self.check_joints(&q)?;
+        Ok(q)
+    }
+}

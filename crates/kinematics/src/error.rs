@@ -67,6 +67,14 @@ pub enum KinematicsError {
         /// Upper limit.
         max: f64,
     },
+    /// Inverse kinematics did not reach the target.
+    #[error("inverse kinematics did not converge: {position_error:.3e} mm, {rotation_error:.3e} rad left")]
+    IkNoConvergence {
+        /// Remaining position error (mm).
+        position_error: f64,
+        /// Remaining rotation error (rad).
+        rotation_error: f64,
+    },
     /// A kinematic chain needs at least one joint.
     #[error("a kinematic chain needs at least one joint")]
     EmptyChain,

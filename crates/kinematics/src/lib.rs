@@ -41,7 +41,7 @@ mod robots;
 mod rotation;
 mod so3;
 
-pub use dh::{DhChain, DhConvention, DhJoint, JointKind, joint_axis};
+pub use dh::{DhChain, DhConvention, DhJoint, IkParams, JointKind, joint_axis};
 pub use distance::{geodesic_angle, quaternion_distance};
 pub use error::KinematicsError;
 pub use euler::{GIMBAL_LOCK_COS, KukaAbc, Rpy};

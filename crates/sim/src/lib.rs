@@ -28,6 +28,7 @@
 //! ```
 
 mod board;
+mod dataset;
 mod error;
 mod joints;
 mod mesh;
@@ -35,6 +36,10 @@ mod rig;
 mod stripe;
 
 pub use board::{BoardImage, BoardParams, BoardTarget, ray_table, render_board};
+pub use dataset::{
+    CalibrationSession, CalibrationView, REFERENCE_JOINTS, ScanSession, ScanSnap, SessionParams, calibration_session,
+    scan_session,
+};
 pub use error::SimError;
 pub use joints::{GrooveTruth, JointKind, JointSpec, build_joint, table};
 pub use mesh::{Hit, Mesh, Scene};
