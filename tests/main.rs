@@ -9,3 +9,4 @@ mod laser_real;
 mod profile_real;
 mod recording;
 mod sim_chain;
+mod sim_real;
