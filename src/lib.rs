@@ -33,6 +33,7 @@ use std::path::PathBuf;
 
 pub use weldscan_camera as camera;
 pub use weldscan_geometry as geometry;
+pub use weldscan_groove as groove;
 pub use weldscan_handeye as handeye;
 pub use weldscan_kinematics as kinematics;
 pub use weldscan_laser as laser;

@@ -3,6 +3,8 @@
 
 mod camera_real;
 mod common;
+mod groove_real;
+mod groove_sim;
 mod handeye_real;
 mod kr16_robot;
 mod laser_real;

@@ -1,0 +1,506 @@
+//! Groove parameters of one profile, in the laser plane.
+//!
+//! The profile's camera-frame points are expressed in the laser plane as
+//! `(s, h)`: `s` along the stripe (the camera's x projected into the plane),
+//! `h` across it, growing towards the camera (height above the part for a
+//! sensor looking down). The profile is split into straight pieces by
+//! sequential RANSAC with a contiguity rule (reflections and dropouts leave
+//! holes, not bridges), the pieces are classified (plate tops, flanks,
+//! table), and the key points are intersections of the fitted lines.
+
+use nalgebra::{Point2, Point3, Unit, Vector2, Vector3};
+use weldscan_geometry::{Line2, Plane, RansacParams, Threshold, fit_line2_tls, ransac};
+
+use crate::GrooveError;
+
+/// The laser plane's 2-D frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProfileFrame {
+    /// Origin: the plane's point nearest the camera centre.
+    pub origin: Point3<f64>,
+    /// Unit direction of `s` (camera frame).
+    pub e_s: Vector3<f64>,
+    /// Unit direction of `h` (camera frame), towards the camera.
+    pub e_h: Vector3<f64>,
+}
+
+impl ProfileFrame {
+    /// The frame of a laser plane given in the camera frame.
+    pub fn new(plane: &Plane) -> Self {
+        let n = plane.normal.into_inner();
+        let e_s = (Vector3::x() - n * n.x).normalize();
+        let mut e_h = n.cross(&e_s);
+        if e_h.z > 0.0 {
+            e_h = -e_h;
+        }
+        Self {
+            origin: plane.origin_point(),
+            e_s,
+            e_h,
+        }
+    }
+
+    /// `(s, h)` of a camera-frame point (projected onto the plane).
+    pub fn to_2d(&self, p: &Point3<f64>) -> Point2<f64> {
+        let d = p - self.origin;
+        Point2::new(d.dot(&self.e_s), d.dot(&self.e_h))
+    }
+
+    /// The camera-frame point of `(s, h)`.
+    pub fn to_3d(&self, q: &Point2<f64>) -> Point3<f64> {
+        self.origin + self.e_s * q.x + self.e_h * q.y
+    }
+}
+
+/// Settings of [`measure_profile`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GrooveParams {
+    /// Distance (mm) within which points belong to a straight piece.
+    pub line_threshold_mm: f64,
+    /// Fewest points of a piece.
+    pub min_segment_points: usize,
+    /// Largest hole (mm along `s`) inside one piece.
+    pub max_gap_mm: f64,
+    /// Pieces within this angle (rad) of the plate tops count as flat.
+    pub flat_angle: f64,
+    /// Most pieces extracted.
+    pub max_segments: usize,
+    /// Seed of the line RANSAC.
+    pub seed: u64,
+    /// Height (mm) above the support piece within which support points
+    /// count for its upper envelope.
+    pub support_band_mm: f64,
+    /// Upper-envelope refits of the support line (0: a plain fit through
+    /// the support; ribbed tables need 2–3 so that the thickness is measured
+    /// to the rib tops the plate rests on).
+    pub envelope_iterations: usize,
+}
+
+impl Default for GrooveParams {
+    /// 0.2 mm, 10 points, 2 mm holes, 10° flat tolerance, 12 pieces, a
+    /// 2 mm support band and 2 envelope refits.
+    fn default() -> Self {
+        Self {
+            line_threshold_mm: 0.2,
+            min_segment_points: 10,
+            max_gap_mm: 2.0,
+            flat_angle: 10f64.to_radians(),
+            max_segments: 12,
+            seed: 0,
+            support_band_mm: 2.0,
+            envelope_iterations: 2,
+        }
+    }
+}
+
+/// A straight piece of the profile.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segment {
+    /// The fitted line (TLS on its points).
+    pub line: Line2,
+    /// Its points, ordered by `s`.
+    pub points: Vec<Point2<f64>>,
+    /// RMS distance of its points from the line (mm).
+    pub rms: f64,
+}
+
+impl Segment {
+    fn from_points(points: Vec<Point2<f64>>) -> Result<Self, GrooveError> {
+        let mut line = fit_line2_tls(&points)?;
+        if line.direction().x < 0.0 {
+            line = Line2 {
+                normal: -line.normal,
+                distance: -line.distance,
+            };
+        }
+        let rms = (points.iter().map(|p| line.signed_distance(p).powi(2)).sum::<f64>() / points.len() as f64).sqrt();
+        Ok(Self { line, points, rms })
+    }
+
+    fn s_range(&self) -> (f64, f64) {
+        (self.points[0].x, self.points[self.points.len() - 1].x)
+    }
+
+    /// Angle of the line from the `s` axis (rad, in (−π/2, π/2]).
+    fn slope(&self) -> f64 {
+        let d = self.line.direction();
+        (d.y / d.x).atan()
+    }
+
+    /// Standard errors of the line's angle (rad) and offset (mm) from its
+    /// residuals and the spread of its points.
+    fn standard_errors(&self) -> (f64, f64) {
+        let n = self.points.len() as f64;
+        let d = self.line.direction();
+        let c = self.points.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / n;
+        let spread: f64 = self.points.iter().map(|p| (p.coords - c).dot(&d).powi(2)).sum();
+        let sigma = self.rms * (n / (n - 2.0).max(1.0)).sqrt();
+        (sigma / spread.max(1e-12).sqrt(), sigma / n.sqrt())
+    }
+}
+
+/// Splits a profile (points in any order) into straight pieces.
+pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<Vec<Segment>, GrooveError> {
+    if points.is_empty() {
+        return Err(GrooveError::Empty { what: "profile" });
+    }
+    if points.iter().any(|p| !(p.x.is_finite() && p.y.is_finite())) {
+        return Err(GrooveError::NonFinite { what: "profile point" });
+    }
+    let mut remaining: Vec<Point2<f64>> = points.to_vec();
+    remaining.sort_by(|a, b| a.x.total_cmp(&b.x));
+    let mut segments = Vec::new();
+    while segments.len() < params.max_segments && remaining.len() >= params.min_segment_points {
+        let rp = RansacParams {
+            threshold: Threshold::Fixed(params.line_threshold_mm),
+            seed: params.seed.wrapping_add(segments.len() as u64),
+            min_iterations: 50,
+            ..Default::default()
+        };
+        let Ok(fit) = ransac::<Line2>(&remaining, &rp) else {
+            break;
+        };
+        let mut is_in = vec![false; remaining.len()];
+        for &i in &fit.inliers {
+            is_in[i] = true;
+        }
+        // Longest contiguous run of inliers (holes up to max_gap_mm).
+        let (mut best, mut cur): ((usize, usize), Option<(usize, usize)>) = ((0, 0), None);
+        let mut last_in: Option<usize> = None;
+        for i in 0..remaining.len() {
+            if !is_in[i] {
+                continue;
+            }
+            cur = match (cur, last_in) {
+                (Some((a, _)), Some(l)) if remaining[i].x - remaining[l].x <= params.max_gap_mm => Some((a, i)),
+                _ => Some((i, i)),
+            };
+            last_in = Some(i);
+            if let Some((a, b)) = cur {
+                let count = (a..=b).filter(|&k| is_in[k]).count();
+                let best_count = (best.0..=best.1).filter(|&k| is_in[k]).count();
+                if count > best_count {
+                    best = (a, b);
+                }
+            }
+        }
+        let run: Vec<usize> = (best.0..=best.1).filter(|&k| is_in[k]).collect();
+        if run.len() < params.min_segment_points {
+            break;
+        }
+        let pts: Vec<Point2<f64>> = run.iter().map(|&k| remaining[k]).collect();
+        segments.push(Segment::from_points(pts)?);
+        let mut keep = vec![true; remaining.len()];
+        for &k in &run {
+            keep[k] = false;
+        }
+        remaining = remaining
+            .iter()
+            .zip(&keep)
+            .filter(|(_, k)| **k)
+            .map(|(p, _)| *p)
+            .collect();
+    }
+    segments.sort_by(|a, b| a.s_range().0.total_cmp(&b.s_range().0));
+    if segments.is_empty() {
+        return Err(GrooveError::NoGroove {
+            reason: "no straight piece in the profile".into(),
+        });
+    }
+    Ok(segments)
+}
+
+/// The joint seen in a profile.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointClass {
+    /// Two flanks sloping towards each other.
+    SingleV,
+    /// One sloping flank and one (nearly) square face.
+    SingleBevel,
+}
+
+/// Parameters of a groove in one profile. Lengths in mm, angles in rad,
+/// points in the profile frame `(s, h)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GrooveMeasurement {
+    /// The joint's class.
+    pub class: JointClass,
+    /// Top edge of the left plate.
+    pub left_edge: Point2<f64>,
+    /// Top edge of the right plate.
+    pub right_edge: Point2<f64>,
+    /// Root (intersection of the flank lines).
+    pub root: Point2<f64>,
+    /// Distance between the top edges.
+    pub top_width: f64,
+    /// Distance of the root below the line through the edges.
+    pub depth: f64,
+    /// Left flank's angle from the normal of the left plate top.
+    pub left_bevel: f64,
+    /// Right flank's angle from the normal of the right plate top.
+    pub right_bevel: f64,
+    /// Angle between the flanks.
+    pub included_angle: f64,
+    /// Right top minus left top, measured along the left top's normal at the
+    /// groove centre.
+    pub misalignment: f64,
+    /// Cross-section area between the edge chord and the flanks (mm²).
+    pub area: f64,
+    /// Plate thickness: plate top to the surface beside the plates, when the
+    /// profile reaches it.
+    pub thickness: Option<f64>,
+    /// Midpoint of the edges.
+    pub centre: Point2<f64>,
+    /// First-order standard errors from the line fits: top width, depth,
+    /// left bevel, right bevel, area, thickness.
+    pub standard_errors: [f64; 6],
+    /// The straight pieces.
+    pub segments: Vec<Segment>,
+}
+
+#[derive(Clone, Copy)]
+struct Lines {
+    top_l: Line2,
+    flank_l: Line2,
+    flank_r: Line2,
+    top_r: Line2,
+    thickness: Option<f64>,
+}
+
+struct Derived {
+    left_edge: Point2<f64>,
+    right_edge: Point2<f64>,
+    root: Point2<f64>,
+    top_width: f64,
+    depth: f64,
+    left_bevel: f64,
+    right_bevel: f64,
+    included: f64,
+    misalignment: f64,
+    area: f64,
+    thickness: Option<f64>,
+}
+
+fn angle_between(a: &Line2, b: &Line2) -> f64 {
+    a.direction().dot(&b.direction()).abs().min(1.0).acos()
+}
+
+fn derive(l: &Lines) -> Option<Derived> {
+    let left_edge = l.top_l.intersection(&l.flank_l)?;
+    let right_edge = l.top_r.intersection(&l.flank_r)?;
+    let root = l.flank_l.intersection(&l.flank_r)?;
+    let chord = Line2::through(&left_edge, &right_edge).ok()?;
+    let depth = chord.signed_distance(&root).abs();
+    let area = 0.5 * ((right_edge - left_edge).perp(&(root - left_edge))).abs();
+    let left_bevel = std::f64::consts::FRAC_PI_2 - angle_between(&l.top_l, &l.flank_l);
+    let right_bevel = std::f64::consts::FRAC_PI_2 - angle_between(&l.top_r, &l.flank_r);
+    let centre = nalgebra::center(&left_edge, &right_edge);
+    let misalignment = -l.top_l.signed_distance(&l.top_r.project(&centre)) * l.top_l.normal.y.signum();
+    let thickness = l.thickness;
+    Some(Derived {
+        left_edge,
+        right_edge,
+        root,
+        top_width: (right_edge - left_edge).norm(),
+        depth,
+        left_bevel,
+        right_bevel,
+        included: angle_between(&l.flank_l, &l.flank_r),
+        misalignment,
+        area,
+        thickness,
+    })
+}
+
+trait Project {
+    fn project(&self, p: &Point2<f64>) -> Point2<f64>;
+}
+
+impl Project for Line2 {
+    fn project(&self, p: &Point2<f64>) -> Point2<f64> {
+        p - self.normal.into_inner() * self.signed_distance(p)
+    }
+}
+
+fn perturbed(line: &Line2, d_angle: f64, d_offset: f64, pivot: &Point2<f64>) -> Line2 {
+    let (s, c) = d_angle.sin_cos();
+    let n = line.normal.into_inner();
+    let n2 = Unit::new_normalize(Vector2::new(c * n.x - s * n.y, s * n.x + c * n.y));
+    let p = line.project(pivot);
+    Line2 {
+        normal: n2,
+        distance: n2.dot(&p.coords) + d_offset,
+    }
+}
+
+/// Measures the groove of one profile (points in the profile frame).
+///
+/// The plate tops are the flat pieces at the highest level, one on each
+/// side of the sloping flanks between them; the table is a flat piece
+/// below the tops outside them. Errors when no flank pair is found
+/// ([`GrooveError::NoGroove`] names what is missing).
+pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<GrooveMeasurement, GrooveError> {
+    let segments = segment_profile(points, params)?;
+    let no = |r: &str| GrooveError::NoGroove { reason: r.to_string() };
+    // Reference direction: the longest piece.
+    let longest = segments
+        .iter()
+        .max_by(|a, b| (a.s_range().1 - a.s_range().0).total_cmp(&(b.s_range().1 - b.s_range().0)))
+        .ok_or_else(|| no("no pieces"))?;
+    let reference = longest.slope();
+    let flat: Vec<bool> = segments
+        .iter()
+        .map(|s| (s.slope() - reference).abs() < params.flat_angle)
+        .collect();
+    let mean_h = |s: &Segment| s.points.iter().map(|p| p.y).sum::<f64>() / s.points.len() as f64;
+    let top_level = segments
+        .iter()
+        .zip(&flat)
+        .filter(|(_, f)| **f)
+        .map(|(s, _)| mean_h(s))
+        .fold(f64::NEG_INFINITY, f64::max);
+    let is_top = |i: usize| flat[i] && mean_h(&segments[i]) > top_level - 3.0;
+    // The flank pair: a falling piece followed (in s) by a rising one, between tops.
+    let mut best: Option<(usize, usize, usize, usize)> = None;
+    for l in 0..segments.len() {
+        if !is_top(l) {
+            continue;
+        }
+        let Some(r) = (l + 1..segments.len()).find(|&r| is_top(r)) else {
+            continue;
+        };
+        let inclined: Vec<usize> = (l + 1..r).filter(|&k| !flat[k]).collect();
+        if inclined.len() < 2 {
+            continue;
+        }
+        let (fl, fr) = (inclined[0], inclined[inclined.len() - 1]);
+        let width = segments[r].s_range().0 - segments[l].s_range().1;
+        if best.is_none_or(|b| width > segments[b.3].s_range().0 - segments[b.0].s_range().1) {
+            best = Some((l, fl, fr, r));
+        }
+    }
+    let (l, fl, fr, r) = best.ok_or_else(|| no("no pair of sloping flanks between two plate tops"))?;
+    let (sl, sr) = (segments[fl].slope() - reference, segments[fr].slope() - reference);
+    if sl * sr >= 0.0 && sl.abs() > params.flat_angle && sr.abs() > params.flat_angle {
+        return Err(no("the flanks slope the same way"));
+    }
+    // Table: flat pieces below the tops, outside them.
+    let tops_h = 0.5 * (mean_h(&segments[l]) + mean_h(&segments[r]));
+    // The support beside each plate: the plate rests on its highest parts
+    // (the rib tops of a ribbed table, which form no piece of their own).
+    // Per side, the points within `support_band_mm` above the support
+    // piece are reduced to their upper envelope; the thickness is the
+    // distance of that envelope from the plate top on the same side.
+    let support_side = |range: std::ops::Range<usize>, outside: &dyn Fn(f64) -> bool, top: &Line2| -> Option<f64> {
+        let pieces: Vec<&Segment> = range
+            .filter(|&k| flat[k] && mean_h(&segments[k]) < tops_h - 3.0)
+            .map(|k| &segments[k])
+            .collect();
+        if pieces.is_empty() {
+            return None;
+        }
+        let piece_points: Vec<Point2<f64>> = pieces.iter().flat_map(|s| s.points.iter().copied()).collect();
+        let mut line = fit_line2_tls(&piece_points).ok()?;
+        let up = if line.normal.y >= 0.0 { 1.0 } else { -1.0 };
+        let mut pts: Vec<Point2<f64>> = points
+            .iter()
+            .copied()
+            .filter(|p| {
+                let d = up * line.signed_distance(p);
+                outside(p.x) && d >= -params.line_threshold_mm && d <= params.support_band_mm
+            })
+            .collect();
+        for _ in 0..params.envelope_iterations {
+            let upper: Vec<Point2<f64>> = pts
+                .iter()
+                .copied()
+                .filter(|p| up * line.signed_distance(p) >= 0.0)
+                .collect();
+            if upper.len() < params.min_segment_points {
+                break;
+            }
+            line = fit_line2_tls(&upper).ok()?;
+            pts = upper;
+        }
+        let c = Point2::from(pts.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / pts.len().max(1) as f64);
+        Some(top.signed_distance(&c).abs())
+    };
+    let (s_left, s_right) = (segments[l].s_range().0, segments[r].s_range().1);
+    let left_support = support_side(0..l, &|x| x < s_left, &segments[l].line);
+    let right_support = support_side(r + 1..segments.len(), &|x| x > s_right, &segments[r].line);
+    let thickness = match (left_support, right_support) {
+        (Some(a), Some(b)) => Some(0.5 * (a + b)),
+        (a, b) => a.or(b),
+    };
+    let lines = Lines {
+        top_l: segments[l].line,
+        flank_l: segments[fl].line,
+        flank_r: segments[fr].line,
+        top_r: segments[r].line,
+        thickness,
+    };
+    let d = derive(&lines).ok_or_else(|| no("flank and top lines are parallel"))?;
+    // First-order propagation of each line's angle and offset errors.
+    let mut se = [0.0f64; 6];
+    let base = [
+        d.top_width,
+        d.depth,
+        d.left_bevel,
+        d.right_bevel,
+        d.area,
+        d.thickness.unwrap_or(0.0),
+    ];
+    let which = [l, fl, fr, r];
+    for (k, &seg) in which.iter().enumerate() {
+        let (sa, so) = segments[seg].standard_errors();
+        let pivot = Point2::from(
+            segments[seg].points.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / segments[seg].points.len() as f64,
+        );
+        for (da, dofs) in [(sa, 0.0), (0.0, so)] {
+            let mut lp = lines;
+            let line = match k {
+                0 => &mut lp.top_l,
+                1 => &mut lp.flank_l,
+                2 => &mut lp.flank_r,
+                _ => &mut lp.top_r,
+            };
+            *line = perturbed(line, da, dofs, &pivot);
+            if let Some(dp) = derive(&lp) {
+                let v = [
+                    dp.top_width,
+                    dp.depth,
+                    dp.left_bevel,
+                    dp.right_bevel,
+                    dp.area,
+                    dp.thickness.unwrap_or(0.0),
+                ];
+                for i in 0..6 {
+                    se[i] += (v[i] - base[i]).powi(2);
+                }
+            }
+        }
+    }
+    let se = se.map(f64::sqrt);
+    let class = if d.left_bevel.min(d.right_bevel) < 10f64.to_radians() {
+        JointClass::SingleBevel
+    } else {
+        JointClass::SingleV
+    };
+    Ok(GrooveMeasurement {
+        class,
+        left_edge: d.left_edge,
+        right_edge: d.right_edge,
+        root: d.root,
+        top_width: d.top_width,
+        depth: d.depth,
+        left_bevel: d.left_bevel,
+        right_bevel: d.right_bevel,
+        included_angle: d.included,
+        misalignment: d.misalignment,
+        area: d.area,
+        thickness: d.thickness,
+        centre: nalgebra::center(&d.left_edge, &d.right_edge),
+        standard_errors: se,
+        segments,
+    })
+}

@@ -1,0 +1,236 @@
+//! Groove parameters along the seam.
+
+use nalgebra::{Isometry3, Point2, Point3, Vector3};
+use weldscan_geometry::{Plane, fit_line3_tls};
+
+use crate::{GrooveError, GrooveMeasurement, GrooveParams, PointCloud, ProfileFrame, measure_profile};
+
+/// Statistics of one parameter over the profiles measured.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParameterStats {
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation.
+    pub std_dev: f64,
+    /// Median.
+    pub median: f64,
+    /// Smallest and largest.
+    pub range: (f64, f64),
+    /// Snaps whose value is more than 3 robust σ (1.4826 MAD) from the median.
+    pub outliers: Vec<usize>,
+}
+
+impl ParameterStats {
+    /// Statistics of `(snap, value)` pairs; `None` when empty.
+    pub fn from_values(values: &[(usize, f64)]) -> Option<Self> {
+        if values.is_empty() {
+            return None;
+        }
+        let n = values.len() as f64;
+        let mean = values.iter().map(|v| v.1).sum::<f64>() / n;
+        let var = if values.len() > 1 {
+            values.iter().map(|v| (v.1 - mean).powi(2)).sum::<f64>() / (n - 1.0)
+        } else {
+            0.0
+        };
+        let mut sorted: Vec<f64> = values.iter().map(|v| v.1).collect();
+        sorted.sort_by(f64::total_cmp);
+        let median = sorted[sorted.len() / 2];
+        let mut dev: Vec<f64> = sorted.iter().map(|x| (x - median).abs()).collect();
+        dev.sort_by(f64::total_cmp);
+        let sigma = 1.4826 * dev[dev.len() / 2];
+        let outliers = values
+            .iter()
+            .filter(|v| (v.1 - median).abs() > 3.0 * sigma.max(1e-9))
+            .map(|v| v.0)
+            .collect();
+        Some(Self {
+            mean,
+            std_dev: var.sqrt(),
+            median,
+            range: (sorted[0], sorted[sorted.len() - 1]),
+            outliers,
+        })
+    }
+}
+
+/// A point of the seam path with its local frame (base frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeamPoint {
+    /// Snap.
+    pub snap: usize,
+    /// The groove root (mm).
+    pub root: Point3<f64>,
+    /// The groove centre between the top edges (mm).
+    pub centre: Point3<f64>,
+    /// Unit tangent along the seam (the line fitted through all roots).
+    pub tangent: Vector3<f64>,
+    /// Unit normal of the groove (out of the part, orthogonal to the tangent).
+    pub normal: Vector3<f64>,
+    /// Unit bisector from the root towards the opening (orthogonal to the tangent).
+    pub bisector: Vector3<f64>,
+}
+
+/// The outcome of [`measure_scan`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeamReport {
+    /// Per snap: the measurement or why there is none.
+    pub profiles: Vec<Result<GrooveMeasurement, GrooveError>>,
+    /// The seam path (snaps with a measurement).
+    pub seam: Vec<SeamPoint>,
+    /// Statistics: top width, depth, left bevel, right bevel, included
+    /// angle, misalignment, area, thickness.
+    pub stats: Vec<(&'static str, ParameterStats)>,
+}
+
+/// Names of the parameters in [`SeamReport::stats`].
+pub const PARAMETER_NAMES: [&str; 8] = [
+    "top_width",
+    "depth",
+    "left_bevel",
+    "right_bevel",
+    "included_angle",
+    "misalignment",
+    "area",
+    "thickness",
+];
+
+/// Measures every snap of a scan. `plane` is the laser plane (camera
+/// frame) the cloud was triangulated with; `base_from_camera[i]` the camera
+/// pose of snap `i`.
+pub fn measure_scan(
+    cloud: &PointCloud,
+    plane: &Plane,
+    base_from_camera: &[Isometry3<f64>],
+    params: &GrooveParams,
+) -> Result<SeamReport, GrooveError> {
+    if cloud.snaps() != base_from_camera.len() {
+        return Err(GrooveError::CountMismatch {
+            poses: base_from_camera.len(),
+            profiles: cloud.snaps(),
+        });
+    }
+    let frame = ProfileFrame::new(plane);
+    // Pass 1, in the laser plane: the roots lie on the seam line whatever
+    // the plane's tilt, so they give the seam direction.
+    let first: Vec<Result<GrooveMeasurement, GrooveError>> = (0..cloud.snaps())
+        .map(|s| {
+            let pts: Vec<_> = cloud.snap_points(s).iter().map(|p| frame.to_2d(p)).collect();
+            if pts.is_empty() {
+                return Err(GrooveError::Empty { what: "snap profile" });
+            }
+            measure_profile(&pts, params)
+        })
+        .collect();
+    let roots: Vec<Point3<f64>> = first
+        .iter()
+        .enumerate()
+        .filter_map(|(s, m)| m.as_ref().ok().map(|m| base_from_camera[s] * frame.to_3d(&m.root)))
+        .collect();
+    if roots.len() < 2 {
+        // Without a seam direction the laser-plane section is all there is.
+        return Ok(SeamReport {
+            stats: statistics(&first),
+            profiles: first,
+            seam: Vec::new(),
+        });
+    }
+    let mut tangent = fit_line3_tls(&roots)
+        .map(|l| l.direction.into_inner())
+        .unwrap_or(Vector3::x());
+    if (roots[roots.len() - 1] - roots[0]).dot(&tangent) < 0.0 {
+        tangent = -tangent;
+    }
+    // Pass 2, in the true cross-section: points projected along the seam
+    // onto the plane normal to it (an oblique laser plane stretches heights
+    // and angles).
+    let profiles: Vec<Result<GrooveMeasurement, GrooveError>> = (0..cloud.snaps())
+        .map(|s| {
+            let r = base_from_camera[s].rotation;
+            let across = r * frame.e_s;
+            let across = (across - tangent * across.dot(&tangent)).normalize();
+            let mut up = tangent.cross(&across);
+            if up.dot(&(r * frame.e_h)) < 0.0 {
+                up = -up;
+            }
+            let pts: Vec<Point2<f64>> = cloud
+                .points
+                .iter()
+                .filter(|p| p.snap == s)
+                .map(|p| Point2::new(p.base.coords.dot(&across), p.base.coords.dot(&up)))
+                .collect();
+            if pts.is_empty() {
+                return Err(GrooveError::Empty { what: "snap profile" });
+            }
+            measure_profile(&pts, params).map(|m| (m, across, up))
+        })
+        .map(|r| r.map(|(m, _, _)| m))
+        .collect();
+    let seam = profiles
+        .iter()
+        .enumerate()
+        .filter_map(|(snap, m)| {
+            let m = m.as_ref().ok()?;
+            let r = base_from_camera[snap].rotation;
+            let across = r * frame.e_s;
+            let across = (across - tangent * across.dot(&tangent)).normalize();
+            let mut up = tangent.cross(&across);
+            if up.dot(&(r * frame.e_h)) < 0.0 {
+                up = -up;
+            }
+            // The section point nearest the snap's own laser line.
+            let along = cloud
+                .points
+                .iter()
+                .filter(|p| p.snap == snap)
+                .map(|p| p.base.coords.dot(&tangent))
+                .sum::<f64>()
+                / cloud.points.iter().filter(|p| p.snap == snap).count().max(1) as f64;
+            let to3 = |q: &Point2<f64>| Point3::from(across * q.x + up * q.y + tangent * along);
+            let (root, centre) = (to3(&m.root), to3(&m.centre));
+            let bis = centre - root;
+            let bisector = (bis - tangent * bis.dot(&tangent)).normalize();
+            Some(SeamPoint {
+                snap,
+                root,
+                centre,
+                tangent,
+                normal: up,
+                bisector,
+            })
+        })
+        .collect();
+    Ok(SeamReport {
+        stats: statistics(&profiles),
+        profiles,
+        seam,
+    })
+}
+
+fn statistics(profiles: &[Result<GrooveMeasurement, GrooveError>]) -> Vec<(&'static str, ParameterStats)> {
+    let mut stats = Vec::new();
+    for (k, name) in PARAMETER_NAMES.iter().enumerate() {
+        let values: Vec<(usize, f64)> = profiles
+            .iter()
+            .enumerate()
+            .filter_map(|(s, m)| {
+                let m = m.as_ref().ok()?;
+                let v = [
+                    Some(m.top_width),
+                    Some(m.depth),
+                    Some(m.left_bevel),
+                    Some(m.right_bevel),
+                    Some(m.included_angle),
+                    Some(m.misalignment),
+                    Some(m.area),
+                    m.thickness,
+                ][k]?;
+                Some((s, v))
+            })
+            .collect();
+        if let Some(st) = ParameterStats::from_values(&values) {
+            stats.push((*name, st));
+        }
+    }
+    stats
+}

@@ -1,0 +1,116 @@
+//! The recorded scan re-triangulated with this project's own calibration.
+
+use nalgebra::{Point2, Point3};
+use weldscan::camera::{Camera, Distortion, Intrinsics};
+use weldscan::groove::{GrooveParams, assemble, measure_scan};
+use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
+use weldscan::laser::{LaserSensor, LaserView, PlaneCalibrationParams, calibrate_plane};
+use weldscan::recording::read_robot_poses;
+
+use crate::common::{camera_stripe, data_dir, recording_camera};
+
+#[test]
+fn recorded_scan_with_our_calibration() {
+    let Some(dir) = data_dir("recorded_scan_with_our_calibration") else {
+        return;
+    };
+    let root = dir.join("kr16-vgroove-2019");
+    let rec = recording_camera(&dir);
+    let cal = &rec.calibration;
+    let views: Vec<LaserView> = (1..=18)
+        .map(|v| LaserView {
+            camera_from_board: cal.camera_from_board[v - 1],
+            stripe: camera_stripe(&dir, v),
+        })
+        .collect();
+    let plane = calibrate_plane(
+        &cal.camera,
+        &views,
+        &PlaneCalibrationParams::for_checkerboard(10, 6, 20.0),
+    )
+    .unwrap()
+    .plane;
+    let robot = read_robot_poses(&root.join("calibration/robot_poses.csv")).unwrap();
+    let a: Vec<_> = robot.iter().map(|r| r.base_from_flange).collect();
+    let params = HandEyeParams {
+        board_turn: Some(board_half_turn(10, 6, 20.0)),
+        ..Default::default()
+    };
+    let x = calibrate_hand_eye(&a, &cal.camera_from_board, &params, None)
+        .unwrap()
+        .flange_from_camera;
+    // The recorded profiles are camera-frame points triangulated in 2019;
+    // projecting them with the MATLAB camera model gives back the camera's
+    // own pixels (whole columns, rows in 1/64 px), which we triangulate anew.
+    let matlab = Camera::new(
+        Intrinsics {
+            fx: 3026.4,
+            fy: 3029.8,
+            cx: 1039.8,
+            cy: 570.45,
+            skew: 0.0,
+        },
+        Distortion {
+            k1: -0.04676,
+            k2: 0.37044,
+            ..Default::default()
+        },
+        (2048, 1088),
+    )
+    .unwrap();
+    let profiles: Vec<Vec<Point2<f64>>> = (1..=44)
+        .map(|k| {
+            std::fs::read_to_string(root.join(format!("scan/profiles/{k:02}.csv")))
+                .unwrap()
+                .lines()
+                .skip(1)
+                .filter_map(|l| {
+                    let v: Vec<f64> = l.split(',').filter_map(|x| x.trim().parse().ok()).collect();
+                    matlab.project(&Point3::new(v[0], v[1], v[2])).ok()
+                })
+                .collect()
+        })
+        .collect();
+    assert!(
+        profiles[10].iter().all(|p| (p.x - p.x.round()).abs() < 1e-4),
+        "recovered columns are whole pixels"
+    );
+    let scan = read_robot_poses(&root.join("scan/flange_poses.csv")).unwrap();
+    let poses: Vec<_> = scan.iter().map(|r| r.base_from_flange).collect();
+    let sensor = LaserSensor::new(cal.camera, plane);
+    let cloud = assemble(&sensor, &x, &poses, &profiles).unwrap();
+    let cams: Vec<_> = poses.iter().map(|p| p * x).collect();
+    let report = measure_scan(&cloud, &plane, &cams, &GrooveParams::default()).unwrap();
+    let measured = report.profiles.iter().filter(|p| p.is_ok()).count();
+    let stat = |name: &str| {
+        report
+            .stats
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, s)| s.clone())
+            .unwrap()
+    };
+    let (w, d, bl, br, th) = (
+        stat("top_width"),
+        stat("depth"),
+        stat("left_bevel"),
+        stat("right_bevel"),
+        stat("thickness"),
+    );
+    eprintln!(
+        "recorded scan: {measured} of 44 profiles with a groove; median top width {:.3} mm (sd {:.3}), depth {:.3} mm, \
+         bevels {:.3}° / {:.3}°, thickness {:.3} mm (sd {:.3}, caliper 15.01, 2019: 15.71)",
+        w.median,
+        w.std_dev,
+        d.median,
+        bl.median.to_degrees(),
+        br.median.to_degrees(),
+        th.median,
+        th.std_dev
+    );
+    assert!(measured >= 30, "{measured} profiles measured");
+    assert!((bl.median.to_degrees() - 45.0).abs() < 0.5 && (br.median.to_degrees() - 45.0).abs() < 0.5);
+    assert!((w.median - 30.0).abs() < 0.3, "top width {}", w.median);
+    // Closer to the caliper than the 2019 result (15.71 mm); the 0.2 mm goal is not reached yet.
+    assert!((th.median - 15.01).abs() < 0.70, "thickness {}", th.median);
+}
