@@ -147,3 +147,90 @@ fn hand_eye_from_simulated_views_matches_the_rig() {
     assert!(rot < 0.05 && t < 1.0, "{rot}° {t} mm");
     let _ = &chain().views;
 }
+
+/// The laser crate's estimator alone: the true camera and board poses,
+/// stripe rows extracted from the rendered images (realistic noise).
+#[test]
+fn laser_plane_estimator_on_rendered_stripes_with_true_poses() {
+    use weldscan::profile::{Background, ColumnResult, ImageView, Method, ProfileExtractor, ProfileParams};
+    let s = session();
+    let mut extractor = ProfileExtractor::new(ProfileParams {
+        method: Method::Cog {
+            background: Background::Threshold,
+        },
+        threshold: 40,
+        min_width: 2,
+        ..Default::default()
+    })
+    .unwrap();
+    let mut views = Vec::new();
+    let mut errors = Vec::new();
+    let mut measured = Vec::new();
+    for (k, v) in s.views.iter().enumerate() {
+        let frame = s
+            .stripe_image(
+                k,
+                &weldscan::sim::StripeParams {
+                    seed: k as u64,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+        let data = frame.to_u8();
+        let img = ImageView::new(&data, 2048, 1088, 2048).unwrap();
+        let mut out = vec![ColumnResult::default(); 2048];
+        extractor.extract(&img, &mut out).unwrap();
+        let stripe: Vec<Point2<f64>> = out
+            .iter()
+            .enumerate()
+            .filter(|(u, c)| c.is_valid() && v.stripe[*u].is_some_and(|t| (t.row - c.row).abs() < 2.0))
+            .map(|(u, c)| Point2::new(u as f64, c.row))
+            .collect();
+        errors.extend(stripe.iter().map(|p| p.y - v.stripe[p.x as usize].unwrap().row));
+        measured.extend(
+            stripe
+                .iter()
+                .map(|p| (*p, v.stripe[p.x as usize].unwrap().point_camera)),
+        );
+        views.push(LaserView {
+            camera_from_board: v.camera_from_board,
+            stripe,
+        });
+    }
+    let rms_px = (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt();
+    let cal = calibrate_plane(
+        &s.rig.camera,
+        &views,
+        &PlaneCalibrationParams::for_checkerboard(10, 6, 20.0),
+    )
+    .unwrap();
+    let truth = s.rig.laser_plane;
+    let angle = cal.plane.normal.dot(&truth.normal).min(1.0).acos().to_degrees();
+    let offset = (cal.plane.distance - truth.distance).abs();
+    // Triangulation error of the extracted stripes with the true sensor.
+    let sensor = weldscan::laser::LaserSensor::new(s.rig.camera, truth);
+    let mut tri = Vec::new();
+    for v in &s.views {
+        for (u, t) in v.stripe.iter().enumerate() {
+            if let Some(t) = t {
+                if let Ok(Some(p)) = sensor.triangulate(&Point2::new(u as f64, t.row + 0.0)) {
+                    tri.push((p - t.point_camera).norm());
+                }
+            }
+        }
+    }
+    let tri_exact = tri.iter().cloned().fold(0.0f64, f64::max);
+    let d: Vec<f64> = measured
+        .iter()
+        .filter_map(|(px, truth_p)| sensor.triangulate(px).ok().flatten().map(|p| (p - truth_p).norm()))
+        .collect();
+    let tri_rms = (d.iter().map(|x| x * x).sum::<f64>() / d.len() as f64).sqrt();
+    let depth = measured.iter().map(|(_, p)| p.z).sum::<f64>() / measured.len() as f64;
+    eprintln!(
+        "laser estimator on rendered stripes (row RMS {rms_px:.4} px over {} pixels): normal off by {angle:.5}°, distance off by {offset:.5} mm; exact rows triangulate within {tri_exact:.2e} mm; extracted rows: {tri_rms:.4} mm RMS at {depth:.0} mm",
+        errors.len()
+    );
+    assert!(tri_rms <= 0.02, "{tri_rms} mm");
+    assert!(angle < 0.01 && offset < 0.01, "{angle}° {offset} mm");
+    assert!(tri_exact < 1e-6);
+}

@@ -197,6 +197,21 @@ pub fn calibration_session(
     })
 }
 
+impl CalibrationSession {
+    /// The laser-mode frame of view `k` (the camera's own stripe exposure:
+    /// the board dark, only the laser line bright), rendered with `params`.
+    pub fn stripe_image(&self, k: usize, params: &StripeParams) -> Result<StripeImage, SimError> {
+        let view = self.views.get(k).ok_or(SimError::InvalidParameter {
+            name: "view",
+            value: k as f64,
+            reason: "no such view",
+        })?;
+        let scene = Scene::new(board_mesh(&self.target).transformed(&self.base_from_board))?;
+        let base_from_camera = self.base_from_board * view.camera_from_board.inverse();
+        render_stripe(&scene, &self.rig, &base_from_camera, params)
+    }
+}
+
 /// One snap of a scan session.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScanSnap {
