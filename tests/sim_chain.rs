@@ -212,10 +212,10 @@ fn laser_plane_estimator_on_rendered_stripes_with_true_poses() {
     let mut tri = Vec::new();
     for v in &s.views {
         for (u, t) in v.stripe.iter().enumerate() {
-            if let Some(t) = t {
-                if let Ok(Some(p)) = sensor.triangulate(&Point2::new(u as f64, t.row + 0.0)) {
-                    tri.push((p - t.point_camera).norm());
-                }
+            if let Some(t) = t
+                && let Ok(Some(p)) = sensor.triangulate(&Point2::new(u as f64, t.row))
+            {
+                tri.push((p - t.point_camera).norm());
             }
         }
     }
