@@ -12,7 +12,10 @@
 //! | `weldscan-geometry` | [`geometry`] | lines, planes, fits, RANSAC, plane segmentation |
 //! | `weldscan-profile` | [`profile`] | laser-stripe centre per image column |
 //! | `weldscan-camera` | [`camera`] | lens model, Zhang calibration, checkerboard detection |
-//! | `weldscan-laser` | [`laser`] | laser-plane calibration, `LaserSensor` |
+//! | `weldscan-laser` | [`laser`] | laser-plane calibration, `LaserSensor`, sensor design |
+//! | `weldscan-handeye` | [`handeye`] | AX = XB solvers, robust view selection |
+//! | `weldscan-sim` | [`sim`] | virtual rig with exact ground truth |
+//! | `weldscan-groove` | [`groove`] | scan assembly, groove parameters |
 //!
 //! Conventions (all crates): `f64`, millimetres, radians; transforms are
 //! `nalgebra::Isometry3<f64>` named `a_from_b`; pixels have (0, 0) at the
@@ -27,6 +30,7 @@
 //! ```
 
 pub mod calibration_file;
+pub mod pipeline;
 pub mod recording;
 
 use std::path::PathBuf;
@@ -70,6 +74,9 @@ pub enum Error {
     /// From `weldscan-laser`.
     #[error(transparent)]
     Laser(#[from] weldscan_laser::LaserError),
+    /// From `weldscan-groove`.
+    #[error(transparent)]
+    Groove(#[from] weldscan_groove::GrooveError),
     /// From `weldscan-geometry`.
     #[error(transparent)]
     Geometry(#[from] weldscan_geometry::GeometryError),

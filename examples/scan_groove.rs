@@ -1,0 +1,396 @@
+//! The main job: calibrate camera, laser plane and hand-eye, scan a groove
+//! and print its parameters.
+//!
+//! ```text
+//! cargo run --release --example scan_groove                 # the simulator's built-in rig
+//! cargo run --release --example scan_groove -- --data DIR   # a recording like kr16-vgroove-2019
+//! ```
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use nalgebra::{Isometry3, Point2, Point3};
+use serde_json::json;
+use weldscan::camera::{
+    CalibrationParams, Camera, DetectParams, Distortion, GrayImage, Intrinsics, PlanarView, calibrate,
+    detect_checkerboard,
+};
+use weldscan::groove::SeamReport;
+use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
+use weldscan::laser::{LaserSensor, LaserView, PlaneCalibrationParams, calibrate_plane};
+use weldscan::pipeline::{Calibration, Scanner};
+use weldscan::profile::{Background, ColumnResult, ImageView, Method, ProfileExtractor, ProfileParams};
+use weldscan::recording::read_robot_poses;
+use weldscan::sim::{
+    BoardParams, BoardTarget, JointSpec, Rig, SessionParams, StripeParams, calibration_session, scan_session,
+};
+
+const HELP: &str = "\
+scan_groove: the whole chain, from calibration images to weld-groove parameters
+
+USAGE:
+    scan_groove [--data DIR] [--json] [--ply FILE] [--ascii-ply] [--save-calibration FILE]
+
+With no --data it runs on the simulator's built-in rig (2019-like camera, laser and mounting,
+a 15 mm single-V plate pair): renders 12 board views and their laser frames, calibrates camera,
+laser plane and hand-eye from them, scans 20 profiles 5 mm apart and prints the groove beside
+the ground truth. With --data DIR it reads a recording in the layout of kr16-vgroove-2019
+(calibration/images, calibration/laser, calibration/robot_poses.csv, scan/flange_poses.csv,
+scan/profiles: camera-frame points turned back into pixels with the recording's MATLAB
+camera model) and prints the groove beside the known workpiece.
+
+OPTIONS:
+    --data DIR              a recording (the folder holding calibration/ and scan/)
+    --json                  one JSON object: thickness_mm, top_width_mm, depth_mm,
+                            included_angle_deg, left_bevel_deg, right_bevel_deg, root_gap_mm
+                            (null: not measured), area_mm2, misalignment_mm, profiles: [...],
+                            calibration: {...}, truth (simulator) or reference (recording)
+    --ply FILE              write the point cloud (binary PLY; --ascii-ply for text)
+    --save-calibration F    write the calibration bundle (camera, laser plane, hand-eye)
+    -h, --help              this text";
+
+struct Outcome {
+    calibration: Calibration,
+    figures: serde_json::Value,
+    report: SeamReport,
+    cloud: weldscan::groove::PointCloud,
+    reference: serde_json::Value,
+}
+
+fn progress(msg: &str) {
+    eprintln!("[scan_groove] {msg}");
+}
+
+fn board_views(images: &[(Vec<u8>, usize, usize)]) -> Result<Vec<PlanarView>, String> {
+    images
+        .iter()
+        .enumerate()
+        .map(|(k, (data, w, h))| {
+            let gray = GrayImage::new(data, *w, *h, *w).map_err(|e| e.to_string())?;
+            let board =
+                detect_checkerboard(&gray, &DetectParams::new(10, 6)).map_err(|e| format!("view {}: {e}", k + 1))?;
+            let (object, image) = board.usable(20.0);
+            Ok(PlanarView { object, image })
+        })
+        .collect()
+}
+
+fn calibrate_all(
+    images: &[(Vec<u8>, usize, usize)],
+    stripes: Vec<Vec<Point2<f64>>>,
+    base_from_flange: &[Isometry3<f64>],
+) -> Result<(Calibration, serde_json::Value), String> {
+    progress("detecting boards and calibrating the camera");
+    let views = board_views(images)?;
+    let (w, h) = (images[0].1, images[0].2);
+    let cam = calibrate(&views, (w, h), &CalibrationParams::default()).map_err(|e| e.to_string())?;
+    progress("calibrating the laser plane");
+    let lviews: Vec<LaserView> = stripes
+        .into_iter()
+        .zip(&cam.camera_from_board)
+        .map(|(stripe, pose)| LaserView {
+            camera_from_board: *pose,
+            stripe,
+        })
+        .collect();
+    let plane = calibrate_plane(
+        &cam.camera,
+        &lviews,
+        &PlaneCalibrationParams::for_checkerboard(10, 6, 20.0),
+    )
+    .map_err(|e| e.to_string())?;
+    progress("calibrating hand-eye");
+    let params = HandEyeParams {
+        board_turn: Some(board_half_turn(10, 6, 20.0)),
+        ..Default::default()
+    };
+    let he = calibrate_hand_eye(base_from_flange, &cam.camera_from_board, &params, None).map_err(|e| e.to_string())?;
+    let used: Vec<usize> = (0..he.views.len()).filter(|&i| he.views[i].used).collect();
+    let dev = used.iter().map(|&i| he.views[i].board_origin_deviation_mm).sum::<f64>() / used.len().max(1) as f64;
+    let i = cam.camera.intrinsics;
+    let figures = json!({
+        "camera": {"fx": i.fx, "fy": i.fy, "cx": i.cx, "cy": i.cy, "distortion": cam.camera.distortion.to_array(),
+                   "mean_reprojection_error_px": cam.mean_error_px, "views": views.len()},
+        "laser_plane": {"normal": [plane.plane.normal.x, plane.plane.normal.y, plane.plane.normal.z],
+                        "distance_mm": plane.plane.distance, "mean_abs_residual_mm": plane.inlier_stats.mean_abs},
+        "hand_eye": {"translation_mm": [he.flange_from_camera.translation.vector.x, he.flange_from_camera.translation.vector.y, he.flange_from_camera.translation.vector.z],
+                     "views_used": used.iter().map(|v| v + 1).collect::<Vec<_>>(), "mean_board_origin_deviation_mm": dev},
+    });
+    Ok((
+        Calibration {
+            sensor: LaserSensor::new(cam.camera, plane.plane),
+            flange_from_camera: he.flange_from_camera,
+        },
+        figures,
+    ))
+}
+
+fn extract(data: &[u8], w: usize, h: usize, extractor: &mut ProfileExtractor) -> Result<Vec<Point2<f64>>, String> {
+    let view = ImageView::new(data, w, h, w).map_err(|e| e.to_string())?;
+    let mut out = vec![ColumnResult::default(); w];
+    extractor.extract(&view, &mut out).map_err(|e| e.to_string())?;
+    Ok(out
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.is_valid())
+        .map(|(u, c)| Point2::new(u as f64, c.row))
+        .collect())
+}
+
+fn run_simulated() -> Result<Outcome, String> {
+    let rig = Rig::rig_2019();
+    let target = BoardTarget::board_2019();
+    progress("rendering 12 calibration views");
+    let session = calibration_session(
+        &rig,
+        &target,
+        &SessionParams {
+            count: 12,
+            seed: 1,
+            board: BoardParams {
+                supersample: 2,
+                ..Default::default()
+            },
+            ..Default::default()
+        },
+    )
+    .map_err(|e| e.to_string())?;
+    let (w, h) = rig.camera.image_size;
+    let mut extractor = ProfileExtractor::new(ProfileParams {
+        method: Method::Cog {
+            background: Background::Threshold,
+        },
+        threshold: 40,
+        min_width: 2,
+        ..Default::default()
+    })
+    .map_err(|e| e.to_string())?;
+    let images: Vec<(Vec<u8>, usize, usize)> = session.views.iter().map(|v| (v.image.clone(), w, h)).collect();
+    let mut stripes = Vec::new();
+    for k in 0..session.views.len() {
+        let frame = session
+            .stripe_image(
+                k,
+                &StripeParams {
+                    seed: k as u64,
+                    ..Default::default()
+                },
+            )
+            .map_err(|e| e.to_string())?;
+        stripes.push(extract(&frame.to_u8(), w, h, &mut extractor)?);
+    }
+    let poses: Vec<Isometry3<f64>> = session.views.iter().map(|v| v.base_from_flange).collect();
+    let (calibration, figures) = calibrate_all(&images, stripes, &poses)?;
+    progress("scanning a single-V groove: 20 profiles, 5 mm apart");
+    let spec = JointSpec::v_groove();
+    let scan = scan_session(
+        &rig,
+        &spec,
+        &SessionParams {
+            count: 20,
+            seed: 2,
+            distance_mm: 560.0,
+            ..Default::default()
+        },
+    )
+    .map_err(|e| e.to_string())?;
+    let profiles = scan
+        .snaps
+        .iter()
+        .map(|s| extract(&s.image.to_u8(), w, h, &mut extractor))
+        .collect::<Result<Vec<_>, _>>()?;
+    let flange: Vec<Isometry3<f64>> = scan.snaps.iter().map(|s| s.base_from_flange).collect();
+    let scanner = Scanner::new(calibration);
+    let (cloud, report) = scanner.scan(&flange, &profiles).map_err(|e| e.to_string())?;
+    let t = scan.truth;
+    let reference = json!({"source": "simulator ground truth", "thickness_mm": t.thickness, "top_width_mm": t.top_width,
+        "depth_mm": t.depth, "left_bevel_deg": t.bevels.0.to_degrees(), "right_bevel_deg": t.bevels.1.to_degrees(),
+        "included_angle_deg": (t.bevels.0 + t.bevels.1).to_degrees(), "root_gap_mm": t.root_gap, "area_mm2": t.area});
+    Ok(Outcome {
+        calibration,
+        figures,
+        report,
+        cloud,
+        reference,
+    })
+}
+
+fn read_profile_csv(path: &Path) -> Result<Vec<Point2<f64>>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(text
+        .lines()
+        .skip(1)
+        .filter_map(|l| {
+            let (u, v) = l.split_once(',')?;
+            let (u, v): (f64, f64) = (u.trim().parse().ok()?, v.trim().parse().ok()?);
+            (v != 0.0).then(|| Point2::new(u, v))
+        })
+        .collect())
+}
+
+fn run_recording(dir: &Path) -> Result<Outcome, String> {
+    let cal_dir = dir.join("calibration");
+    let robot = read_robot_poses(&cal_dir.join("robot_poses.csv")).map_err(|e| e.to_string())?;
+    progress(&format!("reading {} calibration images", robot.len()));
+    let mut images = Vec::new();
+    let mut stripes = Vec::new();
+    for r in &robot {
+        let img = image::open(cal_dir.join(format!("images/{:02}.png", r.id)))
+            .map_err(|e| e.to_string())?
+            .into_luma8();
+        images.push((img.as_raw().clone(), img.width() as usize, img.height() as usize));
+        stripes.push(read_profile_csv(&cal_dir.join(format!("laser/{:02}.csv", r.id)))?);
+    }
+    let poses: Vec<Isometry3<f64>> = robot.iter().map(|r| r.base_from_flange).collect();
+    let (calibration, figures) = calibrate_all(&images, stripes, &poses)?;
+    progress("re-triangulating the recorded profiles with this calibration");
+    // The recording's profiles are camera-frame points from 2019; the
+    // MATLAB camera model they were made with gives back the camera's pixels.
+    let matlab = Camera::new(
+        Intrinsics {
+            fx: 3026.4,
+            fy: 3029.8,
+            cx: 1039.8,
+            cy: 570.45,
+            skew: 0.0,
+        },
+        Distortion {
+            k1: -0.04676,
+            k2: 0.37044,
+            ..Default::default()
+        },
+        (2048, 1088),
+    )
+    .map_err(|e| e.to_string())?;
+    let scan = read_robot_poses(&dir.join("scan/flange_poses.csv")).map_err(|e| e.to_string())?;
+    let mut profiles = Vec::new();
+    for s in &scan {
+        let path = dir.join(format!("scan/profiles/{:02}.csv", s.id));
+        let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        profiles.push(
+            text.lines()
+                .skip(1)
+                .filter_map(|l| {
+                    let v: Vec<f64> = l.split(',').filter_map(|x| x.trim().parse().ok()).collect();
+                    (v.len() == 3)
+                        .then(|| matlab.project(&Point3::new(v[0], v[1], v[2])).ok())
+                        .flatten()
+                })
+                .collect::<Vec<_>>(),
+        );
+    }
+    let flange: Vec<Isometry3<f64>> = scan.iter().map(|s| s.base_from_flange).collect();
+    let scanner = Scanner::new(calibration);
+    let (cloud, report) = scanner.scan(&flange, &profiles).map_err(|e| e.to_string())?;
+    let reference = json!({"source": "workpiece: caliper thickness, nominal groove", "thickness_mm": 15.01,
+        "top_width_mm": 30.0, "left_bevel_deg": 45.0, "right_bevel_deg": 45.0, "included_angle_deg": 90.0,
+        "thickness_2019_mm": 15.71});
+    Ok(Outcome {
+        calibration,
+        figures,
+        report,
+        cloud,
+        reference,
+    })
+}
+
+fn main() -> ExitCode {
+    let mut args = std::env::args().skip(1);
+    let (mut data, mut json_out, mut ply, mut ascii, mut save) = (None, false, None, false, None);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "-h" | "--help" => {
+                println!("{HELP}");
+                return ExitCode::SUCCESS;
+            }
+            "--data" => data = args.next().map(PathBuf::from),
+            "--json" => json_out = true,
+            "--ply" => ply = args.next().map(PathBuf::from),
+            "--ascii-ply" => ascii = true,
+            "--save-calibration" => save = args.next().map(PathBuf::from),
+            other => {
+                eprintln!("error: unknown argument {other:?} (see --help)");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    let outcome = match &data {
+        Some(dir) => run_recording(dir),
+        None => run_simulated(),
+    };
+    let o = match outcome {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    if let Some(p) = &ply
+        && let Err(e) = o.cloud.write_ply(p, !ascii)
+    {
+        eprintln!("error: {e}");
+        return ExitCode::FAILURE;
+    }
+    if let Some(p) = &save
+        && let Err(e) = o.calibration.save(p)
+    {
+        eprintln!("error: {e}");
+        return ExitCode::FAILURE;
+    }
+    let med = |name: &str| o.report.stats.iter().find(|(n, _)| *n == name).map(|(_, s)| s.median);
+    let deg = |v: Option<f64>| v.map(f64::to_degrees);
+    let per: Vec<_> = o
+        .report
+        .profiles
+        .iter()
+        .enumerate()
+        .map(|(k, p)| match p {
+            Ok(m) => json!({"snap": k + 1, "top_width_mm": m.top_width, "depth_mm": m.depth,
+                "left_bevel_deg": m.left_bevel.to_degrees(), "right_bevel_deg": m.right_bevel.to_degrees(),
+                "area_mm2": m.area, "thickness_mm": m.thickness, "misalignment_mm": m.misalignment,
+                "standard_errors": {"top_width_mm": m.standard_errors[0], "depth_mm": m.standard_errors[1],
+                    "left_bevel_deg": m.standard_errors[2].to_degrees(), "right_bevel_deg": m.standard_errors[3].to_degrees(),
+                    "area_mm2": m.standard_errors[4], "thickness_mm": m.standard_errors[5]}}),
+            Err(e) => json!({"snap": k + 1, "error": e.to_string()}),
+        })
+        .collect();
+    let measured = o.report.profiles.iter().filter(|p| p.is_ok()).count();
+    if json_out {
+        println!(
+            "{}",
+            json!({"thickness_mm": med("thickness"), "top_width_mm": med("top_width"), "depth_mm": med("depth"),
+                "included_angle_deg": deg(med("included_angle")), "left_bevel_deg": deg(med("left_bevel")),
+                "right_bevel_deg": deg(med("right_bevel")), "root_gap_mm": null, "area_mm2": med("area"),
+                "misalignment_mm": med("misalignment"), "profiles_measured": measured, "profiles": per,
+                "points": o.cloud.points.len(), "calibration": o.figures, "reference": o.reference})
+        );
+    } else {
+        println!("calibration: {}", o.figures);
+        println!(
+            "{} of {} profiles with a groove, {} points",
+            measured,
+            o.report.profiles.len(),
+            o.cloud.points.len()
+        );
+        println!("{:<20} {:>12} {:>12}", "median over profiles", "measured", "reference");
+        let r = &o.reference;
+        let row = |name: &str, v: Option<f64>, key: &str| {
+            let reference = r[key].as_f64().map_or("-".to_string(), |x| format!("{x:.3}"));
+            println!(
+                "{name:<20} {:>12} {:>12}",
+                v.map_or("-".to_string(), |x| format!("{x:.3}")),
+                reference
+            );
+        };
+        row("thickness (mm)", med("thickness"), "thickness_mm");
+        row("top width (mm)", med("top_width"), "top_width_mm");
+        row("depth (mm)", med("depth"), "depth_mm");
+        row("left bevel (°)", deg(med("left_bevel")), "left_bevel_deg");
+        row("right bevel (°)", deg(med("right_bevel")), "right_bevel_deg");
+        row("included (°)", deg(med("included_angle")), "included_angle_deg");
+        row("area (mm²)", med("area"), "area_mm2");
+        row("misalignment (mm)", med("misalignment"), "misalignment_mm");
+        println!("root gap: not measured (the classifier handles gap-free V and bevel joints)");
+    }
+    ExitCode::SUCCESS
+}
