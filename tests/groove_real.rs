@@ -113,4 +113,24 @@ fn recorded_scan_with_our_calibration() {
     assert!((w.median - 30.0).abs() < 0.3, "top width {}", w.median);
     // Closer to the caliper than the 2019 result (15.71 mm); the 0.2 mm goal is not reached yet.
     assert!((th.median - 15.01).abs() < 0.70, "thickness {}", th.median);
+
+    // The independent plane method on the same cloud.
+    let up = cams[cams.len() / 2].rotation * -nalgebra::Vector3::z();
+    let pm = weldscan::groove::measure_planes(&cloud, &up, &weldscan::groove::PlaneMethodParams::default()).unwrap();
+    eprintln!(
+        "plane method: top width {:.3} mm, bevels {:.3}° / {:.3}°, thickness {:?} mm",
+        pm.top_width,
+        pm.bevels.0.to_degrees(),
+        pm.bevels.1.to_degrees(),
+        pm.thickness
+    );
+    // Thickness from the planes: closer to the caliper than 2019 (15.71 mm);
+    // the 0.2 mm goal is not reached (15.27 mm measured, see the README).
+    let pt = pm.thickness.expect("support plane seen");
+    assert!((pt - 15.01).abs() < 0.70, "plane-method thickness {pt}");
+    // The two methods agree within the per-profile scatter (1 sd).
+    assert!((pm.top_width - w.median).abs() < w.std_dev);
+    assert!((pm.bevels.0 - bl.median).abs() < bl.std_dev.max(0.1f64.to_radians()));
+    assert!((pm.bevels.1 - br.median).abs() < br.std_dev.max(0.1f64.to_radians()));
+    assert!((pt - th.median).abs() < th.std_dev);
 }

@@ -88,4 +88,16 @@ fn simulated_v_groove_is_measured_within_the_targets() {
     assert!((bl - t.bevels.0).abs().to_degrees() < 0.1 && (br - t.bevels.1).abs().to_degrees() < 0.1);
     assert!((a / t.area - 1.0).abs() < 0.01, "area {a}");
     assert!((th - t.thickness).abs() < 0.05, "thickness {th}");
+    let up = cams[0].rotation * -nalgebra::Vector3::z();
+    let pm = weldscan::groove::measure_planes(&cloud, &up, &weldscan::groove::PlaneMethodParams::default()).unwrap();
+    eprintln!(
+        "simulated V, plane method: width {:.3}, bevels {:.3}° {:.3}°, thickness {:?}",
+        pm.top_width,
+        pm.bevels.0.to_degrees(),
+        pm.bevels.1.to_degrees(),
+        pm.thickness
+    );
+    assert!((pm.top_width - t.top_width).abs() < 0.05);
+    assert!((pm.bevels.0 - t.bevels.0).abs().to_degrees() < 0.1 && (pm.bevels.1 - t.bevels.1).abs().to_degrees() < 0.1);
+    assert!((pm.thickness.unwrap() - t.thickness).abs() < 0.05);
 }

@@ -11,11 +11,13 @@
 
 mod cloud;
 mod error;
+mod planes;
 mod profile;
 mod seam;
 
 pub use cloud::{PointCloud, ScanPoint, assemble};
 pub use error::GrooveError;
+pub use planes::{PlaneMethodParams, PlaneMethodResult, measure_planes};
 pub use profile::{
     GrooveMeasurement, GrooveParams, JointClass, ProfileFrame, Segment, measure_profile, segment_profile,
 };
