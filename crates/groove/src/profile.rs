@@ -67,6 +67,8 @@ pub struct GrooveParams {
     pub max_segments: usize,
     /// Seed of the line RANSAC.
     pub seed: u64,
+    /// Most points the line RANSAC scores hypotheses on.
+    pub ransac_points: usize,
     /// Height (mm) above the support piece within which support points
     /// count for its upper envelope.
     pub support_band_mm: f64,
@@ -77,8 +79,8 @@ pub struct GrooveParams {
 }
 
 impl Default for GrooveParams {
-    /// 0.2 mm, 10 points, 2 mm holes, 10° flat tolerance, 12 pieces, a
-    /// 2 mm support band and 2 envelope refits.
+    /// 0.2 mm, 10 points, 2 mm holes, 10° flat tolerance, 12 pieces, 300
+    /// RANSAC points, a 2 mm support band and 2 envelope refits.
     fn default() -> Self {
         Self {
             line_threshold_mm: 0.2,
@@ -87,6 +89,7 @@ impl Default for GrooveParams {
             flat_angle: 10f64.to_radians(),
             max_segments: 12,
             seed: 0,
+            ransac_points: 300,
             support_band_mm: 2.0,
             envelope_iterations: 2,
         }
@@ -154,34 +157,37 @@ pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         let rp = RansacParams {
             threshold: Threshold::Fixed(params.line_threshold_mm),
             seed: params.seed.wrapping_add(segments.len() as u64),
-            min_iterations: 50,
+            min_iterations: 20,
             ..Default::default()
         };
-        let Ok(fit) = ransac::<Line2>(&remaining, &rp) else {
+        // Hypotheses are scored on at most `ransac_points` evenly spaced
+        // points (a line needs few); inliers are then taken from all points.
+        let stride = remaining.len().div_ceil(params.ransac_points.max(2));
+        let sample: Vec<Point2<f64>> = remaining.iter().step_by(stride).copied().collect();
+        let Ok(fit) = ransac::<Line2>(&sample, &rp) else {
             break;
         };
-        let mut is_in = vec![false; remaining.len()];
-        for &i in &fit.inliers {
-            is_in[i] = true;
-        }
-        // Longest contiguous run of inliers (holes up to max_gap_mm).
-        let (mut best, mut cur): ((usize, usize), Option<(usize, usize)>) = ((0, 0), None);
+        let is_in: Vec<bool> = remaining
+            .iter()
+            .map(|p| fit.model.signed_distance(p).abs() <= params.line_threshold_mm)
+            .collect();
+        // Longest contiguous run of inliers (holes up to max_gap_mm), by
+        // inlier count, in one pass.
+        let (mut best, mut best_count) = ((0usize, 0usize), 0usize);
+        let (mut start, mut count) = (0usize, 0usize);
         let mut last_in: Option<usize> = None;
-        for i in 0..remaining.len() {
-            if !is_in[i] {
-                continue;
-            }
-            cur = match (cur, last_in) {
-                (Some((a, _)), Some(l)) if remaining[i].x - remaining[l].x <= params.max_gap_mm => Some((a, i)),
-                _ => Some((i, i)),
-            };
-            last_in = Some(i);
-            if let Some((a, b)) = cur {
-                let count = (a..=b).filter(|&k| is_in[k]).count();
-                let best_count = (best.0..=best.1).filter(|&k| is_in[k]).count();
-                if count > best_count {
-                    best = (a, b);
+        for i in (0..remaining.len()).filter(|&i| is_in[i]) {
+            match last_in {
+                Some(l) if remaining[i].x - remaining[l].x <= params.max_gap_mm => count += 1,
+                _ => {
+                    start = i;
+                    count = 1;
                 }
+            }
+            last_in = Some(i);
+            if count > best_count {
+                best = (start, i);
+                best_count = count;
             }
         }
         let run: Vec<usize> = (best.0..=best.1).filter(|&k| is_in[k]).collect();
