@@ -67,6 +67,12 @@ pub struct GrooveParams {
     pub max_segments: usize,
     /// Seed of the line RANSAC.
     pub seed: u64,
+    /// A hole wider than this (mm) ends a flank at the root.
+    pub end_hole_mm: f64,
+    /// Largest root gap (mm) of a single-bevel joint.
+    pub max_bevel_root_gap_mm: f64,
+    /// Flank ends farther apart than this (mm) make a root gap.
+    pub min_root_gap_mm: f64,
     /// Most points the line RANSAC scores hypotheses on.
     pub ransac_points: usize,
     /// Height (mm) above the support piece within which support points
@@ -89,6 +95,9 @@ impl Default for GrooveParams {
             flat_angle: 10f64.to_radians(),
             max_segments: 12,
             seed: 0,
+            end_hole_mm: 1.5,
+            min_root_gap_mm: 0.5,
+            max_bevel_root_gap_mm: 5.0,
             ransac_points: 300,
             support_band_mm: 2.0,
             envelope_iterations: 2,
@@ -239,7 +248,8 @@ pub struct GrooveMeasurement {
     pub root: Point2<f64>,
     /// Distance between the top edges.
     pub top_width: f64,
-    /// Distance of the root below the line through the edges.
+    /// Distance of the root (or of the midpoint of the flank ends, with a
+    /// root gap) below the left plate top.
     pub depth: f64,
     /// Left flank's angle from the normal of the left plate top.
     pub left_bevel: f64,
@@ -247,6 +257,11 @@ pub struct GrooveMeasurement {
     pub right_bevel: f64,
     /// Angle between the flanks.
     pub included_angle: f64,
+    /// Distance between the flanks' lower ends along the plate top (0 when
+    /// the flanks meet).
+    pub root_gap: f64,
+    /// Height of the flank ends above the floor seen through the gap, when seen.
+    pub root_face: Option<f64>,
     /// Right top minus left top, measured along the left top's normal at the
     /// groove centre.
     pub misalignment: f64,
@@ -271,9 +286,16 @@ struct Lines {
     flank_r: Line2,
     top_r: Line2,
     thickness: Option<f64>,
+    /// Lower ends of the flanks (last points seen), when they stop apart
+    /// (a root gap).
+    ends: Option<(Point2<f64>, Point2<f64>)>,
+    /// The floor seen through the gap.
+    floor: Option<Line2>,
 }
 
 struct Derived {
+    root_gap: f64,
+    root_face: Option<f64>,
     left_edge: Point2<f64>,
     right_edge: Point2<f64>,
     root: Point2<f64>,
@@ -294,14 +316,32 @@ fn angle_between(a: &Line2, b: &Line2) -> f64 {
 fn derive(l: &Lines) -> Option<Derived> {
     let left_edge = l.top_l.intersection(&l.flank_l)?;
     let right_edge = l.top_r.intersection(&l.flank_r)?;
-    let root = l.flank_l.intersection(&l.flank_r)?;
-    let chord = Line2::through(&left_edge, &right_edge).ok()?;
-    let depth = chord.signed_distance(&root).abs();
-    let area = 0.5 * ((right_edge - left_edge).perp(&(root - left_edge))).abs();
+    let (root, depth, area, root_gap, root_face) = match l.ends {
+        Some((a, b)) => {
+            // Flanks ending apart: the root is between their lower ends.
+            let (a, b) = (l.flank_l.project(&a), l.flank_r.project(&b));
+            let root = nalgebra::center(&a, &b);
+            let gap = (b - a).dot(&l.top_l.direction()).abs();
+            let face = l.floor.map(|f| f.signed_distance(&root).abs());
+            let poly = [left_edge, a, b, right_edge];
+            let area = 0.5
+                * (0..4)
+                    .map(|i| poly[i].coords.perp(&poly[(i + 1) % 4].coords))
+                    .sum::<f64>()
+                    .abs()
+                + gap * face.unwrap_or(0.0);
+            (root, l.top_l.signed_distance(&root).abs(), area, gap, face)
+        }
+        None => {
+            let root = l.flank_l.intersection(&l.flank_r)?;
+            let area = 0.5 * ((right_edge - left_edge).perp(&(root - left_edge))).abs();
+            (root, l.top_l.signed_distance(&root).abs(), area, 0.0, None)
+        }
+    };
     let left_bevel = std::f64::consts::FRAC_PI_2 - angle_between(&l.top_l, &l.flank_l);
     let right_bevel = std::f64::consts::FRAC_PI_2 - angle_between(&l.top_r, &l.flank_r);
     let centre = nalgebra::center(&left_edge, &right_edge);
-    let misalignment = -l.top_l.signed_distance(&l.top_r.project(&centre)) * l.top_l.normal.y.signum();
+    let misalignment = l.top_l.signed_distance(&l.top_r.project(&centre)) * l.top_l.normal.y.signum();
     let thickness = l.thickness;
     Some(Derived {
         left_edge,
@@ -315,6 +355,8 @@ fn derive(l: &Lines) -> Option<Derived> {
         misalignment,
         area,
         thickness,
+        root_gap,
+        root_face,
     })
 }
 
@@ -367,7 +409,9 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         .fold(f64::NEG_INFINITY, f64::max);
     let is_top = |i: usize| flat[i] && mean_h(&segments[i]) > top_level - 3.0;
     // The flank pair: a falling piece followed (in s) by a rising one, between tops.
-    let mut best: Option<(usize, usize, usize, usize)> = None;
+    // A single sloping piece is a single-bevel joint: its square face is
+    // (nearly) parallel to the view and stands in as a virtual flank.
+    let mut best: Option<(usize, Option<usize>, Option<usize>, usize)> = None;
     for l in 0..segments.len() {
         if !is_top(l) {
             continue;
@@ -376,20 +420,88 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
             continue;
         };
         let inclined: Vec<usize> = (l + 1..r).filter(|&k| !flat[k]).collect();
-        if inclined.len() < 2 {
-            continue;
-        }
-        let (fl, fr) = (inclined[0], inclined[inclined.len() - 1]);
+        let (fl, fr) = match inclined.len() {
+            0 => continue,
+            1 if segments[inclined[0]].slope() - reference < 0.0 => (Some(inclined[0]), None),
+            1 => (None, Some(inclined[0])),
+            _ => (Some(inclined[0]), Some(inclined[inclined.len() - 1])),
+        };
         let width = segments[r].s_range().0 - segments[l].s_range().1;
         if best.is_none_or(|b| width > segments[b.3].s_range().0 - segments[b.0].s_range().1) {
             best = Some((l, fl, fr, r));
         }
     }
-    let (l, fl, fr, r) = best.ok_or_else(|| no("no pair of sloping flanks between two plate tops"))?;
-    let (sl, sr) = (segments[fl].slope() - reference, segments[fr].slope() - reference);
-    if sl * sr >= 0.0 && sl.abs() > params.flat_angle && sr.abs() > params.flat_angle {
-        return Err(no("the flanks slope the same way"));
+    let (l, fl, fr, r) = best.ok_or_else(|| no("no sloping flank between two plate tops"))?;
+    if let (Some(a), Some(b)) = (fl, fr) {
+        let (sl, sr) = (segments[a].slope() - reference, segments[b].slope() - reference);
+        if sl * sr >= 0.0 {
+            return Err(no("the flanks slope the same way"));
+        }
     }
+    // A square face: the line normal to the plate top through its edge.
+    let square = |top: &Segment, at: Point2<f64>| -> Line2 {
+        let n = top.line.direction();
+        Line2 {
+            normal: Unit::new_unchecked(n),
+            distance: n.dot(&at.coords),
+        }
+    };
+    let flank_l = match fl {
+        Some(k) => segments[k].line,
+        None => square(&segments[l], segments[l].points[segments[l].points.len() - 1]),
+    };
+    let flank_r = match fr {
+        Some(k) => segments[k].line,
+        None => square(&segments[r], segments[r].points[0]),
+    };
+    // Lower ends of the flanks: walking down from the top edge, the last
+    // point before the first hole wider than `end_hole_mm` (the floor seen
+    // through a root gap can lie on a flank's extension).
+    let walk_down = |pts: &mut dyn Iterator<Item = Point2<f64>>| -> Option<Point2<f64>> {
+        let mut last = pts.next()?;
+        for p in pts {
+            if (p - last).norm() > params.end_hole_mm {
+                break;
+            }
+            last = p;
+        }
+        Some(last)
+    };
+    let end_l = fl.and_then(|k| walk_down(&mut segments[k].points.iter().copied()));
+    let end_r = fr.and_then(|k| walk_down(&mut segments[k].points.iter().rev().copied()));
+    // A single bevel's flank must reach down to the square face; a V whose
+    // other flank was not seen is not a bevel.
+    let bevel_ok = |end: Option<Point2<f64>>, square: &Line2| {
+        end.is_some_and(|e| square.signed_distance(&e).abs() <= params.max_bevel_root_gap_mm)
+    };
+    if (fl.is_none() && !bevel_ok(end_r, &flank_l)) || (fr.is_none() && !bevel_ok(end_l, &flank_r)) {
+        return Err(no(
+            "one sloping flank that does not reach the other plate's face (a flank not seen?)",
+        ));
+    }
+    // The floor seen through a gap: a flat piece below both flank ends.
+    let floor_below = |a: Point2<f64>, b: Point2<f64>| {
+        segments
+            .iter()
+            .enumerate()
+            .filter(|(k, sg)| flat[*k] && *k > l && *k < r && mean_h(sg) < a.y.min(b.y) - params.line_threshold_mm)
+            .max_by_key(|(_, sg)| sg.points.len())
+            .map(|(_, sg)| sg.line)
+    };
+    // Flank ends apart count as a root gap only with evidence: a single
+    // bevel, or the floor seen between them (holes in a flank are common,
+    // so ends alone are no proof).
+    let ends = match (end_l, end_r) {
+        (Some(a), Some(b))
+            if (b - a).dot(&segments[l].line.direction()) > params.min_root_gap_mm && floor_below(a, b).is_some() =>
+        {
+            Some((a, b))
+        }
+        (Some(a), None) => Some((a, flank_r.project(&a))),
+        (None, Some(b)) => Some((flank_l.project(&b), b)),
+        _ => None,
+    };
+    let floor = ends.and_then(|(a, b)| floor_below(a, b));
     // Table: flat pieces below the tops, outside them.
     let tops_h = 0.5 * (mean_h(&segments[l]) + mean_h(&segments[r]));
     // The support beside each plate: the plate rests on its highest parts
@@ -440,10 +552,12 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     };
     let lines = Lines {
         top_l: segments[l].line,
-        flank_l: segments[fl].line,
-        flank_r: segments[fr].line,
+        flank_l,
+        flank_r,
         top_r: segments[r].line,
         thickness,
+        ends,
+        floor,
     };
     let d = derive(&lines).ok_or_else(|| no("flank and top lines are parallel"))?;
     // First-order propagation of each line's angle and offset errors.
@@ -456,8 +570,9 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         d.area,
         d.thickness.unwrap_or(0.0),
     ];
-    let which = [l, fl, fr, r];
-    for (k, &seg) in which.iter().enumerate() {
+    let which = [Some(l), fl, fr, Some(r)];
+    for (k, seg) in which.iter().enumerate() {
+        let Some(seg) = *seg else { continue };
         let (sa, so) = segments[seg].standard_errors();
         let pivot = Point2::from(
             segments[seg].points.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / segments[seg].points.len() as f64,
@@ -502,6 +617,8 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         left_bevel: d.left_bevel,
         right_bevel: d.right_bevel,
         included_angle: d.included,
+        root_gap: d.root_gap,
+        root_face: d.root_face,
         misalignment: d.misalignment,
         area: d.area,
         thickness: d.thickness,

@@ -79,7 +79,7 @@ pub struct SeamReport {
     /// The seam path (snaps with a measurement).
     pub seam: Vec<SeamPoint>,
     /// Statistics: top width, depth, left bevel, right bevel, included
-    /// angle, misalignment, area, thickness.
+    /// angle, misalignment, area, thickness, root gap.
     pub stats: Vec<(&'static str, ParameterStats)>,
 }
 
@@ -224,6 +224,7 @@ fn statistics(profiles: &[Result<GrooveMeasurement, GrooveError>]) -> Vec<(&'sta
                     Some(m.misalignment),
                     Some(m.area),
                     m.thickness,
+                    Some(m.root_gap),
                 ][k]?;
                 Some((s, v))
             })
