@@ -139,4 +139,25 @@ fn recorded_scan_with_our_calibration() {
         "thickness: plane method {pt:.3} mm, per-profile median {:.3} mm (sd {:.3})",
         th.median, th.std_dev
     );
+
+    // Comparison with the CAD mesh: x across (root at 68), y up (root at 0), z along the seam.
+    let mesh = weldscan::sim::Mesh::from_stl(&root.join("workpiece/testpiece.stl")).unwrap();
+    let mid = &report.seam[report.seam.len() / 2];
+    let across = mid.normal.cross(&mid.tangent);
+    let r =
+        nalgebra::Rotation3::from_matrix_unchecked(nalgebra::Matrix3::from_columns(&[across, mid.normal, mid.tangent]));
+    let t = mid.root.coords - r * nalgebra::Vector3::new(68.0, 0.0, 100.0);
+    let start = nalgebra::Isometry3::from_parts(t.into(), weldscan::kinematics::quaternion_from_rotation(&r));
+    let pts: Vec<Point3<f64>> = cloud.points.iter().map(|p| p.base).collect();
+    let cad = weldscan::groove::compare_with_mesh(&pts, &mesh.vertices, &mesh.triangles, &start, &Default::default())
+        .unwrap();
+    eprintln!(
+        "CAD comparison: {} of {} points within 2 mm of the aligned mesh: mean {:.3} mm, RMS {:.3} mm, max {:.3} mm",
+        cad.used,
+        pts.len(),
+        cad.mean_mm,
+        cad.rms_mm,
+        cad.max_mm
+    );
+    assert!(cad.used > pts.len() / 2);
 }

@@ -100,6 +100,27 @@ fn simulated_v_groove_is_measured_within_the_targets() {
     assert!((pm.top_width - t.top_width).abs() < 0.05);
     assert!((pm.bevels.0 - t.bevels.0).abs().to_degrees() < 0.1 && (pm.bevels.1 - t.bevels.1).abs().to_degrees() < 0.1);
     assert!((pm.thickness.unwrap() - t.thickness).abs() < 0.05);
+    // The cloud against the exact mesh, from a start 1 mm and 1° off.
+    let (mesh, _) = weldscan::sim::build_joint(&spec).unwrap();
+    let pts: Vec<_> = cloud
+        .points
+        .iter()
+        .map(|p| p.base)
+        .filter(|p| p.z > session.base_from_workpiece.translation.vector.z + 0.5)
+        .collect();
+    let start = session.base_from_workpiece
+        * nalgebra::Isometry3::new(
+            nalgebra::Vector3::new(1.0, 0.0, 0.5),
+            nalgebra::Vector3::new(0.0, 0.017, 0.0),
+        );
+    let cad = weldscan::groove::compare_with_mesh(&pts, &mesh.vertices, &mesh.triangles, &start, &Default::default())
+        .unwrap();
+    let moved = (cad.base_from_mesh.translation.vector - session.base_from_workpiece.translation.vector).norm();
+    eprintln!(
+        "simulated V against its mesh: {} points, mean {:.4} mm, RMS {:.4} mm, pose off by {moved:.3} mm",
+        cad.used, cad.mean_mm, cad.rms_mm
+    );
+    assert!(cad.rms_mm < 0.02 && cad.used > pts.len() * 9 / 10);
 }
 
 /// Per joint kind, against the targets (width, depth, misalignment

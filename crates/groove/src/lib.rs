@@ -9,12 +9,14 @@
 //! Lengths in mm, angles in rad; profile points are `(s, h)` in the laser
 //! plane ([`ProfileFrame`]).
 
+mod cad;
 mod cloud;
 mod error;
 mod planes;
 mod profile;
 mod seam;
 
+pub use cad::{CadComparison, CadParams, compare_with_mesh};
 pub use cloud::{PointCloud, ScanPoint, assemble};
 pub use error::GrooveError;
 pub use planes::{PlaneMethodParams, PlaneMethodResult, measure_planes};

@@ -67,6 +67,9 @@ pub struct GrooveParams {
     pub max_segments: usize,
     /// Seed of the line RANSAC.
     pub seed: u64,
+    /// Points this close (mm) to an edge or the root are left out of the
+    /// final line fits (they lie within the threshold of both lines).
+    pub corner_trim_mm: f64,
     /// A hole wider than this (mm) ends a flank at the root.
     pub end_hole_mm: f64,
     /// Largest root gap (mm) of a single-bevel joint.
@@ -95,6 +98,7 @@ impl Default for GrooveParams {
             flat_angle: 10f64.to_radians(),
             max_segments: 12,
             seed: 0,
+            corner_trim_mm: 1.0,
             end_hole_mm: 1.5,
             min_root_gap_mm: 0.5,
             max_bevel_root_gap_mm: 5.0,
@@ -285,7 +289,8 @@ struct Lines {
     flank_l: Line2,
     flank_r: Line2,
     top_r: Line2,
-    thickness: Option<f64>,
+    /// Centroids of the support's upper envelope beside the left and right plates.
+    support: (Option<Point2<f64>>, Option<Point2<f64>>),
     /// Lower ends of the flanks (last points seen), when they stop apart
     /// (a root gap).
     ends: Option<(Point2<f64>, Point2<f64>)>,
@@ -342,7 +347,13 @@ fn derive(l: &Lines) -> Option<Derived> {
     let right_bevel = std::f64::consts::FRAC_PI_2 - angle_between(&l.top_r, &l.flank_r);
     let centre = nalgebra::center(&left_edge, &right_edge);
     let misalignment = l.top_l.signed_distance(&l.top_r.project(&centre)) * l.top_l.normal.y.signum();
-    let thickness = l.thickness;
+    // Plate top to the support beside it, per side, averaged.
+    let left = l.support.0.map(|c| l.top_l.signed_distance(&c).abs());
+    let right = l.support.1.map(|c| l.top_r.signed_distance(&c).abs());
+    let thickness = match (left, right) {
+        (Some(a), Some(b)) => Some(0.5 * (a + b)),
+        (a, b) => a.or(b),
+    };
     Some(Derived {
         left_edge,
         right_edge,
@@ -509,7 +520,7 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     // Per side, the points within `support_band_mm` above the support
     // piece are reduced to their upper envelope; the thickness is the
     // distance of that envelope from the plate top on the same side.
-    let support_side = |range: std::ops::Range<usize>, outside: &dyn Fn(f64) -> bool, top: &Line2| -> Option<f64> {
+    let support_side = |range: std::ops::Range<usize>, outside: &dyn Fn(f64) -> bool| -> Option<Point2<f64>> {
         let pieces: Vec<&Segment> = range
             .filter(|&k| flat[k] && mean_h(&segments[k]) < tops_h - 3.0)
             .map(|k| &segments[k])
@@ -540,24 +551,48 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
             line = fit_line2_tls(&upper).ok()?;
             pts = upper;
         }
-        let c = Point2::from(pts.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / pts.len().max(1) as f64);
-        Some(top.signed_distance(&c).abs())
+        Some(Point2::from(
+            pts.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / pts.len().max(1) as f64,
+        ))
     };
     let (s_left, s_right) = (segments[l].s_range().0, segments[r].s_range().1);
-    let left_support = support_side(0..l, &|x| x < s_left, &segments[l].line);
-    let right_support = support_side(r + 1..segments.len(), &|x| x > s_right, &segments[r].line);
-    let thickness = match (left_support, right_support) {
-        (Some(a), Some(b)) => Some(0.5 * (a + b)),
-        (a, b) => a.or(b),
-    };
+    let support = (
+        support_side(0..l, &|x| x < s_left),
+        support_side(r + 1..segments.len(), &|x| x > s_right),
+    );
     let lines = Lines {
         top_l: segments[l].line,
         flank_l,
         flank_r,
         top_r: segments[r].line,
-        thickness,
+        support,
         ends,
         floor,
+    };
+    let d0 = derive(&lines).ok_or_else(|| no("flank and top lines are parallel"))?;
+    // Points near a corner lie within the threshold of both lines and bias
+    // the fits: refit the four key lines without them.
+    let corners = [d0.left_edge, d0.right_edge, d0.root];
+    let trimmed = |k: usize| -> Segment {
+        let pts: Vec<Point2<f64>> = segments[k]
+            .points
+            .iter()
+            .copied()
+            .filter(|p| corners.iter().all(|c| (p - c).norm() > params.corner_trim_mm))
+            .collect();
+        if pts.len() < params.min_segment_points {
+            return segments[k].clone();
+        }
+        Segment::from_points(pts).unwrap_or_else(|_| segments[k].clone())
+    };
+    let key: [Option<Segment>; 4] = [Some(trimmed(l)), fl.map(trimmed), fr.map(trimmed), Some(trimmed(r))];
+    let line_of = |i: usize, fallback: Line2| key[i].as_ref().map_or(fallback, |sg| sg.line);
+    let lines = Lines {
+        top_l: line_of(0, lines.top_l),
+        flank_l: line_of(1, lines.flank_l),
+        flank_r: line_of(2, lines.flank_r),
+        top_r: line_of(3, lines.top_r),
+        ..lines
     };
     let d = derive(&lines).ok_or_else(|| no("flank and top lines are parallel"))?;
     // First-order propagation of each line's angle and offset errors.
@@ -570,13 +605,11 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         d.area,
         d.thickness.unwrap_or(0.0),
     ];
-    let which = [Some(l), fl, fr, Some(r)];
-    for (k, seg) in which.iter().enumerate() {
-        let Some(seg) = *seg else { continue };
-        let (sa, so) = segments[seg].standard_errors();
-        let pivot = Point2::from(
-            segments[seg].points.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / segments[seg].points.len() as f64,
-        );
+    for (k, seg) in key.iter().enumerate() {
+        let Some(seg) = seg else { continue };
+        let (sa, so) = seg.standard_errors();
+        let pivot =
+            Point2::from(seg.points.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / seg.points.len() as f64);
         for (da, dofs) in [(sa, 0.0), (0.0, so)] {
             let mut lp = lines;
             let line = match k {

@@ -1,0 +1,111 @@
+//! Analytic and bad-input tests of weldscan-groove.
+
+use nalgebra::{Isometry3, Point2, Point3, Vector3};
+use weldscan_camera::{Camera, Distortion, Intrinsics};
+use weldscan_geometry::Plane;
+use weldscan_groove::*;
+use weldscan_laser::LaserSensor;
+
+fn sensor() -> LaserSensor {
+    let camera = Camera::new(
+        Intrinsics {
+            fx: 3000.0,
+            fy: 3000.0,
+            cx: 1024.0,
+            cy: 544.0,
+            skew: 0.0,
+        },
+        Distortion::default(),
+        (2048, 1088),
+    )
+    .unwrap();
+    let plane = Plane::from_point_normal(&Point3::new(0.0, 0.0, 600.0), &Vector3::new(0.0, 0.9, 0.4)).unwrap();
+    LaserSensor::new(camera, plane)
+}
+
+/// A synthetic V profile in the laser plane: tops at h = 0, 45° flanks to
+/// the root at (0, −10), support at h = −15 beyond ±40 mm.
+fn v_profile() -> Vec<Point2<f64>> {
+    let mut pts = Vec::new();
+    let mut s: f64 = -60.0;
+    while s <= 60.0 {
+        let h = if s.abs() > 40.0 {
+            -15.0
+        } else if s.abs() < 10.0 {
+            -10.0 + s.abs()
+        } else {
+            0.0
+        };
+        pts.push(Point2::new(s, h));
+        s += 0.2;
+    }
+    pts
+}
+
+#[test]
+fn exact_v_profile_is_measured_exactly() {
+    let m = measure_profile(&v_profile(), &GrooveParams::default()).unwrap();
+    assert_eq!(m.class, JointClass::SingleV);
+    assert!((m.top_width - 20.0).abs() < 1e-9 && (m.depth - 10.0).abs() < 1e-9);
+    assert!((m.left_bevel.to_degrees() - 45.0).abs() < 1e-9 && (m.right_bevel.to_degrees() - 45.0).abs() < 1e-9);
+    assert!((m.area - 100.0).abs() < 1e-6);
+    assert!((m.thickness.unwrap() - 15.0).abs() < 1e-9);
+    assert!(m.misalignment.abs() < 1e-9 && m.root_gap == 0.0);
+    assert!(m.standard_errors.iter().all(|e| *e < 1e-6));
+}
+
+#[test]
+fn profiles_without_a_groove_say_so() {
+    let flat: Vec<Point2<f64>> = (0..500).map(|i| Point2::new(i as f64 * 0.2, 3.0)).collect();
+    assert!(matches!(
+        measure_profile(&flat, &GrooveParams::default()),
+        Err(GrooveError::NoGroove { .. })
+    ));
+    assert!(matches!(
+        measure_profile(&[], &GrooveParams::default()),
+        Err(GrooveError::Empty { .. })
+    ));
+    let nan = vec![Point2::new(f64::NAN, 0.0); 20];
+    assert!(matches!(
+        measure_profile(&nan, &GrooveParams::default()),
+        Err(GrooveError::NonFinite { .. })
+    ));
+}
+
+#[test]
+fn assembly_exports_ply_and_csv() {
+    let s = sensor();
+    let poses = vec![Isometry3::identity(), Isometry3::translation(0.0, 5.0, 0.0)];
+    let profile: Vec<Point2<f64>> = (0..100).map(|u| Point2::new(900.0 + u as f64, 544.0)).collect();
+    let cloud = assemble(&s, &Isometry3::identity(), &poses, &[profile.clone(), profile.clone()]).unwrap();
+    assert_eq!(cloud.points.len(), 200);
+    assert_eq!(cloud.snaps(), 2);
+    assert!((cloud.points[100].base.y - cloud.points[0].base.y - 5.0).abs() < 1e-9);
+    let dir = std::env::temp_dir().join(format!("weldscan-groove-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for binary in [false, true] {
+        let path = dir.join(if binary { "b.ply" } else { "a.ply" });
+        cloud.write_ply(&path, binary).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        let header_end = bytes.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
+        let header = String::from_utf8_lossy(&bytes[..header_end]);
+        assert!(header.contains("element vertex 200"));
+        if binary {
+            assert_eq!(bytes.len() - header_end, 200 * (3 * 8 + 4 + 4));
+        } else {
+            assert_eq!(String::from_utf8_lossy(&bytes[header_end..]).lines().count(), 200);
+        }
+    }
+    let csv = dir.join("c.csv");
+    cloud.write_csv(&csv).unwrap();
+    assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 201);
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(matches!(
+        assemble(&s, &Isometry3::identity(), &poses, &[profile]),
+        Err(GrooveError::CountMismatch { .. })
+    ));
+    assert!(matches!(
+        assemble(&s, &Isometry3::identity(), &[], &[]),
+        Err(GrooveError::Empty { .. })
+    ));
+}
