@@ -7,7 +7,28 @@
 //! statistics along the seam.
 //!
 //! Lengths in mm, angles in rad; profile points are `(s, h)` in the laser
-//! plane ([`ProfileFrame`]).
+//! plane ([`ProfileFrame`]), or in the cross-section normal to the seam once
+//! [`measure_scan`] knows the seam direction.
+//!
+//! ## Example
+//!
+//! ```
+//! use nalgebra::Point2;
+//! use weldscan_groove::{measure_profile, GrooveParams, JointClass};
+//! // Plate tops at h = 0, a 90° V to the root 10 mm below, support at −15 mm.
+//! let profile: Vec<Point2<f64>> = (0..=600)
+//!     .map(|i| {
+//!         let s = -60.0 + 0.2 * i as f64;
+//!         let h = if s.abs() > 40.0 { -15.0 } else if s.abs() < 10.0 { -10.0 + s.abs() } else { 0.0 };
+//!         Point2::new(s, h)
+//!     })
+//!     .collect();
+//! let m = measure_profile(&profile, &GrooveParams::default())?;
+//! assert_eq!(m.class, JointClass::SingleV);
+//! assert!((m.top_width - 20.0).abs() < 1e-9 && (m.depth - 10.0).abs() < 1e-9);
+//! assert!((m.thickness.unwrap() - 15.0).abs() < 1e-9);
+//! # Ok::<(), weldscan_groove::GrooveError>(())
+//! ```
 
 mod cad;
 mod cloud;
