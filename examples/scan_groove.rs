@@ -9,18 +9,15 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use nalgebra::{Isometry3, Point2, Point3};
+use nalgebra::{Isometry3, Point2};
 use serde_json::json;
-use weldscan::camera::{
-    CalibrationParams, Camera, DetectParams, Distortion, GrayImage, Intrinsics, PlanarView, calibrate,
-    detect_checkerboard,
-};
+use weldscan::camera::{CalibrationParams, DetectParams, GrayImage, PlanarView, calibrate, detect_checkerboard};
 use weldscan::groove::SeamReport;
 use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
 use weldscan::laser::{LaserSensor, LaserView, PlaneCalibrationParams, calibrate_plane};
 use weldscan::pipeline::{Calibration, Scanner};
 use weldscan::profile::{Background, ColumnResult, ImageView, Method, ProfileExtractor, ProfileParams};
-use weldscan::recording::read_robot_poses;
+use weldscan::recording::{matlab_camera_2019, read_profile_pixels, read_robot_poses};
 use weldscan::sim::{
     BoardParams, BoardTarget, JointSpec, Rig, SessionParams, StripeParams, calibration_session, scan_session,
 };
@@ -42,8 +39,9 @@ camera model) and prints the groove beside the known workpiece.
 OPTIONS:
     --data DIR              a recording (the folder holding calibration/ and scan/)
     --json                  one JSON object: thickness_mm, top_width_mm, depth_mm,
-                            included_angle_deg, left_bevel_deg, right_bevel_deg, root_gap_mm
-                            (null: not measured), area_mm2, misalignment_mm, profiles: [...],
+                            included_angle_deg, left_bevel_deg, right_bevel_deg, root_gap_mm,
+                            area_mm2, misalignment_mm (medians over the profiles; null when
+                            no profile gave the value), profiles: [...],
                             calibration: {...}, truth (simulator) or reference (recording)
     --ply FILE              write the point cloud (binary PLY; --ascii-ply for text)
     --save-calibration F    write the calibration bundle (camera, laser plane, hand-eye)
@@ -246,39 +244,13 @@ fn run_recording(dir: &Path) -> Result<Outcome, String> {
     progress("re-triangulating the recorded profiles with this calibration");
     // The recording's profiles are camera-frame points from 2019; the
     // MATLAB camera model they were made with gives back the camera's pixels.
-    let matlab = Camera::new(
-        Intrinsics {
-            fx: 3026.4,
-            fy: 3029.8,
-            cx: 1039.8,
-            cy: 570.45,
-            skew: 0.0,
-        },
-        Distortion {
-            k1: -0.04676,
-            k2: 0.37044,
-            ..Default::default()
-        },
-        (2048, 1088),
-    )
-    .map_err(|e| e.to_string())?;
+    let matlab = matlab_camera_2019().map_err(|e| e.to_string())?;
     let scan = read_robot_poses(&dir.join("scan/flange_poses.csv")).map_err(|e| e.to_string())?;
-    let mut profiles = Vec::new();
-    for s in &scan {
-        let path = dir.join(format!("scan/profiles/{:02}.csv", s.id));
-        let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        profiles.push(
-            text.lines()
-                .skip(1)
-                .filter_map(|l| {
-                    let v: Vec<f64> = l.split(',').filter_map(|x| x.trim().parse().ok()).collect();
-                    (v.len() == 3)
-                        .then(|| matlab.project(&Point3::new(v[0], v[1], v[2])).ok())
-                        .flatten()
-                })
-                .collect::<Vec<_>>(),
-        );
-    }
+    let profiles = scan
+        .iter()
+        .map(|s| read_profile_pixels(&dir.join(format!("scan/profiles/{:02}.csv", s.id)), &matlab))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| e.to_string())?;
     let flange: Vec<Isometry3<f64>> = scan.iter().map(|s| s.base_from_flange).collect();
     let scanner = Scanner::new(calibration);
     let (cloud, report) = scanner.scan(&flange, &profiles).map_err(|e| e.to_string())?;
@@ -360,7 +332,7 @@ fn main() -> ExitCode {
             "{}",
             json!({"thickness_mm": med("thickness"), "top_width_mm": med("top_width"), "depth_mm": med("depth"),
                 "included_angle_deg": deg(med("included_angle")), "left_bevel_deg": deg(med("left_bevel")),
-                "right_bevel_deg": deg(med("right_bevel")), "root_gap_mm": null, "area_mm2": med("area"),
+                "right_bevel_deg": deg(med("right_bevel")), "root_gap_mm": med("root_gap"), "area_mm2": med("area"),
                 "misalignment_mm": med("misalignment"), "profiles_measured": measured, "profiles": per,
                 "points": o.cloud.points.len(), "calibration": o.figures, "reference": o.reference})
         );
@@ -390,7 +362,7 @@ fn main() -> ExitCode {
         row("included (°)", deg(med("included_angle")), "included_angle_deg");
         row("area (mm²)", med("area"), "area_mm2");
         row("misalignment (mm)", med("misalignment"), "misalignment_mm");
-        println!("root gap: not measured (the classifier handles gap-free V and bevel joints)");
+        row("root gap (mm)", med("root_gap"), "root_gap_mm");
     }
     ExitCode::SUCCESS
 }

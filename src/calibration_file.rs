@@ -12,10 +12,66 @@
 
 use std::path::Path;
 
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use weldscan_camera::{Camera, Distortion, Intrinsics};
 
 use crate::Error;
+
+/// A versioned JSON file: its `format` name and `version`.
+pub(crate) trait Versioned: Serialize + DeserializeOwned {
+    /// The expected format name.
+    const FORMAT: &'static str;
+    /// The version this build reads and writes.
+    const VERSION: u32;
+    /// The file's own format name and version.
+    fn format_version(&self) -> (&str, u32);
+}
+
+/// Writes `value` as pretty JSON.
+pub(crate) fn save_json<T: Serialize>(value: &T, path: &Path) -> Result<(), Error> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| Error::Parse {
+        path: path.to_path_buf(),
+        line: 0,
+        message: e.to_string(),
+    })?;
+    std::fs::write(path, text).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Parses a versioned file and checks its format name and version; `path`
+/// is only used in errors.
+pub(crate) fn parse_versioned<T: Versioned>(text: &str, path: &Path) -> Result<T, Error> {
+    let err = |line: usize, message: String| Error::Parse {
+        path: path.to_path_buf(),
+        line,
+        message,
+    };
+    let file: T = serde_json::from_str(text).map_err(|e| err(e.line(), e.to_string()))?;
+    let (format, version) = file.format_version();
+    if format != T::FORMAT || version != T::VERSION {
+        return Err(err(
+            1,
+            format!(
+                "{format} version {version}, this build reads {} version {}",
+                T::FORMAT,
+                T::VERSION
+            ),
+        ));
+    }
+    Ok(file)
+}
+
+/// Reads a versioned file from disk.
+pub(crate) fn load_versioned<T: Versioned>(path: &Path) -> Result<T, Error> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_versioned(&text, path)
+}
 
 /// The `format` field of a camera file.
 pub const CAMERA_FORMAT: &str = "weldscan-camera";
@@ -82,15 +138,7 @@ impl CameraFile {
 
     /// Writes the file as pretty JSON.
     pub fn save(&self, path: &Path) -> Result<(), Error> {
-        let text = serde_json::to_string_pretty(self).map_err(|e| Error::Parse {
-            path: path.to_path_buf(),
-            line: 0,
-            message: e.to_string(),
-        })?;
-        std::fs::write(path, text).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })
+        save_json(self, path)
     }
 
     /// Reads and checks a camera file (format name and version).
@@ -104,31 +152,20 @@ impl CameraFile {
     /// # Ok::<(), weldscan::Error>(())
     /// ```
     pub fn parse(text: &str, path: &Path) -> Result<Self, Error> {
-        let err = |line: usize, message: String| Error::Parse {
-            path: path.to_path_buf(),
-            line,
-            message,
-        };
-        let file: Self = serde_json::from_str(text).map_err(|e| err(e.line(), e.to_string()))?;
-        if file.format != CAMERA_FORMAT {
-            return Err(err(1, format!("format {:?}, expected {CAMERA_FORMAT:?}", file.format)));
-        }
-        if file.version != CAMERA_VERSION {
-            return Err(err(
-                1,
-                format!("version {}, this build reads {CAMERA_VERSION}", file.version),
-            ));
-        }
-        Ok(file)
+        parse_versioned(text, path)
     }
 
     /// Reads a camera file from disk.
     pub fn load(path: &Path) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::parse(&text, path)
+        load_versioned(path)
+    }
+}
+
+impl Versioned for CameraFile {
+    const FORMAT: &'static str = CAMERA_FORMAT;
+    const VERSION: u32 = CAMERA_VERSION;
+    fn format_version(&self) -> (&str, u32) {
+        (&self.format, self.version)
     }
 }
 
@@ -179,38 +216,19 @@ impl SensorFile {
 
     /// Writes the file as pretty JSON.
     pub fn save(&self, path: &Path) -> Result<(), Error> {
-        let text = serde_json::to_string_pretty(self).map_err(|e| Error::Parse {
-            path: path.to_path_buf(),
-            line: 0,
-            message: e.to_string(),
-        })?;
-        std::fs::write(path, text).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })
+        save_json(self, path)
     }
 
     /// Reads and checks a sensor file (format name and version).
     pub fn load(path: &Path) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        let err = |line: usize, message: String| Error::Parse {
-            path: path.to_path_buf(),
-            line,
-            message,
-        };
-        let file: Self = serde_json::from_str(&text).map_err(|e| err(e.line(), e.to_string()))?;
-        if file.format != SENSOR_FORMAT || file.version != SENSOR_VERSION {
-            return Err(err(
-                1,
-                format!(
-                    "{} version {}, expected {SENSOR_FORMAT} version {SENSOR_VERSION}",
-                    file.format, file.version
-                ),
-            ));
-        }
-        Ok(file)
+        load_versioned(path)
+    }
+}
+
+impl Versioned for SensorFile {
+    const FORMAT: &'static str = SENSOR_FORMAT;
+    const VERSION: u32 = SENSOR_VERSION;
+    fn format_version(&self) -> (&str, u32) {
+        (&self.format, self.version)
     }
 }

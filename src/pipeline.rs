@@ -10,7 +10,7 @@ use weldscan_groove::{GrooveParams, PointCloud, SeamReport, assemble, measure_sc
 use weldscan_laser::LaserSensor;
 
 use crate::Error;
-use crate::calibration_file::SensorFile;
+use crate::calibration_file::{SensorFile, Versioned, load_versioned, save_json};
 
 /// The `format` field of a bundle file.
 pub const BUNDLE_FORMAT: &str = "weldscan-calibration";
@@ -45,44 +45,26 @@ impl Calibration {
             sensor: SensorFile::from_sensor(&self.sensor, None),
             flange_from_camera: std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)])),
         };
-        let text = serde_json::to_string_pretty(&file).map_err(|e| Error::Parse {
-            path: path.to_path_buf(),
-            line: 0,
-            message: e.to_string(),
-        })?;
-        std::fs::write(path, text).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })
+        save_json(&file, path)
     }
 
     /// Reads a bundle written by [`Calibration::save`].
     pub fn load(path: &Path) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        let err = |line: usize, message: String| Error::Parse {
-            path: path.to_path_buf(),
-            line,
-            message,
-        };
-        let file: BundleFile = serde_json::from_str(&text).map_err(|e| err(e.line(), e.to_string()))?;
-        if file.format != BUNDLE_FORMAT || file.version != BUNDLE_VERSION {
-            return Err(err(
-                1,
-                format!(
-                    "{} version {}, expected {BUNDLE_FORMAT} version {BUNDLE_VERSION}",
-                    file.format, file.version
-                ),
-            ));
-        }
+        let file: BundleFile = load_versioned(path)?;
         let m = nalgebra::Matrix4::from_fn(|i, j| file.flange_from_camera[i][j]);
         let flange_from_camera = weldscan_kinematics::pose_from_matrix(&m, 1e-6)?;
         Ok(Self {
             sensor: file.sensor.sensor()?,
             flange_from_camera,
         })
+    }
+}
+
+impl Versioned for BundleFile {
+    const FORMAT: &'static str = BUNDLE_FORMAT;
+    const VERSION: u32 = BUNDLE_VERSION;
+    fn format_version(&self) -> (&str, u32) {
+        (&self.format, self.version)
     }
 }
 

@@ -117,3 +117,56 @@ pub fn parse_robot_poses_scaled(text: &str, path: &Path, unit_to_mm: f64) -> Res
     }
     Ok(out)
 }
+
+/// The MATLAB camera calibration recorded with kr16-vgroove-2019
+/// (`matlab_reference.json`), converted to 0-based pixels. The recording's
+/// scan profiles were triangulated with it: projecting them with this model
+/// gives back the camera's own stripe pixels (whole columns, rows in 1/64 px,
+/// as the camera reported them: 2019 passed the raw values to MATLAB).
+pub fn matlab_camera_2019() -> Result<weldscan_camera::Camera, Error> {
+    use weldscan_camera::{Camera, Distortion, Intrinsics};
+    // 2019 used the camera's raw (u, v) as MATLAB coordinates, so the MATLAB
+    // principal point is used as recorded (not shifted by one) to recover them.
+    Ok(Camera::new(
+        Intrinsics {
+            fx: 3026.4,
+            fy: 3029.8,
+            cx: 1039.8,
+            cy: 570.45,
+            skew: 0.0,
+        },
+        Distortion {
+            k1: -0.04676,
+            k2: 0.37044,
+            ..Default::default()
+        },
+        (2048, 1088),
+    )?)
+}
+
+/// Reads a profile CSV of camera-frame points `x,y,z` (mm) and returns the
+/// pixels `camera` projects them to (points it cannot project are skipped).
+pub fn read_profile_pixels(path: &Path, camera: &weldscan_camera::Camera) -> Result<Vec<nalgebra::Point2<f64>>, Error> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let mut out = Vec::new();
+    for (i, line) in text.lines().enumerate().skip(1) {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let v: Vec<f64> = line
+            .split(',')
+            .map(|x| x.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|e| parse_error(path, i + 1, e.to_string()))?;
+        let [x, y, z] = v[..] else {
+            return Err(parse_error(path, i + 1, format!("{} fields, expected x,y,z", v.len())));
+        };
+        if let Ok(p) = camera.project(&nalgebra::Point3::new(x, y, z)) {
+            out.push(p);
+        }
+    }
+    Ok(out)
+}

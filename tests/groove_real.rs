@@ -1,11 +1,10 @@
 //! The recorded scan re-triangulated with this project's own calibration.
 
 use nalgebra::{Point2, Point3};
-use weldscan::camera::{Camera, Distortion, Intrinsics};
 use weldscan::groove::{GrooveParams, assemble, measure_scan};
 use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
 use weldscan::laser::{LaserSensor, LaserView, PlaneCalibrationParams, calibrate_plane};
-use weldscan::recording::read_robot_poses;
+use weldscan::recording::{matlab_camera_2019, read_profile_pixels, read_robot_poses};
 
 use crate::common::{camera_stripe, data_dir, recording_camera};
 
@@ -42,34 +41,9 @@ fn recorded_scan_with_our_calibration() {
     // The recorded profiles are camera-frame points triangulated in 2019;
     // projecting them with the MATLAB camera model gives back the camera's
     // own pixels (whole columns, rows in 1/64 px), which we triangulate anew.
-    let matlab = Camera::new(
-        Intrinsics {
-            fx: 3026.4,
-            fy: 3029.8,
-            cx: 1039.8,
-            cy: 570.45,
-            skew: 0.0,
-        },
-        Distortion {
-            k1: -0.04676,
-            k2: 0.37044,
-            ..Default::default()
-        },
-        (2048, 1088),
-    )
-    .unwrap();
+    let matlab = matlab_camera_2019().unwrap();
     let profiles: Vec<Vec<Point2<f64>>> = (1..=44)
-        .map(|k| {
-            std::fs::read_to_string(root.join(format!("scan/profiles/{k:02}.csv")))
-                .unwrap()
-                .lines()
-                .skip(1)
-                .filter_map(|l| {
-                    let v: Vec<f64> = l.split(',').filter_map(|x| x.trim().parse().ok()).collect();
-                    matlab.project(&Point3::new(v[0], v[1], v[2])).ok()
-                })
-                .collect()
-        })
+        .map(|k| read_profile_pixels(&root.join(format!("scan/profiles/{k:02}.csv")), &matlab).unwrap())
         .collect();
     assert!(
         profiles[10].iter().all(|p| (p.x - p.x.round()).abs() < 1e-4),

@@ -84,7 +84,7 @@ pub struct SeamReport {
 }
 
 /// Names of the parameters in [`SeamReport::stats`].
-pub const PARAMETER_NAMES: [&str; 8] = [
+pub const PARAMETER_NAMES: [&str; 9] = [
     "top_width",
     "depth",
     "left_bevel",
@@ -93,6 +93,7 @@ pub const PARAMETER_NAMES: [&str; 8] = [
     "misalignment",
     "area",
     "thickness",
+    "root_gap",
 ];
 
 /// Measures every snap of a scan. `plane` is the laser plane (camera

@@ -1,0 +1,49 @@
+//! The calibration bundle round trip.
+
+use nalgebra::{Isometry3, Point3, Vector3};
+use weldscan::camera::{Camera, Distortion, Intrinsics};
+use weldscan::geometry::Plane;
+use weldscan::laser::LaserSensor;
+use weldscan::pipeline::Calibration;
+
+#[test]
+fn calibration_bundle_round_trips_and_checks_its_version() {
+    let camera = Camera::new(
+        Intrinsics {
+            fx: 3026.2,
+            fy: 3029.4,
+            cx: 1038.3,
+            cy: 570.5,
+            skew: 0.1,
+        },
+        Distortion {
+            k1: -0.0467,
+            k2: 0.387,
+            p1: 1e-4,
+            p2: -2e-4,
+            k3: 0.01,
+        },
+        (2048, 1088),
+    )
+    .unwrap();
+    let plane = Plane::from_point_normal(&Point3::new(0.0, 0.0, 678.0), &Vector3::new(0.007, 0.916, 0.401)).unwrap();
+    let cal = Calibration {
+        sensor: LaserSensor::new(camera, plane),
+        flange_from_camera: Isometry3::new(Vector3::new(57.0, 136.4, 104.9), Vector3::new(0.01, 1.57, -0.02)),
+    };
+    let dir = std::env::temp_dir().join(format!("weldscan-bundle-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("calibration.json");
+    cal.save(&path).unwrap();
+    let back = Calibration::load(&path).unwrap();
+    assert_eq!(back.sensor.camera, cal.sensor.camera);
+    assert!((back.sensor.plane.normal.into_inner() - cal.sensor.plane.normal.into_inner()).norm() < 1e-15);
+    assert!((back.flange_from_camera.to_homogeneous() - cal.flange_from_camera.to_homogeneous()).norm() < 1e-12);
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("\"version\": 1", "\"version\": 9");
+    std::fs::write(&path, text).unwrap();
+    let err = Calibration::load(&path).unwrap_err();
+    assert!(err.to_string().contains("version 9"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
