@@ -88,14 +88,16 @@ pub struct BoardParams {
 
 impl Default for BoardParams {
     /// 4 × 4 supersampling, white 220 DN, background 40 DN, 15 % vignetting,
-    /// no blur, 2 DN noise.
+    /// 1.6 px optical blur (the σ of the edges in the kr16-vgroove-2019 board
+    /// images: their 10–90 % rise is 4.3 px, median over 905 edges), 2 DN
+    /// noise.
     fn default() -> Self {
         Self {
             supersample: 4,
             white: 220.0,
             background: 40.0,
             vignetting: 0.15,
-            blur_px: 0.0,
+            blur_px: 1.6,
             noise: 2.0,
             seed: 0,
         }

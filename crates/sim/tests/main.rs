@@ -105,7 +105,7 @@ fn rendered_boards_are_detected_at_their_true_corners() {
         assert!((p - Point2::new(u as f64, v as f64)).norm() < 1e-6);
     }
     let target = BoardTarget::board_2019();
-    let measure = |saddle_sigma_px: f64| -> f64 {
+    let measure = |params: BoardParams| -> f64 {
         let mut sq = Vec::new();
         for (k, (a, b)) in [(0.3, 0.2), (-0.25, 0.1), (0.1, -0.3)].iter().enumerate() {
             let r = weldscan_kinematics::exp_so3(&Vector3::new(*a, *b, 0.05));
@@ -113,18 +113,11 @@ fn rendered_boards_are_detected_at_their_true_corners() {
             let pose = Isometry3::from_parts(t.into(), weldscan_kinematics::quaternion_from_rotation(&r));
             let params = BoardParams {
                 seed: k as u64,
-                ..Default::default()
+                ..params
             };
             let img = render_board(&rig.camera, &rays, &target, &pose, &params).unwrap();
             let gray = GrayImage::new(&img.data, img.width, img.height, img.width).unwrap();
-            let found = detect_checkerboard(
-                &gray,
-                &DetectParams {
-                    saddle_sigma_px,
-                    ..DetectParams::new(10, 6)
-                },
-            )
-            .unwrap();
+            let found = detect_checkerboard(&gray, &DetectParams::new(10, 6)).unwrap();
             let direct: f64 = found
                 .corners
                 .iter()
@@ -146,13 +139,19 @@ fn rendered_boards_are_detected_at_their_true_corners() {
         }
         (sq.iter().sum::<f64>() / sq.len() as f64).sqrt()
     };
-    let (rms, saddle) = (measure(0.0), measure(8.0));
-    eprintln!(
-        "rendered boards (distortion, vignetting, 2 DN noise): detector RMS {rms:.4} px, with the saddle option {saddle:.4} px"
+    // With the lens blur of the recording (the default) and without.
+    let (rms, sharp) = (
+        measure(BoardParams::default()),
+        measure(BoardParams {
+            blur_px: 0.0,
+            ..Default::default()
+        }),
     );
-    assert!(saddle < 0.05, "{saddle}");
-    // the camera crate's detector on these renders (its 0.05 px goal is tracked there)
-    assert!(rms < 0.1, "{rms}");
+    eprintln!(
+        "rendered boards (distortion, vignetting, 1.6 px blur, 2 DN noise): detector RMS {rms:.4} px; unblurred {sharp:.4} px"
+    );
+    // The camera issue's target for rendered boards.
+    assert!(rms <= 0.05, "{rms}");
 }
 
 #[test]

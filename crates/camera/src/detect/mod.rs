@@ -105,14 +105,6 @@ pub struct DetectParams {
     /// Half-size (full-resolution pixels) of the sub-pixel window; `0` =
     /// choose from the grid spacing.
     pub subpix_half_window: usize,
-    /// After the gradient refinement, refine to the saddle of the image
-    /// smoothed with a Gaussian of this σ (px; capped at a tenth of the
-    /// grid spacing); 0 (the default) disables. At σ = 8 px it finds the
-    /// corners of rendered boards with 0.042 px RMS instead of 0.074 px, but
-    /// on the 2019 recording it raises the calibration's mean reprojection
-    /// error from 0.185 to 0.252 px (the wide kernel takes in print and laser
-    /// structure the renderer lacks), so it is off by default.
-    pub saddle_sigma_px: f64,
     /// A corner is marked suspect when it lies farther than this (px) from
     /// the position its grid neighbours predict (typically where a laser
     /// line crosses the corner).
@@ -130,7 +122,6 @@ impl DetectParams {
             response_fraction: 0.1,
             subpix_half_window: 0,
             max_local_error_px: 1.0,
-            saddle_sigma_px: 0.0,
         }
     }
 }
@@ -277,10 +268,6 @@ pub fn detect_checkerboard(image: &GrayImage<'_>, params: &DetectParams) -> Resu
     };
     for c in corners.iter_mut() {
         *c = subpix::refine(image, *c, half);
-        if params.saddle_sigma_px > 0.0 {
-            let sigma = params.saddle_sigma_px.min(0.1 * spacing).max(1.0);
-            *c = subpix::refine_saddle(image, *c, sigma, (1.25 * sigma).round() as usize);
-        }
     }
     let ambiguous_180 = (params.cols + 1) % 2 == (params.rows + 1) % 2;
     let suspect = local_outliers(&corners, params.cols, params.rows, params.max_local_error_px);
