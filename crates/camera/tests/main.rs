@@ -440,3 +440,51 @@ fn undistortion_map_points_at_the_distorted_pixel() {
     }
     assert!(matches!(map.remap(&[0u8; 10]), Err(CameraError::BadImage { .. })));
 }
+
+#[test]
+fn huber_loss_resists_a_gross_corner_error() {
+    let truth = Camera {
+        distortion: Distortion {
+            k1: -0.047,
+            k2: 0.37,
+            ..Default::default()
+        },
+        ..rig_camera()
+    };
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(21);
+    let mut views: Vec<PlanarView> = tilted_poses(8, &mut rng)
+        .iter()
+        .map(|pose| PlanarView {
+            object: board(),
+            image: board()
+                .iter()
+                .map(|p| {
+                    let q = truth.project(&(pose * Point3::new(p.x, p.y, 0.0))).unwrap();
+                    Point2::new(q.x + 0.1 * gauss(&mut rng), q.y + 0.1 * gauss(&mut rng))
+                })
+                .collect(),
+        })
+        .collect();
+    // a few corners detected 15 px off (a reflection, a laser line)
+    for (v, c) in [(0, 5), (2, 33), (5, 58), (7, 12)] {
+        views[v].image[c].x += 15.0;
+    }
+    let plain = calibrate(&views, (2048, 1088), &CalibrationParams::default()).unwrap();
+    let huber = calibrate(
+        &views,
+        (2048, 1088),
+        &CalibrationParams {
+            huber_px: Some(1.0),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let err = |c: &Calibration| (c.camera.intrinsics.fx / truth.intrinsics.fx - 1.0).abs();
+    eprintln!(
+        "fx error with 4 gross corners: least squares {:.4} %, Huber {:.4} %",
+        100.0 * err(&plain),
+        100.0 * err(&huber)
+    );
+    assert!(err(&huber) < 0.5 * err(&plain));
+    assert!(err(&huber) < 0.001);
+}
