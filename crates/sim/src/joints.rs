@@ -45,7 +45,8 @@ pub struct JointSpec {
     pub plate_width: f64,
     /// Length along the seam (mm).
     pub length: f64,
-    /// Radius of the U preparation (mm).
+    /// Radius of the U's bottom (mm): a circle centred this far above each
+    /// root face's top edge, tangent to the flank.
     pub u_radius: f64,
 }
 
@@ -143,12 +144,16 @@ fn flank(spec: &JointSpec, x_face: f64, side: f64, bevel: f64, top: f64) -> Vec<
     let mut pts = vec![Point2::new(x_face, f)];
     let mut start = Point2::new(x_face, f);
     if spec.kind == JointKind::U && spec.u_radius > 0.0 {
+        // The U's bottom: a circle of radius R centred R above the root
+        // face's top edge, from its lowest point (horizontal tangent) up to
+        // where its tangent has the bevel angle, then the straight flank.
         let r = spec.u_radius;
-        let centre = Point2::new(x_face + side * r, f);
-        let steps = 16;
+        let centre = Point2::new(x_face, f + r);
+        let end = std::f64::consts::FRAC_PI_2 - bevel;
+        let steps = 24;
         for k in 1..=steps {
-            let phi = bevel.max(0.05) * k as f64 / steps as f64;
-            let p = Point2::new(centre.x - side * r * phi.cos(), centre.y + r * phi.sin());
+            let phi = end * k as f64 / steps as f64;
+            let p = Point2::new(centre.x + side * r * phi.sin(), centre.y - r * phi.cos());
             if p.y >= top {
                 break;
             }
