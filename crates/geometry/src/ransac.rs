@@ -71,6 +71,9 @@ pub struct RansacParams {
     /// random subset when there are more; Lebeda, Matas & Chum 2012). The
     /// final refit always uses every inlier.
     pub lo_max_points: usize,
+    /// Least-squares refits of the final model on its inliers (until the
+    /// inlier set settles, at most this many).
+    pub final_refits: usize,
     /// Inliers a model needs to be accepted; at least the sample size.
     pub min_inliers: usize,
     /// Seed of the random sampler.
@@ -79,7 +82,8 @@ pub struct RansacParams {
 
 impl Default for RansacParams {
     /// 1 mm fixed threshold, MSAC, 99.9 % confidence, 10–10 000 iterations,
-    /// 3 local refits on at most 5000 inliers each, seed 0.
+    /// 3 local refits on at most 5000 inliers each, up to 3 final refits,
+    /// seed 0.
     fn default() -> Self {
         Self {
             threshold: Threshold::Fixed(1.0),
@@ -89,6 +93,7 @@ impl Default for RansacParams {
             min_iterations: 10,
             local_optimization: 3,
             lo_max_points: 5000,
+            final_refits: 3,
             min_inliers: 0,
             seed: 0,
         }
@@ -305,17 +310,28 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
             need: min_inliers,
         });
     };
-    // Final refit on the inliers (kept only if it does not make things worse).
+    // Final least-squares refit on all inliers, repeated until the inlier
+    // set settles. It is not judged by the truncated score: a model tilted
+    // within the threshold band can score marginally better while fitting
+    // the inliers worse.
     inliers_of(&model, data, t, &mut inlier_idx);
-    if inlier_idx.len() >= s {
+    for _ in 0..params.final_refits {
+        if inlier_idx.len() < s {
+            break;
+        }
         gathered.clear();
         gathered.extend(inlier_idx.iter().map(|&i| data[i].clone()));
-        if let Some(refit) = M::fit(&gathered) {
-            let rs = score(&refit, data, t, params.scoring);
-            if !sc.better_than(&rs, params.scoring) {
-                (model, sc) = (refit, rs);
-                inliers_of(&model, data, t, &mut inlier_idx);
-            }
+        let Some(refit) = M::fit(&gathered) else { break };
+        let rs = score(&refit, data, t, params.scoring);
+        // Keep the refit unless it lost a noticeable share of the inliers.
+        if (rs.inliers as f64) < 0.99 * sc.inliers as f64 {
+            break;
+        }
+        let before = inlier_idx.len();
+        (model, sc) = (refit, rs);
+        inliers_of(&model, data, t, &mut inlier_idx);
+        if inlier_idx.len() == before {
+            break;
         }
     }
     if sc.inliers < min_inliers {
