@@ -171,6 +171,9 @@ pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
             threshold: Threshold::Fixed(params.line_threshold_mm),
             seed: params.seed.wrapping_add(segments.len() as u64),
             min_iterations: 20,
+            // One refit: iterating would let a piece grow into the corner
+            // points of its neighbour.
+            final_refits: 1,
             ..Default::default()
         };
         // Hypotheses are scored on at most `ransac_points` evenly spaced
