@@ -83,7 +83,10 @@ impl Default for HandEyeParams {
 /// `board_from_turned_board`, mapping corner `k` of the turned ordering to
 /// corner `n − 1 − k`.
 pub fn board_half_turn(cols: usize, rows: usize, square_mm: f64) -> Isometry3<f64> {
-    let (w, h) = ((cols - 1) as f64 * square_mm, (rows - 1) as f64 * square_mm);
+    let (w, h) = (
+        cols.saturating_sub(1) as f64 * square_mm,
+        rows.saturating_sub(1) as f64 * square_mm,
+    );
     Isometry3::from_parts(
         Translation3::new(w, h, 0.0),
         quaternion_from_rotation(&weldscan_kinematics::rot_z(std::f64::consts::PI)),

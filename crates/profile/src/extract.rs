@@ -169,7 +169,10 @@ impl ProfileExtractor {
         let (min_w, max_w) = (p.min_width as u32, p.max_width as u32);
         for y in aoi.y..aoi.y + aoi.height {
             let yv = y as u32;
-            let row = &image.row(y)[aoi.x..aoi.x + aoi.width];
+            // The area of interest was checked against the image.
+            let Some(row) = image.row(y).and_then(|r| r.get(aoi.x..aoi.x + aoi.width)) else {
+                continue;
+            };
             for ((chunk, cols), open) in row
                 .chunks(CHUNK)
                 .zip(self.columns.chunks_mut(CHUNK))
@@ -320,7 +323,7 @@ fn subpixel_row<T: Sample>(
     p: &ProfileParams,
     result: &mut ColumnResult,
 ) -> Option<f64> {
-    let px = |v: u32| -> f64 { Into::<u32>::into(image.get(u, v as usize)) as f64 };
+    let px = |v: u32| -> f64 { image.get(u, v as usize).map_or(0.0, |s| Into::<u32>::into(s) as f64) };
     let (top, bottom) = (aoi.y as u32, (aoi.y + aoi.height) as u32);
     let t = p.threshold as f64;
     match p.method {

@@ -26,7 +26,8 @@ impl Sample for u16 {
 /// ```
 /// let buf = vec![0u8; 8 * 4];
 /// let img = weldscan_profile::ImageView::new(&buf, 6, 4, 8)?; // 2 padding samples per row
-/// assert_eq!(img.get(5, 3), 0);
+/// assert_eq!(img.get(5, 3), Some(0));
+/// assert_eq!(img.get(6, 3), None); // a padding sample is not a pixel
 /// assert!(weldscan_profile::ImageView::new(&buf, 9, 4, 8).is_err());
 /// # Ok::<(), weldscan_profile::ProfileError>(())
 /// ```
@@ -85,15 +86,21 @@ impl<'a, T: Sample> ImageView<'a, T> {
         self.stride
     }
 
-    /// Row `v`, `width` samples (`v < height`).
-    pub fn row(&self, v: usize) -> &'a [T] {
+    /// Row `v` (`width` samples), `None` past the last row.
+    pub fn row(&self, v: usize) -> Option<&'a [T]> {
+        if v >= self.height {
+            return None;
+        }
         let start = v * self.stride;
-        &self.data[start..start + self.width]
+        self.data.get(start..start + self.width)
     }
 
-    /// Sample at column `u`, row `v` (both in range).
-    pub fn get(&self, u: usize, v: usize) -> T {
-        self.data[v * self.stride + u]
+    /// Sample at column `u`, row `v`; `None` outside the image.
+    pub fn get(&self, u: usize, v: usize) -> Option<T> {
+        if u >= self.width || v >= self.height {
+            return None;
+        }
+        self.data.get(v * self.stride + u).copied()
     }
 }
 

@@ -117,8 +117,8 @@ pub fn calibration_session(
     let robot = KukaKr16_2::nominal();
     let x = rig.flange_from_camera;
     let centre = Vector3::new(
-        0.5 * (target.cols - 1) as f64 * target.square_mm,
-        0.5 * (target.rows - 1) as f64 * target.square_mm,
+        0.5 * target.cols.saturating_sub(1) as f64 * target.square_mm,
+        0.5 * target.rows.saturating_sub(1) as f64 * target.square_mm,
         0.0,
     );
     let facing = |r: &nalgebra::Rotation3<f64>, dist: f64, shift: Vector3<f64>| {
