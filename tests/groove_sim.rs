@@ -166,6 +166,14 @@ fn simulated_joint_kinds() {
                 ..base
             },
         ),
+        (
+            "double V, 2 mm root face",
+            JointSpec {
+                kind: JointKind::DoubleV,
+                root_face: 2.0,
+                ..base
+            },
+        ),
     ];
     for (name, spec) in cases {
         let s = scan_session(
@@ -220,7 +228,7 @@ fn simulated_joint_kinds() {
                 m.root_gap,
                 t.root_gap,
                 m.area,
-                t.area
+                t.top_area
             );
             assert!((m.depth - t.depth).abs() < 0.1, "{name} depth");
             assert!(
@@ -235,7 +243,7 @@ fn simulated_joint_kinds() {
             assert!((m.root_gap - t.root_gap).abs() < 0.05, "{name} root gap");
             if spec.kind != JointKind::SingleBevel {
                 assert!((m.top_width - t.top_width).abs() < 0.05, "{name} width");
-                assert!((m.area / t.area - 1.0).abs() < 0.01, "{name} area");
+                assert!((m.area / t.top_area - 1.0).abs() < 0.01, "{name} area");
             }
         }
     }

@@ -126,6 +126,9 @@ pub struct GrooveTruth {
     /// Cross-section area of the opening between the plates, closed by the
     /// line between the top edges and by z = 0 under the gap (mm²).
     pub area: f64,
+    /// The part of `area` a sensor above the joint can see: the top V of a
+    /// double-V (closed at the root face's top), `area` otherwise (mm²).
+    pub top_area: f64,
     /// Plate thickness (left) (mm).
     pub thickness: f64,
 }
@@ -210,6 +213,7 @@ pub fn build_joint(spec: &JointSpec) -> Result<(Mesh, GrooveTruth), SimError> {
             root_face: 0.0,
             misalignment: 0.0,
             area: 0.0,
+            top_area: 0.0,
             thickness: t,
         };
         return Ok((mesh, truth));
@@ -282,6 +286,25 @@ pub fn build_joint(spec: &JointSpec) -> Result<(Mesh, GrooveTruth), SimError> {
     right_side.sort_by(|a, b| a.y.total_cmp(&b.y).then(a.x.total_cmp(&b.x)));
     opening.extend(right_side);
     let area = polygon_area(&opening).abs();
+    let top_area = if spec.kind == JointKind::DoubleV {
+        // Above the top of the root face: edges, the root face tops, closed there.
+        let lf = left
+            .iter()
+            .copied()
+            .filter(|p| p.x > -w + 1e-9 && p.y > 0.5 * (t - spec.root_face) + 1e-9);
+        let mut top: Vec<Point2<f64>> = lf.collect();
+        top.reverse();
+        let mut rs: Vec<Point2<f64>> = right
+            .iter()
+            .copied()
+            .filter(|p| p.x < w - 1e-9 && p.y > 0.5 * (tr - spec.root_face) + 1e-9)
+            .collect();
+        rs.sort_by(|a, b| a.y.total_cmp(&b.y));
+        top.extend(rs);
+        polygon_area(&top).abs()
+    } else {
+        area
+    };
     let truth = GrooveTruth {
         left_edge,
         right_edge,
@@ -298,6 +321,7 @@ pub fn build_joint(spec: &JointSpec) -> Result<(Mesh, GrooveTruth), SimError> {
         root_face: spec.root_face,
         misalignment: spec.misalignment,
         area,
+        top_area,
         thickness: t,
     };
     Ok((mesh, truth))
