@@ -4,7 +4,7 @@
 //! cargo run --release --example calibrate_laser_plane -- --camera camera.json --images DIR --laser DIR [--out sensor.json] [--json]
 //! ```
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use nalgebra::Point2;
@@ -12,6 +12,7 @@ use serde_json::json;
 use weldscan::calibration_file::{CameraFile, SensorFile};
 use weldscan::camera::{DetectParams, GrayImage, PlanarView, detect_checkerboard, planar_target_pose};
 use weldscan::laser::{JointParams, LaserSensor, LaserView, PlaneCalibrationParams, calibrate_plane, refine_jointly};
+use weldscan::recording::read_stripe_csv;
 
 const HELP: &str = "\
 calibrate_laser_plane: laser-plane calibration from board images and stripe profiles
@@ -101,26 +102,6 @@ fn parse_args() -> Result<Option<Args>, String> {
     Ok(Some(a))
 }
 
-fn read_profile(path: &Path, offset: f64) -> Result<Vec<Point2<f64>>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut out = Vec::new();
-    for (k, line) in text.lines().enumerate().skip(1) {
-        let Some((u, v)) = line.split_once(',') else { continue };
-        let u: f64 = u
-            .trim()
-            .parse()
-            .map_err(|e| format!("{}:{}: {e}", path.display(), k + 1))?;
-        let v: f64 = v
-            .trim()
-            .parse()
-            .map_err(|e| format!("{}:{}: {e}", path.display(), k + 1))?;
-        if v != 0.0 {
-            out.push(Point2::new(u, v + offset));
-        }
-    }
-    Ok(out)
-}
-
 fn run(a: &Args) -> Result<(), String> {
     let camera = CameraFile::load(&a.camera)
         .and_then(|f| f.camera())
@@ -161,7 +142,11 @@ fn run(a: &Args) -> Result<(), String> {
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let stripe = read_profile(&a.laser.join(format!("{stem}.csv")), a.row_offset)?;
+        let stripe: Vec<Point2<f64>> = read_stripe_csv(&a.laser.join(format!("{stem}.csv")))
+            .map_err(|e| e.to_string())?
+            .into_iter()
+            .map(|p| Point2::new(p.x, p.y + a.row_offset))
+            .collect();
         laser_views.push(LaserView {
             camera_from_board: pose,
             stripe,

@@ -17,7 +17,7 @@ use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
 use weldscan::laser::{LaserSensor, LaserView, PlaneCalibrationParams, calibrate_plane};
 use weldscan::pipeline::{Calibration, Scanner};
 use weldscan::profile::{Background, ColumnResult, ImageView, Method, ProfileExtractor, ProfileParams};
-use weldscan::recording::{matlab_camera_2019, read_profile_pixels, read_robot_poses};
+use weldscan::recording::{matlab_camera_2019, read_profile_pixels, read_robot_poses, read_stripe_csv};
 use weldscan::sim::{
     BoardParams, BoardTarget, JointSpec, Rig, SessionParams, StripeParams, calibration_session, scan_session,
 };
@@ -213,19 +213,6 @@ fn run_simulated() -> Result<Outcome, String> {
     })
 }
 
-fn read_profile_csv(path: &Path) -> Result<Vec<Point2<f64>>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    Ok(text
-        .lines()
-        .skip(1)
-        .filter_map(|l| {
-            let (u, v) = l.split_once(',')?;
-            let (u, v): (f64, f64) = (u.trim().parse().ok()?, v.trim().parse().ok()?);
-            (v != 0.0).then(|| Point2::new(u, v))
-        })
-        .collect())
-}
-
 fn run_recording(dir: &Path) -> Result<Outcome, String> {
     let cal_dir = dir.join("calibration");
     let robot = read_robot_poses(&cal_dir.join("robot_poses.csv")).map_err(|e| e.to_string())?;
@@ -237,7 +224,7 @@ fn run_recording(dir: &Path) -> Result<Outcome, String> {
             .map_err(|e| e.to_string())?
             .into_luma8();
         images.push((img.as_raw().clone(), img.width() as usize, img.height() as usize));
-        stripes.push(read_profile_csv(&cal_dir.join(format!("laser/{:02}.csv", r.id)))?);
+        stripes.push(read_stripe_csv(&cal_dir.join(format!("laser/{:02}.csv", r.id))).map_err(|e| e.to_string())?);
     }
     let poses: Vec<Isometry3<f64>> = robot.iter().map(|r| r.base_from_flange).collect();
     let (calibration, figures) = calibrate_all(&images, stripes, &poses)?;

@@ -170,3 +170,33 @@ pub fn read_profile_pixels(path: &Path, camera: &weldscan_camera::Camera) -> Res
     }
     Ok(out)
 }
+
+/// Reads a stripe profile CSV in the layout of the recording's
+/// `calibration/laser/NN.csv`: a header, then `u,v` per image column with
+/// `v = 0` for "no stripe". Returns the `(u, v)` of the columns with a
+/// stripe, rows as recorded.
+pub fn read_stripe_csv(path: &Path) -> Result<Vec<nalgebra::Point2<f64>>, Error> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let mut out = Vec::new();
+    for (i, line) in text.lines().enumerate().skip(1) {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let (u, v) = line
+            .split_once(',')
+            .ok_or_else(|| parse_error(path, i + 1, "expected u,v".into()))?;
+        let num = |s: &str| {
+            s.trim()
+                .parse::<f64>()
+                .map_err(|e| parse_error(path, i + 1, e.to_string()))
+        };
+        let (u, v) = (num(u)?, num(v)?);
+        if v != 0.0 {
+            out.push(nalgebra::Point2::new(u, v));
+        }
+    }
+    Ok(out)
+}

@@ -69,14 +69,5 @@ pub fn recording_camera(dir: &std::path::Path) -> &'static RecordingCamera {
 /// `(u, v)` for columns with a stripe (`v ≠ 0`), rows as recorded.
 pub fn camera_stripe(dir: &std::path::Path, view: usize) -> Vec<nalgebra::Point2<f64>> {
     let path = dir.join(format!("kr16-vgroove-2019/calibration/laser/{view:02}.csv"));
-    std::fs::read_to_string(&path)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .filter_map(|l| {
-            let (u, v) = l.split_once(',')?;
-            let v: f64 = v.trim().parse().ok()?;
-            (v != 0.0).then(|| nalgebra::Point2::new(u.trim().parse().unwrap(), v))
-        })
-        .collect()
+    weldscan::recording::read_stripe_csv(&path).unwrap()
 }
