@@ -39,6 +39,19 @@ fn board() -> Vec<Point2<f64>> {
         .collect()
 }
 
+/// The board seen by `cam` from `pose`, each corner moved by Gaussian noise
+/// of `sigma` px per axis.
+fn noisy_view(cam: &Camera, pose: &Isometry3<f64>, sigma: f64, rng: &mut Xoshiro256PlusPlus) -> PlanarView {
+    let image = board()
+        .iter()
+        .map(|p| {
+            let q = cam.project(&(pose * Point3::new(p.x, p.y, 0.0))).unwrap();
+            Point2::new(q.x + sigma * gauss(rng), q.y + sigma * gauss(rng))
+        })
+        .collect();
+    PlanarView { object: board(), image }
+}
+
 /// Board poses in front of the camera, tilted by up to ±0.5 rad.
 fn poses(n: usize, rng: &mut Xoshiro256PlusPlus) -> Vec<Isometry3<f64>> {
     (0..n)
@@ -168,16 +181,7 @@ fn zhang_simulation_recovers_focal_lengths() {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
         let views: Vec<PlanarView> = tilted_poses(10, &mut rng)
             .iter()
-            .map(|pose| {
-                let image = board()
-                    .iter()
-                    .map(|p| {
-                        let q = truth.project(&(pose * Point3::new(p.x, p.y, 0.0))).unwrap();
-                        Point2::new(q.x + 0.5 * gauss(&mut rng), q.y + 0.5 * gauss(&mut rng))
-                    })
-                    .collect();
-                PlanarView { object: board(), image }
-            })
+            .map(|pose| noisy_view(&truth, pose, 0.5, &mut rng))
             .collect();
         let params = CalibrationParams {
             distortion: MODEL,
@@ -217,16 +221,7 @@ fn standard_errors_match_the_scatter_of_estimates() {
     for _ in 0..40 {
         let views: Vec<PlanarView> = pose_set
             .iter()
-            .map(|pose| PlanarView {
-                object: board(),
-                image: board()
-                    .iter()
-                    .map(|p| {
-                        let q = truth.project(&(pose * Point3::new(p.x, p.y, 0.0))).unwrap();
-                        Point2::new(q.x + 0.3 * gauss(&mut rng), q.y + 0.3 * gauss(&mut rng))
-                    })
-                    .collect(),
-            })
+            .map(|pose| noisy_view(&truth, pose, 0.3, &mut rng))
             .collect();
         let cal = calibrate(&views, (2048, 1088), &CalibrationParams::default()).unwrap();
         fx.push(cal.camera.intrinsics.fx);
@@ -454,16 +449,7 @@ fn huber_loss_resists_a_gross_corner_error() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(21);
     let mut views: Vec<PlanarView> = tilted_poses(8, &mut rng)
         .iter()
-        .map(|pose| PlanarView {
-            object: board(),
-            image: board()
-                .iter()
-                .map(|p| {
-                    let q = truth.project(&(pose * Point3::new(p.x, p.y, 0.0))).unwrap();
-                    Point2::new(q.x + 0.1 * gauss(&mut rng), q.y + 0.1 * gauss(&mut rng))
-                })
-                .collect(),
-        })
+        .map(|pose| noisy_view(&truth, pose, 0.1, &mut rng))
         .collect();
     // a few corners detected 15 px off (a reflection, a laser line)
     for (v, c) in [(0, 5), (2, 33), (5, 58), (7, 12)] {
