@@ -53,11 +53,7 @@ pub fn parse_robot_poses(text: &str, path: &Path) -> Result<Vec<RobotPoseRecord>
 /// Reads a pose CSV file whose translations are in a unit with
 /// `unit_to_mm` millimetres per unit (1000 for metres, 1 for mm).
 pub fn read_robot_poses_scaled(path: &Path, unit_to_mm: f64) -> Result<Vec<RobotPoseRecord>, Error> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    parse_robot_poses_scaled(&text, path, unit_to_mm)
+    parse_robot_poses_scaled(&read_text(path)?, path, unit_to_mm)
 }
 
 /// [`parse_robot_poses`] for translations with `unit_to_mm` mm per unit.
@@ -144,13 +140,18 @@ pub fn matlab_camera_2019() -> Result<weldscan_camera::Camera, Error> {
     )?)
 }
 
-/// Reads a profile CSV of camera-frame points `x,y,z` (mm) and returns the
-/// pixels `camera` projects them to (points it cannot project are skipped).
-pub fn read_profile_pixels(path: &Path, camera: &weldscan_camera::Camera) -> Result<Vec<nalgebra::Point2<f64>>, Error> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+/// Reads `path` whole; an I/O failure names the file.
+fn read_text(path: &Path) -> Result<String, Error> {
+    std::fs::read_to_string(path).map_err(|source| Error::Io {
         path: path.to_path_buf(),
         source,
-    })?;
+    })
+}
+
+/// The rows of a numeric CSV file with a header line, `N` fields per row
+/// (`layout` names them in errors); blank lines are skipped.
+fn numeric_rows<const N: usize>(path: &Path, layout: &str) -> Result<Vec<[f64; N]>, Error> {
+    let text = read_text(path)?;
     let mut out = Vec::new();
     for (i, line) in text.lines().enumerate().skip(1) {
         if line.trim().is_empty() {
@@ -161,14 +162,21 @@ pub fn read_profile_pixels(path: &Path, camera: &weldscan_camera::Camera) -> Res
             .map(|x| x.trim().parse::<f64>())
             .collect::<Result<_, _>>()
             .map_err(|e| parse_error(path, i + 1, e.to_string()))?;
-        let [x, y, z] = v[..] else {
-            return Err(parse_error(path, i + 1, format!("{} fields, expected x,y,z", v.len())));
-        };
-        if let Ok(p) = camera.project(&nalgebra::Point3::new(x, y, z)) {
-            out.push(p);
-        }
+        let row: [f64; N] = v[..]
+            .try_into()
+            .map_err(|_| parse_error(path, i + 1, format!("{} fields, expected {layout}", v.len())))?;
+        out.push(row);
     }
     Ok(out)
+}
+
+/// Reads a profile CSV of camera-frame points `x,y,z` (mm) and returns the
+/// pixels `camera` projects them to (points it cannot project are skipped).
+pub fn read_profile_pixels(path: &Path, camera: &weldscan_camera::Camera) -> Result<Vec<nalgebra::Point2<f64>>, Error> {
+    Ok(numeric_rows::<3>(path, "x,y,z")?
+        .into_iter()
+        .filter_map(|[x, y, z]| camera.project(&nalgebra::Point3::new(x, y, z)).ok())
+        .collect())
 }
 
 /// Reads a stripe profile CSV in the layout of the recording's
@@ -176,27 +184,9 @@ pub fn read_profile_pixels(path: &Path, camera: &weldscan_camera::Camera) -> Res
 /// `v = 0` for "no stripe". Returns the `(u, v)` of the columns with a
 /// stripe, rows as recorded.
 pub fn read_stripe_csv(path: &Path) -> Result<Vec<nalgebra::Point2<f64>>, Error> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let mut out = Vec::new();
-    for (i, line) in text.lines().enumerate().skip(1) {
-        if line.trim().is_empty() {
-            continue;
-        }
-        let (u, v) = line
-            .split_once(',')
-            .ok_or_else(|| parse_error(path, i + 1, "expected u,v".into()))?;
-        let num = |s: &str| {
-            s.trim()
-                .parse::<f64>()
-                .map_err(|e| parse_error(path, i + 1, e.to_string()))
-        };
-        let (u, v) = (num(u)?, num(v)?);
-        if v != 0.0 {
-            out.push(nalgebra::Point2::new(u, v));
-        }
-    }
-    Ok(out)
+    Ok(numeric_rows::<2>(path, "u,v")?
+        .into_iter()
+        .filter(|[_, v]| *v != 0.0)
+        .map(|[u, v]| nalgebra::Point2::new(u, v))
+        .collect())
 }

@@ -1,9 +1,9 @@
-//! The pose-file reader on synthetic text: units and errors.
+//! The recording readers on synthetic text: units and errors.
 
 use std::path::Path;
 
 use weldscan::Error;
-use weldscan::recording::parse_robot_poses;
+use weldscan::recording::{parse_robot_poses, read_stripe_csv};
 
 const HEADER: &str = "view,q1,q2,q3,q4,q5,q6,r11,r12,r13,tx,r21,r22,r23,ty,r31,r32,r33,tz";
 
@@ -39,4 +39,31 @@ fn malformed_files_name_the_problem() {
     let not_rotation = format!("{HEADER}\n1,0,0,0,0,0,0,2,0,0,0,0,1,0,0,0,0,1,0\n");
     let err = parse_robot_poses(&not_rotation, path).unwrap_err();
     assert!(err.to_string().contains("not a rotation"), "{err}");
+}
+
+#[test]
+fn stripe_csv_skips_empty_columns_and_names_bad_lines() {
+    let dir = std::env::temp_dir().join(format!("weldscan-stripe-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let good = file("good.csv", "u,v\n0,0\n1,512.25\n\n2,513.5\n");
+    let points = read_stripe_csv(&good).unwrap();
+    assert_eq!(
+        points,
+        vec![nalgebra::Point2::new(1.0, 512.25), nalgebra::Point2::new(2.0, 513.5)]
+    );
+    let bad_num = file("bad_num.csv", "u,v\n0,1\n1,x\n");
+    assert!(matches!(read_stripe_csv(&bad_num), Err(Error::Parse { line: 3, .. })));
+    let short = file("short.csv", "u,v\n7\n");
+    let err = read_stripe_csv(&short).unwrap_err();
+    assert!(err.to_string().contains("expected u,v"), "{err}");
+    assert!(matches!(
+        read_stripe_csv(&dir.join("missing.csv")),
+        Err(Error::Io { .. })
+    ));
+    std::fs::remove_dir_all(&dir).unwrap();
 }
