@@ -391,6 +391,11 @@ fn bad_input_is_a_typed_error() {
         GrayImage::new(&[0u8; 10], 5, 3, 5),
         Err(CameraError::BadImage { .. })
     ));
+    // sizes whose byte count overflows usize are an error, not a panic
+    assert!(matches!(
+        GrayImage::new(&[0u8; 10], 5, usize::MAX, usize::MAX / 2),
+        Err(CameraError::BadImage { .. })
+    ));
     let (img, _) = render_board(
         &Camera {
             distortion: Distortion::default(),

@@ -43,7 +43,10 @@ impl<'a> GrayImage<'a> {
         let need = if width == 0 || height == 0 || stride < width {
             usize::MAX
         } else {
-            (height - 1) * stride + width
+            (height - 1)
+                .checked_mul(stride)
+                .and_then(|n| n.checked_add(width))
+                .unwrap_or(usize::MAX)
         };
         if data.len() < need || need == usize::MAX {
             return Err(CameraError::BadImage {
