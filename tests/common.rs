@@ -71,3 +71,19 @@ pub fn camera_stripe(dir: &std::path::Path, view: usize) -> Vec<nalgebra::Point2
     let path = dir.join(format!("kr16-vgroove-2019/calibration/laser/{view:02}.csv"));
     weldscan::recording::read_stripe_csv(&path).unwrap()
 }
+
+/// The stripe extractor the simulator tests use on rendered frames: centre
+/// of gravity above a fixed threshold of 40 grey levels, stripes at least
+/// 2 px wide.
+pub fn sim_extractor() -> weldscan::profile::ProfileExtractor {
+    use weldscan::profile::{Background, Method, ProfileExtractor, ProfileParams};
+    ProfileExtractor::new(ProfileParams {
+        method: Method::Cog {
+            background: Background::Threshold,
+        },
+        threshold: 40,
+        min_width: 2,
+        ..Default::default()
+    })
+    .unwrap()
+}

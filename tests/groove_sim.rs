@@ -3,8 +3,10 @@
 use nalgebra::Point2;
 use weldscan::groove::{GrooveParams, assemble, measure_scan};
 use weldscan::laser::LaserSensor;
-use weldscan::profile::{Background, ColumnResult, ImageView, Method, ProfileExtractor, ProfileParams};
+use weldscan::profile::{ColumnResult, ImageView};
 use weldscan::sim::{JointSpec, Rig, SessionParams, scan_session};
+
+use crate::common::sim_extractor;
 
 #[test]
 fn simulated_v_groove_is_measured_within_the_targets() {
@@ -25,15 +27,7 @@ fn simulated_v_groove_is_measured_within_the_targets() {
     )
     .unwrap();
     // Stripe centres from the rendered images, as a real sensor would see them.
-    let mut extractor = ProfileExtractor::new(ProfileParams {
-        method: Method::Cog {
-            background: Background::Threshold,
-        },
-        threshold: 40,
-        min_width: 2,
-        ..Default::default()
-    })
-    .unwrap();
+    let mut extractor = sim_extractor();
     let mut profiles = Vec::new();
     for snap in &session.snaps {
         let img = snap.image.to_u8();
@@ -133,15 +127,7 @@ fn simulated_joint_kinds() {
     use weldscan::sim::JointKind;
     let rig = Rig::rig_2019();
     let base = JointSpec::v_groove();
-    let mut extractor = ProfileExtractor::new(ProfileParams {
-        method: Method::Cog {
-            background: Background::Threshold,
-        },
-        threshold: 40,
-        min_width: 2,
-        ..Default::default()
-    })
-    .unwrap();
+    let mut extractor = sim_extractor();
     let cases = [
         (
             "V 30°",

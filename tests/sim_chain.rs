@@ -152,17 +152,9 @@ fn hand_eye_from_simulated_views_matches_the_rig() {
 /// stripe rows extracted from the rendered images (realistic noise).
 #[test]
 fn laser_plane_estimator_on_rendered_stripes_with_true_poses() {
-    use weldscan::profile::{Background, ColumnResult, ImageView, Method, ProfileExtractor, ProfileParams};
+    use weldscan::profile::{ColumnResult, ImageView};
     let s = session();
-    let mut extractor = ProfileExtractor::new(ProfileParams {
-        method: Method::Cog {
-            background: Background::Threshold,
-        },
-        threshold: 40,
-        min_width: 2,
-        ..Default::default()
-    })
-    .unwrap();
+    let mut extractor = crate::common::sim_extractor();
     let mut views = Vec::new();
     let mut errors = Vec::new();
     let mut measured = Vec::new();
