@@ -5,7 +5,7 @@
 //! ```
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -15,6 +15,7 @@ use weldscan::camera::{
     CAMERA_PARAM_NAMES, CalibrationParams, DetectParams, DistortionModel, GrayImage, PlanarView, calibrate,
     detect_checkerboard,
 };
+use weldscan::recording::list_images;
 
 const HELP: &str = "\
 calibrate_camera: Zhang calibration from checkerboard images
@@ -94,25 +95,8 @@ fn parse_args() -> Result<Option<Args>, String> {
     }))
 }
 
-fn list_images(dir: &Path) -> Result<Vec<PathBuf>, String> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map_err(|e| format!("{}: {e}", dir.display()))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.extension()
-                .and_then(|e| e.to_str())
-                .is_some_and(|e| matches!(e.to_ascii_lowercase().as_str(), "png" | "jpg" | "jpeg"))
-        })
-        .collect();
-    files.sort();
-    if files.is_empty() {
-        return Err(format!("no PNG or JPEG images in {}", dir.display()));
-    }
-    Ok(files)
-}
-
 fn run(args: &Args) -> Result<(), String> {
-    let files = list_images(&args.images)?;
+    let files = list_images(&args.images).map_err(|e| e.to_string())?;
     let detect_params = DetectParams::new(args.cols, args.rows);
     let mut views = Vec::new();
     let mut records = Vec::new();

@@ -14,7 +14,7 @@ use weldscan::camera::{DetectParams, GrayImage, PlanarView, detect_checkerboard,
 use weldscan::handeye::{
     HandEyeParams, Method, Refinement, board_half_turn, calibrate_hand_eye, chain_reprojection_error, turn_view,
 };
-use weldscan::recording::read_robot_poses_scaled;
+use weldscan::recording::{list_images, read_robot_poses_scaled};
 
 const HELP: &str = "\
 calibrate_hand_eye: flange_from_camera from board images and robot flange poses
@@ -104,16 +104,7 @@ fn run() -> Result<bool, String> {
         .map_err(|e| e.to_string())?;
     let robot = read_robot_poses_scaled(&robot.ok_or("missing --robot")?, to_mm).map_err(|e| e.to_string())?;
     let images = images.ok_or("missing --images (the board poses come from the images)")?;
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&images)
-        .map_err(|e| format!("{}: {e}", images.display()))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.extension()
-                .and_then(|e| e.to_str())
-                .is_some_and(|e| matches!(e, "png" | "jpg" | "jpeg"))
-        })
-        .collect();
-    files.sort();
+    let files = list_images(&images).map_err(|e| e.to_string())?;
     if files.len() != robot.len() {
         return Err(format!("{} images but {} robot poses", files.len(), robot.len()));
     }

@@ -12,7 +12,7 @@ use serde_json::json;
 use weldscan::calibration_file::{CameraFile, SensorFile};
 use weldscan::camera::{DetectParams, GrayImage, PlanarView, detect_checkerboard, planar_target_pose};
 use weldscan::laser::{JointParams, LaserSensor, LaserView, PlaneCalibrationParams, calibrate_plane, refine_jointly};
-use weldscan::recording::read_stripe_csv;
+use weldscan::recording::{list_images, read_stripe_csv};
 
 const HELP: &str = "\
 calibrate_laser_plane: laser-plane calibration from board images and stripe profiles
@@ -106,16 +106,7 @@ fn run(a: &Args) -> Result<(), String> {
     let camera = CameraFile::load(&a.camera)
         .and_then(|f| f.camera())
         .map_err(|e| e.to_string())?;
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&a.images)
-        .map_err(|e| format!("{}: {e}", a.images.display()))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.extension()
-                .and_then(|e| e.to_str())
-                .is_some_and(|e| matches!(e, "png" | "jpg" | "jpeg"))
-        })
-        .collect();
-    files.sort();
+    let files = list_images(&a.images).map_err(|e| e.to_string())?;
     let (mut laser_views, mut corner_views, mut names, mut skipped) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for path in &files {
         let name = path

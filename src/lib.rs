@@ -55,6 +55,12 @@ pub enum Error {
         /// The underlying error.
         source: std::io::Error,
     },
+    /// A folder that should hold images holds no PNG or JPEG file.
+    #[error("no PNG or JPEG images in {dir}")]
+    NoImages {
+        /// The folder.
+        dir: PathBuf,
+    },
     /// A file's content is malformed.
     #[error("{path}:{line}: {message}")]
     Parse {

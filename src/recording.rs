@@ -190,3 +190,29 @@ pub fn read_stripe_csv(path: &Path) -> Result<Vec<nalgebra::Point2<f64>>, Error>
         .map(|[u, v]| nalgebra::Point2::new(u, v))
         .collect())
 }
+
+/// The PNG and JPEG files of `dir` (extension `png`, `jpg` or `jpeg`, any
+/// case), sorted by path: the order the examples pair images with robot
+/// poses and stripe files in.
+///
+/// Errors: [`Error::Io`] when `dir` cannot be read, [`Error::NoImages`]
+/// when it holds no image.
+pub fn list_images(dir: &Path) -> Result<Vec<PathBuf>, Error> {
+    let entries = std::fs::read_dir(dir).map_err(|source| Error::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.extension()
+                .and_then(|e| e.to_str())
+                .is_some_and(|e| matches!(e.to_ascii_lowercase().as_str(), "png" | "jpg" | "jpeg"))
+        })
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return Err(Error::NoImages { dir: dir.to_path_buf() });
+    }
+    Ok(files)
+}

@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use weldscan::Error;
-use weldscan::recording::{parse_robot_poses, read_stripe_csv};
+use weldscan::recording::{list_images, parse_robot_poses, read_stripe_csv};
 
 const HEADER: &str = "view,q1,q2,q3,q4,q5,q6,r11,r12,r13,tx,r21,r22,r23,ty,r31,r32,r33,tz";
 
@@ -65,5 +65,23 @@ fn stripe_csv_skips_empty_columns_and_names_bad_lines() {
         read_stripe_csv(&dir.join("missing.csv")),
         Err(Error::Io { .. })
     ));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn image_listing_is_sorted_and_an_empty_folder_is_an_error() {
+    let dir = std::env::temp_dir().join(format!("weldscan-images-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    assert!(matches!(list_images(&dir), Err(Error::NoImages { .. })));
+    for name in ["02.png", "01.JPG", "notes.txt", "03.jpeg"] {
+        std::fs::write(dir.join(name), b"").unwrap();
+    }
+    let names: Vec<String> = list_images(&dir)
+        .unwrap()
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, ["01.JPG", "02.png", "03.jpeg"]);
+    assert!(matches!(list_images(&dir.join("absent")), Err(Error::Io { .. })));
     std::fs::remove_dir_all(&dir).unwrap();
 }
