@@ -72,6 +72,18 @@ pub fn camera_stripe(dir: &std::path::Path, view: usize) -> Vec<nalgebra::Point2
     weldscan::recording::read_stripe_csv(&path).unwrap()
 }
 
+/// The 18 laser views of the recording: board poses from
+/// [`recording_camera`], stripes from [`camera_stripe`] (rows as recorded).
+pub fn recording_laser_views(dir: &std::path::Path) -> Vec<weldscan::laser::LaserView> {
+    let cal = &recording_camera(dir).calibration;
+    (1..=18)
+        .map(|v| weldscan::laser::LaserView {
+            camera_from_board: cal.camera_from_board[v - 1],
+            stripe: camera_stripe(dir, v),
+        })
+        .collect()
+}
+
 /// The stripe extractor the simulator tests use on rendered frames: centre
 /// of gravity above a fixed threshold of 40 grey levels, stripes at least
 /// 2 px wide.

@@ -3,10 +3,10 @@
 use nalgebra::{Point2, Point3};
 use weldscan::groove::{GrooveParams, assemble, measure_scan};
 use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
-use weldscan::laser::{LaserSensor, LaserView, PlaneCalibrationParams, calibrate_plane};
+use weldscan::laser::{LaserSensor, PlaneCalibrationParams, calibrate_plane};
 use weldscan::recording::{matlab_camera_2019, read_profile_pixels, read_robot_poses};
 
-use crate::common::{camera_stripe, data_dir, recording_camera};
+use crate::common::{data_dir, recording_camera, recording_laser_views};
 
 #[test]
 fn recorded_scan_with_our_calibration() {
@@ -16,12 +16,7 @@ fn recorded_scan_with_our_calibration() {
     let root = dir.join("kr16-vgroove-2019");
     let rec = recording_camera(&dir);
     let cal = &rec.calibration;
-    let views: Vec<LaserView> = (1..=18)
-        .map(|v| LaserView {
-            camera_from_board: cal.camera_from_board[v - 1],
-            stripe: camera_stripe(&dir, v),
-        })
-        .collect();
+    let views = recording_laser_views(&dir);
     let plane = calibrate_plane(
         &cal.camera,
         &views,

@@ -1,9 +1,9 @@
 //! Laser-plane calibration on the recording with our camera calibration and
 //! the camera's own stripe profiles.
 
-use weldscan::laser::{JointParams, LaserView, PlaneCalibrationParams, calibrate_plane, refine_jointly};
+use weldscan::laser::{JointParams, PlaneCalibrationParams, calibrate_plane, refine_jointly};
 
-use crate::common::{camera_stripe, data_dir, recording_camera};
+use crate::common::{data_dir, recording_camera, recording_laser_views};
 
 #[test]
 fn laser_plane_of_the_recording() {
@@ -15,12 +15,7 @@ fn laser_plane_of_the_recording() {
     // Rows as the camera recorded them (offset 0): a constant row shift is
     // absorbed by the plane's distance (0.23 mm per pixel) and changes the
     // residual by < 0.01 mm, so the residual cannot settle the row origin.
-    let views: Vec<LaserView> = (1..=18)
-        .map(|v| LaserView {
-            camera_from_board: cal.camera_from_board[v - 1],
-            stripe: camera_stripe(&dir, v),
-        })
-        .collect();
+    let views = recording_laser_views(&dir);
     let params = PlaneCalibrationParams::for_checkerboard(10, 6, 20.0);
     let lc = calibrate_plane(&cal.camera, &views, &params).unwrap();
     let all: Vec<f64> = lc
