@@ -68,20 +68,21 @@ fn recorded_scan_with_our_calibration() {
     );
     eprintln!(
         "recorded scan: {measured} of 44 profiles with a groove; median top width {:.3} mm (sd {:.3}), depth {:.3} mm, \
-         bevels {:.3}° / {:.3}°, thickness {:.3} mm (sd {:.3}, caliper 15.01, 2019: 15.71)",
+         bevels {:.3}° / {:.3}°, thickness {:.3} mm (robust sd {:.3}, caliper 15.01, 2019: 15.71)",
         w.median,
         w.std_dev,
         d.median,
         bl.median.to_degrees(),
         br.median.to_degrees(),
         th.median,
-        th.std_dev
+        th.robust_sigma
     );
     assert!(measured >= 30, "{measured} profiles measured");
     assert!((bl.median.to_degrees() - 45.0).abs() < 0.5 && (br.median.to_degrees() - 45.0).abs() < 0.5);
     assert!((w.median - 30.0).abs() < 0.3, "top width {}", w.median);
-    // Closer to the caliper than the 2019 result (15.71 mm); the 0.2 mm goal is not reached yet.
-    assert!((th.median - 15.01).abs() < 0.70, "thickness {}", th.median);
+    // Plate top to the rib crests of the rubber mat it rests on: within
+    // 0.2 mm of the caliper (2019: 15.71 mm, 0.70 off).
+    assert!((th.median - 15.01).abs() < 0.2, "thickness {}", th.median);
 
     // The independent plane method on the same cloud.
     let up = cams[cams.len() / 2].rotation * -nalgebra::Vector3::z();
@@ -93,20 +94,23 @@ fn recorded_scan_with_our_calibration() {
         pm.bevels.1.to_degrees(),
         pm.thickness
     );
-    // Thickness from the planes: closer to the caliper than 2019 (15.71 mm);
-    // the 0.2 mm goal is not reached (15.27 mm measured, see the README).
     let pt = pm.thickness.expect("support plane seen");
-    assert!((pt - 15.01).abs() < 0.70, "plane-method thickness {pt}");
+    assert!((pt - 15.01).abs() < 0.2, "plane-method thickness {pt}");
     // The two methods agree within the per-profile scatter (1 sd).
     assert!((pm.top_width - w.median).abs() < w.std_dev);
     assert!((pm.bevels.0 - bl.median).abs() < bl.std_dev.max(0.1f64.to_radians()));
     assert!((pm.bevels.1 - br.median).abs() < br.std_dev.max(0.1f64.to_radians()));
-    // Thickness: the plane method (one support plane for the whole scan)
-    // and the per-profile method (support envelope per side and profile)
-    // differ by more than the per-profile scatter; reported, not asserted.
+    // Thickness: the plane method (crests of all snaps below the plate-top
+    // planes) and the per-profile method (crests beside the plate in each
+    // profile) agree within the per-profile scatter (robust sd).
     eprintln!(
-        "thickness: plane method {pt:.3} mm, per-profile median {:.3} mm (sd {:.3})",
-        th.median, th.std_dev
+        "thickness: plane method {pt:.3} mm, per-profile median {:.3} mm (robust sd {:.3})",
+        th.median, th.robust_sigma
+    );
+    assert!(
+        (pt - th.median).abs() < th.robust_sigma,
+        "thickness {pt} vs {}",
+        th.median
     );
 
     // Comparison with the CAD mesh: x across (root at 68), y up (root at 0), z along the seam.

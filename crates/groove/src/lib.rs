@@ -35,6 +35,7 @@ mod cloud;
 mod error;
 mod planes;
 mod profile;
+mod ribs;
 mod seam;
 
 pub use cad::{CadComparison, CadParams, compare_with_mesh};

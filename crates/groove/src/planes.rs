@@ -9,6 +9,7 @@ use weldscan_geometry::{
     segment_planes,
 };
 
+use crate::ribs::{RibParams, crests};
 use crate::{GrooveError, PointCloud};
 
 /// Settings of [`measure_planes`].
@@ -22,13 +23,33 @@ pub struct PlaneMethodParams {
     pub max_planes: usize,
     /// Planes within this angle (rad) of the up direction are horizontal.
     pub horizontal_angle: f64,
-    /// Height band (mm) above the support plane whose points count for its
-    /// upper envelope (rib tops).
+    /// Height band (mm) above the support plane searched for rib crests.
     pub support_band_mm: f64,
+    /// Rib crests rise at least this much (mm) above the support between
+    /// them; with fewer than three crests in the scan the support counts as
+    /// flat.
+    pub rib_prominence_mm: f64,
+    /// About one rib pitch (mm) along a profile: the neighbourhood in which
+    /// a crest is the highest point and rises by `rib_prominence_mm` on each
+    /// side.
+    pub rib_window_mm: f64,
+}
+
+impl PlaneMethodParams {
+    /// The crest search along one snap (a hole of more than a quarter of
+    /// `rib_window_mm` breaks a crest).
+    fn ribs(&self) -> RibParams {
+        RibParams {
+            prominence_mm: self.rib_prominence_mm,
+            window_mm: self.rib_window_mm,
+            max_step_mm: 0.25 * self.rib_window_mm,
+        }
+    }
 }
 
 impl Default for PlaneMethodParams {
-    /// 0.3 mm, 200 points, 8 planes, 10°, 2 mm.
+    /// 0.3 mm, 200 points, 8 planes, 10°, a 2 mm band, ribs 0.3 mm high
+    /// within 3 mm.
     fn default() -> Self {
         Self {
             threshold_mm: 0.3,
@@ -36,6 +57,8 @@ impl Default for PlaneMethodParams {
             max_planes: 8,
             horizontal_angle: 10f64.to_radians(),
             support_band_mm: 2.0,
+            rib_prominence_mm: 0.3,
+            rib_window_mm: 3.0,
         }
     }
 }
@@ -45,7 +68,9 @@ impl Default for PlaneMethodParams {
 pub struct PlaneMethodResult {
     /// Left and right plate tops, left and right flanks (normals oriented up).
     pub planes: [Plane; 4],
-    /// The support (table) plane, if seen: the upper envelope the plates rest on.
+    /// The support (table) plane, if seen: parallel to the plate tops,
+    /// through the median rib crest on a ribbed support (the plates rest on
+    /// the crests), else through the support's median point.
     pub support: Option<Plane>,
     /// Edge lines: left top ∩ left flank, right top ∩ right flank.
     pub edges: (Line3, Line3),
@@ -53,7 +78,8 @@ pub struct PlaneMethodResult {
     pub top_width: f64,
     /// Left and right flank angles from the vertical (rad).
     pub bevels: (f64, f64),
-    /// Mean distance of the top inliers from the support plane (mm).
+    /// Plate thickness (mm): the median depth of the support points (the
+    /// rib crests on a ribbed support) below the plate top on their side.
     pub thickness: Option<f64>,
 }
 
@@ -150,19 +176,42 @@ pub fn measure_planes(
         .max_by(|a, b| side(&a.1).total_cmp(&side(&b.1)))
         .ok_or_else(|| no("no right flank"))?;
     let centre = 0.5 * (side(&left_flank.1) + side(&right_flank.1));
-    let single_top = tops.len() == 1;
-    let left_top = tops
-        .iter()
-        .copied()
-        .filter(|t| single_top || side(&t.1) < centre)
-        .max_by_key(|t| t.1.len())
-        .ok_or_else(|| no("no left plate top"))?;
-    let right_top = tops
-        .iter()
-        .copied()
-        .filter(|t| single_top || side(&t.1) > centre)
-        .max_by_key(|t| t.1.len())
-        .ok_or_else(|| no("no right plate top"))?;
+    // Both tops in one plane (coplanar within the threshold): each side is
+    // refit on its own points, plates are rarely exactly coplanar (on the
+    // 2019 recording the left top is tilted 0.13° against the pair's plane).
+    let top = |left: bool| -> Result<(Plane, Vec<usize>), GrooveError> {
+        if let [(plane, idx)] = tops.as_slice() {
+            let own: Vec<usize> = idx
+                .iter()
+                .copied()
+                .filter(|&i| (pts[i].coords.dot(&across) < centre) == left)
+                .collect();
+            if own.len() < params.min_points {
+                return Ok((*plane, idx.clone()));
+            }
+            let fitted = fit_plane_tls(&own.iter().map(|&i| pts[i]).collect::<Vec<_>>())?;
+            return Ok((
+                if fitted.normal.dot(&up) < 0.0 {
+                    fitted.flipped()
+                } else {
+                    fitted
+                },
+                own,
+            ));
+        }
+        tops.iter()
+            .filter(|t| (side(&t.1) < centre) == left)
+            .max_by_key(|t| t.1.len())
+            .map(|t| (t.0, t.1.clone()))
+            .ok_or_else(|| {
+                no(if left {
+                    "no left plate top"
+                } else {
+                    "no right plate top"
+                })
+            })
+    };
+    let (left_top, right_top) = (top(true)?, top(false)?);
     let edge = |a: &Plane, b: &Plane| match intersect_planes(a, b) {
         PlanePlaneIntersection::Line(l) => Ok(l),
         _ => Err(no("a flank is parallel to its plate top")),
@@ -173,51 +222,86 @@ pub fn measure_planes(
     let pl = le.at(le.parameter(&mid));
     let top_width = re.distance(&pl);
     let bevel = |p: &Plane| std::f64::consts::FRAC_PI_2 - p.normal.dot(&up).min(1.0).acos();
-    // Support: the lowest horizontal plane, refined to its upper envelope.
+    // Support: the lowest horizontal plane (on a ribbed table, the valleys).
     let support = horizontal
         .iter()
         .copied()
         .filter(|(_, i)| height(i) < top_h - 3.0)
         .min_by(|a, b| height(&a.1).total_cmp(&height(&b.1)));
-    let support = match support {
-        Some((plane, _)) => {
-            let mut pl = *plane;
+    // The plates lie flat on the support, so the support plane is taken
+    // parallel to the plate tops (crests seen on one side of the plates
+    // only, as on the 2019 recording, cannot fix a tilt about the seam).
+    // The support points are the rib crests on a ribbed table (the plates
+    // rest on them), else the segmented support plane's inliers.
+    let top_normal = (left_top.0.normal.into_inner() + right_top.0.normal.into_inner()).normalize();
+    let support_points: Option<Vec<Point3<f64>>> = match support {
+        Some((_, inliers)) if !inliers.is_empty() => {
+            let plane = Plane::from_point_normal(&pts[inliers[0]], &top_normal)?;
             // Points of the plates (tops and flanks, whose lower ends meet
             // the support at the root) are not support.
             let mut plate = vec![false; pts.len()];
-            for (_, idx) in [left_top, right_top, left_flank, right_flank] {
+            for (_, idx) in [&left_top, &right_top, left_flank, right_flank] {
                 for &i in idx {
                     plate[i] = true;
                 }
             }
-            let mut band: Vec<Point3<f64>> = pts
-                .iter()
-                .zip(&plate)
-                .filter(|(p, on_plate)| {
-                    let d = pl.signed_distance(p);
-                    !**on_plate && d >= -params.threshold_mm && d <= params.support_band_mm
-                })
-                .map(|(p, _)| *p)
-                .collect();
-            for _ in 0..2 {
-                let upper: Vec<Point3<f64>> = band.iter().copied().filter(|p| pl.signed_distance(p) >= 0.0).collect();
-                if upper.len() < params.min_points / 4 {
-                    break;
-                }
-                pl = fit_plane_tls(&upper)?;
-                if pl.normal.dot(&up) < 0.0 {
-                    pl = pl.flipped();
-                }
-                band = upper;
+            let base = median(inliers.iter().map(|&i| plane.signed_distance(&pts[i])).collect());
+            // Crests, snap by snap, among the points within the band above
+            // the support's median, in the snaps that see a plate top (the
+            // support under the plates, not beyond their ends).
+            let mut on_top = vec![false; pts.len()];
+            for &i in left_top.1.iter().chain(&right_top.1) {
+                on_top[i] = true;
             }
-            Some(pl)
+            let ribs = params.ribs();
+            let mut crest_points = Vec::new();
+            let mut start = 0;
+            while start < cloud.points.len() {
+                let snap = cloud.points[start].snap;
+                let end = start + cloud.points[start..].iter().take_while(|p| p.snap == snap).count();
+                if on_top[start..end].iter().any(|&t| t) {
+                    let mut band: Vec<(f64, f64, usize)> = (start..end)
+                        .filter_map(|i| {
+                            let d = plane.signed_distance(&pts[i]);
+                            (!plate[i] && d - base >= -params.threshold_mm && d - base <= params.support_band_mm)
+                                .then(|| (pts[i].coords.dot(&across), d, i))
+                        })
+                        .collect();
+                    band.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    let samples: Vec<(f64, f64)> = band.iter().map(|&(s, d, _)| (s, d)).collect();
+                    for (k, v) in crests(&samples, &ribs) {
+                        let (_, d, i) = band[k];
+                        crest_points.push(pts[i] + top_normal * (v - d));
+                    }
+                }
+                start = end;
+            }
+            Some(if crest_points.len() >= 3 {
+                crest_points
+            } else {
+                inliers.iter().map(|&i| pts[i]).collect()
+            })
         }
-        None => None,
+        _ => None,
     };
-    let thickness = support.map(|s| {
-        let idx: Vec<usize> = left_top.1.iter().chain(&right_top.1).copied().collect();
-        idx.iter().map(|&i| s.signed_distance(&pts[i])).sum::<f64>() / idx.len() as f64
-    });
+    // Thickness as a caliper beside the plate would see it: each support
+    // point's depth below the plate top on its side, the median of them.
+    let (support, thickness) = match support_points {
+        Some(sp) => {
+            let top_of = |p: &Point3<f64>| {
+                if p.coords.dot(&across) < centre {
+                    &left_top.0
+                } else {
+                    &right_top.0
+                }
+            };
+            let depth = median(sp.iter().map(|p| -top_of(p).signed_distance(p)).collect());
+            let height = median(sp.iter().map(|p| p.coords.dot(&top_normal)).collect());
+            let plane = Plane::from_point_normal(&Point3::from(top_normal * height), &top_normal)?;
+            (Some(plane), Some(depth))
+        }
+        None => (None, None),
+    };
     Ok(PlaneMethodResult {
         planes: [left_top.0, right_top.0, left_flank.0, right_flank.0],
         support,
@@ -226,4 +310,10 @@ pub fn measure_planes(
         bevels: (bevel(&left_flank.0), bevel(&right_flank.0)),
         thickness,
     })
+}
+
+/// The median of a non-empty list.
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
 }

@@ -12,6 +12,7 @@ use nalgebra::{Point2, Point3, Unit, Vector2, Vector3};
 use weldscan_geometry::{Line2, Plane, RansacParams, Threshold, fit_line2_tls, ransac};
 
 use crate::GrooveError;
+use crate::ribs::{RibParams, crests};
 
 /// The laser plane's 2-D frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -79,17 +80,24 @@ pub struct GrooveParams {
     /// Most points the line RANSAC scores hypotheses on.
     pub ransac_points: usize,
     /// Height (mm) above the support piece within which support points
-    /// count for its upper envelope.
+    /// are searched for rib crests.
     pub support_band_mm: f64,
-    /// Upper-envelope refits of the support line (0: a plain fit through
-    /// the support; ribbed tables need 2–3 so that the thickness is measured
-    /// to the rib tops the plate rests on).
-    pub envelope_iterations: usize,
+    /// Rib crests rise at least this much (mm) above the support between
+    /// them; with fewer than two crests beside a plate the support counts
+    /// as flat and the thickness is measured to its fitted line.
+    pub rib_prominence_mm: f64,
+    /// About one rib pitch (mm): the neighbourhood in which a crest is the
+    /// highest point and rises by `rib_prominence_mm` on each side.
+    pub rib_window_mm: f64,
+    /// Roots farther than this (mm) from the seam line do not steer its
+    /// direction ([`measure_scan`](crate::measure_scan), a RANSAC line).
+    pub seam_threshold_mm: f64,
 }
 
 impl Default for GrooveParams {
     /// 0.2 mm, 10 points, 2 mm holes, 10° flat tolerance, 12 pieces, 300
-    /// RANSAC points, a 2 mm support band and 2 envelope refits.
+    /// RANSAC points, a 2 mm support band, ribs 0.3 mm high within 3 mm,
+    /// roots within 0.5 mm of the seam line.
     fn default() -> Self {
         Self {
             line_threshold_mm: 0.2,
@@ -104,7 +112,21 @@ impl Default for GrooveParams {
             max_bevel_root_gap_mm: 5.0,
             ransac_points: 300,
             support_band_mm: 2.0,
-            envelope_iterations: 2,
+            rib_prominence_mm: 0.3,
+            rib_window_mm: 3.0,
+            seam_threshold_mm: 0.5,
+        }
+    }
+}
+
+impl GrooveParams {
+    /// The crest search on one side of the plates (a hole of more than a
+    /// quarter of `rib_window_mm` breaks a crest).
+    fn ribs(&self) -> RibParams {
+        RibParams {
+            prominence_mm: self.rib_prominence_mm,
+            window_mm: self.rib_window_mm,
+            max_step_mm: 0.25 * self.rib_window_mm,
         }
     }
 }
@@ -166,7 +188,14 @@ pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     let mut remaining: Vec<Point2<f64>> = points.to_vec();
     remaining.sort_by(|a, b| a.x.total_cmp(&b.x));
     let mut segments = Vec::new();
-    while segments.len() < params.max_segments && remaining.len() >= params.min_segment_points {
+    // Hypotheses whose longest run is too short for a piece (the crests of
+    // a ribbed table line up, but their runs are short): their run is set
+    // aside and the search goes on, at most `max_segments` times.
+    let mut misses = 0;
+    while segments.len() < params.max_segments
+        && misses < params.max_segments
+        && remaining.len() >= params.min_segment_points
+    {
         let rp = RansacParams {
             threshold: Threshold::Fixed(params.line_threshold_mm),
             seed: params.seed.wrapping_add(segments.len() as u64),
@@ -208,10 +237,11 @@ pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         }
         let run: Vec<usize> = (best.0..=best.1).filter(|&k| is_in[k]).collect();
         if run.len() < params.min_segment_points {
-            break;
+            misses += 1;
+        } else {
+            let pts: Vec<Point2<f64>> = run.iter().map(|&k| remaining[k]).collect();
+            segments.push(Segment::from_points(pts)?);
         }
-        let pts: Vec<Point2<f64>> = run.iter().map(|&k| remaining[k]).collect();
-        segments.push(Segment::from_points(pts)?);
         let mut keep = vec![true; remaining.len()];
         for &k in &run {
             keep[k] = false;
@@ -518,11 +548,11 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     let floor = ends.and_then(|(a, b)| floor_below(a, b));
     // Table: flat pieces below the tops, outside them.
     let tops_h = 0.5 * (mean_h(&segments[l]) + mean_h(&segments[r]));
-    // The support beside each plate: the plate rests on its highest parts
-    // (the rib tops of a ribbed table, which form no piece of their own).
-    // Per side, the points within `support_band_mm` above the support
-    // piece are reduced to their upper envelope; the thickness is the
-    // distance of that envelope from the plate top on the same side.
+    // The support beside each plate: a plate on a ribbed table rests on the
+    // rib crests, which form no piece of their own. Per side, the points
+    // within `support_band_mm` above the support pieces are searched for
+    // crests; the thickness is the distance from the plate top on the same
+    // side to the median crest (or to the pieces' line on a flat support).
     let support_side = |range: std::ops::Range<usize>, outside: &dyn Fn(f64) -> bool| -> Option<Point2<f64>> {
         let pieces: Vec<&Segment> = range
             .filter(|&k| flat[k] && mean_h(&segments[k]) < tops_h - 3.0)
@@ -532,31 +562,30 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
             return None;
         }
         let piece_points: Vec<Point2<f64>> = pieces.iter().flat_map(|s| s.points.iter().copied()).collect();
-        let mut line = fit_line2_tls(&piece_points).ok()?;
+        let line = fit_line2_tls(&piece_points).ok()?;
         let up = if line.normal.y >= 0.0 { 1.0 } else { -1.0 };
-        let mut pts: Vec<Point2<f64>> = points
+        let mut band: Vec<(Point2<f64>, f64)> = points
             .iter()
-            .copied()
-            .filter(|p| {
+            .filter_map(|p| {
                 let d = up * line.signed_distance(p);
-                outside(p.x) && d >= -params.line_threshold_mm && d <= params.support_band_mm
+                (outside(p.x) && d >= -params.line_threshold_mm && d <= params.support_band_mm).then_some((*p, d))
             })
             .collect();
-        for _ in 0..params.envelope_iterations {
-            let upper: Vec<Point2<f64>> = pts
-                .iter()
-                .copied()
-                .filter(|p| up * line.signed_distance(p) >= 0.0)
-                .collect();
-            if upper.len() < params.min_segment_points {
-                break;
-            }
-            line = fit_line2_tls(&upper).ok()?;
-            pts = upper;
+        band.sort_by(|a, b| a.0.x.total_cmp(&b.0.x));
+        let samples: Vec<(f64, f64)> = band.iter().map(|(p, d)| (p.x, *d)).collect();
+        let found = crests(&samples, &params.ribs());
+        if found.len() < 2 {
+            // A flat support: the centroid of its pieces.
+            return Some(Point2::from(
+                piece_points.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / piece_points.len() as f64,
+            ));
         }
-        Some(Point2::from(
-            pts.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / pts.len().max(1) as f64,
-        ))
+        // Ribbed: the crest points, at the median crest height.
+        let mut heights: Vec<f64> = found.iter().map(|&(_, v)| v).collect();
+        heights.sort_by(f64::total_cmp);
+        let median = heights[heights.len() / 2];
+        let mean = found.iter().fold(Vector2::zeros(), |a, &(i, _)| a + band[i].0.coords) / found.len() as f64;
+        Some(line.project(&Point2::from(mean)) + line.normal.into_inner() * (up * median))
     };
     let (s_left, s_right) = (segments[l].s_range().0, segments[r].s_range().1);
     let support = (

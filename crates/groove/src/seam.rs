@@ -1,7 +1,7 @@
 //! Groove parameters along the seam.
 
 use nalgebra::{Isometry3, Point2, Point3, Vector3};
-use weldscan_geometry::{Plane, fit_line3_tls};
+use weldscan_geometry::{Line3, Plane, RansacParams, Threshold, fit_line3_tls, ransac};
 
 use crate::{GrooveError, GrooveMeasurement, GrooveParams, PointCloud, ProfileFrame, measure_profile};
 
@@ -14,6 +14,10 @@ pub struct ParameterStats {
     pub std_dev: f64,
     /// Median.
     pub median: f64,
+    /// Robust standard deviation: 1.4826 × the median absolute deviation
+    /// from the median (the standard deviation for normal values, unmoved by
+    /// a few outlying snaps).
+    pub robust_sigma: f64,
     /// Smallest and largest.
     pub range: (f64, f64),
     /// Snaps whose value is more than 3 robust σ (1.4826 MAD) from the median.
@@ -48,6 +52,7 @@ impl ParameterStats {
             mean,
             std_dev: var.sqrt(),
             median,
+            robust_sigma: sigma,
             range: (sorted[0], sorted[sorted.len() - 1]),
             outliers,
         })
@@ -136,9 +141,18 @@ pub fn measure_scan(
             seam: Vec::new(),
         });
     }
-    let mut tangent = fit_line3_tls(&roots)
-        .map(|l| l.direction.into_inner())
-        .unwrap_or(Vector3::x());
+    // Robustly: snaps at the ends of a plate or with a stray piece put
+    // their root millimetres off the seam line.
+    let seam_line = ransac::<Line3>(
+        &roots,
+        &RansacParams {
+            threshold: Threshold::Fixed(params.seam_threshold_mm),
+            ..Default::default()
+        },
+    )
+    .map(|fit| fit.model)
+    .or_else(|_| fit_line3_tls(&roots));
+    let mut tangent = seam_line.map(|l| l.direction.into_inner()).unwrap_or(Vector3::x());
     if (roots[roots.len() - 1] - roots[0]).dot(&tangent) < 0.0 {
         tangent = -tangent;
     }

@@ -55,6 +55,32 @@ fn exact_v_profile_is_measured_exactly() {
 }
 
 #[test]
+fn thickness_is_measured_to_the_rib_crests_of_a_ribbed_support() {
+    // The V profile on a ribbed mat: crests at h = −15 every 3 mm, valleys
+    // 1.4 mm lower (a raised cosine), as on the 2019 recording's table.
+    let ribbed: Vec<Point2<f64>> = v_profile()
+        .into_iter()
+        .map(|p| {
+            if p.x.abs() > 40.0 {
+                let phase = std::f64::consts::TAU * (p.x.abs() - 40.0) / 3.0;
+                Point2::new(p.x, -15.0 - 0.7 * (1.0 - phase.cos()))
+            } else {
+                p
+            }
+        })
+        .collect();
+    let m = measure_profile(&ribbed, &GrooveParams::default()).unwrap();
+    assert_eq!(m.class, JointClass::SingleV);
+    let t = m.thickness.unwrap();
+    // Sampled crests (0.2 mm steps) are refined by parabolas: 1e-3 mm.
+    assert!(
+        (t - 15.0).abs() < 1e-3,
+        "thickness {t} (the mat's mean surface would give 15.7)"
+    );
+    assert!((m.top_width - 20.0).abs() < 1e-9);
+}
+
+#[test]
 fn profiles_without_a_groove_say_so() {
     let flat: Vec<Point2<f64>> = (0..500).map(|i| Point2::new(i as f64 * 0.2, 3.0)).collect();
     assert!(matches!(
