@@ -41,8 +41,9 @@ OPTIONS:
     --json                  one JSON object: thickness_mm, top_width_mm, depth_mm,
                             included_angle_deg, left_bevel_deg, right_bevel_deg, root_gap_mm,
                             area_mm2, misalignment_mm (medians over the profiles; null when
-                            no profile gave the value), profiles: [...],
-                            calibration: {...}, truth (simulator) or reference (recording)
+                            no profile gave the value), profiles: [per snap: class
+                            (SingleV, SingleBevel, U), the parameters, bottom_radius_mm,
+                            standard_errors, or error], calibration: {...}, truth (simulator) or reference (recording)
     --ply FILE              write the point cloud (binary PLY; --ascii-ply for text)
     --save-calibration F    write the calibration bundle (camera, laser plane, hand-eye)
     -h, --help              this text";
@@ -304,7 +305,8 @@ fn main() -> ExitCode {
         .iter()
         .enumerate()
         .map(|(k, p)| match p {
-            Ok(m) => json!({"snap": k + 1, "top_width_mm": m.top_width, "depth_mm": m.depth,
+            Ok(m) => json!({"snap": k + 1, "class": format!("{:?}", m.class), "top_width_mm": m.top_width, "depth_mm": m.depth,
+                "bottom_radius_mm": m.bottom_radius, "root_gap_mm": m.root_gap,
                 "left_bevel_deg": m.left_bevel.to_degrees(), "right_bevel_deg": m.right_bevel.to_degrees(),
                 "area_mm2": m.area, "thickness_mm": m.thickness, "misalignment_mm": m.misalignment,
                 "standard_errors": {"top_width_mm": m.standard_errors[0], "depth_mm": m.standard_errors[1],

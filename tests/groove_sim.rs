@@ -1,7 +1,7 @@
 //! Groove measurement of a simulated V-groove scan against its exact geometry.
 
 use nalgebra::Point2;
-use weldscan::groove::{GrooveParams, assemble, measure_scan};
+use weldscan::groove::{GrooveParams, JointClass, assemble, measure_scan};
 use weldscan::laser::LaserSensor;
 use weldscan::profile::{ColumnResult, ImageView};
 use weldscan::sim::{JointSpec, Rig, SessionParams, scan_session};
@@ -153,6 +153,17 @@ fn simulated_joint_kinds() {
             },
         ),
         (
+            "U, 25° walls, 5 mm radius, 2 mm root face",
+            JointSpec {
+                kind: JointKind::U,
+                left_bevel: 25f64.to_radians(),
+                right_bevel: 25f64.to_radians(),
+                root_face: 2.0,
+                u_radius: 5.0,
+                ..base
+            },
+        ),
+        (
             "double V, 2 mm root face",
             JointSpec {
                 kind: JointKind::DoubleV,
@@ -200,7 +211,8 @@ fn simulated_joint_kinds() {
         let t = s.truth;
         for m in rep.profiles.iter().map(|p| p.as_ref().unwrap()) {
             eprintln!(
-                "{name}: width {:.3}/{:.3} depth {:.3}/{:.3} bevels {:.3}/{:.3}° {:.3}/{:.3}° hi-lo {:.3}/{:.3} gap {:.3}/{:.3} area {:.2}/{:.2}",
+                "{name}: {:?} width {:.3}/{:.3} depth {:.3}/{:.3} bevels {:.3}/{:.3}° {:.3}/{:.3}° hi-lo {:.3}/{:.3} gap {:.3}/{:.3} area {:.2}/{:.2} radius {:?}",
+                m.class,
                 m.top_width,
                 t.top_width,
                 m.depth,
@@ -214,8 +226,19 @@ fn simulated_joint_kinds() {
                 m.root_gap,
                 t.root_gap,
                 m.area,
-                t.top_area
+                t.top_area,
+                m.bottom_radius
             );
+            let class = match spec.kind {
+                JointKind::SingleBevel => JointClass::SingleBevel,
+                JointKind::U => JointClass::U,
+                _ => JointClass::SingleV,
+            };
+            assert_eq!(m.class, class, "{name} class");
+            if spec.kind == JointKind::U {
+                let r = m.bottom_radius.unwrap();
+                assert!((r - spec.u_radius).abs() < 0.05, "{name} radius {r}");
+            }
             assert!((m.depth - t.depth).abs() < 0.1, "{name} depth");
             assert!(
                 (m.left_bevel - t.bevels.0).abs().to_degrees() < 0.1,
@@ -227,7 +250,10 @@ fn simulated_joint_kinds() {
             );
             assert!((m.misalignment - t.misalignment).abs() < 0.05, "{name} hi-lo");
             assert!((m.root_gap - t.root_gap).abs() < 0.05, "{name} root gap");
+            // A single bevel's square face is not seen from above: its top
+            // edge is known to a column spacing (0.18 mm here), not 0.05 mm.
             if spec.kind != JointKind::SingleBevel {
+                assert!((m.depth - t.depth).abs() < 0.05, "{name} depth");
                 assert!((m.top_width - t.top_width).abs() < 0.05, "{name} width");
                 assert!((m.area / t.top_area - 1.0).abs() < 0.01, "{name} area");
             }

@@ -8,7 +8,7 @@
 //! holes, not bridges), the pieces are classified (plate tops, flanks,
 //! table), and the key points are intersections of the fitted lines.
 
-use nalgebra::{Point2, Point3, Unit, Vector2, Vector3};
+use nalgebra::{Matrix3, Point2, Point3, Unit, Vector2, Vector3};
 use weldscan_geometry::{Line2, Plane, RansacParams, Threshold, fit_line2_tls, ransac};
 
 use crate::GrooveError;
@@ -269,6 +269,9 @@ pub enum JointClass {
     SingleV,
     /// One sloping flank and one (nearly) square face.
     SingleBevel,
+    /// Two flanks joined by a rounded bottom (a circular arc tangent to
+    /// both): U and J preparations.
+    U,
 }
 
 /// Parameters of a groove in one profile. Lengths in mm, angles in rad,
@@ -281,7 +284,8 @@ pub struct GrooveMeasurement {
     pub left_edge: Point2<f64>,
     /// Top edge of the right plate.
     pub right_edge: Point2<f64>,
-    /// Root (intersection of the flank lines).
+    /// Root: the intersection of the flank lines; the lowest point of the
+    /// bottom arc for a U.
     pub root: Point2<f64>,
     /// Distance between the top edges.
     pub top_width: f64,
@@ -299,6 +303,8 @@ pub struct GrooveMeasurement {
     pub root_gap: f64,
     /// Height of the flank ends above the floor seen through the gap, when seen.
     pub root_face: Option<f64>,
+    /// Radius of a U's bottom arc (mm); `None` for other joints.
+    pub bottom_radius: Option<f64>,
     /// Right top minus left top, measured along the left top's normal at the
     /// groove centre.
     pub misalignment: f64,
@@ -329,6 +335,8 @@ struct Lines {
     ends: Option<(Point2<f64>, Point2<f64>)>,
     /// The floor seen through the gap.
     floor: Option<Line2>,
+    /// A U's bottom arc: centre and radius.
+    bottom: Option<(Point2<f64>, f64)>,
 }
 
 struct Derived {
@@ -370,11 +378,40 @@ fn derive(l: &Lines) -> Option<Derived> {
                 + gap * face.unwrap_or(0.0);
             (root, l.top_l.signed_distance(&root).abs(), area, gap, face)
         }
-        None => {
-            let root = l.flank_l.intersection(&l.flank_r)?;
-            let area = 0.5 * ((right_edge - left_edge).perp(&(root - left_edge))).abs();
-            (root, l.top_l.signed_distance(&root).abs(), area, 0.0, None)
-        }
+        None => match l.bottom {
+            Some((c, r)) => {
+                // Edges, down the flanks to their tangent points, along the
+                // arc through its lowest point.
+                let up = l.top_l.normal.into_inner() * l.top_l.normal.y.signum();
+                let root = c - up * r;
+                let (tl, tr) = (l.flank_l.project(&c), l.flank_r.project(&c));
+                let angle = |p: Point2<f64>| (p - c).y.atan2((p - c).x);
+                let (a0, mut a1) = (angle(tl), angle(tr));
+                // From the left tangent point the arc runs counter-clockwise
+                // (downwards, then up to the right) to the right one.
+                while a1 < a0 {
+                    a1 += std::f64::consts::TAU;
+                }
+                let steps = 64;
+                let mut poly = vec![left_edge];
+                poly.extend((0..=steps).map(|k| {
+                    let a = a0 + (a1 - a0) * k as f64 / steps as f64;
+                    c + Vector2::new(a.cos(), a.sin()) * r
+                }));
+                poly.push(right_edge);
+                let area = 0.5
+                    * (0..poly.len())
+                        .map(|i| poly[i].coords.perp(&poly[(i + 1) % poly.len()].coords))
+                        .sum::<f64>()
+                        .abs();
+                (root, l.top_l.signed_distance(&root).abs(), area, 0.0, None)
+            }
+            None => {
+                let root = l.flank_l.intersection(&l.flank_r)?;
+                let area = 0.5 * ((right_edge - left_edge).perp(&(root - left_edge))).abs();
+                (root, l.top_l.signed_distance(&root).abs(), area, 0.0, None)
+            }
+        },
     };
     let left_bevel = std::f64::consts::FRAC_PI_2 - angle_between(&l.top_l, &l.flank_l);
     let right_bevel = std::f64::consts::FRAC_PI_2 - angle_between(&l.top_r, &l.flank_r);
@@ -402,6 +439,49 @@ fn derive(l: &Lines) -> Option<Derived> {
         root_gap,
         root_face,
     })
+}
+
+/// The circle through points (Kåsa's algebraic fit, then Gauss-Newton on
+/// the geometric distances): centre, radius and RMS distance; `None` for
+/// fewer than three points or collinear ones.
+fn fit_circle(points: &[Point2<f64>]) -> Option<(Point2<f64>, f64, f64)> {
+    if points.len() < 3 {
+        return None;
+    }
+    let m = points.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / points.len() as f64;
+    let (mut ata, mut atb) = (Matrix3::zeros(), Vector3::zeros());
+    for p in points {
+        let q = p.coords - m;
+        let row = Vector3::new(q.x, q.y, 1.0);
+        ata += row * row.transpose();
+        atb -= row * q.norm_squared();
+    }
+    let x = ata.cholesky()?.solve(&atb);
+    let mut c = Vector2::new(-0.5 * x.x, -0.5 * x.y);
+    let mut r = (c.norm_squared() - x.z).max(0.0).sqrt();
+    for _ in 0..10 {
+        let (mut jtj, mut jtr) = (Matrix3::zeros(), Vector3::zeros());
+        for p in points {
+            let d = p.coords - m - c;
+            let n = d.norm().max(1e-12);
+            let j = Vector3::new(-d.x / n, -d.y / n, -1.0);
+            jtj += j * j.transpose();
+            jtr += j * (n - r);
+        }
+        let step = jtj.cholesky()?.solve(&(-jtr));
+        c += Vector2::new(step.x, step.y);
+        r += step.z;
+        if step.norm() < 1e-12 {
+            break;
+        }
+    }
+    let rms = (points
+        .iter()
+        .map(|p| ((p.coords - m - c).norm() - r).powi(2))
+        .sum::<f64>()
+        / points.len() as f64)
+        .sqrt();
+    (r.is_finite() && r > 0.0).then_some((Point2::from(c + m), r, rms))
 }
 
 trait Project {
@@ -532,10 +612,44 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
             .max_by_key(|(_, sg)| sg.points.len())
             .map(|(_, sg)| sg.line)
     };
+    // A rounded bottom between two flanks (a U): points between the flanks'
+    // lower ends, above where the flank lines cross, on a circle tangent to
+    // both flanks (its flattest part may form a piece, which is then no
+    // floor seen through a gap).
+    let bottom = match (fl, fr) {
+        (Some(a), Some(b)) => {
+            let up = segments[l].line.normal.into_inner() * segments[l].line.normal.y.signum();
+            let apex = flank_l.intersection(&flank_r);
+            let (from, to) = (segments[a].s_range().1, segments[b].s_range().0);
+            let inner: Vec<Point2<f64>> = apex
+                .map(|apex| {
+                    points
+                        .iter()
+                        .copied()
+                        .filter(|p| p.x > from && p.x < to && (p - apex).dot(&up) > params.line_threshold_mm)
+                        .collect()
+                })
+                .unwrap_or_default();
+            apex.zip(fit_circle(&inner)).and_then(|(apex, (c, r, rms))| {
+                let tangent = |f: &Line2| {
+                    (f.signed_distance(&c).abs() - r).abs() <= (0.1 * r).max(2.0 * params.line_threshold_mm)
+                };
+                let rounded = (c - up * r - apex).dot(&up) > 2.0 * params.line_threshold_mm;
+                (inner.len() >= params.min_segment_points
+                    && rms <= params.line_threshold_mm
+                    && tangent(&flank_l)
+                    && tangent(&flank_r)
+                    && rounded)
+                    .then_some((c, r))
+            })
+        }
+        _ => None,
+    };
     // Flank ends apart count as a root gap only with evidence: a single
     // bevel, or the floor seen between them (holes in a flank are common,
     // so ends alone are no proof).
     let ends = match (end_l, end_r) {
+        _ if bottom.is_some() => None,
         (Some(a), Some(b))
             if (b - a).dot(&segments[l].line.direction()) > params.min_root_gap_mm && floor_below(a, b).is_some() =>
         {
@@ -600,17 +714,27 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         support,
         ends,
         floor,
+        bottom,
     };
     let d0 = derive(&lines).ok_or_else(|| no("flank and top lines are parallel"))?;
     // Points near a corner lie within the threshold of both lines and bias
     // the fits: refit the four key lines without them.
     let corners = [d0.left_edge, d0.right_edge, d0.root];
+    let up = segments[l].line.normal.into_inner() * segments[l].line.normal.y.signum();
     let trimmed = |k: usize| -> Segment {
         let pts: Vec<Point2<f64>> = segments[k]
             .points
             .iter()
             .copied()
             .filter(|p| corners.iter().all(|c| (p - c).norm() > params.corner_trim_mm))
+            // A U's flanks without the start of the arc: only points above
+            // the tangent point by more than the trim distance.
+            .filter(|p| match bottom {
+                Some((c, _)) if Some(k) == fl || Some(k) == fr => {
+                    (p - segments[k].line.project(&c)).dot(&up) > params.corner_trim_mm
+                }
+                _ => true,
+            })
             .collect();
         if pts.len() < params.min_segment_points {
             return segments[k].clone();
@@ -667,7 +791,9 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         }
     }
     let se = se.map(f64::sqrt);
-    let class = if d.left_bevel.min(d.right_bevel) < 10f64.to_radians() {
+    let class = if bottom.is_some() {
+        JointClass::U
+    } else if d.left_bevel.min(d.right_bevel) < 10f64.to_radians() {
         JointClass::SingleBevel
     } else {
         JointClass::SingleV
@@ -684,6 +810,7 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         included_angle: d.included,
         root_gap: d.root_gap,
         root_face: d.root_face,
+        bottom_radius: bottom.map(|(_, r)| r),
         misalignment: d.misalignment,
         area: d.area,
         thickness: d.thickness,
@@ -691,4 +818,39 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         standard_errors: se,
         segments,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn circle_fit_recovers_any_arc(
+            cx in -100.0..100.0f64,
+            cy in -100.0..100.0f64,
+            r in 0.5..50.0f64,
+            start in 0.0..std::f64::consts::TAU,
+            span in 0.5..std::f64::consts::TAU,
+        ) {
+            let pts: Vec<Point2<f64>> = (0..40)
+                .map(|k| {
+                    let a = start + span * k as f64 / 39.0;
+                    Point2::new(cx + r * a.cos(), cy + r * a.sin())
+                })
+                .collect();
+            let (c, fitted, rms) = fit_circle(&pts).unwrap();
+            prop_assert!((c - Point2::new(cx, cy)).norm() < 1e-6 * r.max(1.0));
+            prop_assert!((fitted - r).abs() < 1e-6 * r.max(1.0));
+            prop_assert!(rms < 1e-6);
+        }
+    }
+
+    #[test]
+    fn circle_fit_refuses_collinear_and_too_few_points() {
+        let line: Vec<Point2<f64>> = (0..10).map(|k| Point2::new(k as f64, 2.0 * k as f64)).collect();
+        assert!(fit_circle(&line).is_none());
+        assert!(fit_circle(&line[..2]).is_none());
+    }
 }

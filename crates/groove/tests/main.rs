@@ -81,6 +81,51 @@ fn thickness_is_measured_to_the_rib_crests_of_a_ribbed_support() {
 }
 
 #[test]
+fn exact_u_profile_is_measured_exactly() {
+    // Tops at h = 0; flanks at 15° from the vertical, tangent to a bottom
+    // circle of radius 4 centred at (0, −11): lowest point (0, −15).
+    let (beta, r, c) = (15f64.to_radians(), 4.0, Point2::new(0.0, -11.0));
+    // Tangent point on the right flank and the flank's top edge.
+    let t = c + nalgebra::Vector2::new(beta.cos(), -beta.sin()) * r;
+    let edge = t.x + (0.0 - t.y) * beta.tan();
+    let mut pts = Vec::new();
+    let mut s: f64 = -60.0;
+    while s <= 60.0 {
+        let a = s.abs();
+        let h = if a >= edge {
+            0.0
+        } else if a >= t.x {
+            t.y + (a - t.x) / beta.tan()
+        } else {
+            c.y - (r * r - a * a).sqrt()
+        };
+        pts.push(Point2::new(s, h));
+        s += 0.05;
+    }
+    let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+    assert_eq!(m.class, JointClass::U);
+    assert!(
+        (m.bottom_radius.unwrap() - r).abs() < 1e-6,
+        "radius {:?}",
+        m.bottom_radius
+    );
+    assert!((m.depth - 15.0).abs() < 1e-6, "depth {}", m.depth);
+    assert!((m.top_width - 2.0 * edge).abs() < 1e-6, "width {}", m.top_width);
+    assert!((m.left_bevel.to_degrees() - 15.0).abs() < 1e-6);
+    // Area: the trapezoid down to the tangent points, plus the circular
+    // segment below their chord.
+    let trapezoid = 0.5 * (2.0 * edge + 2.0 * t.x) * (0.0 - t.y);
+    let half = std::f64::consts::FRAC_PI_2 - beta;
+    let segment = r * r * (half - half.sin() * half.cos());
+    assert!(
+        (m.area - (trapezoid + segment)).abs() < 0.01,
+        "area {} vs {}",
+        m.area,
+        trapezoid + segment
+    );
+}
+
+#[test]
 fn profiles_without_a_groove_say_so() {
     let flat: Vec<Point2<f64>> = (0..500).map(|i| Point2::new(i as f64 * 0.2, 3.0)).collect();
     assert!(matches!(
