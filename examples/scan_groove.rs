@@ -43,7 +43,9 @@ OPTIONS:
                             area_mm2, misalignment_mm (medians over the profiles; null when
                             no profile gave the value), profiles: [per snap: class
                             (SingleV, SingleBevel, U), the parameters, bottom_radius_mm,
-                            standard_errors, or error], calibration: {...}, truth (simulator) or reference (recording)
+                            standard_errors, or error], seam: [per measured snap: root_mm,
+                            smoothed_root_mm, centre_mm (robot base frame), tangent,
+                            normal, bisector, off_seam], calibration: {...}, truth (simulator) or reference (recording)
     --ply FILE              write the point cloud (binary PLY; --ascii-ply for text)
     --save-calibration F    write the calibration bundle (camera, laser plane, hand-eye)
     -h, --help              this text";
@@ -316,13 +318,24 @@ fn main() -> ExitCode {
         })
         .collect();
     let measured = o.report.profiles.iter().filter(|p| p.is_ok()).count();
+    let v3 = |v: &nalgebra::Vector3<f64>| [v.x, v.y, v.z];
+    let seam: Vec<_> = o
+        .report
+        .seam
+        .iter()
+        .map(|p| {
+            json!({"snap": p.snap + 1, "root_mm": v3(&p.root.coords), "smoothed_root_mm": v3(&p.smoothed_root.coords),
+                "centre_mm": v3(&p.centre.coords), "tangent": v3(&p.tangent), "normal": v3(&p.normal),
+                "bisector": v3(&p.bisector), "off_seam": p.off_seam})
+        })
+        .collect();
     if json_out {
         println!(
             "{}",
             json!({"thickness_mm": med("thickness"), "top_width_mm": med("top_width"), "depth_mm": med("depth"),
                 "included_angle_deg": deg(med("included_angle")), "left_bevel_deg": deg(med("left_bevel")),
                 "right_bevel_deg": deg(med("right_bevel")), "root_gap_mm": med("root_gap"), "area_mm2": med("area"),
-                "misalignment_mm": med("misalignment"), "profiles_measured": measured, "profiles": per,
+                "misalignment_mm": med("misalignment"), "profiles_measured": measured, "profiles": per, "seam": seam,
                 "points": o.cloud.points.len(), "calibration": o.figures, "reference": o.reference})
         );
     } else {

@@ -113,6 +113,20 @@ fn recorded_scan_with_our_calibration() {
         th.median
     );
 
+    // The seam path: roots off the seam line flagged, the others smoothed.
+    let on: Vec<&weldscan::groove::SeamPoint> = report.seam.iter().filter(|p| !p.off_seam).collect();
+    let line = weldscan::geometry::fit_line3_tls(&on.iter().map(|p| p.root).collect::<Vec<_>>()).unwrap();
+    let rms = |f: &dyn Fn(&weldscan::groove::SeamPoint) -> Point3<f64>| {
+        (on.iter().map(|p| line.distance(&f(p)).powi(2)).sum::<f64>() / on.len() as f64).sqrt()
+    };
+    let (raw, smooth) = (rms(&|p| p.root), rms(&|p| p.smoothed_root));
+    let off: Vec<usize> = report.seam.iter().filter(|p| p.off_seam).map(|p| p.snap + 1).collect();
+    eprintln!(
+        "seam: {} roots, off the seam line: snaps {off:?}; RMS distance from the seam line {raw:.3} mm raw, {smooth:.3} mm smoothed",
+        report.seam.len()
+    );
+    assert!(smooth < raw && off.len() <= report.seam.len() / 5);
+
     // Comparison with the CAD mesh: x across (root at 68), y up (root at 0), z along the seam.
     let mesh = weldscan::sim::Mesh::from_stl(&root.join("workpiece/testpiece.stl")).unwrap();
     let mid = &report.seam[report.seam.len() / 2];

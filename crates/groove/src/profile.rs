@@ -92,12 +92,14 @@ pub struct GrooveParams {
     /// Roots farther than this (mm) from the seam line do not steer its
     /// direction ([`measure_scan`](crate::measure_scan), a RANSAC line).
     pub seam_threshold_mm: f64,
+    /// Length (mm) along the seam over which roots are smoothed.
+    pub seam_window_mm: f64,
 }
 
 impl Default for GrooveParams {
     /// 0.2 mm, 10 points, 2 mm holes, 10° flat tolerance, 12 pieces, 300
     /// RANSAC points, a 2 mm support band, ribs 0.3 mm high within 3 mm,
-    /// roots within 0.5 mm of the seam line.
+    /// roots within 0.5 mm of the seam line, smoothed over 25 mm.
     fn default() -> Self {
         Self {
             line_threshold_mm: 0.2,
@@ -115,6 +117,7 @@ impl Default for GrooveParams {
             rib_prominence_mm: 0.3,
             rib_window_mm: 3.0,
             seam_threshold_mm: 0.5,
+            seam_window_mm: 25.0,
         }
     }
 }

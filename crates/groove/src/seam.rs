@@ -74,6 +74,13 @@ pub struct SeamPoint {
     pub normal: Vector3<f64>,
     /// Unit bisector from the root towards the opening (orthogonal to the tangent).
     pub bisector: Vector3<f64>,
+    /// The root smoothed along the seam: projected onto the line fitted
+    /// through the on-seam roots within `seam_window_mm` (a local linear
+    /// fit, so curved seams keep their shape).
+    pub smoothed_root: Point3<f64>,
+    /// The root lies farther than `seam_threshold_mm` from the seam line (a
+    /// RANSAC line through all roots): a plate end, a tack or a stray piece.
+    pub off_seam: bool,
 }
 
 /// The outcome of [`measure_scan`].
@@ -181,7 +188,7 @@ pub fn measure_scan(
         })
         .map(|r| r.map(|(m, _, _)| m))
         .collect();
-    let seam = profiles
+    let mut seam: Vec<SeamPoint> = profiles
         .iter()
         .enumerate()
         .filter_map(|(snap, m)| {
@@ -212,14 +219,52 @@ pub fn measure_scan(
                 tangent,
                 normal: up,
                 bisector,
+                smoothed_root: root,
+                off_seam: false,
             })
         })
         .collect();
+    smooth_seam(&mut seam, params);
     Ok(SeamReport {
         stats: statistics(&profiles),
         profiles,
         seam,
     })
+}
+
+/// Flags the roots off the seam line and smooths the others (see
+/// [`SeamPoint::smoothed_root`]).
+fn smooth_seam(seam: &mut [SeamPoint], params: &GrooveParams) {
+    let roots: Vec<Point3<f64>> = seam.iter().map(|p| p.root).collect();
+    let Ok(fit) = ransac::<Line3>(
+        &roots,
+        &RansacParams {
+            threshold: Threshold::Fixed(params.seam_threshold_mm),
+            ..Default::default()
+        },
+    ) else {
+        return;
+    };
+    for p in seam.iter_mut() {
+        p.off_seam = fit.model.distance(&p.root) > params.seam_threshold_mm;
+    }
+    let smoothed: Vec<Point3<f64>> = seam
+        .iter()
+        .map(|p| {
+            let near: Vec<Point3<f64>> = seam
+                .iter()
+                .filter(|q| !q.off_seam && (q.root - p.root).dot(&p.tangent).abs() <= 0.5 * params.seam_window_mm)
+                .map(|q| q.root)
+                .collect();
+            match fit_line3_tls(&near) {
+                Ok(line) if near.len() >= 3 => line.at(line.parameter(&p.root)),
+                _ => fit.model.at(fit.model.parameter(&p.root)),
+            }
+        })
+        .collect();
+    for (p, s) in seam.iter_mut().zip(smoothed) {
+        p.smoothed_root = s;
+    }
 }
 
 fn statistics(profiles: &[Result<GrooveMeasurement, GrooveError>]) -> Vec<(&'static str, ParameterStats)> {
