@@ -12,7 +12,7 @@ use std::process::ExitCode;
 use nalgebra::{Isometry3, Point2};
 use serde_json::json;
 use weldscan::camera::{CalibrationParams, DetectParams, GrayImage, PlanarView, calibrate, detect_checkerboard};
-use weldscan::groove::SeamReport;
+use weldscan::groove::{Joint, SeamReport};
 use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
 use weldscan::laser::{LaserSensor, LaserView, PlaneCalibrationParams, calibrate_plane};
 use weldscan::pipeline::{Calibration, Scanner};
@@ -42,8 +42,9 @@ OPTIONS:
                             included_angle_deg, left_bevel_deg, right_bevel_deg, root_gap_mm,
                             area_mm2, misalignment_mm (medians over the profiles; null when
                             no profile gave the value), profiles: [per snap: class
-                            (SingleV, SingleBevel, U), the parameters, bottom_radius_mm,
-                            standard_errors, or error], seam: [per measured snap: root_mm,
+                            (SingleV, SingleBevel, U; Fillet with corner_mm in the
+                            cross-section, included_angle_deg, bisector), the parameters,
+                            bottom_radius_mm, standard_errors, or error], seam: [per measured snap: root_mm,
                             smoothed_root_mm, centre_mm (robot base frame), tangent,
                             normal, bisector, off_seam], calibration: {...}, truth (simulator) or reference (recording)
     --ply FILE              write the point cloud (binary PLY; --ascii-ply for text)
@@ -307,7 +308,10 @@ fn main() -> ExitCode {
         .iter()
         .enumerate()
         .map(|(k, p)| match p {
-            Ok(m) => json!({"snap": k + 1, "class": format!("{:?}", m.class), "top_width_mm": m.top_width, "depth_mm": m.depth,
+            Ok(Joint::Fillet(f)) => json!({"snap": k + 1, "class": "Fillet", "corner_mm": [f.corner.x, f.corner.y],
+                "included_angle_deg": f.included_angle.to_degrees(), "bisector": [f.bisector.x, f.bisector.y],
+                "standard_errors": {"corner_mm": f.standard_errors[0], "included_angle_deg": f.standard_errors[1].to_degrees()}}),
+            Ok(Joint::Groove(m)) => json!({"snap": k + 1, "class": format!("{:?}", m.class), "top_width_mm": m.top_width, "depth_mm": m.depth,
                 "bottom_radius_mm": m.bottom_radius, "root_gap_mm": m.root_gap,
                 "left_bevel_deg": m.left_bevel.to_degrees(), "right_bevel_deg": m.right_bevel.to_degrees(),
                 "area_mm2": m.area, "thickness_mm": m.thickness, "misalignment_mm": m.misalignment,

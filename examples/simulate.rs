@@ -10,7 +10,9 @@ use std::process::ExitCode;
 
 use nalgebra::Isometry3;
 use serde_json::json;
-use weldscan::sim::{BoardTarget, JointKind, JointSpec, Rig, SessionParams, calibration_session, scan_session};
+use weldscan::sim::{
+    BoardTarget, JointKind, JointSpec, Rig, SessionParams, build_joint, calibration_session, scan_session,
+};
 
 const HELP: &str = "\
 simulate: a complete simulated session with exact ground truth
@@ -19,7 +21,9 @@ USAGE:
     simulate --scene SCENE --out DIR [--views N] [--snaps N] [--seed S]
 
 OPTIONS:
-    --scene SCENE   v-groove | single-bevel | double-v | u-groove | fillet
+    --scene SCENE   v-groove | single-bevel | double-v | u-groove | fillet (a T-joint,
+                    scanned from the side: sensor rolled 45° about the seam, aimed at
+                    the web's left foot; the grooves are scanned straight down)
     --out DIR       output folder (created)
     --views N       calibration views (default 12)
     --snaps N       scan snaps, 5 mm apart along the seam (default 20)
@@ -34,7 +38,8 @@ WRITES (layout of kr16-vgroove-2019; translations in metres in the CSVs):
     scan/profiles/NN.csv             x,y,z exact stripe points in the camera frame (mm)
     scan/flange_poses.csv            snap,r11,...,tz
     ground_truth.json                camera, laser plane, flange_from_camera, base_from_board,
-                                     base_from_workpiece, joint and groove truth";
+                                     base_from_workpiece, joint and groove truth, scan (aim_mm
+                                     in the cross-section, tilt_deg, distance_mm)";
 
 fn pose_row(p: &Isometry3<f64>) -> String {
     let m = p.to_homogeneous();
@@ -142,13 +147,28 @@ fn run() -> Result<(), String> {
     }
     write(&out.join("calibration/robot_poses.csv"), &robot_csv)?;
     eprintln!("rendering {snaps} scan snaps of a {scene} …");
+    // Grooves are scanned straight down; a fillet's corner from the side:
+    // the sensor rolled 45° about the seam, aimed at the web's left foot,
+    // 640 mm away (the laser line then crosses the image's middle rows).
+    let side = match kind {
+        JointKind::Fillet => {
+            let corner = build_joint(&spec).map_err(|e| e.to_string())?.1.left_edge;
+            SessionParams {
+                aim: (corner.x, corner.y),
+                tilt: -45f64.to_radians(),
+                distance_mm: 640.0,
+                ..Default::default()
+            }
+        }
+        _ => SessionParams::default(),
+    };
     let scan = scan_session(
         &rig,
         &spec,
         &SessionParams {
             count: snaps,
             seed,
-            ..Default::default()
+            ..side
         },
     )
     .map_err(|e| e.to_string())?;
@@ -182,6 +202,7 @@ fn run() -> Result<(), String> {
         "joint": {"kind": scene, "thickness_mm": spec.thickness, "left_bevel_deg": spec.left_bevel.to_degrees(),
                   "right_bevel_deg": spec.right_bevel.to_degrees(), "root_gap_mm": spec.root_gap,
                   "root_face_mm": spec.root_face, "misalignment_mm": spec.misalignment, "length_mm": spec.length},
+        "scan": {"aim_mm": [side.aim.0, side.aim.1], "tilt_deg": side.tilt.to_degrees(), "distance_mm": side.distance_mm},
         "groove": {"top_width_mm": t.top_width, "depth_mm": t.depth, "left_bevel_deg": t.bevels.0.to_degrees(),
                    "right_bevel_deg": t.bevels.1.to_degrees(), "root_gap_mm": t.root_gap, "root_face_mm": t.root_face,
                    "misalignment_mm": t.misalignment, "area_mm2": t.area, "thickness_mm": t.thickness},

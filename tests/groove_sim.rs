@@ -209,7 +209,7 @@ fn simulated_joint_kinds() {
         let cams: Vec<_> = poses.iter().map(|p| p * rig.flange_from_camera).collect();
         let rep = measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).unwrap();
         let t = s.truth;
-        for m in rep.profiles.iter().map(|p| p.as_ref().unwrap()) {
+        for m in rep.profiles.iter().map(|p| p.as_ref().unwrap().groove().unwrap()) {
             eprintln!(
                 "{name}: {:?} width {:.3}/{:.3} depth {:.3}/{:.3} bevels {:.3}/{:.3}° {:.3}/{:.3}° hi-lo {:.3}/{:.3} gap {:.3}/{:.3} area {:.2}/{:.2} radius {:?}",
                 m.class,
@@ -259,4 +259,83 @@ fn simulated_joint_kinds() {
             }
         }
     }
+}
+
+#[test]
+fn simulated_fillet_corner_scanned_from_the_side() {
+    use weldscan::sim::JointKind;
+    // A T-joint: 15 mm flange, 10 mm web; the sensor rolled 45° about the
+    // seam, aimed at the web's left foot.
+    let rig = Rig::rig_2019();
+    let spec = JointSpec {
+        kind: JointKind::Fillet,
+        root_gap: 10.0,
+        ..JointSpec::v_groove()
+    };
+    let t = weldscan::sim::build_joint(&spec).unwrap().1;
+    let corner = t.left_edge;
+    let s = scan_session(
+        &rig,
+        &spec,
+        &SessionParams {
+            count: 4,
+            seed: 5,
+            distance_mm: 640.0,
+            aim: (corner.x, corner.y),
+            tilt: -45f64.to_radians(),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let mut extractor = sim_extractor();
+    let profiles: Vec<Vec<Point2<f64>>> = s
+        .snaps
+        .iter()
+        .map(|sn| {
+            let img = sn.image.to_u8();
+            let v = ImageView::new(&img, 2048, 1088, 2048).unwrap();
+            let mut out = vec![ColumnResult::default(); 2048];
+            extractor.extract(&v, &mut out).unwrap();
+            out.iter()
+                .enumerate()
+                .filter(|(_, c)| c.is_valid())
+                .map(|(u, c)| Point2::new(u as f64, c.row))
+                .collect()
+        })
+        .collect();
+    let poses: Vec<_> = s.snaps.iter().map(|x| x.base_from_flange).collect();
+    let cloud = assemble(
+        &LaserSensor::new(rig.camera, rig.laser_plane),
+        &rig.flange_from_camera,
+        &poses,
+        &profiles,
+    )
+    .unwrap();
+    let cams: Vec<_> = poses.iter().map(|p| p * rig.flange_from_camera).collect();
+    let rep = measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).unwrap();
+    // The corner line and the bisector in the base frame.
+    let wp = s.base_from_workpiece;
+    let axis = wp.rotation * nalgebra::Vector3::y();
+    let on_corner = wp * nalgebra::Point3::new(corner.x, 0.0, corner.y);
+    let true_bisector = wp.rotation * nalgebra::Vector3::new(-1.0, 0.0, 1.0).normalize();
+    assert_eq!(rep.seam.len(), 4, "{:?}", rep.profiles);
+    for (p, j) in rep.seam.iter().zip(&rep.profiles) {
+        let f = j.as_ref().unwrap().fillet().expect("a fillet corner");
+        let d = p.root - on_corner;
+        let off = (d - axis * d.dot(&axis)).norm();
+        let bis = p.bisector.dot(&true_bisector).min(1.0).acos().to_degrees();
+        eprintln!(
+            "fillet snap {}: corner {off:.4} mm off the true corner line, included {:.3}° (true 90), bisector {bis:.3}° off (se corner {:.4} mm, angle {:.3}°)",
+            p.snap,
+            f.included_angle.to_degrees(),
+            f.standard_errors[0],
+            f.standard_errors[1].to_degrees()
+        );
+        assert!(off < 0.05, "corner {off} mm off");
+        assert!((f.included_angle.to_degrees() - 90.0).abs() < 0.1);
+        assert!(bis < 0.1, "bisector {bis}° off");
+    }
+    // The seam runs along the corner line (either sense).
+    let off = rep.seam[0].tangent.dot(&axis).abs().min(1.0).acos().to_degrees();
+    assert!(off < 0.1, "tangent {off}° off");
 }

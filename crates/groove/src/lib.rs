@@ -33,6 +33,7 @@
 mod cad;
 mod cloud;
 mod error;
+mod fillet;
 mod planes;
 mod profile;
 mod ribs;
@@ -41,6 +42,7 @@ mod seam;
 pub use cad::{CadComparison, CadParams, compare_with_mesh};
 pub use cloud::{PointCloud, ScanPoint, assemble};
 pub use error::GrooveError;
+pub use fillet::{FilletMeasurement, Joint, classify_profile, measure_fillet};
 pub use planes::{PlaneMethodParams, PlaneMethodResult, measure_planes};
 pub use profile::{
     GrooveMeasurement, GrooveParams, JointClass, ProfileFrame, Segment, measure_profile, segment_profile,

@@ -146,7 +146,7 @@ pub struct Segment {
 }
 
 impl Segment {
-    fn from_points(points: Vec<Point2<f64>>) -> Result<Self, GrooveError> {
+    pub(crate) fn from_points(points: Vec<Point2<f64>>) -> Result<Self, GrooveError> {
         let mut line = fit_line2_tls(&points)?;
         if line.direction().x < 0.0 {
             line = Line2 {
@@ -158,7 +158,7 @@ impl Segment {
         Ok(Self { line, points, rms })
     }
 
-    fn s_range(&self) -> (f64, f64) {
+    pub(crate) fn s_range(&self) -> (f64, f64) {
         (self.points[0].x, self.points[self.points.len() - 1].x)
     }
 
@@ -170,7 +170,7 @@ impl Segment {
 
     /// Standard errors of the line's angle (rad) and offset (mm) from its
     /// residuals and the spread of its points.
-    fn standard_errors(&self) -> (f64, f64) {
+    pub(crate) fn standard_errors(&self) -> (f64, f64) {
         let n = self.points.len() as f64;
         let d = self.line.direction();
         let c = self.points.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / n;
@@ -272,6 +272,9 @@ pub enum JointClass {
     SingleV,
     /// One sloping flank and one (nearly) square face.
     SingleBevel,
+    /// A fillet (T or corner) joint: two straight legs meeting at a concave
+    /// corner, scanned from the side ([`measure_fillet`](crate::measure_fillet)).
+    Fillet,
     /// Two flanks joined by a rounded bottom (a circular arc tangent to
     /// both): U and J preparations.
     U,
@@ -497,7 +500,7 @@ impl Project for Line2 {
     }
 }
 
-fn perturbed(line: &Line2, d_angle: f64, d_offset: f64, pivot: &Point2<f64>) -> Line2 {
+pub(crate) fn perturbed(line: &Line2, d_angle: f64, d_offset: f64, pivot: &Point2<f64>) -> Line2 {
     let (s, c) = d_angle.sin_cos();
     let n = line.normal.into_inner();
     let n2 = Unit::new_normalize(Vector2::new(c * n.x - s * n.y, s * n.x + c * n.y));

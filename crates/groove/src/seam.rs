@@ -3,7 +3,7 @@
 use nalgebra::{Isometry3, Point2, Point3, Vector3};
 use weldscan_geometry::{Line3, Plane, RansacParams, Threshold, fit_line3_tls, ransac};
 
-use crate::{GrooveError, GrooveMeasurement, GrooveParams, PointCloud, ProfileFrame, measure_profile};
+use crate::{GrooveError, GrooveParams, Joint, PointCloud, ProfileFrame, classify_profile};
 
 /// Statistics of one parameter over the profiles measured.
 #[derive(Debug, Clone, PartialEq)]
@@ -86,12 +86,13 @@ pub struct SeamPoint {
 /// The outcome of [`measure_scan`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct SeamReport {
-    /// Per snap: the measurement or why there is none.
-    pub profiles: Vec<Result<GrooveMeasurement, GrooveError>>,
+    /// Per snap: the joint measured (groove or fillet) or why there is none.
+    pub profiles: Vec<Result<Joint, GrooveError>>,
     /// The seam path (snaps with a measurement).
     pub seam: Vec<SeamPoint>,
     /// Statistics: top width, depth, left bevel, right bevel, included
-    /// angle, misalignment, area, thickness, root gap.
+    /// angle, misalignment, area, thickness, root gap (fillet snaps count
+    /// for the included angle only).
     pub stats: Vec<(&'static str, ParameterStats)>,
 }
 
@@ -126,19 +127,19 @@ pub fn measure_scan(
     let frame = ProfileFrame::new(plane);
     // Pass 1, in the laser plane: the roots lie on the seam line whatever
     // the plane's tilt, so they give the seam direction.
-    let first: Vec<Result<GrooveMeasurement, GrooveError>> = (0..cloud.snaps())
+    let first: Vec<Result<Joint, GrooveError>> = (0..cloud.snaps())
         .map(|s| {
             let pts: Vec<_> = cloud.snap_points(s).iter().map(|p| frame.to_2d(p)).collect();
             if pts.is_empty() {
                 return Err(GrooveError::Empty { what: "snap profile" });
             }
-            measure_profile(&pts, params)
+            classify_profile(&pts, params)
         })
         .collect();
     let roots: Vec<Point3<f64>> = first
         .iter()
         .enumerate()
-        .filter_map(|(s, m)| m.as_ref().ok().map(|m| base_from_camera[s] * frame.to_3d(&m.root)))
+        .filter_map(|(s, m)| m.as_ref().ok().map(|m| base_from_camera[s] * frame.to_3d(&m.root())))
         .collect();
     if roots.len() < 2 {
         // Without a seam direction the laser-plane section is all there is.
@@ -166,7 +167,7 @@ pub fn measure_scan(
     // Pass 2, in the true cross-section: points projected along the seam
     // onto the plane normal to it (an oblique laser plane stretches heights
     // and angles).
-    let profiles: Vec<Result<GrooveMeasurement, GrooveError>> = (0..cloud.snaps())
+    let profiles: Vec<Result<Joint, GrooveError>> = (0..cloud.snaps())
         .map(|s| {
             let r = base_from_camera[s].rotation;
             let across = r * frame.e_s;
@@ -184,9 +185,8 @@ pub fn measure_scan(
             if pts.is_empty() {
                 return Err(GrooveError::Empty { what: "snap profile" });
             }
-            measure_profile(&pts, params).map(|m| (m, across, up))
+            classify_profile(&pts, params)
         })
-        .map(|r| r.map(|(m, _, _)| m))
         .collect();
     let mut seam: Vec<SeamPoint> = profiles
         .iter()
@@ -209,8 +209,9 @@ pub fn measure_scan(
                 .sum::<f64>()
                 / cloud.points.iter().filter(|p| p.snap == snap).count().max(1) as f64;
             let to3 = |q: &Point2<f64>| Point3::from(across * q.x + up * q.y + tangent * along);
-            let (root, centre) = (to3(&m.root), to3(&m.centre));
-            let bis = centre - root;
+            let (root, centre) = (to3(&m.root()), to3(&m.centre()));
+            let b2 = m.bisector();
+            let bis = across * b2.x + up * b2.y;
             let bisector = (bis - tangent * bis.dot(&tangent)).normalize();
             Some(SeamPoint {
                 snap,
@@ -267,14 +268,17 @@ fn smooth_seam(seam: &mut [SeamPoint], params: &GrooveParams) {
     }
 }
 
-fn statistics(profiles: &[Result<GrooveMeasurement, GrooveError>]) -> Vec<(&'static str, ParameterStats)> {
+fn statistics(profiles: &[Result<Joint, GrooveError>]) -> Vec<(&'static str, ParameterStats)> {
     let mut stats = Vec::new();
     for (k, name) in PARAMETER_NAMES.iter().enumerate() {
         let values: Vec<(usize, f64)> = profiles
             .iter()
             .enumerate()
-            .filter_map(|(s, m)| {
-                let m = m.as_ref().ok()?;
+            .filter_map(|(s, j)| {
+                let m = match j.as_ref().ok()? {
+                    Joint::Groove(m) => m,
+                    Joint::Fillet(f) => return (*name == "included_angle").then_some((s, f.included_angle)),
+                };
                 let v = [
                     Some(m.top_width),
                     Some(m.depth),

@@ -2,7 +2,7 @@
 //! board images with the laser line across them, exact poses and stripe
 //! rows) and a scan session (stripe images along a straight seam).
 
-use nalgebra::{Isometry3, Point2, Point3, Vector3};
+use nalgebra::{Isometry3, Point2, Point3, Translation3, UnitQuaternion, Vector3};
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
 use weldscan_kinematics::{IkParams, KukaKr16_2, exp_so3, quaternion_from_rotation};
@@ -63,11 +63,19 @@ pub struct SessionParams {
     pub distance_mm: f64,
     /// Step along the seam between snaps (mm).
     pub step_mm: f64,
+    /// Scans: the point of the joint's cross-section (across, height; mm,
+    /// the frame of [`GrooveTruth`](crate::GrooveTruth)) the laser line is
+    /// centred on; `distance_mm` is then the camera's distance above it.
+    pub aim: (f64, f64),
+    /// Scans: the sensor's roll about the seam axis (rad, about +y of the
+    /// workpiece, through `aim`; 0 looks straight down, negative views from
+    /// the −x side). Fillet corners are scanned at about ±45°.
+    pub tilt: f64,
 }
 
 impl Default for SessionParams {
     /// 12 views, seed 0, default rendering, tilts up to 0.35 rad, 600 mm,
-    /// 5 mm steps.
+    /// 5 mm steps, scans aimed at the table origin straight down.
     fn default() -> Self {
         Self {
             count: 12,
@@ -77,6 +85,8 @@ impl Default for SessionParams {
             max_tilt: 0.35,
             distance_mm: 600.0,
             step_mm: 5.0,
+            aim: (0.0, 0.0),
+            tilt: 0.0,
         }
     }
 }
@@ -261,10 +271,16 @@ pub fn scan_session(rig: &Rig, spec: &JointSpec, params: &SessionParams) -> Resu
     let base_from_workpiece = Isometry3::translation(p.x, p.y, p.z - params.distance_mm);
     let scene = Scene::new(mesh.transformed(&base_from_workpiece))?;
     let first = -0.5 * (params.count - 1) as f64 * params.step_mm;
+    // The joint's cross-section (x across, y up) lies in the workpiece's
+    // x-z plane; the seam runs along y.
+    let aim = Isometry3::from_parts(
+        Translation3::new(params.aim.0, 0.0, params.aim.1),
+        UnitQuaternion::from_axis_angle(&Vector3::y_axis(), params.tilt),
+    );
     let mut snaps = Vec::with_capacity(params.count);
     for k in 0..params.count {
         let along = Isometry3::translation(0.0, first + k as f64 * params.step_mm, 0.0);
-        let world_from_camera = base_from_workpiece * along * look_down(rig, params.distance_mm);
+        let world_from_camera = base_from_workpiece * along * aim * look_down(rig, params.distance_mm);
         let stripe_params = StripeParams {
             seed: params.seed.wrapping_add(k as u64),
             ..params.stripe

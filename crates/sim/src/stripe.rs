@@ -178,7 +178,6 @@ pub fn render_stripe(
     let cam = &rig.camera;
     let (w, h) = cam.image_size;
     let segments = laser_segments(scene, world_from_camera, rig);
-    let camera_from_world = world_from_camera.inverse();
     let mut truth: Vec<Option<ColumnTruth>> = vec![None; w];
     let mut normals: Vec<Vector3<f64>> = vec![Vector3::zeros(); w];
     // Candidate points per column: bisection on each segment's projection.
@@ -279,7 +278,8 @@ pub fn render_stripe(
         let Some(t) = t else { continue };
         let to_laser = (rig.laser_origin - t.point_camera).normalize();
         let to_eye = (eye - t.point_camera).normalize();
-        let mut n_s = camera_from_world.rotation * normals[u];
+        // The segment normals are in the camera frame already.
+        let mut n_s = normals[u];
         if n_s.dot(&to_eye) < 0.0 {
             n_s = -n_s;
         }

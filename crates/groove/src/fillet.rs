@@ -1,0 +1,226 @@
+//! Fillet joints (T and corner joints): two straight legs, the flange and
+//! the web face, meeting at a concave corner. A sensor scans such a corner
+//! from the side (about 45° to both legs); seen straight from above, the
+//! web's face is edge-on and the corner in its shadow.
+
+use nalgebra::{Point2, Vector2};
+use weldscan_geometry::Line2;
+
+use crate::profile::perturbed;
+use crate::{GrooveError, GrooveMeasurement, GrooveParams, JointClass, Segment, measure_profile, segment_profile};
+
+/// A fillet corner in one profile. Lengths in mm, angles in rad, points in
+/// the profile frame `(s, h)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FilletMeasurement {
+    /// The corner: where the two leg lines meet (the fillet weld's root).
+    pub corner: Point2<f64>,
+    /// The legs' lines, in `s` order.
+    pub legs: (Line2, Line2),
+    /// The far ends of the legs as seen (the leg lengths available to a
+    /// weld of this profile).
+    pub leg_ends: (Point2<f64>, Point2<f64>),
+    /// Angle between the legs, inside the joint (π/2 for a square T).
+    pub included_angle: f64,
+    /// Unit bisector of the legs from the corner into the opening (the
+    /// torch direction of a fillet weld).
+    pub bisector: Vector2<f64>,
+    /// First-order standard errors from the leg fits: corner position
+    /// (mm, RMS over both coordinates) and included angle (rad).
+    pub standard_errors: [f64; 2],
+    /// The straight pieces.
+    pub segments: Vec<Segment>,
+}
+
+/// The two legs' corner, far ends, included angle and bisector.
+fn corner_of(a: &Line2, b: &Line2, far_a: Point2<f64>, far_b: Point2<f64>) -> Option<(Point2<f64>, f64, Vector2<f64>)> {
+    let c = a.intersection(b)?;
+    // Along each line, towards its far end.
+    let toward = |l: &Line2, far: Point2<f64>| {
+        let d = l.direction();
+        if (far - c).dot(&d) < 0.0 { -d } else { d }
+    };
+    let (ua, ub) = (toward(a, far_a), toward(b, far_b));
+    let included = ua.dot(&ub).clamp(-1.0, 1.0).acos();
+    Some((c, included, (ua + ub).try_normalize(1e-12)?))
+}
+
+/// Measures a fillet corner in one profile: the pair of neighbouring long
+/// pieces whose lines meet near their facing ends at a concave corner
+/// (below the chord of their far ends, `h` growing towards the sensor)
+/// with an included angle between 45° and 135°; the longest such pair.
+///
+/// A V groove's flanks form such a corner too: [`classify_profile`] tries
+/// the groove first.
+///
+/// ```
+/// use nalgebra::Point2;
+/// use weldscan_groove::{measure_fillet, GrooveParams};
+/// // A square T seen at 45°: flange h = −s (s < 0), web face h = s (s > 0).
+/// let pts: Vec<Point2<f64>> = (0..=400).map(|i| -20.0 + 0.1 * i as f64).map(|s| Point2::new(s, s.abs())).collect();
+/// let f = measure_fillet(&pts, &GrooveParams::default())?;
+/// assert!(f.corner.coords.norm() < 1e-9);
+/// assert!((f.included_angle.to_degrees() - 90.0).abs() < 1e-9);
+/// assert!((f.bisector.y - 1.0).abs() < 1e-9);
+/// # Ok::<(), weldscan_groove::GrooveError>(())
+/// ```
+pub fn measure_fillet(points: &[Point2<f64>], params: &GrooveParams) -> Result<FilletMeasurement, GrooveError> {
+    let segments = segment_profile(points, params)?;
+    let near = params.max_gap_mm + 2.0 * params.corner_trim_mm;
+    let mut best: Option<(usize, f64)> = None;
+    for i in 0..segments.len().saturating_sub(1) {
+        let (a, b) = (&segments[i], &segments[i + 1]);
+        let (end_a, end_b) = (a.points[a.points.len() - 1], b.points[0]);
+        let (far_a, far_b) = (a.points[0], b.points[b.points.len() - 1]);
+        let Some((c, included, _)) = corner_of(&a.line, &b.line, far_a, far_b) else {
+            continue;
+        };
+        let chord_h = far_a.y + (far_b.y - far_a.y) * (c.x - far_a.x) / (far_b.x - far_a.x);
+        let ok = (c - end_a).norm() <= near
+            && (c - end_b).norm() <= near
+            && c.y < chord_h
+            && (45f64.to_radians()..=135f64.to_radians()).contains(&included);
+        let legs = (far_a - c).norm().min((far_b - c).norm());
+        if ok && best.is_none_or(|(_, l)| legs > l) {
+            best = Some((i, legs));
+        }
+    }
+    let (i, _) = best.ok_or_else(|| GrooveError::NoGroove {
+        reason: "no two straight legs meeting at a concave corner".into(),
+    })?;
+    let (a, b) = (&segments[i], &segments[i + 1]);
+    let (far_a, far_b) = (a.points[0], b.points[b.points.len() - 1]);
+    let c0 = a.line.intersection(&b.line).ok_or_else(|| GrooveError::NoGroove {
+        reason: "parallel legs".into(),
+    })?;
+    // Points near the corner, and near a leg's far end (often an edge of
+    // the next piece), lie within the threshold of two lines: refit the
+    // legs without them.
+    let trimmed = |sg: &Segment| -> Segment {
+        let far = [sg.points[0], sg.points[sg.points.len() - 1]];
+        let pts: Vec<Point2<f64>> = sg
+            .points
+            .iter()
+            .copied()
+            .filter(|p| {
+                (p - c0).norm() > params.corner_trim_mm && far.iter().all(|f| (p - f).norm() > params.corner_trim_mm)
+            })
+            .collect();
+        if pts.len() < params.min_segment_points {
+            return sg.clone();
+        }
+        Segment::from_points(pts).unwrap_or_else(|_| sg.clone())
+    };
+    let (ta, tb) = (trimmed(a), trimmed(b));
+    let (corner, included_angle, bisector) =
+        corner_of(&ta.line, &tb.line, far_a, far_b).ok_or_else(|| GrooveError::NoGroove {
+            reason: "parallel legs".into(),
+        })?;
+    // First-order propagation of each leg's angle and offset errors.
+    let (mut se_c, mut se_a) = (0.0, 0.0);
+    for (k, sg) in [&ta, &tb].into_iter().enumerate() {
+        let (sa, so) = sg.standard_errors();
+        let pivot = Point2::from(sg.points.iter().fold(Vector2::zeros(), |s, p| s + p.coords) / sg.points.len() as f64);
+        for (da, dofs) in [(sa, 0.0), (0.0, so)] {
+            let (mut la, mut lb) = (ta.line, tb.line);
+            if k == 0 {
+                la = perturbed(&la, da, dofs, &pivot);
+            } else {
+                lb = perturbed(&lb, da, dofs, &pivot);
+            }
+            if let Some((c, inc, _)) = corner_of(&la, &lb, far_a, far_b) {
+                se_c += (c - corner).norm_squared();
+                se_a += (inc - included_angle).powi(2);
+            }
+        }
+    }
+    Ok(FilletMeasurement {
+        corner,
+        legs: (ta.line, tb.line),
+        leg_ends: (far_a, far_b),
+        included_angle,
+        bisector,
+        standard_errors: [(0.5 * se_c).sqrt(), se_a.sqrt()],
+        segments,
+    })
+}
+
+/// What one profile shows.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Joint {
+    /// A groove (single-V, single-bevel, U; a double-V's top V).
+    Groove(GrooveMeasurement),
+    /// A fillet corner.
+    Fillet(FilletMeasurement),
+}
+
+impl Joint {
+    /// The joint's class.
+    pub fn class(&self) -> JointClass {
+        match self {
+            Joint::Groove(m) => m.class,
+            Joint::Fillet(_) => JointClass::Fillet,
+        }
+    }
+
+    /// The groove, if it is one.
+    pub fn groove(&self) -> Option<&GrooveMeasurement> {
+        match self {
+            Joint::Groove(m) => Some(m),
+            Joint::Fillet(_) => None,
+        }
+    }
+
+    /// The fillet corner, if it is one.
+    pub fn fillet(&self) -> Option<&FilletMeasurement> {
+        match self {
+            Joint::Fillet(f) => Some(f),
+            Joint::Groove(_) => None,
+        }
+    }
+
+    /// The root: a groove's root, a fillet's corner.
+    pub fn root(&self) -> Point2<f64> {
+        match self {
+            Joint::Groove(m) => m.root,
+            Joint::Fillet(f) => f.corner,
+        }
+    }
+
+    /// The centre of the opening: a groove's centre between its edges, a
+    /// fillet's corner.
+    pub fn centre(&self) -> Point2<f64> {
+        match self {
+            Joint::Groove(m) => m.centre,
+            Joint::Fillet(f) => f.corner,
+        }
+    }
+
+    /// Unit bisector from the root into the opening: towards a groove's
+    /// centre, along a fillet's leg bisector.
+    pub fn bisector(&self) -> Vector2<f64> {
+        match self {
+            Joint::Groove(m) => (m.centre - m.root).try_normalize(1e-12).unwrap_or_else(|| {
+                let n = m.segments.first().map_or(Vector2::y(), |s| s.line.normal.into_inner());
+                n * n.y.signum()
+            }),
+            Joint::Fillet(f) => f.bisector,
+        }
+    }
+}
+
+/// Classifies and measures one profile: a groove
+/// ([`measure_profile`]) if there is one, else a fillet corner
+/// ([`measure_fillet`]). [`GrooveError::NoGroove`] when it is neither
+/// (its reason names what the groove search missed).
+pub fn classify_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<Joint, GrooveError> {
+    match measure_profile(points, params) {
+        Ok(m) => Ok(Joint::Groove(m)),
+        Err(GrooveError::NoGroove { reason }) => match measure_fillet(points, params) {
+            Ok(f) => Ok(Joint::Fillet(f)),
+            Err(GrooveError::NoGroove { .. }) => Err(GrooveError::NoGroove { reason }),
+            Err(e) => Err(e),
+        },
+        Err(e) => Err(e),
+    }
+}
