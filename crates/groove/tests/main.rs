@@ -126,6 +126,27 @@ fn exact_u_profile_is_measured_exactly() {
 }
 
 #[test]
+fn a_v_profile_classifies_as_a_groove_and_a_lone_corner_as_a_fillet() {
+    let p = GrooveParams::default();
+    assert_eq!(classify_profile(&v_profile(), &p).unwrap().class(), JointClass::SingleV);
+    // A corner with no plate tops beside it: flange h = 0 (s < 0), web face
+    // rising at 80° from it.
+    let corner: Vec<Point2<f64>> = (0..=500)
+        .map(|i| -25.0 + 0.1 * i as f64)
+        .map(|s| Point2::new(s, if s < 0.0 { 0.0 } else { s * 80f64.to_radians().tan() }))
+        .collect();
+    let j = classify_profile(&corner, &p).unwrap();
+    let f = j.fillet().expect("a fillet");
+    assert!(
+        (f.included_angle.to_degrees() - 100.0).abs() < 1e-6,
+        "{}",
+        f.included_angle.to_degrees()
+    );
+    assert!(f.corner.coords.norm() < 1e-6);
+    assert_eq!(j.root(), f.corner);
+}
+
+#[test]
 fn profiles_without_a_groove_say_so() {
     let flat: Vec<Point2<f64>> = (0..500).map(|i| Point2::new(i as f64 * 0.2, 3.0)).collect();
     assert!(matches!(
@@ -140,6 +161,21 @@ fn profiles_without_a_groove_say_so() {
     assert!(matches!(
         measure_profile(&nan, &GrooveParams::default()),
         Err(GrooveError::NonFinite { .. })
+    ));
+    // The fillet search and the classifier: the same typed errors.
+    let p = GrooveParams::default();
+    assert!(matches!(measure_fillet(&flat, &p), Err(GrooveError::NoGroove { .. })));
+    assert!(matches!(classify_profile(&flat, &p), Err(GrooveError::NoGroove { .. })));
+    assert!(matches!(measure_fillet(&[], &p), Err(GrooveError::Empty { .. })));
+    assert!(matches!(classify_profile(&nan, &p), Err(GrooveError::NonFinite { .. })));
+    // Two legs at 170°: no corner.
+    let shallow: Vec<Point2<f64>> = (0..400)
+        .map(|i| -20.0 + 0.1 * i as f64)
+        .map(|s| Point2::new(s, 0.087 * s.abs()))
+        .collect();
+    assert!(matches!(
+        measure_fillet(&shallow, &p),
+        Err(GrooveError::NoGroove { .. })
     ));
 }
 
