@@ -249,16 +249,105 @@ fn simulated_joint_kinds() {
                 "{name} right bevel"
             );
             assert!((m.misalignment - t.misalignment).abs() < 0.05, "{name} hi-lo");
-            assert!((m.root_gap - t.root_gap).abs() < 0.05, "{name} root gap");
-            // A single bevel's square face is not seen from above: its top
-            // edge is known to a column spacing (0.18 mm here), not 0.05 mm.
-            if spec.kind != JointKind::SingleBevel {
-                assert!((m.depth - t.depth).abs() < 0.05, "{name} depth");
+            assert!((m.depth - t.depth).abs() < 0.05, "{name} depth");
+            if spec.kind == JointKind::SingleBevel {
+                // The square face is not seen from above: its top edge lies
+                // between two columns and is put midway (see the phase test
+                // below), so width and gap are known to half a column.
+                let half = 0.5 * column_spacing(m) + 0.02;
+                assert!((m.top_width - t.top_width).abs() < half, "{name} width");
+                assert!((m.root_gap - t.root_gap).abs() < half, "{name} root gap");
+            } else {
+                assert!((m.root_gap - t.root_gap).abs() < 0.05, "{name} root gap");
                 assert!((m.top_width - t.top_width).abs() < 0.05, "{name} width");
                 assert!((m.area / t.top_area - 1.0).abs() < 0.01, "{name} area");
             }
         }
     }
+}
+
+/// Median distance between neighbouring points of the largest (flat)
+/// piece: the column spacing on the part (mm).
+fn column_spacing(m: &weldscan::groove::GrooveMeasurement) -> f64 {
+    let piece = m.segments.iter().max_by_key(|s| s.points.len()).unwrap();
+    let mut d: Vec<f64> = piece.points.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+    d.sort_by(f64::total_cmp);
+    d[d.len() / 2]
+}
+
+#[test]
+fn single_bevel_square_edge_over_column_phases() {
+    // The square face's top edge falls anywhere between two columns; over
+    // shifts of the part across the stripe by fractions of a column the
+    // midway estimate is unbiased, each profile within half a column.
+    use weldscan::sim::JointKind;
+    let rig = Rig::rig_2019();
+    let spec = JointSpec {
+        kind: JointKind::SingleBevel,
+        root_gap: 1.0,
+        ..JointSpec::v_groove()
+    };
+    let mut extractor = sim_extractor();
+    let (mut widths, mut gaps, mut half) = (Vec::new(), Vec::new(), 0.0f64);
+    for k in 0..6 {
+        let s = scan_session(
+            &rig,
+            &spec,
+            &SessionParams {
+                count: 2,
+                seed: 11 + k,
+                distance_mm: 560.0,
+                aim: (0.031 * k as f64, 0.0),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let profiles: Vec<Vec<Point2<f64>>> = s
+            .snaps
+            .iter()
+            .map(|sn| {
+                let img = sn.image.to_u8();
+                let v = ImageView::new(&img, 2048, 1088, 2048).unwrap();
+                let mut out = vec![ColumnResult::default(); 2048];
+                extractor.extract(&v, &mut out).unwrap();
+                out.iter()
+                    .enumerate()
+                    .filter(|(_, c)| c.is_valid())
+                    .map(|(u, c)| Point2::new(u as f64, c.row))
+                    .collect()
+            })
+            .collect();
+        let poses: Vec<_> = s.snaps.iter().map(|x| x.base_from_flange).collect();
+        let cloud = assemble(
+            &LaserSensor::new(rig.camera, rig.laser_plane),
+            &rig.flange_from_camera,
+            &poses,
+            &profiles,
+        )
+        .unwrap();
+        let cams: Vec<_> = poses.iter().map(|p| p * rig.flange_from_camera).collect();
+        let rep = measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).unwrap();
+        for j in &rep.profiles {
+            let m = j.as_ref().unwrap().groove().unwrap();
+            assert_eq!(m.class, JointClass::SingleBevel);
+            half = half.max(0.5 * column_spacing(m));
+            widths.push(m.top_width - s.truth.top_width);
+            gaps.push(m.root_gap - s.truth.root_gap);
+            assert!((m.depth - s.truth.depth).abs() < 0.05, "depth {}", m.depth);
+        }
+    }
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+    eprintln!(
+        "single bevel over 6 column phases: width error mean {:+.3} RMS {:.3} mm, gap error mean {:+.3} RMS {:.3} mm (half a column {half:.3} mm)",
+        mean(&widths),
+        rms(&widths),
+        mean(&gaps),
+        rms(&gaps)
+    );
+    assert!(widths.iter().chain(&gaps).all(|e| e.abs() < half + 0.02));
+    assert!(mean(&widths).abs() < 0.05 && mean(&gaps).abs() < 0.05);
+    assert!(rms(&widths) < 0.07 && rms(&gaps) < 0.07);
 }
 
 #[test]

@@ -322,7 +322,8 @@ pub struct GrooveMeasurement {
     /// Midpoint of the edges.
     pub centre: Point2<f64>,
     /// First-order standard errors from the line fits: top width, depth,
-    /// left bevel, right bevel, area, thickness.
+    /// left bevel, right bevel, area, thickness. A single bevel's width and
+    /// area also carry the square edge's sampling (a column spacing over √12).
     pub standard_errors: [f64; 6],
     /// The straight pieces.
     pub segments: Vec<Segment>,
@@ -343,6 +344,9 @@ struct Lines {
     floor: Option<Line2>,
     /// A U's bottom arc: centre and radius.
     bottom: Option<(Point2<f64>, f64)>,
+    /// The flanks end on `floor` (a single bevel without root face): the
+    /// ends are the lines' intersections with it.
+    meets_floor: bool,
 }
 
 struct Derived {
@@ -371,7 +375,11 @@ fn derive(l: &Lines) -> Option<Derived> {
     let (root, depth, area, root_gap, root_face) = match l.ends {
         Some((a, b)) => {
             // Flanks ending apart: the root is between their lower ends.
-            let (a, b) = (l.flank_l.project(&a), l.flank_r.project(&b));
+            let on_floor = |flank: &Line2, p: Point2<f64>| match l.floor {
+                Some(f) if l.meets_floor => flank.intersection(&f).unwrap_or_else(|| flank.project(&p)),
+                _ => flank.project(&p),
+            };
+            let (a, b) = (on_floor(&l.flank_l, a), on_floor(&l.flank_r, b));
             let root = nalgebra::center(&a, &b);
             let gap = (b - a).dot(&l.top_l.direction()).abs();
             let face = l.floor.map(|f| f.signed_distance(&root).abs());
@@ -445,6 +453,18 @@ fn derive(l: &Lines) -> Option<Derived> {
         root_gap,
         root_face,
     })
+}
+
+/// `last` moved on along `dir` by half the median of `steps` (the sample
+/// spacing): where a sampled piece ends on average. `last` itself without
+/// steps or direction.
+fn half_step_beyond(last: Point2<f64>, dir: Vector2<f64>, steps: &mut [f64]) -> Point2<f64> {
+    if steps.is_empty() {
+        return last;
+    }
+    steps.sort_by(f64::total_cmp);
+    let step = steps[steps.len() / 2];
+    dir.try_normalize(1e-12).map_or(last, |d| last + d * (0.5 * step))
 }
 
 /// The circle through points (Kåsa's algebraic fit, then Gauss-Newton on
@@ -576,29 +596,88 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
             distance: n.dot(&at.coords),
         }
     };
+    // A square face is not seen from above: its top edge lies between the
+    // plate top's last sample and the next column's ray, half a sample
+    // spacing beyond the last sample on average.
+    let edge_of = |pts: &mut dyn Iterator<Item = Point2<f64>>| -> Point2<f64> {
+        let near: Vec<Point2<f64>> = pts.take(11).collect();
+        let mut steps: Vec<f64> = near.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+        let dir = near.get(1).map_or(Vector2::zeros(), |p| near[0] - p);
+        half_step_beyond(near[0], dir, &mut steps)
+    };
     let flank_l = match fl {
         Some(k) => segments[k].line,
-        None => square(&segments[l], segments[l].points[segments[l].points.len() - 1]),
+        None => square(&segments[l], edge_of(&mut segments[l].points.iter().rev().copied())),
     };
     let flank_r = match fr {
         Some(k) => segments[k].line,
-        None => square(&segments[r], segments[r].points[0]),
+        None => square(&segments[r], edge_of(&mut segments[r].points.iter().copied())),
     };
     // Lower ends of the flanks: walking down from the top edge, the last
     // point before the first hole wider than `end_hole_mm` (the floor seen
     // through a root gap can lie on a flank's extension).
-    let walk_down = |pts: &mut dyn Iterator<Item = Point2<f64>>| -> Option<Point2<f64>> {
+    // Walking down the flank from its top edge: it ends at a hole, or where
+    // the samples turn away from its line (floor points near the corner lie
+    // within the threshold of the flank line too). The flank goes on past
+    // its last sample by half a sample spacing on average (the next
+    // column's ray misses it), so the end is put there.
+    let walk_down = |line: &Line2, pts: &mut dyn Iterator<Item = Point2<f64>>| -> Option<Point2<f64>> {
+        let along = line.direction();
         let mut last = pts.next()?;
+        let mut steps = Vec::new();
+        let mut dir = Vector2::zeros();
         for p in pts {
-            if (p - last).norm() > params.end_hole_mm {
+            let step = p - last;
+            let n = step.norm();
+            if n > params.end_hole_mm || (n > 0.0 && step.dot(&along).abs() < n * 20f64.to_radians().cos()) {
                 break;
             }
+            steps.push(n);
+            dir = step;
             last = p;
         }
-        Some(last)
+        Some(half_step_beyond(last, dir, &mut steps))
     };
-    let end_l = fl.and_then(|k| walk_down(&mut segments[k].points.iter().copied()));
-    let end_r = fr.and_then(|k| walk_down(&mut segments[k].points.iter().rev().copied()));
+    let end_l = fl.and_then(|k| walk_down(&segments[k].line, &mut segments[k].points.iter().copied()));
+    let end_r = fr.and_then(|k| walk_down(&segments[k].line, &mut segments[k].points.iter().rev().copied()));
+    // A single bevel's narrow gap shows too little floor for a piece: the
+    // points between the flank's end and the square face, off both lines
+    // and about as deep as the end, fitted by a line along the plate top.
+    // The flank ends exactly where it meets that floor.
+    let up = segments[l].line.normal.into_inner() * segments[l].line.normal.y.signum();
+    let gap_floor = |flank: &Line2, end: Point2<f64>, face: &Line2| -> Option<Line2> {
+        let b = face.project(&end);
+        let (s0, s1) = (end.x.min(b.x), end.x.max(b.x));
+        let pts: Vec<Point2<f64>> = points
+            .iter()
+            .copied()
+            .filter(|p| {
+                p.x > s0
+                    && p.x < s1
+                    && flank.signed_distance(p).abs() > params.line_threshold_mm
+                    && face.signed_distance(p).abs() > params.line_threshold_mm
+                    && (p - end).dot(&up).abs() <= params.end_hole_mm
+            })
+            .collect();
+        if pts.len() < 3 {
+            return None;
+        }
+        let line = fit_line2_tls(&pts).ok()?;
+        let rms = (pts.iter().map(|p| line.signed_distance(p).powi(2)).sum::<f64>() / pts.len() as f64).sqrt();
+        (rms <= params.line_threshold_mm && angle_between(&line, &segments[l].line) < params.flat_angle).then_some(line)
+    };
+    let narrow_floor = match (end_l, end_r) {
+        (Some(a), None) => gap_floor(&flank_l, a, &flank_r),
+        (None, Some(b)) => gap_floor(&flank_r, b, &flank_l),
+        _ => None,
+    };
+    // The flank meets that floor when its last sample lies within a sample
+    // spacing of it (else the floor lies below a root face).
+    let meets_floor = narrow_floor.is_some_and(|f| {
+        end_l
+            .or(end_r)
+            .is_some_and(|e| f.signed_distance(&e).abs() <= params.line_threshold_mm + params.max_gap_mm.min(0.5))
+    });
     // A single bevel's flank must reach down to the square face; a V whose
     // other flank was not seen is not a bevel.
     let bevel_ok = |end: Option<Point2<f64>>, square: &Line2| {
@@ -665,7 +744,7 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         (None, Some(b)) => Some((flank_l.project(&b), b)),
         _ => None,
     };
-    let floor = ends.and_then(|(a, b)| floor_below(a, b));
+    let floor = ends.and_then(|(a, b)| floor_below(a, b)).or(narrow_floor);
     // Table: flat pieces below the tops, outside them.
     let tops_h = 0.5 * (mean_h(&segments[l]) + mean_h(&segments[r]));
     // The support beside each plate: a plate on a ribbed table rests on the
@@ -721,6 +800,7 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         ends,
         floor,
         bottom,
+        meets_floor,
     };
     let d0 = derive(&lines).ok_or_else(|| no("flank and top lines are parallel"))?;
     // Points near a corner lie within the threshold of both lines and bias
@@ -796,7 +876,18 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
             }
         }
     }
-    let se = se.map(f64::sqrt);
+    let mut se = se.map(f64::sqrt);
+    // A square face's edge is known to a column: uniform over the spacing.
+    if fl.is_none() || fr.is_none() {
+        let top = if fl.is_none() { &segments[l] } else { &segments[r] };
+        let mut steps: Vec<f64> = top.points.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+        steps.sort_by(f64::total_cmp);
+        if let Some(&step) = steps.get(steps.len() / 2) {
+            let q = step / 12f64.sqrt();
+            se[0] = se[0].hypot(q);
+            se[4] = se[4].hypot(q * d.depth);
+        }
+    }
     let class = if bottom.is_some() {
         JointClass::U
     } else if d.left_bevel.min(d.right_bevel) < 10f64.to_radians() {
