@@ -7,7 +7,7 @@
 use nalgebra::{
     DMatrix, DVector, Isometry3, Matrix3, Matrix6, Point2, Point3, SMatrix, Translation3, Vector2, Vector3, Vector6,
 };
-use weldscan_kinematics::{exp_so3, hat, quaternion_from_rotation};
+use weldscan_kinematics::{Damping, Trial, exp_so3, hat, quaternion_from_rotation};
 
 use crate::{Camera, CameraError, Distortion, N_CAMERA_PARAMS, homography_dlt, pose_from_homography, zhang_intrinsics};
 
@@ -386,16 +386,14 @@ pub fn refine(
     let mut camera = camera0;
     let mut poses = poses0;
     let huber = params.huber_px;
-    let mut lambda = 1e-3;
+    let mut damping = Damping::new(1e-3, 1e-12, 12);
     let mut iterations = 0;
     let mut normal = normal_equations(&camera, &poses, views, &m, huber)?;
     while iterations < params.max_iterations {
         iterations += 1;
-        let mut improved = false;
-        for _ in 0..12 {
+        let accepted = damping.step(|lambda| {
             let Some((dc, dp)) = solve_step(&normal, k, lambda) else {
-                lambda *= 10.0;
-                continue;
+                return Trial::Singular;
             };
             let delta = &m * &dc;
             let mut p = camera.params();
@@ -404,24 +402,22 @@ pub fn refine(
             }
             let trial_cam = camera.with_params(&p);
             if trial_cam.intrinsics.fx <= 0.0 || trial_cam.intrinsics.fy <= 0.0 {
-                lambda *= 10.0;
-                continue;
+                return Trial::Singular;
             }
             let trial_poses: Vec<Isometry3<f64>> = poses.iter().zip(&dp).map(|(q, d)| apply_pose_step(q, d)).collect();
             match evaluate_cost(&trial_cam, &trial_poses, views, huber) {
-                Some(c) if c < normal.cost => {
-                    let rel = (normal.cost - c) / normal.cost.max(1e-300);
-                    camera = trial_cam;
-                    poses = trial_poses;
-                    lambda = (lambda / 3.0).max(1e-12);
-                    normal = normal_equations(&camera, &poses, views, &m, huber)?;
-                    improved = rel > 1e-14;
-                    break;
-                }
-                _ => lambda *= 4.0,
+                Some(c) if c < normal.cost => Trial::Better((trial_cam, trial_poses, c)),
+                _ => Trial::Worse,
             }
-        }
-        if !improved {
+        });
+        let Some((trial_cam, trial_poses, c)) = accepted else {
+            break;
+        };
+        let rel = (normal.cost - c) / normal.cost.max(1e-300);
+        camera = trial_cam;
+        poses = trial_poses;
+        normal = normal_equations(&camera, &poses, views, &m, huber)?;
+        if rel <= 1e-14 {
             break;
         }
     }
@@ -551,26 +547,24 @@ pub fn planar_target_pose(camera: &Camera, view: &PlanarView) -> Result<(Isometr
     let views = std::slice::from_ref(view);
     let m = DMatrix::<f64>::zeros(N_CAMERA_PARAMS, 0);
     let mut normal = normal_equations(camera, &poses, views, &m, None)?;
-    let mut lambda = 1e-3;
+    let mut damping = Damping::new(1e-3, 1e-12, 12);
     for _ in 0..50 {
-        let mut improved = false;
-        for _ in 0..12 {
+        let accepted = damping.step(|lambda| {
             let Some((_, dp)) = solve_step(&normal, 0, lambda) else {
-                lambda *= 10.0;
-                continue;
+                return Trial::Singular;
             };
             let trial = vec![apply_pose_step(&poses[0], &dp[0])];
             match evaluate_cost(camera, &trial, views, None) {
-                Some(c) if c < normal.cost => {
-                    improved = (normal.cost - c) > 1e-15 * normal.cost;
-                    poses = trial;
-                    lambda = (lambda / 3.0).max(1e-12);
-                    normal = normal_equations(camera, &poses, views, &m, None)?;
-                    break;
-                }
-                _ => lambda *= 4.0,
+                Some(c) if c < normal.cost => Trial::Better((trial, c)),
+                _ => Trial::Worse,
             }
-        }
+        });
+        let Some((trial, c)) = accepted else {
+            break;
+        };
+        let improved = (normal.cost - c) > 1e-15 * normal.cost;
+        poses = trial;
+        normal = normal_equations(camera, &poses, views, &m, None)?;
         if !improved {
             break;
         }

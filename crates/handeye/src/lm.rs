@@ -2,6 +2,7 @@
 //! for the few-parameter problems of this crate (6 or 12 unknowns).
 
 use nalgebra::{DMatrix, DVector};
+use weldscan_kinematics::{Damping, Trial};
 
 /// Minimises `Σ r(p)²` from `p0`; returns the parameters and the final cost.
 pub fn minimise(p0: &[f64], residuals: impl Fn(&[f64]) -> Vec<f64>, max_iterations: usize) -> (Vec<f64>, f64) {
@@ -9,7 +10,7 @@ pub fn minimise(p0: &[f64], residuals: impl Fn(&[f64]) -> Vec<f64>, max_iteratio
     let mut p = p0.to_vec();
     let mut r = residuals(&p);
     let mut cost: f64 = r.iter().map(|x| x * x).sum();
-    let mut lambda = 1e-3;
+    let mut damping = Damping::new(1e-3, 1e-12, 10);
     let h = 1e-7;
     for _ in 0..max_iterations {
         let m = r.len();
@@ -25,30 +26,31 @@ pub fn minimise(p0: &[f64], residuals: impl Fn(&[f64]) -> Vec<f64>, max_iteratio
         }
         let jtj = j.transpose() * &j;
         let jtr = j.transpose() * DVector::from_column_slice(&r);
-        let mut improved = false;
-        for _ in 0..10 {
+        let accepted = damping.step(|lambda| {
             let mut a = jtj.clone();
             for k in 0..n {
                 a[(k, k)] += lambda * jtj[(k, k)].max(1e-12);
             }
             let Some(chol) = a.cholesky() else {
-                lambda *= 10.0;
-                continue;
+                return Trial::Singular;
             };
             let step = chol.solve(&(-&jtr));
             let trial: Vec<f64> = p.iter().zip(step.iter()).map(|(x, d)| x + d).collect();
             let rt = residuals(&trial);
             let c: f64 = rt.iter().map(|x| x * x).sum();
             if c < cost {
-                improved = cost - c > 1e-14 * cost;
-                p = trial;
-                r = rt;
-                cost = c;
-                lambda = (lambda / 3.0).max(1e-12);
-                break;
+                Trial::Better((trial, rt, c))
+            } else {
+                Trial::Worse
             }
-            lambda *= 4.0;
-        }
+        });
+        let Some((trial, rt, c)) = accepted else {
+            break;
+        };
+        let improved = cost - c > 1e-14 * cost;
+        p = trial;
+        r = rt;
+        cost = c;
         if !improved {
             break;
         }

@@ -19,8 +19,8 @@
 
 use nalgebra::{Isometry3, Matrix3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
-use crate::KinematicsError;
 use crate::quaternion::shepperd;
+use crate::{Damping, KinematicsError, Trial};
 
 /// Which Denavit-Hartenberg convention the parameters of a chain follow.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -526,7 +526,7 @@ impl DhChain {
         let n = self.dof();
         let mut q = q0.to_vec();
         let mut e = error(&q);
-        let mut lambda = 1e-3;
+        let mut damping = Damping::new(1e-3, 1e-15, 10);
         for _ in 0..params.max_iterations {
             let pos = e.fixed_rows::<3>(0).norm();
             let rot = e.fixed_rows::<3>(3).norm() / 1000.0;
@@ -543,31 +543,28 @@ impl DhChain {
             }
             let jtj = jac.transpose() * &jac;
             let jte = jac.transpose() * nalgebra::DVector::from_column_slice(e.as_slice());
-            let mut improved = false;
-            for _ in 0..10 {
+            let accepted = damping.step(|lambda| {
                 let mut a = jtj.clone();
                 for k in 0..n {
                     a[(k, k)] += lambda * (1.0 + jtj[(k, k)]);
                 }
                 let Some(chol) = a.cholesky() else {
-                    lambda *= 10.0;
-                    continue;
+                    return Trial::Singular;
                 };
                 let step = chol.solve(&(-&jte));
                 let trial: Vec<f64> = q.iter().zip(step.iter()).map(|(x, d)| x + d).collect();
                 let et = error(&trial);
                 if et.norm() < e.norm() {
-                    q = trial;
-                    e = et;
-                    lambda = (lambda / 3.0).max(1e-15);
-                    improved = true;
-                    break;
+                    Trial::Better((trial, et))
+                } else {
+                    Trial::Worse
                 }
-                lambda *= 4.0;
-            }
-            if !improved {
+            });
+            let Some((trial, et)) = accepted else {
                 break;
-            }
+            };
+            q = trial;
+            e = et;
         }
         let pos = e.fixed_rows::<3>(0).norm();
         let rot = e.fixed_rows::<3>(3).norm() / 1000.0;

@@ -31,6 +31,7 @@
 //! # Ok::<(), weldscan_kinematics::KinematicsError>(())
 //! ```
 
+mod damping;
 pub mod dh;
 pub mod distance;
 mod error;
@@ -41,6 +42,7 @@ mod robots;
 mod rotation;
 mod so3;
 
+pub use damping::{Damping, Trial};
 pub use dh::{DhChain, DhConvention, DhJoint, IkParams, JointKind, joint_axis};
 pub use distance::{geodesic_angle, quaternion_distance};
 pub use error::KinematicsError;

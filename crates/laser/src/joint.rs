@@ -13,7 +13,7 @@
 use nalgebra::{DMatrix, DVector, Isometry3, Point3, Translation3, Unit, Vector3};
 use weldscan_camera::{Camera, PlanarView};
 use weldscan_geometry::{Plane, ResidualStats};
-use weldscan_kinematics::{exp_so3, quaternion_from_rotation};
+use weldscan_kinematics::{Damping, Trial, exp_so3, quaternion_from_rotation};
 
 use crate::{LaserError, PlaneCalibrationParams, view_points};
 
@@ -203,7 +203,7 @@ pub fn refine_jointly(
     let before = corner_error(&poses);
     let nv = poses.len();
     let np = 6 * nv + 3;
-    let mut lambda = 1e-3;
+    let mut damping = Damping::new(1e-3, 1e-12, 10);
     let mut cost = problem.cost(&poses, &plane);
     let mut iterations = 0;
     let h = 1e-6;
@@ -237,15 +237,13 @@ pub fn refine_jointly(
                 }
             }
         }
-        let mut improved = false;
-        for _ in 0..10 {
+        let accepted = damping.step(|lambda| {
             let mut a = jtj.clone();
             for k in 0..np {
                 a[(k, k)] += lambda * jtj[(k, k)].max(1e-12);
             }
             let Some(chol) = a.cholesky() else {
-                lambda *= 10.0;
-                continue;
+                return Trial::Singular;
             };
             let step = chol.solve(&(-&jtr));
             let trial_poses: Vec<Isometry3<f64>> = (0..nv)
@@ -254,15 +252,18 @@ pub fn refine_jointly(
             let trial_plane = perturb_plane(&plane, &step.as_slice()[6 * nv..]);
             let c = problem.cost(&trial_poses, &trial_plane);
             if c < cost {
-                improved = (cost - c) > 1e-12 * cost;
-                poses = trial_poses;
-                plane = trial_plane;
-                cost = c;
-                lambda = (lambda / 3.0).max(1e-12);
-                break;
+                Trial::Better((trial_poses, trial_plane, c))
+            } else {
+                Trial::Worse
             }
-            lambda *= 4.0;
-        }
+        });
+        let Some((trial_poses, trial_plane, c)) = accepted else {
+            break;
+        };
+        let improved = (cost - c) > 1e-12 * cost;
+        poses = trial_poses;
+        plane = trial_plane;
+        cost = c;
         if !improved {
             break;
         }

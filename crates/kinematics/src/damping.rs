@@ -1,0 +1,104 @@
+//! The damping schedule of a Levenberg-Marquardt minimiser (Marquardt 1963,
+//! with Nielsen's gentle decrease): the least-squares refinements of this
+//! workspace (inverse kinematics here; camera calibration, hand-eye and the
+//! laser plane in their crates) share it, each with its own step solve.
+
+/// What one damped step gave.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Trial<T> {
+    /// The damped system could not be solved (or the step left the valid
+    /// parameter domain): damp much harder.
+    Singular,
+    /// The step does not lower the cost: damp harder.
+    Worse,
+    /// The step lowers the cost; `T` carries what the caller needs to take
+    /// it.
+    Better(T),
+}
+
+/// Levenberg-Marquardt damping λ: ×10 after a singular system, ×4 after a
+/// rejected step, ÷3 (not below a floor) after an accepted one.
+///
+/// ```
+/// use weldscan_kinematics::{Damping, Trial};
+/// // Minimise (x − 3)² by damped Newton steps x ← x − g / (h (1 + λ)).
+/// let mut x = 0.0f64;
+/// let mut damping = Damping::new(1e-3, 1e-12, 10);
+/// for _ in 0..50 {
+///     let cost = (x - 3.0).powi(2);
+///     let Some(next) = damping.step(|lambda| {
+///         let trial = x - 2.0 * (x - 3.0) / (2.0 * (1.0 + lambda));
+///         if (trial - 3.0).powi(2) < cost { Trial::Better(trial) } else { Trial::Worse }
+///     }) else {
+///         break;
+///     };
+///     x = next;
+/// }
+/// assert!((x - 3.0).abs() < 1e-9);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Damping {
+    lambda: f64,
+    floor: f64,
+    tries: usize,
+}
+
+impl Damping {
+    /// Starts at `lambda` (> 0), never decreases below `floor` and gives up
+    /// an iteration after `tries` failed trials.
+    pub fn new(lambda: f64, floor: f64, tries: usize) -> Self {
+        Self { lambda, floor, tries }
+    }
+
+    /// The current damping.
+    pub fn lambda(&self) -> f64 {
+        self.lambda
+    }
+
+    /// One iteration: calls `trial` with growing damping until a step
+    /// lowers the cost, then relaxes the damping and returns that step;
+    /// `None` when every try failed (the minimiser has converged or is
+    /// stuck).
+    pub fn step<T>(&mut self, mut trial: impl FnMut(f64) -> Trial<T>) -> Option<T> {
+        for _ in 0..self.tries {
+            match trial(self.lambda) {
+                Trial::Singular => self.lambda *= 10.0,
+                Trial::Worse => self.lambda *= 4.0,
+                Trial::Better(t) => {
+                    self.lambda = (self.lambda / 3.0).max(self.floor);
+                    return Some(t);
+                }
+            }
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_schedule_grows_and_relaxes_as_documented() {
+        let mut d = Damping::new(1.0, 0.5, 3);
+        let mut seen = Vec::new();
+        let outcomes = [Trial::Singular, Trial::Worse, Trial::Better(7)];
+        let mut k = 0;
+        assert_eq!(
+            d.step(|l| {
+                seen.push(l);
+                k += 1;
+                outcomes[k - 1]
+            }),
+            Some(7)
+        );
+        assert_eq!(seen, vec![1.0, 10.0, 40.0]);
+        assert!((d.lambda() - 40.0 / 3.0).abs() < 1e-12);
+        // Relaxation stops at the floor; all tries failing gives None.
+        let mut d = Damping::new(1.0, 0.5, 2);
+        assert_eq!(d.step(|_| Trial::Better(())), Some(()));
+        assert_eq!(d.lambda(), 0.5);
+        assert_eq!(d.step::<()>(|_| Trial::Worse), None);
+        assert_eq!(d.lambda(), 8.0);
+    }
+}
