@@ -1,12 +1,59 @@
-//! Groove measurement of a simulated V-groove scan against its exact geometry.
+//! Groove measurement of simulated scans (V, single bevel, U, double V,
+//! fillet) against their exact geometry.
 
-use nalgebra::Point2;
-use weldscan::groove::{GrooveParams, JointClass, assemble, measure_scan};
+use nalgebra::{Isometry3, Point2};
+use weldscan::groove::{GrooveParams, JointClass, PointCloud, SeamReport, assemble, measure_scan};
 use weldscan::laser::LaserSensor;
 use weldscan::profile::{ColumnResult, ImageView};
-use weldscan::sim::{JointSpec, Rig, SessionParams, scan_session};
+use weldscan::sim::{JointSpec, Rig, ScanSession, SessionParams, scan_session};
 
 use crate::common::sim_extractor;
+
+/// A simulated scan measured with the true calibration: stripe images
+/// rendered, profiles extracted as a real sensor would, assembled into the
+/// base frame and measured snap by snap.
+struct SimScan {
+    session: ScanSession,
+    cloud: PointCloud,
+    cams: Vec<Isometry3<f64>>,
+    report: SeamReport,
+}
+
+fn simulated_scan(rig: &Rig, spec: &JointSpec, params: &SessionParams) -> SimScan {
+    let session = scan_session(rig, spec, params).unwrap();
+    let mut extractor = sim_extractor();
+    let profiles: Vec<Vec<Point2<f64>>> = session
+        .snaps
+        .iter()
+        .map(|sn| {
+            let img = sn.image.to_u8();
+            let v = ImageView::new(&img, sn.image.width, sn.image.height, sn.image.width).unwrap();
+            let mut out = vec![ColumnResult::default(); sn.image.width];
+            extractor.extract(&v, &mut out).unwrap();
+            out.iter()
+                .enumerate()
+                .filter(|(_, c)| c.is_valid())
+                .map(|(u, c)| Point2::new(u as f64, c.row))
+                .collect()
+        })
+        .collect();
+    let poses: Vec<_> = session.snaps.iter().map(|x| x.base_from_flange).collect();
+    let cloud = assemble(
+        &LaserSensor::new(rig.camera, rig.laser_plane),
+        &rig.flange_from_camera,
+        &poses,
+        &profiles,
+    )
+    .unwrap();
+    let cams: Vec<_> = poses.iter().map(|p| p * rig.flange_from_camera).collect();
+    let report = measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).unwrap();
+    SimScan {
+        session,
+        cloud,
+        cams,
+        report,
+    }
+}
 
 #[test]
 fn simulated_v_groove_is_measured_within_the_targets() {
@@ -15,7 +62,12 @@ fn simulated_v_groove_is_measured_within_the_targets() {
         root_gap: 0.0,
         ..JointSpec::v_groove()
     };
-    let session = scan_session(
+    let SimScan {
+        session,
+        cloud,
+        cams,
+        report,
+    } = simulated_scan(
         &rig,
         &spec,
         &SessionParams {
@@ -24,29 +76,7 @@ fn simulated_v_groove_is_measured_within_the_targets() {
             distance_mm: 560.0,
             ..Default::default()
         },
-    )
-    .unwrap();
-    // Stripe centres from the rendered images, as a real sensor would see them.
-    let mut extractor = sim_extractor();
-    let mut profiles = Vec::new();
-    for snap in &session.snaps {
-        let img = snap.image.to_u8();
-        let view = ImageView::new(&img, snap.image.width, snap.image.height, snap.image.width).unwrap();
-        let mut out = vec![ColumnResult::default(); snap.image.width];
-        extractor.extract(&view, &mut out).unwrap();
-        profiles.push(
-            out.iter()
-                .enumerate()
-                .filter(|(_, c)| c.is_valid())
-                .map(|(u, c)| Point2::new(u as f64, c.row))
-                .collect::<Vec<_>>(),
-        );
-    }
-    let sensor = LaserSensor::new(rig.camera, rig.laser_plane);
-    let poses: Vec<_> = session.snaps.iter().map(|s| s.base_from_flange).collect();
-    let cloud = assemble(&sensor, &rig.flange_from_camera, &poses, &profiles).unwrap();
-    let cams: Vec<_> = poses.iter().map(|p| p * rig.flange_from_camera).collect();
-    let report = measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).unwrap();
+    );
     let t = session.truth;
     let stat = |name: &str| {
         report
@@ -119,15 +149,14 @@ fn simulated_v_groove_is_measured_within_the_targets() {
 
 /// Per joint kind, against the targets (width, depth, misalignment
 /// and root gap within 0.05 mm, angles within 0.1°, area within 1 %), for
-/// what the classifier handles; the single bevel's top width and area are
-/// reported (its square face is placed at the first point seen on the
-/// plate top, 0.17 mm off here).
+/// what the classifier handles; the single bevel's top width and root gap
+/// are known to half a column (its square face is not seen: see
+/// `single_bevel_square_edge_over_column_phases`).
 #[test]
 fn simulated_joint_kinds() {
     use weldscan::sim::JointKind;
     let rig = Rig::rig_2019();
     let base = JointSpec::v_groove();
-    let mut extractor = sim_extractor();
     let cases = [
         (
             "V 30°",
@@ -173,7 +202,11 @@ fn simulated_joint_kinds() {
         ),
     ];
     for (name, spec) in cases {
-        let s = scan_session(
+        let SimScan {
+            session: s,
+            report: rep,
+            ..
+        } = simulated_scan(
             &rig,
             &spec,
             &SessionParams {
@@ -181,33 +214,7 @@ fn simulated_joint_kinds() {
                 distance_mm: 560.0,
                 ..Default::default()
             },
-        )
-        .unwrap();
-        let profiles: Vec<Vec<Point2<f64>>> = s
-            .snaps
-            .iter()
-            .map(|sn| {
-                let img = sn.image.to_u8();
-                let v = ImageView::new(&img, 2048, 1088, 2048).unwrap();
-                let mut out = vec![ColumnResult::default(); 2048];
-                extractor.extract(&v, &mut out).unwrap();
-                out.iter()
-                    .enumerate()
-                    .filter(|(_, c)| c.is_valid())
-                    .map(|(u, c)| Point2::new(u as f64, c.row))
-                    .collect()
-            })
-            .collect();
-        let poses: Vec<_> = s.snaps.iter().map(|x| x.base_from_flange).collect();
-        let cloud = assemble(
-            &LaserSensor::new(rig.camera, rig.laser_plane),
-            &rig.flange_from_camera,
-            &poses,
-            &profiles,
-        )
-        .unwrap();
-        let cams: Vec<_> = poses.iter().map(|p| p * rig.flange_from_camera).collect();
-        let rep = measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).unwrap();
+        );
         let t = s.truth;
         for m in rep.profiles.iter().map(|p| p.as_ref().unwrap().groove().unwrap()) {
             eprintln!(
@@ -287,10 +294,13 @@ fn single_bevel_square_edge_over_column_phases() {
         root_gap: 1.0,
         ..JointSpec::v_groove()
     };
-    let mut extractor = sim_extractor();
     let (mut widths, mut gaps, mut half) = (Vec::new(), Vec::new(), 0.0f64);
     for k in 0..6 {
-        let s = scan_session(
+        let SimScan {
+            session: s,
+            report: rep,
+            ..
+        } = simulated_scan(
             &rig,
             &spec,
             &SessionParams {
@@ -300,33 +310,7 @@ fn single_bevel_square_edge_over_column_phases() {
                 aim: (0.031 * k as f64, 0.0),
                 ..Default::default()
             },
-        )
-        .unwrap();
-        let profiles: Vec<Vec<Point2<f64>>> = s
-            .snaps
-            .iter()
-            .map(|sn| {
-                let img = sn.image.to_u8();
-                let v = ImageView::new(&img, 2048, 1088, 2048).unwrap();
-                let mut out = vec![ColumnResult::default(); 2048];
-                extractor.extract(&v, &mut out).unwrap();
-                out.iter()
-                    .enumerate()
-                    .filter(|(_, c)| c.is_valid())
-                    .map(|(u, c)| Point2::new(u as f64, c.row))
-                    .collect()
-            })
-            .collect();
-        let poses: Vec<_> = s.snaps.iter().map(|x| x.base_from_flange).collect();
-        let cloud = assemble(
-            &LaserSensor::new(rig.camera, rig.laser_plane),
-            &rig.flange_from_camera,
-            &poses,
-            &profiles,
-        )
-        .unwrap();
-        let cams: Vec<_> = poses.iter().map(|p| p * rig.flange_from_camera).collect();
-        let rep = measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).unwrap();
+        );
         for j in &rep.profiles {
             let m = j.as_ref().unwrap().groove().unwrap();
             assert_eq!(m.class, JointClass::SingleBevel);
@@ -363,7 +347,11 @@ fn simulated_fillet_corner_scanned_from_the_side() {
     };
     let t = weldscan::sim::build_joint(&spec).unwrap().1;
     let corner = t.left_edge;
-    let s = scan_session(
+    let SimScan {
+        session: s,
+        report: rep,
+        ..
+    } = simulated_scan(
         &rig,
         &spec,
         &SessionParams {
@@ -374,34 +362,7 @@ fn simulated_fillet_corner_scanned_from_the_side() {
             tilt: -45f64.to_radians(),
             ..Default::default()
         },
-    )
-    .unwrap();
-    let mut extractor = sim_extractor();
-    let profiles: Vec<Vec<Point2<f64>>> = s
-        .snaps
-        .iter()
-        .map(|sn| {
-            let img = sn.image.to_u8();
-            let v = ImageView::new(&img, 2048, 1088, 2048).unwrap();
-            let mut out = vec![ColumnResult::default(); 2048];
-            extractor.extract(&v, &mut out).unwrap();
-            out.iter()
-                .enumerate()
-                .filter(|(_, c)| c.is_valid())
-                .map(|(u, c)| Point2::new(u as f64, c.row))
-                .collect()
-        })
-        .collect();
-    let poses: Vec<_> = s.snaps.iter().map(|x| x.base_from_flange).collect();
-    let cloud = assemble(
-        &LaserSensor::new(rig.camera, rig.laser_plane),
-        &rig.flange_from_camera,
-        &poses,
-        &profiles,
-    )
-    .unwrap();
-    let cams: Vec<_> = poses.iter().map(|p| p * rig.flange_from_camera).collect();
-    let rep = measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).unwrap();
+    );
     // The corner line and the bisector in the base frame.
     let wp = s.base_from_workpiece;
     let axis = wp.rotation * nalgebra::Vector3::y();
