@@ -35,18 +35,6 @@ pub struct PlaneMethodParams {
     pub rib_window_mm: f64,
 }
 
-impl PlaneMethodParams {
-    /// The crest search along one snap (a hole of more than a quarter of
-    /// `rib_window_mm` breaks a crest).
-    fn ribs(&self) -> RibParams {
-        RibParams {
-            prominence_mm: self.rib_prominence_mm,
-            window_mm: self.rib_window_mm,
-            max_step_mm: 0.25 * self.rib_window_mm,
-        }
-    }
-}
-
 impl Default for PlaneMethodParams {
     /// 0.3 mm, 200 points, 8 planes, 10°, a 2 mm band, ribs 0.3 mm high
     /// within 3 mm.
@@ -253,7 +241,7 @@ pub fn measure_planes(
             for &i in left_top.1.iter().chain(&right_top.1) {
                 on_top[i] = true;
             }
-            let ribs = params.ribs();
+            let ribs = RibParams::new(params.rib_prominence_mm, params.rib_window_mm);
             let mut crest_points = Vec::new();
             let mut start = 0;
             while start < cloud.points.len() {

@@ -122,18 +122,6 @@ impl Default for GrooveParams {
     }
 }
 
-impl GrooveParams {
-    /// The crest search on one side of the plates (a hole of more than a
-    /// quarter of `rib_window_mm` breaks a crest).
-    fn ribs(&self) -> RibParams {
-        RibParams {
-            prominence_mm: self.rib_prominence_mm,
-            window_mm: self.rib_window_mm,
-            max_step_mm: 0.25 * self.rib_window_mm,
-        }
-    }
-}
-
 /// A straight piece of the profile.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Segment {
@@ -772,7 +760,10 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
             .collect();
         band.sort_by(|a, b| a.0.x.total_cmp(&b.0.x));
         let samples: Vec<(f64, f64)> = band.iter().map(|(p, d)| (p.x, *d)).collect();
-        let found = crests(&samples, &params.ribs());
+        let found = crests(
+            &samples,
+            &RibParams::new(params.rib_prominence_mm, params.rib_window_mm),
+        );
         if found.len() < 2 {
             // A flat support: the centroid of its pieces.
             return Some(Point2::from(

@@ -15,6 +15,18 @@ pub(crate) struct RibParams {
     pub max_step_mm: f64,
 }
 
+impl RibParams {
+    /// Crests `prominence_mm` high within `window_mm` (about one rib
+    /// pitch); a hole of more than a quarter of the window breaks a crest.
+    pub fn new(prominence_mm: f64, window_mm: f64) -> Self {
+        Self {
+            prominence_mm,
+            window_mm,
+            max_step_mm: 0.25 * window_mm,
+        }
+    }
+}
+
 /// Crests of a profile of `(s, h)` samples ordered by `s`: the index of
 /// each crest's highest sample and the height of the parabola through it
 /// and its two neighbours at its vertex (the sample height where the
