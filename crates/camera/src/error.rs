@@ -95,6 +95,17 @@ pub enum CameraError {
         /// Height.
         height: usize,
     },
+    /// An image size beyond what the library handles (per-pixel tables of
+    /// it would not fit in memory).
+    #[error("image size {width} × {height} is too large (at most {max} px per side)")]
+    ImageTooLarge {
+        /// Width.
+        width: usize,
+        /// Height.
+        height: usize,
+        /// Largest side accepted.
+        max: usize,
+    },
     /// A parameter out of range.
     #[error("parameter {name} = {value} is invalid: {reason}")]
     InvalidParameter {

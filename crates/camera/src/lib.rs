@@ -54,7 +54,8 @@ pub use detect::{Checkerboard, DetectError, DetectParams, GrayImage, detect_chec
 pub use error::CameraError;
 pub use homography::homography_dlt;
 pub use model::{
-    CAMERA_PARAM_NAMES, Camera, Distortion, Intrinsics, N_CAMERA_PARAMS, ParamJacobian, UNDISTORT_TOLERANCE_PX,
+    CAMERA_PARAM_NAMES, Camera, Distortion, Intrinsics, MAX_IMAGE_SIDE, N_CAMERA_PARAMS, ParamJacobian,
+    UNDISTORT_TOLERANCE_PX,
 };
 pub use undistort_map::UndistortMap;
 pub use zhang::{pose_from_homography, zhang_intrinsics};

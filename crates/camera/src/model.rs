@@ -102,13 +102,17 @@ pub struct Camera {
     pub image_size: (usize, usize),
 }
 
+/// Largest image side (px) a [`Camera`] accepts: per-pixel tables of the
+/// image (undistortion maps, profile tables) must fit in memory.
+pub const MAX_IMAGE_SIDE: usize = 1 << 16;
+
 /// Settings of the iterative undistortion.
 pub const UNDISTORT_TOLERANCE_PX: f64 = 1e-6;
 const UNDISTORT_MAX_ITERATIONS: usize = 30;
 
 impl Camera {
-    /// A camera, validated: finite values, positive focal lengths, non-zero
-    /// image size.
+    /// A camera, validated: finite values, positive focal lengths, image
+    /// sides from 1 to [`MAX_IMAGE_SIDE`].
     pub fn new(
         intrinsics: Intrinsics,
         distortion: Distortion,
@@ -123,6 +127,26 @@ impl Camera {
         Ok(cam)
     }
 
+    /// Width × height: errors for a zero side or one beyond
+    /// [`MAX_IMAGE_SIDE`] (the fields are public, so tables built from them
+    /// check again).
+    pub fn pixel_count(&self) -> Result<usize, CameraError> {
+        let (width, height) = self.image_size;
+        if width == 0 || height == 0 {
+            return Err(CameraError::InvalidIntrinsics {
+                reason: "image size must be non-zero",
+            });
+        }
+        if width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE {
+            return Err(CameraError::ImageTooLarge {
+                width,
+                height,
+                max: MAX_IMAGE_SIDE,
+            });
+        }
+        Ok(width * height)
+    }
+
     fn validate(&self) -> Result<(), CameraError> {
         if self.params().iter().any(|v| !v.is_finite()) {
             return Err(CameraError::NonFinite {
@@ -134,11 +158,7 @@ impl Camera {
                 reason: "focal lengths must be positive",
             });
         }
-        if self.image_size.0 == 0 || self.image_size.1 == 0 {
-            return Err(CameraError::InvalidIntrinsics {
-                reason: "image size must be non-zero",
-            });
-        }
+        self.pixel_count()?;
         Ok(())
     }
 

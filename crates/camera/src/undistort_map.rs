@@ -18,22 +18,23 @@ pub struct UndistortMap {
 }
 
 impl UndistortMap {
-    /// The map of a camera for its own image size.
+    /// The map of a camera for its own image size; errors for an image size
+    /// [`Camera::pixel_count`] refuses.
     ///
     /// ```
     /// use weldscan_camera::{Camera, Distortion, Intrinsics, UndistortMap};
     /// let cam = Camera::new(Intrinsics { fx: 500.0, fy: 500.0, cx: 31.5, cy: 23.5, skew: 0.0 },
     ///     Distortion { k1: -0.2, ..Default::default() }, (64, 48))?;
-    /// let map = UndistortMap::new(&cam);
+    /// let map = UndistortMap::new(&cam)?;
     /// let img = vec![100u8; 64 * 48];
     /// let out = map.remap(&img)?;
     /// assert_eq!(out[24 * 64 + 32], 100);
     /// # Ok::<(), weldscan_camera::CameraError>(())
     /// ```
-    pub fn new(camera: &Camera) -> Self {
+    pub fn new(camera: &Camera) -> Result<Self, CameraError> {
         let (width, height) = camera.image_size;
         let i = &camera.intrinsics;
-        let mut source = Vec::with_capacity(width * height);
+        let mut source = Vec::with_capacity(camera.pixel_count()?);
         for v in 0..height {
             for u in 0..width {
                 // Ideal pixel → normalised undistorted coordinates → distorted pixel.
@@ -45,7 +46,7 @@ impl UndistortMap {
                 source.push(Point2::new(su as f32, sv as f32));
             }
         }
-        Self { width, height, source }
+        Ok(Self { width, height, source })
     }
 
     /// Bilinear remapping of an 8-bit image of the map's size (stride =

@@ -372,6 +372,21 @@ fn bad_input_is_a_typed_error() {
         cam.project(&Point3::new(0.0, 0.0, -1.0)),
         Err(CameraError::BehindCamera { .. })
     ));
+    // Absurd image sizes: refused by the constructor, and by the per-pixel
+    // map built from a camera whose public fields were set by hand.
+    assert!(matches!(
+        Camera::new(cam.intrinsics, cam.distortion, (usize::MAX, 2)),
+        Err(CameraError::ImageTooLarge {
+            max: weldscan_camera::MAX_IMAGE_SIDE,
+            ..
+        })
+    ));
+    let mut huge = cam;
+    huge.image_size = (1 << 40, 1 << 40);
+    assert!(matches!(
+        UndistortMap::new(&huge),
+        Err(CameraError::ImageTooLarge { .. })
+    ));
     assert!(
         Camera::new(
             Intrinsics {
@@ -425,7 +440,7 @@ fn bad_input_is_a_typed_error() {
 #[test]
 fn undistortion_map_points_at_the_distorted_pixel() {
     let cam = rig_camera();
-    let map = UndistortMap::new(&cam);
+    let map = UndistortMap::new(&cam).unwrap();
     for (u, v) in [(0usize, 0usize), (1024, 544), (2047, 1087), (300, 900)] {
         let s = map.source[v * 2048 + u];
         // the source position is where the ideal pixel's ray lands with distortion

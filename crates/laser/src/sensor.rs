@@ -102,7 +102,7 @@ impl ProfileTriangulator {
                 reason: "the profile table needs at least 2 rows",
             });
         }
-        let mut table = Vec::with_capacity(width * height);
+        let mut table = Vec::with_capacity(sensor.camera.pixel_count()?);
         for u in 0..width {
             for v in 0..height {
                 let xy = sensor.camera.undistort_normalized(&Point2::new(u as f64, v as f64))?;

@@ -163,6 +163,14 @@ fn bad_input_is_a_typed_error() {
         fast.triangulate(&[0.0; 10], &mut [None; 10]),
         Err(LaserError::InvalidParameter { .. })
     ));
+    // A camera whose public size was set beyond reason: refused, not a
+    // wrapped table size.
+    let mut huge = sensor;
+    huge.camera.image_size = (1 << 40, 1 << 40);
+    assert!(matches!(
+        ProfileTriangulator::new(huge),
+        Err(LaserError::Camera(weldscan_camera::CameraError::ImageTooLarge { .. }))
+    ));
 }
 
 #[test]
