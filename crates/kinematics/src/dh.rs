@@ -20,6 +20,7 @@
 use nalgebra::{Isometry3, Matrix3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
 use crate::quaternion::shepperd;
+use crate::trig::sin_cos;
 use crate::{Damping, KinematicsError, Trial};
 
 /// Which Denavit-Hartenberg convention the parameters of a chain follow.
@@ -141,7 +142,7 @@ impl DhJoint {
     /// `sin_cos` per call (of `θ/2`; `sin θ`, `cos θ` follow from it).
     fn transform_with(&self, twist: &TwistTrig, q: f64, convention: DhConvention) -> Isometry3<f64> {
         let (theta, d) = self.theta_d(q);
-        let (hs, hc) = (0.5 * theta).sin_cos();
+        let (hs, hc) = sin_cos(0.5 * theta);
         let (st, ct) = (2.0 * hs * hc, 1.0 - 2.0 * hs * hs);
         let TwistTrig { sa, ca, hsa, hca } = *twist;
         match convention {
@@ -211,7 +212,7 @@ impl Frame {
     /// `self ← self · ᶦ⁻¹Tᵢ(q)`.
     fn append(&mut self, j: &DhJoint, tw: &TwistTrig, q: f64, convention: DhConvention) {
         let (theta, d) = j.theta_d(q);
-        let (st, ct) = theta.sin_cos();
+        let (st, ct) = sin_cos(theta);
         match convention {
             // Zero lengths and twists (half the parameters of a typical
             // arm) are skipped: predictable branches, less arithmetic.

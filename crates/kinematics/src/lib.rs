@@ -41,6 +41,7 @@ mod quaternion;
 mod robots;
 mod rotation;
 mod so3;
+mod trig;
 
 pub use damping::{Damping, Trial};
 pub use dh::{DhChain, DhConvention, DhJoint, IkParams, JointKind, joint_axis};
