@@ -16,7 +16,7 @@ const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 /// `(sin x, cos x)`.
 #[inline]
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() < REDUCTION_LIMIT) || x == 0.0 {
+    if x.is_nan() || x.abs() >= REDUCTION_LIMIT || x == 0.0 {
         // Beyond exact reduction, non-finite, or ±0 (keeps its sign).
         return x.sin_cos();
     }
