@@ -1,10 +1,15 @@
 //! # weldscan-groove
 //!
 //! From scans to weld-groove parameters: assembly of stripe profiles into a
-//! base-frame point cloud (PLY, CSV), the groove of each profile in the
-//! laser plane (edges, root, width, depth, bevel angles, misalignment,
-//! area, plate thickness, with first-order standard errors), and their
-//! statistics along the seam.
+//! base-frame point cloud (PLY, CSV); per profile the joint's class
+//! (single-V, single-bevel, U, fillet; [`classify_profile`]) and its
+//! parameters (edges, root, width, depth, bevel angles, misalignment, root
+//! gap and face, area, bottom radius, plate thickness to the support or the
+//! rib crests of a ribbed table, with first-order standard errors; a
+//! fillet's corner, included angle and bisector); along the seam the path
+//! with its frames, smoothed, and statistics with outliers; the plane
+//! method ([`measure_planes`]) and the comparison with a CAD mesh
+//! ([`compare_with_mesh`]).
 //!
 //! Lengths in mm, angles in rad; profile points are `(s, h)` in the laser
 //! plane ([`ProfileFrame`]), or in the cross-section normal to the seam once
