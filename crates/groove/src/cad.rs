@@ -1,12 +1,13 @@
 //! Comparison of a scan with the workpiece's CAD mesh: distances from the
 //! measured points to the mesh after a best rigid alignment (trimmed
-//! iterative closest point, Besl & McKay 1992, with Kabsch updates).
+//! iterative closest point, Besl & McKay 1992, with Gauss-Newton steps on
+//! the point-to-mesh distances, Chen & Medioni 1992).
 
-use nalgebra::{Isometry3, Matrix3, Point3, Translation3, Vector3};
+use nalgebra::{Isometry3, Matrix6, Point3, Translation3, Vector3, Vector6};
 use parry3d_f64::math::Vector as PVector;
 use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::TriMesh;
-use weldscan_kinematics::{nearest_rotation, quaternion_from_rotation};
+use weldscan_kinematics::{exp_so3, quaternion_from_rotation};
 
 use crate::GrooveError;
 
@@ -82,32 +83,51 @@ pub fn compare_with_mesh(
     let mut pose = *base_from_mesh;
     for _ in 0..params.iterations {
         let mesh_from_base = pose.inverse();
-        let pairs: Vec<(Point3<f64>, Point3<f64>)> = points
+        // Gauss-Newton on the point-to-mesh distances (point-to-plane ICP,
+        // Chen & Medioni 1992): each near point's distance, along the
+        // direction to its closest mesh point (a face's normal, or towards
+        // an edge or vertex).
+        let pairs: Vec<(Point3<f64>, f64, Vector3<f64>)> = points
             .iter()
-            .map(|p| {
+            .filter_map(|p| {
                 let q = mesh_from_base * p;
-                (q, closest(&q))
+                let v = q - closest(&q);
+                let d = v.norm();
+                (d <= params.trim_mm && d > 1e-12).then(|| (q, d, v / d))
             })
-            .filter(|(q, c)| (q - c).norm() <= params.trim_mm)
             .collect();
-        if pairs.len() < 3 {
+        if pairs.len() < 6 {
             return Err(GrooveError::NoGroove {
-                reason: "fewer than 3 points near the mesh".into(),
+                reason: "fewer than 6 points near the mesh".into(),
             });
         }
-        let n = pairs.len() as f64;
-        let cq = pairs.iter().fold(Vector3::zeros(), |a, (q, _)| a + q.coords) / n;
-        let cc = pairs.iter().fold(Vector3::zeros(), |a, (_, c)| a + c.coords) / n;
-        let mut h = Matrix3::zeros();
-        for (q, c) in &pairs {
-            h += (c.coords - cc) * (q.coords - cq).transpose();
+        let centre = pairs.iter().fold(Vector3::zeros(), |a, (q, _, _)| a + q.coords) / pairs.len() as f64;
+        let (mut a, mut b) = (Matrix6::zeros(), Vector6::zeros());
+        for (q, d, n) in &pairs {
+            // d' ≈ d + n·(ω × (q − centre) + t)
+            let j = Vector6::from_iterator((q.coords - centre).cross(n).iter().chain(n.iter()).copied());
+            a += j * j.transpose();
+            b += j * *d;
         }
-        let r = nearest_rotation(&h);
-        let t = cc - r * cq;
-        // T maps the points (mesh frame) onto the mesh: mesh_from_base' = T · mesh_from_base.
-        let step = Isometry3::from_parts(Translation3::from(t), quaternion_from_rotation(&r));
+        // A prism slides freely along its axis: light damping keeps that
+        // direction still instead of singular.
+        let scale = a.trace() / 6.0;
+        for k in 0..6 {
+            a[(k, k)] += 1e-9 * scale;
+        }
+        let Some(x) = a.cholesky().map(|c| c.solve(&(-b))) else {
+            break;
+        };
+        let (omega, t) = (Vector3::new(x[0], x[1], x[2]), Vector3::new(x[3], x[4], x[5]));
+        let r = exp_so3(&omega);
+        // T(x) = R (x − centre) + centre + t maps the points (mesh frame)
+        // towards the mesh: mesh_from_base' = T · mesh_from_base.
+        let step = Isometry3::from_parts(
+            Translation3::from(centre + t - r * centre),
+            quaternion_from_rotation(&r),
+        );
         pose = (step * mesh_from_base).inverse();
-        if t.norm() < 1e-7 && r.angle() < 1e-10 {
+        if t.norm() < 1e-7 && omega.norm() < 1e-10 {
             break;
         }
     }
