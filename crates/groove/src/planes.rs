@@ -25,6 +25,9 @@ pub struct PlaneMethodParams {
     pub horizontal_angle: f64,
     /// Height band (mm) above the support plane searched for rib crests.
     pub support_band_mm: f64,
+    /// Horizontal planes within this height (mm) of the highest are plate
+    /// tops; the support lies lower than that.
+    pub top_band_mm: f64,
     /// Rib crests rise at least this much (mm) above the support between
     /// them; with fewer than three crests in the scan the support counts as
     /// flat.
@@ -36,8 +39,8 @@ pub struct PlaneMethodParams {
 }
 
 impl Default for PlaneMethodParams {
-    /// 0.3 mm, 200 points, 8 planes, 10°, a 2 mm band, ribs 0.3 mm high
-    /// within 3 mm.
+    /// 0.3 mm, 200 points, 8 planes, 10°, a 2 mm band, tops within 3 mm of
+    /// the highest, ribs 0.3 mm high within 3 mm.
     fn default() -> Self {
         Self {
             threshold_mm: 0.3,
@@ -45,6 +48,7 @@ impl Default for PlaneMethodParams {
             max_planes: 8,
             horizontal_angle: 10f64.to_radians(),
             support_band_mm: 2.0,
+            top_band_mm: 3.0,
             rib_prominence_mm: 0.3,
             rib_window_mm: 3.0,
         }
@@ -132,7 +136,7 @@ pub fn measure_planes(
     let tops: Vec<&(Plane, Vec<usize>)> = horizontal
         .iter()
         .copied()
-        .filter(|(_, i)| height(i) > top_h - 3.0)
+        .filter(|(_, i)| height(i) > top_h - params.top_band_mm)
         .collect();
     let flanks: Vec<&(Plane, Vec<usize>)> = oriented
         .iter()
@@ -214,7 +218,7 @@ pub fn measure_planes(
     let support = horizontal
         .iter()
         .copied()
-        .filter(|(_, i)| height(i) < top_h - 3.0)
+        .filter(|(_, i)| height(i) < top_h - params.top_band_mm)
         .min_by(|a, b| height(&a.1).total_cmp(&height(&b.1)));
     // The plates lie flat on the support, so the support plane is taken
     // parallel to the plate tops (crests seen on one side of the plates

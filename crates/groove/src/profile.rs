@@ -94,12 +94,19 @@ pub struct GrooveParams {
     pub seam_threshold_mm: f64,
     /// Length (mm) along the seam over which roots are smoothed.
     pub seam_window_mm: f64,
+    /// Flat pieces within this height (mm) of the highest flat level are
+    /// plate tops; a support lies lower than the tops by more.
+    pub top_band_mm: f64,
+    /// Walking down a flank, a step that turns more than this (rad) from
+    /// its line ends it (floor samples near the corner).
+    pub end_turn_angle: f64,
 }
 
 impl Default for GrooveParams {
     /// 0.2 mm, 10 points, 2 mm holes, 10° flat tolerance, 12 pieces, 300
     /// RANSAC points, a 2 mm support band, ribs 0.3 mm high within 3 mm,
-    /// roots within 0.5 mm of the seam line, smoothed over 25 mm.
+    /// roots within 0.5 mm of the seam line, smoothed over 25 mm, tops
+    /// within 3 mm of the highest level, flank ends at a 20° turn.
     fn default() -> Self {
         Self {
             line_threshold_mm: 0.2,
@@ -118,6 +125,8 @@ impl Default for GrooveParams {
             rib_window_mm: 3.0,
             seam_threshold_mm: 0.5,
             seam_window_mm: 25.0,
+            top_band_mm: 3.0,
+            end_turn_angle: 20f64.to_radians(),
         }
     }
 }
@@ -528,144 +537,48 @@ pub(crate) fn perturbed(line: &Line2, d_angle: f64, d_offset: f64, pivot: &Point
 pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<GrooveMeasurement, GrooveError> {
     let segments = segment_profile(points, params)?;
     let no = |r: &str| GrooveError::NoGroove { reason: r.to_string() };
-    // Reference direction: the longest piece.
-    let longest = segments
-        .iter()
-        .max_by(|a, b| (a.s_range().1 - a.s_range().0).total_cmp(&(b.s_range().1 - b.s_range().0)))
-        .ok_or_else(|| no("no pieces"))?;
-    let reference = longest.slope();
-    let flat: Vec<bool> = segments
-        .iter()
-        .map(|s| (s.slope() - reference).abs() < params.flat_angle)
-        .collect();
-    let mean_h = |s: &Segment| s.points.iter().map(|p| p.y).sum::<f64>() / s.points.len() as f64;
-    let top_level = segments
-        .iter()
-        .zip(&flat)
-        .filter(|(_, f)| **f)
-        .map(|(s, _)| mean_h(s))
-        .fold(f64::NEG_INFINITY, f64::max);
-    let is_top = |i: usize| flat[i] && mean_h(&segments[i]) > top_level - 3.0;
-    // The flank pair: a falling piece followed (in s) by a rising one, between tops.
-    // A single sloping piece is a single-bevel joint: its square face is
-    // (nearly) parallel to the view and stands in as a virtual flank.
-    let mut best: Option<(usize, Option<usize>, Option<usize>, usize)> = None;
-    for l in 0..segments.len() {
-        if !is_top(l) {
-            continue;
-        }
-        let Some(r) = (l + 1..segments.len()).find(|&r| is_top(r)) else {
-            continue;
-        };
-        let inclined: Vec<usize> = (l + 1..r).filter(|&k| !flat[k]).collect();
-        let (fl, fr) = match inclined.len() {
-            0 => continue,
-            1 if segments[inclined[0]].slope() - reference < 0.0 => (Some(inclined[0]), None),
-            1 => (None, Some(inclined[0])),
-            _ => (Some(inclined[0]), Some(inclined[inclined.len() - 1])),
-        };
-        let width = segments[r].s_range().0 - segments[l].s_range().1;
-        if best.is_none_or(|b| width > segments[b.3].s_range().0 - segments[b.0].s_range().1) {
-            best = Some((l, fl, fr, r));
-        }
-    }
-    let (l, fl, fr, r) = best.ok_or_else(|| no("no sloping flank between two plate tops"))?;
-    if let (Some(a), Some(b)) = (fl, fr) {
-        let (sl, sr) = (segments[a].slope() - reference, segments[b].slope() - reference);
-        if sl * sr >= 0.0 {
-            return Err(no("the flanks slope the same way"));
-        }
-    }
-    // A square face: the line normal to the plate top through its edge.
-    let square = |top: &Segment, at: Point2<f64>| -> Line2 {
+    let pair = flank_pair(&segments, params)?;
+    let Pair { l, fl, fr, r, .. } = pair;
+    let up = upward(&segments[l].line);
+    // A square face (single bevel): the line normal to the plate top
+    // through its edge. It is not seen from above: the edge lies between
+    // the plate top's last sample and the next column's ray, half a sample
+    // spacing beyond the last sample on average.
+    let square = |top: &Segment, pts: &mut dyn Iterator<Item = Point2<f64>>| -> Line2 {
+        let near: Vec<Point2<f64>> = pts.take(11).collect();
+        let mut steps: Vec<f64> = near.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+        let dir = near.get(1).map_or(Vector2::zeros(), |p| near[0] - p);
+        let at = half_step_beyond(near[0], dir, &mut steps);
         let n = top.line.direction();
         Line2 {
             normal: Unit::new_unchecked(n),
             distance: n.dot(&at.coords),
         }
     };
-    // A square face is not seen from above: its top edge lies between the
-    // plate top's last sample and the next column's ray, half a sample
-    // spacing beyond the last sample on average.
-    let edge_of = |pts: &mut dyn Iterator<Item = Point2<f64>>| -> Point2<f64> {
-        let near: Vec<Point2<f64>> = pts.take(11).collect();
-        let mut steps: Vec<f64> = near.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
-        let dir = near.get(1).map_or(Vector2::zeros(), |p| near[0] - p);
-        half_step_beyond(near[0], dir, &mut steps)
-    };
     let flank_l = match fl {
         Some(k) => segments[k].line,
-        None => square(&segments[l], edge_of(&mut segments[l].points.iter().rev().copied())),
+        None => square(&segments[l], &mut segments[l].points.iter().rev().copied()),
     };
     let flank_r = match fr {
         Some(k) => segments[k].line,
-        None => square(&segments[r], edge_of(&mut segments[r].points.iter().copied())),
+        None => square(&segments[r], &mut segments[r].points.iter().copied()),
     };
-    // Lower ends of the flanks: walking down from the top edge, the last
-    // point before the first hole wider than `end_hole_mm` (the floor seen
-    // through a root gap can lie on a flank's extension).
-    // Walking down the flank from its top edge: it ends at a hole, or where
-    // the samples turn away from its line (floor points near the corner lie
-    // within the threshold of the flank line too). The flank goes on past
-    // its last sample by half a sample spacing on average (the next
-    // column's ray misses it), so the end is put there.
-    let walk_down = |line: &Line2, pts: &mut dyn Iterator<Item = Point2<f64>>| -> Option<Point2<f64>> {
-        let along = line.direction();
-        let mut last = pts.next()?;
-        let mut steps = Vec::new();
-        let mut dir = Vector2::zeros();
-        for p in pts {
-            let step = p - last;
-            let n = step.norm();
-            if n > params.end_hole_mm || (n > 0.0 && step.dot(&along).abs() < n * 20f64.to_radians().cos()) {
-                break;
-            }
-            steps.push(n);
-            dir = step;
-            last = p;
-        }
-        Some(half_step_beyond(last, dir, &mut steps))
-    };
-    let end_l = fl.and_then(|k| walk_down(&segments[k].line, &mut segments[k].points.iter().copied()));
-    let end_r = fr.and_then(|k| walk_down(&segments[k].line, &mut segments[k].points.iter().rev().copied()));
-    // A single bevel's narrow gap shows too little floor for a piece: the
-    // points between the flank's end and the square face, off both lines
-    // and about as deep as the end, fitted by a line along the plate top.
-    // The flank ends exactly where it meets that floor.
-    let up = segments[l].line.normal.into_inner() * segments[l].line.normal.y.signum();
-    let gap_floor = |flank: &Line2, end: Point2<f64>, face: &Line2| -> Option<Line2> {
-        let b = face.project(&end);
-        let (s0, s1) = (end.x.min(b.x), end.x.max(b.x));
-        let pts: Vec<Point2<f64>> = points
-            .iter()
-            .copied()
-            .filter(|p| {
-                p.x > s0
-                    && p.x < s1
-                    && flank.signed_distance(p).abs() > params.line_threshold_mm
-                    && face.signed_distance(p).abs() > params.line_threshold_mm
-                    && (p - end).dot(&up).abs() <= params.end_hole_mm
-            })
-            .collect();
-        if pts.len() < 3 {
-            return None;
-        }
-        let line = fit_line2_tls(&pts).ok()?;
-        let rms = (pts.iter().map(|p| line.signed_distance(p).powi(2)).sum::<f64>() / pts.len() as f64).sqrt();
-        (rms <= params.line_threshold_mm && angle_between(&line, &segments[l].line) < params.flat_angle).then_some(line)
-    };
+    let end_l = fl.and_then(|k| flank_end(&segments[k].line, &mut segments[k].points.iter().copied(), params));
+    let end_r = fr.and_then(|k| flank_end(&segments[k].line, &mut segments[k].points.iter().rev().copied(), params));
+    // A single bevel's flank ends on the floor seen in its narrow gap when
+    // its last sample lies within a sample spacing of it (else the floor
+    // lies below a root face).
     let narrow_floor = match (end_l, end_r) {
-        (Some(a), None) => gap_floor(&flank_l, a, &flank_r),
-        (None, Some(b)) => gap_floor(&flank_r, b, &flank_l),
+        (Some((a, _)), None) => narrow_gap_floor(points, &flank_l, a, &flank_r, &segments[l].line, params),
+        (None, Some((b, _))) => narrow_gap_floor(points, &flank_r, b, &flank_l, &segments[l].line, params),
         _ => None,
     };
-    // The flank meets that floor when its last sample lies within a sample
-    // spacing of it (else the floor lies below a root face).
     let meets_floor = narrow_floor.is_some_and(|f| {
         end_l
             .or(end_r)
-            .is_some_and(|e| f.signed_distance(&e).abs() <= params.line_threshold_mm + params.max_gap_mm.min(0.5))
+            .is_some_and(|(e, step)| f.signed_distance(&e).abs() <= params.line_threshold_mm + step)
     });
+    let (end_l, end_r) = (end_l.map(|e| e.0), end_r.map(|e| e.0));
     // A single bevel's flank must reach down to the square face; a V whose
     // other flank was not seen is not a bevel.
     let bevel_ok = |end: Option<Point2<f64>>, square: &Line2| {
@@ -676,46 +589,20 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
             "one sloping flank that does not reach the other plate's face (a flank not seen?)",
         ));
     }
-    // The floor seen through a gap: a flat piece below both flank ends.
+    // The floor seen through a gap: a flat piece between the tops, below
+    // both flank ends.
     let floor_below = |a: Point2<f64>, b: Point2<f64>| {
         segments
             .iter()
             .enumerate()
-            .filter(|(k, sg)| flat[*k] && *k > l && *k < r && mean_h(sg) < a.y.min(b.y) - params.line_threshold_mm)
+            .filter(|(k, sg)| {
+                pair.flat[*k] && *k > l && *k < r && mean_height(sg) < a.y.min(b.y) - params.line_threshold_mm
+            })
             .max_by_key(|(_, sg)| sg.points.len())
             .map(|(_, sg)| sg.line)
     };
-    // A rounded bottom between two flanks (a U): points between the flanks'
-    // lower ends, above where the flank lines cross, on a circle tangent to
-    // both flanks (its flattest part may form a piece, which is then no
-    // floor seen through a gap).
     let bottom = match (fl, fr) {
-        (Some(a), Some(b)) => {
-            let up = segments[l].line.normal.into_inner() * segments[l].line.normal.y.signum();
-            let apex = flank_l.intersection(&flank_r);
-            let (from, to) = (segments[a].s_range().1, segments[b].s_range().0);
-            let inner: Vec<Point2<f64>> = apex
-                .map(|apex| {
-                    points
-                        .iter()
-                        .copied()
-                        .filter(|p| p.x > from && p.x < to && (p - apex).dot(&up) > params.line_threshold_mm)
-                        .collect()
-                })
-                .unwrap_or_default();
-            apex.zip(fit_circle(&inner)).and_then(|(apex, (c, r, rms))| {
-                let tangent = |f: &Line2| {
-                    (f.signed_distance(&c).abs() - r).abs() <= (0.1 * r).max(2.0 * params.line_threshold_mm)
-                };
-                let rounded = (c - up * r - apex).dot(&up) > 2.0 * params.line_threshold_mm;
-                (inner.len() >= params.min_segment_points
-                    && rms <= params.line_threshold_mm
-                    && tangent(&flank_l)
-                    && tangent(&flank_r)
-                    && rounded)
-                    .then_some((c, r))
-            })
-        }
+        (Some(a), Some(b)) => u_bottom(points, &segments[a], &segments[b], &flank_l, &flank_r, up, params),
         _ => None,
     };
     // Flank ends apart count as a root gap only with evidence: a single
@@ -733,54 +620,19 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         _ => None,
     };
     let floor = ends.and_then(|(a, b)| floor_below(a, b)).or(narrow_floor);
-    // Table: flat pieces below the tops, outside them.
-    let tops_h = 0.5 * (mean_h(&segments[l]) + mean_h(&segments[r]));
-    // The support beside each plate: a plate on a ribbed table rests on the
-    // rib crests, which form no piece of their own. Per side, the points
-    // within `support_band_mm` above the support pieces are searched for
-    // crests; the thickness is the distance from the plate top on the same
-    // side to the median crest (or to the pieces' line on a flat support).
-    let support_side = |range: std::ops::Range<usize>, outside: &dyn Fn(f64) -> bool| -> Option<Point2<f64>> {
-        let pieces: Vec<&Segment> = range
-            .filter(|&k| flat[k] && mean_h(&segments[k]) < tops_h - 3.0)
-            .map(|k| &segments[k])
-            .collect();
-        if pieces.is_empty() {
-            return None;
-        }
-        let piece_points: Vec<Point2<f64>> = pieces.iter().flat_map(|s| s.points.iter().copied()).collect();
-        let line = fit_line2_tls(&piece_points).ok()?;
-        let up = if line.normal.y >= 0.0 { 1.0 } else { -1.0 };
-        let mut band: Vec<(Point2<f64>, f64)> = points
-            .iter()
-            .filter_map(|p| {
-                let d = up * line.signed_distance(p);
-                (outside(p.x) && d >= -params.line_threshold_mm && d <= params.support_band_mm).then_some((*p, d))
-            })
-            .collect();
-        band.sort_by(|a, b| a.0.x.total_cmp(&b.0.x));
-        let samples: Vec<(f64, f64)> = band.iter().map(|(p, d)| (p.x, *d)).collect();
-        let found = crests(
-            &samples,
-            &RibParams::new(params.rib_prominence_mm, params.rib_window_mm),
-        );
-        if found.len() < 2 {
-            // A flat support: the centroid of its pieces.
-            return Some(Point2::from(
-                piece_points.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / piece_points.len() as f64,
-            ));
-        }
-        // Ribbed: the crest points, at the median crest height.
-        let mut heights: Vec<f64> = found.iter().map(|&(_, v)| v).collect();
-        heights.sort_by(f64::total_cmp);
-        let median = heights[heights.len() / 2];
-        let mean = found.iter().fold(Vector2::zeros(), |a, &(i, _)| a + band[i].0.coords) / found.len() as f64;
-        Some(line.project(&Point2::from(mean)) + line.normal.into_inner() * (up * median))
-    };
     let (s_left, s_right) = (segments[l].s_range().0, segments[r].s_range().1);
+    let tops_h = 0.5 * (mean_height(&segments[l]) + mean_height(&segments[r]));
     let support = (
-        support_side(0..l, &|x| x < s_left),
-        support_side(r + 1..segments.len(), &|x| x > s_right),
+        support_beside(points, &segments, &pair, 0..l, tops_h, &|x| x < s_left, params),
+        support_beside(
+            points,
+            &segments,
+            &pair,
+            r + 1..segments.len(),
+            tops_h,
+            &|x| x > s_right,
+            params,
+        ),
     );
     let lines = Lines {
         top_l: segments[l].line,
@@ -797,7 +649,6 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     // Points near a corner lie within the threshold of both lines and bias
     // the fits: refit the four key lines without them.
     let corners = [d0.left_edge, d0.right_edge, d0.root];
-    let up = segments[l].line.normal.into_inner() * segments[l].line.normal.y.signum();
     let trimmed = |k: usize| -> Segment {
         let pts: Vec<Point2<f64>> = segments[k]
             .points
@@ -828,46 +679,7 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         ..lines
     };
     let d = derive(&lines).ok_or_else(|| no("flank and top lines are parallel"))?;
-    // First-order propagation of each line's angle and offset errors.
-    let mut se = [0.0f64; 6];
-    let base = [
-        d.top_width,
-        d.depth,
-        d.left_bevel,
-        d.right_bevel,
-        d.area,
-        d.thickness.unwrap_or(0.0),
-    ];
-    for (k, seg) in key.iter().enumerate() {
-        let Some(seg) = seg else { continue };
-        let (sa, so) = seg.standard_errors();
-        let pivot =
-            Point2::from(seg.points.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / seg.points.len() as f64);
-        for (da, dofs) in [(sa, 0.0), (0.0, so)] {
-            let mut lp = lines;
-            let line = match k {
-                0 => &mut lp.top_l,
-                1 => &mut lp.flank_l,
-                2 => &mut lp.flank_r,
-                _ => &mut lp.top_r,
-            };
-            *line = perturbed(line, da, dofs, &pivot);
-            if let Some(dp) = derive(&lp) {
-                let v = [
-                    dp.top_width,
-                    dp.depth,
-                    dp.left_bevel,
-                    dp.right_bevel,
-                    dp.area,
-                    dp.thickness.unwrap_or(0.0),
-                ];
-                for i in 0..6 {
-                    se[i] += (v[i] - base[i]).powi(2);
-                }
-            }
-        }
-    }
-    let mut se = se.map(f64::sqrt);
+    let mut se = propagated_errors(&lines, &key, &d);
     // A square face's edge is known to a column: uniform over the spacing.
     if fl.is_none() || fr.is_none() {
         let top = if fl.is_none() { &segments[l] } else { &segments[r] };
@@ -881,7 +693,7 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     }
     let class = if bottom.is_some() {
         JointClass::U
-    } else if d.left_bevel.min(d.right_bevel) < 10f64.to_radians() {
+    } else if fl.is_none() || fr.is_none() {
         JointClass::SingleBevel
     } else {
         JointClass::SingleV
@@ -906,6 +718,271 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         standard_errors: se,
         segments,
     })
+}
+
+/// Mean height `h` of a piece's points.
+fn mean_height(s: &Segment) -> f64 {
+    s.points.iter().map(|p| p.y).sum::<f64>() / s.points.len() as f64
+}
+
+/// The unit normal of a plate top pointing up (towards growing `h`).
+fn upward(top: &Line2) -> Vector2<f64> {
+    top.normal.into_inner() * top.normal.y.signum()
+}
+
+/// The groove's pieces: plate tops `l` and `r` around the flanks `fl`
+/// (falling) and `fr` (rising); a single bevel has one of them only.
+struct Pair {
+    l: usize,
+    fl: Option<usize>,
+    fr: Option<usize>,
+    r: usize,
+    /// Per piece: within `flat_angle` of the longest piece (tops, table,
+    /// floor).
+    flat: Vec<bool>,
+}
+
+/// Finds the plate tops (the flat pieces within `top_band_mm` of the
+/// highest flat level) with sloping flanks between them; the widest such
+/// opening.
+fn flank_pair(segments: &[Segment], params: &GrooveParams) -> Result<Pair, GrooveError> {
+    let no = |r: &str| GrooveError::NoGroove { reason: r.to_string() };
+    // Reference direction: the longest piece.
+    let longest = segments
+        .iter()
+        .max_by(|a, b| (a.s_range().1 - a.s_range().0).total_cmp(&(b.s_range().1 - b.s_range().0)))
+        .ok_or_else(|| no("no pieces"))?;
+    let reference = longest.slope();
+    let flat: Vec<bool> = segments
+        .iter()
+        .map(|s| (s.slope() - reference).abs() < params.flat_angle)
+        .collect();
+    let top_level = segments
+        .iter()
+        .zip(&flat)
+        .filter(|(_, f)| **f)
+        .map(|(s, _)| mean_height(s))
+        .fold(f64::NEG_INFINITY, f64::max);
+    let top_floor = top_level - params.top_band_mm;
+    let is_top = |i: usize| flat[i] && mean_height(&segments[i]) > top_floor;
+    // A falling piece followed (in s) by a rising one, between tops. A
+    // single sloping piece is a single-bevel joint: its square face is
+    // (nearly) parallel to the view and stands in as a virtual flank.
+    let mut best: Option<(usize, Option<usize>, Option<usize>, usize)> = None;
+    for l in 0..segments.len() {
+        if !is_top(l) {
+            continue;
+        }
+        let Some(r) = (l + 1..segments.len()).find(|&r| is_top(r)) else {
+            continue;
+        };
+        let inclined: Vec<usize> = (l + 1..r).filter(|&k| !flat[k]).collect();
+        let (fl, fr) = match inclined.len() {
+            0 => continue,
+            1 if segments[inclined[0]].slope() - reference < 0.0 => (Some(inclined[0]), None),
+            1 => (None, Some(inclined[0])),
+            _ => (Some(inclined[0]), Some(inclined[inclined.len() - 1])),
+        };
+        let width = segments[r].s_range().0 - segments[l].s_range().1;
+        if best.is_none_or(|b| width > segments[b.3].s_range().0 - segments[b.0].s_range().1) {
+            best = Some((l, fl, fr, r));
+        }
+    }
+    let (l, fl, fr, r) = best.ok_or_else(|| no("no sloping flank between two plate tops"))?;
+    if let (Some(a), Some(b)) = (fl, fr) {
+        let (sl, sr) = (segments[a].slope() - reference, segments[b].slope() - reference);
+        if sl * sr >= 0.0 {
+            return Err(no("the flanks slope the same way"));
+        }
+    }
+    Ok(Pair { l, fl, fr, r, flat })
+}
+
+/// The lower end of a flank, walking down its points from the top edge,
+/// and the sample spacing there. It ends at a hole wider than
+/// `end_hole_mm`, or where the samples turn more than `end_turn_angle`
+/// away from its line (floor points near the corner lie within the
+/// threshold of the flank line too). The flank goes on past its last
+/// sample by half a spacing on average (the next column's ray misses it),
+/// so the end is put there.
+fn flank_end(
+    line: &Line2,
+    pts: &mut dyn Iterator<Item = Point2<f64>>,
+    params: &GrooveParams,
+) -> Option<(Point2<f64>, f64)> {
+    let along = line.direction();
+    let mut last = pts.next()?;
+    let mut steps = Vec::new();
+    let mut dir = Vector2::zeros();
+    for p in pts {
+        let step = p - last;
+        let n = step.norm();
+        if n > params.end_hole_mm || (n > 0.0 && step.dot(&along).abs() < n * params.end_turn_angle.cos()) {
+            break;
+        }
+        steps.push(n);
+        dir = step;
+        last = p;
+    }
+    let end = half_step_beyond(last, dir, &mut steps);
+    Some((end, steps.get(steps.len() / 2).copied().unwrap_or(0.0)))
+}
+
+/// The floor in a single bevel's narrow gap (too few points for a piece):
+/// the points between the flank's end and the square face, off both lines
+/// and within `end_hole_mm` of the end's height, fitted by a line within
+/// `flat_angle` of the plate top.
+fn narrow_gap_floor(
+    points: &[Point2<f64>],
+    flank: &Line2,
+    end: Point2<f64>,
+    face: &Line2,
+    top: &Line2,
+    params: &GrooveParams,
+) -> Option<Line2> {
+    let up = upward(top);
+    let b = face.project(&end);
+    let (s0, s1) = (end.x.min(b.x), end.x.max(b.x));
+    let pts: Vec<Point2<f64>> = points
+        .iter()
+        .copied()
+        .filter(|p| {
+            p.x > s0
+                && p.x < s1
+                && flank.signed_distance(p).abs() > params.line_threshold_mm
+                && face.signed_distance(p).abs() > params.line_threshold_mm
+                && (p - end).dot(&up).abs() <= params.end_hole_mm
+        })
+        .collect();
+    if pts.len() < 3 {
+        return None;
+    }
+    let line = fit_line2_tls(&pts).ok()?;
+    let rms = (pts.iter().map(|p| line.signed_distance(p).powi(2)).sum::<f64>() / pts.len() as f64).sqrt();
+    (rms <= params.line_threshold_mm && angle_between(&line, top) < params.flat_angle).then_some(line)
+}
+
+/// A rounded bottom between two flanks (a U): the points between the
+/// flanks' lower ends and above where the flank lines cross, on a circle
+/// (RMS within the line threshold) tangent to both flanks (within a tenth
+/// of its radius, at least twice the threshold) whose lowest point lies
+/// above the crossing by twice the threshold. Its flattest part may form a
+/// piece of its own; that is then no floor seen through a gap.
+fn u_bottom(
+    points: &[Point2<f64>],
+    left: &Segment,
+    right: &Segment,
+    flank_l: &Line2,
+    flank_r: &Line2,
+    up: Vector2<f64>,
+    params: &GrooveParams,
+) -> Option<(Point2<f64>, f64)> {
+    let apex = flank_l.intersection(flank_r)?;
+    let (from, to) = (left.s_range().1, right.s_range().0);
+    let inner: Vec<Point2<f64>> = points
+        .iter()
+        .copied()
+        .filter(|p| p.x > from && p.x < to && (p - apex).dot(&up) > params.line_threshold_mm)
+        .collect();
+    let (c, r, rms) = fit_circle(&inner)?;
+    let tangent = |f: &Line2| (f.signed_distance(&c).abs() - r).abs() <= (0.1 * r).max(2.0 * params.line_threshold_mm);
+    let rounded = (c - up * r - apex).dot(&up) > 2.0 * params.line_threshold_mm;
+    (inner.len() >= params.min_segment_points
+        && rms <= params.line_threshold_mm
+        && tangent(flank_l)
+        && tangent(flank_r)
+        && rounded)
+        .then_some((c, r))
+}
+
+/// The support beside a plate (pieces `range`, points on the `outside` of
+/// the tops): a plate on a ribbed table rests on the rib crests, which form
+/// no piece of their own. The points within `support_band_mm` above the
+/// flat pieces lower than the tops by `top_band_mm` are searched for crests:
+/// the crests' centroid at the median crest height, or the pieces' centroid
+/// on a flat support (fewer than two crests).
+fn support_beside(
+    points: &[Point2<f64>],
+    segments: &[Segment],
+    pair: &Pair,
+    range: std::ops::Range<usize>,
+    tops_h: f64,
+    outside: &dyn Fn(f64) -> bool,
+    params: &GrooveParams,
+) -> Option<Point2<f64>> {
+    let below = tops_h - params.top_band_mm;
+    let piece_points: Vec<Point2<f64>> = range
+        .filter(|&k| pair.flat[k] && mean_height(&segments[k]) < below)
+        .flat_map(|k| segments[k].points.iter().copied())
+        .collect();
+    if piece_points.is_empty() {
+        return None;
+    }
+    let line = fit_line2_tls(&piece_points).ok()?;
+    let up = if line.normal.y >= 0.0 { 1.0 } else { -1.0 };
+    let mut band: Vec<(Point2<f64>, f64)> = points
+        .iter()
+        .filter_map(|p| {
+            let d = up * line.signed_distance(p);
+            (outside(p.x) && d >= -params.line_threshold_mm && d <= params.support_band_mm).then_some((*p, d))
+        })
+        .collect();
+    band.sort_by(|a, b| a.0.x.total_cmp(&b.0.x));
+    let samples: Vec<(f64, f64)> = band.iter().map(|(p, d)| (p.x, *d)).collect();
+    let found = crests(
+        &samples,
+        &RibParams::new(params.rib_prominence_mm, params.rib_window_mm),
+    );
+    if found.len() < 2 {
+        return Some(Point2::from(
+            piece_points.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / piece_points.len() as f64,
+        ));
+    }
+    let mut heights: Vec<f64> = found.iter().map(|&(_, v)| v).collect();
+    heights.sort_by(f64::total_cmp);
+    let median = heights[heights.len() / 2];
+    let mean = found.iter().fold(Vector2::zeros(), |a, &(i, _)| a + band[i].0.coords) / found.len() as f64;
+    Some(line.project(&Point2::from(mean)) + line.normal.into_inner() * (up * median))
+}
+
+/// First-order standard errors of width, depth, bevels, area and thickness
+/// from each key line's angle and offset errors (`key`: left top, left
+/// flank, right flank, right top as fitted; a virtual square face has none).
+fn propagated_errors(lines: &Lines, key: &[Option<Segment>; 4], d: &Derived) -> [f64; 6] {
+    let values = |d: &Derived| {
+        [
+            d.top_width,
+            d.depth,
+            d.left_bevel,
+            d.right_bevel,
+            d.area,
+            d.thickness.unwrap_or(0.0),
+        ]
+    };
+    let base = values(d);
+    let mut se = [0.0f64; 6];
+    for (k, seg) in key.iter().enumerate() {
+        let Some(seg) = seg else { continue };
+        let (sa, so) = seg.standard_errors();
+        let pivot =
+            Point2::from(seg.points.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / seg.points.len() as f64);
+        for (da, dofs) in [(sa, 0.0), (0.0, so)] {
+            let mut lp = *lines;
+            let line = match k {
+                0 => &mut lp.top_l,
+                1 => &mut lp.flank_l,
+                2 => &mut lp.flank_r,
+                _ => &mut lp.top_r,
+            };
+            *line = perturbed(line, da, dofs, &pivot);
+            if let Some(dp) = derive(&lp) {
+                for (s, (v, b)) in se.iter_mut().zip(values(&dp).iter().zip(&base)) {
+                    *s += (v - b).powi(2);
+                }
+            }
+        }
+    }
+    se.map(f64::sqrt)
 }
 
 #[cfg(test)]
