@@ -41,22 +41,36 @@ pub(crate) fn crests(samples: &[(f64, f64)], params: &RibParams) -> Vec<(usize, 
         if h1 < h0 || h1 <= h2 || s1 - s0 > params.max_step_mm || s2 - s1 > params.max_step_mm {
             continue;
         }
-        // Highest within ±window/2, and prominent on both sides.
-        let (mut left_min, mut right_min) = (f64::INFINITY, f64::INFINITY);
-        let mut highest = true;
-        for (s, h) in samples[..i]
+        // Highest within ±window/2 (most candidates on a noisy flat
+        // support fail here, after a sample or two), then prominent on both
+        // sides (stopping at the first deep enough sample).
+        let near = |s: f64| (s - s1).abs() <= 0.5 * params.window_mm;
+        let higher_left = samples[..i]
             .iter()
             .rev()
-            .take_while(|(s, _)| s1 - s <= params.window_mm)
+            .take_while(|(s, _)| near(*s))
+            .any(|(_, h)| *h > h1);
+        if higher_left
+            || samples[i + 1..]
+                .iter()
+                .take_while(|(s, _)| near(*s))
+                .any(|(_, h)| *h >= h1)
         {
-            left_min = left_min.min(*h);
-            highest &= s1 - s > 0.5 * params.window_mm || *h <= h1;
+            continue;
         }
-        for (s, h) in samples[i + 1..].iter().take_while(|(s, _)| s - s1 <= params.window_mm) {
-            right_min = right_min.min(*h);
-            highest &= s - s1 > 0.5 * params.window_mm || *h < h1;
-        }
-        if !highest || h1 - left_min < params.prominence_mm || h1 - right_min < params.prominence_mm {
+        let deep = h1 - params.prominence_mm;
+        let within = |s: f64| (s - s1).abs() <= params.window_mm;
+        let left = samples[..i]
+            .iter()
+            .rev()
+            .take_while(|(s, _)| within(*s))
+            .any(|(_, h)| *h <= deep);
+        if !left
+            || !samples[i + 1..]
+                .iter()
+                .take_while(|(s, _)| within(*s))
+                .any(|(_, h)| *h <= deep)
+        {
             continue;
         }
         out.push((i, parabola_peak((s0 - s1, h0), h1, (s2 - s1, h2))));
