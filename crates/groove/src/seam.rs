@@ -3,7 +3,7 @@
 use nalgebra::{Isometry3, Point2, Point3, Vector3};
 use weldscan_geometry::{Line3, Plane, RansacParams, Threshold, fit_line3_tls, ransac};
 
-use crate::{GrooveError, GrooveParams, Joint, PointCloud, ProfileFrame, classify_profile};
+use crate::{GrooveError, GrooveParams, Joint, PointCloud, ProfileFrame, ScanPoint, classify_profile};
 
 /// Statistics of one parameter over the profiles measured.
 #[derive(Debug, Clone, PartialEq)]
@@ -125,11 +125,19 @@ pub fn measure_scan(
         });
     }
     let frame = ProfileFrame::new(plane);
+    // The points of each snap, in one pass over the cloud.
+    let mut by_snap: Vec<Vec<&ScanPoint>> = vec![Vec::new(); cloud.snaps()];
+    for p in &cloud.points {
+        if let Some(v) = by_snap.get_mut(p.snap) {
+            v.push(p);
+        }
+    }
     // Pass 1, in the laser plane: the roots lie on the seam line whatever
     // the plane's tilt, so they give the seam direction.
-    let first: Vec<Result<Joint, GrooveError>> = (0..cloud.snaps())
-        .map(|s| {
-            let pts: Vec<_> = cloud.snap_points(s).iter().map(|p| frame.to_2d(p)).collect();
+    let first: Vec<Result<Joint, GrooveError>> = by_snap
+        .iter()
+        .map(|snap| {
+            let pts: Vec<_> = snap.iter().map(|p| frame.to_2d(&p.camera)).collect();
             if pts.is_empty() {
                 return Err(GrooveError::Empty { what: "snap profile" });
             }
@@ -166,21 +174,25 @@ pub fn measure_scan(
     }
     // Pass 2, in the true cross-section: points projected along the seam
     // onto the plane normal to it (an oblique laser plane stretches heights
-    // and angles).
-    let profiles: Vec<Result<Joint, GrooveError>> = (0..cloud.snaps())
-        .map(|s| {
-            let r = base_from_camera[s].rotation;
+    // and angles). Per snap its axes: across (the laser line's direction
+    // without its seam component) and up (towards the camera).
+    let axes: Vec<(Vector3<f64>, Vector3<f64>)> = base_from_camera
+        .iter()
+        .map(|pose| {
+            let r = pose.rotation;
             let across = r * frame.e_s;
             let across = (across - tangent * across.dot(&tangent)).normalize();
-            let mut up = tangent.cross(&across);
-            if up.dot(&(r * frame.e_h)) < 0.0 {
-                up = -up;
-            }
-            let pts: Vec<Point2<f64>> = cloud
-                .points
+            let up = tangent.cross(&across);
+            (across, if up.dot(&(r * frame.e_h)) < 0.0 { -up } else { up })
+        })
+        .collect();
+    let profiles: Vec<Result<Joint, GrooveError>> = by_snap
+        .iter()
+        .zip(&axes)
+        .map(|(snap, (across, up))| {
+            let pts: Vec<Point2<f64>> = snap
                 .iter()
-                .filter(|p| p.snap == s)
-                .map(|p| Point2::new(p.base.coords.dot(&across), p.base.coords.dot(&up)))
+                .map(|p| Point2::new(p.base.coords.dot(across), p.base.coords.dot(up)))
                 .collect();
             if pts.is_empty() {
                 return Err(GrooveError::Empty { what: "snap profile" });
@@ -193,21 +205,10 @@ pub fn measure_scan(
         .enumerate()
         .filter_map(|(snap, m)| {
             let m = m.as_ref().ok()?;
-            let r = base_from_camera[snap].rotation;
-            let across = r * frame.e_s;
-            let across = (across - tangent * across.dot(&tangent)).normalize();
-            let mut up = tangent.cross(&across);
-            if up.dot(&(r * frame.e_h)) < 0.0 {
-                up = -up;
-            }
+            let (across, up) = axes[snap];
             // The section point nearest the snap's own laser line.
-            let along = cloud
-                .points
-                .iter()
-                .filter(|p| p.snap == snap)
-                .map(|p| p.base.coords.dot(&tangent))
-                .sum::<f64>()
-                / cloud.points.iter().filter(|p| p.snap == snap).count().max(1) as f64;
+            let pts = &by_snap[snap];
+            let along = pts.iter().map(|p| p.base.coords.dot(&tangent)).sum::<f64>() / pts.len().max(1) as f64;
             let to3 = |q: &Point2<f64>| Point3::from(across * q.x + up * q.y + tangent * along);
             let (root, centre) = (to3(&m.root()), to3(&m.centre()));
             let b2 = m.bisector();
