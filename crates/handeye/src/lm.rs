@@ -2,7 +2,7 @@
 //! for the few-parameter problems of this crate (6 or 12 unknowns).
 
 use nalgebra::{DMatrix, DVector};
-use weldscan_kinematics::{Damping, Trial};
+use weldscan_kinematics::{Damping, Trial, marquardt_step};
 
 /// Minimises `Σ r(p)²` from `p0`; returns the parameters and the final cost.
 pub fn minimise(p0: &[f64], residuals: impl Fn(&[f64]) -> Vec<f64>, max_iterations: usize) -> (Vec<f64>, f64) {
@@ -27,14 +27,9 @@ pub fn minimise(p0: &[f64], residuals: impl Fn(&[f64]) -> Vec<f64>, max_iteratio
         let jtj = j.transpose() * &j;
         let jtr = j.transpose() * DVector::from_column_slice(&r);
         let accepted = damping.step(|lambda| {
-            let mut a = jtj.clone();
-            for k in 0..n {
-                a[(k, k)] += lambda * jtj[(k, k)].max(1e-12);
-            }
-            let Some(chol) = a.cholesky() else {
+            let Some(step) = marquardt_step(&jtj, &jtr, lambda) else {
                 return Trial::Singular;
             };
-            let step = chol.solve(&(-&jtr));
             let trial: Vec<f64> = p.iter().zip(step.iter()).map(|(x, d)| x + d).collect();
             let rt = residuals(&trial);
             let c: f64 = rt.iter().map(|x| x * x).sum();

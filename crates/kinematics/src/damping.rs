@@ -1,7 +1,11 @@
 //! The damping schedule of a Levenberg-Marquardt minimiser (Marquardt 1963,
 //! with Nielsen's gentle decrease): the least-squares refinements of this
 //! workspace (inverse kinematics here; camera calibration, hand-eye and the
-//! laser plane in their crates) share it, each with its own step solve.
+//! laser plane in their crates) share it, each with its own step solve
+//! (the dense ones, hand-eye and the joint laser refinement, with
+//! [`marquardt_step`]).
+
+use nalgebra::{DMatrix, DVector};
 
 /// What one damped step gave.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -72,6 +76,27 @@ impl Damping {
         }
         None
     }
+}
+
+/// The Marquardt step of a dense problem: solves
+/// `(JᵀJ + λ · diag(JᵀJ)) δ = −Jᵀr` (diagonal entries floored at 1e-12, so
+/// a parameter the residuals ignore is still damped); `None` when the
+/// damped system is not positive definite.
+///
+/// ```
+/// use nalgebra::{DMatrix, DVector};
+/// // r = (x − 2, 3y): JᵀJ = diag(1, 9), Jᵀr = (−2, 0) at the origin.
+/// let jtj = DMatrix::from_diagonal(&DVector::from_vec(vec![1.0, 9.0]));
+/// let jtr = DVector::from_vec(vec![-2.0, 0.0]);
+/// let step = weldscan_kinematics::marquardt_step(&jtj, &jtr, 1.0).unwrap();
+/// assert!((step[0] - 1.0).abs() < 1e-12 && step[1] == 0.0);
+/// ```
+pub fn marquardt_step(jtj: &DMatrix<f64>, jtr: &DVector<f64>, lambda: f64) -> Option<DVector<f64>> {
+    let mut a = jtj.clone();
+    for k in 0..a.nrows().min(a.ncols()) {
+        a[(k, k)] += lambda * jtj[(k, k)].max(1e-12);
+    }
+    Some(a.cholesky()?.solve(&(-jtr)))
 }
 
 #[cfg(test)]

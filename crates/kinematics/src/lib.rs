@@ -43,7 +43,7 @@ mod rotation;
 mod so3;
 mod trig;
 
-pub use damping::{Damping, Trial};
+pub use damping::{Damping, Trial, marquardt_step};
 pub use dh::{DhChain, DhConvention, DhJoint, IkParams, JointKind, joint_axis};
 pub use distance::{geodesic_angle, quaternion_distance};
 pub use error::KinematicsError;

@@ -13,7 +13,7 @@
 use nalgebra::{DMatrix, DVector, Isometry3, Point3, Translation3, Unit, Vector3};
 use weldscan_camera::{Camera, PlanarView};
 use weldscan_geometry::{Plane, ResidualStats};
-use weldscan_kinematics::{Damping, Trial, exp_so3, quaternion_from_rotation};
+use weldscan_kinematics::{Damping, Trial, exp_so3, marquardt_step, quaternion_from_rotation};
 
 use crate::{LaserError, PlaneCalibrationParams, view_points};
 
@@ -238,14 +238,9 @@ pub fn refine_jointly(
             }
         }
         let accepted = damping.step(|lambda| {
-            let mut a = jtj.clone();
-            for k in 0..np {
-                a[(k, k)] += lambda * jtj[(k, k)].max(1e-12);
-            }
-            let Some(chol) = a.cholesky() else {
+            let Some(step) = marquardt_step(&jtj, &jtr, lambda) else {
                 return Trial::Singular;
             };
-            let step = chol.solve(&(-&jtr));
             let trial_poses: Vec<Isometry3<f64>> = (0..nv)
                 .map(|i| apply(&poses[i], &step.as_slice()[6 * i..6 * i + 6]))
                 .collect();
