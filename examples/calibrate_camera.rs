@@ -17,6 +17,8 @@ use weldscan::camera::{
 };
 use weldscan::recording::list_images;
 
+mod cli;
+
 const HELP: &str = "\
 calibrate_camera: Zhang calibration from checkerboard images
 
@@ -241,21 +243,5 @@ fn run(args: &Args) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    match parse_args() {
-        Ok(None) => {
-            println!("{HELP}");
-            ExitCode::SUCCESS
-        }
-        Ok(Some(args)) => match run(&args) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::FAILURE
-            }
-        },
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
-        }
-    }
+    cli::run_cli(HELP, parse_args, run)
 }

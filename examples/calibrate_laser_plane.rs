@@ -14,6 +14,8 @@ use weldscan::camera::{DetectParams, GrayImage, PlanarView, detect_checkerboard,
 use weldscan::laser::{JointParams, LaserSensor, LaserView, PlaneCalibrationParams, calibrate_plane, refine_jointly};
 use weldscan::recording::{list_images, read_stripe_csv};
 
+mod cli;
+
 const HELP: &str = "\
 calibrate_laser_plane: laser-plane calibration from board images and stripe profiles
 
@@ -233,21 +235,5 @@ fn run(a: &Args) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    match parse_args() {
-        Ok(None) => {
-            println!("{HELP}");
-            ExitCode::SUCCESS
-        }
-        Ok(Some(a)) => match run(&a) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::FAILURE
-            }
-        },
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
-        }
-    }
+    cli::run_cli(HELP, parse_args, run)
 }

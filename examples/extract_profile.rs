@@ -10,6 +10,8 @@ use weldscan::profile::{
     Aoi, Background, ColumnResult, ImageView, Method, PeakPolicy, ProfileExtractor, ProfileParams,
 };
 
+mod cli;
+
 const HELP: &str = "\
 extract_profile: sub-pixel laser-stripe centre per image column
 
@@ -155,21 +157,5 @@ fn run(args: &Args) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    match parse_args() {
-        Ok(None) => {
-            println!("{HELP}");
-            ExitCode::SUCCESS
-        }
-        Ok(Some(args)) => match run(&args) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::FAILURE
-            }
-        },
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
-        }
-    }
+    cli::run_cli(HELP, parse_args, run)
 }
