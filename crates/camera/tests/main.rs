@@ -33,6 +33,19 @@ fn rig_camera() -> Camera {
     .unwrap()
 }
 
+/// The rig camera with radial distortion only (k1, k2): what a K1K2 model
+/// can recover exactly.
+fn radial_rig_camera() -> Camera {
+    Camera {
+        distortion: Distortion {
+            k1: -0.047,
+            k2: 0.37,
+            ..Default::default()
+        },
+        ..rig_camera()
+    }
+}
+
 fn board() -> Vec<Point2<f64>> {
     (0..60)
         .map(|i| Point2::new((i % 10) as f64 * 20.0, (i / 10) as f64 * 20.0))
@@ -167,14 +180,7 @@ fn tilted_poses(n: usize, rng: &mut Xoshiro256PlusPlus) -> Vec<Isometry3<f64>> {
 #[test]
 fn zhang_simulation_recovers_focal_lengths() {
     const MODEL: DistortionModel = DistortionModel::K1K2;
-    let truth = Camera {
-        distortion: Distortion {
-            k1: -0.047,
-            k2: 0.37,
-            ..Default::default()
-        },
-        ..rig_camera()
-    };
+    let truth = radial_rig_camera();
     let mut worst: f64 = 0.0;
     let mut sum_sq = 0.0;
     for seed in 0..30 {
@@ -206,15 +212,7 @@ fn zhang_simulation_recovers_focal_lengths() {
 
 #[test]
 fn standard_errors_match_the_scatter_of_estimates() {
-    let truth = rig_camera();
-    let truth = Camera {
-        distortion: Distortion {
-            k1: -0.047,
-            k2: 0.37,
-            ..Default::default()
-        },
-        ..truth
-    };
+    let truth = radial_rig_camera();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(99);
     let pose_set = poses(12, &mut rng);
     let (mut fx, mut se) = (Vec::new(), Vec::new());
@@ -458,14 +456,7 @@ fn undistortion_map_points_at_the_distorted_pixel() {
 
 #[test]
 fn huber_loss_resists_a_gross_corner_error() {
-    let truth = Camera {
-        distortion: Distortion {
-            k1: -0.047,
-            k2: 0.37,
-            ..Default::default()
-        },
-        ..rig_camera()
-    };
+    let truth = radial_rig_camera();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(21);
     let mut views: Vec<PlanarView> = tilted_poses(8, &mut rng)
         .iter()
