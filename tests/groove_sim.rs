@@ -278,8 +278,7 @@ fn simulated_joint_kinds() {
 fn column_spacing(m: &weldscan::groove::GrooveMeasurement) -> f64 {
     let piece = m.segments.iter().max_by_key(|s| s.points.len()).unwrap();
     let mut d: Vec<f64> = piece.points.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
-    d.sort_by(f64::total_cmp);
-    d[d.len() / 2]
+    weldscan::geometry::median(&mut d).unwrap()
 }
 
 #[test]

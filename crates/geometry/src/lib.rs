@@ -56,4 +56,4 @@ pub use models::{Line2Model, Line3Model, PlaneModel};
 pub use primitives::{Line2, Line3, MIN_LENGTH, Plane, Ray3};
 pub use ransac::{Model, RansacParams, RansacResult, Scoring, Threshold, ransac};
 pub use segment::{PlaneSegment, SegmentParams, Segmentation, segment_planes};
-pub use stats::ResidualStats;
+pub use stats::{ResidualStats, median};

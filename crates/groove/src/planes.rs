@@ -6,7 +6,7 @@
 use nalgebra::{Point3, Vector3};
 use weldscan_geometry::{
     Line3, Plane, PlanePlaneIntersection, RansacParams, SegmentParams, Threshold, fit_plane_tls, intersect_planes,
-    segment_planes,
+    median, segment_planes,
 };
 
 use crate::ribs::{RibParams, crests};
@@ -237,7 +237,8 @@ pub fn measure_planes(
                     plate[i] = true;
                 }
             }
-            let base = median(inliers.iter().map(|&i| plane.signed_distance(&pts[i])).collect());
+            let mut heights: Vec<f64> = inliers.iter().map(|&i| plane.signed_distance(&pts[i])).collect();
+            let base = median(&mut heights).ok_or_else(|| no("an empty support plane"))?;
             // Crests, snap by snap, among the points within the band above
             // the support's median, in the snaps that see a plate top (the
             // support under the plates, not beyond their ends).
@@ -287,8 +288,13 @@ pub fn measure_planes(
                     &right_top.0
                 }
             };
-            let depth = median(sp.iter().map(|p| -top_of(p).signed_distance(p)).collect());
-            let height = median(sp.iter().map(|p| p.coords.dot(&top_normal)).collect());
+            let mut depths: Vec<f64> = sp.iter().map(|p| -top_of(p).signed_distance(p)).collect();
+            let mut heights: Vec<f64> = sp.iter().map(|p| p.coords.dot(&top_normal)).collect();
+            let empty = || no("no support points");
+            let (depth, height) = (
+                median(&mut depths).ok_or_else(empty)?,
+                median(&mut heights).ok_or_else(empty)?,
+            );
             let plane = Plane::from_point_normal(&Point3::from(top_normal * height), &top_normal)?;
             (Some(plane), Some(depth))
         }
@@ -302,10 +308,4 @@ pub fn measure_planes(
         bevels: (bevel(&left_flank.0), bevel(&right_flank.0)),
         thickness,
     })
-}
-
-/// The median of a non-empty list.
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
 }

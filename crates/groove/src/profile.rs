@@ -9,7 +9,7 @@
 //! table), and the key points are intersections of the fitted lines.
 
 use nalgebra::{Matrix3, Point2, Point3, Unit, Vector2, Vector3};
-use weldscan_geometry::{Line2, Plane, RansacParams, Threshold, fit_line2_tls, ransac};
+use weldscan_geometry::{Line2, Plane, RansacParams, Threshold, fit_line2_tls, median, ransac};
 
 use crate::GrooveError;
 use crate::ribs::{RibParams, crests};
@@ -452,16 +452,20 @@ fn derive(l: &Lines) -> Option<Derived> {
     })
 }
 
-/// `last` moved on along `dir` by half the median of `steps` (the sample
-/// spacing): where a sampled piece ends on average. `last` itself without
-/// steps or direction.
-fn half_step_beyond(last: Point2<f64>, dir: Vector2<f64>, steps: &mut [f64]) -> Point2<f64> {
-    if steps.is_empty() {
-        return last;
+/// Median distance between neighbouring points: the sample spacing.
+fn sample_spacing(points: &[Point2<f64>]) -> Option<f64> {
+    let mut steps: Vec<f64> = points.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+    median(&mut steps)
+}
+
+/// `last` moved on along `dir` by half the sample spacing `step`: where a
+/// sampled piece ends on average. `last` itself without spacing or
+/// direction.
+fn half_step_beyond(last: Point2<f64>, dir: Vector2<f64>, step: Option<f64>) -> Point2<f64> {
+    match (step, dir.try_normalize(1e-12)) {
+        (Some(step), Some(d)) => last + d * (0.5 * step),
+        _ => last,
     }
-    steps.sort_by(f64::total_cmp);
-    let step = steps[steps.len() / 2];
-    dir.try_normalize(1e-12).map_or(last, |d| last + d * (0.5 * step))
 }
 
 /// The circle through points (Kåsa's algebraic fit, then Gauss-Newton on
@@ -546,9 +550,8 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     // spacing beyond the last sample on average.
     let square = |top: &Segment, pts: &mut dyn Iterator<Item = Point2<f64>>| -> Line2 {
         let near: Vec<Point2<f64>> = pts.take(11).collect();
-        let mut steps: Vec<f64> = near.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
         let dir = near.get(1).map_or(Vector2::zeros(), |p| near[0] - p);
-        let at = half_step_beyond(near[0], dir, &mut steps);
+        let at = half_step_beyond(near[0], dir, sample_spacing(&near));
         let n = top.line.direction();
         Line2 {
             normal: Unit::new_unchecked(n),
@@ -683,9 +686,7 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     // A square face's edge is known to a column: uniform over the spacing.
     if fl.is_none() || fr.is_none() {
         let top = if fl.is_none() { &segments[l] } else { &segments[r] };
-        let mut steps: Vec<f64> = top.points.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
-        steps.sort_by(f64::total_cmp);
-        if let Some(&step) = steps.get(steps.len() / 2) {
+        if let Some(step) = sample_spacing(&top.points) {
             let q = step / 12f64.sqrt();
             se[0] = se[0].hypot(q);
             se[4] = se[4].hypot(q * d.depth);
@@ -824,8 +825,8 @@ fn flank_end(
         dir = step;
         last = p;
     }
-    let end = half_step_beyond(last, dir, &mut steps);
-    Some((end, steps.get(steps.len() / 2).copied().unwrap_or(0.0)))
+    let step = median(&mut steps);
+    Some((half_step_beyond(last, dir, step), step.unwrap_or(0.0)))
 }
 
 /// The floor in a single bevel's narrow gap (too few points for a piece):
@@ -939,10 +940,9 @@ fn support_beside(
         ));
     }
     let mut heights: Vec<f64> = found.iter().map(|&(_, v)| v).collect();
-    heights.sort_by(f64::total_cmp);
-    let median = heights[heights.len() / 2];
+    let crest = median(&mut heights)?;
     let mean = found.iter().fold(Vector2::zeros(), |a, &(i, _)| a + band[i].0.coords) / found.len() as f64;
-    Some(line.project(&Point2::from(mean)) + line.normal.into_inner() * (up * median))
+    Some(line.project(&Point2::from(mean)) + line.normal.into_inner() * (up * crest))
 }
 
 /// First-order standard errors of width, depth, bevels, area and thickness

@@ -41,8 +41,7 @@ impl ParameterStats {
         sorted.sort_by(f64::total_cmp);
         let median = sorted[sorted.len() / 2];
         let mut dev: Vec<f64> = sorted.iter().map(|x| (x - median).abs()).collect();
-        dev.sort_by(f64::total_cmp);
-        let sigma = 1.4826 * dev[dev.len() / 2];
+        let sigma = 1.4826 * weldscan_geometry::median(&mut dev).unwrap_or(0.0);
         let outliers = values
             .iter()
             .filter(|v| (v.1 - median).abs() > 3.0 * sigma.max(1e-9))
