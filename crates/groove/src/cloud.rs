@@ -95,6 +95,18 @@ impl PointCloud {
             .collect()
     }
 
+    /// The indices of each snap's points (`snaps()` lists, in cloud
+    /// order), in one pass; points with a snap beyond `snaps()` are left out.
+    pub fn indices_by_snap(&self) -> Vec<Vec<usize>> {
+        let mut by_snap = vec![Vec::new(); self.snaps()];
+        for (i, p) in self.points.iter().enumerate() {
+            if let Some(v) = by_snap.get_mut(p.snap) {
+                v.push(i);
+            }
+        }
+        by_snap
+    }
+
     /// Number of snaps.
     pub fn snaps(&self) -> usize {
         self.dropouts.len()

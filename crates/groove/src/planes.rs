@@ -248,26 +248,24 @@ pub fn measure_planes(
             }
             let ribs = RibParams::new(params.rib_prominence_mm, params.rib_window_mm);
             let mut crest_points = Vec::new();
-            let mut start = 0;
-            while start < cloud.points.len() {
-                let snap = cloud.points[start].snap;
-                let end = start + cloud.points[start..].iter().take_while(|p| p.snap == snap).count();
-                if on_top[start..end].iter().any(|&t| t) {
-                    let mut band: Vec<(f64, f64, usize)> = (start..end)
-                        .filter_map(|i| {
-                            let d = plane.signed_distance(&pts[i]);
-                            (!plate[i] && d - base >= -params.threshold_mm && d - base <= params.support_band_mm)
-                                .then(|| (pts[i].coords.dot(&across), d, i))
-                        })
-                        .collect();
-                    band.sort_by(|a, b| a.0.total_cmp(&b.0));
-                    let samples: Vec<(f64, f64)> = band.iter().map(|&(s, d, _)| (s, d)).collect();
-                    for (k, v) in crests(&samples, &ribs) {
-                        let (_, d, i) = band[k];
-                        crest_points.push(pts[i] + top_normal * (v - d));
-                    }
+            for snap in cloud.indices_by_snap() {
+                if !snap.iter().any(|&i| on_top[i]) {
+                    continue;
                 }
-                start = end;
+                let mut band: Vec<(f64, f64, usize)> = snap
+                    .into_iter()
+                    .filter_map(|i| {
+                        let d = plane.signed_distance(&pts[i]);
+                        (!plate[i] && d - base >= -params.threshold_mm && d - base <= params.support_band_mm)
+                            .then(|| (pts[i].coords.dot(&across), d, i))
+                    })
+                    .collect();
+                band.sort_by(|a, b| a.0.total_cmp(&b.0));
+                let samples: Vec<(f64, f64)> = band.iter().map(|&(s, d, _)| (s, d)).collect();
+                for (k, v) in crests(&samples, &ribs) {
+                    let (_, d, i) = band[k];
+                    crest_points.push(pts[i] + top_normal * (v - d));
+                }
             }
             Some(if crest_points.len() >= 3 {
                 crest_points

@@ -124,13 +124,11 @@ pub fn measure_scan(
         });
     }
     let frame = ProfileFrame::new(plane);
-    // The points of each snap, in one pass over the cloud.
-    let mut by_snap: Vec<Vec<&ScanPoint>> = vec![Vec::new(); cloud.snaps()];
-    for p in &cloud.points {
-        if let Some(v) = by_snap.get_mut(p.snap) {
-            v.push(p);
-        }
-    }
+    let by_snap: Vec<Vec<&ScanPoint>> = cloud
+        .indices_by_snap()
+        .into_iter()
+        .map(|idx| idx.into_iter().map(|i| &cloud.points[i]).collect())
+        .collect();
     // Pass 1, in the laser plane: the roots lie on the seam line whatever
     // the plane's tilt, so they give the seam direction.
     let first: Vec<Result<Joint, GrooveError>> = by_snap
