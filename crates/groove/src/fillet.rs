@@ -6,7 +6,7 @@
 use nalgebra::{Point2, Vector2};
 use weldscan_geometry::Line2;
 
-use crate::profile::perturbed;
+use crate::profile::line_error_propagation;
 use crate::{GrooveError, GrooveMeasurement, GrooveParams, JointClass, Segment, measure_profile, segment_profile};
 
 /// A fillet corner in one profile. Lengths in mm, angles in rad, points in
@@ -98,18 +98,10 @@ pub fn measure_fillet(points: &[Point2<f64>], params: &GrooveParams) -> Result<F
     // legs without them.
     let trimmed = |sg: &Segment| -> Segment {
         let far = [sg.points[0], sg.points[sg.points.len() - 1]];
-        let pts: Vec<Point2<f64>> = sg
-            .points
-            .iter()
-            .copied()
-            .filter(|p| {
-                (p - c0).norm() > params.corner_trim_mm && far.iter().all(|f| (p - f).norm() > params.corner_trim_mm)
-            })
-            .collect();
-        if pts.len() < params.min_segment_points {
-            return sg.clone();
-        }
-        Segment::from_points(pts).unwrap_or_else(|_| sg.clone())
+        sg.refit_keeping(
+            |p| (p - c0).norm() > params.corner_trim_mm && far.iter().all(|f| (p - f).norm() > params.corner_trim_mm),
+            params.min_segment_points,
+        )
     };
     let (ta, tb) = (trimmed(a), trimmed(b));
     let (corner, included_angle, bisector) =
@@ -117,30 +109,19 @@ pub fn measure_fillet(points: &[Point2<f64>], params: &GrooveParams) -> Result<F
             reason: "parallel legs".into(),
         })?;
     // First-order propagation of each leg's angle and offset errors.
-    let (mut se_c, mut se_a) = (0.0, 0.0);
-    for (k, sg) in [&ta, &tb].into_iter().enumerate() {
-        let (sa, so) = sg.standard_errors();
-        let pivot = Point2::from(sg.points.iter().fold(Vector2::zeros(), |s, p| s + p.coords) / sg.points.len() as f64);
-        for (da, dofs) in [(sa, 0.0), (0.0, so)] {
-            let (mut la, mut lb) = (ta.line, tb.line);
-            if k == 0 {
-                la = perturbed(&la, da, dofs, &pivot);
-            } else {
-                lb = perturbed(&lb, da, dofs, &pivot);
-            }
-            if let Some((c, inc, _)) = corner_of(&la, &lb, far_a, far_b) {
-                se_c += (c - corner).norm_squared();
-                se_a += (inc - included_angle).powi(2);
-            }
-        }
-    }
+    let [sx, sy, se_angle] = line_error_propagation(
+        &[(0, &ta), (1, &tb)],
+        [ta.line, tb.line],
+        &[corner.x, corner.y, included_angle],
+        |l| corner_of(&l[0], &l[1], far_a, far_b).map(|(c, inc, _)| [c.x, c.y, inc]),
+    );
     Ok(FilletMeasurement {
         corner,
         legs: (ta.line, tb.line),
         leg_ends: (far_a, far_b),
         included_angle,
         bisector,
-        standard_errors: [(0.5 * se_c).sqrt(), se_a.sqrt()],
+        standard_errors: [(0.5 * (sx * sx + sy * sy)).sqrt(), se_angle],
         segments,
     })
 }

@@ -155,6 +155,17 @@ impl Segment {
         Ok(Self { line, points, rms })
     }
 
+    /// The piece refit on the points `keep` accepts (corner points lie
+    /// within the threshold of two lines and bias a fit); the piece itself
+    /// when fewer than `min_points` remain or the refit fails.
+    pub(crate) fn refit_keeping(&self, keep: impl Fn(&Point2<f64>) -> bool, min_points: usize) -> Segment {
+        let pts: Vec<Point2<f64>> = self.points.iter().copied().filter(|p| keep(p)).collect();
+        if pts.len() < min_points {
+            return self.clone();
+        }
+        Segment::from_points(pts).unwrap_or_else(|_| self.clone())
+    }
+
     pub(crate) fn s_range(&self) -> (f64, f64) {
         (self.points[0].x, self.points[self.points.len() - 1].x)
     }
@@ -521,7 +532,7 @@ impl Project for Line2 {
     }
 }
 
-pub(crate) fn perturbed(line: &Line2, d_angle: f64, d_offset: f64, pivot: &Point2<f64>) -> Line2 {
+fn perturbed(line: &Line2, d_angle: f64, d_offset: f64, pivot: &Point2<f64>) -> Line2 {
     let (s, c) = d_angle.sin_cos();
     let n = line.normal.into_inner();
     let n2 = Unit::new_normalize(Vector2::new(c * n.x - s * n.y, s * n.x + c * n.y));
@@ -653,24 +664,20 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     // the fits: refit the four key lines without them.
     let corners = [d0.left_edge, d0.right_edge, d0.root];
     let trimmed = |k: usize| -> Segment {
-        let pts: Vec<Point2<f64>> = segments[k]
-            .points
-            .iter()
-            .copied()
-            .filter(|p| corners.iter().all(|c| (p - c).norm() > params.corner_trim_mm))
-            // A U's flanks without the start of the arc: only points above
-            // the tangent point by more than the trim distance.
-            .filter(|p| match bottom {
-                Some((c, _)) if Some(k) == fl || Some(k) == fr => {
-                    (p - segments[k].line.project(&c)).dot(&up) > params.corner_trim_mm
-                }
-                _ => true,
-            })
-            .collect();
-        if pts.len() < params.min_segment_points {
-            return segments[k].clone();
-        }
-        Segment::from_points(pts).unwrap_or_else(|_| segments[k].clone())
+        segments[k].refit_keeping(
+            |p| {
+                corners.iter().all(|c| (p - c).norm() > params.corner_trim_mm)
+                    // A U's flanks without the start of the arc: only points
+                    // above the tangent point by more than the trim distance.
+                    && match bottom {
+                        Some((c, _)) if Some(k) == fl || Some(k) == fr => {
+                            (p - segments[k].line.project(&c)).dot(&up) > params.corner_trim_mm
+                        }
+                        _ => true,
+                    }
+            },
+            params.min_segment_points,
+        )
     };
     let key: [Option<Segment>; 4] = [Some(trimmed(l)), fl.map(trimmed), fr.map(trimmed), Some(trimmed(r))];
     let line_of = |i: usize, fallback: Line2| key[i].as_ref().map_or(fallback, |sg| sg.line);
@@ -959,24 +966,44 @@ fn propagated_errors(lines: &Lines, key: &[Option<Segment>; 4], d: &Derived) -> 
             d.thickness.unwrap_or(0.0),
         ]
     };
-    let base = values(d);
-    let mut se = [0.0f64; 6];
-    for (k, seg) in key.iter().enumerate() {
-        let Some(seg) = seg else { continue };
+    let fitted: Vec<(usize, &Segment)> = key
+        .iter()
+        .enumerate()
+        .filter_map(|(k, s)| Some((k, s.as_ref()?)))
+        .collect();
+    let four = [lines.top_l, lines.flank_l, lines.flank_r, lines.top_r];
+    line_error_propagation(&fitted, four, &values(d), |l| {
+        derive(&Lines {
+            top_l: l[0],
+            flank_l: l[1],
+            flank_r: l[2],
+            top_r: l[3],
+            ..*lines
+        })
+        .map(|d| values(&d))
+    })
+}
+
+/// First-order error propagation through line fits: each fitted piece's
+/// line (`fitted`: its slot in `lines` and the piece) is turned by its
+/// angle's standard error and shifted by its offset's, `eval` re-evaluated,
+/// and the squared changes from `base` summed; the roots of the sums.
+pub(crate) fn line_error_propagation<const M: usize, const N: usize>(
+    fitted: &[(usize, &Segment)],
+    lines: [Line2; M],
+    base: &[f64; N],
+    eval: impl Fn(&[Line2; M]) -> Option<[f64; N]>,
+) -> [f64; N] {
+    let mut se = [0.0f64; N];
+    for &(slot, seg) in fitted {
         let (sa, so) = seg.standard_errors();
         let pivot =
             Point2::from(seg.points.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / seg.points.len() as f64);
         for (da, dofs) in [(sa, 0.0), (0.0, so)] {
-            let mut lp = *lines;
-            let line = match k {
-                0 => &mut lp.top_l,
-                1 => &mut lp.flank_l,
-                2 => &mut lp.flank_r,
-                _ => &mut lp.top_r,
-            };
-            *line = perturbed(line, da, dofs, &pivot);
-            if let Some(dp) = derive(&lp) {
-                for (s, (v, b)) in se.iter_mut().zip(values(&dp).iter().zip(&base)) {
+            let mut lp = lines;
+            lp[slot] = perturbed(&lines[slot], da, dofs, &pivot);
+            if let Some(v) = eval(&lp) {
+                for (s, (v, b)) in se.iter_mut().zip(v.iter().zip(base)) {
                     *s += (v - b).powi(2);
                 }
             }
