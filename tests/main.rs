@@ -13,3 +13,4 @@ mod profile_real;
 mod recording;
 mod sim_chain;
 mod sim_real;
+mod boards_sim;

@@ -34,6 +34,110 @@ pub enum DistortionModel {
     K1K2Tangential,
     /// `k1, k2, p1, p2, k3` (OpenCV's default).
     Full,
+    /// Chosen by the data between [`DistortionModel::AUTO_CANDIDATES`] (see
+    /// [`ModelChoice`] for the rule); [`Calibration::model`] says which.
+    Auto,
+}
+
+impl DistortionModel {
+    /// The candidates of [`DistortionModel::Auto`], simplest first.
+    pub const AUTO_CANDIDATES: [DistortionModel; 2] = [DistortionModel::K1K2, DistortionModel::Full];
+
+    /// Distortion coefficients estimated (`None` for `Auto`, not yet chosen).
+    pub fn coefficient_count(self) -> Option<usize> {
+        match self {
+            Self::None => Some(0),
+            Self::K1K2 => Some(2),
+            Self::K1K2K3 => Some(3),
+            Self::K1K2Tangential => Some(4),
+            Self::Full => Some(5),
+            Self::Auto => None,
+        }
+    }
+}
+
+impl std::fmt::Display for DistortionModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::None => "none",
+            Self::K1K2 => "k1k2",
+            Self::K1K2K3 => "k1k2k3",
+            Self::K1K2Tangential => "k1k2p1p2",
+            Self::Full => "full",
+            Self::Auto => "auto",
+        })
+    }
+}
+
+/// One candidate lens model of an [`DistortionModel::Auto`] calibration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CandidateFit {
+    /// The model.
+    pub model: DistortionModel,
+    /// Mean reprojection error (px) of the fit to all kept views.
+    pub mean_error_px: f64,
+    /// RMS reprojection error (px) of the fit to all kept views.
+    pub rms_error_px: f64,
+    /// Held-out error: mean over views of the RMS reprojection error (px) of
+    /// a view when the camera is fitted to the other views only (the view's
+    /// own pose is then fitted with that camera).
+    pub held_out_rms_px: f64,
+}
+
+/// Why [`DistortionModel::Auto`] chose its model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ModelReason {
+    /// No richer candidate predicted held-out views significantly better.
+    SimplestSufficient,
+    /// A richer candidate predicted held-out views better, beyond chance.
+    HeldOutBetter {
+        /// The simpler model it replaced.
+        over: DistortionModel,
+        /// Mean held-out RMS gain per view (px).
+        gain_px: f64,
+        /// Standard error of that mean (px).
+        standard_error_px: f64,
+    },
+}
+
+impl std::fmt::Display for ModelReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::SimplestSufficient => {
+                f.write_str("no richer model predicts held-out views significantly better")
+            }
+            Self::HeldOutBetter {
+                over,
+                gain_px,
+                standard_error_px,
+            } => write!(
+                f,
+                "predicts held-out views {gain_px:.4} px better than {over} (standard error {standard_error_px:.4} px)"
+            ),
+        }
+    }
+}
+
+/// The choice of an [`DistortionModel::Auto`] calibration.
+///
+/// Rule (leave-one-view-out cross-validation with a paired test): every
+/// candidate is fitted to all views; then for each view `i`, the camera is
+/// refitted to the others (starting from the all-view solution), the pose
+/// of view `i` alone is fitted with it, and `e(m, i)` is the RMS
+/// reprojection error of view `i` under model `m`. Starting from the
+/// simplest candidate, a richer one replaces the current choice when the
+/// per-view gains `dᵢ = e(current, i) − e(richer, i)` have a positive mean
+/// above [`CalibrationParams::auto_z`] standard errors of that mean. A
+/// richer model that only fits noise does not predict other views better,
+/// so the simpler one is kept.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelChoice {
+    /// All candidates, simplest first.
+    pub candidates: Vec<CandidateFit>,
+    /// The model chosen.
+    pub chosen: DistortionModel,
+    /// Why.
+    pub reason: ModelReason,
 }
 
 /// Settings of [`calibrate`].
@@ -52,13 +156,21 @@ pub struct CalibrationParams {
     pub huber_px: Option<f64>,
     /// Levenberg-Marquardt iteration limit.
     pub max_iterations: usize,
-    /// Fewest views accepted.
+    /// Fewest views accepted (also after leaving out outlier views).
     pub min_views: usize,
+    /// Leave the [`Calibration::outlier_views`] of a first fit out of the
+    /// final one (their poses and errors are still reported, from the final
+    /// camera).
+    pub exclude_outlier_views: bool,
+    /// [`DistortionModel::Auto`]: standard errors (> 0) by which a richer
+    /// model's held-out gain must exceed 0 (see [`ModelChoice`]).
+    pub auto_z: f64,
 }
 
 impl Default for CalibrationParams {
     /// k1, k2; no skew; free aspect ratio and principal point; least
-    /// squares; 100 iterations; at least 3 views.
+    /// squares; 100 iterations; at least 3 views; outlier views left out;
+    /// `auto_z` 2.
     fn default() -> Self {
         Self {
             distortion: DistortionModel::K1K2,
@@ -68,7 +180,32 @@ impl Default for CalibrationParams {
             huber_px: None,
             max_iterations: 100,
             min_views: 3,
+            exclude_outlier_views: true,
+            auto_z: 2.0,
         }
+    }
+}
+
+impl CalibrationParams {
+    /// Checks the ranges of the fields.
+    pub fn validate(&self) -> Result<(), CameraError> {
+        if let Some(d) = self.huber_px
+            && !(d.is_finite() && d > 0.0)
+        {
+            return Err(CameraError::InvalidParameter {
+                name: "huber_px",
+                value: d,
+                reason: "must be finite and > 0",
+            });
+        }
+        if !(self.auto_z.is_finite() && self.auto_z > 0.0) {
+            return Err(CameraError::InvalidParameter {
+                name: "auto_z",
+                value: self.auto_z,
+                reason: "must be finite and > 0",
+            });
+        }
+        Ok(())
     }
 }
 
@@ -93,26 +230,39 @@ pub struct Calibration {
     pub camera: Camera,
     /// `camera_from_board` per view, in input order.
     pub camera_from_board: Vec<Isometry3<f64>>,
-    /// Mean Euclidean reprojection error over all corners (px).
+    /// Mean Euclidean reprojection error over the corners of the views used
+    /// (px).
     pub mean_error_px: f64,
-    /// RMS reprojection error over all corners (px).
+    /// RMS reprojection error over the corners of the views used (px).
     pub rms_error_px: f64,
-    /// Per-view statistics.
+    /// Per-view statistics, input order (views left out: errors under the
+    /// final camera, pose standard errors NaN).
     pub views: Vec<ViewReport>,
     /// Standard errors of the camera parameters in [`Camera::params`] order
     /// (0 for fixed parameters), from the covariance `σ² (JᵀJ)⁻¹` at the
     /// solution with `σ² = Σ r² / (2N − p)`.
     pub standard_errors: [f64; N_CAMERA_PARAMS],
-    /// Views whose mean error stands out (above both twice the median view
-    /// error and median + 3 robust σ), 0-based.
+    /// Views whose mean error stands out in a first fit to all views (above
+    /// both twice the median view error and median + 3 robust σ), 0-based.
     pub outlier_views: Vec<usize>,
+    /// Whether the outlier views were left out of the final fit
+    /// ([`CalibrationParams::exclude_outlier_views`]).
+    pub outliers_excluded: bool,
+    /// The distortion model fitted (never `Auto`).
+    pub model: DistortionModel,
+    /// With [`DistortionModel::Auto`]: the candidates and the choice.
+    pub model_choice: Option<ModelChoice>,
     /// Levenberg-Marquardt iterations done.
     pub iterations: usize,
 }
 
 /// The linear map from free parameters θ to the 10 camera parameters:
 /// `p = p₀ + M θ` (columns of M).
-fn parameter_map(params: &CalibrationParams, p0: &[f64; N_CAMERA_PARAMS]) -> Vec<[f64; N_CAMERA_PARAMS]> {
+fn parameter_map(
+    params: &CalibrationParams,
+    model: DistortionModel,
+    p0: &[f64; N_CAMERA_PARAMS],
+) -> Vec<[f64; N_CAMERA_PARAMS]> {
     let unit = |i: usize| {
         let mut c = [0.0; N_CAMERA_PARAMS];
         c[i] = 1.0;
@@ -134,8 +284,8 @@ fn parameter_map(params: &CalibrationParams, p0: &[f64; N_CAMERA_PARAMS]) -> Vec
     if params.estimate_skew {
         cols.push(unit(4));
     }
-    let dist: &[usize] = match params.distortion {
-        DistortionModel::None => &[],
+    let dist: &[usize] = match model {
+        DistortionModel::None | DistortionModel::Auto => &[],
         DistortionModel::K1K2 => &[5, 6],
         DistortionModel::K1K2K3 => &[5, 6, 9],
         DistortionModel::K1K2Tangential => &[5, 6, 7, 8],
@@ -327,25 +477,20 @@ fn check_views(views: &[PlanarView], min_views: usize) -> Result<(), CameraError
 }
 
 /// Calibrates a camera from views of a planar target (Zhang initialisation
-/// with zero distortion, then joint Levenberg-Marquardt refinement).
+/// with zero distortion, then joint Levenberg-Marquardt refinement; views
+/// that stand out left out, and the lens model chosen when
+/// [`DistortionModel::Auto`]: see [`refine`]).
 ///
-/// Errors: fewer than `min_views` views, mismatched or non-finite points,
+/// Errors: fewer than `min_views` views (before or after leaving out
+/// outliers), mismatched or non-finite points, invalid parameters,
 /// degenerate view sets (boards all parallel), failed refinement.
 pub fn calibrate(
     views: &[PlanarView],
     image_size: (usize, usize),
     params: &CalibrationParams,
 ) -> Result<Calibration, CameraError> {
+    params.validate()?;
     check_views(views, params.min_views)?;
-    if let Some(d) = params.huber_px
-        && !(d.is_finite() && d > 0.0)
-    {
-        return Err(CameraError::InvalidParameter {
-            name: "huber_px",
-            value: d,
-            reason: "must be finite and > 0",
-        });
-    }
     let homographies: Vec<Matrix3<f64>> = views
         .iter()
         .map(|v| homography_dlt(&v.object, &v.image))
@@ -365,13 +510,18 @@ pub fn calibrate(
 }
 
 /// Levenberg-Marquardt refinement of a camera and view poses from given
-/// starting values (the second stage of [`calibrate`]).
+/// starting values (the second stage of [`calibrate`]): a first fit to all
+/// views (with k1, k2 when the model is `Auto`); with
+/// [`CalibrationParams::exclude_outlier_views`], a refit without the
+/// views that stand out; with [`DistortionModel::Auto`], the model chosen
+/// on the kept views by the rule of [`ModelChoice`].
 pub fn refine(
     views: &[PlanarView],
     camera0: Camera,
     poses0: Vec<Isometry3<f64>>,
     params: &CalibrationParams,
 ) -> Result<Calibration, CameraError> {
+    params.validate()?;
     check_views(views, params.min_views)?;
     if poses0.len() != views.len() {
         return Err(CameraError::TooFewViews {
@@ -379,8 +529,181 @@ pub fn refine(
             need: views.len(),
         });
     }
+    let first_model = match params.distortion {
+        DistortionModel::Auto => DistortionModel::AUTO_CANDIDATES[0],
+        m => m,
+    };
+    let first = fit(views, camera0, poses0, params, first_model)?;
+    let outlier_views = first.outlier_views.clone();
+    let excluded = params.exclude_outlier_views && !outlier_views.is_empty();
+    let kept: Vec<usize> = (0..views.len())
+        .filter(|i| !(excluded && outlier_views.contains(i)))
+        .collect();
+    if kept.len() < params.min_views.max(1) {
+        return Err(CameraError::TooFewViews {
+            got: kept.len(),
+            need: params.min_views.max(1),
+        });
+    }
+    let kept_views: Vec<PlanarView> = kept.iter().map(|&i| views[i].clone()).collect();
+    let kept_poses: Vec<Isometry3<f64>> = kept.iter().map(|&i| first.camera_from_board[i]).collect();
+    let (mut cal, model_choice) = match params.distortion {
+        DistortionModel::Auto => {
+            let (cal, choice) = choose_model(&kept_views, first.camera, kept_poses, params)?;
+            (cal, Some(choice))
+        }
+        m if excluded => (fit(&kept_views, first.camera, kept_poses, params, m)?, None),
+        _ => (first, None),
+    };
+    if kept.len() < views.len() {
+        cal = expand(views, &kept, cal)?;
+    }
+    cal.outlier_views = outlier_views;
+    cal.outliers_excluded = excluded;
+    cal.model_choice = model_choice;
+    Ok(cal)
+}
+
+/// Puts the views left out back into a calibration of the `kept` ones: their
+/// poses fitted with the final camera, their errors, NaN pose standard
+/// errors.
+fn expand(views: &[PlanarView], kept: &[usize], cal: Calibration) -> Result<Calibration, CameraError> {
+    let mut poses = Vec::with_capacity(views.len());
+    let mut reports = Vec::with_capacity(views.len());
+    let mut it = cal.camera_from_board.iter().zip(cal.views);
+    for (i, view) in views.iter().enumerate() {
+        if kept.contains(&i) {
+            let (pose, report) = it.next().ok_or(CameraError::RefinementFailed {
+                reason: "fewer fitted views than kept",
+            })?;
+            poses.push(*pose);
+            reports.push(report);
+        } else {
+            let (pose, _) = planar_target_pose(&cal.camera, view)?;
+            let residuals: Vec<Vector2<f64>> = view
+                .object
+                .iter()
+                .zip(&view.image)
+                .map(|(o, obs)| cal.camera.project(&(pose * object_point(o))).map(|p| p - obs))
+                .collect::<Result<_, _>>()?;
+            let n = residuals.len() as f64;
+            reports.push(ViewReport {
+                mean_error_px: residuals.iter().map(|r| r.norm()).sum::<f64>() / n,
+                rms_error_px: (residuals.iter().map(|r| r.norm_squared()).sum::<f64>() / n).sqrt(),
+                residuals,
+                pose_standard_errors: [f64::NAN; 6],
+            });
+            poses.push(pose);
+        }
+    }
+    Ok(Calibration {
+        camera_from_board: poses,
+        views: reports,
+        ..cal
+    })
+}
+
+/// Held-out RMS error of each view under `model`, the camera refitted to
+/// the other views from the all-view solution `cal`.
+fn held_out_errors(
+    views: &[PlanarView],
+    cal: &Calibration,
+    params: &CalibrationParams,
+    model: DistortionModel,
+) -> Result<Vec<f64>, CameraError> {
+    let others_params = CalibrationParams {
+        min_views: params.min_views.saturating_sub(1).max(1),
+        ..*params
+    };
+    (0..views.len())
+        .map(|i| {
+            let others: Vec<PlanarView> = (0..views.len()).filter(|&j| j != i).map(|j| views[j].clone()).collect();
+            let poses: Vec<Isometry3<f64>> = (0..views.len())
+                .filter(|&j| j != i)
+                .map(|j| cal.camera_from_board[j])
+                .collect();
+            let camera = fit(&others, cal.camera, poses, &others_params, model)?.camera;
+            let (pose, _) = planar_target_pose(&camera, &views[i])?;
+            let sq: f64 = views[i]
+                .object
+                .iter()
+                .zip(&views[i].image)
+                .map(|(o, obs)| camera.project(&(pose * object_point(o))).map(|p| (p - obs).norm_squared()))
+                .sum::<Result<f64, _>>()?;
+            Ok((sq / views[i].object.len() as f64).sqrt())
+        })
+        .collect()
+}
+
+/// Fits every candidate of `Auto` and keeps one by the rule of
+/// [`ModelChoice`].
+fn choose_model(
+    views: &[PlanarView],
+    camera0: Camera,
+    poses0: Vec<Isometry3<f64>>,
+    params: &CalibrationParams,
+) -> Result<(Calibration, ModelChoice), CameraError> {
+    if views.len() < 3 {
+        return Err(CameraError::TooFewViews {
+            got: views.len(),
+            need: 3,
+        });
+    }
+    let mut fits = Vec::new();
+    for model in DistortionModel::AUTO_CANDIDATES {
+        let cal = fit(views, camera0, poses0.clone(), params, model)?;
+        let held_out = held_out_errors(views, &cal, params, model)?;
+        fits.push((cal, held_out));
+    }
+    let candidates: Vec<CandidateFit> = fits
+        .iter()
+        .map(|(cal, held_out)| CandidateFit {
+            model: cal.model,
+            mean_error_px: cal.mean_error_px,
+            rms_error_px: cal.rms_error_px,
+            held_out_rms_px: held_out.iter().sum::<f64>() / held_out.len() as f64,
+        })
+        .collect();
+    let mut current = 0;
+    let mut reason = ModelReason::SimplestSufficient;
+    for richer in 1..fits.len() {
+        let d: Vec<f64> = fits[current].1.iter().zip(&fits[richer].1).map(|(a, b)| a - b).collect();
+        let n = d.len() as f64;
+        let mean = d.iter().sum::<f64>() / n;
+        let var = d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
+        let se = (var / n).sqrt();
+        if mean > 0.0 && mean > params.auto_z * se {
+            reason = ModelReason::HeldOutBetter {
+                over: fits[current].0.model,
+                gain_px: mean,
+                standard_error_px: se,
+            };
+            current = richer;
+        }
+    }
+    let chosen = fits[current].0.model;
+    let cal = fits.swap_remove(current).0;
+    Ok((
+        cal,
+        ModelChoice {
+            candidates,
+            chosen,
+            reason,
+        },
+    ))
+}
+
+/// Levenberg-Marquardt with one fixed distortion model.
+fn fit(
+    views: &[PlanarView],
+    camera0: Camera,
+    poses0: Vec<Isometry3<f64>>,
+    params: &CalibrationParams,
+    model: DistortionModel,
+) -> Result<Calibration, CameraError> {
+    check_views(views, params.min_views)?;
     let p0 = camera0.params();
-    let cols = parameter_map(params, &p0);
+    let cols = parameter_map(params, model, &p0);
     let k = cols.len();
     let m = DMatrix::from_fn(N_CAMERA_PARAMS, k, |i, j| cols[j][i]);
     let mut camera = camera0;
@@ -421,7 +744,7 @@ pub fn refine(
             break;
         }
     }
-    report(views, camera, poses, &normal, &m, iterations)
+    report(views, camera, poses, &normal, &m, iterations, model)
 }
 
 fn report(
@@ -431,6 +754,7 @@ fn report(
     normal: &Normal,
     m: &DMatrix<f64>,
     iterations: usize,
+    model: DistortionModel,
 ) -> Result<Calibration, CameraError> {
     let k = m.ncols();
     let mut per_view = Vec::with_capacity(views.len());
@@ -491,6 +815,9 @@ fn report(
         views: per_view,
         standard_errors,
         outlier_views,
+        outliers_excluded: false,
+        model,
+        model_choice: None,
         iterations,
     })
 }

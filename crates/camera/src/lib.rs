@@ -48,9 +48,13 @@ mod undistort_map;
 mod zhang;
 
 pub use calibrate::{
-    Calibration, CalibrationParams, DistortionModel, PlanarView, ViewReport, calibrate, planar_target_pose, refine,
+    CandidateFit, Calibration, CalibrationParams, DistortionModel, ModelChoice, ModelReason, PlanarView, ViewReport,
+    calibrate, planar_target_pose, refine,
 };
-pub use detect::{Checkerboard, DetectError, DetectParams, GrayImage, detect_checkerboard};
+pub use detect::{
+    BoardRejection, BoardSide, Checkerboard, CornerFlaw, DetectError, DetectParams, Exclusion, GrayImage,
+    corner_asymmetry, detect_checkerboard, detect_checkerboard_excluding,
+};
 pub use error::CameraError;
 pub use homography::homography_dlt;
 pub use model::{

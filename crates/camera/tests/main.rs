@@ -304,8 +304,8 @@ fn rendered_boards_are_ordered_clockwise_and_flagged_symmetric() {
             found.turned_180()
         };
         assert!(found.ambiguous_180);
-        for ((c, t), s) in corners.iter().zip(&truth).zip(&found.suspect) {
-            if !s {
+        for ((c, t), s) in corners.iter().zip(&truth).zip(&found.flaws) {
+            if s.is_none() {
                 sq.push(c - t);
             }
         }

@@ -54,6 +54,23 @@ impl BoardTarget {
         })
     }
 
+    /// Every point where square edges or the sheet's edges meet (board
+    /// coordinates, mm): the square lattice including the outer squares'
+    /// corners, and the sheet's four corners.
+    pub fn vertices(&self) -> Vec<(f64, f64)> {
+        let s = self.square_mm;
+        let mut out: Vec<(f64, f64)> = (-1..=self.rows as i64)
+            .flat_map(|j| (-1..=self.cols as i64).map(move |i| (i as f64 * s, j as f64 * s)))
+            .collect();
+        let (x0, y0) = (-s - self.margin_mm, -s - self.margin_mm);
+        let (x1, y1) = (
+            self.cols as f64 * s + self.margin_mm,
+            self.rows as f64 * s + self.margin_mm,
+        );
+        out.extend([(x0, y0), (x1, y0), (x0, y1), (x1, y1)]);
+        out
+    }
+
     /// The inner corners in board coordinates, row-major.
     pub fn corners(&self) -> Vec<Point2<f64>> {
         (0..self.cols * self.rows)
@@ -66,6 +83,11 @@ impl BoardTarget {
             .collect()
     }
 }
+
+/// Pixels within this distance (px) of a projected vertex are always
+/// supersampled (a square's corner may reach into a pixel without covering
+/// any of the pixel's corners).
+const VERTEX_REACH_PX: f64 = 2.0;
 
 /// Settings of [`render_board`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -169,49 +191,77 @@ pub fn render_board(
         let mix = |k: usize| (1.0 - b) * ((1.0 - a) * p00[k] + a * p10[k]) + b * ((1.0 - a) * p01[k] + a * p11[k]);
         [mix(0), mix(1)]
     };
+    let albedo_at = |pu: f64, pv: f64| -> Option<f64> {
+        let [x, y] = ray_at(pu, pv);
+        let ray = Vector3::new(x, y, 1.0);
+        let denom = n.dot(&ray);
+        if denom.abs() > 1e-12 && d / denom > 0.0 {
+            let pb = board_from_camera * Point3::from(ray * (d / denom));
+            target.albedo(pb.x, pb.y)
+        } else {
+            None
+        }
+    };
+    let level = |albedo: Option<f64>| albedo.map_or(params.background, |a| a * params.white);
+    // Albedo at the pixel corners: a pixel whose four corners agree and
+    // which is not near a square's or the sheet's vertex lies in one square
+    // (edges are straight across a pixel), so one sample gives its exact
+    // average; only the others are supersampled.
+    let mut at_corner = Vec::with_capacity((w + 1) * (h + 1));
+    for v in 0..=h {
+        for u in 0..=w {
+            at_corner.push(albedo_at(u as f64 - 0.5, v as f64 - 0.5));
+        }
+    }
+    let mut near_vertex = vec![false; w * h];
+    for (x, y) in target.vertices() {
+        let Ok(p) = camera.project(&(camera_from_board * Point3::new(x, y, 0.0))) else {
+            continue;
+        };
+        let reach = VERTEX_REACH_PX;
+        let (u0, u1) = ((p.x - reach).floor().max(0.0), (p.x + reach).ceil().min(w as f64 - 1.0));
+        let (v0, v1) = ((p.y - reach).floor().max(0.0), (p.y + reach).ceil().min(h as f64 - 1.0));
+        if u0 > u1 || v0 > v1 {
+            continue;
+        }
+        for v in v0 as usize..=v1 as usize {
+            for u in u0 as usize..=u1 as usize {
+                near_vertex[v * w + u] = true;
+            }
+        }
+    }
     let (cx, cy) = (0.5 * (w as f64 - 1.0), 0.5 * (h as f64 - 1.0));
     let rmax2 = cx * cx + cy * cy;
     let mut img = vec![0f64; w * h];
     for v in 0..h {
         for u in 0..w {
-            let mut acc = 0.0;
-            for sy in 0..ss {
-                for sx in 0..ss {
-                    let (pu, pv) = (
-                        u as f64 - 0.5 + step * (sx as f64 + 0.5),
-                        v as f64 - 0.5 + step * (sy as f64 + 0.5),
-                    );
-                    let [x, y] = ray_at(pu, pv);
-                    let ray = Vector3::new(x, y, 1.0);
-                    let denom = n.dot(&ray);
-                    let albedo = if denom.abs() > 1e-12 && d / denom > 0.0 {
-                        let pb = board_from_camera * Point3::from(ray * (d / denom));
-                        target.albedo(pb.x, pb.y)
-                    } else {
-                        None
-                    };
-                    acc += match albedo {
-                        Some(a) => a * params.white,
-                        None => params.background,
-                    };
+            let c = at_corner[v * (w + 1) + u];
+            let uniform = !near_vertex[v * w + u]
+                && at_corner[v * (w + 1) + u + 1] == c
+                && at_corner[(v + 1) * (w + 1) + u] == c
+                && at_corner[(v + 1) * (w + 1) + u + 1] == c;
+            let mean = if uniform {
+                level(c)
+            } else {
+                let mut acc = 0.0;
+                for sy in 0..ss {
+                    for sx in 0..ss {
+                        acc += level(albedo_at(
+                            u as f64 - 0.5 + step * (sx as f64 + 0.5),
+                            v as f64 - 0.5 + step * (sy as f64 + 0.5),
+                        ));
+                    }
                 }
-            }
+                acc / (ss * ss) as f64
+            };
             let r2 = ((u as f64 - cx).powi(2) + (v as f64 - cy).powi(2)) / rmax2;
-            img[v * w + u] = acc / (ss * ss) as f64 * (1.0 - params.vignetting * r2);
+            img[v * w + u] = mean * (1.0 - params.vignetting * r2);
         }
     }
     if params.blur_px > 0.0 {
         img = blur(&img, w, h, params.blur_px);
     }
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(params.seed);
-    let k = params.noise * 3f64.sqrt(); // four uniforms: σ = √(4/12) = 1/√3
-    let data = img
-        .iter()
-        .map(|&v| {
-            let s: f64 = (0..4).map(|_| rng.random::<f64>()).sum::<f64>() - 2.0;
-            (v + k * s).round().clamp(0.0, 255.0) as u8
-        })
-        .collect();
+    let data = add_noise(&img, params);
     let corners = target
         .corners()
         .iter()
@@ -250,4 +300,78 @@ fn blur(img: &[f64], w: usize, h: usize, sigma: f64) -> Vec<f64> {
         out
     };
     pass(&pass(img, true), false)
+}
+
+/// An image with no board in it, for rejection tests.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Decoy {
+    /// A uniform grey field at the paper level.
+    Blank,
+    /// Random grey levels between background and paper, blurred with this
+    /// σ (px): blobs the size of a few σ, the texture that corner detectors
+    /// take for corners.
+    BlurredNoise {
+        /// Blur σ (px) of the random field, > 0.
+        blob_px: f64,
+    },
+}
+
+/// Renders a [`Decoy`] of `width × height` with the sensor effects of
+/// `params` (vignetting, blur, noise; seed `params.seed`).
+pub fn render_decoy(width: usize, height: usize, decoy: Decoy, params: &BoardParams) -> Result<Vec<u8>, SimError> {
+    if width < 2 || height < 2 {
+        return Err(SimError::InvalidParameter {
+            name: "width/height",
+            value: width.min(height) as f64,
+            reason: "must be ≥ 2",
+        });
+    }
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(params.seed ^ 0x5eed_dec0);
+    let mut img = match decoy {
+        Decoy::Blank => vec![params.white; width * height],
+        Decoy::BlurredNoise { blob_px } => {
+            if !(blob_px.is_finite() && blob_px > 0.0) {
+                return Err(SimError::InvalidParameter {
+                    name: "blob_px",
+                    value: blob_px,
+                    reason: "must be finite and > 0",
+                });
+            }
+            let field: Vec<f64> = (0..width * height).map(|_| rng.random::<f64>()).collect();
+            let field = blur(&field, width, height, blob_px);
+            // Stretch the blurred field back to the full grey range.
+            let (lo, hi) = field
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+            let span = (hi - lo).max(1e-12);
+            field
+                .iter()
+                .map(|&v| params.background + (params.white - params.background) * (v - lo) / span)
+                .collect()
+        }
+    };
+    let (cx, cy) = (0.5 * (width as f64 - 1.0), 0.5 * (height as f64 - 1.0));
+    let rmax2 = cx * cx + cy * cy;
+    for v in 0..height {
+        for u in 0..width {
+            let r2 = ((u as f64 - cx).powi(2) + (v as f64 - cy).powi(2)) / rmax2;
+            img[v * width + u] *= 1.0 - params.vignetting * r2;
+        }
+    }
+    if params.blur_px > 0.0 {
+        img = blur(&img, width, height, params.blur_px);
+    }
+    Ok(add_noise(&img, params))
+}
+
+/// Adds the sensor noise of `params` and quantises to 8 bits.
+fn add_noise(img: &[f64], params: &BoardParams) -> Vec<u8> {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(params.seed);
+    let k = params.noise * 3f64.sqrt(); // four uniforms: σ = √(4/12) = 1/√3
+    img.iter()
+        .map(|&v| {
+            let s: f64 = (0..4).map(|_| rng.random::<f64>()).sum::<f64>() - 2.0;
+            (v + k * s).round().clamp(0.0, 255.0) as u8
+        })
+        .collect()
 }

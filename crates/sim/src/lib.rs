@@ -35,7 +35,7 @@ mod mesh;
 mod rig;
 mod stripe;
 
-pub use board::{BoardImage, BoardParams, BoardTarget, ray_table, render_board};
+pub use board::{BoardImage, BoardParams, BoardTarget, Decoy, ray_table, render_board, render_decoy};
 pub use dataset::{
     CalibrationSession, CalibrationView, REFERENCE_JOINTS, ScanSession, ScanSnap, SessionParams, calibration_session,
     scan_session,

@@ -4,24 +4,60 @@
 //! sub-pixel refinement (Förstner 1987; the method of OpenCV's
 //! `cornerSubPix`).
 //!
-//! # Orientation and the 180° ambiguity
+//! # Origin, orientation and the 180° ambiguity
 //!
 //! Corners are returned row-major for a grid of `cols × rows` inner corners,
 //! `corners[r * cols + c]`, with the board frame's x along `c` and y along
 //! `r`, and z = x × y pointing away from the camera (the ordering is chosen
-//! so that x then y turn clockwise in the image). That leaves two orderings:
-//! the board and the board turned 180° about its normal. When the numbers of
-//! squares `cols + 1` and `rows + 1` are both odd or both even, the pattern
-//! looks the same both ways and no detector can tell them apart:
-//! [`Checkerboard::ambiguous_180`] is `true`, the corner nearest the
-//! image's top-left is put first, and [`Checkerboard::turned_180`] gives the
-//! other ordering for a caller (such as hand-eye calibration) that resolves
-//! it with outside knowledge. Otherwise the ordering is fixed by colour: the
-//! square diagonally outside corner 0 is dark.
+//! so that x then y turn clockwise in the image). Number the board's
+//! `(cols + 1) × (rows + 1)` squares `(i, j)`, `i` along x, so that square
+//! `(0, 0)` lies diagonally outside corner 0 and corner `(c, r)` is shared
+//! by squares `(c, r)`, `(c + 1, r)`, `(c, r + 1)`, `(c + 1, r + 1)`.
+//!
+//! **Origin convention:** corner 0 is the inner corner next to a *dark*
+//! outer corner square, that is, square `(0, 0)` is dark. A half turn about
+//! the board normal maps square `(i, j)` to `(cols − i, rows − j)`, whose
+//! colour parity differs by `cols + rows`. So:
+//!
+//! * when exactly one of the square counts `cols + 1`, `rows + 1` is even
+//!   (`cols + rows` odd: 9 × 6, 8 × 5, 7 × 4, 11 × 8 inner corners), the
+//!   two corners at the ends of the grid's diagonal have squares of
+//!   different colours outside them; the colours fix the origin,
+//!   [`Checkerboard::ambiguous_180`] is `false` and the ordering is the same
+//!   in every view of the board;
+//! * when both are odd or both are even (10 × 6, 7 × 5), the pattern is the
+//!   same turned by 180° and no detector can tell the two orderings apart:
+//!   `ambiguous_180` is `true`, the one whose corner 0 is nearest the
+//!   image's top-left is returned, and [`Checkerboard::turned_180`] gives
+//!   the other for a caller (such as hand-eye calibration) that resolves it
+//!   with outside knowledge. (A board with an even number of squares along
+//!   *both* sides is symmetric too, although its corner squares differ in
+//!   colour pairwise.)
+//!
+//! OpenCV's `findChessboardCorners(image, (cols, rows))` lists its corners
+//! in the same layout, row by row, `cols` per row; but it picks the first
+//! corner by the grid's position in the image, not by the square colours,
+//! so on an asymmetric board its list is ours or ours reversed
+//! (`corners.iter().rev()`), depending on the view; its handedness is not
+//! fixed either. Compare with OpenCV after putting both in our order.
+//!
+//! # Verification and corner flaws
+//!
+//! A grid of the requested size is a board only when it passes geometric
+//! and photometric checks ([`BoardRejection`] says which failed): regular
+//! steps between neighbouring corners, one homography for all corners,
+//! alternating dark and light squares, and no further alternating squares
+//! beyond any side (a larger board of which this would be a part).
+//! Corners that are found but unfit for calibration are kept in the list
+//! and flagged with a [`CornerFlaw`]: under the caller's [`Exclusion`] (the
+//! laser stripe), a refinement window that is not point-symmetric about the
+//! corner, or a position off the local grid.
 
+mod corner_check;
 mod grid;
 mod response;
 mod subpix;
+mod verify;
 
 use nalgebra::Point2;
 
@@ -93,29 +129,49 @@ impl<'a> GrayImage<'a> {
 /// Settings of [`detect_checkerboard`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DetectParams {
-    /// Inner corners along the board's x (columns).
+    /// Inner corners along the board's x (columns), ≥ 2.
     pub cols: usize,
-    /// Inner corners along the board's y (rows).
+    /// Inner corners along the board's y (rows), ≥ 2.
     pub rows: usize,
     /// Work on an image downsampled by this factor (1 = full resolution;
     /// `0` = choose: 2 for images wider than 1200 px).
     pub downsample: usize,
-    /// ChESS ring radius (pixels of the working image).
+    /// ChESS ring radius (pixels of the working image), ≥ 2.
     pub ring_radius: usize,
     /// Candidates need a response above this fraction of the image's
-    /// strongest response.
+    /// strongest response, in (0, 1).
     pub response_fraction: f64,
     /// Half-size (full-resolution pixels) of the sub-pixel window; `0` =
     /// choose from the grid spacing.
     pub subpix_half_window: usize,
-    /// A corner is marked suspect when it lies farther than this (px) from
-    /// the position its grid neighbours predict (typically where a laser
-    /// line crosses the corner).
+    /// A corner is flagged [`CornerFlaw::OffGrid`] when it lies farther than
+    /// this (px, > 0) from the position its grid neighbours predict.
     pub max_local_error_px: f64,
+    /// A corner is flagged [`CornerFlaw::Asymmetric`] when the point
+    /// asymmetry of its refinement window exceeds this (0 for an ideal
+    /// X-junction, about 0.7 for pure noise; > 0).
+    pub max_asymmetry: f64,
+    /// Largest relative change between consecutive steps along a row or
+    /// column, `|s₂ − s₁| / mean(|s₁|, |s₂|)` (> 0): perspective and lens
+    /// change it by a few per cent, a grid assembled from clutter by much
+    /// more.
+    pub max_step_change: f64,
+    /// Largest RMS distance (in units of the mean corner spacing, > 0) of
+    /// the corners from the best homography of the grid: perspective is
+    /// exact, lens distortion adds a little.
+    pub max_homography_residual: f64,
+    /// Smallest contrast between the dark and the light squares, as a
+    /// fraction of the light squares' grey level, in (0, 1).
+    pub min_contrast: f64,
+    /// Largest fraction of squares of the wrong colour, in [0, 1).
+    pub max_wrong_squares: f64,
 }
 
 impl DetectParams {
-    /// Settings for a `cols × rows` inner-corner grid, other values default.
+    /// Settings for a `cols × rows` inner-corner grid, other values default:
+    /// automatic downsampling and window, ring radius 5, response fraction
+    /// 0.1, 1 px local error, asymmetry 0.1, step change 0.3, homography
+    /// residual 0.1 spacing, contrast 0.25, 5 % wrong squares.
     pub fn new(cols: usize, rows: usize) -> Self {
         Self {
             cols,
@@ -125,6 +181,197 @@ impl DetectParams {
             response_fraction: 0.1,
             subpix_half_window: 0,
             max_local_error_px: 1.0,
+            max_asymmetry: 0.1,
+            max_step_change: 0.3,
+            max_homography_residual: 0.1,
+            min_contrast: 0.25,
+            max_wrong_squares: 0.05,
+        }
+    }
+
+    /// Checks every field's range.
+    pub fn validate(&self) -> Result<(), CameraError> {
+        let bad = |name: &'static str, value: f64, reason: &'static str| {
+            Err(CameraError::InvalidParameter { name, value, reason })
+        };
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        if self.cols < 2 || self.rows < 2 {
+            return bad(
+                "cols/rows",
+                self.cols.min(self.rows) as f64,
+                "a board needs at least 2 × 2 inner corners",
+            );
+        }
+        if !(self.response_fraction > 0.0 && self.response_fraction < 1.0) {
+            return bad("response_fraction", self.response_fraction, "must be in (0, 1)");
+        }
+        if self.ring_radius < 2 {
+            return bad("ring_radius", self.ring_radius as f64, "must be ≥ 2");
+        }
+        for (name, v) in [
+            ("max_local_error_px", self.max_local_error_px),
+            ("max_asymmetry", self.max_asymmetry),
+            ("max_step_change", self.max_step_change),
+            ("max_homography_residual", self.max_homography_residual),
+        ] {
+            if !positive(v) {
+                return bad(name, v, "must be finite and > 0");
+            }
+        }
+        if !(self.min_contrast > 0.0 && self.min_contrast < 1.0) {
+            return bad("min_contrast", self.min_contrast, "must be in (0, 1)");
+        }
+        if !(self.max_wrong_squares >= 0.0 && self.max_wrong_squares < 1.0) {
+            return bad("max_wrong_squares", self.max_wrong_squares, "must be in [0, 1)");
+        }
+        Ok(())
+    }
+}
+
+/// Image regions the caller knows to be disturbed, typically the laser
+/// stripe across the board (found by a stripe extractor, or the camera's
+/// own stripe file): points (0-based pixels) and the half-width of the band
+/// around them. Corners whose refinement window the band reaches are
+/// flagged [`CornerFlaw::UnderStripe`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Exclusion {
+    /// Points of the disturbed band's centre line (e.g. one per image column).
+    pub points: Vec<Point2<f64>>,
+    /// Half-width of the band around the points (px, ≥ 0).
+    pub half_width_px: f64,
+}
+
+/// Why a found corner is left out of calibration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CornerFlaw {
+    /// The caller's [`Exclusion`] reaches into the refinement window.
+    UnderStripe {
+        /// Chebyshev distance (px) from the corner to the nearest excluded point.
+        distance_px: f64,
+    },
+    /// The refinement window is not point-symmetric about the corner.
+    Asymmetric {
+        /// The window's point asymmetry (see [`DetectParams::max_asymmetry`]).
+        asymmetry: f64,
+    },
+    /// The corner disagrees with the homography of its grid neighbours.
+    OffGrid {
+        /// Distance (px) from the predicted position.
+        deviation_px: f64,
+    },
+}
+
+impl std::fmt::Display for CornerFlaw {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::UnderStripe { distance_px } => {
+                write!(f, "under the stripe ({distance_px:.1} px from the window's centre)")
+            }
+            Self::Asymmetric { asymmetry } => write!(f, "window not symmetric (asymmetry {asymmetry:.3})"),
+            Self::OffGrid { deviation_px } => write!(f, "off the local grid by {deviation_px:.2} px"),
+        }
+    }
+}
+
+/// A side of the board in grid terms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BoardSide {
+    /// Before row 0.
+    Top,
+    /// After the last row.
+    Bottom,
+    /// Before column 0.
+    Left,
+    /// After the last column.
+    Right,
+}
+
+impl std::fmt::Display for BoardSide {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Top => "before the first row",
+            Self::Bottom => "after the last row",
+            Self::Left => "before the first column",
+            Self::Right => "after the last column",
+        })
+    }
+}
+
+/// Why a grid of the requested size is not accepted as the board.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BoardRejection {
+    /// More than half of the corners have a [`CornerFlaw`]: the grid was
+    /// assembled from features that are not X-junctions.
+    MostCornersFlawed {
+        /// Corners with a flaw.
+        flawed: usize,
+        /// Corners in the grid.
+        total: usize,
+    },
+    /// Steps between neighbouring corners change too much.
+    IrregularGrid {
+        /// Largest relative step change found.
+        step_change: f64,
+        /// [`DetectParams::max_step_change`].
+        limit: f64,
+    },
+    /// The corners do not follow one homography.
+    HomographyResidual {
+        /// RMS distance from the homography, in corner spacings.
+        rms_squares: f64,
+        /// [`DetectParams::max_homography_residual`].
+        limit: f64,
+    },
+    /// Dark and light squares are not told apart.
+    LowContrast {
+        /// Contrast found (fraction of the light level).
+        contrast: f64,
+        /// [`DetectParams::min_contrast`].
+        limit: f64,
+    },
+    /// The squares do not alternate dark / light.
+    ColoursNotAlternating {
+        /// Squares of the wrong colour.
+        wrong: usize,
+        /// Squares sampled.
+        total: usize,
+    },
+    /// Alternating squares continue beyond a side: the board is larger than
+    /// requested.
+    LargerBoard {
+        /// The side.
+        side: BoardSide,
+    },
+}
+
+impl std::fmt::Display for BoardRejection {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::MostCornersFlawed { flawed, total } => {
+                write!(f, "{flawed} of {total} corners are not clean X-junctions")
+            }
+            Self::IrregularGrid { step_change, limit } => write!(
+                f,
+                "irregular grid: steps change by {:.0} % (at most {:.0} %)",
+                100.0 * step_change,
+                100.0 * limit
+            ),
+            Self::HomographyResidual { rms_squares, limit } => write!(
+                f,
+                "corners {rms_squares:.3} spacings RMS off one homography (at most {limit})"
+            ),
+            Self::LowContrast { contrast, limit } => write!(
+                f,
+                "dark and light squares differ by {:.0} % (at least {:.0} %)",
+                100.0 * contrast,
+                100.0 * limit
+            ),
+            Self::ColoursNotAlternating { wrong, total } => {
+                write!(f, "{wrong} of {total} squares have the wrong colour")
+            }
+            Self::LargerBoard { side } => {
+                write!(f, "squares continue {side}: the board is larger than requested")
+            }
         }
     }
 }
@@ -161,6 +408,9 @@ pub enum DetectError {
         /// Board.
         rows: usize,
     },
+    /// A grid of the requested size was found but failed verification.
+    #[error("not the board: {0}")]
+    Rejected(BoardRejection),
 }
 
 /// A detected board.
@@ -174,10 +424,10 @@ pub struct Checkerboard {
     pub corners: Vec<Point2<f64>>,
     /// Whether the board looks the same turned by 180° (see the module docs).
     pub ambiguous_180: bool,
-    /// Per corner: its position disagrees with its neighbours' prediction by
-    /// more than [`DetectParams::max_local_error_px`] (an occluded or
-    /// disturbed corner; leave it out of calibration).
-    pub suspect: Vec<bool>,
+    /// Per corner: why it should be left out of calibration (`None`: usable).
+    pub flaws: Vec<Option<CornerFlaw>>,
+    /// Half-size (px) of the sub-pixel refinement window used.
+    pub half_window: usize,
 }
 
 impl Checkerboard {
@@ -186,15 +436,24 @@ impl Checkerboard {
         self.corners.iter().rev().copied().collect()
     }
 
-    /// Board-plane points (mm) and pixels of the corners not marked suspect.
+    /// Board-plane points (mm) and pixels of the corners without a flaw.
     pub fn usable(&self, square_mm: f64) -> (Vec<Point2<f64>>, Vec<Point2<f64>>) {
         self.object_points(square_mm)
             .into_iter()
             .zip(&self.corners)
-            .zip(&self.suspect)
-            .filter(|(_, s)| !**s)
+            .zip(&self.flaws)
+            .filter(|(_, f)| f.is_none())
             .map(|((o, c), _)| (o, *c))
             .unzip()
+    }
+
+    /// The corners left out: `(index, flaw)` in corner order.
+    pub fn left_out(&self) -> Vec<(usize, CornerFlaw)> {
+        self.flaws
+            .iter()
+            .enumerate()
+            .filter_map(|(k, f)| f.map(|f| (k, f)))
+            .collect()
     }
 
     /// Board-plane coordinates (mm) of the corners, in the order of
@@ -223,21 +482,51 @@ impl Checkerboard {
 /// # Ok::<(), weldscan_camera::CameraError>(())
 /// ```
 pub fn detect_checkerboard(image: &GrayImage<'_>, params: &DetectParams) -> Result<Checkerboard, DetectError> {
-    if params.cols < 2 || params.rows < 2 {
-        return Err(CameraError::InvalidParameter {
-            name: "cols/rows",
-            value: params.cols.min(params.rows) as f64,
-            reason: "a board needs at least 2 × 2 inner corners",
+    detect_checkerboard_excluding(image, params, None)
+}
+
+/// [`detect_checkerboard`] with corners near a known disturbance (the laser
+/// stripe) flagged [`CornerFlaw::UnderStripe`]: those whose refinement
+/// window the exclusion band reaches.
+///
+/// ```
+/// use nalgebra::Point2;
+/// use weldscan_camera::{detect_checkerboard_excluding, CornerFlaw, DetectParams, Exclusion, GrayImage};
+/// let (w, h) = (320, 260);
+/// let mut img = vec![200u8; w * h];
+/// for v in 0..h { for u in 0..w {
+///     let (i, j) = ((u as i64 - 60) / 40, (v as i64 - 50) / 40);
+///     if u >= 60 && v >= 50 && i < 5 && j < 4 && (i + j) % 2 == 0 { img[v * w + u] = 30; }
+/// } }
+/// // A stripe along row 131 passes 1.5 px below the second row of corners.
+/// let stripe = Exclusion { points: (0..w).map(|u| Point2::new(u as f64, 131.0)).collect(), half_width_px: 2.0 };
+/// let board = detect_checkerboard_excluding(&GrayImage::new(&img, w, h, w)?, &DetectParams::new(4, 3), Some(&stripe)).unwrap();
+/// let left_out = board.left_out();
+/// assert_eq!(left_out.len(), 4);
+/// assert!(left_out.iter().all(|(k, f)| k / 4 == 1 && matches!(f, CornerFlaw::UnderStripe { .. })));
+/// # Ok::<(), weldscan_camera::CameraError>(())
+/// ```
+pub fn detect_checkerboard_excluding(
+    image: &GrayImage<'_>,
+    params: &DetectParams,
+    exclusion: Option<&Exclusion>,
+) -> Result<Checkerboard, DetectError> {
+    params.validate()?;
+    if let Some(e) = exclusion {
+        if !(e.half_width_px.is_finite() && e.half_width_px >= 0.0) {
+            return Err(CameraError::InvalidParameter {
+                name: "half_width_px",
+                value: e.half_width_px,
+                reason: "must be finite and ≥ 0",
+            }
+            .into());
         }
-        .into());
-    }
-    if !(params.response_fraction > 0.0 && params.response_fraction < 1.0) || params.ring_radius < 2 {
-        return Err(CameraError::InvalidParameter {
-            name: "response_fraction/ring_radius",
-            value: params.response_fraction,
-            reason: "need 0 < response_fraction < 1 and ring_radius ≥ 2",
+        if e.points.iter().any(|p| !(p.x.is_finite() && p.y.is_finite())) {
+            return Err(CameraError::NonFinite {
+                what: "exclusion points",
+            }
+            .into());
         }
-        .into());
     }
     let factor = match params.downsample {
         0 if image.width() > 1200 => 2,
@@ -272,49 +561,67 @@ pub fn detect_checkerboard(image: &GrayImage<'_>, params: &DetectParams) -> Resu
     for c in corners.iter_mut() {
         *c = subpix::refine(image, *c, half);
     }
-    let ambiguous_180 = (params.cols + 1) % 2 == (params.rows + 1) % 2;
-    let suspect = local_outliers(&corners, params.cols, params.rows, params.max_local_error_px);
-    let mut board = Checkerboard {
+    let mut flaws: Vec<Option<CornerFlaw>> = corners
+        .iter()
+        .map(|&c| {
+            if let Some(distance_px) = exclusion.and_then(|e| corner_check::excluded(c, half, e)) {
+                return Some(CornerFlaw::UnderStripe { distance_px });
+            }
+            let asymmetry = corner_asymmetry(image, c, half);
+            (!(asymmetry <= params.max_asymmetry)).then_some(CornerFlaw::Asymmetric { asymmetry })
+        })
+        .collect();
+    local_outliers(&corners, params.cols, params.rows, params.max_local_error_px, &mut flaws);
+    let colours = verify::verify(image, &corners, &flaws, params, spacing).map_err(DetectError::Rejected)?;
+    let ambiguous_180 = (params.cols + params.rows) % 2 == 0;
+    let flip = if ambiguous_180 {
+        let (first, last) = (corners[0], corners[corners.len() - 1]);
+        last.x + last.y < first.x + first.y
+    } else {
+        // Square (0, 0), diagonally outside corner 0, must be dark.
+        !colours.parity0_dark
+    };
+    if flip {
+        corners.reverse();
+        flaws.reverse();
+    }
+    Ok(Checkerboard {
         cols: params.cols,
         rows: params.rows,
         corners,
         ambiguous_180,
-        suspect,
-    };
-    orient(image, &mut board);
-    Ok(board)
+        flaws,
+        half_window: half,
+    })
 }
 
-/// Fixes the remaining 180° choice (see the module docs).
-fn orient(image: &GrayImage<'_>, board: &mut Checkerboard) {
-    let flip = if board.ambiguous_180 {
-        let (first, last) = (board.corners[0], board.corners[board.corners.len() - 1]);
-        last.x + last.y < first.x + first.y
-    } else {
-        // The square diagonally outside corner 0 must be dark.
-        let c = board.cols;
-        let p0 = board.corners[0];
-        let diag = (board.corners[c + 1] - p0) * 0.5;
-        let outside = image.sample(p0.x - diag.x, p0.y - diag.y);
-        let inside = image.sample(p0.x + diag.x, p0.y + diag.y);
-        outside > inside
-    };
-    if flip {
-        board.corners.reverse();
-        board.suspect.reverse();
-    }
+/// The point asymmetry of the `(2 half + 1)²` window about `corner`, the
+/// corner-level check of [`CornerFlaw::Asymmetric`]: 0 for an ideal
+/// X-junction seen under any local affine map, about 0.7 for pure noise.
+///
+/// ```
+/// use nalgebra::Point2;
+/// use weldscan_camera::{corner_asymmetry, GrayImage};
+/// let (w, h) = (40, 40);
+/// let img: Vec<u8> = (0..w * h).map(|k| if (k % w < 20) == (k / w < 20) { 200 } else { 30 }).collect();
+/// let gray = GrayImage::new(&img, w, h, w)?;
+/// assert!(corner_asymmetry(&gray, Point2::new(19.5, 19.5), 6) < 1e-9);
+/// assert!(corner_asymmetry(&gray, Point2::new(16.5, 19.5), 6) > 0.3);
+/// # Ok::<(), weldscan_camera::CameraError>(())
+/// ```
+pub fn corner_asymmetry(image: &GrayImage<'_>, corner: Point2<f64>, half: usize) -> f64 {
+    corner_check::asymmetry(image, corner, half)
 }
 
-/// Marks corners that deviate by more than `limit` (px) from the position
-/// a homography fitted to their undisturbed grid neighbours (the 5 × 5
+/// Flags corners that deviate by more than `limit` (px) from the position
+/// a homography fitted to their unflagged grid neighbours (the 5 × 5
 /// neighbourhood) predicts: exact under perspective, and the lens distortion
 /// is smooth over two squares. The worst corner is marked first and the
 /// check repeated without it, since a bad corner also spoils its
 /// neighbours' predictions.
-fn local_outliers(corners: &[Point2<f64>], cols: usize, rows: usize, limit: f64) -> Vec<bool> {
+fn local_outliers(corners: &[Point2<f64>], cols: usize, rows: usize, limit: f64, flaws: &mut [Option<CornerFlaw>]) {
     let n = corners.len();
-    let mut suspect = vec![false; n];
-    let deviation = |k: usize, suspect: &[bool]| -> f64 {
+    let deviation = |k: usize, flaws: &[Option<CornerFlaw>]| -> f64 {
         let (c, r) = ((k % cols) as i64, (k / cols) as i64);
         let mut grid = Vec::with_capacity(24);
         let mut pix = Vec::with_capacity(24);
@@ -325,7 +632,7 @@ fn local_outliers(corners: &[Point2<f64>], cols: usize, rows: usize, limit: f64)
                     continue;
                 }
                 let j = rr as usize * cols + cc as usize;
-                if !suspect[j] {
+                if flaws[j].is_none() {
                     grid.push(Point2::new(dc as f64, dr as f64));
                     pix.push(corners[j]);
                 }
@@ -347,13 +654,12 @@ fn local_outliers(corners: &[Point2<f64>], cols: usize, rows: usize, limit: f64)
     };
     for _ in 0..n / 3 {
         let worst = (0..n)
-            .filter(|&k| !suspect[k])
-            .map(|k| (k, deviation(k, &suspect)))
+            .filter(|&k| flaws[k].is_none())
+            .map(|k| (k, deviation(k, flaws)))
             .max_by(|a, b| a.1.total_cmp(&b.1));
         match worst {
-            Some((k, d)) if d > limit => suspect[k] = true,
+            Some((k, d)) if d > limit => flaws[k] = Some(CornerFlaw::OffGrid { deviation_px: d }),
             _ => break,
         }
     }
-    suspect
 }

@@ -1,0 +1,300 @@
+//! Checkerboards as they come, on rendered calibration sessions with exact
+//! truth: boards of both parities, square sizes 15–30 mm, the laser line
+//! across the board, blur 0.7–2 px, noise 1–3 DN; orientation, corners
+//! under the stripe, images that hold no board (or another board), the
+//! camera calibration of a 15-view session, the lens model chosen by the
+//! data and the hand-eye calibration with corrupted robot poses.
+//!
+//! The long sweep is `#[ignore]`d:
+//! `cargo test --release --test main boards_sim_sweep -- --ignored --nocapture`.
+
+use std::sync::OnceLock;
+
+use nalgebra::{Isometry3, Point2, Vector3};
+use rand::rngs::Xoshiro256PlusPlus;
+use rand::{RngExt, SeedableRng};
+use weldscan::camera::{
+    Calibration, CalibrationParams, Camera, Checkerboard, DetectError, DetectParams, Distortion, DistortionModel,
+    Exclusion, GrayImage, PlanarView, calibrate, detect_checkerboard, detect_checkerboard_excluding,
+};
+use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
+use weldscan::sim::{
+    BoardParams, BoardTarget, CalibrationSession, CalibrationView, Decoy, Rig, SessionParams, calibration_session,
+    render_decoy,
+};
+
+/// Boards of the issue: inner corners (cols, rows).
+const BOARDS: [(usize, usize); 5] = [(9, 6), (8, 5), (7, 4), (10, 6), (11, 8)];
+
+/// A session of `count` views of a `cols × rows` board; square size, blur
+/// and noise drawn from `seed` in the issue's ranges unless given.
+fn session(
+    rig: &Rig,
+    cols: usize,
+    rows: usize,
+    count: usize,
+    seed: u64,
+    look: Option<(f64, f64, f64)>,
+) -> CalibrationSession {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed ^ 0xb0a4d);
+    let (square_mm, blur_px, noise) = look.unwrap_or((
+        rng.random_range(15.0..30.0),
+        rng.random_range(0.7..2.0),
+        rng.random_range(1.0..3.0),
+    ));
+    let target = BoardTarget {
+        cols,
+        rows,
+        square_mm,
+        margin_mm: square_mm,
+    };
+    // Keep the board about as large in the image as the recording's.
+    let extent = (cols.max(rows) + 1) as f64 * square_mm;
+    let params = SessionParams {
+        count,
+        seed,
+        board: BoardParams {
+            blur_px,
+            noise,
+            ..Default::default()
+        },
+        distance_mm: (600.0 * extent / 220.0).clamp(400.0, 900.0),
+        ..Default::default()
+    };
+    calibration_session(rig, &target, &params).unwrap()
+}
+
+/// The view's stripe as its stripe file would give it: the true rows, a
+/// band of ±3σ of the stripe's width.
+fn stripe_of(view: &CalibrationView) -> Exclusion {
+    let sigma = view.stripe.iter().flatten().map(|c| c.sigma_px).fold(0.0, f64::max);
+    Exclusion {
+        points: view
+            .stripe
+            .iter()
+            .enumerate()
+            .filter_map(|(u, c)| c.map(|c| Point2::new(u as f64, c.row)))
+            .collect(),
+        half_width_px: 3.0 * sigma,
+    }
+}
+
+/// Per view: the detection (with the stripe excluded), whether its ordering
+/// is the truth's, and the largest error of a kept corner (px).
+struct Found {
+    board: Checkerboard,
+    direct: bool,
+    worst_kept_px: f64,
+}
+
+fn detect(s: &CalibrationSession, view: &CalibrationView) -> Result<Found, DetectError> {
+    let (w, h) = s.rig.camera.image_size;
+    let gray = GrayImage::new(&view.image, w, h, w).unwrap();
+    let params = DetectParams::new(s.target.cols, s.target.rows);
+    let board = detect_checkerboard_excluding(&gray, &params, Some(&stripe_of(view)))?;
+    let mean = |c: &[Point2<f64>]| c.iter().zip(&view.corners).map(|(a, b)| (a - b).norm()).sum::<f64>();
+    let direct = mean(&board.corners) <= mean(&board.turned_180());
+    let corners = if direct {
+        board.corners.clone()
+    } else {
+        board.turned_180()
+    };
+    let flaws: Vec<_> = if direct {
+        board.flaws.clone()
+    } else {
+        board.flaws.iter().rev().copied().collect()
+    };
+    let worst_kept_px = corners
+        .iter()
+        .zip(&view.corners)
+        .zip(&flaws)
+        .filter(|(_, f)| f.is_none())
+        .map(|((a, b), _)| (a - b).norm())
+        .fold(0.0, f64::max);
+    Ok(Found {
+        board,
+        direct,
+        worst_kept_px,
+    })
+}
+
+/// Planar views in the truth's ordering (the hand-eye resolves the turn of
+/// symmetric boards itself; here we only need the camera).
+fn planar_views(s: &CalibrationSession, found: &[Found]) -> Vec<PlanarView> {
+    found
+        .iter()
+        .map(|f| {
+            let (object, image) = f.board.usable(s.target.square_mm);
+            if f.direct || !f.board.ambiguous_180 {
+                PlanarView { object, image }
+            } else {
+                // Board points of the turned ordering: p → (W − x, H − y).
+                let (wmm, hmm) = (
+                    (s.target.cols - 1) as f64 * s.target.square_mm,
+                    (s.target.rows - 1) as f64 * s.target.square_mm,
+                );
+                PlanarView {
+                    object: object.iter().map(|p| Point2::new(wmm - p.x, hmm - p.y)).collect(),
+                    image,
+                }
+            }
+        })
+        .collect()
+}
+
+/// Relative fx error (%) and principal-point error (px) of a calibration.
+fn camera_errors(truth: &Camera, cal: &Calibration) -> (f64, f64) {
+    let (t, e) = (truth.intrinsics, cal.camera.intrinsics);
+    (
+        100.0 * (e.fx / t.fx - 1.0).abs(),
+        ((e.cx - t.cx).powi(2) + (e.cy - t.cy).powi(2)).sqrt(),
+    )
+}
+
+/// The 15-view 9 × 6 session shot like the recording (20 mm squares, 0.7 px
+/// blur, 1.5 DN noise), shared by the tests below.
+fn recording_like() -> &'static (CalibrationSession, Vec<Found>) {
+    static CELL: OnceLock<(CalibrationSession, Vec<Found>)> = OnceLock::new();
+    CELL.get_or_init(|| {
+        let s = session(&Rig::rig_2019(), 9, 6, 15, 3, Some((20.0, 0.7, 1.5)));
+        let found = s.views.iter().map(|v| detect(&s, v).unwrap()).collect();
+        (s, found)
+    })
+}
+
+#[test]
+fn boards_of_both_parities_are_found_oriented_and_clean() {
+    let rig = Rig::rig_2019();
+    for (k, &(cols, rows)) in BOARDS.iter().enumerate() {
+        let s = session(&rig, cols, rows, 3, 100 + k as u64, None);
+        for (i, v) in s.views.iter().enumerate() {
+            let f = detect(&s, v).unwrap_or_else(|e| panic!("{cols}x{rows} view {i}: {e}"));
+            let symmetric = (cols + rows) % 2 == 0;
+            assert_eq!(f.board.ambiguous_180, symmetric, "{cols}x{rows}");
+            assert!(symmetric || f.direct, "{cols}x{rows} view {i} turned by 180°");
+            eprintln!(
+                "{cols}x{rows} {:.1} mm view {i}: worst kept corner {:.3} px, left out {:?}",
+                s.target.square_mm,
+                f.worst_kept_px,
+                f.board.left_out().iter().map(|(k, f)| format!("{k}: {f}")).collect::<Vec<_>>()
+            );
+            assert!(f.worst_kept_px <= 0.25, "{cols}x{rows} view {i}: {} px", f.worst_kept_px);
+        }
+    }
+}
+
+#[test]
+fn fifteen_views_like_the_recording_calibrate_within_the_targets() {
+    let (s, found) = recording_like();
+    assert!(found.iter().all(|f| f.direct), "orientation");
+    let worst = found.iter().map(|f| f.worst_kept_px).fold(0.0, f64::max);
+    let views = planar_views(s, found);
+    let cal = calibrate(&views, s.rig.camera.image_size, &CalibrationParams::default()).unwrap();
+    let (fx_pct, pp_px) = camera_errors(&s.rig.camera, &cal);
+    eprintln!(
+        "9x6, 15 views: worst kept corner {worst:.3} px, {} corners left out; fx off by {fx_pct:.4} %, principal point by {pp_px:.3} px",
+        found.iter().map(|f| f.board.left_out().len()).sum::<usize>()
+    );
+    assert!(worst <= 0.25, "{worst} px");
+    assert!(fx_pct <= 0.035, "fx {fx_pct} %");
+    assert!(pp_px <= 0.35, "principal point {pp_px} px");
+}
+
+#[test]
+fn hand_eye_names_exactly_the_three_corrupted_robot_poses() {
+    let (s, found) = recording_like();
+    let views = planar_views(s, found);
+    let cal = calibrate(&views, s.rig.camera.image_size, &CalibrationParams::default()).unwrap();
+    let corrupted = [2usize, 7, 11];
+    let a: Vec<Isometry3<f64>> = s
+        .views
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            if corrupted.contains(&i) {
+                // 3 mm and 1° off: a robot pose mis-recorded.
+                Isometry3::new(Vector3::new(3.0, -2.0, 1.5), Vector3::new(0.0, 0.017, 0.0)) * v.base_from_flange
+            } else {
+                v.base_from_flange
+            }
+        })
+        .collect();
+    // The board is asymmetric: no turn search.
+    assert!(found.iter().all(|f| !f.board.ambiguous_180));
+    let he = calibrate_hand_eye(&a, &cal.camera_from_board, &HandEyeParams::default(), None).unwrap();
+    let left_out: Vec<usize> = (0..a.len()).filter(|&i| !he.views[i].used).collect();
+    eprintln!("hand-eye: views left out {left_out:?}");
+    assert_eq!(left_out, corrupted);
+    let _ = board_half_turn; // symmetric boards would pass Some(board_half_turn(..))
+}
+
+#[test]
+fn the_lens_model_is_chosen_by_the_data() {
+    let (s, found) = recording_like();
+    let views = planar_views(s, found);
+    let auto = CalibrationParams {
+        distortion: DistortionModel::Auto,
+        ..Default::default()
+    };
+    let cal = calibrate(&views, s.rig.camera.image_size, &auto).unwrap();
+    let choice = cal.model_choice.clone().unwrap();
+    eprintln!("k1k2 lens: chose {} ({}); {:?}", choice.chosen, choice.reason, choice.candidates);
+    assert_eq!(cal.model, DistortionModel::K1K2);
+    let hand = calibrate(&views, s.rig.camera.image_size, &CalibrationParams::default()).unwrap();
+    assert!(camera_errors(&s.rig.camera, &cal).1 <= camera_errors(&s.rig.camera, &hand).1 + 1e-9);
+
+    // A lens with tangential and k3 terms.
+    let mut rig = Rig::rig_2019();
+    rig.camera.distortion = Distortion {
+        k1: -0.12,
+        k2: 0.25,
+        p1: 1.5e-3,
+        p2: -1.0e-3,
+        k3: 0.4,
+    };
+    let s = session(&rig, 9, 6, 12, 21, Some((20.0, 1.0, 2.0)));
+    let found: Vec<Found> = s.views.iter().map(|v| detect(&s, v).unwrap()).collect();
+    let views = planar_views(&s, &found);
+    let cal = calibrate(&views, s.rig.camera.image_size, &auto).unwrap();
+    let full = calibrate(
+        &views,
+        s.rig.camera.image_size,
+        &CalibrationParams {
+            distortion: DistortionModel::Full,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let choice = cal.model_choice.clone().unwrap();
+    eprintln!("full lens: chose {} ({}); {:?}", choice.chosen, choice.reason, choice.candidates);
+    assert_eq!(cal.model, DistortionModel::Full);
+    assert!(camera_errors(&s.rig.camera, &cal).1 <= camera_errors(&s.rig.camera, &full).1 + 1e-9);
+}
+
+#[test]
+fn images_without_the_board_are_rejected_with_a_reason() {
+    let (s, _) = recording_like();
+    let (w, h) = s.rig.camera.image_size;
+    let params = BoardParams::default();
+    for (name, decoy) in [
+        ("blank", Decoy::Blank),
+        ("noise", Decoy::BlurredNoise { blob_px: 4.0 }),
+        ("coarse noise", Decoy::BlurredNoise { blob_px: 12.0 }),
+    ] {
+        let img = render_decoy(w, h, decoy, &params).unwrap();
+        let gray = GrayImage::new(&img, w, h, w).unwrap();
+        let e = detect_checkerboard(&gray, &DetectParams::new(9, 6)).unwrap_err();
+        eprintln!("{name}: {e}");
+    }
+    // The 9 × 6 board's images searched for other boards.
+    let view = &s.views[0];
+    let gray = GrayImage::new(&view.image, w, h, w).unwrap();
+    for (cols, rows) in [(8, 5), (3, 3), (2, 2), (8, 6), (10, 6)] {
+        let e = detect_checkerboard(&gray, &DetectParams::new(cols, rows)).unwrap_err();
+        eprintln!("9x6 image as {cols}x{rows}: {e}");
+        assert!(
+            matches!(e, DetectError::Rejected(_) | DetectError::Ambiguous { .. } | DetectError::NotFound { .. }),
+            "{e}"
+        );
+    }
+}
