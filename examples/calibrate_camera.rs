@@ -1,7 +1,7 @@
 //! Calibrates a camera from a folder of checkerboard images.
 //!
 //! ```text
-//! cargo run --release --example calibrate_camera -- --images DIR --board 10x6 --square 20 [--model k1k2|full] [--out camera.json] [--json]
+//! cargo run --release --example calibrate_camera -- --images DIR --board 10x6 --square 20 [--model k1k2|full|auto] [--laser DIR] [--out camera.json] [--json]
 //! ```
 
 use std::io::Write;
@@ -12,10 +12,10 @@ use std::time::Instant;
 use serde_json::json;
 use weldscan::calibration_file::CameraFile;
 use weldscan::camera::{
-    CAMERA_PARAM_NAMES, CalibrationParams, DetectParams, DistortionModel, GrayImage, PlanarView, calibrate,
-    detect_checkerboard,
+    CAMERA_PARAM_NAMES, CalibrationParams, DetectParams, DistortionModel, Exclusion, GrayImage, PlanarView, calibrate,
+    detect_checkerboard_excluding,
 };
-use weldscan::recording::list_images;
+use weldscan::recording::{list_images, read_stripe_csv};
 
 mod cli;
 
@@ -23,25 +23,39 @@ const HELP: &str = "\
 calibrate_camera: Zhang calibration from checkerboard images
 
 USAGE:
-    calibrate_camera --images DIR --board COLSxROWS --square MM [--model k1k2|full]
-                     [--out camera.json] [--json]
+    calibrate_camera --images DIR --board COLSxROWS --square MM [--model k1k2|full|auto]
+                     [--laser DIR] [--stripe-half-width PX] [--out camera.json] [--json]
 
 OPTIONS:
     --images DIR   folder of PNG/JPEG images (sorted by name; all the same size)
-    --board CxR    inner corners, e.g. 10x6
+    --board CxR    inner corners, e.g. 10x6 (exactly: a larger board is rejected)
     --square MM    square size in mm
-    --model M      k1k2 (default) or full (k1, k2, p1, p2, k3)
+    --model M      k1k2 (default), full (k1, k2, p1, p2, k3) or auto (the
+                   simplest of k1k2 and full that the data support, by
+                   leave-one-view-out reprojection error)
+    --laser DIR    stripe files NN.csv (u,v per column, v = 0 for none) named
+                   like the images: corners whose refinement window the stripe
+                   reaches are left out
+    --stripe-half-width PX
+                   half-width of the stripe band for --laser (default 3)
     --out FILE     write a versioned camera file (weldscan-camera, version 1)
     --json         print one JSON object on stdout: fx, fy, cx, cy, skew,
                    distortion [k1,k2,p1,p2,k3], mean_reprojection_error_px,
                    rms_reprojection_error_px, standard_errors {name: value},
                    outlier_views, corners_left_out (disturbed corners, e.g. under
-                   the laser line), detect_seconds, calibrate_seconds, and views:
-                   [{image, found, reason, reprojection_error_px,
-                     camera_from_board: {rotation (3x3 rows), translation_mm}}]
+                   the laser line), detect_seconds, calibrate_seconds, model
+                   (the model fitted), model_choice (auto only: {reason,
+                   candidates: [{model, mean_reprojection_error_px,
+                   rms_reprojection_error_px, held_out_rms_px}]}),
+                   views_left_out (outlier views not used in the final fit),
+                   and views: [{image, found, reason, reprojection_error_px,
+                     camera_from_board: {rotation (3x3 rows), translation_mm},
+                     used, corners_left_out: [{corner, reason}]}]
     -h, --help     this text
 
-Pixels are 0-based (MATLAB's principal point is ours + 1).";
+Views whose reprojection error stands out are named and left out of the final
+fit; fewer than 3 good views is an error. Pixels are 0-based (MATLAB's
+principal point is ours + 1).";
 
 struct Args {
     images: PathBuf,
@@ -49,6 +63,8 @@ struct Args {
     rows: usize,
     square: f64,
     model: DistortionModel,
+    laser: Option<PathBuf>,
+    stripe_half_width: f64,
     out: Option<PathBuf>,
     json: bool,
 }
@@ -56,6 +72,7 @@ struct Args {
 fn parse_args() -> Result<Option<Args>, String> {
     let (mut images, mut board, mut square, mut out) = (None, None, None, None);
     let (mut model, mut json) = (DistortionModel::K1K2, false);
+    let (mut laser, mut stripe_half_width) = (None, 3.0);
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -70,7 +87,16 @@ fn parse_args() -> Result<Option<Args>, String> {
                 model = match it.next().as_deref() {
                     Some("k1k2") => DistortionModel::K1K2,
                     Some("full") => DistortionModel::Full,
-                    other => return Err(format!("unknown --model {other:?}: k1k2 or full")),
+                    Some("auto") => DistortionModel::Auto,
+                    other => return Err(format!("unknown --model {other:?}: k1k2, full or auto")),
+                }
+            }
+            "--laser" => laser = Some(PathBuf::from(it.next().ok_or("--laser needs a folder")?)),
+            "--stripe-half-width" => {
+                let s = it.next().ok_or("--stripe-half-width needs a value")?;
+                stripe_half_width = s.parse::<f64>().map_err(|e| format!("--stripe-half-width {s:?}: {e}"))?;
+                if !(stripe_half_width.is_finite() && stripe_half_width >= 0.0) {
+                    return Err("--stripe-half-width must be ≥ 0".into());
                 }
             }
             "--out" => out = Some(PathBuf::from(it.next().ok_or("--out needs a file")?)),
@@ -92,6 +118,8 @@ fn parse_args() -> Result<Option<Args>, String> {
         rows,
         square,
         model,
+        laser,
+        stripe_half_width,
         out,
         json,
     }))
@@ -120,8 +148,19 @@ fn run(args: &Args) -> Result<(), String> {
             ));
         }
         let gray = GrayImage::new(img.as_raw(), w, h, w).map_err(|e| e.to_string())?;
+        let exclusion = match &args.laser {
+            Some(dir) => {
+                let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+                let stripe = dir.join(format!("{stem}.csv"));
+                Some(Exclusion {
+                    points: read_stripe_csv(&stripe).map_err(|e| e.to_string())?,
+                    half_width_px: args.stripe_half_width,
+                })
+            }
+            None => None,
+        };
         let t = Instant::now();
-        let found = detect_checkerboard(&gray, &detect_params);
+        let found = detect_checkerboard_excluding(&gray, &detect_params, exclusion.as_ref());
         detect_seconds += t.elapsed().as_secs_f64();
         let name = path
             .file_name()
@@ -129,12 +168,17 @@ fn run(args: &Args) -> Result<(), String> {
             .unwrap_or_default();
         match found {
             Ok(board) => {
-                records.push((name, None, Some(views.len())));
+                let left_out: Vec<_> = board
+                    .left_out()
+                    .iter()
+                    .map(|(k, f)| json!({"corner": k, "reason": f.to_string()}))
+                    .collect();
+                records.push((name, None, Some(views.len()), left_out));
                 let (object, image) = board.usable(args.square);
                 suspects += board.corners.len() - object.len();
                 views.push(PlanarView { object, image });
             }
-            Err(e) => records.push((name, Some(e.to_string()), None)),
+            Err(e) => records.push((name, Some(e.to_string()), None, Vec::new())),
         }
     }
     eprintln!(
@@ -161,7 +205,7 @@ fn run(args: &Args) -> Result<(), String> {
     if args.json {
         let view_json: Vec<_> = records
             .iter()
-            .map(|(name, reason, idx)| match idx {
+            .map(|(name, reason, idx, left_out)| match idx {
                 Some(v) => {
                     let pose = cal.camera_from_board[*v];
                     let r = pose.rotation.to_rotation_matrix();
@@ -172,10 +216,12 @@ fn run(args: &Args) -> Result<(), String> {
                         "camera_from_board": {
                             "rotation": [[m[(0,0)], m[(0,1)], m[(0,2)]], [m[(1,0)], m[(1,1)], m[(1,2)]], [m[(2,0)], m[(2,1)], m[(2,2)]]],
                             "translation_mm": [pose.translation.vector.x, pose.translation.vector.y, pose.translation.vector.z],
-                        }
+                        },
+                        "used": !(cal.outliers_excluded && cal.outlier_views.contains(v)),
+                        "corners_left_out": left_out,
                     })
                 }
-                None => json!({"image": name, "found": false, "reason": reason, "reprojection_error_px": null, "camera_from_board": null}),
+                None => json!({"image": name, "found": false, "reason": reason, "reprojection_error_px": null, "camera_from_board": null, "used": false, "corners_left_out": []}),
             })
             .collect();
         let se: serde_json::Map<String, serde_json::Value> = CAMERA_PARAM_NAMES
@@ -194,6 +240,18 @@ fn run(args: &Args) -> Result<(), String> {
                     .unwrap_or("")
             })
             .collect();
+        let views_left_out: Vec<&str> = if cal.outliers_excluded { outliers.clone() } else { Vec::new() };
+        let model_choice = cal.model_choice.as_ref().map(|c| {
+            json!({
+                "reason": c.reason.to_string(),
+                "candidates": c.candidates.iter().map(|f| json!({
+                    "model": f.model.to_string(),
+                    "mean_reprojection_error_px": f.mean_error_px,
+                    "rms_reprojection_error_px": f.rms_error_px,
+                    "held_out_rms_px": f.held_out_rms_px,
+                })).collect::<Vec<_>>(),
+            })
+        });
         let doc = json!({
             "fx": i.fx, "fy": i.fy, "cx": i.cx, "cy": i.cy, "skew": i.skew,
             "distortion": d,
@@ -204,14 +262,25 @@ fn run(args: &Args) -> Result<(), String> {
             "corners_left_out": suspects,
             "detect_seconds": detect_seconds,
             "calibrate_seconds": calibrate_seconds,
+            "model": cal.model.to_string(),
+            "model_choice": model_choice,
+            "views_left_out": views_left_out,
             "views": view_json,
         });
         println!("{doc}");
     } else {
         println!("views used: {} of {}", views.len(), files.len());
-        for (name, reason, idx) in &records {
+        for (name, reason, idx, left_out) in &records {
             match idx {
-                Some(v) => println!("  {name}: {:.4} px", cal.views[*v].mean_error_px),
+                Some(v) if cal.outliers_excluded && cal.outlier_views.contains(v) => println!(
+                    "  {name}: {:.4} px, stands out: left out of the final fit",
+                    cal.views[*v].mean_error_px
+                ),
+                Some(v) => println!(
+                    "  {name}: {:.4} px, {} corners left out",
+                    cal.views[*v].mean_error_px,
+                    left_out.len()
+                ),
                 None => println!("  {name}: not used ({})", reason.as_deref().unwrap_or("")),
             }
         }
@@ -233,6 +302,16 @@ fn run(args: &Args) -> Result<(), String> {
         );
         if !cal.outlier_views.is_empty() {
             println!("views that stand out: {:?}", cal.outlier_views);
+        }
+        println!("lens model: {}", cal.model);
+        if let Some(c) = &cal.model_choice {
+            for f in &c.candidates {
+                println!(
+                    "  candidate {}: mean {:.4} px, held-out RMS {:.4} px",
+                    f.model, f.mean_error_px, f.held_out_rms_px
+                );
+            }
+            println!("  chosen {}: {}", c.chosen, c.reason);
         }
         println!(
             "time: detection {:.3} s, calibration {:.3} s (decoding excluded)",

@@ -6,7 +6,8 @@
 //! data and the hand-eye calibration with corrupted robot poses.
 //!
 //! The long sweep is `#[ignore]`d:
-//! `cargo test --release --test main boards_sim_sweep -- --ignored --nocapture`.
+//! `cargo test --test main boards_sim_sweep -- --ignored --nocapture`
+//! (about 25 s per 15-view session on 2 cores).
 
 use std::sync::OnceLock;
 
@@ -297,4 +298,82 @@ fn images_without_the_board_are_rejected_with_a_reason() {
             "{e}"
         );
     }
+}
+
+
+/// Median and 95th percentile (nearest rank).
+fn median_p95(mut v: Vec<f64>) -> (f64, f64) {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    let p95 = v[((0.95 * n as f64).ceil() as usize).clamp(1, n) - 1];
+    (0.5 * (v[(n - 1) / 2] + v[n / 2]), p95)
+}
+
+/// The sweep: 15-view sessions of random boards, looks and lenses.
+fn sweep(seeds: std::ops::Range<u64>, label: &str) {
+    let (mut fx, mut pp, mut worst) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut turned, mut views, mut wrong_model) = (0usize, 0usize, 0usize);
+    for seed in seeds.clone() {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let (cols, rows) = BOARDS[rng.random_range(0..BOARDS.len())];
+        // Half the seeds: a lens with tangential and k3 terms.
+        let full_lens = seed % 2 == 1;
+        let mut rig = Rig::rig_2019();
+        if full_lens {
+            rig.camera.distortion = Distortion {
+                k1: rng.random_range(-0.2..-0.05),
+                k2: rng.random_range(0.1..0.4),
+                p1: rng.random_range(0.8e-3..2e-3) * if rng.random::<bool>() { 1.0 } else { -1.0 },
+                p2: rng.random_range(0.8e-3..2e-3) * if rng.random::<bool>() { 1.0 } else { -1.0 },
+                k3: rng.random_range(0.2..0.6),
+            };
+        }
+        let s = session(&rig, cols, rows, 15, seed, None);
+        let found: Vec<Found> = s
+            .views
+            .iter()
+            .enumerate()
+            .map(|(i, v)| detect(&s, v).unwrap_or_else(|e| panic!("seed {seed} {cols}x{rows} view {i}: {e}")))
+            .collect();
+        let asymmetric = (cols + rows) % 2 == 1;
+        views += found.len();
+        turned += found.iter().filter(|f| asymmetric && !f.direct).count();
+        worst.extend(found.iter().map(|f| f.worst_kept_px));
+        let planar = planar_views(&s, &found);
+        let cal = calibrate(
+            &planar,
+            s.rig.camera.image_size,
+            &CalibrationParams {
+                distortion: DistortionModel::Auto,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let right = if full_lens { DistortionModel::Full } else { DistortionModel::K1K2 };
+        wrong_model += usize::from(cal.model != right);
+        let (f, p) = camera_errors(&s.rig.camera, &cal);
+        eprintln!(
+            "{label} seed {seed}: {cols}x{rows} {:.1} mm, {} lens -> {}; fx {f:.4} %, principal point {p:.3} px, worst kept corner {:.3} px",
+            s.target.square_mm,
+            right,
+            cal.model,
+            found.iter().map(|f| f.worst_kept_px).fold(0.0, f64::max)
+        );
+        fx.push(f);
+        pp.push(p);
+    }
+    let ((fx50, fx95), (pp50, pp95)) = (median_p95(fx), median_p95(pp));
+    let worst_all = worst.iter().cloned().fold(0.0, f64::max);
+    eprintln!(
+        "{label} seeds {seeds:?}: fx error median {fx50:.4} % p95 {fx95:.4} %; principal point median {pp50:.3} px p95 {pp95:.3} px; \
+         {turned} of {views} views turned; worst kept corner {worst_all:.3} px; wrong model {wrong_model}"
+    );
+}
+
+#[test]
+#[ignore = "long sweep: cargo test --test main boards_sim_sweep -- --ignored --nocapture"]
+fn boards_sim_sweep() {
+    sweep(1000..1012, "sweep");
+    // Seeds never looked at while developing, run last.
+    sweep(7000..7004, "unseen");
 }

@@ -148,9 +148,12 @@ pub struct DetectParams {
     /// this (px, > 0) from the position its grid neighbours predict.
     pub max_local_error_px: f64,
     /// A corner is flagged [`CornerFlaw::Asymmetric`] when the point
-    /// asymmetry of its refinement window exceeds this (0 for an ideal
-    /// X-junction, about 0.7 for pure noise; > 0).
-    pub max_asymmetry: f64,
+    /// asymmetry of its refinement window ([`corner_asymmetry`]) exceeds
+    /// this multiple (> 1) of the median over the board's corners: the
+    /// board's own level (noise, blur, lens and print) sets the scale.
+    /// Rendered boards have a median of 0.02, the kr16-vgroove-2019 images
+    /// 0.055; a stripe or an edge across the window gives 0.2–0.9.
+    pub max_asymmetry_ratio: f64,
     /// Largest relative change between consecutive steps along a row or
     /// column, `|s₂ − s₁| / mean(|s₁|, |s₂|)` (> 0): perspective and lens
     /// change it by a few per cent, a grid assembled from clutter by much
@@ -170,7 +173,7 @@ pub struct DetectParams {
 impl DetectParams {
     /// Settings for a `cols × rows` inner-corner grid, other values default:
     /// automatic downsampling and window, ring radius 5, response fraction
-    /// 0.1, 1 px local error, asymmetry 0.1, step change 0.3, homography
+    /// 0.1, 1 px local error, asymmetry ratio 3, step change 0.3, homography
     /// residual 0.1 spacing, contrast 0.25, 5 % wrong squares.
     pub fn new(cols: usize, rows: usize) -> Self {
         Self {
@@ -181,7 +184,7 @@ impl DetectParams {
             response_fraction: 0.1,
             subpix_half_window: 0,
             max_local_error_px: 1.0,
-            max_asymmetry: 0.1,
+            max_asymmetry_ratio: 3.0,
             max_step_change: 0.3,
             max_homography_residual: 0.1,
             min_contrast: 0.25,
@@ -210,13 +213,15 @@ impl DetectParams {
         }
         for (name, v) in [
             ("max_local_error_px", self.max_local_error_px),
-            ("max_asymmetry", self.max_asymmetry),
             ("max_step_change", self.max_step_change),
             ("max_homography_residual", self.max_homography_residual),
         ] {
             if !positive(v) {
                 return bad(name, v, "must be finite and > 0");
             }
+        }
+        if !(self.max_asymmetry_ratio.is_finite() && self.max_asymmetry_ratio > 1.0) {
+            return bad("max_asymmetry_ratio", self.max_asymmetry_ratio, "must be finite and > 1");
         }
         if !(self.min_contrast > 0.0 && self.min_contrast < 1.0) {
             return bad("min_contrast", self.min_contrast, "must be in (0, 1)");
@@ -251,7 +256,8 @@ pub enum CornerFlaw {
     },
     /// The refinement window is not point-symmetric about the corner.
     Asymmetric {
-        /// The window's point asymmetry (see [`DetectParams::max_asymmetry`]).
+        /// The window's point asymmetry (see [`corner_asymmetry`] and
+        /// [`DetectParams::max_asymmetry_ratio`]).
         asymmetry: f64,
     },
     /// The corner disagrees with the homography of its grid neighbours.
@@ -561,14 +567,18 @@ pub fn detect_checkerboard_excluding(
     for c in corners.iter_mut() {
         *c = subpix::refine(image, *c, half);
     }
+    let asymmetries: Vec<f64> = corners.iter().map(|&c| corner_asymmetry(image, c, half)).collect();
+    let mut sorted = asymmetries.clone();
+    sorted.sort_by(f64::total_cmp);
+    let limit = params.max_asymmetry_ratio * sorted[sorted.len() / 2];
     let mut flaws: Vec<Option<CornerFlaw>> = corners
         .iter()
-        .map(|&c| {
+        .zip(&asymmetries)
+        .map(|(&c, &asymmetry)| {
             if let Some(distance_px) = exclusion.and_then(|e| corner_check::excluded(c, half, e)) {
                 return Some(CornerFlaw::UnderStripe { distance_px });
             }
-            let asymmetry = corner_asymmetry(image, c, half);
-            (!(asymmetry <= params.max_asymmetry)).then_some(CornerFlaw::Asymmetric { asymmetry })
+            (!(asymmetry <= limit)).then_some(CornerFlaw::Asymmetric { asymmetry })
         })
         .collect();
     local_outliers(&corners, params.cols, params.rows, params.max_local_error_px, &mut flaws);
