@@ -167,7 +167,7 @@ fn recording_like() -> &'static (CalibrationSession, Vec<Found>) {
 fn boards_of_both_parities_are_found_oriented_and_clean() {
     let rig = Rig::rig_2019();
     for (k, &(cols, rows)) in BOARDS.iter().enumerate() {
-        let s = session(&rig, cols, rows, 3, 100 + k as u64, None);
+        let s = session(&rig, cols, rows, 2, 100 + k as u64, None);
         for (i, v) in s.views.iter().enumerate() {
             let f = detect(&s, v).unwrap_or_else(|e| panic!("{cols}x{rows} view {i}: {e}"));
             let symmetric = (cols + rows) % 2 == 0;
@@ -253,7 +253,7 @@ fn the_lens_model_is_chosen_by_the_data() {
         p2: -1.0e-3,
         k3: 0.4,
     };
-    let s = session(&rig, 9, 6, 12, 21, Some((20.0, 1.0, 2.0)));
+    let s = session(&rig, 9, 6, 10, 21, Some((20.0, 1.0, 2.0)));
     let found: Vec<Found> = s.views.iter().map(|v| detect(&s, v).unwrap()).collect();
     let views = planar_views(&s, &found);
     let cal = calibrate(&views, s.rig.camera.image_size, &auto).unwrap();
@@ -368,6 +368,7 @@ fn sweep(seeds: std::ops::Range<u64>, label: &str) {
         "{label} seeds {seeds:?}: fx error median {fx50:.4} % p95 {fx95:.4} %; principal point median {pp50:.3} px p95 {pp95:.3} px; \
          {turned} of {views} views turned; worst kept corner {worst_all:.3} px; wrong model {wrong_model}"
     );
+    assert_eq!(turned, 0, "asymmetric-board views turned by 180°");
 }
 
 #[test]

@@ -485,3 +485,173 @@ fn huber_loss_resists_a_gross_corner_error() {
     assert!(err(&huber) < 0.5 * err(&plain));
     assert!(err(&huber) < 0.001);
 }
+
+/// The lens model chosen by the data on corner sets with 0.05 px noise
+/// (15 views like the recording's): the radial-only lens keeps k1, k2, the
+/// rig's lens with tangential terms and a k3 gets the full model, on every
+/// seed; the choice names its reason.
+#[test]
+fn auto_model_keeps_the_simplest_lens_model_the_data_support() {
+    let radial = radial_rig_camera();
+    let full = Camera {
+        distortion: Distortion {
+            k1: -0.1,
+            k2: 0.3,
+            p1: 1e-3,
+            p2: -8e-4,
+            k3: 0.4,
+        },
+        ..rig_camera()
+    };
+    let params = CalibrationParams {
+        distortion: DistortionModel::Auto,
+        ..Default::default()
+    };
+    for seed in 0..6 {
+        for (truth, want) in [(&radial, DistortionModel::K1K2), (&full, DistortionModel::Full)] {
+            let mut rng = Xoshiro256PlusPlus::seed_from_u64(100 + seed);
+            let views: Vec<PlanarView> = poses(15, &mut rng)
+                .iter()
+                .map(|pose| noisy_view(truth, pose, 0.05, &mut rng))
+                .collect();
+            let cal = calibrate(&views, (2048, 1088), &params).unwrap();
+            let choice = cal.model_choice.as_ref().unwrap();
+            assert_eq!(cal.model, want, "seed {seed}: {}", choice.reason);
+            assert_eq!(choice.chosen, want);
+            assert_eq!(choice.candidates.len(), 2);
+            let simplest = matches!(choice.reason, ModelReason::SimplestSufficient);
+            assert_eq!(simplest, want == DistortionModel::K1K2);
+        }
+    }
+}
+
+/// A view with gross corner errors is named, left out of the final fit and
+/// still reported (its pose from the final camera); with too few views left
+/// the calibration is an error.
+#[test]
+fn a_view_that_stands_out_is_left_out() {
+    let truth = radial_rig_camera();
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(9);
+    let mut views: Vec<PlanarView> = poses(8, &mut rng)
+        .iter()
+        .map(|pose| noisy_view(&truth, pose, 0.05, &mut rng))
+        .collect();
+    for p in views[5].image.iter_mut() {
+        p.x += 1.5 * gauss(&mut rng);
+        p.y += 1.5 * gauss(&mut rng);
+    }
+    let cal = calibrate(&views, (2048, 1088), &CalibrationParams::default()).unwrap();
+    assert_eq!(cal.outlier_views, vec![5]);
+    assert!(cal.outliers_excluded);
+    assert_eq!(cal.views.len(), 8);
+    assert_eq!(cal.camera_from_board.len(), 8);
+    assert!(cal.views[5].mean_error_px > 1.0 && cal.views[5].pose_standard_errors[0].is_nan());
+    assert!(cal.mean_error_px < 0.1, "{}", cal.mean_error_px);
+    let all_views = CalibrationParams {
+        exclude_outlier_views: false,
+        ..Default::default()
+    };
+    let with_it = calibrate(&views, (2048, 1088), &all_views).unwrap();
+    assert!(!with_it.outliers_excluded && with_it.outlier_views == vec![5]);
+    let fx_error = |c: &Calibration| (c.camera.intrinsics.fx / truth.intrinsics.fx - 1.0).abs();
+    eprintln!(
+        "fx error without the bad view {:.4} %, with it {:.4} %",
+        100.0 * fx_error(&cal),
+        100.0 * fx_error(&with_it)
+    );
+    assert!(fx_error(&cal) < fx_error(&with_it));
+    let strict = CalibrationParams {
+        min_views: 8,
+        ..Default::default()
+    };
+    assert_eq!(
+        calibrate(&views, (2048, 1088), &strict),
+        Err(CameraError::TooFewViews { got: 7, need: 8 })
+    );
+}
+
+/// A synthetic board of `sq_cols × sq_rows` squares of 40 px (square (0, 0)
+/// dark) on white, turned by 180° when `turned`.
+fn synthetic_board(sq_cols: i64, sq_rows: i64, turned: bool) -> (Vec<u8>, usize, usize) {
+    let (w, h) = (80 + 40 * sq_cols as usize, 80 + 40 * sq_rows as usize);
+    let mut img = vec![200u8; w * h];
+    for v in 0..h {
+        for u in 0..w {
+            let (x, y) = (u as i64 - 40, v as i64 - 40);
+            if x < 0 || y < 0 || x >= 40 * sq_cols || y >= 40 * sq_rows {
+                continue;
+            }
+            let (mut i, mut j) = (x / 40, y / 40);
+            if turned {
+                (i, j) = (sq_cols - 1 - i, sq_rows - 1 - j);
+            }
+            if (i + j) % 2 == 0 {
+                img[v * w + u] = 30;
+            }
+        }
+    }
+    (img, w, h)
+}
+
+/// Asymmetric boards come out in the same order however they are turned:
+/// corner 0 next to the dark outer corner square; symmetric ones are
+/// flagged. Asking for a smaller board than the printed one is rejected.
+#[test]
+fn the_origin_follows_the_square_colours_and_the_size_must_match() {
+    for (sq_cols, sq_rows) in [(5i64, 4i64), (8, 5), (5, 5), (6, 4)] {
+        let (cols, rows) = (sq_cols as usize - 1, sq_rows as usize - 1);
+        for turned in [false, true] {
+            let (img, w, h) = synthetic_board(sq_cols, sq_rows, turned);
+            let gray = GrayImage::new(&img, w, h, w).unwrap();
+            let b = detect_checkerboard(&gray, &DetectParams::new(cols, rows)).unwrap();
+            let symmetric = (cols + rows) % 2 == 0;
+            assert_eq!(b.ambiguous_180, symmetric);
+            assert!(b.left_out().is_empty(), "{:?}", b.left_out());
+            let first = b.corners[0];
+            // Upright, corner 0 is the top-left inner corner (79.5, 79.5);
+            // turned, an asymmetric board's corner 0 is at the bottom right.
+            let top_left = (first - Point2::new(79.5, 79.5)).norm() < 0.1;
+            assert_eq!(top_left, symmetric || !turned, "{sq_cols}x{sq_rows} turned {turned}: {first}");
+        }
+        let (img, w, h) = synthetic_board(sq_cols, sq_rows, false);
+        let gray = GrayImage::new(&img, w, h, w).unwrap();
+        let smaller = detect_checkerboard(&gray, &DetectParams::new(cols - 1, rows));
+        assert!(
+            matches!(
+                smaller,
+                Err(DetectError::Rejected(BoardRejection::LargerBoard { .. }))
+            ),
+            "{smaller:?}"
+        );
+    }
+}
+
+/// The corner-level check: a line 3 px beside a corner, inside its
+/// refinement window, shifts the corner by less than the local-homography
+/// limit but makes the window asymmetric; with the line given as an
+/// exclusion the corner is flagged as under the stripe instead.
+#[test]
+fn a_line_beside_a_corner_is_caught_by_the_window_symmetry() {
+    let (mut img, w, h) = synthetic_board(8, 5, false);
+    // corner (c = 3, r = 2) is at (199.5, 159.5); a bright line at row 163
+    for u in 140..260 {
+        for v in 162..=164 {
+            img[v * w + u] = 255;
+        }
+    }
+    let gray = GrayImage::new(&img, w, h, w).unwrap();
+    let b = detect_checkerboard(&gray, &DetectParams::new(7, 4)).unwrap();
+    let k = 2 * 7 + 3;
+    assert!(
+        matches!(b.flaws[k], Some(CornerFlaw::Asymmetric { .. })),
+        "{:?}",
+        b.left_out()
+    );
+    let stripe = Exclusion {
+        points: (140..260).map(|u| Point2::new(u as f64, 163.0)).collect(),
+        half_width_px: 1.5,
+    };
+    let b = detect_checkerboard_excluding(&gray, &DetectParams::new(7, 4), Some(&stripe)).unwrap();
+    assert!(matches!(b.flaws[k], Some(CornerFlaw::UnderStripe { .. })));
+    assert!(b.left_out().iter().all(|(j, _)| (j / 7) == 2));
+}
