@@ -32,7 +32,8 @@ OPTIONS:
     --square MM    square size in mm
     --model M      k1k2 (default), full (k1, k2, p1, p2, k3) or auto (the
                    simplest of k1k2 and full that the data support, by
-                   leave-one-view-out reprojection error)
+                   leave-one-view-out reprojection error); also none,
+                   k1k2k3, k1k2p1p2
     --laser DIR    stripe files NN.csv (u,v per column, v = 0 for none) named
                    like the images: corners whose refinement window the stripe
                    reaches are left out
@@ -84,12 +85,8 @@ fn parse_args() -> Result<Option<Args>, String> {
                 square = Some(s.parse::<f64>().map_err(|e| format!("--square {s:?}: {e}"))?);
             }
             "--model" => {
-                model = match it.next().as_deref() {
-                    Some("k1k2") => DistortionModel::K1K2,
-                    Some("full") => DistortionModel::Full,
-                    Some("auto") => DistortionModel::Auto,
-                    other => return Err(format!("unknown --model {other:?}: k1k2, full or auto")),
-                }
+                let name = it.next().ok_or("--model needs k1k2, full or auto")?;
+                model = name.parse().map_err(|e| format!("--model: {e}"))?;
             }
             "--laser" => laser = Some(PathBuf::from(it.next().ok_or("--laser needs a folder")?)),
             "--stripe-half-width" => {

@@ -378,3 +378,33 @@ fn boards_sim_sweep() {
     // Seeds never looked at while developing, run last.
     sweep(7000..7004, "unseen");
 }
+
+/// 15-view 9 × 6 sessions shot like the recording (20 mm, 0.7 px blur,
+/// 1.5 DN, the rig's k1, k2 lens) over seeds: fx and principal-point errors
+/// of the default (k1k2) and the auto calibration.
+#[test]
+#[ignore = "long sweep: cargo test --test main boards_sim_recording_like_sweep -- --ignored --nocapture"]
+fn boards_sim_recording_like_sweep() {
+    let rig = Rig::rig_2019();
+    let (mut fx, mut pp) = (Vec::new(), Vec::new());
+    let seeds = 2000..2008u64;
+    for seed in seeds.clone() {
+        let s = session(&rig, 9, 6, 15, seed, Some((20.0, 0.7, 1.5)));
+        let found: Vec<Found> = s.views.iter().map(|v| detect(&s, v).unwrap()).collect();
+        assert!(found.iter().all(|f| f.direct && f.worst_kept_px <= 0.25), "seed {seed}");
+        let views = planar_views(&s, &found);
+        let auto = CalibrationParams {
+            distortion: DistortionModel::Auto,
+            ..Default::default()
+        };
+        let cal = calibrate(&views, rig.camera.image_size, &auto).unwrap();
+        let (f, p) = camera_errors(&rig.camera, &cal);
+        eprintln!("recording-like seed {seed}: model {}, fx {f:.4} %, principal point {p:.3} px", cal.model);
+        fx.push(f);
+        pp.push(p);
+    }
+    let ((fx50, fx95), (pp50, pp95)) = (median_p95(fx), median_p95(pp));
+    eprintln!(
+        "recording-like seeds {seeds:?}: fx error median {fx50:.4} % p95 {fx95:.4} %; principal point median {pp50:.3} px p95 {pp95:.3} px"
+    );
+}

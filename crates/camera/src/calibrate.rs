@@ -69,6 +69,36 @@ impl std::fmt::Display for DistortionModel {
     }
 }
 
+impl std::str::FromStr for DistortionModel {
+    type Err = CameraError;
+
+    /// Parses the [`Display`](std::fmt::Display) names.
+    ///
+    /// ```
+    /// use weldscan_camera::DistortionModel;
+    /// for m in [DistortionModel::None, DistortionModel::K1K2, DistortionModel::K1K2K3,
+    ///           DistortionModel::K1K2Tangential, DistortionModel::Full, DistortionModel::Auto] {
+    ///     assert_eq!(m.to_string().parse::<DistortionModel>(), Ok(m));
+    /// }
+    /// assert!("k1k2k3p1".parse::<DistortionModel>().is_err());
+    /// ```
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Ok(match s {
+            "none" => Self::None,
+            "k1k2" => Self::K1K2,
+            "k1k2k3" => Self::K1K2K3,
+            "k1k2p1p2" => Self::K1K2Tangential,
+            "full" => Self::Full,
+            "auto" => Self::Auto,
+            other => {
+                return Err(CameraError::UnknownModel {
+                    name: other.to_string(),
+                });
+            }
+        })
+    }
+}
+
 /// One candidate lens model of an [`DistortionModel::Auto`] calibration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CandidateFit {

@@ -116,4 +116,11 @@ pub enum CameraError {
         /// Valid range.
         reason: &'static str,
     },
+    /// A lens model name that is not one of `none`, `k1k2`, `k1k2k3`,
+    /// `k1k2p1p2`, `full`, `auto`.
+    #[error("unknown lens model {name:?}: none, k1k2, k1k2k3, k1k2p1p2, full or auto")]
+    UnknownModel {
+        /// The name given.
+        name: String,
+    },
 }
