@@ -344,6 +344,12 @@ pub fn chain_reprojection_error(
 /// `B_i = camera_from_board_i`; returns `X = flange_from_camera` with the
 /// views that disagree left out and named. With
 /// [`Refinement::Reprojection`], pass the camera and the corner views.
+///
+/// # Errors
+///
+/// [`HandEyeError::CornerViewCount`] when `reprojection` holds another
+/// number of corner views than there are poses; the errors of the
+/// solvers otherwise.
 pub fn calibrate_hand_eye(
     base_from_flange: &[Isometry3<f64>],
     camera_from_board: &[Isometry3<f64>],
@@ -352,6 +358,14 @@ pub fn calibrate_hand_eye(
 ) -> Result<HandEye, HandEyeError> {
     check(base_from_flange, camera_from_board)?;
     let n = base_from_flange.len();
+    if let Some((_, corners)) = reprojection
+        && corners.len() != n
+    {
+        return Err(HandEyeError::CornerViewCount {
+            poses: n,
+            views: corners.len(),
+        });
+    }
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(params.seed);
     let mut best: Option<Hypothesis> = None;
     let flips: &[(bool, bool)] = if params.board_turn.is_some() {

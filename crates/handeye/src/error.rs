@@ -19,6 +19,14 @@ pub enum HandEyeError {
         /// Camera poses.
         camera: usize,
     },
+    /// The corner views for the reprojection refinement are not one per pose.
+    #[error("{poses} poses but {views} corner views: the reprojection refinement needs one corner view per pose")]
+    CornerViewCount {
+        /// Poses given.
+        poses: usize,
+        /// Corner views given.
+        views: usize,
+    },
     /// A pose contains NaN or infinite values.
     #[error("pose of view {view} is not finite")]
     NonFinite {
