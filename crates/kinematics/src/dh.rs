@@ -508,7 +508,10 @@ impl DhChain {
                 got: q0.len(),
             });
         }
-        if q0.iter().any(|v| !v.is_finite()) || target.translation.vector.iter().any(|v| !v.is_finite()) {
+        if q0.iter().any(|v| !v.is_finite())
+            || target.translation.vector.iter().any(|v| !v.is_finite())
+            || target.rotation.coords.iter().any(|v| !v.is_finite())
+        {
             return Err(KinematicsError::NonFinite { what: "IK input" });
         }
         let fk = |q: &[f64]| -> Isometry3<f64> {
