@@ -133,6 +133,11 @@ pub fn ray_table(camera: &Camera) -> Result<Vec<[f64; 2]>, SimError> {
 
 /// Renders the board at `camera_from_board`. `rays` is [`ray_table`] of the
 /// camera (rays of sub-pixel samples are interpolated bilinearly in it).
+///
+/// # Errors
+///
+/// [`SimError::InvalidParameter`] for a camera image side below 2 pixels,
+/// a `rays` table of another camera, or `supersample = 0`.
 pub fn render_board(
     camera: &Camera,
     rays: &[[f64; 2]],
@@ -141,6 +146,13 @@ pub fn render_board(
     params: &BoardParams,
 ) -> Result<BoardImage, SimError> {
     let (w, h) = camera.image_size;
+    if w < 2 || h < 2 {
+        return Err(SimError::InvalidParameter {
+            name: "camera.image_size",
+            value: w.min(h) as f64,
+            reason: "both sides must be at least 2 pixels",
+        });
+    }
     if rays.len() != w * h {
         return Err(SimError::InvalidParameter {
             name: "rays",
