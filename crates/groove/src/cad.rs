@@ -50,6 +50,12 @@ pub struct CadComparison {
 /// from the starting pose `base_from_mesh`, then reports the point-to-mesh
 /// distances. A prism-shaped part slides freely along its axis; distances
 /// do not depend on that slide.
+///
+/// # Errors
+///
+/// [`GrooveError::Empty`] without points, [`GrooveError::NonFinite`] for a
+/// NaN or infinite point or vertex, [`GrooveError::MeshIndex`] for a
+/// triangle index beyond the vertices.
 pub fn compare_with_mesh(
     points: &[Point3<f64>],
     vertices: &[Point3<f64>],
@@ -67,6 +73,17 @@ pub fn compare_with_mesh(
     {
         return Err(GrooveError::NonFinite {
             what: "point or mesh vertex",
+        });
+    }
+    if let Some((triangle, &vertex)) = triangles
+        .iter()
+        .enumerate()
+        .find_map(|(k, t)| t.iter().find(|&&i| i as usize >= vertices.len()).map(|i| (k, i)))
+    {
+        return Err(GrooveError::MeshIndex {
+            triangle,
+            vertex,
+            vertices: vertices.len(),
         });
     }
     let mesh = TriMesh::new(

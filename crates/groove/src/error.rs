@@ -23,6 +23,16 @@ pub enum GrooveError {
         /// What.
         what: &'static str,
     },
+    /// A mesh triangle refers to a vertex the mesh does not have.
+    #[error("mesh triangle {triangle} refers to vertex {vertex}, the mesh has {vertices} vertices (0-based indices)")]
+    MeshIndex {
+        /// 0-based triangle.
+        triangle: usize,
+        /// The vertex index it holds.
+        vertex: u32,
+        /// Vertices in the mesh.
+        vertices: usize,
+    },
     /// The profile has no groove the classifier recognises.
     #[error("no groove found: {reason}")]
     NoGroove {
