@@ -9,12 +9,20 @@
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Matrix3, Vector3};
-use weldscan_kinematics::{ROTATION_TOLERANCE, pose_from_parts};
+use weldscan_kinematics::pose_from_parts;
 
 use crate::Error;
 
 /// Millimetres per metre.
 pub const METRES_TO_MM: f64 = 1000.0;
+
+/// Largest element of `|RᵀR − I|` (and `|det R − 1|`) accepted for a
+/// rotation block read from a file; the block is then replaced by the
+/// nearest exact rotation. Files printed with 6 decimals round each element
+/// by up to 5e-7, which moves `RᵀR − I` by up to about 3e-6 (1.2e-6 is
+/// typical): 1e-5 accepts them and still rejects any matrix that is not a
+/// rotation (a 0.1 % scale error gives 2e-3).
+pub const FILE_ROTATION_TOLERANCE: f64 = 1e-5;
 
 /// One recorded robot pose.
 #[derive(Debug, Clone, PartialEq)]
@@ -57,7 +65,17 @@ pub fn read_robot_poses_scaled(path: &Path, unit_to_mm: f64) -> Result<Vec<Robot
 }
 
 /// [`parse_robot_poses`] for translations with `unit_to_mm` mm per unit.
+///
+/// Rotation blocks are accepted within [`FILE_ROTATION_TOLERANCE`]; every
+/// value must be a finite number. Errors name the file and 1-based line.
 pub fn parse_robot_poses_scaled(text: &str, path: &Path, unit_to_mm: f64) -> Result<Vec<RobotPoseRecord>, Error> {
+    if !(unit_to_mm.is_finite() && unit_to_mm > 0.0) {
+        return Err(parse_error(
+            path,
+            0,
+            format!("unit scale {unit_to_mm} mm per unit must be a positive finite number"),
+        ));
+    }
     let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
     let (_, header) = lines.next().ok_or_else(|| parse_error(path, 1, "empty file".into()))?;
     let names: Vec<&str> = header.split(',').map(str::trim).collect();
@@ -80,10 +98,18 @@ pub fn parse_robot_poses_scaled(text: &str, path: &Path, unit_to_mm: f64) -> Res
                 format!("{} fields, header has {}", fields.len(), names.len()),
             ));
         }
-        let num = |c: usize| {
-            fields[c]
-                .parse::<f64>()
-                .map_err(|e| parse_error(path, line_no, format!("column {}: {e}", names[c])))
+        let num = |c: usize| match fields[c].parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            Ok(_) => Err(parse_error(
+                path,
+                line_no,
+                format!("column {}: {} is not a finite number", names[c], fields[c]),
+            )),
+            Err(e) => Err(parse_error(
+                path,
+                line_no,
+                format!("column {} \"{}\": {e}", names[c], fields[c]),
+            )),
         };
         let id = fields[0]
             .parse::<usize>()
@@ -94,7 +120,7 @@ pub fn parse_robot_poses_scaled(text: &str, path: &Path, unit_to_mm: f64) -> Res
         }
         let t = Vector3::new(num(t_cols[0])?, num(t_cols[1])?, num(t_cols[2])?) * unit_to_mm;
         let base_from_flange =
-            pose_from_parts(&r, &t, ROTATION_TOLERANCE).map_err(|e| parse_error(path, line_no, e.to_string()))?;
+            pose_from_parts(&r, &t, FILE_ROTATION_TOLERANCE).map_err(|e| parse_error(path, line_no, e.to_string()))?;
         let joints = match &q_cols {
             Some(cols) => {
                 let mut q = [0.0; 6];
@@ -159,9 +185,13 @@ fn numeric_rows<const N: usize>(path: &Path, layout: &str) -> Result<Vec<[f64; N
         }
         let v: Vec<f64> = line
             .split(',')
-            .map(|x| x.trim().parse::<f64>())
+            .map(|x| match x.trim().parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                Ok(_) => Err(format!("{} is not a finite number", x.trim())),
+                Err(e) => Err(format!("\"{}\": {e}", x.trim())),
+            })
             .collect::<Result<_, _>>()
-            .map_err(|e| parse_error(path, i + 1, e.to_string()))?;
+            .map_err(|e| parse_error(path, i + 1, e))?;
         let row: [f64; N] = v[..]
             .try_into()
             .map_err(|_| parse_error(path, i + 1, format!("{} fields, expected {layout}", v.len())))?;
@@ -179,16 +209,74 @@ pub fn read_profile_pixels(path: &Path, camera: &weldscan_camera::Camera) -> Res
         .collect())
 }
 
-/// Reads a stripe profile CSV in the layout of the recording's
-/// `calibration/laser/NN.csv`: a header, then `u,v` per image column with
-/// `v = 0` for "no stripe". Returns the `(u, v)` of the columns with a
-/// stripe, rows as recorded.
+/// Reads a stripe profile CSV: a header naming the columns, then one row
+/// per image column. The columns `u` and `v` are found by their header
+/// names and any others are ignored, so both the recording's
+/// `calibration/laser/NN.csv` (`u,v`, `v = 0` for "no stripe") and the
+/// `u,v,intensity,width` files of `extract_profile --csv` are read. Returns
+/// the `(u, v)` of the columns with a stripe, rows as recorded.
+///
+/// Errors ([`Error::Parse`], with the file and 1-based line): no `u` or `v`
+/// column, a row with another number of fields than the header, a value
+/// that is not a finite number.
 pub fn read_stripe_csv(path: &Path) -> Result<Vec<nalgebra::Point2<f64>>, Error> {
-    Ok(numeric_rows::<2>(path, "u,v")?
-        .into_iter()
-        .filter(|[_, v]| *v != 0.0)
-        .map(|[u, v]| nalgebra::Point2::new(u, v))
-        .collect())
+    parse_stripe_csv(&read_text(path)?, path)
+}
+
+/// [`read_stripe_csv`] of the text of a file; `path` is only used in errors.
+///
+/// ```
+/// use weldscan::recording::parse_stripe_csv;
+/// let text = "u,v,intensity,width\n3,10.5,200,4.0\n4,0,0,0\n";
+/// let stripe = parse_stripe_csv(text, std::path::Path::new("mem.csv"))?;
+/// assert_eq!(stripe, vec![nalgebra::Point2::new(3.0, 10.5)]);
+/// assert!(parse_stripe_csv("u,v\n1,NaN\n", std::path::Path::new("mem.csv")).is_err());
+/// # Ok::<(), weldscan::Error>(())
+/// ```
+pub fn parse_stripe_csv(text: &str, path: &Path) -> Result<Vec<nalgebra::Point2<f64>>, Error> {
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let (_, header) = lines
+        .next()
+        .ok_or_else(|| parse_error(path, 1, "empty file: expected a header with columns u and v".into()))?;
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let column = |name: &str| {
+        names.iter().position(|n| *n == name).ok_or_else(|| {
+            parse_error(
+                path,
+                1,
+                format!(
+                    "header \"{}\" has no column {name}: a stripe file needs columns u and v",
+                    header.trim()
+                ),
+            )
+        })
+    };
+    let (cu, cv) = (column("u")?, column("v")?);
+    let mut out = Vec::new();
+    for (i, line) in lines {
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        if fields.len() != names.len() {
+            return Err(parse_error(
+                path,
+                i + 1,
+                format!("{} fields, the header has {}", fields.len(), names.len()),
+            ));
+        }
+        let num = |c: usize| match fields[c].parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            Ok(_) => Err(parse_error(
+                path,
+                i + 1,
+                format!("{}: {} is not a finite number", names[c], fields[c]),
+            )),
+            Err(e) => Err(parse_error(path, i + 1, format!("{} \"{}\": {e}", names[c], fields[c]))),
+        };
+        let (u, v) = (num(cu)?, num(cv)?);
+        if v != 0.0 {
+            out.push(nalgebra::Point2::new(u, v));
+        }
+    }
+    Ok(out)
 }
 
 /// The PNG and JPEG files of `dir` (extension `png`, `jpg` or `jpeg`, any
