@@ -1,10 +1,10 @@
 //! Hand-eye calibration (eye-in-hand) from board images and robot poses.
 //!
 //! ```text
-//! cargo run --release --example calibrate_hand_eye -- --camera camera.json --robot robot_poses.csv --images DIR [--robot-units m|mm] [--method park|tsai|daniilidis|andreff|refined|reprojection] [--out handeye.json] [--json]
+//! cargo run --release --example calibrate_hand_eye -- --camera camera.json --robot robot_poses.csv --images DIR [--robot-units m|mm] [--method park|tsai|daniilidis|andreff|refined|reprojection] [--out handeye.json [--force]] [--json]
 //! ```
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use nalgebra::Isometry3;
@@ -16,6 +16,8 @@ use weldscan::handeye::{
 };
 use weldscan::recording::{list_images, read_robot_poses_scaled};
 
+mod cli;
+
 const HELP: &str = "\
 calibrate_hand_eye: flange_from_camera from board images and robot flange poses
 
@@ -23,7 +25,7 @@ USAGE:
     calibrate_hand_eye --camera camera.json --robot robot_poses.csv --images DIR
                        [--board COLSxROWS] [--square MM] [--robot-units m|mm]
                        [--method park|tsai|daniilidis|andreff|refined|reprojection]
-                       [--out handeye.json] [--json]
+                       [--out handeye.json] [--force] [--json]
 
 OPTIONS:
     --camera FILE       camera file written by calibrate_camera --out
@@ -31,13 +33,15 @@ OPTIONS:
                         kr16-vgroove-2019/calibration/robot_poses.csv (view, [q1..q6],
                         r11 r12 r13 tx r21 r22 r23 ty r31 r32 r33 tz)
     --images DIR        the board images, sorted by name, one per robot row
-    --board CxR         inner corners (default 10x6)
-    --square MM         square size (default 20)
+    --board CxR         inner corners, each 2 to 100 (default 10x6)
+    --square MM         square size in mm, above 0 and at most 1000 (default 20)
     --robot-units U     unit of the robot translations: m (default) or mm
     --method M          park, tsai, daniilidis, andreff: that closed form alone;
                         refined (default): Park-Martin then AX = ZB refinement on SE(3);
                         reprojection: Park-Martin then AX = ZB by corner reprojection
-    --out FILE          write {format: weldscan-handeye, version: 1, flange_from_camera}
+    --out FILE          write {format: weldscan-handeye, version: 1, flange_from_camera};
+                        checked before the calibration runs: not an input, folder writable
+    --force             replace an existing --out file
     --json              print one JSON object: method, flange_from_camera {rotation,
                         translation_mm}, base_from_board, views: [{view, used, reason,
                         turned, board_origin_deviation_mm, chain_reprojection_error_px}],
@@ -55,39 +59,47 @@ fn pose_json(p: &Isometry3<f64>) -> serde_json::Value {
     })
 }
 
-fn run() -> Result<bool, String> {
-    let (mut camera, mut robot, mut images, mut out) = (None, None, None, None);
+struct Args {
+    camera: PathBuf,
+    robot: PathBuf,
+    images: PathBuf,
+    out: Option<PathBuf>,
+    force: bool,
+    cols: usize,
+    rows: usize,
+    square: f64,
+    to_mm: f64,
+    method_name: String,
+    method: Method,
+    refinement: Refinement,
+    json: bool,
+}
+
+fn parse_args() -> Result<Option<Args>, String> {
+    let (mut camera, mut robot, mut images, mut out, mut force) = (None, None, None, None, false);
     let (mut cols, mut rows, mut square, mut to_mm) = (10usize, 6usize, 20.0f64, 1000.0f64);
-    let (mut method_name, mut json_out) = ("refined".to_string(), false);
+    let (mut method_name, mut json) = ("refined".to_string(), false);
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
-        let mut val = |n: &str| it.next().ok_or(format!("{n} needs a value"));
         match a.as_str() {
-            "-h" | "--help" => {
-                println!("{HELP}");
-                return Ok(true);
-            }
-            "--camera" => camera = Some(PathBuf::from(val("--camera")?)),
-            "--robot" => robot = Some(PathBuf::from(val("--robot")?)),
-            "--images" => images = Some(PathBuf::from(val("--images")?)),
-            "--out" => out = Some(PathBuf::from(val("--out")?)),
-            "--board" => {
-                let b = val("--board")?;
-                let (c, r) = b.split_once('x').ok_or("--board must look like 10x6")?;
-                cols = c.parse().map_err(|e| format!("--board: {e}"))?;
-                rows = r.parse().map_err(|e| format!("--board: {e}"))?;
-            }
-            "--square" => square = val("--square")?.parse().map_err(|e| format!("--square: {e}"))?,
+            "-h" | "--help" => return Ok(None),
+            "--camera" => camera = Some(PathBuf::from(cli::value(&mut it, "--camera", "a file")?)),
+            "--robot" => robot = Some(PathBuf::from(cli::value(&mut it, "--robot", "a file")?)),
+            "--images" => images = Some(PathBuf::from(cli::value(&mut it, "--images", "a folder")?)),
+            "--out" => out = Some(PathBuf::from(cli::value(&mut it, "--out", "a file")?)),
+            "--force" => force = true,
+            "--board" => (cols, rows) = cli::board(&cli::value(&mut it, "--board", "COLSxROWS")?)?,
+            "--square" => square = cli::square(&cli::value(&mut it, "--square", "a size in mm")?)?,
             "--robot-units" => {
-                to_mm = match val("--robot-units")?.as_str() {
+                to_mm = match cli::value(&mut it, "--robot-units", "m or mm")?.as_str() {
                     "m" => 1000.0,
                     "mm" => 1.0,
-                    other => return Err(format!("--robot-units {other:?}: m or mm")),
+                    other => return Err(format!("unknown --robot-units \"{other}\": use m or mm")),
                 }
             }
-            "--method" => method_name = val("--method")?,
-            "--json" => json_out = true,
-            other => return Err(format!("unknown argument {other:?} (see --help)")),
+            "--method" => method_name = cli::value(&mut it, "--method", "a name")?,
+            "--json" => json = true,
+            other => return Err(format!("unknown argument \"{other}\" (see --help)")),
         }
     }
     let (method, refinement) = match method_name.as_str() {
@@ -97,16 +109,49 @@ fn run() -> Result<bool, String> {
         "andreff" => (Method::Andreff, Refinement::None),
         "refined" => (Method::ParkMartin, Refinement::AxZb),
         "reprojection" => (Method::ParkMartin, Refinement::Reprojection),
-        other => return Err(format!("unknown --method {other:?} (see --help)")),
+        other => {
+            return Err(format!(
+                "unknown --method \"{other}\": use park, tsai, daniilidis, andreff, refined or reprojection"
+            ));
+        }
     };
-    let camera = CameraFile::load(&camera.ok_or("missing --camera")?)
+    Ok(Some(Args {
+        camera: camera.ok_or("missing --camera (see --help)")?,
+        robot: robot.ok_or("missing --robot (see --help)")?,
+        images: images.ok_or("missing --images (the board poses come from the images; see --help)")?,
+        out,
+        force,
+        cols,
+        rows,
+        square,
+        to_mm,
+        method_name,
+        method,
+        refinement,
+        json,
+    }))
+}
+
+fn run(args: &Args) -> Result<(), String> {
+    let (cols, rows, square) = (args.cols, args.rows, args.square);
+    let files = list_images(&args.images).map_err(|e| e.to_string())?;
+    let mut inputs: Vec<&Path> = vec![&args.camera, &args.robot, &args.images];
+    inputs.extend(files.iter().map(PathBuf::as_path));
+    let outputs: Vec<&Path> = args.out.iter().map(PathBuf::as_path).collect();
+    cli::check_outputs(&outputs, &inputs, args.force)?;
+    let camera = CameraFile::load(&args.camera)
         .and_then(|f| f.camera())
         .map_err(|e| e.to_string())?;
-    let robot = read_robot_poses_scaled(&robot.ok_or("missing --robot")?, to_mm).map_err(|e| e.to_string())?;
-    let images = images.ok_or("missing --images (the board poses come from the images)")?;
-    let files = list_images(&images).map_err(|e| e.to_string())?;
+    cli::check_camera(&camera, &args.camera)?;
+    let robot = read_robot_poses_scaled(&args.robot, args.to_mm).map_err(|e| e.to_string())?;
     if files.len() != robot.len() {
-        return Err(format!("{} images but {} robot poses", files.len(), robot.len()));
+        return Err(format!(
+            "{} holds {} images but {} holds {} robot poses: give one pose per image",
+            args.images.display(),
+            files.len(),
+            args.robot.display(),
+            robot.len()
+        ));
     }
     let (mut a, mut b, mut views, mut ids) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut skipped = Vec::new();
@@ -115,12 +160,21 @@ fn run() -> Result<bool, String> {
             .map_err(|e| format!("{}: {e}", path.display()))?
             .into_luma8();
         let (w, h) = (img.width() as usize, img.height() as usize);
+        if (w, h) != camera.image_size {
+            return Err(format!(
+                "{} is {w} × {h} pixels, the camera of {} is {} × {}; use the camera calibrated for these images",
+                path.display(),
+                args.camera.display(),
+                camera.image_size.0,
+                camera.image_size.1
+            ));
+        }
         let gray = GrayImage::new(img.as_raw(), w, h, w).map_err(|e| e.to_string())?;
         match detect_checkerboard(&gray, &DetectParams::new(cols, rows)) {
             Ok(board) => {
                 let (object, image) = board.usable(square);
                 let view = PlanarView { object, image };
-                let (pose, _) = planar_target_pose(&camera, &view).map_err(|e| e.to_string())?;
+                let (pose, _) = planar_target_pose(&camera, &view).map_err(|e| format!("{}: {e}", path.display()))?;
                 a.push(rec.base_from_flange);
                 b.push(pose);
                 views.push(view);
@@ -131,8 +185,8 @@ fn run() -> Result<bool, String> {
     }
     let board_turn = ((cols + 1) % 2 == (rows + 1) % 2).then(|| board_half_turn(cols, rows, square));
     let params = HandEyeParams {
-        method,
-        refinement,
+        method: args.method,
+        refinement: args.refinement,
         board_turn,
         ..Default::default()
     };
@@ -143,12 +197,13 @@ fn run() -> Result<bool, String> {
             chain_reprojection_error(&he.flange_from_camera, &he.base_from_board, &camera, &a[i], &v)
         })
         .collect();
-    if let Some(path) = &out {
+    if let Some(path) = &args.out {
         let doc = json!({"format": "weldscan-handeye", "version": 1, "flange_from_camera": pose_json(&he.flange_from_camera)});
-        std::fs::write(path, serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?)
-            .map_err(|e| format!("{}: {e}", path.display()))?;
+        let text = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?;
+        cli::write_atomic(path, text.as_bytes())?;
     }
-    if json_out {
+    let method_name = &args.method_name;
+    if args.json {
         let mut view_json: Vec<serde_json::Value> = he
             .views
             .iter()
@@ -190,15 +245,9 @@ fn run() -> Result<bool, String> {
             he.pairs.0, he.pairs.1, he.conditioning
         );
     }
-    Ok(true)
+    Ok(())
 }
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(_) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    cli::run_cli(HELP, parse_args, run)
 }

@@ -1,10 +1,10 @@
 //! Calibrates the laser plane from board images and stripe profiles.
 //!
 //! ```text
-//! cargo run --release --example calibrate_laser_plane -- --camera camera.json --images DIR --laser DIR [--out sensor.json] [--json]
+//! cargo run --release --example calibrate_laser_plane -- --camera camera.json --images DIR --laser DIR [--out sensor.json [--force]] [--json]
 //! ```
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use nalgebra::Point2;
@@ -22,24 +22,31 @@ calibrate_laser_plane: laser-plane calibration from board images and stripe prof
 USAGE:
     calibrate_laser_plane --camera camera.json --images DIR --laser DIR
                           [--board COLSxROWS] [--square MM] [--row-offset PX] [--joint]
-                          [--out sensor.json] [--json]
+                          [--out sensor.json] [--force] [--json]
 
 OPTIONS:
     --camera FILE     camera file written by calibrate_camera --out
     --images DIR      board images (PNG/JPEG); each board pose is fitted with the camera
-    --laser DIR       stripe profiles, one CSV per image with the same stem: u,v per
-                      column (v = 0: no stripe), as in kr16-vgroove-2019/calibration/laser
-    --board CxR       inner corners (default 10x6)
-    --square MM       square size in mm (default 20)
-    --row-offset PX   added to every profile row (default 0; for cameras whose rows are 1-based use -1)
+    --laser DIR       stripe profiles, one CSV per image with the same stem, columns u and v
+                      found by header name, extra columns ignored (v = 0: no stripe): as in
+                      kr16-vgroove-2019/calibration/laser, or as extract_profile --csv writes
+    --board CxR       inner corners, each 2 to 100 (default 10x6)
+    --square MM       square size in mm, above 0 and at most 1000 (default 20)
+    --row-offset PX   added to every profile row, -10000 to 10000 (default 0; for cameras
+                      whose rows are 1-based use -1)
     --joint           also refine the plane jointly with the board poses (reported
                       under \"joint\"; --out then saves the joint plane)
-    --out FILE        write a versioned sensor file (weldscan-sensor, version 1)
+    --out FILE        write a versioned sensor file (weldscan-sensor, version 1); checked
+                      before the calibration runs: not an input, folder writable
+    --force           replace an existing --out file
     --json            print one JSON object: normal, distance_mm, mean_abs_residual_mm,
                       rms_residual_mm, max_residual_mm, plane_axis_angle_deg,
                       views: [{image, points, inliers, mean_abs_residual_mm,
                       held_out_mean_abs_residual_mm, used}], flagged_views, joint
-    -h, --help        this text";
+    -h, --help        this text
+
+The camera file is checked for plausibility first (see the README: principal point in
+the image, lens distortion scaling the radius by 0.5 to 1.5 and monotonic).";
 
 struct Args {
     camera: PathBuf,
@@ -51,8 +58,12 @@ struct Args {
     row_offset: f64,
     joint: bool,
     out: Option<PathBuf>,
+    force: bool,
     json: bool,
 }
+
+/// Largest `--row-offset` accepted (pixels).
+const MAX_ROW_OFFSET_PX: f64 = 10_000.0;
 
 fn parse_args() -> Result<Option<Args>, String> {
     let mut a = Args {
@@ -65,37 +76,28 @@ fn parse_args() -> Result<Option<Args>, String> {
         row_offset: 0.0,
         joint: false,
         out: None,
+        force: false,
         json: false,
     };
     let (mut cam, mut img, mut las) = (false, false, false);
     let mut it = std::env::args().skip(1);
-    let value = |it: &mut dyn Iterator<Item = String>, name: &str| it.next().ok_or(format!("{name} needs a value"));
     while let Some(arg) = it.next() {
         match arg.as_str() {
             "-h" | "--help" => return Ok(None),
-            "--camera" => (a.camera, cam) = (PathBuf::from(value(&mut it, "--camera")?), true),
-            "--images" => (a.images, img) = (PathBuf::from(value(&mut it, "--images")?), true),
-            "--laser" => (a.laser, las) = (PathBuf::from(value(&mut it, "--laser")?), true),
-            "--board" => {
-                let b = value(&mut it, "--board")?;
-                let (c, r) = b.split_once('x').ok_or("--board must look like 10x6")?;
-                a.cols = c.parse().map_err(|e| format!("--board: {e}"))?;
-                a.rows = r.parse().map_err(|e| format!("--board: {e}"))?;
-            }
-            "--square" => {
-                a.square = value(&mut it, "--square")?
-                    .parse()
-                    .map_err(|e| format!("--square: {e}"))?
-            }
+            "--camera" => (a.camera, cam) = (PathBuf::from(cli::value(&mut it, "--camera", "a file")?), true),
+            "--images" => (a.images, img) = (PathBuf::from(cli::value(&mut it, "--images", "a folder")?), true),
+            "--laser" => (a.laser, las) = (PathBuf::from(cli::value(&mut it, "--laser", "a folder")?), true),
+            "--board" => (a.cols, a.rows) = cli::board(&cli::value(&mut it, "--board", "COLSxROWS")?)?,
+            "--square" => a.square = cli::square(&cli::value(&mut it, "--square", "a size in mm")?)?,
             "--row-offset" => {
-                a.row_offset = value(&mut it, "--row-offset")?
-                    .parse()
-                    .map_err(|e| format!("--row-offset: {e}"))?
+                let v = cli::value(&mut it, "--row-offset", "a value")?;
+                a.row_offset = cli::number_in("--row-offset", &v, -MAX_ROW_OFFSET_PX, MAX_ROW_OFFSET_PX)?;
             }
             "--joint" => a.joint = true,
-            "--out" => a.out = Some(PathBuf::from(value(&mut it, "--out")?)),
+            "--out" => a.out = Some(PathBuf::from(cli::value(&mut it, "--out", "a file")?)),
+            "--force" => a.force = true,
             "--json" => a.json = true,
-            other => return Err(format!("unknown argument {other:?} (see --help)")),
+            other => return Err(format!("unknown argument \"{other}\" (see --help)")),
         }
     }
     if !(cam && img && las) {
@@ -104,13 +106,37 @@ fn parse_args() -> Result<Option<Args>, String> {
     Ok(Some(a))
 }
 
+/// The stripe file of the image `path`: `--laser DIR/<stem>.csv`.
+fn stripe_file(laser: &Path, path: &Path) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    laser.join(format!("{stem}.csv"))
+}
+
 fn run(a: &Args) -> Result<(), String> {
+    let files = list_images(&a.images).map_err(|e| e.to_string())?;
+    let stripe_files: Vec<PathBuf> = files.iter().map(|p| stripe_file(&a.laser, p)).collect();
+    // Nothing read may be overwritten, and an unwritable --out must fail now,
+    // not after the calibration.
+    let mut inputs: Vec<&Path> = vec![&a.camera, &a.images, &a.laser];
+    inputs.extend(files.iter().map(PathBuf::as_path));
+    inputs.extend(stripe_files.iter().map(PathBuf::as_path));
+    let outputs: Vec<&Path> = a.out.iter().map(PathBuf::as_path).collect();
+    cli::check_outputs(&outputs, &inputs, a.force)?;
     let camera = CameraFile::load(&a.camera)
         .and_then(|f| f.camera())
         .map_err(|e| e.to_string())?;
-    let files = list_images(&a.images).map_err(|e| e.to_string())?;
+    cli::check_camera(&camera, &a.camera)?;
+    if let Some(missing) = stripe_files.iter().find(|p| !p.is_file()) {
+        return Err(format!(
+            "no stripe file {} for the image of the same name; --laser must hold one CSV per image",
+            missing.display()
+        ));
+    }
     let (mut laser_views, mut corner_views, mut names, mut skipped) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    for path in &files {
+    for (path, stripe_path) in files.iter().zip(&stripe_files) {
         let name = path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
@@ -119,6 +145,15 @@ fn run(a: &Args) -> Result<(), String> {
             .map_err(|e| format!("{}: {e}", path.display()))?
             .into_luma8();
         let (w, h) = (img.width() as usize, img.height() as usize);
+        if (w, h) != camera.image_size {
+            return Err(format!(
+                "{} is {w} × {h} pixels, the camera of {} is {} × {}; use the camera calibrated for these images",
+                path.display(),
+                a.camera.display(),
+                camera.image_size.0,
+                camera.image_size.1
+            ));
+        }
         let gray = GrayImage::new(img.as_raw(), w, h, w).map_err(|e| e.to_string())?;
         let board = match detect_checkerboard(&gray, &DetectParams::new(a.cols, a.rows)) {
             Ok(b) => b,
@@ -130,16 +165,24 @@ fn run(a: &Args) -> Result<(), String> {
         };
         let (object, image) = board.usable(a.square);
         let view = PlanarView { object, image };
-        let (pose, _) = planar_target_pose(&camera, &view).map_err(|e| format!("{name}: {e}"))?;
-        let stem = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let stripe: Vec<Point2<f64>> = read_stripe_csv(&a.laser.join(format!("{stem}.csv")))
+        let (pose, _) = planar_target_pose(&camera, &view).map_err(|e| format!("{}: {e}", path.display()))?;
+        let stripe: Vec<Point2<f64>> = read_stripe_csv(stripe_path)
             .map_err(|e| e.to_string())?
             .into_iter()
             .map(|p| Point2::new(p.x, p.y + a.row_offset))
             .collect();
+        if let Some(p) = stripe
+            .iter()
+            .find(|p| !(p.x >= -0.5 && p.y >= -0.5 && p.x <= w as f64 - 0.5 && p.y <= h as f64 - 0.5))
+        {
+            return Err(format!(
+                "{}: stripe pixel ({}, {}) (after --row-offset {}) is outside the {w} × {h} image",
+                stripe_path.display(),
+                p.x,
+                p.y,
+                a.row_offset
+            ));
+        }
         laser_views.push(LaserView {
             camera_from_board: pose,
             stripe,
@@ -172,9 +215,9 @@ fn run(a: &Args) -> Result<(), String> {
     let axis_angle = plane.normal.z.abs().asin().to_degrees();
     if let Some(out) = &a.out {
         let saved = joint.as_ref().map_or(cal.plane, |j| j.plane);
-        SensorFile::from_sensor(&LaserSensor::new(camera, saved), Some(stats.mean_abs))
-            .save(out)
-            .map_err(|e| e.to_string())?;
+        let file = SensorFile::from_sensor(&LaserSensor::new(camera, saved), Some(stats.mean_abs));
+        let text = serde_json::to_string_pretty(&file).map_err(|e| e.to_string())?;
+        cli::write_atomic(out, text.as_bytes())?;
     }
     if a.json {
         let views: Vec<_> = names

@@ -6,7 +6,9 @@
 
 use std::process::ExitCode;
 
-use weldscan::kinematics::{KukaAbc, KukaKr16_2};
+use weldscan::kinematics::{KinematicsError, KukaAbc, KukaKr16_2};
+
+mod cli;
 
 const HELP: &str = "\
 robot_pose: forward kinematics of the KUKA KR16-2 (nominal dimensions)
@@ -29,6 +31,7 @@ OUTPUT:
 
 struct Args {
     q: [f64; 6],
+    degrees: bool,
     json: bool,
 }
 
@@ -39,45 +42,64 @@ fn parse_args() -> Result<Option<Args>, String> {
     while let Some(a) = args.next() {
         match a.as_str() {
             "-h" | "--help" => return Ok(None),
-            "--q" => q_text = Some(args.next().ok_or("--q needs a value")?),
+            "--q" => q_text = Some(cli::value(&mut args, "--q", "six values A1,...,A6")?),
             "--degrees" => degrees = true,
             "--json" => json = true,
-            other => return Err(format!("unknown argument {other:?} (see --help)")),
+            other => return Err(format!("unknown argument \"{other}\" (see --help)")),
         }
     }
     let q_text = q_text.ok_or("missing --q (see --help)")?;
-    let values: Vec<f64> = q_text
-        .split(',')
-        .map(|s| s.trim().parse::<f64>().map_err(|e| format!("--q value {s:?}: {e}")))
-        .collect::<Result<_, _>>()?;
-    let mut q: [f64; 6] = values
-        .try_into()
-        .map_err(|v: Vec<f64>| format!("--q needs 6 values, got {}", v.len()))?;
-    if degrees {
-        q.iter_mut().for_each(|v| *v = v.to_radians());
+    let fields: Vec<&str> = q_text.split(',').collect();
+    if fields.len() != 6 {
+        return Err(format!(
+            "--q \"{q_text}\": needs 6 comma-separated axis values A1..A6, got {}",
+            fields.len()
+        ));
     }
-    Ok(Some(Args { q, json }))
+    let mut q = [0.0; 6];
+    for (k, (v, s)) in q.iter_mut().zip(&fields).enumerate() {
+        let x: f64 = s
+            .trim()
+            .parse()
+            .map_err(|e| format!("--q: A{} \"{}\": {e}", k + 1, s.trim()))?;
+        if !x.is_finite() {
+            return Err(format!(
+                "--q: A{} is {x}: every axis value must be a finite number",
+                k + 1
+            ));
+        }
+        *v = if degrees { x.to_radians() } else { x };
+    }
+    Ok(Some(Args { q, degrees, json }))
 }
 
-fn main() -> ExitCode {
-    let args = match parse_args() {
-        Ok(Some(a)) => a,
-        Ok(None) => {
-            println!("{HELP}");
-            return ExitCode::SUCCESS;
+/// A kinematics error in the controller's axis names (A1..A6, 1-based).
+fn axis_message(e: &KinematicsError, degrees: bool) -> String {
+    match e {
+        KinematicsError::JointLimit { joint, value, min, max } => {
+            let unit = |x: f64| {
+                if degrees {
+                    format!("{:.3}°", x.to_degrees())
+                } else {
+                    format!("{x:.4} rad")
+                }
+            };
+            format!(
+                "A{} = {} is outside its limits {} to {} of the KR16-2",
+                joint + 1,
+                unit(*value),
+                unit(*min),
+                unit(*max)
+            )
         }
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
-    };
-    let pose = match KukaKr16_2::nominal().base_from_flange(&args.q) {
-        Ok(p) => p,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::FAILURE;
-        }
-    };
+        other => other.to_string(),
+    }
+}
+
+fn run(args: &Args) -> Result<(), String> {
+    let pose = KukaKr16_2::nominal()
+        .base_from_flange(&args.q)
+        .map_err(|e| axis_message(&e, args.degrees))?;
     let m = pose.to_homogeneous();
     let t = pose.translation.vector;
     let abc = KukaAbc::from_rotation(&pose.rotation.to_rotation_matrix()).to_degrees();
@@ -114,5 +136,9 @@ fn main() -> ExitCode {
         println!("translation: x {:.4} mm, y {:.4} mm, z {:.4} mm", t.x, t.y, t.z);
         println!("KUKA A-B-C:  A {:.4}°, B {:.4}°, C {:.4}°", abc[0], abc[1], abc[2]);
     }
-    ExitCode::SUCCESS
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    cli::run_cli(HELP, parse_args, run)
 }

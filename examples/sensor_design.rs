@@ -4,11 +4,14 @@
 //! cargo run --release --example sensor_design -- [--focal-mm 16 --pixel-um 5.5 --resolution 2048x1088 --distance-mm 500 --baseline-mm 325 --fan-deg 45 --f-number 1.4] [--json]
 //! ```
 
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use serde_json::json;
 use weldscan::calibration_file::SensorFile;
 use weldscan::laser::design::*;
+
+mod cli;
 
 const HELP: &str = "\
 sensor_design: what a laser-triangulation sensor will see, and how well
@@ -27,59 +30,123 @@ propagated depth noise at the image centre come from the calibrated sensor.
 OUTPUT (text, or one JSON object with --json): field of view h/v/diagonal (deg), covered
 area (mm), mm per pixel, smallest feature (mm), magnification, depth of field near/far (mm),
 laser line length and usable length (mm), nominal triangulation angle (deg), small-angle
-depth resolution (mm), root visibility of a V-groove, and the calibrated figures.";
+depth resolution (mm), root visibility of a V-groove, and the calibrated figures.
+
+RANGES (a value outside is an error that names the range): --focal-mm 0.5 to 2000 and
+below --distance-mm, --pixel-um 0.5 to 100, --resolution sides 1 to 65536, --distance-mm
+1 to 100000, --baseline-mm 0.1 to 100000, --fan-deg 0.1 to 170, --f-number 0.5 to 64,
+--coc-um 0.1 to 1000, --usable 0.01 to 1, --flank-deg above 0 and below 90, --tilt-deg
+above -90 and below 90, --sigma-px 0 to 100. A --sensor file must hold a unit plane
+normal (within 1e-4) and a plausible camera.";
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::FAILURE
-        }
+    cli::run_cli(HELP, parse_args, run)
+}
+
+/// The accepted range of each numeric flag: (flag, lowest, highest), in the
+/// flag's unit. Bounds are inclusive unless the flag is in [`OPEN`].
+const RANGES: [(&str, f64, f64); 11] = [
+    ("--focal-mm", 0.5, 2000.0),
+    ("--pixel-um", 0.5, 100.0),
+    ("--distance-mm", 1.0, 100_000.0),
+    ("--baseline-mm", 0.1, 100_000.0),
+    ("--fan-deg", 0.1, 170.0),
+    ("--f-number", 0.5, 64.0),
+    ("--coc-um", 0.1, 1000.0),
+    ("--usable", 0.01, 1.0),
+    ("--flank-deg", 0.0, 90.0),
+    ("--tilt-deg", -90.0, 90.0),
+    ("--sigma-px", 0.0, 100.0),
+];
+
+/// Flags whose bounds are excluded (a 0° or 90° flank, a ±90° tilt).
+const OPEN: [&str; 2] = ["--flank-deg", "--tilt-deg"];
+
+/// Parses the value of `name` within its [`RANGES`] entry.
+fn ranged(name: &str, text: &str) -> Result<f64, String> {
+    let (_, lo, hi) = RANGES
+        .iter()
+        .copied()
+        .find(|r| r.0 == name)
+        .ok_or_else(|| format!("no range for {name}"))?;
+    if OPEN.contains(&name) {
+        cli::number_open(name, text, lo, hi)
+    } else {
+        cli::number_in(name, text, lo, hi)
     }
 }
 
-fn run() -> Result<(), String> {
-    let mut o = Optics::rig_2019();
-    let (mut d, mut baseline, mut fan, mut n, mut coc, mut usable) = (500.0, 325.0, 45.0f64, 1.4, 11.0, 0.8);
-    let (mut flank, mut tilt, mut sigma) = (45.0f64, 0.0f64, 0.1);
-    let (mut sensor_path, mut json_out) = (None, false);
+struct Args {
+    optics: Optics,
+    d: f64,
+    baseline: f64,
+    fan: f64,
+    n: f64,
+    coc: f64,
+    usable: f64,
+    flank: f64,
+    tilt: f64,
+    sigma: f64,
+    sensor: Option<PathBuf>,
+    json: bool,
+}
+
+fn parse_args() -> Result<Option<Args>, String> {
+    let mut a = Args {
+        optics: Optics::rig_2019(),
+        d: 500.0,
+        baseline: 325.0,
+        fan: 45.0,
+        n: 1.4,
+        coc: 11.0,
+        usable: 0.8,
+        flank: 45.0,
+        tilt: 0.0,
+        sigma: 0.1,
+        sensor: None,
+        json: false,
+    };
     let mut it = std::env::args().skip(1);
-    while let Some(a) = it.next() {
-        let mut num = |name: &str| -> Result<f64, String> {
-            it.next()
-                .ok_or(format!("{name} needs a value"))?
-                .parse::<f64>()
-                .map_err(|e| format!("{name}: {e}"))
-        };
-        match a.as_str() {
-            "-h" | "--help" => {
-                println!("{HELP}");
-                return Ok(());
-            }
-            "--focal-mm" => o.focal_mm = num("--focal-mm")?,
-            "--pixel-um" => o.pixel_mm = num("--pixel-um")? / 1000.0,
-            "--distance-mm" => d = num("--distance-mm")?,
-            "--baseline-mm" => baseline = num("--baseline-mm")?,
-            "--fan-deg" => fan = num("--fan-deg")?,
-            "--f-number" => n = num("--f-number")?,
-            "--coc-um" => coc = num("--coc-um")?,
-            "--usable" => usable = num("--usable")?,
-            "--flank-deg" => flank = num("--flank-deg")?,
-            "--tilt-deg" => tilt = num("--tilt-deg")?,
-            "--sigma-px" => sigma = num("--sigma-px")?,
+    while let Some(flag) = it.next() {
+        let mut num = |name: &str| -> Result<f64, String> { ranged(name, &cli::value(&mut it, name, "a value")?) };
+        match flag.as_str() {
+            "-h" | "--help" => return Ok(None),
+            "--focal-mm" => a.optics.focal_mm = num("--focal-mm")?,
+            "--pixel-um" => a.optics.pixel_mm = num("--pixel-um")? / 1000.0,
+            "--distance-mm" => a.d = num("--distance-mm")?,
+            "--baseline-mm" => a.baseline = num("--baseline-mm")?,
+            "--fan-deg" => a.fan = num("--fan-deg")?,
+            "--f-number" => a.n = num("--f-number")?,
+            "--coc-um" => a.coc = num("--coc-um")?,
+            "--usable" => a.usable = num("--usable")?,
+            "--flank-deg" => a.flank = num("--flank-deg")?,
+            "--tilt-deg" => a.tilt = num("--tilt-deg")?,
+            "--sigma-px" => a.sigma = num("--sigma-px")?,
             "--resolution" => {
-                let r = it.next().ok_or("--resolution needs WxH")?;
-                let (w, h) = r.split_once('x').ok_or("--resolution must look like 2048x1088")?;
-                o.resolution = (
-                    w.parse().map_err(|e| format!("--resolution: {e}"))?,
-                    h.parse().map_err(|e| format!("--resolution: {e}"))?,
-                );
+                let r = cli::value(&mut it, "--resolution", "WxH")?;
+                let (w, h) = r
+                    .split_once(['x', 'X'])
+                    .ok_or_else(|| format!("--resolution {r:?}: must look like 2048x1088"))?;
+                let side = |t: &str| cli::count_in("--resolution", t, 1, 65536);
+                a.optics.resolution = (side(w)?, side(h)?);
             }
-            "--sensor" => sensor_path = Some(it.next().ok_or("--sensor needs a file")?),
-            "--json" => json_out = true,
-            other => return Err(format!("unknown argument {other:?} (see --help)")),
+            "--sensor" => a.sensor = Some(PathBuf::from(cli::value(&mut it, "--sensor", "a file")?)),
+            "--json" => a.json = true,
+            other => return Err(format!("unknown argument \"{other}\" (see --help)")),
         }
+    }
+    Ok(Some(a))
+}
+
+fn run(a: &Args) -> Result<(), String> {
+    let o = a.optics;
+    let (d, baseline, fan, n, coc, usable) = (a.d, a.baseline, a.fan, a.n, a.coc, a.usable);
+    let (flank, tilt, sigma) = (a.flank, a.tilt, a.sigma);
+    if o.focal_mm >= d {
+        return Err(format!(
+            "--focal-mm {} is not shorter than --distance-mm {d}: the lens cannot focus closer than its focal length",
+            o.focal_mm
+        ));
     }
     let e = |x: weldscan::laser::LaserError| x.to_string();
     let fov = o.field_of_view(d).map_err(e)?;
@@ -91,11 +158,11 @@ fn run() -> Result<(), String> {
     let theta = nominal_triangulation_angle(baseline, d).map_err(e)?;
     let dz = depth_resolution_small_angle(mmpp, theta).map_err(e)?;
     let (cam_root, laser_root) = root_visibility(flank.to_radians(), flank.to_radians(), tilt.to_radians(), theta);
-    let calibrated = match &sensor_path {
+    let calibrated = match &a.sensor {
         Some(p) => {
-            let sensor = SensorFile::load(std::path::Path::new(p))
-                .and_then(|f| f.sensor())
-                .map_err(|x| x.to_string())?;
+            let file = SensorFile::load(p).map_err(|x| x.to_string())?;
+            cli::check_sensor_file(&file, p)?;
+            let sensor = file.sensor().map_err(|x| format!("{}: {x}", p.display()))?;
             let (w, h) = sensor.camera.image_size;
             let (cu, cv) = (0.5 * (w as f64 - 1.0), 0.5 * (h as f64 - 1.0));
             let (d3, dzc) = depth_per_pixel(&sensor, cu, cv).map_err(e)?;
@@ -116,7 +183,7 @@ fn run() -> Result<(), String> {
         "nominal_triangulation_angle_deg": theta.to_degrees(), "depth_resolution_small_angle_mm": dz,
         "root_visible": {"camera": cam_root, "laser": laser_root}, "calibrated": calibrated,
     });
-    if json_out {
+    if a.json {
         println!("{doc}");
     } else {
         println!(
