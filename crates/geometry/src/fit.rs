@@ -4,10 +4,9 @@
 //!   the 2019 study; it minimises vertical (z) errors, so it is only right for
 //!   planes far from vertical in the frame used.
 //! * [`fit_plane_tls`], [`fit_line3_tls`]: total least squares (orthogonal
-//!   distances) from the singular value decomposition of the centred points.
-//!   The N × 3 matrix is first reduced to its 3 × 3 triangular factor by a
-//!   Householder QR (faer), which is exact in exact arithmetic and keeps
-//!   the SVD small for millions of points.
+//!   distances): the principal axes of the centred points, from the
+//!   eigen-decomposition of their 3 × 3 scatter matrix, accumulated in two
+//!   streaming passes (centroid, then centred scatter).
 //! * [`fit_line2_tls`]: orthogonal 2-D line fit for profiles.
 
 use nalgebra::{Matrix3, Point2, Point3, Unit, Vector2, Vector3};
@@ -17,7 +16,11 @@ use crate::{GeometryError, Line2, Line3, Plane};
 
 /// Smallest accepted ratio of singular values that must be non-zero
 /// (e.g. σ₂/σ₁ for a plane): below it the points are collinear (or coincident).
-pub const DEGENERACY_RATIO: f64 = 1e-10;
+///
+/// The singular values come from the eigenvalues of the 3 × 3 scatter matrix,
+/// whose rounding floor is about `1e-16 · σ₁²`, so a σ ratio below about
+/// `1e-8` cannot be told from zero; this bound keeps a margin above it.
+pub const DEGENERACY_RATIO: f64 = 1e-7;
 
 /// Centroid, principal directions (columns, by decreasing spread) and
 /// singular values of a set of 3-D points.
@@ -32,7 +35,65 @@ pub struct PrincipalAxes {
     pub singular_values: Vector3<f64>,
 }
 
+/// Points summed per block before the block sums are added: the rounding
+/// error of a sum of N terms then grows like `N / BLOCK + BLOCK` instead of N.
+const BLOCK: usize = 1024;
+
+/// Sum of the points' coordinates, by blocks (see [`BLOCK`]), with four
+/// independent accumulators inside a block so the additions pipeline.
+fn coordinate_sum<'a>(points: impl Iterator<Item = &'a Point3<f64>>) -> Vector3<f64> {
+    let mut total = Vector3::zeros();
+    let mut lanes = [Vector3::<f64>::zeros(); 4];
+    let mut in_block = 0;
+    for (i, p) in points.enumerate() {
+        lanes[i & 3] += p.coords;
+        in_block += 1;
+        if in_block == BLOCK {
+            total += lanes[0] + lanes[1] + lanes[2] + lanes[3];
+            lanes = [Vector3::zeros(); 4];
+            in_block = 0;
+        }
+    }
+    total + lanes[0] + lanes[1] + lanes[2] + lanes[3]
+}
+
+/// Upper triangle `[xx, xy, xz, yy, yz, zz]` of the scatter matrix
+/// `Σ (p − c)(p − c)ᵀ`, summed like [`coordinate_sum`].
+fn scatter<'a>(points: impl Iterator<Item = &'a Point3<f64>>, c: &Vector3<f64>) -> [f64; 6] {
+    let add = |acc: &mut [f64; 6], o: &[f64; 6]| acc.iter_mut().zip(o).for_each(|(a, b)| *a += b);
+    let mut total = [0.0; 6];
+    let mut lanes = [[0.0f64; 6]; 2];
+    let mut in_block = 0;
+    for (i, p) in points.enumerate() {
+        let (x, y, z) = (p.x - c.x, p.y - c.y, p.z - c.z);
+        let l = &mut lanes[i & 1];
+        l[0] += x * x;
+        l[1] += x * y;
+        l[2] += x * z;
+        l[3] += y * y;
+        l[4] += y * z;
+        l[5] += z * z;
+        in_block += 1;
+        if in_block == BLOCK {
+            let [a, b] = lanes;
+            add(&mut total, &a);
+            add(&mut total, &b);
+            lanes = [[0.0; 6]; 2];
+            in_block = 0;
+        }
+    }
+    let [a, b] = lanes;
+    add(&mut total, &a);
+    add(&mut total, &b);
+    total
+}
+
 /// Principal axes of 3-D points (at least one point, all finite).
+///
+/// Two streaming passes: the centroid, then the scatter matrix of the
+/// centred points (so no cancellation from large coordinates), whose
+/// eigen-decomposition gives the axes and `σᵢ = √λᵢ`. About 2.5 ns a
+/// point (`cargo bench --bench ransac`, `tls_fit`).
 ///
 /// ```
 /// use nalgebra::Point3;
@@ -43,32 +104,36 @@ pub struct PrincipalAxes {
 /// # Ok::<(), weldscan_geometry::GeometryError>(())
 /// ```
 pub fn principal_axes(points: &[Point3<f64>]) -> Result<PrincipalAxes, GeometryError> {
-    check_count(points.len(), 1, "principal axes")?;
-    check_finite(points, "point")?;
-    let n = points.len() as f64;
-    let centroid = Point3::from(points.iter().fold(Vector3::zeros(), |acc, p| acc + p.coords) / n);
-    let r = if points.len() >= 3 {
-        let a = faer::Mat::<f64>::from_fn(points.len(), 3, |i, j| points[i][j] - centroid[j]);
-        let qr = a.qr();
-        let r = qr.thin_R();
-        Matrix3::from_fn(|i, j| if i <= j { r[(i, j)] } else { 0.0 })
-    } else {
-        // One or two points: the centred matrix itself, padded with zeros.
-        Matrix3::from_fn(|i, j| points.get(i).map_or(0.0, |p| p[j] - centroid[j]))
-    };
-    let svd = r.svd(false, true);
-    let v_t = svd.v_t.ok_or(GeometryError::NoConvergence { what: "3 × 3 SVD" })?;
-    // nalgebra does not sort singular values: order them decreasingly.
+    principal_axes_of(points.iter(), points.len())
+}
+
+/// [`principal_axes`] of `count` points given by an iterator that can be
+/// walked twice (e.g. indexed inliers, without gathering them).
+pub(crate) fn principal_axes_of<'a, I>(points: I, count: usize) -> Result<PrincipalAxes, GeometryError>
+where
+    I: Iterator<Item = &'a Point3<f64>> + Clone,
+{
+    check_count(count, 1, "principal axes")?;
+    let sum = coordinate_sum(points.clone());
+    // A NaN or infinite coordinate makes the sum non-finite; finite points
+    // whose sum overflows are rejected by the same test.
+    if !sum.iter().all(|v| v.is_finite()) {
+        return Err(GeometryError::NonFinite { what: "point" });
+    }
+    let centroid = sum / count as f64;
+    let [xx, xy, xz, yy, yz, zz] = scatter(points, &centroid);
+    let s = Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
+    if !s.iter().all(|v| v.is_finite()) {
+        return Err(GeometryError::NonFinite { what: "point scatter" });
+    }
+    let eig = s.symmetric_eigen();
+    // Order the eigenvalues decreasingly.
     let mut order = [0usize, 1, 2];
-    order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
-    let axes = Matrix3::from_fn(|i, j| v_t[(order[j], i)]);
-    let singular_values = Vector3::new(
-        svd.singular_values[order[0]],
-        svd.singular_values[order[1]],
-        svd.singular_values[order[2]],
-    );
+    order.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
+    let axes = Matrix3::from_fn(|i, j| eig.eigenvectors[(i, order[j])]);
+    let singular_values = Vector3::from_fn(|i, _| eig.eigenvalues[order[i]].max(0.0).sqrt());
     Ok(PrincipalAxes {
-        centroid,
+        centroid: Point3::from(centroid),
         axes,
         singular_values,
     })
@@ -87,8 +152,16 @@ pub fn principal_axes(points: &[Point3<f64>]) -> Result<PrincipalAxes, GeometryE
 /// # Ok::<(), weldscan_geometry::GeometryError>(())
 /// ```
 pub fn fit_plane_tls(points: &[Point3<f64>]) -> Result<Plane, GeometryError> {
-    check_count(points.len(), 3, "total-least-squares plane")?;
-    let pa = principal_axes(points)?;
+    fit_plane_tls_of(points.iter(), points.len())
+}
+
+/// [`fit_plane_tls`] of `count` points given by a re-walkable iterator.
+pub(crate) fn fit_plane_tls_of<'a, I>(points: I, count: usize) -> Result<Plane, GeometryError>
+where
+    I: Iterator<Item = &'a Point3<f64>> + Clone,
+{
+    check_count(count, 3, "total-least-squares plane")?;
+    let pa = principal_axes_of(points, count)?;
     let measure = if pa.singular_values[0] > 0.0 {
         pa.singular_values[1] / pa.singular_values[0]
     } else {

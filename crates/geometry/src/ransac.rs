@@ -12,9 +12,9 @@ use rand::{RngExt, SeedableRng};
 use crate::{GeometryError, ResidualStats};
 
 /// A model that can be estimated robustly.
-pub trait Model: Sized {
+pub trait Model: Sized + Sync {
     /// One datum (a point, a correspondence, …).
-    type Datum: Clone;
+    type Datum: Clone + Sync;
     /// Size of a minimal sample.
     const SAMPLE_SIZE: usize;
     /// The model through a minimal sample (`SAMPLE_SIZE` data); `None` when
@@ -25,6 +25,13 @@ pub trait Model: Sized {
     fn fit(data: &[Self::Datum]) -> Option<Self>;
     /// Non-negative residual of one datum (e.g. a distance, mm).
     fn residual(&self, datum: &Self::Datum) -> f64;
+    /// Least-squares fit to the data at `indices` (see [`Model::fit`]). The
+    /// default gathers them; a model that can fit from the indexed data
+    /// directly overrides it to save the copy.
+    fn fit_indices(data: &[Self::Datum], indices: &[usize]) -> Option<Self> {
+        let gathered: Vec<Self::Datum> = indices.iter().map(|&i| data[i].clone()).collect();
+        Self::fit(&gathered)
+    }
 }
 
 /// How the inlier threshold is set.
@@ -76,6 +83,12 @@ pub struct RansacParams {
     pub final_refits: usize,
     /// Inliers a model needs to be accepted; at least the sample size.
     pub min_inliers: usize,
+    /// Size of the random subset on which every hypothesis is scored first
+    /// (a bail-out test in the spirit of Capel 2005 and Chum & Matas 2008):
+    /// only a hypothesis that beats the best model's score on the subset is
+    /// scored on all the data. 0, or a subset at least as large as the
+    /// data, scores every hypothesis on all the data. Typical 500–5000.
+    pub preemptive_subset: usize,
     /// Seed of the random sampler.
     pub seed: u64,
 }
@@ -83,7 +96,7 @@ pub struct RansacParams {
 impl Default for RansacParams {
     /// 1 mm fixed threshold, MSAC, 99.9 % confidence, 10–10 000 iterations,
     /// 3 local refits on at most 5000 inliers each, up to 3 final refits,
-    /// seed 0.
+    /// hypotheses pre-scored on 2000 data, seed 0.
     fn default() -> Self {
         Self {
             threshold: Threshold::Fixed(1.0),
@@ -95,6 +108,7 @@ impl Default for RansacParams {
             lo_max_points: 5000,
             final_refits: 3,
             min_inliers: 0,
+            preemptive_subset: 2000,
             seed: 0,
         }
     }
@@ -122,6 +136,15 @@ struct Score {
 }
 
 impl Score {
+    const ZERO: Score = Score { inliers: 0, cost: 0.0 };
+
+    fn add(self, other: Score) -> Score {
+        Score {
+            inliers: self.inliers + other.inliers,
+            cost: self.cost + other.cost,
+        }
+    }
+
     fn better_than(&self, other: &Score, scoring: Scoring) -> bool {
         match scoring {
             Scoring::Ransac => {
@@ -132,34 +155,136 @@ impl Score {
     }
 }
 
-fn score<M: Model>(model: &M, data: &[M::Datum], t: f64, scoring: Scoring) -> Score {
-    let t2 = t * t;
-    let (mut inliers, mut cost) = (0usize, 0.0);
-    for d in data {
-        let r = model.residual(d);
-        let r2 = r * r;
-        if r <= t {
-            inliers += 1;
-            cost += r2;
-        } else if scoring == Scoring::Msac {
-            cost += t2;
-        }
-    }
-    // A NaN residual must not win: treat the model as worthless.
-    if cost.is_nan() {
-        cost = f64::INFINITY;
-    }
-    Score { inliers, cost }
+/// The inlier threshold and what an outlier costs under a scoring.
+#[derive(Debug, Clone, Copy)]
+struct Scorer {
+    t: f64,
+    outlier_cost: f64,
 }
 
-fn inliers_of<M: Model>(model: &M, data: &[M::Datum], t: f64, out: &mut Vec<usize>) {
-    out.clear();
-    out.extend(
-        data.iter()
+impl Scorer {
+    fn new(t: f64, scoring: Scoring) -> Self {
+        let outlier_cost = match scoring {
+            Scoring::Msac => t * t,
+            Scoring::Ransac => 0.0,
+        };
+        Self { t, outlier_cost }
+    }
+
+    /// Cost of one residual and whether it is an inlier, without branches
+    /// (a NaN residual is an outlier).
+    #[inline(always)]
+    fn judge(&self, r: f64) -> (bool, f64) {
+        let inlier = r <= self.t;
+        (inlier, if inlier { r * r } else { self.outlier_cost })
+    }
+
+    /// Score of `model` on `data`: per chunk of [`CHUNK`] data, the chunks'
+    /// scores added in order, so the serial and the parallel path give the
+    /// same bits.
+    fn score<M: Model>(&self, model: &M, data: &[M::Datum]) -> Score {
+        #[cfg(feature = "parallel")]
+        if data.len() >= PARALLEL_MIN {
+            use rayon::prelude::*;
+            let parts: Vec<Score> = data.par_chunks(CHUNK).map(|c| self.score_chunk(model, c)).collect();
+            return parts.into_iter().fold(Score::ZERO, Score::add);
+        }
+        data.chunks(CHUNK)
+            .map(|c| self.score_chunk(model, c))
+            .fold(Score::ZERO, Score::add)
+    }
+
+    fn score_chunk<M: Model>(&self, model: &M, data: &[M::Datum]) -> Score {
+        let (mut inliers, mut cost) = (0usize, 0.0);
+        for d in data {
+            let (inlier, c) = self.judge(model.residual(d));
+            inliers += usize::from(inlier);
+            cost += c;
+        }
+        Score { inliers, cost }
+    }
+
+    /// [`Scorer::score`] that also writes the inlier indices to `out`.
+    fn score_collect<M: Model>(&self, model: &M, data: &[M::Datum], out: &mut Inliers) -> Score {
+        out.reset(data.len());
+        let slots = &mut out.slots[..data.len()];
+        // Each chunk writes its inliers at the start of its own slots.
+        let collect = |(k, (chunk, slots)): (usize, (&[M::Datum], &mut [usize]))| {
+            self.collect_chunk(model, chunk, k * CHUNK, slots)
+        };
+        #[cfg(feature = "parallel")]
+        let parts: Vec<Score> = if data.len() >= PARALLEL_MIN {
+            use rayon::prelude::*;
+            data.par_chunks(CHUNK)
+                .zip(slots.par_chunks_mut(CHUNK))
+                .enumerate()
+                .map(collect)
+                .collect()
+        } else {
+            data.chunks(CHUNK)
+                .zip(slots.chunks_mut(CHUNK))
+                .enumerate()
+                .map(collect)
+                .collect()
+        };
+        #[cfg(not(feature = "parallel"))]
+        let parts: Vec<Score> = data
+            .chunks(CHUNK)
+            .zip(slots.chunks_mut(CHUNK))
             .enumerate()
-            .filter(|(_, d)| model.residual(d) <= t)
-            .map(|(i, _)| i),
-    );
+            .map(collect)
+            .collect();
+        // Close the gaps between the chunks' inliers.
+        let mut len = 0;
+        for (k, part) in parts.iter().enumerate() {
+            out.slots.copy_within(k * CHUNK..k * CHUNK + part.inliers, len);
+            len += part.inliers;
+        }
+        out.len = len;
+        parts.into_iter().fold(Score::ZERO, Score::add)
+    }
+
+    fn collect_chunk<M: Model>(&self, model: &M, data: &[M::Datum], first: usize, slots: &mut [usize]) -> Score {
+        let (mut k, mut cost) = (0usize, 0.0);
+        for (i, d) in data.iter().enumerate() {
+            let (inlier, c) = self.judge(model.residual(d));
+            // Branch-free compaction: always write, advance on inliers.
+            slots[k] = first + i;
+            k += usize::from(inlier);
+            cost += c;
+        }
+        Score { inliers: k, cost }
+    }
+}
+
+/// Data per chunk of a scoring pass: the unit of work of the parallel path
+/// and of the summation order of both paths.
+const CHUNK: usize = 16_384;
+
+/// Smallest data set scored in parallel (smaller ones are not worth the
+/// threads' start-up).
+#[cfg(feature = "parallel")]
+const PARALLEL_MIN: usize = 4 * CHUNK;
+
+/// Inlier indices in a buffer as long as the data (so they can be written
+/// without a branch); the first `len` slots are the inliers.
+#[derive(Debug, Default)]
+struct Inliers {
+    slots: Vec<usize>,
+    len: usize,
+}
+
+impl Inliers {
+    fn reset(&mut self, n: usize) {
+        if self.slots.len() < n {
+            self.slots.resize(n, 0);
+        }
+        self.len = 0;
+    }
+
+    fn as_slice(&self) -> &[usize] {
+        &self.slots[..self.len]
+    }
 }
 
 fn check_params(p: &RansacParams) -> Result<(), GeometryError> {
@@ -251,12 +376,24 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
         Threshold::Fixed(t) => t,
         Threshold::MeanPlusSigma { sigmas } => derived_threshold::<M>(data, sigmas)?,
     };
+    let scorer = Scorer::new(t, params.scoring);
+    let better = |a: &Score, b: &Score| a.better_than(b, params.scoring);
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(params.seed);
+    // The pre-scoring subset (drawn with replacement), if it is smaller
+    // than the data.
+    let subset: Vec<M::Datum> = if params.preemptive_subset > 0 && params.preemptive_subset < data.len() {
+        (0..params.preemptive_subset)
+            .map(|_| data[rng.random_range(0..data.len())].clone())
+            .collect()
+    } else {
+        Vec::new()
+    };
     let mut sample: Vec<M::Datum> = Vec::with_capacity(s);
     let mut indices: Vec<usize> = Vec::with_capacity(s);
-    let mut inlier_idx: Vec<usize> = Vec::new();
     let mut gathered: Vec<M::Datum> = Vec::new();
-    let mut best: Option<(M, Score)> = None;
+    let (mut current, mut trial, mut best_inliers) = (Inliers::default(), Inliers::default(), Inliers::default());
+    // The best model, its score on all data and on the subset.
+    let mut best: Option<(M, Score, Score)> = None;
     let mut needed = params.max_iterations;
     let mut iterations = 0;
 
@@ -274,37 +411,47 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
         let Some(model) = M::from_sample(&sample) else {
             continue;
         };
-        let sc = score(&model, data, t, params.scoring);
-        if best.as_ref().is_some_and(|(_, b)| !sc.better_than(b, params.scoring)) {
+        if let Some((_, _, best_subset)) = &best
+            && !subset.is_empty()
+            && !better(&scorer.score(&model, &subset), best_subset)
+        {
+            continue;
+        }
+        let sc = scorer.score_collect(&model, data, &mut current);
+        if best.as_ref().is_some_and(|(_, b, _)| !better(&sc, b)) {
             continue;
         }
         let (mut model, mut sc) = (model, sc);
         // Local optimisation: refit on the inliers while that improves the score.
         for _ in 0..params.local_optimization {
-            inliers_of(&model, data, t, &mut inlier_idx);
-            if inlier_idx.len() < s {
+            if current.len < s {
                 break;
             }
-            gathered.clear();
-            if inlier_idx.len() > params.lo_max_points.max(s) {
+            let refit = if current.len > params.lo_max_points.max(s) {
                 let k = params.lo_max_points.max(s);
-                gathered.extend((0..k).map(|_| data[inlier_idx[rng.random_range(0..inlier_idx.len())]].clone()));
+                let inl = current.as_slice();
+                gathered.clear();
+                gathered.extend((0..k).map(|_| data[inl[rng.random_range(0..inl.len())]].clone()));
+                M::fit(&gathered)
             } else {
-                gathered.extend(inlier_idx.iter().map(|&i| data[i].clone()));
-            }
-            let Some(refit) = M::fit(&gathered) else { break };
-            let rs = score(&refit, data, t, params.scoring);
-            if !rs.better_than(&sc, params.scoring) {
+                M::fit_indices(data, current.as_slice())
+            };
+            let Some(refit) = refit else { break };
+            let rs = scorer.score_collect(&refit, data, &mut trial);
+            if !better(&rs, &sc) {
                 break;
             }
             (model, sc) = (refit, rs);
+            std::mem::swap(&mut current, &mut trial);
         }
         let w = sc.inliers as f64 / data.len() as f64;
         needed = needed_iterations(params.confidence, w, s);
-        best = Some((model, sc));
+        let subset_score = scorer.score(&model, &subset);
+        std::mem::swap(&mut best_inliers, &mut current);
+        best = Some((model, sc, subset_score));
     }
 
-    let Some((mut model, mut sc)) = best else {
+    let Some((mut model, mut sc, _)) = best else {
         return Err(GeometryError::NoConsensus {
             best_inliers: 0,
             need: min_inliers,
@@ -314,23 +461,22 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
     // set settles. It is not judged by the truncated score: a model tilted
     // within the threshold band can score marginally better while fitting
     // the inliers worse.
-    inliers_of(&model, data, t, &mut inlier_idx);
     for _ in 0..params.final_refits {
-        if inlier_idx.len() < s {
+        if best_inliers.len < s {
             break;
         }
-        gathered.clear();
-        gathered.extend(inlier_idx.iter().map(|&i| data[i].clone()));
-        let Some(refit) = M::fit(&gathered) else { break };
-        let rs = score(&refit, data, t, params.scoring);
+        let Some(refit) = M::fit_indices(data, best_inliers.as_slice()) else {
+            break;
+        };
+        let rs = scorer.score_collect(&refit, data, &mut trial);
         // Keep the refit unless it lost a noticeable share of the inliers.
         if (rs.inliers as f64) < 0.99 * sc.inliers as f64 {
             break;
         }
-        let before = inlier_idx.len();
+        let before = best_inliers.len;
         (model, sc) = (refit, rs);
-        inliers_of(&model, data, t, &mut inlier_idx);
-        if inlier_idx.len() == before {
+        std::mem::swap(&mut best_inliers, &mut trial);
+        if best_inliers.len == before {
             break;
         }
     }
@@ -340,6 +486,7 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
             need: min_inliers,
         });
     }
+    let inlier_idx = best_inliers.as_slice().to_vec();
     let inlier_stats = ResidualStats::from_values(inlier_idx.iter().map(|&i| model.residual(&data[i])))?;
     Ok(RansacResult {
         model,

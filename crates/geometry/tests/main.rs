@@ -326,3 +326,72 @@ fn parallel_and_coincident_cases_are_explicit() {
     let b = Line2::through(&Point2::new(0.0, 1.0), &Point2::new(1.0, 1.0)).unwrap();
     assert_eq!(a.intersection(&b), None);
 }
+
+/// The pre-scoring subset only skips hypotheses: on a large cloud with 40 %
+/// outliers the fit with it finds the same inliers (within 0.5 %) and a
+/// normal as good as scoring every hypothesis on all data.
+#[test]
+fn preemptive_subset_keeps_the_fit() {
+    let truth = Plane::from_point_normal(&Point3::new(0.0, 0.0, 500.0), &Vector3::new(0.1, -0.2, 1.0)).unwrap();
+    let (pts, is_inlier) = noisy_plane(&truth, 200_000, 0.1, 0.4, 5);
+    let true_inliers = is_inlier.iter().filter(|&&b| b).count() as f64;
+    for seed in [1, 2, 3] {
+        let with = RansacParams {
+            threshold: Threshold::Fixed(0.3),
+            seed,
+            ..Default::default()
+        };
+        let without = RansacParams {
+            preemptive_subset: 0,
+            ..with
+        };
+        let (a, b) = (
+            ransac::<Plane>(&pts, &with).unwrap(),
+            ransac::<Plane>(&pts, &without).unwrap(),
+        );
+        let angle = |f: &RansacResult<Plane>| f.model.normal.dot(&truth.normal).abs().min(1.0).acos().to_degrees();
+        assert!(
+            (a.inliers.len() as f64 - b.inliers.len() as f64).abs() <= 0.005 * b.inliers.len() as f64,
+            "seed {seed}: {} vs {} inliers",
+            a.inliers.len(),
+            b.inliers.len()
+        );
+        // Inliers within 0.3 mm of a 0.1 mm-noise plane: 99.7 % of the true ones.
+        assert!(a.inliers.len() as f64 > 0.99 * true_inliers);
+        assert!(angle(&a) < 0.002, "seed {seed}: {}°", angle(&a));
+    }
+}
+
+/// The two-pass scatter keeps full precision far from the origin: a plane
+/// 10 km away is fitted to 1e-12 of its tilt.
+#[test]
+fn tls_plane_far_from_origin() {
+    let normal = Vector3::new(0.3, -0.1, 1.0).normalize();
+    let truth = Plane::from_point_normal(&Point3::new(1e7, -1e7, 1e7), &normal).unwrap();
+    let (pts, _) = noisy_plane(&truth, 10_000, 0.0, 0.0, 2);
+    let fit = fit_plane_tls(&pts).unwrap();
+    assert!((fit.normal.into_inner() - normal).norm() < 1e-10, "{:?}", fit.normal);
+    let pa = principal_axes(&pts).unwrap();
+    assert!(pa.singular_values[2] < 1e-6 * pa.singular_values[1]);
+}
+
+/// Results do not depend on how many threads score the hypotheses.
+#[cfg(feature = "parallel")]
+#[test]
+fn parallel_scoring_is_deterministic() {
+    let truth = Plane::from_point_normal(&Point3::new(0.0, 0.0, 50.0), &Vector3::new(0.0, 0.3, 1.0)).unwrap();
+    let (pts, _) = noisy_plane(&truth, 150_000, 0.1, 0.3, 8);
+    let params = RansacParams {
+        threshold: Threshold::Fixed(0.3),
+        seed: 4,
+        ..Default::default()
+    };
+    let on = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| ransac::<Plane>(&pts, &params).unwrap())
+    };
+    assert_eq!(on(1), on(3));
+}

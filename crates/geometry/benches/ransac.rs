@@ -5,7 +5,7 @@ use nalgebra::{Point3, Vector3};
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
 use std::hint::black_box;
-use weldscan::geometry::{Plane, RansacParams, Threshold, fit_plane_tls, ransac};
+use weldscan_geometry::{Plane, RansacParams, Threshold, fit_plane_tls, ransac};
 
 fn cloud(n: usize) -> Vec<Point3<f64>> {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
