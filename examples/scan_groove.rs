@@ -12,7 +12,7 @@ use std::process::ExitCode;
 use nalgebra::{Isometry3, Point2};
 use serde_json::json;
 use weldscan::camera::{CalibrationParams, DetectParams, GrayImage, PlanarView, calibrate, detect_checkerboard};
-use weldscan::groove::{Joint, SeamReport};
+use weldscan::groove::{GrooveParameter, Joint, SeamReport};
 use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
 use weldscan::laser::{LaserSensor, LaserView, PlaneCalibrationParams, calibrate_plane};
 use weldscan::pipeline::{Calibration, Scanner};
@@ -300,8 +300,7 @@ fn main() -> ExitCode {
         eprintln!("error: {e}");
         return ExitCode::FAILURE;
     }
-    let med = |name: &str| o.report.stats.iter().find(|(n, _)| *n == name).map(|(_, s)| s.median);
-    let deg = |v: Option<f64>| v.map(f64::to_degrees);
+    let med = |p: GrooveParameter| o.report.stats.get(&p).map(|s| s.median);
     let per: Vec<_> = o
         .report
         .profiles
@@ -310,14 +309,17 @@ fn main() -> ExitCode {
         .map(|(k, p)| match p {
             Ok(Joint::Fillet(f)) => json!({"snap": k + 1, "class": "Fillet", "corner_mm": [f.corner.x, f.corner.y],
                 "included_angle_deg": f.included_angle.to_degrees(), "bisector": [f.bisector.x, f.bisector.y],
-                "standard_errors": {"corner_mm": f.standard_errors[0], "included_angle_deg": f.standard_errors[1].to_degrees()}}),
-            Ok(Joint::Groove(m)) => json!({"snap": k + 1, "class": format!("{:?}", m.class), "top_width_mm": m.top_width, "depth_mm": m.depth,
+                "standard_errors": {"corner_mm": f.corner_standard_error, "included_angle_deg": f.included_angle_standard_error.to_degrees()}}),
+            Ok(Joint::Groove(m)) => {
+                let se = |p: GrooveParameter| m.standard_error(p).unwrap_or(0.0);
+                json!({"snap": k + 1, "class": format!("{:?}", m.class), "top_width_mm": m.top_width, "depth_mm": m.depth,
                 "bottom_radius_mm": m.bottom_radius, "root_gap_mm": m.root_gap,
                 "left_bevel_deg": m.left_bevel.to_degrees(), "right_bevel_deg": m.right_bevel.to_degrees(),
                 "area_mm2": m.area, "thickness_mm": m.thickness, "misalignment_mm": m.misalignment,
-                "standard_errors": {"top_width_mm": m.standard_errors[0], "depth_mm": m.standard_errors[1],
-                    "left_bevel_deg": m.standard_errors[2].to_degrees(), "right_bevel_deg": m.standard_errors[3].to_degrees(),
-                    "area_mm2": m.standard_errors[4], "thickness_mm": m.standard_errors[5]}}),
+                "standard_errors": {"top_width_mm": se(GrooveParameter::TopWidth), "depth_mm": se(GrooveParameter::Depth),
+                    "left_bevel_deg": se(GrooveParameter::LeftBevel), "right_bevel_deg": se(GrooveParameter::RightBevel),
+                    "area_mm2": se(GrooveParameter::Area), "thickness_mm": se(GrooveParameter::Thickness)}})
+            }
             Err(e) => json!({"snap": k + 1, "error": e.to_string()}),
         })
         .collect();
@@ -336,10 +338,10 @@ fn main() -> ExitCode {
     if json_out {
         println!(
             "{}",
-            json!({"thickness_mm": med("thickness"), "top_width_mm": med("top_width"), "depth_mm": med("depth"),
-                "included_angle_deg": deg(med("included_angle")), "left_bevel_deg": deg(med("left_bevel")),
-                "right_bevel_deg": deg(med("right_bevel")), "root_gap_mm": med("root_gap"), "area_mm2": med("area"),
-                "misalignment_mm": med("misalignment"), "profiles_measured": measured, "profiles": per, "seam": seam,
+            json!({"thickness_mm": med(GrooveParameter::Thickness), "top_width_mm": med(GrooveParameter::TopWidth), "depth_mm": med(GrooveParameter::Depth),
+                "included_angle_deg": med(GrooveParameter::IncludedAngle), "left_bevel_deg": med(GrooveParameter::LeftBevel),
+                "right_bevel_deg": med(GrooveParameter::RightBevel), "root_gap_mm": med(GrooveParameter::RootGap), "area_mm2": med(GrooveParameter::Area),
+                "misalignment_mm": med(GrooveParameter::Misalignment), "profiles_measured": measured, "profiles": per, "seam": seam,
                 "points": o.cloud.points.len(), "calibration": o.figures, "reference": o.reference})
         );
     } else {
@@ -360,15 +362,23 @@ fn main() -> ExitCode {
                 reference
             );
         };
-        row("thickness (mm)", med("thickness"), "thickness_mm");
-        row("top width (mm)", med("top_width"), "top_width_mm");
-        row("depth (mm)", med("depth"), "depth_mm");
-        row("left bevel (°)", deg(med("left_bevel")), "left_bevel_deg");
-        row("right bevel (°)", deg(med("right_bevel")), "right_bevel_deg");
-        row("included (°)", deg(med("included_angle")), "included_angle_deg");
-        row("area (mm²)", med("area"), "area_mm2");
-        row("misalignment (mm)", med("misalignment"), "misalignment_mm");
-        row("root gap (mm)", med("root_gap"), "root_gap_mm");
+        row("thickness (mm)", med(GrooveParameter::Thickness), "thickness_mm");
+        row("top width (mm)", med(GrooveParameter::TopWidth), "top_width_mm");
+        row("depth (mm)", med(GrooveParameter::Depth), "depth_mm");
+        row("left bevel (°)", med(GrooveParameter::LeftBevel), "left_bevel_deg");
+        row("right bevel (°)", med(GrooveParameter::RightBevel), "right_bevel_deg");
+        row(
+            "included (°)",
+            med(GrooveParameter::IncludedAngle),
+            "included_angle_deg",
+        );
+        row("area (mm²)", med(GrooveParameter::Area), "area_mm2");
+        row(
+            "misalignment (mm)",
+            med(GrooveParameter::Misalignment),
+            "misalignment_mm",
+        );
+        row("root gap (mm)", med(GrooveParameter::RootGap), "root_gap_mm");
     }
     ExitCode::SUCCESS
 }

@@ -1,7 +1,7 @@
 //! The recorded scan re-triangulated with this project's own calibration.
 
 use nalgebra::{Point2, Point3};
-use weldscan::groove::{GrooveParams, assemble, measure_scan};
+use weldscan::groove::{GrooveParameter, GrooveParams, assemble, measure_scan};
 use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
 use weldscan::laser::{LaserSensor, PlaneCalibrationParams, calibrate_plane};
 use weldscan::recording::{matlab_camera_2019, read_profile_pixels, read_robot_poses};
@@ -51,34 +51,22 @@ fn recorded_scan_with_our_calibration() {
     let cams: Vec<_> = poses.iter().map(|p| p * x).collect();
     let report = measure_scan(&cloud, &plane, &cams, &GrooveParams::default()).unwrap();
     let measured = report.profiles.iter().filter(|p| p.is_ok()).count();
-    let stat = |name: &str| {
-        report
-            .stats
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map(|(_, s)| s.clone())
-            .unwrap()
-    };
+    let stat = |p: GrooveParameter| report.stats[&p].clone();
+    // Stats hold angles in degrees (JSON units).
     let (w, d, bl, br, th) = (
-        stat("top_width"),
-        stat("depth"),
-        stat("left_bevel"),
-        stat("right_bevel"),
-        stat("thickness"),
+        stat(GrooveParameter::TopWidth),
+        stat(GrooveParameter::Depth),
+        stat(GrooveParameter::LeftBevel),
+        stat(GrooveParameter::RightBevel),
+        stat(GrooveParameter::Thickness),
     );
     eprintln!(
         "recorded scan: {measured} of 44 profiles with a groove; median top width {:.3} mm (sd {:.3}), depth {:.3} mm, \
          bevels {:.3}° / {:.3}°, thickness {:.3} mm (robust sd {:.3}, caliper 15.01, 2019: 15.71)",
-        w.median,
-        w.std_dev,
-        d.median,
-        bl.median.to_degrees(),
-        br.median.to_degrees(),
-        th.median,
-        th.robust_sigma
+        w.median, w.std_dev, d.median, bl.median, br.median, th.median, th.robust_sigma
     );
     assert!(measured >= 30, "{measured} profiles measured");
-    assert!((bl.median.to_degrees() - 45.0).abs() < 0.5 && (br.median.to_degrees() - 45.0).abs() < 0.5);
+    assert!((bl.median - 45.0).abs() < 0.5 && (br.median - 45.0).abs() < 0.5);
     assert!((w.median - 30.0).abs() < 0.3, "top width {}", w.median);
     // Plate top to the rib crests of the rubber mat it rests on: within
     // 0.2 mm of the caliper (2019: 15.71 mm, 0.70 off).
@@ -98,8 +86,8 @@ fn recorded_scan_with_our_calibration() {
     assert!((pt - 15.01).abs() < 0.2, "plane-method thickness {pt}");
     // The two methods agree within the per-profile scatter (1 sd).
     assert!((pm.top_width - w.median).abs() < w.std_dev);
-    assert!((pm.bevels.0 - bl.median).abs() < bl.std_dev.max(0.1f64.to_radians()));
-    assert!((pm.bevels.1 - br.median).abs() < br.std_dev.max(0.1f64.to_radians()));
+    assert!((pm.bevels.0.to_degrees() - bl.median).abs() < bl.std_dev.max(0.1));
+    assert!((pm.bevels.1.to_degrees() - br.median).abs() < br.std_dev.max(0.1));
     // Thickness: the plane method (crests of all snaps below the plate-top
     // planes) and the per-profile method (crests beside the plate in each
     // profile) agree within the per-profile scatter (robust sd).

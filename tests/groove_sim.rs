@@ -2,7 +2,7 @@
 //! fillet) against their exact geometry.
 
 use nalgebra::{Isometry3, Point2};
-use weldscan::groove::{GrooveParams, JointClass, PointCloud, SeamReport, assemble, measure_scan};
+use weldscan::groove::{GrooveParameter, GrooveParams, JointClass, PointCloud, SeamReport, assemble, measure_scan};
 use weldscan::laser::LaserSensor;
 use weldscan::profile::{ColumnResult, ImageView};
 use weldscan::sim::{JointSpec, Rig, ScanSession, SessionParams, scan_session};
@@ -78,21 +78,15 @@ fn simulated_v_groove_is_measured_within_the_targets() {
         },
     );
     let t = session.truth;
-    let stat = |name: &str| {
-        report
-            .stats
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map(|(_, s)| s.median)
-            .unwrap()
-    };
+    let stat = |p: GrooveParameter| report.stats[&p].median;
+    // Stats hold angles in degrees (JSON units).
     let (w, d, bl, br, a, th) = (
-        stat("top_width"),
-        stat("depth"),
-        stat("left_bevel"),
-        stat("right_bevel"),
-        stat("area"),
-        stat("thickness"),
+        stat(GrooveParameter::TopWidth),
+        stat(GrooveParameter::Depth),
+        stat(GrooveParameter::LeftBevel).to_radians(),
+        stat(GrooveParameter::RightBevel).to_radians(),
+        stat(GrooveParameter::Area),
+        stat(GrooveParameter::Thickness),
     );
     eprintln!(
         "simulated V: width {w:.3} (true {:.3}), depth {d:.3} ({:.3}), bevels {:.3}° {:.3}° ({:.1}°), area {a:.2} ({:.2}), thickness {th:.3} ({:.3})",
@@ -377,8 +371,8 @@ fn simulated_fillet_corner_scanned_from_the_side() {
             "fillet snap {}: corner {off:.4} mm off the true corner line, included {:.3}° (true 90), bisector {bis:.3}° off (se corner {:.4} mm, angle {:.3}°)",
             p.snap,
             f.included_angle.to_degrees(),
-            f.standard_errors[0],
-            f.standard_errors[1].to_degrees()
+            f.corner_standard_error,
+            f.included_angle_standard_error.to_degrees()
         );
         assert!(off < 0.05, "corner {off} mm off");
         assert!((f.included_angle.to_degrees() - 90.0).abs() < 0.1);

@@ -9,7 +9,7 @@ use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::TriMesh;
 use weldscan_kinematics::{exp_so3, quaternion_from_rotation};
 
-use crate::GrooveError;
+use crate::{GrooveError, NoGrooveReason};
 
 /// Settings of [`compare_with_mesh`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -73,8 +73,8 @@ pub fn compare_with_mesh(
         vertices.iter().map(|v| PVector::from(v.coords)).collect(),
         triangles.to_vec(),
     )
-    .map_err(|e| GrooveError::NoGroove {
-        reason: format!("invalid mesh: {e:?}"),
+    .map_err(|e| GrooveError::InvalidMesh {
+        message: format!("{e:?}"),
     })?;
     let closest = |q: &Point3<f64>| -> Point3<f64> {
         let proj = mesh.project_local_point(PVector::from(q.coords), false);
@@ -97,9 +97,10 @@ pub fn compare_with_mesh(
             })
             .collect();
         if pairs.len() < 6 {
-            return Err(GrooveError::NoGroove {
-                reason: "fewer than 6 points near the mesh".into(),
-            });
+            return Err(GrooveError::no(NoGrooveReason::TooFewNearMesh {
+                found: pairs.len(),
+                needed: 6,
+            }));
         }
         let centre = pairs.iter().fold(Vector3::zeros(), |a, (q, _, _)| a + q.coords) / pairs.len() as f64;
         let (mut a, mut b) = (Matrix6::zeros(), Vector6::zeros());
@@ -141,9 +142,7 @@ pub fn compare_with_mesh(
         .filter(|d| *d <= params.trim_mm)
         .collect();
     if d.is_empty() {
-        return Err(GrooveError::NoGroove {
-            reason: "no point near the aligned mesh".into(),
-        });
+        return Err(GrooveError::no(NoGrooveReason::TooFewNearMesh { found: 0, needed: 1 }));
     }
     let n = d.len() as f64;
     Ok(CadComparison {

@@ -1,5 +1,7 @@
 //! The error type of this crate.
 
+use std::fmt;
+
 /// Everything that can go wrong in `weldscan-groove`.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GrooveError {
@@ -23,11 +25,27 @@ pub enum GrooveError {
         /// What.
         what: &'static str,
     },
+    /// A setting is out of its range.
+    #[error("parameter {name} = {value} is invalid: must be {expected}")]
+    InvalidParameter {
+        /// The field of the params struct.
+        name: &'static str,
+        /// Its value (counts converted to `f64`).
+        value: f64,
+        /// The range it must lie in.
+        expected: &'static str,
+    },
     /// The profile has no groove the classifier recognises.
     #[error("no groove found: {reason}")]
     NoGroove {
         /// Why.
-        reason: String,
+        reason: NoGrooveReason,
+    },
+    /// The mesh given for a CAD comparison is unusable.
+    #[error("invalid mesh: {message}")]
+    InvalidMesh {
+        /// What the mesh library said.
+        message: String,
     },
     /// Writing an export failed.
     #[error("cannot write {path}: {message}")]
@@ -40,4 +58,100 @@ pub enum GrooveError {
     /// From the geometry crate.
     #[error(transparent)]
     Geometry(#[from] weldscan_geometry::GeometryError),
+}
+
+impl GrooveError {
+    /// A [`GrooveError::NoGroove`] for `reason`.
+    pub(crate) fn no(reason: NoGrooveReason) -> Self {
+        GrooveError::NoGroove { reason }
+    }
+}
+
+/// A side of the groove in the profile (`s` growing to the right).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Side {
+    /// Smaller `s`.
+    Left,
+    /// Larger `s`.
+    Right,
+}
+
+impl fmt::Display for Side {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Side::Left => "left",
+            Side::Right => "right",
+        })
+    }
+}
+
+/// Why no groove (or fillet, or plane-method groove, or CAD match) was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum NoGrooveReason {
+    /// Segmentation found no straight piece.
+    NoStraightPiece,
+    /// No sloping flank between two plate tops.
+    NoFlankBetweenTops,
+    /// The plate top of one side is not in the profile (the groove is
+    /// partly outside the view).
+    PlateTopMissing {
+        /// The side missing.
+        side: Side,
+    },
+    /// The two flanks slope the same way.
+    FlanksSlopeSameWay,
+    /// One sloping flank that does not reach the other plate's face (the
+    /// other flank not seen?).
+    FlankMissesFace,
+    /// A flank is parallel to its plate top, or the flanks to each other.
+    ParallelLines,
+    /// No two straight legs meeting at a concave corner (fillet).
+    NoConcaveCorner,
+    /// Fewer than two flank planes (plane method).
+    TooFewPlanes,
+    /// No plane in the cloud (plane method).
+    NoPlane,
+    /// The flank plane of one side is missing (plane method).
+    FlankMissing {
+        /// The side missing.
+        side: Side,
+    },
+    /// No support points (plane method).
+    NoSupport,
+    /// Too few points near the CAD mesh to align it.
+    TooFewNearMesh {
+        /// Points found within the trim distance.
+        found: usize,
+        /// Points needed.
+        needed: usize,
+    },
+}
+
+impl fmt::Display for NoGrooveReason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            NoGrooveReason::NoStraightPiece => write!(f, "no straight piece in the profile"),
+            NoGrooveReason::NoFlankBetweenTops => write!(f, "no sloping flank between two plate tops"),
+            NoGrooveReason::PlateTopMissing { side } => {
+                write!(
+                    f,
+                    "the {side} plate top is not in the profile (groove partly outside the view)"
+                )
+            }
+            NoGrooveReason::FlanksSlopeSameWay => write!(f, "the flanks slope the same way"),
+            NoGrooveReason::FlankMissesFace => write!(
+                f,
+                "one sloping flank that does not reach the other plate's face (a flank not seen?)"
+            ),
+            NoGrooveReason::ParallelLines => write!(f, "flank and top lines are parallel"),
+            NoGrooveReason::NoConcaveCorner => write!(f, "no two straight legs meeting at a concave corner"),
+            NoGrooveReason::TooFewPlanes => write!(f, "fewer than two flank planes"),
+            NoGrooveReason::NoPlane => write!(f, "no plane in the cloud"),
+            NoGrooveReason::FlankMissing { side } => write!(f, "no {side} flank"),
+            NoGrooveReason::NoSupport => write!(f, "no support points"),
+            NoGrooveReason::TooFewNearMesh { found, needed } => {
+                write!(f, "{found} points near the mesh, {needed} needed")
+            }
+        }
+    }
 }

@@ -7,7 +7,10 @@ use nalgebra::{Point2, Vector2};
 use weldscan_geometry::Line2;
 
 use crate::profile::line_error_propagation;
-use crate::{GrooveError, GrooveMeasurement, GrooveParams, JointClass, Segment, measure_profile, segment_profile};
+use crate::{
+    GrooveError, GrooveMeasurement, GrooveParameter, GrooveParams, JointClass, NoGrooveReason, Segment,
+    measure_profile, segment_profile,
+};
 
 /// A fillet corner in one profile. Lengths in mm, angles in rad, points in
 /// the profile frame `(s, h)`.
@@ -25,9 +28,11 @@ pub struct FilletMeasurement {
     /// Unit bisector of the legs from the corner into the opening (the
     /// torch direction of a fillet weld).
     pub bisector: Vector2<f64>,
-    /// First-order standard errors from the leg fits: corner position
-    /// (mm, RMS over both coordinates) and included angle (rad).
-    pub standard_errors: [f64; 2],
+    /// First-order standard error of the corner position from the leg fits
+    /// (mm, RMS over both coordinates).
+    pub corner_standard_error: f64,
+    /// First-order standard error of the included angle (rad).
+    pub included_angle_standard_error: f64,
     /// The straight pieces.
     pub segments: Vec<Segment>,
 }
@@ -48,7 +53,8 @@ fn corner_of(a: &Line2, b: &Line2, far_a: Point2<f64>, far_b: Point2<f64>) -> Op
 /// Measures a fillet corner in one profile: the pair of neighbouring long
 /// pieces whose lines meet near their facing ends at a concave corner
 /// (below the chord of their far ends, `h` growing towards the sensor)
-/// with an included angle between 45° and 135°; the longest such pair.
+/// with an included angle in `fillet_angle_range` (45°–135° by default);
+/// the longest such pair.
 ///
 /// A V groove's flanks form such a corner too: [`classify_profile`] tries
 /// the groove first.
@@ -65,6 +71,7 @@ fn corner_of(a: &Line2, b: &Line2, far_a: Point2<f64>, far_b: Point2<f64>) -> Op
 /// # Ok::<(), weldscan_groove::GrooveError>(())
 /// ```
 pub fn measure_fillet(points: &[Point2<f64>], params: &GrooveParams) -> Result<FilletMeasurement, GrooveError> {
+    params.validate()?;
     let segments = segment_profile(points, params)?;
     let near = params.max_gap_mm + 2.0 * params.corner_trim_mm;
     let mut best: Option<(usize, f64)> = None;
@@ -79,20 +86,19 @@ pub fn measure_fillet(points: &[Point2<f64>], params: &GrooveParams) -> Result<F
         let ok = (c - end_a).norm() <= near
             && (c - end_b).norm() <= near
             && c.y < chord_h
-            && (45f64.to_radians()..=135f64.to_radians()).contains(&included);
+            && (params.fillet_angle_range.0..=params.fillet_angle_range.1).contains(&included);
         let legs = (far_a - c).norm().min((far_b - c).norm());
         if ok && best.is_none_or(|(_, l)| legs > l) {
             best = Some((i, legs));
         }
     }
-    let (i, _) = best.ok_or_else(|| GrooveError::NoGroove {
-        reason: "no two straight legs meeting at a concave corner".into(),
-    })?;
+    let (i, _) = best.ok_or(GrooveError::no(NoGrooveReason::NoConcaveCorner))?;
     let (a, b) = (&segments[i], &segments[i + 1]);
     let (far_a, far_b) = (a.points[0], b.points[b.points.len() - 1]);
-    let c0 = a.line.intersection(&b.line).ok_or_else(|| GrooveError::NoGroove {
-        reason: "parallel legs".into(),
-    })?;
+    let c0 = a
+        .line
+        .intersection(&b.line)
+        .ok_or(GrooveError::no(NoGrooveReason::ParallelLines))?;
     // Points near the corner, and near a leg's far end (often an edge of
     // the next piece), lie within the threshold of two lines: refit the
     // legs without them.
@@ -105,9 +111,7 @@ pub fn measure_fillet(points: &[Point2<f64>], params: &GrooveParams) -> Result<F
     };
     let (ta, tb) = (trimmed(a), trimmed(b));
     let (corner, included_angle, bisector) =
-        corner_of(&ta.line, &tb.line, far_a, far_b).ok_or_else(|| GrooveError::NoGroove {
-            reason: "parallel legs".into(),
-        })?;
+        corner_of(&ta.line, &tb.line, far_a, far_b).ok_or(GrooveError::no(NoGrooveReason::ParallelLines))?;
     // First-order propagation of each leg's angle and offset errors.
     let [sx, sy, se_angle] = line_error_propagation(
         &[(0, &ta), (1, &tb)],
@@ -121,7 +125,8 @@ pub fn measure_fillet(points: &[Point2<f64>], params: &GrooveParams) -> Result<F
         leg_ends: (far_a, far_b),
         included_angle,
         bisector,
-        standard_errors: [(0.5 * (sx * sx + sy * sy)).sqrt(), se_angle],
+        corner_standard_error: (0.5 * (sx * sx + sy * sy)).sqrt(),
+        included_angle_standard_error: se_angle,
         segments,
     })
 }
@@ -149,6 +154,26 @@ impl Joint {
         match self {
             Joint::Groove(m) => Some(m),
             Joint::Fillet(_) => None,
+        }
+    }
+
+    /// The value of a parameter in its JSON unit (see
+    /// [`GrooveMeasurement::value`]); a fillet has its included angle only.
+    pub fn value(&self, p: GrooveParameter) -> Option<f64> {
+        match self {
+            Joint::Groove(m) => m.value(p),
+            Joint::Fillet(f) => (p == GrooveParameter::IncludedAngle).then(|| p.to_json_unit(f.included_angle)),
+        }
+    }
+
+    /// The standard error of a parameter in its JSON unit (see
+    /// [`GrooveMeasurement::standard_error`]).
+    pub fn standard_error(&self, p: GrooveParameter) -> Option<f64> {
+        match self {
+            Joint::Groove(m) => m.standard_error(p),
+            Joint::Fillet(f) => {
+                (p == GrooveParameter::IncludedAngle).then(|| p.to_json_unit(f.included_angle_standard_error))
+            }
         }
     }
 

@@ -39,6 +39,7 @@ mod cad;
 mod cloud;
 mod error;
 mod fillet;
+mod parameter;
 mod planes;
 mod profile;
 mod ribs;
@@ -46,10 +47,11 @@ mod seam;
 
 pub use cad::{CadComparison, CadParams, compare_with_mesh};
 pub use cloud::{PointCloud, ScanPoint, assemble};
-pub use error::GrooveError;
+pub use error::{GrooveError, NoGrooveReason, Side};
 pub use fillet::{FilletMeasurement, Joint, classify_profile, measure_fillet};
+pub use parameter::{GrooveParameter, ParameterUnit};
 pub use planes::{PlaneMethodParams, PlaneMethodResult, measure_planes};
 pub use profile::{
     GrooveMeasurement, GrooveParams, JointClass, ProfileFrame, Segment, measure_profile, segment_profile,
 };
-pub use seam::{PARAMETER_NAMES, ParameterStats, SeamPoint, SeamReport, measure_scan};
+pub use seam::{ParameterStats, SeamPoint, SeamReport, measure_scan};

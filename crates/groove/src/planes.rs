@@ -10,7 +10,7 @@ use weldscan_geometry::{
 };
 
 use crate::ribs::{RibParams, crests};
-use crate::{GrooveError, PointCloud};
+use crate::{GrooveError, NoGrooveReason, PointCloud, Side};
 
 /// Settings of [`measure_planes`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -23,6 +23,9 @@ pub struct PlaneMethodParams {
     pub max_planes: usize,
     /// Planes within this angle (rad) of the up direction are horizontal.
     pub horizontal_angle: f64,
+    /// Planes steeper than this (rad from the up direction) are no flanks
+    /// (square faces, walls); in (`horizontal_angle`, π/2].
+    pub max_flank_angle: f64,
     /// Height band (mm) above the support plane searched for rib crests.
     pub support_band_mm: f64,
     /// Horizontal planes within this height (mm) of the highest are plate
@@ -39,7 +42,7 @@ pub struct PlaneMethodParams {
 }
 
 impl Default for PlaneMethodParams {
-    /// 0.3 mm, 200 points, 8 planes, 10°, a 2 mm band, tops within 3 mm of
+    /// 0.3 mm, 200 points, 8 planes, 10°, flanks below 80°, a 2 mm band, tops within 3 mm of
     /// the highest, ribs 0.3 mm high within 3 mm.
     fn default() -> Self {
         Self {
@@ -47,6 +50,7 @@ impl Default for PlaneMethodParams {
             min_points: 200,
             max_planes: 8,
             horizontal_angle: 10f64.to_radians(),
+            max_flank_angle: 80f64.to_radians(),
             support_band_mm: 2.0,
             top_band_mm: 3.0,
             rib_prominence_mm: 0.3,
@@ -105,9 +109,7 @@ pub fn measure_planes(
         .planes
         .iter()
         .max_by_key(|s| s.inliers.len())
-        .ok_or(GrooveError::NoGroove {
-            reason: "no plane in the cloud".into(),
-        })?;
+        .ok_or(GrooveError::no(NoGrooveReason::NoPlane))?;
     let n0 = largest.plane.normal.into_inner();
     let up = if n0.dot(&hint) < 0.0 { -n0 } else { n0 };
     let oriented: Vec<(Plane, Vec<usize>)> = seg
@@ -142,12 +144,12 @@ pub fn measure_planes(
         .iter()
         .filter(|(p, _)| {
             let a = p.normal.dot(&up).min(1.0).acos();
-            a > params.horizontal_angle && a < 80f64.to_radians()
+            a > params.horizontal_angle && a < params.max_flank_angle
         })
         .collect();
-    let no = |r: &str| GrooveError::NoGroove { reason: r.to_string() };
+    let no = GrooveError::no;
     if flanks.len() < 2 {
-        return Err(no("fewer than two flank planes"));
+        return Err(no(NoGrooveReason::TooFewPlanes));
     }
     // Across direction: from one flank's horizontal normal component.
     let across = {
@@ -161,12 +163,12 @@ pub fn measure_planes(
         .iter()
         .copied()
         .min_by(|a, b| side(&a.1).total_cmp(&side(&b.1)))
-        .ok_or_else(|| no("no left flank"))?;
+        .ok_or_else(|| no(NoGrooveReason::FlankMissing { side: Side::Left }))?;
     let right_flank = flanks
         .iter()
         .copied()
         .max_by(|a, b| side(&a.1).total_cmp(&side(&b.1)))
-        .ok_or_else(|| no("no right flank"))?;
+        .ok_or_else(|| no(NoGrooveReason::FlankMissing { side: Side::Right }))?;
     let centre = 0.5 * (side(&left_flank.1) + side(&right_flank.1));
     // Both tops in one plane (coplanar within the threshold): each side is
     // refit on its own points, plates are rarely exactly coplanar (on the
@@ -196,17 +198,15 @@ pub fn measure_planes(
             .max_by_key(|t| t.1.len())
             .map(|t| (t.0, t.1.clone()))
             .ok_or_else(|| {
-                no(if left {
-                    "no left plate top"
-                } else {
-                    "no right plate top"
+                no(NoGrooveReason::PlateTopMissing {
+                    side: if left { Side::Left } else { Side::Right },
                 })
             })
     };
     let (left_top, right_top) = (top(true)?, top(false)?);
     let edge = |a: &Plane, b: &Plane| match intersect_planes(a, b) {
         PlanePlaneIntersection::Line(l) => Ok(l),
-        _ => Err(no("a flank is parallel to its plate top")),
+        _ => Err(no(NoGrooveReason::ParallelLines)),
     };
     let le = edge(&left_top.0, &left_flank.0)?;
     let re = edge(&right_top.0, &right_flank.0)?;
@@ -238,7 +238,7 @@ pub fn measure_planes(
                 }
             }
             let mut heights: Vec<f64> = inliers.iter().map(|&i| plane.signed_distance(&pts[i])).collect();
-            let base = median(&mut heights).ok_or_else(|| no("an empty support plane"))?;
+            let base = median(&mut heights).ok_or_else(|| no(NoGrooveReason::NoSupport))?;
             // Crests, snap by snap, among the points within the band above
             // the support's median, in the snaps that see a plate top (the
             // support under the plates, not beyond their ends).
@@ -288,7 +288,7 @@ pub fn measure_planes(
             };
             let mut depths: Vec<f64> = sp.iter().map(|p| -top_of(p).signed_distance(p)).collect();
             let mut heights: Vec<f64> = sp.iter().map(|p| p.coords.dot(&top_normal)).collect();
-            let empty = || no("no support points");
+            let empty = || no(NoGrooveReason::NoSupport);
             let (depth, height) = (
                 median(&mut depths).ok_or_else(empty)?,
                 median(&mut heights).ok_or_else(empty)?,

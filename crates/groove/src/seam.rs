@@ -1,9 +1,11 @@
 //! Groove parameters along the seam.
 
+use std::collections::BTreeMap;
+
 use nalgebra::{Isometry3, Point2, Point3, Vector3};
 use weldscan_geometry::{Line3, Plane, RansacParams, Threshold, fit_line3_tls, ransac};
 
-use crate::{GrooveError, GrooveParams, Joint, PointCloud, ProfileFrame, ScanPoint, classify_profile};
+use crate::{GrooveError, GrooveParameter, GrooveParams, Joint, PointCloud, ProfileFrame, ScanPoint, classify_profile};
 
 /// Statistics of one parameter over the profiles measured.
 #[derive(Debug, Clone, PartialEq)]
@@ -89,24 +91,11 @@ pub struct SeamReport {
     pub profiles: Vec<Result<Joint, GrooveError>>,
     /// The seam path (snaps with a measurement).
     pub seam: Vec<SeamPoint>,
-    /// Statistics: top width, depth, left bevel, right bevel, included
-    /// angle, misalignment, area, thickness, root gap (fillet snaps count
-    /// for the included angle only).
-    pub stats: Vec<(&'static str, ParameterStats)>,
+    /// Statistics per parameter over the profiles that show it, in the
+    /// parameter's JSON unit (mm, mm², degrees; fillet snaps count for the
+    /// included angle only). Parameters no profile shows are absent.
+    pub stats: BTreeMap<GrooveParameter, ParameterStats>,
 }
-
-/// Names of the parameters in [`SeamReport::stats`].
-pub const PARAMETER_NAMES: [&str; 9] = [
-    "top_width",
-    "depth",
-    "left_bevel",
-    "right_bevel",
-    "included_angle",
-    "misalignment",
-    "area",
-    "thickness",
-    "root_gap",
-];
 
 /// Measures every snap of a scan. `plane` is the laser plane (camera
 /// frame) the cloud was triangulated with; `base_from_camera[i]` the camera
@@ -117,6 +106,7 @@ pub fn measure_scan(
     base_from_camera: &[Isometry3<f64>],
     params: &GrooveParams,
 ) -> Result<SeamReport, GrooveError> {
+    params.validate()?;
     if cloud.snaps() != base_from_camera.len() {
         return Err(GrooveError::CountMismatch {
             poses: base_from_camera.len(),
@@ -266,34 +256,16 @@ fn smooth_seam(seam: &mut [SeamPoint], params: &GrooveParams) {
     }
 }
 
-fn statistics(profiles: &[Result<Joint, GrooveError>]) -> Vec<(&'static str, ParameterStats)> {
-    let mut stats = Vec::new();
-    for (k, name) in PARAMETER_NAMES.iter().enumerate() {
-        let values: Vec<(usize, f64)> = profiles
-            .iter()
-            .enumerate()
-            .filter_map(|(s, j)| {
-                let m = match j.as_ref().ok()? {
-                    Joint::Groove(m) => m,
-                    Joint::Fillet(f) => return (*name == "included_angle").then_some((s, f.included_angle)),
-                };
-                let v = [
-                    Some(m.top_width),
-                    Some(m.depth),
-                    Some(m.left_bevel),
-                    Some(m.right_bevel),
-                    Some(m.included_angle),
-                    Some(m.misalignment),
-                    Some(m.area),
-                    m.thickness,
-                    Some(m.root_gap),
-                ][k]?;
-                Some((s, v))
-            })
-            .collect();
-        if let Some(st) = ParameterStats::from_values(&values) {
-            stats.push((*name, st));
-        }
-    }
-    stats
+fn statistics(profiles: &[Result<Joint, GrooveError>]) -> BTreeMap<GrooveParameter, ParameterStats> {
+    GrooveParameter::ALL
+        .into_iter()
+        .filter_map(|p| {
+            let values: Vec<(usize, f64)> = profiles
+                .iter()
+                .enumerate()
+                .filter_map(|(s, j)| Some((s, j.as_ref().ok()?.value(p)?)))
+                .collect();
+            Some((p, ParameterStats::from_values(&values)?))
+        })
+        .collect()
 }

@@ -51,7 +51,17 @@ fn exact_v_profile_is_measured_exactly() {
     assert!((m.area - 100.0).abs() < 1e-6);
     assert!((m.thickness.unwrap() - 15.0).abs() < 1e-9);
     assert!(m.misalignment.abs() < 1e-9 && m.root_gap == 0.0);
-    assert!(m.standard_errors.iter().all(|e| *e < 1e-6));
+    for p in GrooveParameter::ALL {
+        assert_eq!(
+            m.standard_error(p).is_some(),
+            m.value(p).is_some() && p != GrooveParameter::BottomRadius
+        );
+        assert!(
+            m.standard_error(p).is_none_or(|e| e < 1e-6),
+            "{p}: {:?}",
+            m.standard_error(p)
+        );
+    }
 }
 
 #[test]

@@ -1,0 +1,198 @@
+//! The groove measurement of one profile.
+
+use nalgebra::{Point2, Unit, Vector2};
+use weldscan_geometry::Line2;
+
+use super::derive::{Lines, derive};
+use super::errors::propagated_errors;
+use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upward};
+use super::pairing::{Pair, flank_end, flank_pair};
+use super::root::{narrow_gap_floor, u_bottom};
+use super::thickness::support_beside;
+use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, segment_profile};
+use crate::{GrooveError, GrooveParameter, NoGrooveReason};
+
+/// Measures the groove of one profile (points in the profile frame).
+///
+/// The plate tops are the flat pieces at the highest level, one on each
+/// side of the sloping flanks between them; the table is a flat piece
+/// below the tops outside them. Errors when no flank pair is found
+/// ([`GrooveError::NoGroove`] names what is missing).
+pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<GrooveMeasurement, GrooveError> {
+    params.validate()?;
+    let segments = segment_profile(points, params)?;
+    let no = GrooveError::no;
+    let pair = flank_pair(&segments, params)?;
+    let Pair { l, fl, fr, r, .. } = pair;
+    let up = upward(&segments[l].line);
+    // A square face (single bevel): the line normal to the plate top
+    // through its edge. It is not seen from above: the edge lies between
+    // the plate top's last sample and the next column's ray, half a sample
+    // spacing beyond the last sample on average.
+    let square = |top: &Segment, pts: &mut dyn Iterator<Item = Point2<f64>>| -> Line2 {
+        let near: Vec<Point2<f64>> = pts.take(11).collect();
+        let dir = near.get(1).map_or(Vector2::zeros(), |p| near[0] - p);
+        let at = half_step_beyond(near[0], dir, sample_spacing(&near));
+        let n = top.line.direction();
+        Line2 {
+            normal: Unit::new_unchecked(n),
+            distance: n.dot(&at.coords),
+        }
+    };
+    let flank_l = match fl {
+        Some(k) => segments[k].line,
+        None => square(&segments[l], &mut segments[l].points.iter().rev().copied()),
+    };
+    let flank_r = match fr {
+        Some(k) => segments[k].line,
+        None => square(&segments[r], &mut segments[r].points.iter().copied()),
+    };
+    let end_l = fl.and_then(|k| flank_end(&segments[k].line, &mut segments[k].points.iter().copied(), params));
+    let end_r = fr.and_then(|k| flank_end(&segments[k].line, &mut segments[k].points.iter().rev().copied(), params));
+    // A single bevel's flank ends on the floor seen in its narrow gap when
+    // its last sample lies within a sample spacing of it (else the floor
+    // lies below a root face).
+    let narrow_floor = match (end_l, end_r) {
+        (Some((a, _)), None) => narrow_gap_floor(points, &flank_l, a, &flank_r, &segments[l].line, params),
+        (None, Some((b, _))) => narrow_gap_floor(points, &flank_r, b, &flank_l, &segments[l].line, params),
+        _ => None,
+    };
+    let meets_floor = narrow_floor.is_some_and(|f| {
+        end_l
+            .or(end_r)
+            .is_some_and(|(e, step)| f.signed_distance(&e).abs() <= params.line_threshold_mm + step)
+    });
+    let (end_l, end_r) = (end_l.map(|e| e.0), end_r.map(|e| e.0));
+    // A single bevel's flank must reach down to the square face; a V whose
+    // other flank was not seen is not a bevel.
+    let bevel_ok = |end: Option<Point2<f64>>, square: &Line2| {
+        end.is_some_and(|e| square.signed_distance(&e).abs() <= params.max_bevel_root_gap_mm)
+    };
+    if (fl.is_none() && !bevel_ok(end_r, &flank_l)) || (fr.is_none() && !bevel_ok(end_l, &flank_r)) {
+        return Err(no(NoGrooveReason::FlankMissesFace));
+    }
+    // The floor seen through a gap: a flat piece between the tops, below
+    // both flank ends.
+    let floor_below = |a: Point2<f64>, b: Point2<f64>| {
+        segments
+            .iter()
+            .enumerate()
+            .filter(|(k, sg)| {
+                pair.flat[*k] && *k > l && *k < r && mean_height(sg) < a.y.min(b.y) - params.line_threshold_mm
+            })
+            .max_by_key(|(_, sg)| sg.points.len())
+            .map(|(_, sg)| sg.line)
+    };
+    let bottom = match (fl, fr) {
+        (Some(a), Some(b)) => u_bottom(points, &segments[a], &segments[b], &flank_l, &flank_r, up, params),
+        _ => None,
+    };
+    // Flank ends apart count as a root gap only with evidence: a single
+    // bevel, or the floor seen between them (holes in a flank are common,
+    // so ends alone are no proof).
+    let ends = match (end_l, end_r) {
+        _ if bottom.is_some() => None,
+        (Some(a), Some(b))
+            if (b - a).dot(&segments[l].line.direction()) > params.min_root_gap_mm && floor_below(a, b).is_some() =>
+        {
+            Some((a, b))
+        }
+        (Some(a), None) => Some((a, flank_r.project(&a))),
+        (None, Some(b)) => Some((flank_l.project(&b), b)),
+        _ => None,
+    };
+    let floor = ends.and_then(|(a, b)| floor_below(a, b)).or(narrow_floor);
+    let (s_left, s_right) = (segments[l].s_range().0, segments[r].s_range().1);
+    let tops_h = 0.5 * (mean_height(&segments[l]) + mean_height(&segments[r]));
+    let support = (
+        support_beside(points, &segments, &pair, 0..l, tops_h, &|x| x < s_left, params),
+        support_beside(
+            points,
+            &segments,
+            &pair,
+            r + 1..segments.len(),
+            tops_h,
+            &|x| x > s_right,
+            params,
+        ),
+    );
+    let lines = Lines {
+        top_l: segments[l].line,
+        flank_l,
+        flank_r,
+        top_r: segments[r].line,
+        support,
+        ends,
+        floor,
+        bottom,
+        meets_floor,
+    };
+    let d0 = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
+    // Points near a corner lie within the threshold of both lines and bias
+    // the fits: refit the four key lines without them.
+    let corners = [d0.left_edge, d0.right_edge, d0.root];
+    let trimmed = |k: usize| -> Segment {
+        segments[k].refit_keeping(
+            |p| {
+                corners.iter().all(|c| (p - c).norm() > params.corner_trim_mm)
+                    // A U's flanks without the start of the arc: only points
+                    // above the tangent point by more than the trim distance.
+                    && match bottom {
+                        Some((c, _)) if Some(k) == fl || Some(k) == fr => {
+                            (p - segments[k].line.project(&c)).dot(&up) > params.corner_trim_mm
+                        }
+                        _ => true,
+                    }
+            },
+            params.min_segment_points,
+        )
+    };
+    let key: [Option<Segment>; 4] = [Some(trimmed(l)), fl.map(trimmed), fr.map(trimmed), Some(trimmed(r))];
+    let line_of = |i: usize, fallback: Line2| key[i].as_ref().map_or(fallback, |sg| sg.line);
+    let lines = Lines {
+        top_l: line_of(0, lines.top_l),
+        flank_l: line_of(1, lines.flank_l),
+        flank_r: line_of(2, lines.flank_r),
+        top_r: line_of(3, lines.top_r),
+        ..lines
+    };
+    let d = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
+    let mut se = propagated_errors(&lines, &key, &d);
+    // A square face's edge is known to a column: uniform over the spacing.
+    if fl.is_none() || fr.is_none() {
+        let top = if fl.is_none() { &segments[l] } else { &segments[r] };
+        if let Some(step) = sample_spacing(&top.points) {
+            let q = step / 12f64.sqrt();
+            for (p, extra) in [(GrooveParameter::TopWidth, q), (GrooveParameter::Area, q * d.depth)] {
+                se.set(p, se.get(p).map(|e| e.hypot(extra)));
+            }
+        }
+    }
+    let class = if bottom.is_some() {
+        JointClass::U
+    } else if fl.is_none() || fr.is_none() {
+        JointClass::SingleBevel
+    } else {
+        JointClass::SingleV
+    };
+    Ok(GrooveMeasurement {
+        class,
+        left_edge: d.left_edge,
+        right_edge: d.right_edge,
+        root: d.root,
+        top_width: d.top_width,
+        depth: d.depth,
+        left_bevel: d.left_bevel,
+        right_bevel: d.right_bevel,
+        included_angle: d.included,
+        root_gap: d.root_gap,
+        root_face: d.root_face,
+        bottom_radius: bottom.map(|(_, r)| r),
+        misalignment: d.misalignment,
+        area: d.area,
+        thickness: d.thickness,
+        centre: nalgebra::center(&d.left_edge, &d.right_edge),
+        standard_errors: se,
+        segments,
+    })
+}

@@ -1,0 +1,130 @@
+//! The measured groove and its parameters.
+
+use nalgebra::Point2;
+
+use super::Segment;
+use crate::GrooveParameter;
+
+/// The joint seen in a profile.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointClass {
+    /// Two flanks sloping towards each other.
+    SingleV,
+    /// One sloping flank and one (nearly) square face.
+    SingleBevel,
+    /// A fillet (T or corner) joint: two straight legs meeting at a concave
+    /// corner, scanned from the side ([`measure_fillet`](crate::measure_fillet)).
+    Fillet,
+    /// Two flanks joined by a rounded bottom (a circular arc tangent to
+    /// both): U and J preparations.
+    U,
+}
+
+/// Parameters of a groove in one profile. Lengths in mm, angles in rad,
+/// points in the profile frame `(s, h)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GrooveMeasurement {
+    /// The joint's class.
+    pub class: JointClass,
+    /// Top edge of the left plate.
+    pub left_edge: Point2<f64>,
+    /// Top edge of the right plate.
+    pub right_edge: Point2<f64>,
+    /// Root: the intersection of the flank lines; the lowest point of the
+    /// bottom arc for a U.
+    pub root: Point2<f64>,
+    /// Distance between the top edges.
+    pub top_width: f64,
+    /// Distance of the root (or of the midpoint of the flank ends, with a
+    /// root gap) below the left plate top.
+    pub depth: f64,
+    /// Left flank's angle from the normal of the left plate top.
+    pub left_bevel: f64,
+    /// Right flank's angle from the normal of the right plate top.
+    pub right_bevel: f64,
+    /// Angle between the flanks.
+    pub included_angle: f64,
+    /// Distance between the flanks' lower ends along the plate top (0 when
+    /// the flanks meet).
+    pub root_gap: f64,
+    /// Height of the flank ends above the floor seen through the gap, when seen.
+    pub root_face: Option<f64>,
+    /// Radius of a U's bottom arc (mm); `None` for other joints.
+    pub bottom_radius: Option<f64>,
+    /// Right top minus left top, measured along the left top's normal at the
+    /// groove centre.
+    pub misalignment: f64,
+    /// Cross-section area between the edge chord and the flanks (mm²).
+    pub area: f64,
+    /// Plate thickness: plate top to the surface beside the plates, when the
+    /// profile reaches it.
+    pub thickness: Option<f64>,
+    /// Midpoint of the edges.
+    pub centre: Point2<f64>,
+    /// First-order standard errors from the line fits, per parameter in
+    /// internal units (mm, mm², rad); read them with
+    /// [`standard_error`](Self::standard_error). A single bevel's width and
+    /// area also carry the square edge's sampling (a column spacing over √12).
+    pub(crate) standard_errors: ParameterValues,
+    /// The straight pieces.
+    pub segments: Vec<Segment>,
+}
+
+/// One optional value per [`GrooveParameter`], in internal units.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct ParameterValues([Option<f64>; GrooveParameter::ALL.len()]);
+
+impl ParameterValues {
+    /// The value of `p`.
+    pub(crate) fn get(&self, p: GrooveParameter) -> Option<f64> {
+        self.0[p as usize]
+    }
+
+    /// Sets the value of `p`.
+    pub(crate) fn set(&mut self, p: GrooveParameter, v: Option<f64>) {
+        self.0[p as usize] = v;
+    }
+}
+
+impl GrooveMeasurement {
+    /// The value of a parameter in its JSON unit (mm, mm², degrees; see
+    /// [`GrooveParameter::key`]); `None` when the profile does not show it
+    /// (no support: no thickness; no floor seen: no root face; no rounded
+    /// bottom: no radius).
+    ///
+    /// ```
+    /// use nalgebra::Point2;
+    /// use weldscan_groove::{measure_profile, GrooveParameter, GrooveParams};
+    /// let profile: Vec<Point2<f64>> = (0..=400)
+    ///     .map(|i| -40.0 + 0.2 * i as f64)
+    ///     .map(|s: f64| Point2::new(s, if s.abs() < 10.0 { -10.0 + s.abs() } else { 0.0 }))
+    ///     .collect();
+    /// let m = measure_profile(&profile, &GrooveParams::default())?;
+    /// assert!((m.value(GrooveParameter::IncludedAngle).unwrap() - 90.0).abs() < 1e-9);
+    /// assert_eq!(m.value(GrooveParameter::Thickness), None);
+    /// # Ok::<(), weldscan_groove::GrooveError>(())
+    /// ```
+    pub fn value(&self, p: GrooveParameter) -> Option<f64> {
+        let internal = match p {
+            GrooveParameter::Thickness => self.thickness,
+            GrooveParameter::TopWidth => Some(self.top_width),
+            GrooveParameter::Depth => Some(self.depth),
+            GrooveParameter::LeftBevel => Some(self.left_bevel),
+            GrooveParameter::RightBevel => Some(self.right_bevel),
+            GrooveParameter::IncludedAngle => Some(self.included_angle),
+            GrooveParameter::RootGap => Some(self.root_gap),
+            GrooveParameter::RootFace => self.root_face,
+            GrooveParameter::Area => Some(self.area),
+            GrooveParameter::Misalignment => Some(self.misalignment),
+            GrooveParameter::BottomRadius => self.bottom_radius,
+        };
+        internal.map(|v| p.to_json_unit(v))
+    }
+
+    /// The first-order standard error of a parameter, in its JSON unit;
+    /// `None` when the value is `None` or its error is not propagated.
+    pub fn standard_error(&self, p: GrooveParameter) -> Option<f64> {
+        self.value(p)?;
+        self.standard_errors.get(p).map(|v| p.to_json_unit(v))
+    }
+}

@@ -1,0 +1,29 @@
+//! Groove parameters of one profile, in the laser plane.
+//!
+//! The profile's camera-frame points are expressed in the laser plane as
+//! `(s, h)`: `s` along the stripe (the camera's x projected into the plane),
+//! `h` across it, growing towards the camera (height above the part for a
+//! sensor looking down). The profile is split into straight pieces by
+//! sequential RANSAC with a contiguity rule (reflections and dropouts leave
+//! holes, not bridges), the pieces are classified (plate tops, flanks,
+//! table), and the key points are intersections of the fitted lines.
+
+mod circle;
+mod derive;
+mod errors;
+mod frame;
+mod lines;
+mod measure;
+mod measurement;
+mod pairing;
+mod params;
+mod root;
+mod segment;
+mod thickness;
+
+pub(crate) use errors::line_error_propagation;
+pub use frame::ProfileFrame;
+pub use measure::measure_profile;
+pub use measurement::{GrooveMeasurement, JointClass};
+pub use params::GrooveParams;
+pub use segment::{Segment, segment_profile};

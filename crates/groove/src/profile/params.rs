@@ -1,0 +1,156 @@
+//! Settings of the profile measurement.
+
+use crate::GrooveError;
+
+/// Settings of [`measure_profile`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GrooveParams {
+    /// Distance (mm) within which points belong to a straight piece.
+    pub line_threshold_mm: f64,
+    /// Fewest points of a piece.
+    pub min_segment_points: usize,
+    /// Largest hole (mm along `s`) inside one piece.
+    pub max_gap_mm: f64,
+    /// Pieces within this angle (rad) of the plate tops count as flat.
+    pub flat_angle: f64,
+    /// Most pieces extracted.
+    pub max_segments: usize,
+    /// Seed of the line RANSAC.
+    pub seed: u64,
+    /// Points this close (mm) to an edge or the root are left out of the
+    /// final line fits (they lie within the threshold of both lines).
+    pub corner_trim_mm: f64,
+    /// A hole wider than this (mm) ends a flank at the root.
+    pub end_hole_mm: f64,
+    /// Largest root gap (mm) of a single-bevel joint.
+    pub max_bevel_root_gap_mm: f64,
+    /// Flank ends farther apart than this (mm) make a root gap.
+    pub min_root_gap_mm: f64,
+    /// Most points the line RANSAC scores hypotheses on.
+    pub ransac_points: usize,
+    /// Height (mm) above the support piece within which support points
+    /// are searched for rib crests.
+    pub support_band_mm: f64,
+    /// Rib crests rise at least this much (mm) above the support between
+    /// them; with fewer than two crests beside a plate the support counts
+    /// as flat and the thickness is measured to its fitted line.
+    pub rib_prominence_mm: f64,
+    /// About one rib pitch (mm): the neighbourhood in which a crest is the
+    /// highest point and rises by `rib_prominence_mm` on each side.
+    pub rib_window_mm: f64,
+    /// Roots farther than this (mm) from the seam line do not steer its
+    /// direction ([`measure_scan`](crate::measure_scan), a RANSAC line).
+    pub seam_threshold_mm: f64,
+    /// Length (mm) along the seam over which roots are smoothed.
+    pub seam_window_mm: f64,
+    /// Flat pieces within this height (mm) of the highest flat level are
+    /// plate tops; a support lies lower than the tops by more.
+    pub top_band_mm: f64,
+    /// Walking down a flank, a step that turns more than this (rad) from
+    /// its line ends it (floor samples near the corner).
+    pub end_turn_angle: f64,
+    /// Smallest and largest angle (rad) between a fillet's legs.
+    pub fillet_angle_range: (f64, f64),
+}
+
+impl Default for GrooveParams {
+    /// 0.2 mm, 10 points, 2 mm holes, 10° flat tolerance, 12 pieces, 300
+    /// RANSAC points, a 2 mm support band, ribs 0.3 mm high within 3 mm,
+    /// roots within 0.5 mm of the seam line, smoothed over 25 mm, tops
+    /// within 3 mm of the highest level, flank ends at a 20° turn, fillet
+    /// legs 45°–135° apart.
+    fn default() -> Self {
+        Self {
+            line_threshold_mm: 0.2,
+            min_segment_points: 10,
+            max_gap_mm: 2.0,
+            flat_angle: 10f64.to_radians(),
+            max_segments: 12,
+            seed: 0,
+            corner_trim_mm: 1.0,
+            end_hole_mm: 1.5,
+            min_root_gap_mm: 0.5,
+            max_bevel_root_gap_mm: 5.0,
+            ransac_points: 300,
+            support_band_mm: 2.0,
+            rib_prominence_mm: 0.3,
+            rib_window_mm: 3.0,
+            seam_threshold_mm: 0.5,
+            seam_window_mm: 25.0,
+            top_band_mm: 3.0,
+            end_turn_angle: 20f64.to_radians(),
+            fillet_angle_range: (45f64.to_radians(), 135f64.to_radians()),
+        }
+    }
+}
+
+impl GrooveParams {
+    /// Checks every setting against its range; the measurement functions
+    /// call it first. [`GrooveError::InvalidParameter`] names the first
+    /// field out of range.
+    ///
+    /// ```
+    /// use weldscan_groove::{GrooveError, GrooveParams};
+    /// assert!(GrooveParams::default().validate().is_ok());
+    /// let bad = GrooveParams { min_segment_points: 0, ..Default::default() };
+    /// assert!(matches!(bad.validate(), Err(GrooveError::InvalidParameter { name: "min_segment_points", .. })));
+    /// ```
+    pub fn validate(&self) -> Result<(), GrooveError> {
+        let bad = |name, value: f64, expected| Err(GrooveError::InvalidParameter { name, value, expected });
+        let positive = [
+            ("line_threshold_mm", self.line_threshold_mm),
+            ("max_gap_mm", self.max_gap_mm),
+            ("end_hole_mm", self.end_hole_mm),
+            ("max_bevel_root_gap_mm", self.max_bevel_root_gap_mm),
+            ("rib_prominence_mm", self.rib_prominence_mm),
+            ("rib_window_mm", self.rib_window_mm),
+            ("seam_threshold_mm", self.seam_threshold_mm),
+            ("seam_window_mm", self.seam_window_mm),
+            ("top_band_mm", self.top_band_mm),
+            ("support_band_mm", self.support_band_mm),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(name, v, "finite and > 0 (mm)");
+            }
+        }
+        for (name, v) in [
+            ("corner_trim_mm", self.corner_trim_mm),
+            ("min_root_gap_mm", self.min_root_gap_mm),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return bad(name, v, "finite and >= 0 (mm)");
+            }
+        }
+        let half_pi = std::f64::consts::FRAC_PI_2;
+        for (name, v) in [("flat_angle", self.flat_angle), ("end_turn_angle", self.end_turn_angle)] {
+            if !(v > 0.0 && v < half_pi) {
+                return bad(name, v, "in (0, π/2) rad");
+            }
+        }
+        let (lo, hi) = self.fillet_angle_range;
+        if !(lo > 0.0 && lo < std::f64::consts::PI) {
+            return bad("fillet_angle_range.0", lo, "in (0, π) rad");
+        }
+        if !(hi > lo && hi < std::f64::consts::PI) {
+            return bad("fillet_angle_range.1", hi, "in (fillet_angle_range.0, π) rad");
+        }
+        for (name, v, min) in [
+            ("min_segment_points", self.min_segment_points, 3),
+            ("max_segments", self.max_segments, 1),
+            ("ransac_points", self.ransac_points, 3),
+        ] {
+            if v < min {
+                return bad(
+                    name,
+                    v as f64,
+                    match min {
+                        1 => ">= 1",
+                        _ => ">= 3",
+                    },
+                );
+            }
+        }
+        Ok(())
+    }
+}

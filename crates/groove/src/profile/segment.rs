@@ -1,0 +1,149 @@
+//! Segmentation: a profile split into straight pieces by sequential
+//! RANSAC with a contiguity rule.
+
+use nalgebra::{Point2, Vector2};
+use weldscan_geometry::{Line2, RansacParams, Threshold, fit_line2_tls, ransac};
+
+use super::GrooveParams;
+use crate::{GrooveError, NoGrooveReason};
+
+/// A straight piece of the profile.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segment {
+    /// The fitted line (TLS on its points).
+    pub line: Line2,
+    /// Its points, ordered by `s`.
+    pub points: Vec<Point2<f64>>,
+    /// RMS distance of its points from the line (mm).
+    pub rms: f64,
+}
+
+impl Segment {
+    pub(crate) fn from_points(points: Vec<Point2<f64>>) -> Result<Self, GrooveError> {
+        let mut line = fit_line2_tls(&points)?;
+        if line.direction().x < 0.0 {
+            line = Line2 {
+                normal: -line.normal,
+                distance: -line.distance,
+            };
+        }
+        let rms = (points.iter().map(|p| line.signed_distance(p).powi(2)).sum::<f64>() / points.len() as f64).sqrt();
+        Ok(Self { line, points, rms })
+    }
+
+    /// The piece refit on the points `keep` accepts (corner points lie
+    /// within the threshold of two lines and bias a fit); the piece itself
+    /// when fewer than `min_points` remain or the refit fails.
+    pub(crate) fn refit_keeping(&self, keep: impl Fn(&Point2<f64>) -> bool, min_points: usize) -> Segment {
+        let pts: Vec<Point2<f64>> = self.points.iter().copied().filter(|p| keep(p)).collect();
+        if pts.len() < min_points {
+            return self.clone();
+        }
+        Segment::from_points(pts).unwrap_or_else(|_| self.clone())
+    }
+
+    pub(crate) fn s_range(&self) -> (f64, f64) {
+        (self.points[0].x, self.points[self.points.len() - 1].x)
+    }
+
+    /// Angle of the line from the `s` axis (rad, in (−π/2, π/2]).
+    pub(super) fn slope(&self) -> f64 {
+        let d = self.line.direction();
+        (d.y / d.x).atan()
+    }
+
+    /// Standard errors of the line's angle (rad) and offset (mm) from its
+    /// residuals and the spread of its points.
+    pub(crate) fn standard_errors(&self) -> (f64, f64) {
+        let n = self.points.len() as f64;
+        let d = self.line.direction();
+        let c = self.points.iter().fold(Vector2::zeros(), |a, p| a + p.coords) / n;
+        let spread: f64 = self.points.iter().map(|p| (p.coords - c).dot(&d).powi(2)).sum();
+        let sigma = self.rms * (n / (n - 2.0).max(1.0)).sqrt();
+        (sigma / spread.max(1e-12).sqrt(), sigma / n.sqrt())
+    }
+}
+
+/// Splits a profile (points in any order) into straight pieces.
+pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<Vec<Segment>, GrooveError> {
+    params.validate()?;
+    if points.is_empty() {
+        return Err(GrooveError::Empty { what: "profile" });
+    }
+    if points.iter().any(|p| !(p.x.is_finite() && p.y.is_finite())) {
+        return Err(GrooveError::NonFinite { what: "profile point" });
+    }
+    let mut remaining: Vec<Point2<f64>> = points.to_vec();
+    remaining.sort_by(|a, b| a.x.total_cmp(&b.x));
+    let mut segments = Vec::new();
+    // Hypotheses whose longest run is too short for a piece (the crests of
+    // a ribbed table line up, but their runs are short): their run is set
+    // aside and the search goes on, at most `max_segments` times.
+    let mut misses = 0;
+    while segments.len() < params.max_segments
+        && misses < params.max_segments
+        && remaining.len() >= params.min_segment_points
+    {
+        let rp = RansacParams {
+            threshold: Threshold::Fixed(params.line_threshold_mm),
+            seed: params.seed.wrapping_add(segments.len() as u64),
+            min_iterations: 20,
+            // One refit: iterating would let a piece grow into the corner
+            // points of its neighbour.
+            final_refits: 1,
+            ..Default::default()
+        };
+        // Hypotheses are scored on at most `ransac_points` evenly spaced
+        // points (a line needs few); inliers are then taken from all points.
+        let stride = remaining.len().div_ceil(params.ransac_points.max(2));
+        let sample: Vec<Point2<f64>> = remaining.iter().step_by(stride).copied().collect();
+        let Ok(fit) = ransac::<Line2>(&sample, &rp) else {
+            break;
+        };
+        let is_in: Vec<bool> = remaining
+            .iter()
+            .map(|p| fit.model.signed_distance(p).abs() <= params.line_threshold_mm)
+            .collect();
+        // Longest contiguous run of inliers (holes up to max_gap_mm), by
+        // inlier count, in one pass.
+        let (mut best, mut best_count) = ((0usize, 0usize), 0usize);
+        let (mut start, mut count) = (0usize, 0usize);
+        let mut last_in: Option<usize> = None;
+        for i in (0..remaining.len()).filter(|&i| is_in[i]) {
+            match last_in {
+                Some(l) if remaining[i].x - remaining[l].x <= params.max_gap_mm => count += 1,
+                _ => {
+                    start = i;
+                    count = 1;
+                }
+            }
+            last_in = Some(i);
+            if count > best_count {
+                best = (start, i);
+                best_count = count;
+            }
+        }
+        let run: Vec<usize> = (best.0..=best.1).filter(|&k| is_in[k]).collect();
+        if run.len() < params.min_segment_points {
+            misses += 1;
+        } else {
+            let pts: Vec<Point2<f64>> = run.iter().map(|&k| remaining[k]).collect();
+            segments.push(Segment::from_points(pts)?);
+        }
+        let mut keep = vec![true; remaining.len()];
+        for &k in &run {
+            keep[k] = false;
+        }
+        remaining = remaining
+            .iter()
+            .zip(&keep)
+            .filter(|(_, k)| **k)
+            .map(|(p, _)| *p)
+            .collect();
+    }
+    segments.sort_by(|a, b| a.s_range().0.total_cmp(&b.s_range().0));
+    if segments.is_empty() {
+        return Err(GrooveError::no(NoGrooveReason::NoStraightPiece));
+    }
+    Ok(segments)
+}
