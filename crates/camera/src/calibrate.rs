@@ -7,7 +7,8 @@
 use nalgebra::{
     DMatrix, DVector, Isometry3, Matrix3, Matrix6, Point2, Point3, SMatrix, Translation3, Vector2, Vector3, Vector6,
 };
-use weldscan_kinematics::{Damping, Trial, exp_so3, hat, quaternion_from_rotation};
+use weldscan_kinematics::{exp_so3, hat, quaternion_from_rotation};
+use weldscan_numeric::{Damping, Trial, median, robust_sigma};
 
 use crate::{Camera, CameraError, Distortion, N_CAMERA_PARAMS, homography_dlt, pose_from_homography, zhang_intrinsics};
 
@@ -495,25 +496,14 @@ fn report(
     })
 }
 
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
-
 fn outliers(errors: &[f64]) -> Vec<usize> {
-    let mut e = errors.to_vec();
-    let med = median(&mut e);
-    let mut dev: Vec<f64> = errors.iter().map(|x| (x - med).abs()).collect();
-    let mad = 1.4826 * median(&mut dev);
+    let (Some(med), Some(sigma)) = (median(&mut errors.to_vec()), robust_sigma(&mut errors.to_vec())) else {
+        return Vec::new();
+    };
     errors
         .iter()
         .enumerate()
-        .filter(|(_, x)| **x > 2.0 * med && **x > med + 3.0 * mad)
+        .filter(|(_, x)| **x > 2.0 * med && **x > med + 3.0 * sigma)
         .map(|(i, _)| i)
         .collect()
 }

@@ -56,4 +56,7 @@ pub use models::{Line2Model, Line3Model, PlaneModel};
 pub use primitives::{Line2, Line3, MIN_LENGTH, Plane, Ray3};
 pub use ransac::{Model, RansacParams, RansacResult, Scoring, Threshold, ransac};
 pub use segment::{PlaneSegment, SegmentParams, Segmentation, segment_planes};
-pub use stats::{ResidualStats, median};
+pub use stats::ResidualStats;
+/// The workspace's one median (averaging the two middle values for an even
+/// count, `None` when empty), re-exported from `weldscan-numeric`.
+pub use weldscan_numeric::median;

@@ -70,20 +70,3 @@ impl ResidualStats {
         })
     }
 }
-
-/// The median of `values` (for an even count the upper of the two middle
-/// values, no averaging), reordering them; `None` when empty. NaN sorts
-/// above every number.
-///
-/// ```
-/// let mut v = [3.0, -1.0, 7.0, 2.0];
-/// assert_eq!(weldscan_geometry::median(&mut v), Some(3.0));
-/// assert_eq!(weldscan_geometry::median(&mut []), None);
-/// ```
-pub fn median(values: &mut [f64]) -> Option<f64> {
-    if values.is_empty() {
-        return None;
-    }
-    let mid = values.len() / 2;
-    Some(*values.select_nth_unstable_by(mid, f64::total_cmp).1)
-}

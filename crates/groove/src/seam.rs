@@ -39,9 +39,8 @@ impl ParameterStats {
         };
         let mut sorted: Vec<f64> = values.iter().map(|v| v.1).collect();
         sorted.sort_by(f64::total_cmp);
-        let median = sorted[sorted.len() / 2];
-        let mut dev: Vec<f64> = sorted.iter().map(|x| (x - median).abs()).collect();
-        let sigma = 1.4826 * weldscan_geometry::median(&mut dev).unwrap_or(0.0);
+        let median = weldscan_numeric::median(&mut sorted.clone())?;
+        let sigma = weldscan_numeric::robust_sigma(&mut sorted.clone())?;
         let outliers = values
             .iter()
             .filter(|v| (v.1 - median).abs() > 3.0 * sigma.max(1e-9))

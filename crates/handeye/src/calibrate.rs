@@ -6,6 +6,7 @@ use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
 use weldscan_camera::{Camera, PlanarView};
 use weldscan_kinematics::{exp_so3, geodesic_angle, nearest_rotation, quaternion_from_rotation};
+use weldscan_numeric::median;
 
 use crate::lm::minimise;
 use crate::{HandEyeError, Method, Motion, conditioning, motion_pairs, solve};
@@ -502,18 +503,8 @@ pub fn turn_view(view: &PlanarView, turned: bool, params: &HandEyeParams) -> Pla
     }
 }
 
+/// The coordinate-wise median of `points` (the origin when empty).
 fn median_point(points: &[Vector3<f64>]) -> Vector3<f64> {
-    let med = |k: usize| {
-        let mut v: Vec<f64> = points.iter().map(|p| p[k]).collect();
-        v.sort_by(f64::total_cmp);
-        let m = v.len();
-        if m == 0 {
-            0.0
-        } else if m % 2 == 1 {
-            v[m / 2]
-        } else {
-            0.5 * (v[m / 2 - 1] + v[m / 2])
-        }
-    };
+    let med = |k: usize| median(&mut points.iter().map(|p| p[k]).collect::<Vec<_>>()).unwrap_or(0.0);
     Vector3::new(med(0), med(1), med(2))
 }

@@ -1,29 +1,21 @@
 //! A small Levenberg-Marquardt minimiser with central-difference Jacobians
 //! for the few-parameter problems of this crate (6 or 12 unknowns).
 
-use nalgebra::{DMatrix, DVector};
-use weldscan_kinematics::{Damping, Trial, marquardt_step};
+use nalgebra::DVector;
+use weldscan_numeric::{Damping, Trial, jacobian_of, marquardt_step};
 
 /// Minimises `Σ r(p)²` from `p0`; returns the parameters and the final cost.
 pub fn minimise(p0: &[f64], residuals: impl Fn(&[f64]) -> Vec<f64>, max_iterations: usize) -> (Vec<f64>, f64) {
-    let n = p0.len();
     let mut p = p0.to_vec();
     let mut r = residuals(&p);
     let mut cost: f64 = r.iter().map(|x| x * x).sum();
     let mut damping = Damping::new(1e-3, 1e-12, 10);
     let h = 1e-7;
     for _ in 0..max_iterations {
-        let m = r.len();
-        let mut j = DMatrix::<f64>::zeros(m, n);
-        for k in 0..n {
-            let (mut a, mut b) = (p.clone(), p.clone());
-            a[k] += h;
-            b[k] -= h;
-            let (ra, rb) = (residuals(&a), residuals(&b));
-            for i in 0..m {
-                j[(i, k)] = (ra[i] - rb[i]) / (2.0 * h);
-            }
-        }
+        // A non-finite Jacobian (a degenerate view) ends the refinement here.
+        let Ok(j) = jacobian_of(&p, h, &residuals) else {
+            break;
+        };
         let jtj = j.transpose() * &j;
         let jtr = j.transpose() * DVector::from_column_slice(&r);
         let accepted = damping.step(|lambda| {

@@ -18,10 +18,11 @@
 //! in rad.
 
 use nalgebra::{Isometry3, Matrix3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use weldscan_numeric::{Damping, Trial, central_difference_jacobian};
 
+use crate::KinematicsError;
 use crate::quaternion::shepperd;
 use crate::trig::sin_cos;
-use crate::{Damping, KinematicsError, Trial};
 
 /// Which Denavit-Hartenberg convention the parameters of a chain follow.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -534,14 +535,13 @@ impl DhChain {
             if pos < params.position_tolerance && rot < params.rotation_tolerance {
                 break;
             }
-            let mut jac = nalgebra::DMatrix::<f64>::zeros(6, n);
-            for k in 0..n {
-                let (mut a, mut b) = (q.clone(), q.clone());
-                a[k] += 1e-7;
-                b[k] -= 1e-7;
-                let d = (error(&a) - error(&b)) / 2e-7;
-                jac.set_column(k, &d);
-            }
+            let jac = central_difference_jacobian(n, 1e-7, |k, delta, out| {
+                let mut moved = q.clone();
+                moved[k] += delta;
+                out.clear();
+                out.extend_from_slice(error(&moved).as_slice());
+            })
+            .map_err(|_| KinematicsError::NonFinite { what: "IK Jacobian" })?;
             let jtj = jac.transpose() * &jac;
             let jte = jac.transpose() * nalgebra::DVector::from_column_slice(e.as_slice());
             let accepted = damping.step(|lambda| {

@@ -31,7 +31,6 @@
 //! # Ok::<(), weldscan_kinematics::KinematicsError>(())
 //! ```
 
-mod damping;
 pub mod dh;
 pub mod distance;
 mod error;
@@ -43,7 +42,6 @@ mod rotation;
 mod so3;
 mod trig;
 
-pub use damping::{Damping, Trial, marquardt_step};
 pub use dh::{DhChain, DhConvention, DhJoint, IkParams, JointKind, joint_axis};
 pub use distance::{geodesic_angle, quaternion_distance};
 pub use error::KinematicsError;

@@ -12,6 +12,7 @@
 use nalgebra::{Isometry3, Point2, Point3, Vector3};
 use weldscan_camera::Camera;
 use weldscan_geometry::{Line2, Plane, RansacParams, ResidualStats, Scoring, Threshold, fit_plane_tls, ransac};
+use weldscan_numeric::median;
 
 use crate::LaserError;
 
@@ -270,12 +271,12 @@ pub fn calibrate_plane(
         .filter(|r| r.used)
         .map(|r| r.mean_abs_residual_mm)
         .collect();
-    used_means.sort_by(f64::total_cmp);
-    let median = used_means[used_means.len() / 2];
+    // No used view, no outlier (the median is then None).
+    let limit = median(&mut used_means).map_or(f64::INFINITY, |m| (3.0 * m).max(0.1));
     let outlier_views = reports
         .iter()
         .enumerate()
-        .filter(|(_, r)| r.used && r.mean_abs_residual_mm > (3.0 * median).max(0.1))
+        .filter(|(_, r)| r.used && r.mean_abs_residual_mm > limit)
         .map(|(i, _)| i)
         .collect();
     Ok(PlaneCalibration {

@@ -2,6 +2,7 @@
 
 use weldscan_camera::CameraError;
 use weldscan_geometry::GeometryError;
+use weldscan_numeric::NumericError;
 
 /// Everything that can go wrong in `weldscan-laser`.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -50,4 +51,7 @@ pub enum LaserError {
     /// From the geometry crate.
     #[error(transparent)]
     Geometry(#[from] GeometryError),
+    /// From the shared numerics (a non-finite Jacobian of the refinement).
+    #[error(transparent)]
+    Numeric(#[from] NumericError),
 }

@@ -13,7 +13,8 @@
 use nalgebra::{DMatrix, DVector, Isometry3, Point3, Translation3, Unit, Vector3};
 use weldscan_camera::{Camera, PlanarView};
 use weldscan_geometry::{Plane, ResidualStats};
-use weldscan_kinematics::{Damping, Trial, exp_so3, marquardt_step, quaternion_from_rotation};
+use weldscan_kinematics::{exp_so3, quaternion_from_rotation};
+use weldscan_numeric::{Damping, Trial, central_difference_jacobian, marquardt_step};
 
 use crate::{LaserError, PlaneCalibrationParams, view_points};
 
@@ -211,29 +212,27 @@ pub fn refine_jointly(
         iterations += 1;
         let mut jtj = DMatrix::<f64>::zeros(np, np);
         let mut jtr = DVector::<f64>::zeros(np);
-        let (mut r0, mut rp, mut rm) = (Vec::new(), Vec::new(), Vec::new());
+        let mut r0 = Vec::new();
         for (i, pose) in poses.iter().enumerate() {
             problem.view_residuals(i, pose, &plane, &mut r0);
-            let m = r0.len();
-            // columns: 6 pose parameters of view i, then 3 plane parameters
-            let mut cols: Vec<(usize, Vec<f64>)> = Vec::with_capacity(9);
-            for k in 0..6 {
-                problem.view_residuals(i, &perturb_pose(pose, k, h), &plane, &mut rp);
-                problem.view_residuals(i, &perturb_pose(pose, k, -h), &plane, &mut rm);
-                cols.push((6 * i + k, (0..m).map(|j| (rp[j] - rm[j]) / (2.0 * h)).collect()));
-            }
-            for k in 0..3 {
-                let mut d = [0.0; 3];
-                d[k] = h;
-                problem.view_residuals(i, pose, &perturb_plane(&plane, &d), &mut rp);
-                d[k] = -h;
-                problem.view_residuals(i, pose, &perturb_plane(&plane, &d), &mut rm);
-                cols.push((6 * nv + k, (0..m).map(|j| (rp[j] - rm[j]) / (2.0 * h)).collect()));
-            }
-            for (a, ca) in &cols {
-                jtr[*a] += ca.iter().zip(&r0).map(|(x, y)| x * y).sum::<f64>();
-                for (b, cb) in &cols {
-                    jtj[(*a, *b)] += ca.iter().zip(cb).map(|(x, y)| x * y).sum::<f64>();
+            // Columns: the 6 pose parameters of view i (moved on SE(3)), then
+            // the 3 plane parameters.
+            let jac = central_difference_jacobian(9, h, |k, delta, out| {
+                if k < 6 {
+                    problem.view_residuals(i, &perturb_pose(pose, k, delta), &plane, out);
+                } else {
+                    let mut d = [0.0; 3];
+                    d[k - 6] = delta;
+                    problem.view_residuals(i, pose, &perturb_plane(&plane, &d), out);
+                }
+            })?;
+            let column = |k: usize| if k < 6 { 6 * i + k } else { 6 * nv + k - 6 };
+            let jt_r = jac.tr_mul(&DVector::from_column_slice(&r0));
+            let jt_j = jac.tr_mul(&jac);
+            for a in 0..9 {
+                jtr[column(a)] += jt_r[a];
+                for b in 0..9 {
+                    jtj[(column(a), column(b))] += jt_j[(a, b)];
                 }
             }
         }

@@ -1,7 +1,7 @@
 //! The damping schedule of a Levenberg-Marquardt minimiser (Marquardt 1963,
 //! with Nielsen's gentle decrease): the least-squares refinements of this
-//! workspace (inverse kinematics here; camera calibration, hand-eye and the
-//! laser plane in their crates) share it, each with its own step solve
+//! workspace (inverse kinematics, camera calibration, hand-eye and the
+//! laser plane) share it, each with its own step solve
 //! (the dense ones, hand-eye and the joint laser refinement, with
 //! [`marquardt_step`]).
 
@@ -24,7 +24,7 @@ pub enum Trial<T> {
 /// rejected step, ÷3 (not below a floor) after an accepted one.
 ///
 /// ```
-/// use weldscan_kinematics::{Damping, Trial};
+/// use weldscan_numeric::{Damping, Trial};
 /// // Minimise (x − 3)² by damped Newton steps x ← x − g / (h (1 + λ)).
 /// let mut x = 0.0f64;
 /// let mut damping = Damping::new(1e-3, 1e-12, 10);
@@ -88,7 +88,7 @@ impl Damping {
 /// // r = (x − 2, 3y): JᵀJ = diag(1, 9), Jᵀr = (−2, 0) at the origin.
 /// let jtj = DMatrix::from_diagonal(&DVector::from_vec(vec![1.0, 9.0]));
 /// let jtr = DVector::from_vec(vec![-2.0, 0.0]);
-/// let step = weldscan_kinematics::marquardt_step(&jtj, &jtr, 1.0).unwrap();
+/// let step = weldscan_numeric::marquardt_step(&jtj, &jtr, 1.0).unwrap();
 /// assert!((step[0] - 1.0).abs() < 1e-12 && step[1] == 0.0);
 /// ```
 pub fn marquardt_step(jtj: &DMatrix<f64>, jtr: &DVector<f64>, lambda: f64) -> Option<DVector<f64>> {
