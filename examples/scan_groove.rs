@@ -16,7 +16,7 @@ use weldscan::groove::{Joint, SeamReport};
 use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
 use weldscan::laser::{LaserSensor, LaserView, PlaneCalibrationParams, calibrate_plane};
 use weldscan::pipeline::{Calibration, Scanner};
-use weldscan::profile::{Background, ColumnResult, ImageView, Method, ProfileExtractor, ProfileParams};
+use weldscan::profile::{Background, ColumnResult, ImageView, Method, ProfileExtractor, ProfileParams, stripe_pixels};
 use weldscan::recording::{matlab_camera_2019, read_profile_pixels, read_robot_poses, read_stripe_csv};
 use weldscan::sim::{
     BoardParams, BoardTarget, JointSpec, Rig, SessionParams, StripeParams, calibration_session, scan_session,
@@ -131,12 +131,7 @@ fn extract(data: &[u8], w: usize, h: usize, extractor: &mut ProfileExtractor) ->
     let view = ImageView::new(data, w, h, w).map_err(|e| e.to_string())?;
     let mut out = vec![ColumnResult::default(); w];
     extractor.extract(&view, &mut out).map_err(|e| e.to_string())?;
-    Ok(out
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| c.is_valid())
-        .map(|(u, c)| Point2::new(u as f64, c.row))
-        .collect())
+    Ok(stripe_pixels(&out))
 }
 
 fn run_simulated() -> Result<Outcome, String> {

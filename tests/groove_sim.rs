@@ -4,7 +4,7 @@
 use nalgebra::{Isometry3, Point2};
 use weldscan::groove::{GrooveParams, JointClass, PointCloud, SeamReport, assemble, measure_scan};
 use weldscan::laser::LaserSensor;
-use weldscan::profile::{ColumnResult, ImageView};
+use weldscan::profile::{ColumnResult, ImageView, stripe_pixels};
 use weldscan::sim::{JointSpec, Rig, ScanSession, SessionParams, scan_session};
 
 use crate::common::sim_extractor;
@@ -30,11 +30,7 @@ fn simulated_scan(rig: &Rig, spec: &JointSpec, params: &SessionParams) -> SimSca
             let v = ImageView::new(&img, sn.image.width, sn.image.height, sn.image.width).unwrap();
             let mut out = vec![ColumnResult::default(); sn.image.width];
             extractor.extract(&v, &mut out).unwrap();
-            out.iter()
-                .enumerate()
-                .filter(|(_, c)| c.is_valid())
-                .map(|(u, c)| Point2::new(u as f64, c.row))
-                .collect()
+            stripe_pixels(&out)
         })
         .collect();
     let poses: Vec<_> = session.snaps.iter().map(|x| x.base_from_flange).collect();

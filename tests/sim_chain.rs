@@ -152,7 +152,7 @@ fn hand_eye_from_simulated_views_matches_the_rig() {
 /// stripe rows extracted from the rendered images (realistic noise).
 #[test]
 fn laser_plane_estimator_on_rendered_stripes_with_true_poses() {
-    use weldscan::profile::{ColumnResult, ImageView};
+    use weldscan::profile::{ColumnResult, ImageView, stripe_pixels};
     let s = session();
     let mut extractor = crate::common::sim_extractor();
     let mut views = Vec::new();
@@ -172,11 +172,9 @@ fn laser_plane_estimator_on_rendered_stripes_with_true_poses() {
         let img = ImageView::new(&data, 2048, 1088, 2048).unwrap();
         let mut out = vec![ColumnResult::default(); 2048];
         extractor.extract(&img, &mut out).unwrap();
-        let stripe: Vec<Point2<f64>> = out
-            .iter()
-            .enumerate()
-            .filter(|(u, c)| c.is_valid() && v.stripe[*u].is_some_and(|t| (t.row - c.row).abs() < 2.0))
-            .map(|(u, c)| Point2::new(u as f64, c.row))
+        let stripe: Vec<Point2<f64>> = stripe_pixels(&out)
+            .into_iter()
+            .filter(|p| v.stripe[p.x as usize].is_some_and(|t| (t.row - p.y).abs() < 2.0))
             .collect();
         errors.extend(stripe.iter().map(|p| p.y - v.stripe[p.x as usize].unwrap().row));
         measured.extend(

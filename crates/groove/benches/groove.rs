@@ -6,7 +6,7 @@ use nalgebra::Point2;
 use std::hint::black_box;
 use weldscan_groove::{GrooveParams, ProfileFrame, measure_profile};
 use weldscan_laser::{LaserSensor, ProfileTriangulator};
-use weldscan_profile::{Background, ColumnResult, ImageView, Method, ProfileExtractor, ProfileParams};
+use weldscan_profile::{Background, ColumnResult, ImageView, Method, ProfileExtractor, ProfileParams, stripe_rows};
 use weldscan_sim::{JointSpec, Rig, SessionParams, scan_session};
 
 fn bench(c: &mut Criterion) {
@@ -45,9 +45,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let view = ImageView::new(black_box(&image), w, h, w).unwrap();
             extractor.extract(&view, &mut out).unwrap();
-            for (r, c) in rows.iter_mut().zip(&out) {
-                *r = if c.is_valid() { c.row } else { f64::NAN };
-            }
+            stripe_rows(&out, &mut rows);
             fast.triangulate(&rows, &mut pts).unwrap();
             let p2: Vec<Point2<f64>> = pts.iter().flatten().map(|p| frame.to_2d(p)).collect();
             measure_profile(&p2, &params)

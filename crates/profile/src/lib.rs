@@ -68,10 +68,12 @@ mod error;
 mod extract;
 mod image;
 mod params;
+mod stripe;
 mod subpixel;
 
 pub use error::ProfileError;
 pub use extract::{MAX_RUNS, ProfileExtractor, ProfileSummary};
 pub use image::{Aoi, ImageView, Sample};
 pub use params::{Background, ColumnResult, ColumnStatus, Method, PeakPolicy, ProfileParams};
+pub use stripe::{stripe_pixels, stripe_rows};
 pub use subpixel::MAX_FIT_WINDOW;
