@@ -8,14 +8,20 @@
 //!
 //! | crate | re-exported as | owns |
 //! | --- | --- | --- |
+//! | `weldscan-numeric` | [`numeric`] | LM damping and step, finite-difference Jacobian, median |
 //! | `weldscan-kinematics` | [`kinematics`] | rotations, Euler / KUKA A-B-C, quaternions, poses, DH chains, KR16-2 |
 //! | `weldscan-geometry` | [`geometry`] | lines, planes, fits, RANSAC, plane segmentation |
 //! | `weldscan-profile` | [`profile`] | laser-stripe centre per image column |
 //! | `weldscan-camera` | [`camera`] | lens model, Zhang calibration, checkerboard detection |
 //! | `weldscan-laser` | [`laser`] | laser-plane calibration, `LaserSensor`, sensor design |
 //! | `weldscan-handeye` | [`handeye`] | AX = XB solvers, robust view selection |
-//! | `weldscan-sim` | [`sim`] | virtual rig with exact ground truth |
 //! | `weldscan-groove` | [`groove`] | scan assembly, groove parameters |
+//! | `weldscan-mesh` | `mesh` (feature `cad`) | STL loading, mesh validation and queries |
+//! | `weldscan-sim` | `sim` (feature `sim`) | virtual rig with exact ground truth |
+//!
+//! Cargo features (both off by default; the examples and tests turn them
+//! on): `sim` re-exports the simulator, `cad` the CAD comparison
+//! (`groove::compare_with_mesh`) and `mesh`.
 //!
 //! Conventions (all crates): `f64`, millimetres, radians; transforms are
 //! `nalgebra::Isometry3<f64>` named `a_from_b`; pixels have (0, 0) at the
@@ -41,7 +47,11 @@ pub use weldscan_groove as groove;
 pub use weldscan_handeye as handeye;
 pub use weldscan_kinematics as kinematics;
 pub use weldscan_laser as laser;
+#[cfg(feature = "cad")]
+pub use weldscan_mesh as mesh;
+pub use weldscan_numeric as numeric;
 pub use weldscan_profile as profile;
+#[cfg(feature = "sim")]
 pub use weldscan_sim as sim;
 
 /// Errors of the facade: file access and parsing, and those of the crates.

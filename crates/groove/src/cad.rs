@@ -4,10 +4,8 @@
 //! the point-to-mesh distances, Chen & Medioni 1992).
 
 use nalgebra::{Isometry3, Matrix6, Point3, Translation3, Vector3, Vector6};
-use parry3d_f64::math::Vector as PVector;
-use parry3d_f64::query::PointQuery;
-use parry3d_f64::shape::TriMesh;
 use weldscan_kinematics::{exp_so3, quaternion_from_rotation};
+use weldscan_mesh::{Mesh, QueryMesh};
 
 use crate::GrooveError;
 
@@ -48,7 +46,7 @@ pub struct CadComparison {
 
 /// Aligns the mesh (`vertices`, `triangles`, mm) to the points (base frame)
 /// from the starting pose `base_from_mesh`, then reports the point-to-mesh
-/// distances. A prism-shaped part slides freely along its axis; distances
+/// distances. An invalid mesh is [`GrooveError::Mesh`]. A prism-shaped part slides freely along its axis; distances
 /// do not depend on that slide.
 pub fn compare_with_mesh(
     points: &[Point3<f64>],
@@ -60,26 +58,14 @@ pub fn compare_with_mesh(
     if points.is_empty() {
         return Err(GrooveError::Empty { what: "point set" });
     }
-    if points
-        .iter()
-        .chain(vertices)
-        .any(|p| !p.coords.iter().all(|c| c.is_finite()))
-    {
-        return Err(GrooveError::NonFinite {
-            what: "point or mesh vertex",
-        });
+    if points.iter().any(|p| !p.coords.iter().all(|c| c.is_finite())) {
+        return Err(GrooveError::NonFinite { what: "point" });
     }
-    let mesh = TriMesh::new(
-        vertices.iter().map(|v| PVector::from(v.coords)).collect(),
-        triangles.to_vec(),
-    )
-    .map_err(|e| GrooveError::NoGroove {
-        reason: format!("invalid mesh: {e:?}"),
+    let mesh = QueryMesh::new(Mesh {
+        vertices: vertices.to_vec(),
+        triangles: triangles.to_vec(),
     })?;
-    let closest = |q: &Point3<f64>| -> Point3<f64> {
-        let proj = mesh.project_local_point(PVector::from(q.coords), false);
-        Point3::from(Vector3::from(proj.point))
-    };
+    let closest = |q: &Point3<f64>| mesh.closest_point(q);
     let mut pose = *base_from_mesh;
     for _ in 0..params.iterations {
         let mesh_from_base = pose.inverse();

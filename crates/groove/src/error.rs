@@ -40,4 +40,8 @@ pub enum GrooveError {
     /// From the geometry crate.
     #[error(transparent)]
     Geometry(#[from] weldscan_geometry::GeometryError),
+    /// An invalid CAD mesh (feature `cad`).
+    #[cfg(feature = "cad")]
+    #[error(transparent)]
+    Mesh(#[from] weldscan_mesh::MeshError),
 }

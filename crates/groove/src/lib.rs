@@ -8,8 +8,9 @@
 //! rib crests of a ribbed table, with first-order standard errors; a
 //! fillet's corner, included angle and bisector); along the seam the path
 //! with its frames, smoothed, and statistics with outliers; the plane
-//! method ([`measure_planes`]) and the comparison with a CAD mesh
-//! ([`compare_with_mesh`]).
+//! method ([`measure_planes`]) and, with the cargo feature `cad` (default
+//! off: it pulls parry3d through `weldscan-mesh`), the comparison with a CAD
+//! mesh (`compare_with_mesh`).
 //!
 //! Lengths in mm, angles in rad; profile points are `(s, h)` in the laser
 //! plane ([`ProfileFrame`]), or in the cross-section normal to the seam once
@@ -35,6 +36,7 @@
 //! # Ok::<(), weldscan_groove::GrooveError>(())
 //! ```
 
+#[cfg(feature = "cad")]
 mod cad;
 mod cloud;
 mod error;
@@ -44,6 +46,7 @@ mod profile;
 mod ribs;
 mod seam;
 
+#[cfg(feature = "cad")]
 pub use cad::{CadComparison, CadParams, compare_with_mesh};
 pub use cloud::{PointCloud, ScanPoint, assemble};
 pub use error::GrooveError;

@@ -3,20 +3,9 @@
 /// Everything that can go wrong in `weldscan-sim`.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
-    /// A mesh with no triangles, bad indices or non-finite vertices.
-    #[error("invalid mesh: {reason}")]
-    InvalidMesh {
-        /// What is wrong.
-        reason: String,
-    },
-    /// An STL file could not be read.
-    #[error("cannot read STL {path}: {message}")]
-    Stl {
-        /// The file.
-        path: String,
-        /// What went wrong.
-        message: String,
-    },
+    /// A mesh that is invalid or could not be loaded or triangulated.
+    #[error(transparent)]
+    Mesh(#[from] weldscan_mesh::MeshError),
     /// A parameter out of range.
     #[error("parameter {name} = {value} is invalid: {reason}")]
     InvalidParameter {

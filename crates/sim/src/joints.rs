@@ -341,4 +341,5 @@ pub fn table(size: f64) -> Result<Mesh, SimError> {
         -h,
         h,
     )
+    .map_err(SimError::from)
 }

@@ -42,9 +42,10 @@ pub use dataset::{
 };
 pub use error::SimError;
 pub use joints::{GrooveTruth, JointKind, JointSpec, build_joint, table};
-pub use mesh::{Hit, Mesh, Scene};
+pub use mesh::{Hit, Scene};
 pub use rig::Rig;
 pub use stripe::{ColumnTruth, StripeImage, StripeParams, render_stripe};
+pub use weldscan_mesh::Mesh;
 
 use nalgebra::{Isometry3, Matrix3, Translation3, Vector3};
 

@@ -2,6 +2,7 @@
 
 use nalgebra::{Isometry3, Point2, Point3, Vector3};
 use weldscan_camera::{DetectParams, GrayImage, detect_checkerboard};
+use weldscan_mesh::MeshError;
 use weldscan_sim::*;
 
 fn v_scene() -> (Scene, GrooveTruth) {
@@ -161,18 +162,24 @@ fn bad_input_is_a_typed_error_or_an_empty_result() {
             vertices: vec![],
             triangles: vec![]
         }),
-        Err(SimError::InvalidMesh { .. })
+        Err(SimError::Mesh(MeshError::NoTriangles))
     ));
     let nan = Mesh {
         vertices: vec![Point3::new(f64::NAN, 0.0, 0.0); 3],
         triangles: vec![[0, 1, 2]],
     };
-    assert!(matches!(Scene::new(nan), Err(SimError::InvalidMesh { .. })));
+    assert!(matches!(
+        Scene::new(nan),
+        Err(SimError::Mesh(MeshError::NonFiniteVertex { index: 0 }))
+    ));
     let bad_index = Mesh {
         vertices: vec![Point3::origin(); 3],
         triangles: vec![[0, 1, 5]],
     };
-    assert!(matches!(bad_index.validate(), Err(SimError::InvalidMesh { .. })));
+    assert!(matches!(
+        bad_index.validate(),
+        Err(MeshError::IndexOutOfRange { vertex: 5, .. })
+    ));
     let mut spec = JointSpec::v_groove();
     spec.thickness = -1.0;
     assert!(matches!(
