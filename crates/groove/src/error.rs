@@ -25,16 +25,6 @@ pub enum GrooveError {
         /// What.
         what: &'static str,
     },
-    /// A mesh triangle refers to a vertex the mesh does not have.
-    #[error("mesh triangle {triangle} refers to vertex {vertex}, the mesh has {vertices} vertices (0-based indices)")]
-    MeshIndex {
-        /// 0-based triangle.
-        triangle: usize,
-        /// The vertex index it holds.
-        vertex: u32,
-        /// Vertices in the mesh.
-        vertices: usize,
-    },
     /// A setting is out of its range.
     #[error("parameter {name} = {value} is invalid: must be {expected}")]
     InvalidParameter {
@@ -68,6 +58,10 @@ pub enum GrooveError {
     /// From the geometry crate.
     #[error(transparent)]
     Geometry(#[from] weldscan_geometry::GeometryError),
+    /// An invalid CAD mesh (feature `cad`).
+    #[cfg(feature = "cad")]
+    #[error(transparent)]
+    Mesh(#[from] weldscan_mesh::MeshError),
 }
 
 impl GrooveError {
