@@ -41,12 +41,6 @@ pub enum GrooveError {
         /// Why.
         reason: NoGrooveReason,
     },
-    /// The mesh given for a CAD comparison is unusable.
-    #[error("invalid mesh: {message}")]
-    InvalidMesh {
-        /// What the mesh library said.
-        message: String,
-    },
     /// Writing an export failed.
     #[error("cannot write {path}: {message}")]
     Io {
