@@ -4,12 +4,10 @@
 //! the point-to-mesh distances, Chen & Medioni 1992).
 
 use nalgebra::{Isometry3, Matrix6, Point3, Translation3, Vector3, Vector6};
-use parry3d_f64::math::Vector as PVector;
-use parry3d_f64::query::PointQuery;
-use parry3d_f64::shape::TriMesh;
 use weldscan_kinematics::{exp_so3, quaternion_from_rotation};
+use weldscan_mesh::{Mesh, QueryMesh};
 
-use crate::GrooveError;
+use crate::{GrooveError, NoGrooveReason};
 
 /// Settings of [`compare_with_mesh`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -48,8 +46,14 @@ pub struct CadComparison {
 
 /// Aligns the mesh (`vertices`, `triangles`, mm) to the points (base frame)
 /// from the starting pose `base_from_mesh`, then reports the point-to-mesh
-/// distances. A prism-shaped part slides freely along its axis; distances
+/// distances. An invalid mesh is [`GrooveError::Mesh`]. A prism-shaped part slides freely along its axis; distances
 /// do not depend on that slide.
+///
+/// # Errors
+///
+/// [`GrooveError::Empty`] without points, [`GrooveError::NonFinite`] for a
+/// NaN or infinite point, [`GrooveError::Mesh`] for a mesh that is not
+/// valid (a non-finite vertex, a triangle index beyond the vertices, …).
 pub fn compare_with_mesh(
     points: &[Point3<f64>],
     vertices: &[Point3<f64>],
@@ -60,26 +64,14 @@ pub fn compare_with_mesh(
     if points.is_empty() {
         return Err(GrooveError::Empty { what: "point set" });
     }
-    if points
-        .iter()
-        .chain(vertices)
-        .any(|p| !p.coords.iter().all(|c| c.is_finite()))
-    {
-        return Err(GrooveError::NonFinite {
-            what: "point or mesh vertex",
-        });
+    if points.iter().any(|p| !p.coords.iter().all(|c| c.is_finite())) {
+        return Err(GrooveError::NonFinite { what: "point" });
     }
-    let mesh = TriMesh::new(
-        vertices.iter().map(|v| PVector::from(v.coords)).collect(),
-        triangles.to_vec(),
-    )
-    .map_err(|e| GrooveError::NoGroove {
-        reason: format!("invalid mesh: {e:?}"),
+    let mesh = QueryMesh::new(Mesh {
+        vertices: vertices.to_vec(),
+        triangles: triangles.to_vec(),
     })?;
-    let closest = |q: &Point3<f64>| -> Point3<f64> {
-        let proj = mesh.project_local_point(PVector::from(q.coords), false);
-        Point3::from(Vector3::from(proj.point))
-    };
+    let closest = |q: &Point3<f64>| mesh.closest_point(q);
     let mut pose = *base_from_mesh;
     for _ in 0..params.iterations {
         let mesh_from_base = pose.inverse();
@@ -97,9 +89,10 @@ pub fn compare_with_mesh(
             })
             .collect();
         if pairs.len() < 6 {
-            return Err(GrooveError::NoGroove {
-                reason: "fewer than 6 points near the mesh".into(),
-            });
+            return Err(GrooveError::no(NoGrooveReason::TooFewNearMesh {
+                found: pairs.len(),
+                needed: 6,
+            }));
         }
         let centre = pairs.iter().fold(Vector3::zeros(), |a, (q, _, _)| a + q.coords) / pairs.len() as f64;
         let (mut a, mut b) = (Matrix6::zeros(), Vector6::zeros());
@@ -141,9 +134,7 @@ pub fn compare_with_mesh(
         .filter(|d| *d <= params.trim_mm)
         .collect();
     if d.is_empty() {
-        return Err(GrooveError::NoGroove {
-            reason: "no point near the aligned mesh".into(),
-        });
+        return Err(GrooveError::no(NoGrooveReason::TooFewNearMesh { found: 0, needed: 1 }));
     }
     let n = d.len() as f64;
     Ok(CadComparison {

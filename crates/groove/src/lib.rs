@@ -8,8 +8,9 @@
 //! rib crests of a ribbed table, with first-order standard errors; a
 //! fillet's corner, included angle and bisector); along the seam the path
 //! with its frames, smoothed, and statistics with outliers; the plane
-//! method ([`measure_planes`]) and the comparison with a CAD mesh
-//! ([`compare_with_mesh`]).
+//! method ([`measure_planes`]) and, with the cargo feature `cad` (default
+//! off: it pulls parry3d through `weldscan-mesh`), the comparison with a CAD
+//! mesh (`compare_with_mesh`).
 //!
 //! Lengths in mm, angles in rad; profile points are `(s, h)` in the laser
 //! plane ([`ProfileFrame`]), or in the cross-section normal to the seam once
@@ -35,21 +36,25 @@
 //! # Ok::<(), weldscan_groove::GrooveError>(())
 //! ```
 
+#[cfg(feature = "cad")]
 mod cad;
 mod cloud;
 mod error;
 mod fillet;
+mod parameter;
 mod planes;
 mod profile;
 mod ribs;
 mod seam;
 
+#[cfg(feature = "cad")]
 pub use cad::{CadComparison, CadParams, compare_with_mesh};
 pub use cloud::{PointCloud, ScanPoint, assemble};
-pub use error::GrooveError;
+pub use error::{GrooveError, NoGrooveReason, Side};
 pub use fillet::{FilletMeasurement, Joint, classify_profile, measure_fillet};
+pub use parameter::{GrooveParameter, ParameterUnit};
 pub use planes::{PlaneMethodParams, PlaneMethodResult, measure_planes};
 pub use profile::{
     GrooveMeasurement, GrooveParams, JointClass, ProfileFrame, Segment, measure_profile, segment_profile,
 };
-pub use seam::{PARAMETER_NAMES, ParameterStats, SeamPoint, SeamReport, measure_scan};
+pub use seam::{ParameterStats, SeamPoint, SeamReport, measure_scan};

@@ -6,6 +6,7 @@ use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
 use weldscan_camera::{Camera, PlanarView};
 use weldscan_kinematics::{exp_so3, geodesic_angle, nearest_rotation, quaternion_from_rotation};
+use weldscan_numeric::median;
 
 use crate::lm::minimise;
 use crate::{HandEyeError, Method, Motion, conditioning, motion_pairs, solve};
@@ -344,6 +345,12 @@ pub fn chain_reprojection_error(
 /// `B_i = camera_from_board_i`; returns `X = flange_from_camera` with the
 /// views that disagree left out and named. With
 /// [`Refinement::Reprojection`], pass the camera and the corner views.
+///
+/// # Errors
+///
+/// [`HandEyeError::CornerViewCount`] when `reprojection` holds another
+/// number of corner views than there are poses; the errors of the
+/// solvers otherwise.
 pub fn calibrate_hand_eye(
     base_from_flange: &[Isometry3<f64>],
     camera_from_board: &[Isometry3<f64>],
@@ -352,6 +359,14 @@ pub fn calibrate_hand_eye(
 ) -> Result<HandEye, HandEyeError> {
     check(base_from_flange, camera_from_board)?;
     let n = base_from_flange.len();
+    if let Some((_, corners)) = reprojection
+        && corners.len() != n
+    {
+        return Err(HandEyeError::CornerViewCount {
+            poses: n,
+            views: corners.len(),
+        });
+    }
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(params.seed);
     let mut best: Option<Hypothesis> = None;
     let flips: &[(bool, bool)] = if params.board_turn.is_some() {
@@ -502,18 +517,8 @@ pub fn turn_view(view: &PlanarView, turned: bool, params: &HandEyeParams) -> Pla
     }
 }
 
+/// The coordinate-wise median of `points` (the origin when empty).
 fn median_point(points: &[Vector3<f64>]) -> Vector3<f64> {
-    let med = |k: usize| {
-        let mut v: Vec<f64> = points.iter().map(|p| p[k]).collect();
-        v.sort_by(f64::total_cmp);
-        let m = v.len();
-        if m == 0 {
-            0.0
-        } else if m % 2 == 1 {
-            v[m / 2]
-        } else {
-            0.5 * (v[m / 2 - 1] + v[m / 2])
-        }
-    };
+    let med = |k: usize| median(&mut points.iter().map(|p| p[k]).collect::<Vec<_>>()).unwrap_or(0.0);
     Vector3::new(med(0), med(1), med(2))
 }
