@@ -94,8 +94,11 @@ impl ProfileExtractor {
         if params.threshold == 0 {
             return invalid("threshold", 0.0, "must be ≥ 1");
         }
-        if params.min_width == 0 || params.max_width < params.min_width {
-            return invalid("min_width", params.min_width as f64, "need 1 ≤ min_width ≤ max_width");
+        if params.min_width == 0 {
+            return invalid("min_width", 0.0, "must be ≥ 1");
+        }
+        if params.max_width < params.min_width {
+            return invalid("max_width", params.max_width as f64, "must be ≥ min_width (and ≥ 1)");
         }
         match params.method {
             Method::GaussianFit { margin } if params.max_width + 2 * margin > MAX_FIT_WINDOW => {
@@ -358,6 +361,11 @@ fn subpixel_row<T: Sample>(
                 return None;
             }
             Some((run.sum_v as f64 - b * sum_rows) / den)
+        }
+        // A maximum held by several pixels (a saturated or flat top) is no
+        // peak the parabola can fit: report the plateau centre.
+        Method::GaussianThreePoint if run.last_peak_row > run.peak_row => {
+            Some(0.5 * (run.peak_row + run.last_peak_row) as f64)
         }
         Method::GaussianThreePoint => {
             let c = run.peak_row;

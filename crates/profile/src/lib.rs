@@ -60,6 +60,19 @@
 //! | 3-point log-parabola | 0.0026 | 0.0326 | 0.0058 | 0.0989 | 0.0129 | 0.2131 |
 //! | Gaussian least squares | 0.0015 | 0.0266 | 0.0020 | 0.0344 | 0.0023 | 0.0427 |
 //!
+//! ## Saturated and flat-topped stripes
+//!
+//! A stripe brighter than the sensor's full scale is clipped: its top is a
+//! plateau of equal samples. Every method then reports the plateau centre
+//! (or, for TRSH, COG and the Gaussian fit, which use the whole run, the
+//! centre of the symmetric run they see), except [`Method::Max`] with
+//! `plateau_centre: false`, which keeps the camera's first maximum. On a
+//! flat 30-row stripe every other method is exact; on a Gaussian beam of
+//! σ 3 px clipped at 255 (peak 800 DN, 200 random centres) the largest
+//! errors are ≤ 0.37 px for the 3-point log-parabola and MAX plateau centre
+//! and ≤ 0.06 px for TRSH, COG and the Gaussian fit: checked by
+//! `saturated::clipped_stripes_give_the_plateau_centre` in `tests/main.rs`.
+//!
 //! Plain COG keeps the background pedestal and the asymmetric cut at the
 //! threshold in its weights (≈ 0.07 px bias here); [`Background::Threshold`]
 //! removes most of it.

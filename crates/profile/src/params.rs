@@ -19,7 +19,10 @@ pub enum Method {
         background: Background,
     },
     /// Parabola through the logarithms of the maximum and its two
-    /// neighbours (exact for a sampled Gaussian).
+    /// neighbours (exact for a sampled Gaussian). When the maximum is held
+    /// by more than one pixel (a saturated or flat top, which no parabola
+    /// fits), the plateau centre: the midpoint of the first and last pixel
+    /// holding it.
     GaussianThreePoint,
     /// Least-squares fit of `A·exp(−(v − μ)²/(2s²)) + B` to the run and
     /// `margin` pixels either side (Gauss-Newton from the centre of gravity).

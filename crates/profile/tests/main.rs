@@ -1,5 +1,7 @@
 //! Ground-truth accuracy, policies and bad input of weldscan-profile.
 
+mod saturated;
+
 use proptest::prelude::*;
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
@@ -414,6 +416,83 @@ proptest! {
             for c in &out {
                 prop_assert!(c.is_valid());
                 prop_assert!((c.row - centre).abs() < 1e-6, "{method:?}: {} vs {centre}", c.row);
+            }
+        }
+    }
+}
+
+/// Any method, with any field values.
+fn any_method() -> impl Strategy<Value = Method> {
+    prop_oneof![
+        any::<bool>().prop_map(|plateau_centre| Method::Max { plateau_centre }),
+        Just(Method::Threshold),
+        prop_oneof![
+            Just(Background::None),
+            Just(Background::Threshold),
+            any::<f64>().prop_map(Background::Level),
+        ]
+        .prop_map(|background| Method::Cog { background }),
+        Just(Method::GaussianThreePoint),
+        (0usize..1000).prop_map(|margin| Method::GaussianFit { margin }),
+    ]
+}
+
+/// Any settings, in and out of range.
+fn any_params() -> impl Strategy<Value = ProfileParams> {
+    (
+        any_method(),
+        prop_oneof![0u32..300, any::<u32>()],
+        proptest::option::of((0usize..40, 0usize..40, 0usize..40, 0usize..40)),
+        prop_oneof![
+            Just(PeakPolicy::Strongest),
+            Just(PeakPolicy::Widest),
+            any::<f64>().prop_map(|max_jump| PeakPolicy::NearestToPrevious { max_jump }),
+        ],
+        0usize..80,
+        prop_oneof![0usize..80, any::<usize>()],
+    )
+        .prop_map(
+            |(method, threshold, aoi, peak_policy, min_width, max_width)| ProfileParams {
+                method,
+                threshold,
+                aoi: aoi.map(|(x, y, width, height)| Aoi { x, y, width, height }),
+                peak_policy,
+                min_width,
+                max_width,
+            },
+        )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// No settings and no image (8- or 16-bit, any size, stride and buffer
+    /// length, any output length) make the public entry points panic; a
+    /// valid column's row lies within the image.
+    #[test]
+    fn never_panics(
+        params in any_params(),
+        (w, h, pad) in (0usize..24, 0usize..40, 0usize..3),
+        short in 0usize..3,
+        out_len_delta in -1isize..2,
+        samples in proptest::collection::vec(any::<u16>(), 0..1200),
+        sixteen in any::<bool>(),
+    ) {
+        let stride = w + pad;
+        let need = (h.max(1) - 1) * stride + w;
+        let len = need.saturating_sub(short).min(samples.len());
+        let out_len = (w as isize + out_len_delta).max(0) as usize;
+        let mut out = vec![ColumnResult::default(); out_len];
+        let Ok(mut ex) = ProfileExtractor::new(params) else { return Ok(()) };
+        let result = if sixteen {
+            ImageView::new(&samples[..len], w, h, stride).and_then(|img| ex.extract(&img, &mut out))
+        } else {
+            let bytes: Vec<u8> = samples[..len].iter().map(|&s| (s >> 8) as u8).collect();
+            ImageView::new(&bytes, w, h, stride).and_then(|img| ex.extract(&img, &mut out))
+        };
+        if result.is_ok() {
+            for c in out.iter().filter(|c| c.is_valid()) {
+                prop_assert!(c.row.is_finite() && c.row >= -1.0 && c.row <= h as f64, "{c:?}");
             }
         }
     }
