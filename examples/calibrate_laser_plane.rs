@@ -129,14 +129,37 @@ fn run(a: &Args) -> Result<(), String> {
         .and_then(|f| f.camera())
         .map_err(|e| e.to_string())?;
     cli::check_camera(&camera, &a.camera)?;
-    if let Some(missing) = stripe_files.iter().find(|p| !p.is_file()) {
-        return Err(format!(
-            "no stripe file {} for the image of the same name; --laser must hold one CSV per image",
-            missing.display()
-        ));
+    // Every stripe file is read and checked before the slow board search.
+    let mut stripes = Vec::with_capacity(stripe_files.len());
+    for stripe_path in &stripe_files {
+        if !stripe_path.is_file() {
+            return Err(format!(
+                "no stripe file {} for the image of the same name; --laser must hold one CSV per image",
+                stripe_path.display()
+            ));
+        }
+        let (w, h) = (camera.image_size.0 as f64, camera.image_size.1 as f64);
+        let stripe: Vec<Point2<f64>> = read_stripe_csv(stripe_path)
+            .map_err(|e| e.to_string())?
+            .into_iter()
+            .map(|p| Point2::new(p.x, p.y + a.row_offset))
+            .collect();
+        if let Some(p) = stripe
+            .iter()
+            .find(|p| !(p.x >= -0.5 && p.y >= -0.5 && p.x <= w - 0.5 && p.y <= h - 0.5))
+        {
+            return Err(format!(
+                "{}: stripe pixel ({}, {}) (after --row-offset {}) is outside the {w} × {h} image of the camera",
+                stripe_path.display(),
+                p.x,
+                p.y,
+                a.row_offset
+            ));
+        }
+        stripes.push(stripe);
     }
     let (mut laser_views, mut corner_views, mut names, mut skipped) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    for (path, stripe_path) in files.iter().zip(&stripe_files) {
+    for (path, stripe) in files.iter().zip(stripes) {
         let name = path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
@@ -166,23 +189,6 @@ fn run(a: &Args) -> Result<(), String> {
         let (object, image) = board.usable(a.square);
         let view = PlanarView { object, image };
         let (pose, _) = planar_target_pose(&camera, &view).map_err(|e| format!("{}: {e}", path.display()))?;
-        let stripe: Vec<Point2<f64>> = read_stripe_csv(stripe_path)
-            .map_err(|e| e.to_string())?
-            .into_iter()
-            .map(|p| Point2::new(p.x, p.y + a.row_offset))
-            .collect();
-        if let Some(p) = stripe
-            .iter()
-            .find(|p| !(p.x >= -0.5 && p.y >= -0.5 && p.x <= w as f64 - 0.5 && p.y <= h as f64 - 0.5))
-        {
-            return Err(format!(
-                "{}: stripe pixel ({}, {}) (after --row-offset {}) is outside the {w} × {h} image",
-                stripe_path.display(),
-                p.x,
-                p.y,
-                a.row_offset
-            ));
-        }
         laser_views.push(LaserView {
             camera_from_board: pose,
             stripe,

@@ -135,6 +135,12 @@ fn parse_args() -> Result<Option<Args>, String> {
             other => return Err(format!("unknown argument \"{other}\" (see --help)")),
         }
     }
+    if a.optics.focal_mm >= a.d {
+        return Err(format!(
+            "--focal-mm {} is not shorter than --distance-mm {}: the lens cannot focus closer than its focal length",
+            a.optics.focal_mm, a.d
+        ));
+    }
     Ok(Some(a))
 }
 
@@ -142,12 +148,6 @@ fn run(a: &Args) -> Result<(), String> {
     let o = a.optics;
     let (d, baseline, fan, n, coc, usable) = (a.d, a.baseline, a.fan, a.n, a.coc, a.usable);
     let (flank, tilt, sigma) = (a.flank, a.tilt, a.sigma);
-    if o.focal_mm >= d {
-        return Err(format!(
-            "--focal-mm {} is not shorter than --distance-mm {d}: the lens cannot focus closer than its focal length",
-            o.focal_mm
-        ));
-    }
     let e = |x: weldscan::laser::LaserError| x.to_string();
     let fov = o.field_of_view(d).map_err(e)?;
     let mmpp = o.mm_per_pixel(d).map_err(e)?;

@@ -2,6 +2,7 @@
 //! concern). Tests on the real recording find it through `WELDSCAN_DATA`.
 
 mod camera_real;
+mod cli_bad_input;
 mod common;
 mod groove_real;
 mod groove_sim;
