@@ -140,8 +140,9 @@ fn run(args: &Args) -> Result<(), String> {
     let outputs: Vec<&Path> = args.out.iter().map(PathBuf::as_path).collect();
     cli::check_outputs(&outputs, &inputs, args.force)?;
     let camera = CameraFile::load(&args.camera)
-        .and_then(|f| f.camera())
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| e.to_string())?
+        .camera()
+        .map_err(|e| format!("{}: {e}", args.camera.display()))?;
     cli::check_camera(&camera, &args.camera)?;
     let robot = read_robot_poses_scaled(&args.robot, args.to_mm).map_err(|e| e.to_string())?;
     if files.len() != robot.len() {

@@ -126,8 +126,9 @@ fn run(a: &Args) -> Result<(), String> {
     let outputs: Vec<&Path> = a.out.iter().map(PathBuf::as_path).collect();
     cli::check_outputs(&outputs, &inputs, a.force)?;
     let camera = CameraFile::load(&a.camera)
-        .and_then(|f| f.camera())
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| e.to_string())?
+        .camera()
+        .map_err(|e| format!("{}: {e}", a.camera.display()))?;
     cli::check_camera(&camera, &a.camera)?;
     // Every stripe file is read and checked before the slow board search.
     let mut stripes = Vec::with_capacity(stripe_files.len());

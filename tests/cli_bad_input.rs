@@ -415,6 +415,21 @@ fn laser_plane_rejects_an_implausible_camera_file() {
         ],
     );
     expect(&r, 1, &["wild.json", "distortion", "k1 5", "k2 50"]);
+    let negative = camera_json(RIG_DISTORTION).replacen("\"fx\": ", "\"fx\": -", 1);
+    std::fs::write(d.path("negative.json"), negative).unwrap();
+    let r = run_unchanged(
+        &d,
+        "calibrate_laser_plane",
+        &[
+            "--camera",
+            &d.s("negative.json"),
+            "--images",
+            &d.s("img"),
+            "--laser",
+            &d.s("las"),
+        ],
+    );
+    expect(&r, 1, &["negative.json", "focal lengths must be positive"]);
     std::fs::write(d.path("trunc.json"), "{\"format\": \"weldscan-camera\",").unwrap();
     let r = run_unchanged(
         &d,

@@ -9,7 +9,8 @@
 //! by the [`PeakPolicy`] and computes the sub-pixel row, reading back only
 //! the handful of pixels the [`Method`] needs.
 
-use crate::subpixel::{MAX_FIT_WINDOW, gaussian_fit, log_parabola_offset};
+use crate::subpixel::MAX_FIT_WINDOW;
+use crate::subpixel::{gaussian_fit, log_parabola_offset};
 use crate::{
     Aoi, Background, ColumnResult, ColumnStatus, ImageView, Method, PeakPolicy, ProfileError, ProfileParams, Sample,
 };
@@ -89,31 +90,12 @@ pub struct ProfileExtractor {
 
 impl ProfileExtractor {
     /// An extractor with validated settings.
+    ///
+    /// # Errors
+    ///
+    /// [`ProfileError::InvalidParameter`] from [`ProfileParams::validate`].
     pub fn new(params: ProfileParams) -> Result<Self, ProfileError> {
-        let invalid = |name, value: f64, reason| Err(ProfileError::InvalidParameter { name, value, reason });
-        if params.threshold == 0 {
-            return invalid("threshold", 0.0, "must be ≥ 1");
-        }
-        if params.min_width == 0 {
-            return invalid("min_width", 0.0, "must be ≥ 1");
-        }
-        if params.max_width < params.min_width {
-            return invalid("max_width", params.max_width as f64, "must be ≥ min_width (and ≥ 1)");
-        }
-        match params.method {
-            Method::GaussianFit { margin } if params.max_width + 2 * margin > MAX_FIT_WINDOW => {
-                return invalid("margin", margin as f64, "max_width + 2·margin must be ≤ 512");
-            }
-            Method::Cog {
-                background: Background::Level(b),
-            } if !b.is_finite() => return invalid("background", b, "must be finite"),
-            _ => {}
-        }
-        if let PeakPolicy::NearestToPrevious { max_jump } = params.peak_policy
-            && !(max_jump.is_finite() && max_jump > 0.0)
-        {
-            return invalid("max_jump", max_jump, "must be finite and > 0");
-        }
+        params.validate()?;
         Ok(Self {
             params,
             columns: Vec::new(),
@@ -169,7 +151,9 @@ impl ProfileExtractor {
         self.chunk_open.clear();
         self.chunk_open.resize(aoi.width.div_ceil(CHUNK), 0);
         let key_widest = matches!(p.peak_policy, PeakPolicy::Widest);
-        let (min_w, max_w) = (p.min_width as u32, p.max_width as u32);
+        // Widths beyond u32 cannot occur in an image of supported height.
+        let clamp = |w: usize| u32::try_from(w).unwrap_or(u32::MAX);
+        let (min_w, max_w) = (clamp(p.min_width), clamp(p.max_width));
         for y in aoi.y..aoi.y + aoi.height {
             let yv = y as u32;
             // The area of interest was checked against the image.

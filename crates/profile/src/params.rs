@@ -1,5 +1,7 @@
 //! Settings and per-column results.
 
+use crate::ProfileError;
+
 /// How a stripe's sub-pixel row is computed from its run of pixels.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Method {
@@ -90,6 +92,57 @@ impl Default for ProfileParams {
             min_width: 1,
             max_width: 64,
         }
+    }
+}
+
+impl ProfileParams {
+    /// Checks every field: `threshold ≥ 1`, `1 ≤ min_width ≤ max_width`,
+    /// `max_width + 2·margin ≤ 512` for the Gaussian fit, a finite
+    /// background level, a finite positive tracking `max_jump`.
+    /// [`crate::ProfileExtractor::new`] calls it first. (The area of
+    /// interest and the threshold's bit depth are checked against each
+    /// image.)
+    ///
+    /// # Errors
+    ///
+    /// [`ProfileError::InvalidParameter`] naming the first field out of range.
+    ///
+    /// ```
+    /// use weldscan_profile::{ProfileError, ProfileParams};
+    /// let p = ProfileParams { max_width: 0, ..Default::default() };
+    /// assert!(matches!(p.validate(), Err(ProfileError::InvalidParameter { name: "max_width", .. })));
+    /// ```
+    pub fn validate(&self) -> Result<(), ProfileError> {
+        let invalid = |name, value: f64, reason| Err(ProfileError::InvalidParameter { name, value, reason });
+        if self.threshold == 0 {
+            return invalid("threshold", 0.0, "must be ≥ 1");
+        }
+        if self.min_width == 0 {
+            return invalid("min_width", 0.0, "must be ≥ 1");
+        }
+        if self.max_width < self.min_width {
+            return invalid("max_width", self.max_width as f64, "must be ≥ min_width (and ≥ 1)");
+        }
+        match self.method {
+            Method::GaussianFit { margin }
+                if self
+                    .max_width
+                    .checked_add(margin.saturating_mul(2))
+                    .is_none_or(|w| w > crate::MAX_FIT_WINDOW) =>
+            {
+                return invalid("margin", margin as f64, "max_width + 2·margin must be ≤ 512");
+            }
+            Method::Cog {
+                background: Background::Level(b),
+            } if !b.is_finite() => return invalid("background", b, "must be finite"),
+            _ => {}
+        }
+        if let PeakPolicy::NearestToPrevious { max_jump } = self.peak_policy
+            && !(max_jump.is_finite() && max_jump > 0.0)
+        {
+            return invalid("max_jump", max_jump, "must be finite and > 0");
+        }
+        Ok(())
     }
 }
 
