@@ -749,3 +749,103 @@ fn library_entry_points_reject_bad_values() {
         "{he:?}"
     );
 }
+
+// ---- never a panic --------------------------------------------------------
+
+/// Every flag of the five examples with odd values (empty, NaN, infinite,
+/// negative, zero, huge, words, lists): never a panic, always exit 0, 1 or
+/// 2, never a changed input. The calibration examples get a tiny session
+/// (64 × 48 blank images, a matching camera) so that runs which pass the
+/// checks end quickly ("no board").
+#[test]
+fn odd_flag_values_never_panic() {
+    let d = Scratch::new("odd");
+    let mut cam = weldscan::recording::matlab_camera_2019().unwrap();
+    cam.image_size = (64, 48);
+    cam.intrinsics.cx = 31.5;
+    cam.intrinsics.cy = 23.5;
+    std::fs::write(
+        d.path("cam.json"),
+        serde_json::to_string(&CameraFile::from_camera(&cam, None)).unwrap(),
+    )
+    .unwrap();
+    std::fs::create_dir_all(d.path("img")).unwrap();
+    std::fs::create_dir_all(d.path("las")).unwrap();
+    for n in ["01", "02", "03"] {
+        write_png(&d.path(&format!("img/{n}.png")), 64, 48, 20..23, 200);
+        std::fs::write(d.path(&format!("las/{n}.csv")), "u,v\n1,21.0\n").unwrap();
+    }
+    std::fs::write(
+        d.path("robot.csv"),
+        "view,r11,r12,r13,tx,r21,r22,r23,ty,r31,r32,r33,tz\n1,1,0,0,0,0,1,0,0,0,0,1,0\n2,1,0,0,1,0,1,0,0,0,0,1,0\n3,1,0,0,2,0,1,0,0,0,0,1,0\n",
+    )
+    .unwrap();
+    let values = ["", "nan", "-inf", "1e400", "-1", "0", "abc", "3,4"];
+    let (img, cam, las, robot) = (d.s("img/01.png"), d.s("cam.json"), d.s("las"), d.s("robot.csv"));
+    let images = d.s("img");
+    let cases: [(&str, Vec<&str>, &[&str]); 5] = [
+        (
+            "extract_profile",
+            vec!["--image", &img],
+            &[
+                "--threshold",
+                "--min-width",
+                "--max-width",
+                "--aoi",
+                "--method",
+                "--policy",
+            ],
+        ),
+        (
+            "calibrate_laser_plane",
+            vec!["--camera", &cam, "--images", &images, "--laser", &las],
+            &["--board", "--square", "--row-offset"],
+        ),
+        (
+            "calibrate_hand_eye",
+            vec!["--camera", &cam, "--robot", &robot, "--images", &images],
+            &["--board", "--square", "--robot-units", "--method"],
+        ),
+        (
+            "sensor_design",
+            vec![],
+            &[
+                "--focal-mm",
+                "--pixel-um",
+                "--resolution",
+                "--distance-mm",
+                "--baseline-mm",
+                "--fan-deg",
+                "--f-number",
+                "--coc-um",
+                "--usable",
+                "--flank-deg",
+                "--tilt-deg",
+                "--sigma-px",
+            ],
+        ),
+        ("robot_pose", vec![], &["--q"]),
+    ];
+    for (name, base, flags) in cases {
+        for flag in flags {
+            for value in values {
+                let mut args = base.clone();
+                args.extend([*flag, value]);
+                let r = run_unchanged(&d, name, &args);
+                assert!(
+                    (0..=2).contains(&r.code),
+                    "{name} {args:?}: exit {}\n{}",
+                    r.code,
+                    r.stderr
+                );
+                if r.code != 0 {
+                    assert!(r.stderr.starts_with("error: "), "{name} {args:?}:\n{}", r.stderr);
+                }
+            }
+            // The flag without its value.
+            let mut args = base.clone();
+            args.push(flag);
+            expect(&run_unchanged(&d, name, &args), 2, &["needs"]);
+        }
+    }
+}
