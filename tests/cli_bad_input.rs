@@ -187,6 +187,31 @@ fn calibration_session(test: &str) -> Scratch {
     d
 }
 
+impl Scratch {
+    /// The input flags of `calibrate_laser_plane` for a [`calibration_session`].
+    fn laser_inputs(&self) -> Vec<String> {
+        let (cam, img, las) = (self.s("cam.json"), self.s("img"), self.s("las"));
+        ["--camera", &cam, "--images", &img, "--laser", &las]
+            .map(String::from)
+            .to_vec()
+    }
+
+    /// The input flags of `calibrate_hand_eye` for a [`calibration_session`].
+    fn hand_eye_inputs(&self) -> Vec<String> {
+        let (cam, robot, img) = (self.s("cam.json"), self.s("robot.csv"), self.s("img"));
+        ["--camera", &cam, "--robot", &robot, "--images", &img]
+            .map(String::from)
+            .to_vec()
+    }
+}
+
+/// [`run_unchanged`] with the flags `base` followed by `extra`.
+fn run_with(dir: &Scratch, name: &str, base: &[String], extra: &[&str]) -> Run {
+    let mut args: Vec<&str> = base.iter().map(String::as_str).collect();
+    args.extend(extra);
+    run_unchanged(dir, name, &args)
+}
+
 // ---- extract_profile ----------------------------------------------------
 
 #[test]
@@ -340,49 +365,27 @@ fn extract_profile_sixteen_bit_default_threshold_scales() {
 #[test]
 fn laser_plane_out_is_checked_before_the_calibration() {
     let d = calibration_session("lp_out");
-    let base = [
-        "--camera",
-        &d.s("cam.json"),
-        "--images",
-        &d.s("img"),
-        "--laser",
-        &d.s("las"),
-    ]
-    .map(String::from);
-    let with = |extra: &[&str]| -> Vec<String> {
-        let mut v = base.to_vec();
-        v.extend(extra.iter().map(|s| s.to_string()));
-        v
-    };
+    let base = d.laser_inputs();
     for target in ["cam.json", "img/01.png", "las/02.csv"] {
-        let args = with(&["--out", &d.s(target), "--force"]);
-        let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        let r = run_unchanged(&d, "calibrate_laser_plane", &args);
+        let r = run_with(&d, "calibrate_laser_plane", &base, &["--out", &d.s(target), "--force"]);
         expect(&r, 1, &[target.rsplit('/').next().unwrap(), "input"]);
     }
-    let args = with(&["--out", &d.s("nowhere/sensor.json")]);
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let r = run_unchanged(&d, "calibrate_laser_plane", &args);
+    let r = run_with(
+        &d,
+        "calibrate_laser_plane",
+        &base,
+        &["--out", &d.s("nowhere/sensor.json")],
+    );
     expect(&r, 1, &["nowhere", "does not exist"]);
     std::fs::write(d.path("sensor.json"), "old").unwrap();
-    let args = with(&["--out", &d.s("sensor.json")]);
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let r = run_unchanged(&d, "calibrate_laser_plane", &args);
+    let r = run_with(&d, "calibrate_laser_plane", &base, &["--out", &d.s("sensor.json")]);
     expect(&r, 1, &["sensor.json", "exists", "--force"]);
 }
 
 #[test]
 fn laser_plane_flags_are_checked_before_the_search() {
     let d = calibration_session("lp_flags");
-    let base = [
-        "--camera",
-        &d.s("cam.json"),
-        "--images",
-        &d.s("img"),
-        "--laser",
-        &d.s("las"),
-    ]
-    .map(String::from);
+    let base = d.laser_inputs();
     for (extra, words) in [
         (["--square", "0"], vec!["--square", "positive"]),
         (["--square", "-20"], vec!["--square", "positive"]),
@@ -391,74 +394,33 @@ fn laser_plane_flags_are_checked_before_the_search() {
         (["--board", "10"], vec!["--board", "10x6"]),
         (["--row-offset", "inf"], vec!["--row-offset", "-10000 to 10000"]),
     ] {
-        let mut args: Vec<&str> = base.iter().map(String::as_str).collect();
-        args.extend(extra);
-        let r = run_unchanged(&d, "calibrate_laser_plane", &args);
-        expect(&r, 2, &words);
+        expect(&run_with(&d, "calibrate_laser_plane", &base, &extra), 2, &words);
     }
 }
 
 #[test]
 fn laser_plane_rejects_an_implausible_camera_file() {
     let d = calibration_session("lp_camera");
-    std::fs::write(d.path("wild.json"), camera_json([5.0, 50.0, 0.0, 0.0, 0.0])).unwrap();
-    let r = run_unchanged(
-        &d,
-        "calibrate_laser_plane",
-        &[
-            "--camera",
-            &d.s("wild.json"),
-            "--images",
-            &d.s("img"),
-            "--laser",
-            &d.s("las"),
-        ],
-    );
-    expect(&r, 1, &["wild.json", "distortion", "k1 5", "k2 50"]);
+    let base = d.laser_inputs();
     let negative = camera_json(RIG_DISTORTION).replacen("\"fx\": ", "\"fx\": -", 1);
-    std::fs::write(d.path("negative.json"), negative).unwrap();
-    let r = run_unchanged(
-        &d,
-        "calibrate_laser_plane",
-        &[
-            "--camera",
-            &d.s("negative.json"),
-            "--images",
-            &d.s("img"),
-            "--laser",
-            &d.s("las"),
-        ],
-    );
-    expect(&r, 1, &["negative.json", "focal lengths must be positive"]);
-    std::fs::write(d.path("trunc.json"), "{\"format\": \"weldscan-camera\",").unwrap();
-    let r = run_unchanged(
-        &d,
-        "calibrate_laser_plane",
-        &[
-            "--camera",
-            &d.s("trunc.json"),
-            "--images",
-            &d.s("img"),
-            "--laser",
-            &d.s("las"),
-        ],
-    );
-    expect(&r, 1, &["trunc.json"]);
+    for (text, words) in [
+        (
+            camera_json([5.0, 50.0, 0.0, 0.0, 0.0]),
+            vec!["cam.json", "distortion", "k1 5", "k2 50"],
+        ),
+        (negative, vec!["cam.json", "focal lengths must be positive"]),
+        ("{\"format\": \"weldscan-camera\",".to_string(), vec!["cam.json"]),
+    ] {
+        std::fs::write(d.path("cam.json"), text).unwrap();
+        expect(&run_with(&d, "calibrate_laser_plane", &base, &[]), 1, &words);
+    }
 }
 
 #[test]
 fn laser_plane_stripe_file_errors_name_file_and_line() {
     let d = calibration_session("lp_stripes");
-    let args = [
-        "--camera",
-        &d.s("cam.json"),
-        "--images",
-        &d.s("img"),
-        "--laser",
-        &d.s("las"),
-    ]
-    .map(String::from);
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let base = d.laser_inputs();
+    let args: Vec<&str> = base.iter().map(String::as_str).collect();
     for (text, words) in [
         ("u,v\n0,0\n1,NaN\n", vec!["02.csv:3", "not a finite number"]),
         ("u,v\n0,0\n1,abc\n", vec!["02.csv:3", "abc"]),
@@ -523,22 +485,9 @@ fn extract_profile_csv_chains_into_calibrate_laser_plane() {
 #[test]
 fn hand_eye_never_overwrites_its_inputs() {
     let d = calibration_session("he_out");
+    let base = d.hand_eye_inputs();
     for target in ["robot.csv", "cam.json", "img/02.png"] {
-        let r = run_unchanged(
-            &d,
-            "calibrate_hand_eye",
-            &[
-                "--camera",
-                &d.s("cam.json"),
-                "--robot",
-                &d.s("robot.csv"),
-                "--images",
-                &d.s("img"),
-                "--out",
-                &d.s(target),
-                "--force",
-            ],
-        );
+        let r = run_with(&d, "calibrate_hand_eye", &base, &["--out", &d.s(target), "--force"]);
         expect(&r, 1, &[target.rsplit('/').next().unwrap(), "input"]);
     }
 }
@@ -546,32 +495,16 @@ fn hand_eye_never_overwrites_its_inputs() {
 #[test]
 fn hand_eye_flags_and_files_are_checked() {
     let d = calibration_session("he_flags");
-    let base = [
-        "--camera",
-        &d.s("cam.json"),
-        "--robot",
-        &d.s("robot.csv"),
-        "--images",
-        &d.s("img"),
-    ]
-    .map(String::from);
-    let args_with = |extra: &[&str]| -> Vec<String> {
-        let mut v = base.to_vec();
-        v.extend(extra.iter().map(|s| s.to_string()));
-        v
-    };
+    let base = d.hand_eye_inputs();
     for (extra, words) in [
         (vec!["--method", "xyz"], vec!["unknown --method", "\"xyz\"", "park"]),
         (vec!["--robot-units", "km"], vec!["--robot-units", "m or mm"]),
         (vec!["--square", "0"], vec!["--square", "positive"]),
         (vec!["--board", "1x1"], vec!["--board", "2 to 100"]),
     ] {
-        let a = args_with(&extra);
-        let a: Vec<&str> = a.iter().map(String::as_str).collect();
-        expect(&run_unchanged(&d, "calibrate_hand_eye", &a), 2, &words);
+        expect(&run_with(&d, "calibrate_hand_eye", &base, &extra), 2, &words);
     }
-    let a = args_with(&[]);
-    let a: Vec<&str> = a.iter().map(String::as_str).collect();
+    let a: Vec<&str> = base.iter().map(String::as_str).collect();
     // A NaN in the pose file: file and 1-based line.
     let good = std::fs::read_to_string(d.path("robot.csv")).unwrap();
     std::fs::write(d.path("robot.csv"), good.replace("2,1,0,0,0.5", "2,1,0,0,NaN")).unwrap();
