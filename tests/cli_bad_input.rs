@@ -661,7 +661,12 @@ fn library_entry_points_reject_bad_values() {
         &Default::default(),
     );
     assert!(
-        matches!(cmp, Err(weldscan::groove::GrooveError::MeshIndex { vertex: 7, .. })),
+        matches!(
+            cmp,
+            Err(weldscan::groove::GrooveError::Mesh(
+                weldscan::mesh::MeshError::IndexOutOfRange { vertex: 7, .. }
+            ))
+        ),
         "{cmp:?}"
     );
     // Hand-eye with the reprojection refinement and fewer corner views than poses.
