@@ -370,6 +370,15 @@ fn laser_plane_out_is_checked_before_the_calibration() {
         let r = run_with(&d, "calibrate_laser_plane", &base, &["--out", &d.s(target), "--force"]);
         expect(&r, 1, &[target.rsplit('/').next().unwrap(), "input"]);
     }
+    // An existing file inside an input folder is never replaced.
+    std::fs::write(d.path("las/notes.txt"), "mine").unwrap();
+    let r = run_with(
+        &d,
+        "calibrate_laser_plane",
+        &base,
+        &["--out", &d.s("las/notes.txt"), "--force"],
+    );
+    expect(&r, 1, &["notes.txt", "inside the input folder"]);
     let r = run_with(
         &d,
         "calibrate_laser_plane",

@@ -147,7 +147,8 @@ fn check_writable_folder(folder: &Path, what: &Path) -> Result<(), String> {
 ///
 /// - no output is empty, an existing folder, or named twice;
 /// - no output is (after resolving `.`/`..`, symbolic and hard links) one
-///   of `inputs` (files or folders the run reads);
+///   of `inputs` (files or folders the run reads), nor an existing file
+///   inside an input folder (new files there are accepted);
 /// - the folder of each output exists and is writable;
 /// - an existing output file is accepted only with `force`.
 ///
@@ -166,10 +167,21 @@ pub fn check_outputs(outputs: &[&Path], inputs: &[&Path], force: bool) -> Result
         }
         let out_resolved = resolved(out).unwrap_or_else(|| out.to_path_buf());
         for &input in inputs {
-            let clash = resolved(input).is_some_and(|i| i == out_resolved) || same_file(out, input);
+            let input_resolved = resolved(input);
+            let clash = input_resolved.as_ref().is_some_and(|i| *i == out_resolved) || same_file(out, input);
             if clash {
                 return Err(format!(
                     "output {} is the input {}: it would be overwritten; choose another output path",
+                    out.display(),
+                    input.display()
+                ));
+            }
+            // Every file of an input folder may be read: an existing one is
+            // never replaced, even with --force; new files are fine.
+            if out.exists() && input.is_dir() && input_resolved.is_some_and(|i| out_resolved.starts_with(&i)) {
+                return Err(format!(
+                    "output {} is a file inside the input folder {}: it would be overwritten; \
+                     choose a path outside that folder or a new file name",
                     out.display(),
                     input.display()
                 ));
