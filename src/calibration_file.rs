@@ -141,7 +141,9 @@ impl CameraFile {
         save_json(self, path)
     }
 
-    /// Reads and checks a camera file (format name and version).
+    /// Reads and checks a camera file: weldscan JSON (format name and
+    /// version checked), OpenCV FileStorage YAML or ROS `camera_info` YAML,
+    /// detected by content ([`crate::formats::parse_camera`]).
     ///
     /// ```
     /// use weldscan::calibration_file::CameraFile;
@@ -152,12 +154,16 @@ impl CameraFile {
     /// # Ok::<(), weldscan::Error>(())
     /// ```
     pub fn parse(text: &str, path: &Path) -> Result<Self, Error> {
-        parse_versioned(text, path)
+        crate::formats::parse_camera(text, path)
     }
 
-    /// Reads a camera file from disk.
+    /// Reads a camera file from disk, any of the formats [`Self::parse`] reads.
     pub fn load(path: &Path) -> Result<Self, Error> {
-        load_versioned(path)
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(&text, path)
     }
 }
 

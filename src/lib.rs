@@ -30,6 +30,7 @@
 //! ```
 
 pub mod calibration_file;
+pub mod formats;
 pub mod pipeline;
 pub mod recording;
 
@@ -86,4 +87,8 @@ pub enum Error {
     /// From `weldscan-geometry`.
     #[error(transparent)]
     Geometry(#[from] weldscan_geometry::GeometryError),
+    /// From `weldscan-report` (feature `report`).
+    #[cfg(feature = "report")]
+    #[error(transparent)]
+    Report(#[from] weldscan_report::ReportError),
 }

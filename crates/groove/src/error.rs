@@ -37,6 +37,16 @@ pub enum GrooveError {
         /// The error.
         message: String,
     },
+    /// A PCD file (or the data for one) is malformed.
+    #[error("PCD {path}:{line}: {message}")]
+    Pcd {
+        /// The file (`-` when writing to memory).
+        path: String,
+        /// 1-based line of the header or ASCII data; 0 when not tied to a line.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
     /// From the geometry crate.
     #[error(transparent)]
     Geometry(#[from] weldscan_geometry::GeometryError),

@@ -37,6 +37,7 @@
 
 mod cad;
 mod cloud;
+mod pcd;
 mod error;
 mod fillet;
 mod planes;
@@ -47,6 +48,7 @@ mod seam;
 pub use cad::{CadComparison, CadParams, compare_with_mesh};
 pub use cloud::{PointCloud, ScanPoint, assemble};
 pub use error::GrooveError;
+pub use pcd::{PcdEncoding, PcdPoint, parse_pcd, read_pcd};
 pub use fillet::{FilletMeasurement, Joint, classify_profile, measure_fillet};
 pub use planes::{PlaneMethodParams, PlaneMethodResult, measure_planes};
 pub use profile::{
