@@ -7,15 +7,19 @@ Run by hand, never in CI (needs opencv-python-headless and numpy from PyPI):
     /tmp/cvenv/bin/python tests/golden/make_opencv_golden.py          # write the golden files
     /tmp/cvenv/bin/python tests/golden/make_opencv_golden.py --check  # load ours in OpenCV
 
-Writing: `opencv_camera.yml` (distortion 1x5, as cv2.calibrateCamera returns it)
-and `opencv_camera_5x1.yml` (distortion 5x1) are written by cv2.FileStorage
+Writing: `opencvN_camera.yml` (distortion 1x5, as cv2.calibrateCamera returns
+it) and `opencvN_camera_5x1.yml` (distortion 5x1), N the OpenCV major version
+(4 writes the `%YAML:1.0` header, 5 writes `%YAML 1.2`; run the script with
+both, e.g. `pip install "opencv-python-headless<5"` in a second venv), are
+written by cv2.FileStorage
 itself, in the layout of OpenCV's calibration sample (image_width,
 image_height, camera_matrix, distortion_coefficients, avg_reprojection_error).
 
 Checking: `weldscan_camera.yml` (written by weldscan's writer; the test
-`opencv_writer_matches_golden` keeps it equal to what the writer produces)
-and `ros_camera_info.yaml` are loaded with cv2.FileStorage, and K and the
-distortion are compared with the values below.
+`opencv_writer_matches_golden` keeps it equal to what the writer produces;
+`cargo test --test main bless_writer_golden -- --ignored` rewrites it)
+is loaded with cv2.FileStorage and `ros_camera_info.yaml` with PyYAML (when
+installed), and K and the distortion are compared with the values below.
 """
 import os
 import sys
@@ -65,11 +69,31 @@ def check(name, dist_key="distortion_coefficients"):
     return ok
 
 
+def check_ros(name):
+    """The ROS file is plain YAML (camera_calibration_parsers reads it with
+    yaml-cpp; OpenCV's FileStorage does not read it: no !!opencv-matrix)."""
+    import yaml
+
+    with open(os.path.join(HERE, name)) as f:
+        doc = yaml.safe_load(f)
+    k = np.array(doc["camera_matrix"]["data"]).reshape(3, 3)
+    d = np.array(doc["distortion_coefficients"]["data"])
+    p = np.array(doc["projection_matrix"]["data"]).reshape(3, 4)
+    ok = (np.abs(k - K).max() < 1e-9 and np.abs(d - DIST.reshape(-1)).max() < 1e-12
+          and np.abs(p[:, :3] - K).max() < 1e-9 and doc["distortion_model"] == "plumb_bob"
+          and (doc["image_width"], doc["image_height"]) == SIZE)
+    print(f"{name}: PyYAML {yaml.__version__} read K, D, P with the ROS field names: {'OK' if ok else 'MISMATCH'}")
+    return ok
+
+
 if __name__ == "__main__":
     if "--check" in sys.argv:
         results = [check("weldscan_camera.yml")]
-        if os.path.exists(os.path.join(HERE, "ros_camera_info.yaml")):
-            results.append(check("ros_camera_info.yaml"))
+        try:
+            results.append(check_ros("ros_camera_info.yaml"))
+        except ImportError:
+            print("ros_camera_info.yaml: PyYAML not installed, not checked")
         sys.exit(0 if all(results) else 1)
-    write("opencv_camera.yml", DIST)
-    write("opencv_camera_5x1.yml", DIST.reshape(5, 1))
+    major = cv2.__version__.split(".")[0]
+    write(f"opencv{major}_camera.yml", DIST)
+    write(f"opencv{major}_camera_5x1.yml", DIST.reshape(5, 1))
