@@ -6,6 +6,7 @@ mod common;
 mod groove_real;
 mod groove_sim;
 mod interop;
+mod interop_report;
 mod handeye_real;
 mod kr16_robot;
 mod laser_real;

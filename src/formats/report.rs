@@ -54,7 +54,7 @@ impl Default for ReportParams {
             distortion_grid: 16,
             profiles: 4,
             seam_annotations: 6,
-            height_map_cells: 150,
+            height_map_cells: 75,
         }
     }
 }

@@ -3,7 +3,7 @@
 
 use svg::node::element::Rectangle;
 
-use crate::plot::{FIT, GREY, LEFT_OUT, Plot, Range, USED, canvas, label, ramp};
+use crate::plot::{FIT, LEFT_OUT, Plot, Range, USED, canvas, label, ramp};
 use crate::{Figure, ReportError};
 
 /// One measured cross-section.
@@ -80,11 +80,11 @@ fn profile_figure(i: usize, pr: &ProfileData) -> Result<Figure, ReportError> {
     let p = Plot::new([70.0, 40.0, w - 90.0, ph], x, y, true, false);
     let title = format!("Groove cross-section: {}", pr.label);
     let mut doc = canvas(w, h, &title).add(p.axes("s, across the seam (mm)", "h, height (mm)"));
-    for q in &pr.points {
-        doc = doc.add(p.dot(*q, 1.3, GREY).set("class", "point"));
-    }
     for [a, b] in &pr.flanks {
-        doc = doc.add(p.segment(*a, *b, FIT, 2.0).set("class", "flank"));
+        doc = doc.add(p.segment(*a, *b, FIT, 3.0).set("class", "flank"));
+    }
+    for q in &pr.points {
+        doc = doc.add(p.dot(*q, 1.0, "#333333").set("class", "point"));
     }
     for (k, e) in pr.edges.iter().enumerate() {
         doc = doc.add(p.dot(*e, 4.0, USED).set("class", "edge")).add(p.text(
@@ -154,7 +154,12 @@ fn height_map_figure(cloud: &[[f64; 3]], cells: usize) -> Result<Figure, ReportE
     }
     let x = Range::of(cloud.iter().map(|p| p[0]), 0.0, "point cloud")?;
     let y = Range::of(cloud.iter().map(|p| p[1]), 0.0, "point cloud")?;
-    let z = Range::of(cloud.iter().map(|p| p[2]), 0.0, "point cloud")?;
+    // Colours span the 2nd to 98th percentile of z, so a few stray points
+    // do not flatten the picture; heights beyond take the end colours.
+    let mut zs: Vec<f64> = cloud.iter().map(|p| p[2]).collect();
+    zs.sort_by(f64::total_cmp);
+    let at = |q: f64| zs[((zs.len() - 1) as f64 * q).round() as usize];
+    let z = Range::of([at(0.02), at(0.98)], 0.0, "point cloud")?;
     let cell = x.span().max(y.span()) / cells as f64;
     let (nx, ny) = (((x.span() / cell).ceil() as usize).max(1), ((y.span() / cell).ceil() as usize).max(1));
     let mut sum = vec![(0.0f64, 0usize); nx * ny];
@@ -211,7 +216,10 @@ fn height_map_figure(cloud: &[[f64; 3]], cells: usize) -> Result<Figure, ReportE
         .add(label([w - 61.0, 40.0 + ph + 30.0], "z (mm)", 11.0, "middle"));
     Ok(Figure {
         file_name: "groove_height_map.svg".into(),
-        caption: format!("Mean height z per {cell:.2} mm cell of the cloud seen from above ({} points)", cloud.len()),
+        caption: format!(
+            "Mean height z per {cell:.2} mm cell of the cloud seen from above ({} points; colours span the 2nd-98th percentile of z)",
+            cloud.len()
+        ),
         svg: doc.to_string(),
     })
 }

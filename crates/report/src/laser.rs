@@ -114,14 +114,16 @@ fn plane_in_frustum(data: &LaserData) -> Result<String, ReportError> {
     let rays: Vec<[f64; 3]> = corners.iter().map(|c| [(c[0] - f.cx) / f.fx, (c[1] - f.cy) / f.fy, 1.0]).collect();
     let n = data.plane_normal;
     let (near, far) = f.depth_mm;
-    // The plane where each corner ray meets it, kept within the drawn depth.
+    // The plane where each corner ray meets it; the drawn depth grows to
+    // show hits up to 4 × the given far distance.
     let hits: Vec<[f64; 3]> = rays
         .iter()
         .filter_map(|r| {
             let t = data.plane_distance_mm / (n[0] * r[0] + n[1] * r[1] + n[2] * r[2]);
-            (t.is_finite() && t > near && t <= far).then(|| [t * r[0], t * r[1], t * r[2]])
+            (t.is_finite() && t > near && t <= 4.0 * far).then(|| [t * r[0], t * r[1], t * r[2]])
         })
         .collect();
+    let far = hits.iter().map(|q| 1.05 * q[2]).fold(far, f64::max);
     let (w, ph) = (760.0, 330.0);
     let mut doc = canvas(w, ph + 110.0, "Laser plane in the camera's field of view");
     for (k, (axis, name)) in [(0usize, "x (mm)"), (1usize, "y (mm)")].into_iter().enumerate() {

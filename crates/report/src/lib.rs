@@ -119,7 +119,7 @@ pub(crate) fn view_bars(title: &str, y_label: &str, views: &[ViewBar], what: &'s
     let y = Range::of(views.iter().map(|v| v.value), 0.0, what)?.with(0.0);
     let y = Range { lo: y.lo, hi: y.hi + 0.08 * y.span() };
     let p = Plot::new([70.0, 40.0, w - 90.0, plot_h], x, y, false, false);
-    let mut doc = canvas(w, h, title).add(p.axes("view (index in input order)", y_label));
+    let mut doc = canvas(w, h, title).add(p.axes_categorical("view", y_label));
     let bw = 0.7 * p.scale_x();
     for (i, v) in views.iter().enumerate() {
         let colour = if v.left_out.is_some() { LEFT_OUT } else { USED };
@@ -135,7 +135,10 @@ pub(crate) fn view_bars(title: &str, y_label: &str, views: &[ViewBar], what: &'s
                 .add(svg::node::element::Title::new(format!("view {}: {:.4}", v.label, v.value))),
         );
         if views.len() <= 40 {
-            doc = doc.add(label([p.px(i as f64 + 0.5), 40.0 + plot_h + 28.0], &v.label, 9.0, "middle"));
+            let x = p.px(i as f64 + 0.5);
+            doc = doc
+                .add(label([x, 40.0 + plot_h + 16.0], &v.label, 10.0, "middle"))
+                .add(label([x, top - 3.0], &format!("{:.3}", v.value), 8.0, "middle").set("class", "value"));
         }
     }
     let ly = 40.0 + plot_h + 52.0;

@@ -144,6 +144,15 @@ impl Plot {
 
     /// The frame, ticks, tick labels and axis titles (with units).
     pub fn axes(&self, x_label: &str, y_label: &str) -> Group {
+        self.axes_ticked(x_label, y_label, true)
+    }
+
+    /// [`Self::axes`] without x ticks (categories label the x axis).
+    pub fn axes_categorical(&self, x_label: &str, y_label: &str) -> Group {
+        self.axes_ticked(x_label, y_label, false)
+    }
+
+    fn axes_ticked(&self, x_label: &str, y_label: &str, x_ticks: bool) -> Group {
         let [l, t, w, h] = self.area;
         let mut g = Group::new().set("class", "axes").set("font-size", 11).set("font-family", "sans-serif");
         g = g.add(
@@ -155,7 +164,7 @@ impl Plot {
                 .set("fill", "none")
                 .set("stroke", "black"),
         );
-        let xs = ticks(self.x, 6.0);
+        let xs = if x_ticks { ticks(self.x, 6.0) } else { Vec::new() };
         let xstep = tick_step(self.x.span(), 6.0);
         for v in xs {
             let p = self.px(v);
