@@ -1,7 +1,7 @@
 //! Calibrates a camera from a folder of checkerboard images.
 //!
 //! ```text
-//! cargo run --release --example calibrate_camera -- --images DIR --board 10x6 --square 20 [--model k1k2|full] [--out camera.json] [--json]
+//! cargo run --release --example calibrate_camera -- --images DIR --board 10x6 --square 20 [--model k1k2|full] [--out camera.json|camera.yml] [--format json|opencv|ros] [--report DIR] [--json]
 //! ```
 
 use std::io::Write;
@@ -11,6 +11,8 @@ use std::time::Instant;
 
 use serde_json::json;
 use weldscan::calibration_file::CameraFile;
+use weldscan::formats::report::{ReportParams, camera_section, write_report};
+use weldscan::formats::{CameraFormat, camera_to_string, output_format};
 use weldscan::camera::{
     CAMERA_PARAM_NAMES, CalibrationParams, DetectParams, DistortionModel, GrayImage, PlanarView, calibrate,
     detect_checkerboard,
@@ -24,14 +26,21 @@ calibrate_camera: Zhang calibration from checkerboard images
 
 USAGE:
     calibrate_camera --images DIR --board COLSxROWS --square MM [--model k1k2|full]
-                     [--out camera.json] [--json]
+                     [--out camera.json] [--format json|opencv|ros] [--report DIR] [--json]
 
 OPTIONS:
     --images DIR   folder of PNG/JPEG images (sorted by name; all the same size)
     --board CxR    inner corners, e.g. 10x6
     --square MM    square size in mm
     --model M      k1k2 (default) or full (k1, k2, p1, p2, k3)
-    --out FILE     write a versioned camera file (weldscan-camera, version 1)
+    --out FILE     write the camera file; the format follows the extension: .json
+                   weldscan JSON (weldscan-camera, version 1), .yml/.yaml OpenCV
+                   FileStorage YAML (camera_matrix, distortion_coefficients,
+                   image_width, image_height, avg_reprojection_error)
+    --format F     json, opencv or ros (ROS camera_info YAML, plumb_bob): overrides
+                   the extension
+    --report DIR   write SVG pictures and DIR/index.html: reprojection error per
+                   view, corner residuals over the image, distortion field, board poses
     --json         print one JSON object on stdout: fx, fy, cx, cy, skew,
                    distortion [k1,k2,p1,p2,k3], mean_reprojection_error_px,
                    rms_reprojection_error_px, standard_errors {name: value},
@@ -50,12 +59,15 @@ struct Args {
     square: f64,
     model: DistortionModel,
     out: Option<PathBuf>,
+    format: Option<CameraFormat>,
+    report: Option<PathBuf>,
     json: bool,
 }
 
 fn parse_args() -> Result<Option<Args>, String> {
     let (mut images, mut board, mut square, mut out) = (None, None, None, None);
     let (mut model, mut json) = (DistortionModel::K1K2, false);
+    let (mut format, mut report) = (None, None);
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -74,6 +86,11 @@ fn parse_args() -> Result<Option<Args>, String> {
                 }
             }
             "--out" => out = Some(PathBuf::from(it.next().ok_or("--out needs a file")?)),
+            "--format" => {
+                let f = it.next().ok_or("--format needs json, opencv or ros")?;
+                format = Some(f.parse::<CameraFormat>().map_err(|e| format!("--format: {e}"))?);
+            }
+            "--report" => report = Some(PathBuf::from(it.next().ok_or("--report needs a folder")?)),
             "--json" => json = true,
             other => return Err(format!("unknown argument {other:?} (see --help)")),
         }
@@ -93,6 +110,8 @@ fn parse_args() -> Result<Option<Args>, String> {
         square,
         model,
         out,
+        format,
+        report,
         json,
     }))
 }
@@ -152,9 +171,14 @@ fn run(args: &Args) -> Result<(), String> {
     let cal = calibrate(&views, size, &params).map_err(|e| e.to_string())?;
     let calibrate_seconds = t.elapsed().as_secs_f64();
     if let Some(out) = &args.out {
-        CameraFile::from_camera(&cal.camera, Some(cal.mean_error_px))
-            .save(out)
-            .map_err(|e| e.to_string())?;
+        let file = CameraFile::from_camera(&cal.camera, Some(cal.mean_error_px));
+        let text = camera_to_string(&file, output_format(out, args.format)).map_err(|e| e.to_string())?;
+        cli::write_atomic(out, text.as_bytes())?;
+    }
+    if let Some(dir) = &args.report {
+        let labels: Vec<String> = records.iter().filter(|r| r.2.is_some()).map(|r| r.0.clone()).collect();
+        let section = camera_section(&cal, &views, &labels, &ReportParams::default()).map_err(|e| e.to_string())?;
+        write_report(dir, "calibrate_camera", vec![section]).map_err(|e| e.to_string())?;
     }
     let i = cal.camera.intrinsics;
     let d = cal.camera.distortion.to_array();

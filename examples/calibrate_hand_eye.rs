@@ -1,7 +1,7 @@
 //! Hand-eye calibration (eye-in-hand) from board images and robot poses.
 //!
 //! ```text
-//! cargo run --release --example calibrate_hand_eye -- --camera camera.json --robot robot_poses.csv --images DIR [--robot-units m|mm] [--method park|tsai|daniilidis|andreff|refined|reprojection] [--out handeye.json [--force]] [--json]
+//! cargo run --release --example calibrate_hand_eye -- --camera camera.json --robot robot_poses.csv --images DIR [--robot-units m|mm] [--robot-format matrix|quaternion] [--method park|tsai|daniilidis|andreff|refined|reprojection] [--out handeye.json|handeye.yaml [--force]] [--report DIR] [--json]
 //! ```
 
 use std::path::{Path, PathBuf};
@@ -14,7 +14,9 @@ use weldscan::camera::{DetectParams, GrayImage, PlanarView, detect_checkerboard,
 use weldscan::handeye::{
     HandEyeParams, Method, Refinement, board_half_turn, calibrate_hand_eye, chain_reprojection_error, turn_view,
 };
-use weldscan::recording::{list_images, read_robot_poses_scaled};
+use weldscan::formats::report::{hand_eye_section, write_report};
+use weldscan::formats::{CameraFormat, RobotFormat, hand_eye_to_yaml, read_robot_poses_as};
+use weldscan::recording::list_images;
 
 mod cli;
 
@@ -25,7 +27,8 @@ USAGE:
     calibrate_hand_eye --camera camera.json --robot robot_poses.csv --images DIR
                        [--board COLSxROWS] [--square MM] [--robot-units m|mm]
                        [--method park|tsai|daniilidis|andreff|refined|reprojection]
-                       [--out handeye.json] [--force] [--json]
+                       [--robot-format matrix|quaternion] [--out handeye.json|.yaml]
+                       [--report DIR] [--force] [--json]
 
 OPTIONS:
     --camera FILE       camera file written by calibrate_camera --out
@@ -36,12 +39,20 @@ OPTIONS:
     --board CxR         inner corners, each 2 to 100 (default 10x6)
     --square MM         square size in mm, above 0 and at most 1000 (default 20)
     --robot-units U     unit of the robot translations: m (default) or mm
+    --robot-format F    matrix (default: the columns above) or quaternion: columns
+                        x,y,z,qx,qy,qz,qw (translation, unit quaternion), optionally
+                        after an identifier column, header optional
     --method M          park, tsai, daniilidis, andreff: that closed form alone;
                         refined (default): Park-Martin then AX = ZB refinement on SE(3);
                         reprojection: Park-Martin then AX = ZB by corner reprojection
     --out FILE          write {format: weldscan-handeye, version: 1, flange_from_camera};
                         checked before the calibration runs: not an input, folder writable
-    --force             replace an existing --out file
+                        .yml/.yaml: ROS-style YAML, translation in metres and
+                        rotation as a quaternion (x, y, z, w), parent_frame flange,
+                        child_frame camera
+    --report DIR        write SVG pictures and DIR/index.html: board-origin deviation
+                        per view, left-out views with their reasons
+    --force             replace an existing --out file or a non-empty --report folder
     --json              print one JSON object: method, flange_from_camera {rotation,
                         translation_mm}, base_from_board, views: [{view, used, reason,
                         turned, board_origin_deviation_mm, chain_reprojection_error_px}],
@@ -69,6 +80,8 @@ struct Args {
     rows: usize,
     square: f64,
     to_mm: f64,
+    robot_format: RobotFormat,
+    report: Option<PathBuf>,
     method_name: String,
     method: Method,
     refinement: Refinement,
@@ -79,6 +92,7 @@ fn parse_args() -> Result<Option<Args>, String> {
     let (mut camera, mut robot, mut images, mut out, mut force) = (None, None, None, None, false);
     let (mut cols, mut rows, mut square, mut to_mm) = (10usize, 6usize, 20.0f64, 1000.0f64);
     let (mut method_name, mut json) = ("refined".to_string(), false);
+    let (mut robot_format, mut report) = (RobotFormat::Matrix, None);
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -97,6 +111,12 @@ fn parse_args() -> Result<Option<Args>, String> {
                     other => return Err(format!("unknown --robot-units \"{other}\": use m or mm")),
                 }
             }
+            "--robot-format" => {
+                robot_format = cli::value(&mut it, "--robot-format", "matrix or quaternion")?
+                    .parse::<RobotFormat>()
+                    .map_err(|e| format!("--robot-format: {e}"))?
+            }
+            "--report" => report = Some(PathBuf::from(cli::value(&mut it, "--report", "a folder")?)),
             "--method" => method_name = cli::value(&mut it, "--method", "a name")?,
             "--json" => json = true,
             other => return Err(format!("unknown argument \"{other}\" (see --help)")),
@@ -125,6 +145,8 @@ fn parse_args() -> Result<Option<Args>, String> {
         rows,
         square,
         to_mm,
+        robot_format,
+        report,
         method_name,
         method,
         refinement,
@@ -139,11 +161,14 @@ fn run(args: &Args) -> Result<(), String> {
     inputs.extend(files.iter().map(PathBuf::as_path));
     let outputs: Vec<&Path> = args.out.iter().map(PathBuf::as_path).collect();
     cli::check_outputs(&outputs, &inputs, args.force)?;
+    if let Some(dir) = &args.report {
+        cli::check_output_folder(dir, &inputs, args.force)?;
+    }
     let camera = CameraFile::load(&args.camera)
         .and_then(|f| f.camera())
         .map_err(|e| e.to_string())?;
     cli::check_camera(&camera, &args.camera)?;
-    let robot = read_robot_poses_scaled(&args.robot, args.to_mm).map_err(|e| e.to_string())?;
+    let robot = read_robot_poses_as(&args.robot, args.robot_format, args.to_mm).map_err(|e| e.to_string())?;
     if files.len() != robot.len() {
         return Err(format!(
             "{} holds {} images but {} holds {} robot poses: give one pose per image",
@@ -198,9 +223,18 @@ fn run(args: &Args) -> Result<(), String> {
         })
         .collect();
     if let Some(path) = &args.out {
-        let doc = json!({"format": "weldscan-handeye", "version": 1, "flange_from_camera": pose_json(&he.flange_from_camera)});
-        let text = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?;
+        let text = if CameraFormat::from_path(path) == Some(CameraFormat::OpenCv) {
+            hand_eye_to_yaml(&he.flange_from_camera, "flange", "camera")
+        } else {
+            let doc = json!({"format": "weldscan-handeye", "version": 1, "flange_from_camera": pose_json(&he.flange_from_camera)});
+            serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?
+        };
         cli::write_atomic(path, text.as_bytes())?;
+    }
+    if let Some(dir) = &args.report {
+        let labels: Vec<String> = ids.iter().map(|id| id.to_string()).collect();
+        let section = hand_eye_section(&he, &labels).map_err(|e| e.to_string())?;
+        write_report(dir, "calibrate_hand_eye", vec![section]).map_err(|e| e.to_string())?;
     }
     let method_name = &args.method_name;
     if args.json {

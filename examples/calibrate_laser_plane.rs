@@ -1,7 +1,7 @@
 //! Calibrates the laser plane from board images and stripe profiles.
 //!
 //! ```text
-//! cargo run --release --example calibrate_laser_plane -- --camera camera.json --images DIR --laser DIR [--out sensor.json [--force]] [--json]
+//! cargo run --release --example calibrate_laser_plane -- --camera camera.json --images DIR --laser DIR [--out sensor.json [--force]] [--report DIR] [--json]
 //! ```
 
 use std::path::{Path, PathBuf};
@@ -10,6 +10,7 @@ use std::process::ExitCode;
 use nalgebra::Point2;
 use serde_json::json;
 use weldscan::calibration_file::{CameraFile, SensorFile};
+use weldscan::formats::report::{laser_section, write_report};
 use weldscan::camera::{DetectParams, GrayImage, PlanarView, detect_checkerboard, planar_target_pose};
 use weldscan::laser::{JointParams, LaserSensor, LaserView, PlaneCalibrationParams, calibrate_plane, refine_jointly};
 use weldscan::recording::{list_images, read_stripe_csv};
@@ -22,7 +23,7 @@ calibrate_laser_plane: laser-plane calibration from board images and stripe prof
 USAGE:
     calibrate_laser_plane --camera camera.json --images DIR --laser DIR
                           [--board COLSxROWS] [--square MM] [--row-offset PX] [--joint]
-                          [--out sensor.json] [--force] [--json]
+                          [--out sensor.json] [--report DIR] [--force] [--json]
 
 OPTIONS:
     --camera FILE     camera file written by calibrate_camera --out
@@ -38,7 +39,10 @@ OPTIONS:
                       under \"joint\"; --out then saves the joint plane)
     --out FILE        write a versioned sensor file (weldscan-sensor, version 1); checked
                       before the calibration runs: not an input, folder writable
-    --force           replace an existing --out file
+    --report DIR      write SVG pictures and DIR/index.html: residual per stripe point
+                      along the line per view (left-out views marked), the plane in
+                      the camera's field of view
+    --force           replace an existing --out file or a non-empty --report folder
     --json            print one JSON object: normal, distance_mm, mean_abs_residual_mm,
                       rms_residual_mm, max_residual_mm, plane_axis_angle_deg,
                       views: [{image, points, inliers, mean_abs_residual_mm,
@@ -58,6 +62,7 @@ struct Args {
     row_offset: f64,
     joint: bool,
     out: Option<PathBuf>,
+    report: Option<PathBuf>,
     force: bool,
     json: bool,
 }
@@ -76,6 +81,7 @@ fn parse_args() -> Result<Option<Args>, String> {
         row_offset: 0.0,
         joint: false,
         out: None,
+        report: None,
         force: false,
         json: false,
     };
@@ -95,6 +101,7 @@ fn parse_args() -> Result<Option<Args>, String> {
             }
             "--joint" => a.joint = true,
             "--out" => a.out = Some(PathBuf::from(cli::value(&mut it, "--out", "a file")?)),
+            "--report" => a.report = Some(PathBuf::from(cli::value(&mut it, "--report", "a folder")?)),
             "--force" => a.force = true,
             "--json" => a.json = true,
             other => return Err(format!("unknown argument \"{other}\" (see --help)")),
@@ -125,6 +132,9 @@ fn run(a: &Args) -> Result<(), String> {
     inputs.extend(stripe_files.iter().map(PathBuf::as_path));
     let outputs: Vec<&Path> = a.out.iter().map(PathBuf::as_path).collect();
     cli::check_outputs(&outputs, &inputs, a.force)?;
+    if let Some(dir) = &a.report {
+        cli::check_output_folder(dir, &inputs, a.force)?;
+    }
     let camera = CameraFile::load(&a.camera)
         .and_then(|f| f.camera())
         .map_err(|e| e.to_string())?;
@@ -218,6 +228,10 @@ fn run(a: &Args) -> Result<(), String> {
         let file = SensorFile::from_sensor(&LaserSensor::new(camera, saved), Some(stats.mean_abs));
         let text = serde_json::to_string_pretty(&file).map_err(|e| e.to_string())?;
         cli::write_atomic(out, text.as_bytes())?;
+    }
+    if let Some(dir) = &a.report {
+        let section = laser_section(&cal, &camera, &names).map_err(|e| e.to_string())?;
+        write_report(dir, "calibrate_laser_plane", vec![section]).map_err(|e| e.to_string())?;
     }
     if a.json {
         let views: Vec<_> = names

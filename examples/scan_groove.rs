@@ -12,7 +12,8 @@ use std::process::ExitCode;
 use nalgebra::{Isometry3, Point2};
 use serde_json::json;
 use weldscan::camera::{CalibrationParams, DetectParams, GrayImage, PlanarView, calibrate, detect_checkerboard};
-use weldscan::groove::{GrooveParameter, Joint, SeamReport};
+use weldscan::formats::report::{ReportParams, groove_section, write_report};
+use weldscan::groove::{GrooveParameter, Joint, PcdEncoding, SeamReport};
 use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
 use weldscan::laser::{LaserSensor, LaserView, PlaneCalibrationParams, calibrate_plane};
 use weldscan::pipeline::{Calibration, Scanner};
@@ -26,7 +27,8 @@ const HELP: &str = "\
 scan_groove: the whole chain, from calibration images to weld-groove parameters
 
 USAGE:
-    scan_groove [--data DIR] [--json] [--ply FILE] [--ascii-ply] [--save-calibration FILE]
+    scan_groove [--data DIR] [--json] [--ply FILE] [--ascii-ply] [--pcd FILE] [--ascii-pcd]
+                [--report DIR] [--save-calibration FILE]
 
 With no --data it runs on the simulator's built-in rig (2019-like camera, laser and mounting,
 a 15 mm single-V plate pair): renders 12 board views and their laser frames, calibrates camera,
@@ -48,6 +50,11 @@ OPTIONS:
                             smoothed_root_mm, centre_mm (robot base frame), tangent,
                             normal, bisector, off_seam], calibration: {...}, truth (simulator) or reference (recording)
     --ply FILE              write the point cloud (binary PLY; --ascii-ply for text)
+    --pcd FILE              write the point cloud as PCD v0.7 (binary; --ascii-pcd for
+                            text): x y z (mm, base frame), snap, column; no intensity
+    --report DIR            write SVG pictures and DIR/index.html: cross-sections with
+                            fitted flanks, edges, root, gap and parameters; the seam
+                            from above; the cloud as a height map
     --save-calibration F    write the calibration bundle (camera, laser plane, hand-eye)
     -h, --help              this text";
 
@@ -255,6 +262,7 @@ fn run_recording(dir: &Path) -> Result<Outcome, String> {
 fn main() -> ExitCode {
     let mut args = std::env::args().skip(1);
     let (mut data, mut json_out, mut ply, mut ascii, mut save) = (None, false, None, false, None);
+    let (mut pcd, mut ascii_pcd, mut report_dir) = (None, false, None);
     while let Some(a) = args.next() {
         match a.as_str() {
             "-h" | "--help" => {
@@ -265,6 +273,9 @@ fn main() -> ExitCode {
             "--json" => json_out = true,
             "--ply" => ply = args.next().map(PathBuf::from),
             "--ascii-ply" => ascii = true,
+            "--pcd" => pcd = args.next().map(PathBuf::from),
+            "--ascii-pcd" => ascii_pcd = true,
+            "--report" => report_dir = args.next().map(PathBuf::from),
             "--save-calibration" => save = args.next().map(PathBuf::from),
             other => {
                 eprintln!("error: unknown argument {other:?} (see --help)");
@@ -285,6 +296,20 @@ fn main() -> ExitCode {
     };
     if let Some(p) = &ply
         && let Err(e) = o.cloud.write_ply(p, !ascii)
+    {
+        eprintln!("error: {e}");
+        return ExitCode::FAILURE;
+    }
+    let encoding = if ascii_pcd { PcdEncoding::Ascii } else { PcdEncoding::Binary };
+    if let Some(p) = &pcd
+        && let Err(e) = o.cloud.write_pcd(p, encoding, None)
+    {
+        eprintln!("error: {e}");
+        return ExitCode::FAILURE;
+    }
+    if let Some(dir) = &report_dir
+        && let Err(e) = groove_section(&o.report, &o.cloud, &ReportParams::default())
+            .and_then(|s| write_report(dir, "scan_groove", vec![s]))
     {
         eprintln!("error: {e}");
         return ExitCode::FAILURE;

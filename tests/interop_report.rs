@@ -117,7 +117,7 @@ fn report_of_the_recording() {
     assert_eq!(count(&c, "edge"), 2);
     assert_eq!(count(&c, "root"), 1);
     assert!(count(&c, "parameter") >= 9);
-    assert!(texts.iter().any(|t| t.starts_with("top width = ")));
+    assert!(texts.iter().any(|t| t.starts_with("top_width_mm = ")));
     let (c, _, _) = svg("groove_seam.svg");
     assert_eq!(count(&c, "seam"), 1);
     assert_eq!(count(&c, "annotated"), 6);

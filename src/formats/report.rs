@@ -26,7 +26,7 @@ use weldscan_report::{
 
 use crate::Error;
 use crate::camera::{Calibration, Camera, PlanarView};
-use crate::groove::{Joint, PointCloud, SeamReport};
+use crate::groove::{GrooveParameter, Joint, PointCloud, SeamReport};
 use crate::handeye::HandEye;
 use crate::laser::PlaneCalibration;
 
@@ -306,26 +306,14 @@ pub fn groove_section(report: &SeamReport, cloud: &PointCloud, params: &ReportPa
                     Some([to2(&foot(&a?.1)), to2(&foot(&b?.1))])
                 })
                 .collect();
-            let mut parameters = vec![
-                ("class".to_string(), format!("{:?}", m.class)),
-                ("top width".to_string(), format!("{:.2} mm", m.top_width)),
-                ("depth".to_string(), format!("{:.2} mm", m.depth)),
-                ("left bevel".to_string(), format!("{:.1}°", m.left_bevel.to_degrees())),
-                ("right bevel".to_string(), format!("{:.1}°", m.right_bevel.to_degrees())),
-                ("included angle".to_string(), format!("{:.1}°", m.included_angle.to_degrees())),
-                ("root gap".to_string(), format!("{:.2} mm", m.root_gap)),
-                ("misalignment".to_string(), format!("{:.2} mm", m.misalignment)),
-                ("area".to_string(), format!("{:.1} mm²", m.area)),
-            ];
-            if let Some(t) = m.thickness {
-                parameters.push(("thickness".into(), format!("{t:.2} mm")));
-            }
-            if let Some(c) = m.root_face {
-                parameters.push(("root face".into(), format!("{c:.2} mm")));
-            }
-            if let Some(r) = m.bottom_radius {
-                parameters.push(("bottom radius".into(), format!("{r:.2} mm")));
-            }
+            // Every parameter the joint shows, named and valued as in the
+            // JSON (mm, mm², degrees), so new parameters appear here too.
+            let mut parameters = vec![("class".to_string(), format!("{:?}", m.class))];
+            parameters.extend(
+                GrooveParameter::ALL
+                    .iter()
+                    .filter_map(|&p| m.value(p).map(|v| (p.to_string(), format!("{v:.2}")))),
+            );
             ProfileData {
                 label: format!("profile {i}"),
                 points,
@@ -356,7 +344,10 @@ pub fn groove_section(report: &SeamReport, cloud: &PointCloud, params: &ReportPa
         .map(|(k, s)| SeamSample {
             position: [s.root.x, s.root.y],
             annotation: match by_snap(s.snap) {
-                Some(m) if annotated.contains(&k) => format!("w {:.1} mm, d {:.1} mm", m.top_width, m.depth),
+                Some(m) if annotated.contains(&k) => {
+                    let v = |p| m.value(p).map_or("-".to_string(), |v| format!("{v:.1}"));
+                    format!("w {} mm, d {} mm", v(GrooveParameter::TopWidth), v(GrooveParameter::Depth))
+                }
                 _ => String::new(),
             },
         })
@@ -372,7 +363,7 @@ pub fn groove_section(report: &SeamReport, cloud: &PointCloud, params: &ReportPa
         format!("{} of {}", measured.len(), report.profiles.len()),
     )];
     for (name, st) in &report.stats {
-        keys.push((format!("{name} (median ± robust σ)"), format!("{:.3} ± {:.3}", st.median, st.robust_sigma)));
+        keys.push((format!("{name} (median ± robust σ, JSON units)"), format!("{:.3} ± {:.3}", st.median, st.robust_sigma)));
     }
     Ok(("Groove".into(), keys, groove_figures(&data)?))
 }
