@@ -32,6 +32,7 @@
 pub mod calibration_file;
 pub mod pipeline;
 pub mod recording;
+pub mod session;
 
 use std::path::PathBuf;
 
@@ -71,6 +72,120 @@ pub enum Error {
         /// What is wrong.
         message: String,
     },
+    /// A folder holds no file of the expected kind.
+    #[error("no {extensions} files in {dir}")]
+    NoFiles {
+        /// The folder.
+        dir: PathBuf,
+        /// The extensions looked for.
+        extensions: String,
+    },
+    /// A file to be paired by the number in its stem has none.
+    #[error("{file}: no number in the file name (files are paired by the number in their name: 01.png, view 1, 01.csv)")]
+    Unnumbered {
+        /// The file.
+        file: PathBuf,
+    },
+    /// Two files of one folder carry the same number.
+    #[error("{first} and {second} both carry number {number}")]
+    DuplicateNumber {
+        /// The number.
+        number: usize,
+        /// One file.
+        first: PathBuf,
+        /// The other.
+        second: PathBuf,
+    },
+    /// A file has no partner with its number (image ↔ robot row ↔ stripe file).
+    #[error("{file}: {what} {number} has no {partner}")]
+    MissingPartner {
+        /// The file whose entry lacks a partner.
+        file: PathBuf,
+        /// What the entry is ("image", "robot row", "stripe file", …).
+        what: &'static str,
+        /// Its number.
+        number: usize,
+        /// What is missing.
+        partner: String,
+    },
+    /// A robot pose file has another number of rows than there are images.
+    #[error("{file}: {rows} robot rows for {images} images in {images_dir} (one row per image, paired by number; numbers without a partner: {unpaired:?})")]
+    RowCountMismatch {
+        /// The robot pose file.
+        file: PathBuf,
+        /// Its rows.
+        rows: usize,
+        /// The image folder.
+        images_dir: PathBuf,
+        /// Its images.
+        images: usize,
+        /// Numbers present on one side only.
+        unpaired: Vec<usize>,
+    },
+    /// Flange translations implausible for the declared unit.
+    #[error("{file}: flange translations are {median_mm:.3} mm from the base (median) read as {declared}; expected {min_mm}..{max_mm} mm: the file is probably in {likely} (use {flag} {likely}, or units in session.json)")]
+    ImplausibleUnits {
+        /// The pose file.
+        file: PathBuf,
+        /// The declared unit (`m`, `mm`).
+        declared: &'static str,
+        /// The unit the values suggest.
+        likely: &'static str,
+        /// The flag that sets the unit.
+        flag: &'static str,
+        /// Median distance of the flange from the base origin as read (mm).
+        median_mm: f64,
+        /// Plausible range (mm).
+        min_mm: f64,
+        /// Plausible range (mm).
+        max_mm: f64,
+    },
+    /// A camera model's image size differs from the images'.
+    #[error("{file}: camera image size {camera:?} but the images are {image:?} ({image_file}); use the calibration of this camera")]
+    ImageSizeMismatch {
+        /// The camera or calibration file.
+        file: PathBuf,
+        /// Its image size.
+        camera: (usize, usize),
+        /// An image of the session.
+        image_file: PathBuf,
+        /// That image's size.
+        image: (usize, usize),
+    },
+    /// No profile of a scan gave a groove.
+    #[error("no profile measured: {snaps} snaps, none gave a groove (first error: {first_error}); check the scan source, the calibration and the extraction settings")]
+    NoProfileMeasured {
+        /// Snaps in the scan.
+        snaps: usize,
+        /// The first snap's error.
+        first_error: String,
+    },
+    /// A setting the run needs is neither in the manifest nor given by a flag.
+    #[error("{what} is not known: {hint}")]
+    MissingSetting {
+        /// What is missing.
+        what: &'static str,
+        /// What to do.
+        hint: &'static str,
+    },
+    /// A setting has a value outside its range.
+    #[error("{name} = {value}: {reason}")]
+    InvalidSetting {
+        /// The setting.
+        name: &'static str,
+        /// The value given.
+        value: String,
+        /// The valid range.
+        reason: &'static str,
+    },
+    /// An image could not be decoded.
+    #[error("cannot decode image {path}: {message}")]
+    Image {
+        /// The file.
+        path: PathBuf,
+        /// The decoder's message.
+        message: String,
+    },
     /// From `weldscan-kinematics`.
     #[error(transparent)]
     Kinematics(#[from] weldscan_kinematics::KinematicsError),
@@ -83,6 +198,15 @@ pub enum Error {
     /// From `weldscan-groove`.
     #[error(transparent)]
     Groove(#[from] weldscan_groove::GrooveError),
+    /// From `weldscan-handeye`.
+    #[error(transparent)]
+    HandEye(#[from] weldscan_handeye::HandEyeError),
+    /// From `weldscan-profile`.
+    #[error(transparent)]
+    Profile(#[from] weldscan_profile::ProfileError),
+    /// From `weldscan-sim`.
+    #[error(transparent)]
+    Sim(#[from] weldscan_sim::SimError),
     /// From `weldscan-geometry`.
     #[error(transparent)]
     Geometry(#[from] weldscan_geometry::GeometryError),

@@ -3,14 +3,15 @@
 //! parameters.
 
 use std::path::Path;
+use std::sync::OnceLock;
 
 use nalgebra::{Isometry3, Point2};
 use serde::{Deserialize, Serialize};
-use weldscan_groove::{GrooveParams, PointCloud, SeamReport, assemble, measure_scan};
-use weldscan_laser::LaserSensor;
+use weldscan_groove::{GrooveError, GrooveParams, PointCloud, ScanPoint, SeamReport, measure_scan};
+use weldscan_laser::{LaserSensor, ProfileTriangulator};
 
 use crate::Error;
-use crate::calibration_file::{SensorFile, Versioned, load_versioned, save_json};
+use crate::calibration_file::{SensorFile, Versioned, load_versioned, parse_versioned, save_json};
 
 /// The `format` field of a bundle file.
 pub const BUNDLE_FORMAT: &str = "weldscan-calibration";
@@ -50,7 +51,15 @@ impl Calibration {
 
     /// Reads a bundle written by [`Calibration::save`].
     pub fn load(path: &Path) -> Result<Self, Error> {
-        let file: BundleFile = load_versioned(path)?;
+        Self::from_file(load_versioned(path)?)
+    }
+
+    /// Parses the text of a bundle; `path` is only used in errors.
+    pub fn parse(text: &str, path: &Path) -> Result<Self, Error> {
+        Self::from_file(parse_versioned(text, path)?)
+    }
+
+    fn from_file(file: BundleFile) -> Result<Self, Error> {
         let m = nalgebra::Matrix4::from_fn(|i, j| file.flange_from_camera[i][j]);
         let flange_from_camera = weldscan_kinematics::pose_from_matrix(&m, 1e-6)?;
         Ok(Self {
@@ -69,20 +78,47 @@ impl Versioned for BundleFile {
 }
 
 /// Turns stripe profiles and flange poses into a cloud and groove parameters.
-#[derive(Debug, Clone)]
+///
+/// Profiles are triangulated on the table fast path
+/// ([`ProfileTriangulator`], built once per scanner on first use: about
+/// 18 MB for 2048 × 1088 and a fraction of a second): pixels on whole
+/// columns (within 1e-6 px) take the table, any other pixel (and a second
+/// pixel in a column already taken) the exact per-pixel path.
+#[derive(Clone)]
 pub struct Scanner {
     /// The calibration.
     pub calibration: Calibration,
     /// Groove measurement settings.
     pub params: GrooveParams,
+    table: OnceLock<ProfileTriangulator>,
 }
+
+impl std::fmt::Debug for Scanner {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Scanner")
+            .field("calibration", &self.calibration)
+            .field("params", &self.params)
+            .field("table_built", &self.table.get().is_some())
+            .finish()
+    }
+}
+
+/// Largest distance (px) of a pixel's column from a whole column for the
+/// table path.
+const WHOLE_COLUMN_PX: f64 = 1e-6;
 
 impl Scanner {
     /// A scanner with default groove settings.
     pub fn new(calibration: Calibration) -> Self {
+        Self::with_params(calibration, GrooveParams::default())
+    }
+
+    /// A scanner with the given groove settings.
+    pub fn with_params(calibration: Calibration, params: GrooveParams) -> Self {
         Self {
             calibration,
-            params: GrooveParams::default(),
+            params,
+            table: OnceLock::new(),
         }
     }
 
@@ -94,9 +130,93 @@ impl Scanner {
         profiles: &[Vec<Point2<f64>>],
     ) -> Result<(PointCloud, SeamReport), Error> {
         let c = &self.calibration;
-        let cloud = assemble(&c.sensor, &c.flange_from_camera, base_from_flange, profiles)?;
+        let cloud = self.assemble(base_from_flange, profiles)?;
         let cams: Vec<Isometry3<f64>> = base_from_flange.iter().map(|p| p * c.flange_from_camera).collect();
         let report = measure_scan(&cloud, &c.sensor.plane, &cams, &self.params)?;
         Ok((cloud, report))
+    }
+
+    /// The table of the current calibration (rebuilt, not cached, when
+    /// `calibration` was changed after the first scan).
+    fn with_table<T>(&self, f: impl FnOnce(&ProfileTriangulator) -> T) -> Result<T, Error> {
+        let sensor = self.calibration.sensor;
+        if let Some(t) = self.table.get() {
+            if *t.sensor() == sensor {
+                return Ok(f(t));
+            }
+            return Ok(f(&ProfileTriangulator::new(sensor)?));
+        }
+        let built = ProfileTriangulator::new(sensor)?;
+        Ok(f(self.table.get_or_init(|| built)))
+    }
+
+    /// Profiles → base-frame cloud (the checks of
+    /// [`weldscan_groove::assemble`], the table fast path).
+    pub fn assemble(
+        &self,
+        base_from_flange: &[Isometry3<f64>],
+        profiles: &[Vec<Point2<f64>>],
+    ) -> Result<PointCloud, Error> {
+        if base_from_flange.len() != profiles.len() {
+            return Err(GrooveError::CountMismatch {
+                poses: base_from_flange.len(),
+                profiles: profiles.len(),
+            }
+            .into());
+        }
+        if profiles.is_empty() {
+            return Err(GrooveError::Empty { what: "scan" }.into());
+        }
+        let c = self.calibration;
+        let width = c.sensor.camera.image_size.0;
+        self.with_table(|table| {
+            let mut cloud = PointCloud::default();
+            let mut rows = vec![f64::NAN; width];
+            let mut out = vec![None; width];
+            for (snap, (pose, profile)) in base_from_flange.iter().zip(profiles).enumerate() {
+                if pose
+                    .translation
+                    .vector
+                    .iter()
+                    .chain(pose.rotation.coords.iter())
+                    .any(|v| !v.is_finite())
+                {
+                    return Err(GrooveError::NonFinite { what: "flange pose" }.into());
+                }
+                let base_from_camera = pose * c.flange_from_camera;
+                rows.fill(f64::NAN);
+                // Per pixel: Some(column) when it takes the table.
+                let mut on_table = Vec::with_capacity(profile.len());
+                for px in profile {
+                    let u = px.x.round();
+                    let whole = (px.x - u).abs() <= WHOLE_COLUMN_PX && u >= 0.0 && (u as usize) < width;
+                    if whole && rows[u as usize].is_nan() && px.y.is_finite() {
+                        rows[u as usize] = px.y;
+                        on_table.push(Some(u as usize));
+                    } else {
+                        on_table.push(None);
+                    }
+                }
+                table.triangulate(&rows, &mut out)?;
+                let mut dropped = 0;
+                for (px, t) in profile.iter().zip(&on_table) {
+                    let p = match t {
+                        Some(u) => out[*u],
+                        None => c.sensor.triangulate(px).ok().flatten(),
+                    };
+                    match p {
+                        Some(p) => cloud.points.push(ScanPoint {
+                            base: base_from_camera * p,
+                            camera: p,
+                            snap,
+                            column: px.x,
+                        }),
+                        None => dropped += 1,
+                    }
+                }
+                cloud.dropouts.push(dropped);
+            }
+            Ok(cloud)
+        })?
     }
 }

@@ -4,12 +4,17 @@
 //! joint values `q1…q6` (rad).
 //!
 //! Translations in these files are in **metres**; the readers convert them
-//! to millimetres, once, here ([`METRES_TO_MM`]).
+//! to millimetres, once, here ([`METRES_TO_MM`]). [`read_pose_file`] reads
+//! the other units and layouts a session manifest can declare
+//! ([`LengthUnit`], [`PoseLayout`]); [`numbered_files`] pairs files by the
+//! number in their stem.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Matrix3, Vector3};
-use weldscan_kinematics::{ROTATION_TOLERANCE, pose_from_parts};
+use serde::{Deserialize, Serialize};
+use weldscan_kinematics::{ROTATION_TOLERANCE, pose_from_parts, unit_quaternion};
 
 use crate::Error;
 
@@ -26,6 +31,188 @@ pub struct RobotPoseRecord {
     /// The recorded flange pose, translation converted to mm.
     pub base_from_flange: Isometry3<f64>,
 }
+
+/// The length unit of the translations in a pose file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum LengthUnit {
+    /// Metres (the recording's unit).
+    #[default]
+    #[serde(rename = "m")]
+    Metres,
+    /// Millimetres.
+    #[serde(rename = "mm")]
+    Millimetres,
+}
+
+impl LengthUnit {
+    /// Millimetres per unit.
+    pub fn to_mm(self) -> f64 {
+        match self {
+            Self::Metres => METRES_TO_MM,
+            Self::Millimetres => 1.0,
+        }
+    }
+
+    /// The unit's name as in files and flags (`m`, `mm`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Metres => "m",
+            Self::Millimetres => "mm",
+        }
+    }
+}
+
+impl std::str::FromStr for LengthUnit {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "m" => Ok(Self::Metres),
+            "mm" => Ok(Self::Millimetres),
+            other => Err(format!("unknown length unit {other:?} (m or mm)")),
+        }
+    }
+}
+
+/// The columns of a pose file (after the identifier column; columns are
+/// found by their header names, any order).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum PoseLayout {
+    /// `r11,r12,r13,tx,r21,…,tz` (the recording's: the top three rows of
+    /// the 4 × 4 matrix), optionally `q1…q6`.
+    #[default]
+    #[serde(rename = "matrix")]
+    Matrix,
+    /// `x,y,z,qx,qy,qz,qw`: translation and unit quaternion.
+    #[serde(rename = "x,y,z,qx,qy,qz,qw")]
+    Quaternion,
+}
+
+/// Reads a pose file of either [`PoseLayout`] with translations in `unit`.
+///
+/// ```
+/// use weldscan::recording::{LengthUnit, PoseLayout, parse_pose_file};
+/// let text = "snap,x,y,z,qx,qy,qz,qw\n1,10,20,30,0,0,0,1\n";
+/// let poses = parse_pose_file(text, std::path::Path::new("mem"), LengthUnit::Millimetres, PoseLayout::Quaternion)?;
+/// assert_eq!(poses[0].base_from_flange.translation.vector.z, 30.0);
+/// # Ok::<(), weldscan::Error>(())
+/// ```
+pub fn parse_pose_file(text: &str, path: &Path, unit: LengthUnit, layout: PoseLayout) -> Result<Vec<RobotPoseRecord>, Error> {
+    match layout {
+        PoseLayout::Matrix => parse_robot_poses_scaled(text, path, unit.to_mm()),
+        PoseLayout::Quaternion => parse_quaternion_poses(text, path, unit.to_mm()),
+    }
+}
+
+/// [`parse_pose_file`] on a file.
+pub fn read_pose_file(path: &Path, unit: LengthUnit, layout: PoseLayout) -> Result<Vec<RobotPoseRecord>, Error> {
+    parse_pose_file(&read_text(path)?, path, unit, layout)
+}
+
+fn parse_quaternion_poses(text: &str, path: &Path, unit_to_mm: f64) -> Result<Vec<RobotPoseRecord>, Error> {
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let (_, header) = lines.next().ok_or_else(|| parse_error(path, 1, "empty file".into()))?;
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let cols: Vec<usize> = ["x", "y", "z", "qx", "qy", "qz", "qw"]
+        .iter()
+        .map(|n| {
+            names
+                .iter()
+                .position(|c| c == n)
+                .ok_or_else(|| parse_error(path, 1, format!("missing column {n}")))
+        })
+        .collect::<Result<_, _>>()?;
+    let mut out = Vec::new();
+    for (i, line) in lines {
+        let line_no = i + 1;
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        if fields.len() != names.len() {
+            return Err(parse_error(
+                path,
+                line_no,
+                format!("{} fields, header has {}", fields.len(), names.len()),
+            ));
+        }
+        let id = fields[0]
+            .parse::<usize>()
+            .map_err(|e| parse_error(path, line_no, format!("identifier: {e}")))?;
+        let v: Vec<f64> = cols
+            .iter()
+            .map(|&c| {
+                fields[c]
+                    .parse::<f64>()
+                    .map_err(|e| parse_error(path, line_no, format!("column {}: {e}", names[c])))
+            })
+            .collect::<Result<_, _>>()?;
+        let norm = (v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]).sqrt();
+        if !((norm - 1.0).abs() <= ROTATION_TOLERANCE.sqrt()) {
+            return Err(parse_error(path, line_no, format!("quaternion norm {norm}, not a unit quaternion")));
+        }
+        let q = unit_quaternion(v[6], v[3], v[4], v[5]).map_err(|e| parse_error(path, line_no, e.to_string()))?;
+        let t = Vector3::new(v[0], v[1], v[2]) * unit_to_mm;
+        let base_from_flange = pose_from_parts(q.to_rotation_matrix().matrix(), &t, ROTATION_TOLERANCE)
+            .map_err(|e| parse_error(path, line_no, e.to_string()))?;
+        out.push(RobotPoseRecord {
+            id,
+            joints: None,
+            base_from_flange,
+        });
+    }
+    Ok(out)
+}
+
+/// The number in a file stem: its last run of ASCII digits (`01` → 1,
+/// `img10` → 10, `view_3_left` → 3); `None` without digits.
+pub fn stem_number(path: &Path) -> Option<usize> {
+    let stem = path.file_stem()?.to_str()?;
+    let end = stem.rfind(|c: char| c.is_ascii_digit())? + 1;
+    let start = stem[..end].rfind(|c: char| !c.is_ascii_digit()).map_or(0, |i| i + 1);
+    stem[start..end].parse().ok()
+}
+
+/// The files of `dir` whose extension is one of `extensions` (any case),
+/// keyed by the number in their stem ([`stem_number`]): the pairing of
+/// images, stripe files and pose rows (never sort order: `img10` sorts
+/// before `img2`).
+///
+/// Errors: [`Error::Io`] when `dir` cannot be read, [`Error::Unnumbered`]
+/// for a matching file without a number, [`Error::DuplicateNumber`] when
+/// two files carry the same number, [`Error::NoFiles`] when none matches.
+pub fn numbered_files(dir: &Path, extensions: &[&str]) -> Result<BTreeMap<usize, PathBuf>, Error> {
+    let entries = std::fs::read_dir(dir).map_err(|source| Error::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let mut paths: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.extension()
+                .and_then(|e| e.to_str())
+                .is_some_and(|e| extensions.iter().any(|x| x.eq_ignore_ascii_case(e)))
+        })
+        .collect();
+    paths.sort();
+    let mut out = BTreeMap::new();
+    for p in paths {
+        let n = stem_number(&p).ok_or_else(|| Error::Unnumbered { file: p.clone() })?;
+        if let Some(first) = out.insert(n, p.clone()) {
+            return Err(Error::DuplicateNumber {
+                number: n,
+                first,
+                second: p,
+            });
+        }
+    }
+    if out.is_empty() {
+        return Err(Error::NoFiles {
+            dir: dir.to_path_buf(),
+            extensions: extensions.join(", "),
+        });
+    }
+    Ok(out)
+}
+
+/// The image extensions the readers accept.
+pub const IMAGE_EXTENSIONS: [&str; 3] = ["png", "jpg", "jpeg"];
 
 /// Reads a pose CSV file (see the module docs). The identifier column is
 /// the first column (`view` or `snap`).
@@ -114,32 +301,6 @@ pub fn parse_robot_poses_scaled(text: &str, path: &Path, unit_to_mm: f64) -> Res
     Ok(out)
 }
 
-/// The MATLAB camera calibration recorded with kr16-vgroove-2019
-/// (`matlab_reference.json`), converted to 0-based pixels. The recording's
-/// scan profiles were triangulated with it: projecting them with this model
-/// gives back the camera's own stripe pixels (whole columns, rows in 1/64 px,
-/// as the camera reported them: 2019 passed the raw values to MATLAB).
-pub fn matlab_camera_2019() -> Result<weldscan_camera::Camera, Error> {
-    use weldscan_camera::{Camera, Distortion, Intrinsics};
-    // 2019 used the camera's raw (u, v) as MATLAB coordinates, so the MATLAB
-    // principal point is used as recorded (not shifted by one) to recover them.
-    Ok(Camera::new(
-        Intrinsics {
-            fx: 3026.4,
-            fy: 3029.8,
-            cx: 1039.8,
-            cy: 570.45,
-            skew: 0.0,
-        },
-        Distortion {
-            k1: -0.04676,
-            k2: 0.37044,
-            ..Default::default()
-        },
-        (2048, 1088),
-    )?)
-}
-
 /// Reads `path` whole; an I/O failure names the file.
 fn read_text(path: &Path) -> Result<String, Error> {
     std::fs::read_to_string(path).map_err(|source| Error::Io {
@@ -184,10 +345,17 @@ pub fn read_profile_pixels(path: &Path, camera: &weldscan_camera::Camera) -> Res
 /// `v = 0` for "no stripe". Returns the `(u, v)` of the columns with a
 /// stripe, rows as recorded.
 pub fn read_stripe_csv(path: &Path) -> Result<Vec<nalgebra::Point2<f64>>, Error> {
+    read_stripe_csv_with_origin(path, 0.0)
+}
+
+/// [`read_stripe_csv`] for files whose rows count from `row_origin` (0 or
+/// 1, or the offset in pixels the camera adds): returns 0-based rows
+/// `v − row_origin`. `v = 0` still means "no stripe".
+pub fn read_stripe_csv_with_origin(path: &Path, row_origin: f64) -> Result<Vec<nalgebra::Point2<f64>>, Error> {
     Ok(numeric_rows::<2>(path, "u,v")?
         .into_iter()
         .filter(|[_, v]| *v != 0.0)
-        .map(|[u, v]| nalgebra::Point2::new(u, v))
+        .map(|[u, v]| nalgebra::Point2::new(u, v - row_origin))
         .collect())
 }
 

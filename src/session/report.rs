@@ -1,0 +1,271 @@
+//! The main job on a session: calibrate (or load a calibration), scan,
+//! measure, and the JSON / text report of `scan_groove`.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use nalgebra::Isometry3;
+use serde_json::json;
+use weldscan_groove::{Joint, PointCloud, SeamReport};
+
+use super::{CalibrateParams, PlausibilityParams, Session, SessionOverrides, calibrate_session};
+use crate::Error;
+use crate::pipeline::{Calibration, Scanner};
+
+/// Known groove values to print beside the measurement.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reference {
+    /// Where they come from.
+    pub source: String,
+    /// By JSON name (`thickness_mm`, `left_bevel_deg`, …).
+    pub values: BTreeMap<String, f64>,
+}
+
+impl Reference {
+    /// `{"source": …, name: value, …}`.
+    pub fn to_json(&self) -> serde_json::Value {
+        let mut m = serde_json::Map::new();
+        m.insert("source".into(), json!(self.source));
+        for (k, v) in &self.values {
+            m.insert(k.clone(), json!(v));
+        }
+        serde_json::Value::Object(m)
+    }
+}
+
+/// A measured scan of a session.
+#[derive(Debug, Clone)]
+pub struct SessionScan {
+    /// The snaps' numbers, in the order of the cloud's and report's snaps.
+    pub snap_ids: Vec<usize>,
+    /// The assembled cloud.
+    pub cloud: PointCloud,
+    /// The groove per snap and over the scan.
+    pub report: SeamReport,
+}
+
+impl SessionScan {
+    /// Snaps that gave a groove or fillet.
+    pub fn measured(&self) -> usize {
+        self.report.profiles.iter().filter(|p| p.is_ok()).count()
+    }
+}
+
+impl Scanner {
+    /// Reads a session's scan (poses and profiles from its source, paired
+    /// by number), assembles and measures it. Errors with
+    /// [`Error::NoProfileMeasured`] when no snap gives a groove, and with
+    /// [`Error::ImageSizeMismatch`] when the scan images are not the
+    /// calibrated camera's size.
+    pub fn scan_session(&self, session: &Session) -> Result<SessionScan, Error> {
+        self.scan_session_checked(session, &PlausibilityParams::default(), Path::new("the calibration"))
+    }
+
+    /// [`Scanner::scan_session`] with the flange-translation gate's
+    /// settings and the calibration's file named in image-size errors.
+    pub fn scan_session_checked(
+        &self,
+        session: &Session,
+        plausibility: &PlausibilityParams,
+        calibration_file: &Path,
+    ) -> Result<SessionScan, Error> {
+        let snaps = session.scan_snaps(plausibility)?;
+        let profiles = session.scan_profiles(&snaps, &self.calibration.sensor.camera, calibration_file)?;
+        let poses: Vec<Isometry3<f64>> = snaps.iter().map(|s| s.base_from_flange).collect();
+        let (cloud, report) = self.scan(&poses, &profiles)?;
+        let scan = SessionScan {
+            snap_ids: snaps.iter().map(|s| s.id).collect(),
+            cloud,
+            report,
+        };
+        if scan.measured() == 0 {
+            let first_error = scan
+                .report
+                .profiles
+                .iter()
+                .find_map(|p| p.as_ref().err().map(|e| e.to_string()))
+                .unwrap_or_else(|| "none".into());
+            return Err(Error::NoProfileMeasured {
+                snaps: scan.report.profiles.len(),
+                first_error,
+            });
+        }
+        Ok(scan)
+    }
+}
+
+/// What `scan_groove --data DIR` does, as settings.
+#[derive(Debug, Clone, Default)]
+pub struct ScanGrooveOptions {
+    /// The session folder.
+    pub data: PathBuf,
+    /// Flags overriding the manifest.
+    pub overrides: SessionOverrides,
+    /// Scan with this saved calibration (bundle) instead of calibrating.
+    pub calibration: Option<PathBuf>,
+    /// Calibration settings.
+    pub params: CalibrateParams,
+}
+
+/// The outcome of [`scan_groove`].
+#[derive(Debug, Clone)]
+pub struct GrooveRun {
+    /// The calibration used.
+    pub calibration: Calibration,
+    /// The `calibration` block of the JSON report.
+    pub figures: serde_json::Value,
+    /// The measured scan.
+    pub scan: SessionScan,
+    /// Known values, if the session has any.
+    pub reference: Option<Reference>,
+}
+
+/// The main job on a session folder: calibrates from its board views (or
+/// loads `options.calibration`), scans and measures.
+pub fn scan_groove(options: &ScanGrooveOptions) -> Result<GrooveRun, Error> {
+    let session = Session::open(&options.data, &options.overrides)?;
+    let (calibration, figures, file) = match &options.calibration {
+        Some(path) => {
+            let c = Calibration::load(path)?;
+            let i = c.sensor.camera.intrinsics;
+            let n = c.sensor.plane.normal;
+            let t = c.flange_from_camera.translation.vector;
+            let figures = json!({"source": path.display().to_string(),
+                "camera": {"fx": i.fx, "fy": i.fy, "cx": i.cx, "cy": i.cy, "distortion": c.sensor.camera.distortion.to_array(),
+                           "image_size": [c.sensor.camera.image_size.0, c.sensor.camera.image_size.1]},
+                "laser_plane": {"normal": [n.x, n.y, n.z], "distance_mm": c.sensor.plane.distance},
+                "hand_eye": {"translation_mm": [t.x, t.y, t.z]}});
+            (c, figures, path.clone())
+        }
+        None => {
+            let cal = calibrate_session(&session, &options.params)?;
+            (cal.calibration, cal.figures(), session.dir.join("calibration"))
+        }
+    };
+    let scanner = Scanner::new(calibration);
+    let scan = scanner.scan_session_checked(&session, &options.params.plausibility, &file)?;
+    Ok(GrooveRun {
+        calibration,
+        figures,
+        scan,
+        reference: session.reference()?,
+    })
+}
+
+fn med(report: &SeamReport, name: &str) -> Option<f64> {
+    report.stats.iter().find(|(n, _)| *n == name).map(|(_, s)| s.median)
+}
+
+/// The median fields of the report: (JSON name, value in JSON units).
+fn medians(report: &SeamReport) -> Vec<(&'static str, Option<f64>)> {
+    let deg = |v: Option<f64>| v.map(f64::to_degrees);
+    vec![
+        ("thickness_mm", med(report, "thickness")),
+        ("top_width_mm", med(report, "top_width")),
+        ("depth_mm", med(report, "depth")),
+        ("left_bevel_deg", deg(med(report, "left_bevel"))),
+        ("right_bevel_deg", deg(med(report, "right_bevel"))),
+        ("included_angle_deg", deg(med(report, "included_angle"))),
+        ("area_mm2", med(report, "area")),
+        ("misalignment_mm", med(report, "misalignment")),
+        ("root_gap_mm", med(report, "root_gap")),
+    ]
+}
+
+impl GrooveRun {
+    /// The median over the profiles of a parameter, by JSON name
+    /// (`thickness_mm`, `left_bevel_deg`, …; degrees for angles).
+    pub fn median(&self, key: &str) -> Option<f64> {
+        medians(&self.scan.report).into_iter().find(|(k, _)| *k == key).and_then(|(_, v)| v)
+    }
+
+    /// The JSON report of `scan_groove --json`.
+    pub fn to_json(&self) -> serde_json::Value {
+        let r = &self.scan;
+        let ids = &r.snap_ids;
+        let per: Vec<_> = r
+            .report
+            .profiles
+            .iter()
+            .enumerate()
+            .map(|(k, p)| {
+                let snap = ids[k];
+                match p {
+                    Ok(Joint::Fillet(f)) => json!({"snap": snap, "class": "Fillet", "corner_mm": [f.corner.x, f.corner.y],
+                        "included_angle_deg": f.included_angle.to_degrees(), "bisector": [f.bisector.x, f.bisector.y],
+                        "standard_errors": {"corner_mm": f.standard_errors[0], "included_angle_deg": f.standard_errors[1].to_degrees()}}),
+                    Ok(Joint::Groove(m)) => json!({"snap": snap, "class": format!("{:?}", m.class), "top_width_mm": m.top_width, "depth_mm": m.depth,
+                        "bottom_radius_mm": m.bottom_radius, "root_gap_mm": m.root_gap,
+                        "left_bevel_deg": m.left_bevel.to_degrees(), "right_bevel_deg": m.right_bevel.to_degrees(),
+                        "area_mm2": m.area, "thickness_mm": m.thickness, "misalignment_mm": m.misalignment,
+                        "standard_errors": {"top_width_mm": m.standard_errors[0], "depth_mm": m.standard_errors[1],
+                            "left_bevel_deg": m.standard_errors[2].to_degrees(), "right_bevel_deg": m.standard_errors[3].to_degrees(),
+                            "area_mm2": m.standard_errors[4], "thickness_mm": m.standard_errors[5]}}),
+                    Err(e) => json!({"snap": snap, "error": e.to_string()}),
+                }
+            })
+            .collect();
+        let v3 = |v: &nalgebra::Vector3<f64>| [v.x, v.y, v.z];
+        let seam: Vec<_> = r
+            .report
+            .seam
+            .iter()
+            .map(|p| {
+                json!({"snap": ids.get(p.snap).copied().unwrap_or(p.snap + 1), "root_mm": v3(&p.root.coords), "smoothed_root_mm": v3(&p.smoothed_root.coords),
+                    "centre_mm": v3(&p.centre.coords), "tangent": v3(&p.tangent), "normal": v3(&p.normal),
+                    "bisector": v3(&p.bisector), "off_seam": p.off_seam})
+            })
+            .collect();
+        let mut m = serde_json::Map::new();
+        for (k, v) in medians(&r.report) {
+            m.insert(k.into(), json!(v));
+        }
+        m.insert("profiles_measured".into(), json!(r.measured()));
+        m.insert("profiles".into(), json!(per));
+        m.insert("seam".into(), json!(seam));
+        m.insert("points".into(), json!(r.cloud.points.len()));
+        m.insert("calibration".into(), self.figures.clone());
+        m.insert(
+            "reference".into(),
+            self.reference.as_ref().map_or(serde_json::Value::Null, Reference::to_json),
+        );
+        serde_json::Value::Object(m)
+    }
+
+    /// The text report of `scan_groove` (without `--json`).
+    pub fn to_text(&self) -> String {
+        use std::fmt::Write as _;
+        let r = &self.scan;
+        let mut s = String::new();
+        let _ = writeln!(s, "calibration: {}", self.figures);
+        let _ = writeln!(
+            s,
+            "{} of {} profiles with a groove, {} points",
+            r.measured(),
+            r.report.profiles.len(),
+            r.cloud.points.len()
+        );
+        let _ = writeln!(s, "{:<20} {:>12} {:>12}", "median over profiles", "measured", "reference");
+        let label = |k: &str| match k {
+            "thickness_mm" => "thickness (mm)",
+            "top_width_mm" => "top width (mm)",
+            "depth_mm" => "depth (mm)",
+            "left_bevel_deg" => "left bevel (°)",
+            "right_bevel_deg" => "right bevel (°)",
+            "included_angle_deg" => "included (°)",
+            "area_mm2" => "area (mm²)",
+            "misalignment_mm" => "misalignment (mm)",
+            "root_gap_mm" => "root gap (mm)",
+            _ => "",
+        };
+        let fmt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.3}"));
+        for (k, v) in medians(&r.report) {
+            let reference = self.reference.as_ref().and_then(|x| x.values.get(k).copied());
+            let _ = writeln!(s, "{:<20} {:>12} {:>12}", label(k), fmt(v), fmt(reference));
+        }
+        if let Some(x) = &self.reference {
+            let _ = writeln!(s, "reference: {}", x.source);
+        }
+        s
+    }
+}
