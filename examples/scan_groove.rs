@@ -1,374 +1,181 @@
 //! The main job: calibrate camera, laser plane and hand-eye, scan a groove
-//! and print its parameters.
+//! and print its parameters (a shell over `weldscan::session::scan_groove`).
 //!
 //! ```text
 //! cargo run --release --example scan_groove                 # the simulator's built-in rig
-//! cargo run --release --example scan_groove -- --data DIR   # a recording like kr16-vgroove-2019
+//! cargo run --release --example scan_groove -- --data DIR --board 10x6 --square 20
 //! ```
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use nalgebra::{Isometry3, Point2};
-use serde_json::json;
-use weldscan::camera::{CalibrationParams, DetectParams, GrayImage, PlanarView, calibrate, detect_checkerboard};
-use weldscan::groove::{Joint, SeamReport};
-use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
-use weldscan::laser::{LaserSensor, LaserView, PlaneCalibrationParams, calibrate_plane};
-use weldscan::pipeline::{Calibration, Scanner};
-use weldscan::profile::{Background, ColumnResult, ImageView, Method, ProfileExtractor, ProfileParams};
-use weldscan::recording::{matlab_camera_2019, read_profile_pixels, read_robot_poses, read_stripe_csv};
-use weldscan::sim::{
-    BoardParams, BoardTarget, JointSpec, Rig, SessionParams, StripeParams, calibration_session, scan_session,
+use weldscan::session::{
+    GrooveRun, LensModel, ScanGrooveOptions, SessionOverrides, run_builtin_simulation, scan_groove,
 };
+
+mod cli;
 
 const HELP: &str = "\
 scan_groove: the whole chain, from calibration images to weld-groove parameters
 
 USAGE:
-    scan_groove [--data DIR] [--json] [--ply FILE] [--ascii-ply] [--save-calibration FILE]
+    scan_groove [--data DIR [--board CxR --square MM] [--calibration FILE] [...]] [--json]
+                [--ply FILE] [--ascii-ply] [--save-calibration FILE] [--force]
 
 With no --data it runs on the simulator's built-in rig (2019-like camera, laser and mounting,
 a 15 mm single-V plate pair): renders 12 board views and their laser frames, calibrates camera,
 laser plane and hand-eye from them, scans 20 profiles 5 mm apart and prints the groove beside
-the ground truth. With --data DIR it reads a recording in the layout of kr16-vgroove-2019
-(calibration/images, calibration/laser, calibration/robot_poses.csv, scan/flange_poses.csv,
-scan/profiles: camera-frame points turned back into pixels with the recording's MATLAB
-camera model) and prints the groove beside the known workpiece.
+the ground truth. With --data DIR it reads a session folder described by DIR/session.json (see
+README, \"Sessions\"); without one, the layout of kr16-vgroove-2019: calibration/images/NN.png,
+calibration/laser/NN.csv (u,v per column), calibration/robot_poses.csv (m, matrix columns),
+scan/flange_poses.csv and the scan from scan/images (stripe images) when present, else
+scan/stripes (u,v files), else scan/profiles (camera-frame points, turned back into pixels with
+the camera that made them, default calibration/matlab_reference.json). Files are paired by the
+number in their name. A flag overrides the manifest.
 
 OPTIONS:
-    --data DIR              a recording (the folder holding calibration/ and scan/)
+    --data DIR              a session folder
+    --board CxR             calibration board inner corners, e.g. 9x6
+    --square MM             board square size (mm)
+    --row-offset PX         what the stripe files' rows count from (0 or 1; any offset in px)
+    --robot-units m|mm      unit of the translations in the robot pose files
+    --calibration FILE      scan with this saved calibration bundle (--save-calibration);
+                            no calibration images needed
+    --scan-source S         images | stripes | points
+    --profiles-camera FILE  the camera that made the scan points (camera file, bundle or
+                            MATLAB calibration in the layout of matlab_reference.json)
+    --model M               lens model: k1k2 | full | auto (default auto)
     --json                  one JSON object: thickness_mm, top_width_mm, depth_mm,
                             included_angle_deg, left_bevel_deg, right_bevel_deg, root_gap_mm,
                             area_mm2, misalignment_mm (medians over the profiles; null when
-                            no profile gave the value), profiles: [per snap: class
+                            no profile gave the value), profiles_measured, profiles: [per snap: class
                             (SingleV, SingleBevel, U; Fillet with corner_mm in the
                             cross-section, included_angle_deg, bisector), the parameters,
                             bottom_radius_mm, standard_errors, or error], seam: [per measured snap: root_mm,
                             smoothed_root_mm, centre_mm (robot base frame), tangent,
-                            normal, bisector, off_seam], calibration: {...}, truth (simulator) or reference (recording)
+                            normal, bisector, off_seam], points, calibration: {camera (model,
+                            model_reason, views_left_out), laser_plane, hand_eye (views_used,
+                            views_left_out)}, reference: the manifest's expected values or
+                            the session's ground_truth.json (null with neither)
     --ply FILE              write the point cloud (binary PLY; --ascii-ply for text)
     --save-calibration F    write the calibration bundle (camera, laser plane, hand-eye)
-    -h, --help              this text";
+    --force                 overwrite existing output files
+    -h, --help              this text
 
-struct Outcome {
-    calibration: Calibration,
-    figures: serde_json::Value,
-    report: SeamReport,
-    cloud: weldscan::groove::PointCloud,
-    reference: serde_json::Value,
+Exit codes: 0 done, 1 the run failed (the message names the file and what to do), 2 bad arguments.";
+
+#[derive(Default)]
+struct Args {
+    options: ScanGrooveOptions,
+    data: bool,
+    model: Option<LensModel>,
+    json: bool,
+    ply: Option<PathBuf>,
+    ascii: bool,
+    save: Option<PathBuf>,
+    force: bool,
 }
 
-fn progress(msg: &str) {
-    eprintln!("[scan_groove] {msg}");
+fn parse_board(s: &str) -> Result<(usize, usize), String> {
+    let (c, r) = s
+        .split_once(['x', 'X'])
+        .ok_or(format!("--board {s:?}: expected CxR, e.g. 9x6"))?;
+    let n = |v: &str| v.trim().parse::<usize>().map_err(|e| format!("--board {s:?}: {e}"));
+    Ok((n(c)?, n(r)?))
 }
 
-fn board_views(images: &[(Vec<u8>, usize, usize)]) -> Result<Vec<PlanarView>, String> {
-    images
-        .iter()
-        .enumerate()
-        .map(|(k, (data, w, h))| {
-            let gray = GrayImage::new(data, *w, *h, *w).map_err(|e| e.to_string())?;
-            let board =
-                detect_checkerboard(&gray, &DetectParams::new(10, 6)).map_err(|e| format!("view {}: {e}", k + 1))?;
-            let (object, image) = board.usable(20.0);
-            Ok(PlanarView { object, image })
-        })
-        .collect()
-}
-
-fn calibrate_all(
-    images: &[(Vec<u8>, usize, usize)],
-    stripes: Vec<Vec<Point2<f64>>>,
-    base_from_flange: &[Isometry3<f64>],
-) -> Result<(Calibration, serde_json::Value), String> {
-    progress("detecting boards and calibrating the camera");
-    let views = board_views(images)?;
-    let (w, h) = (images[0].1, images[0].2);
-    let cam = calibrate(&views, (w, h), &CalibrationParams::default()).map_err(|e| e.to_string())?;
-    progress("calibrating the laser plane");
-    let lviews: Vec<LaserView> = stripes
-        .into_iter()
-        .zip(&cam.camera_from_board)
-        .map(|(stripe, pose)| LaserView {
-            camera_from_board: *pose,
-            stripe,
-        })
-        .collect();
-    let plane = calibrate_plane(
-        &cam.camera,
-        &lviews,
-        &PlaneCalibrationParams::for_checkerboard(10, 6, 20.0),
-    )
-    .map_err(|e| e.to_string())?;
-    progress("calibrating hand-eye");
-    let params = HandEyeParams {
-        board_turn: Some(board_half_turn(10, 6, 20.0)),
-        ..Default::default()
-    };
-    let he = calibrate_hand_eye(base_from_flange, &cam.camera_from_board, &params, None).map_err(|e| e.to_string())?;
-    let used: Vec<usize> = (0..he.views.len()).filter(|&i| he.views[i].used).collect();
-    let dev = used.iter().map(|&i| he.views[i].board_origin_deviation_mm).sum::<f64>() / used.len().max(1) as f64;
-    let i = cam.camera.intrinsics;
-    let figures = json!({
-        "camera": {"fx": i.fx, "fy": i.fy, "cx": i.cx, "cy": i.cy, "distortion": cam.camera.distortion.to_array(),
-                   "mean_reprojection_error_px": cam.mean_error_px, "views": views.len()},
-        "laser_plane": {"normal": [plane.plane.normal.x, plane.plane.normal.y, plane.plane.normal.z],
-                        "distance_mm": plane.plane.distance, "mean_abs_residual_mm": plane.inlier_stats.mean_abs},
-        "hand_eye": {"translation_mm": [he.flange_from_camera.translation.vector.x, he.flange_from_camera.translation.vector.y, he.flange_from_camera.translation.vector.z],
-                     "views_used": used.iter().map(|v| v + 1).collect::<Vec<_>>(), "mean_board_origin_deviation_mm": dev},
-    });
-    Ok((
-        Calibration {
-            sensor: LaserSensor::new(cam.camera, plane.plane),
-            flange_from_camera: he.flange_from_camera,
-        },
-        figures,
-    ))
-}
-
-fn extract(data: &[u8], w: usize, h: usize, extractor: &mut ProfileExtractor) -> Result<Vec<Point2<f64>>, String> {
-    let view = ImageView::new(data, w, h, w).map_err(|e| e.to_string())?;
-    let mut out = vec![ColumnResult::default(); w];
-    extractor.extract(&view, &mut out).map_err(|e| e.to_string())?;
-    Ok(out
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| c.is_valid())
-        .map(|(u, c)| Point2::new(u as f64, c.row))
-        .collect())
-}
-
-fn run_simulated() -> Result<Outcome, String> {
-    let rig = Rig::rig_2019();
-    let target = BoardTarget::board_2019();
-    progress("rendering 12 calibration views");
-    let session = calibration_session(
-        &rig,
-        &target,
-        &SessionParams {
-            count: 12,
-            seed: 1,
-            board: BoardParams {
-                supersample: 2,
-                ..Default::default()
-            },
-            ..Default::default()
-        },
-    )
-    .map_err(|e| e.to_string())?;
-    let (w, h) = rig.camera.image_size;
-    let mut extractor = ProfileExtractor::new(ProfileParams {
-        method: Method::Cog {
-            background: Background::Threshold,
-        },
-        threshold: 40,
-        min_width: 2,
-        ..Default::default()
-    })
-    .map_err(|e| e.to_string())?;
-    let images: Vec<(Vec<u8>, usize, usize)> = session.views.iter().map(|v| (v.image.clone(), w, h)).collect();
-    let mut stripes = Vec::new();
-    for k in 0..session.views.len() {
-        let frame = session
-            .stripe_image(
-                k,
-                &StripeParams {
-                    seed: k as u64,
-                    ..Default::default()
-                },
-            )
-            .map_err(|e| e.to_string())?;
-        stripes.push(extract(&frame.to_u8(), w, h, &mut extractor)?);
+fn parse() -> Result<Option<Args>, String> {
+    let mut a = Args::default();
+    let mut it = std::env::args().skip(1);
+    while let Some(flag) = it.next() {
+        let mut val = |n: &str| match it.next() {
+            Some(v) if !v.is_empty() && !v.starts_with("--") => Ok(v),
+            _ => Err(format!("{n} needs a value (see --help)")),
+        };
+        let o = &mut a.options.overrides;
+        match flag.as_str() {
+            "-h" | "--help" => return Ok(None),
+            "--data" => {
+                a.options.data = PathBuf::from(val("--data")?);
+                a.data = true;
+            }
+            "--board" => o.board = Some(parse_board(&val("--board")?)?),
+            "--square" => {
+                let v = val("--square")?;
+                o.square_mm = Some(v.parse().map_err(|e| format!("--square {v:?}: {e}"))?)
+            }
+            "--row-offset" => {
+                let v = val("--row-offset")?;
+                o.row_offset = Some(v.parse().map_err(|e| format!("--row-offset {v:?}: {e}"))?)
+            }
+            "--robot-units" => o.robot_units = Some(val("--robot-units")?.parse()?),
+            "--scan-source" => o.scan_source = Some(val("--scan-source")?.parse()?),
+            "--profiles-camera" => o.profiles_camera = Some(PathBuf::from(val("--profiles-camera")?)),
+            "--model" => {
+                let m: LensModel = val("--model")?.parse()?;
+                o.model = Some(m);
+                a.model = Some(m);
+            }
+            "--calibration" => a.options.calibration = Some(PathBuf::from(val("--calibration")?)),
+            "--json" => a.json = true,
+            "--ply" => a.ply = Some(PathBuf::from(val("--ply")?)),
+            "--ascii-ply" => a.ascii = true,
+            "--save-calibration" => a.save = Some(PathBuf::from(val("--save-calibration")?)),
+            "--force" => a.force = true,
+            other => return Err(format!("unknown argument {other:?} (see --help)")),
+        }
     }
-    let poses: Vec<Isometry3<f64>> = session.views.iter().map(|v| v.base_from_flange).collect();
-    let (calibration, figures) = calibrate_all(&images, stripes, &poses)?;
-    progress("scanning a single-V groove: 20 profiles, 5 mm apart");
-    let spec = JointSpec::v_groove();
-    let scan = scan_session(
-        &rig,
-        &spec,
-        &SessionParams {
-            count: 20,
-            seed: 2,
-            distance_mm: 560.0,
-            ..Default::default()
-        },
-    )
-    .map_err(|e| e.to_string())?;
-    let profiles = scan
-        .snaps
-        .iter()
-        .map(|s| extract(&s.image.to_u8(), w, h, &mut extractor))
-        .collect::<Result<Vec<_>, _>>()?;
-    let flange: Vec<Isometry3<f64>> = scan.snaps.iter().map(|s| s.base_from_flange).collect();
-    let scanner = Scanner::new(calibration);
-    let (cloud, report) = scanner.scan(&flange, &profiles).map_err(|e| e.to_string())?;
-    let t = scan.truth;
-    let reference = json!({"source": "simulator ground truth", "thickness_mm": t.thickness, "top_width_mm": t.top_width,
-        "depth_mm": t.depth, "left_bevel_deg": t.bevels.0.to_degrees(), "right_bevel_deg": t.bevels.1.to_degrees(),
-        "included_angle_deg": (t.bevels.0 + t.bevels.1).to_degrees(), "root_gap_mm": t.root_gap, "area_mm2": t.area});
-    Ok(Outcome {
-        calibration,
-        figures,
-        report,
-        cloud,
-        reference,
-    })
+    let data_flags = SessionOverrides {
+        model: None,
+        ..a.options.overrides.clone()
+    } != SessionOverrides::default()
+        || a.options.calibration.is_some();
+    if !a.data && data_flags {
+        return Err("--board, --square, --row-offset, --robot-units, --scan-source, --profiles-camera and --calibration need --data DIR".into());
+    }
+    Ok(Some(a))
 }
 
-fn run_recording(dir: &Path) -> Result<Outcome, String> {
-    let cal_dir = dir.join("calibration");
-    let robot = read_robot_poses(&cal_dir.join("robot_poses.csv")).map_err(|e| e.to_string())?;
-    progress(&format!("reading {} calibration images", robot.len()));
-    let mut images = Vec::new();
-    let mut stripes = Vec::new();
-    for r in &robot {
-        let img = image::open(cal_dir.join(format!("images/{:02}.png", r.id)))
-            .map_err(|e| e.to_string())?
-            .into_luma8();
-        images.push((img.as_raw().clone(), img.width() as usize, img.height() as usize));
-        stripes.push(read_stripe_csv(&cal_dir.join(format!("laser/{:02}.csv", r.id))).map_err(|e| e.to_string())?);
+/// Refuses to overwrite an existing output without `--force`, or an input.
+fn check_output(path: &Path, force: bool, inputs: &[&Path]) -> Result<(), String> {
+    let canon = |p: &Path| std::fs::canonicalize(p).ok();
+    if let Some(c) = canon(path)
+        && inputs.iter().any(|i| canon(i).as_ref() == Some(&c))
+    {
+        return Err(format!("{}: output would overwrite an input", path.display()));
     }
-    let poses: Vec<Isometry3<f64>> = robot.iter().map(|r| r.base_from_flange).collect();
-    let (calibration, figures) = calibrate_all(&images, stripes, &poses)?;
-    progress("re-triangulating the recorded profiles with this calibration");
-    // The recording's profiles are camera-frame points from 2019; the
-    // MATLAB camera model they were made with gives back the camera's pixels.
-    let matlab = matlab_camera_2019().map_err(|e| e.to_string())?;
-    let scan = read_robot_poses(&dir.join("scan/flange_poses.csv")).map_err(|e| e.to_string())?;
-    let profiles = scan
-        .iter()
-        .map(|s| read_profile_pixels(&dir.join(format!("scan/profiles/{:02}.csv", s.id)), &matlab))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| e.to_string())?;
-    let flange: Vec<Isometry3<f64>> = scan.iter().map(|s| s.base_from_flange).collect();
-    let scanner = Scanner::new(calibration);
-    let (cloud, report) = scanner.scan(&flange, &profiles).map_err(|e| e.to_string())?;
-    let reference = json!({"source": "workpiece: caliper thickness, nominal groove", "thickness_mm": 15.01,
-        "top_width_mm": 30.0, "left_bevel_deg": 45.0, "right_bevel_deg": 45.0, "included_angle_deg": 90.0,
-        "thickness_2019_mm": 15.71});
-    Ok(Outcome {
-        calibration,
-        figures,
-        report,
-        cloud,
-        reference,
-    })
+    if path.exists() && !force {
+        return Err(format!("{} exists (use --force to overwrite)", path.display()));
+    }
+    Ok(())
+}
+
+fn run(a: &Args) -> Result<(), String> {
+    let inputs: Vec<&Path> = a.options.calibration.iter().map(PathBuf::as_path).collect();
+    for p in a.ply.iter().chain(&a.save) {
+        check_output(p, a.force, &inputs)?;
+    }
+    eprintln!("[scan_groove] {}", if a.data { "calibrating and scanning the session" } else { "rendering and scanning the built-in simulated rig" });
+    let run: GrooveRun = if a.data {
+        scan_groove(&a.options)
+    } else {
+        run_builtin_simulation(a.model.unwrap_or_default())
+    }
+    .map_err(|e| e.to_string())?;
+    if let Some(p) = &a.ply {
+        run.scan.cloud.write_ply(p, !a.ascii).map_err(|e| e.to_string())?;
+    }
+    if let Some(p) = &a.save {
+        run.calibration.save(p).map_err(|e| e.to_string())?;
+    }
+    if a.json {
+        println!("{}", run.to_json());
+    } else {
+        print!("{}", run.to_text());
+    }
+    Ok(())
 }
 
 fn main() -> ExitCode {
-    let mut args = std::env::args().skip(1);
-    let (mut data, mut json_out, mut ply, mut ascii, mut save) = (None, false, None, false, None);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "-h" | "--help" => {
-                println!("{HELP}");
-                return ExitCode::SUCCESS;
-            }
-            "--data" => data = args.next().map(PathBuf::from),
-            "--json" => json_out = true,
-            "--ply" => ply = args.next().map(PathBuf::from),
-            "--ascii-ply" => ascii = true,
-            "--save-calibration" => save = args.next().map(PathBuf::from),
-            other => {
-                eprintln!("error: unknown argument {other:?} (see --help)");
-                return ExitCode::from(2);
-            }
-        }
-    }
-    let outcome = match &data {
-        Some(dir) => run_recording(dir),
-        None => run_simulated(),
-    };
-    let o = match outcome {
-        Ok(o) => o,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::FAILURE;
-        }
-    };
-    if let Some(p) = &ply
-        && let Err(e) = o.cloud.write_ply(p, !ascii)
-    {
-        eprintln!("error: {e}");
-        return ExitCode::FAILURE;
-    }
-    if let Some(p) = &save
-        && let Err(e) = o.calibration.save(p)
-    {
-        eprintln!("error: {e}");
-        return ExitCode::FAILURE;
-    }
-    let med = |name: &str| o.report.stats.iter().find(|(n, _)| *n == name).map(|(_, s)| s.median);
-    let deg = |v: Option<f64>| v.map(f64::to_degrees);
-    let per: Vec<_> = o
-        .report
-        .profiles
-        .iter()
-        .enumerate()
-        .map(|(k, p)| match p {
-            Ok(Joint::Fillet(f)) => json!({"snap": k + 1, "class": "Fillet", "corner_mm": [f.corner.x, f.corner.y],
-                "included_angle_deg": f.included_angle.to_degrees(), "bisector": [f.bisector.x, f.bisector.y],
-                "standard_errors": {"corner_mm": f.standard_errors[0], "included_angle_deg": f.standard_errors[1].to_degrees()}}),
-            Ok(Joint::Groove(m)) => json!({"snap": k + 1, "class": format!("{:?}", m.class), "top_width_mm": m.top_width, "depth_mm": m.depth,
-                "bottom_radius_mm": m.bottom_radius, "root_gap_mm": m.root_gap,
-                "left_bevel_deg": m.left_bevel.to_degrees(), "right_bevel_deg": m.right_bevel.to_degrees(),
-                "area_mm2": m.area, "thickness_mm": m.thickness, "misalignment_mm": m.misalignment,
-                "standard_errors": {"top_width_mm": m.standard_errors[0], "depth_mm": m.standard_errors[1],
-                    "left_bevel_deg": m.standard_errors[2].to_degrees(), "right_bevel_deg": m.standard_errors[3].to_degrees(),
-                    "area_mm2": m.standard_errors[4], "thickness_mm": m.standard_errors[5]}}),
-            Err(e) => json!({"snap": k + 1, "error": e.to_string()}),
-        })
-        .collect();
-    let measured = o.report.profiles.iter().filter(|p| p.is_ok()).count();
-    let v3 = |v: &nalgebra::Vector3<f64>| [v.x, v.y, v.z];
-    let seam: Vec<_> = o
-        .report
-        .seam
-        .iter()
-        .map(|p| {
-            json!({"snap": p.snap + 1, "root_mm": v3(&p.root.coords), "smoothed_root_mm": v3(&p.smoothed_root.coords),
-                "centre_mm": v3(&p.centre.coords), "tangent": v3(&p.tangent), "normal": v3(&p.normal),
-                "bisector": v3(&p.bisector), "off_seam": p.off_seam})
-        })
-        .collect();
-    if json_out {
-        println!(
-            "{}",
-            json!({"thickness_mm": med("thickness"), "top_width_mm": med("top_width"), "depth_mm": med("depth"),
-                "included_angle_deg": deg(med("included_angle")), "left_bevel_deg": deg(med("left_bevel")),
-                "right_bevel_deg": deg(med("right_bevel")), "root_gap_mm": med("root_gap"), "area_mm2": med("area"),
-                "misalignment_mm": med("misalignment"), "profiles_measured": measured, "profiles": per, "seam": seam,
-                "points": o.cloud.points.len(), "calibration": o.figures, "reference": o.reference})
-        );
-    } else {
-        println!("calibration: {}", o.figures);
-        println!(
-            "{} of {} profiles with a groove, {} points",
-            measured,
-            o.report.profiles.len(),
-            o.cloud.points.len()
-        );
-        println!("{:<20} {:>12} {:>12}", "median over profiles", "measured", "reference");
-        let r = &o.reference;
-        let row = |name: &str, v: Option<f64>, key: &str| {
-            let reference = r[key].as_f64().map_or("-".to_string(), |x| format!("{x:.3}"));
-            println!(
-                "{name:<20} {:>12} {:>12}",
-                v.map_or("-".to_string(), |x| format!("{x:.3}")),
-                reference
-            );
-        };
-        row("thickness (mm)", med("thickness"), "thickness_mm");
-        row("top width (mm)", med("top_width"), "top_width_mm");
-        row("depth (mm)", med("depth"), "depth_mm");
-        row("left bevel (°)", deg(med("left_bevel")), "left_bevel_deg");
-        row("right bevel (°)", deg(med("right_bevel")), "right_bevel_deg");
-        row("included (°)", deg(med("included_angle")), "included_angle_deg");
-        row("area (mm²)", med("area"), "area_mm2");
-        row("misalignment (mm)", med("misalignment"), "misalignment_mm");
-        row("root gap (mm)", med("root_gap"), "root_gap_mm");
-    }
-    ExitCode::SUCCESS
+    cli::run_cli(HELP, parse, run)
 }

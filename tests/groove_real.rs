@@ -4,7 +4,7 @@ use nalgebra::{Point2, Point3};
 use weldscan::groove::{GrooveParams, assemble, measure_scan};
 use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
 use weldscan::laser::{LaserSensor, PlaneCalibrationParams, calibrate_plane};
-use weldscan::recording::{matlab_camera_2019, read_profile_pixels, read_robot_poses};
+use weldscan::recording::{read_profile_pixels, read_robot_poses};
 
 use crate::common::{data_dir, recording_camera, recording_laser_views};
 
@@ -36,7 +36,8 @@ fn recorded_scan_with_our_calibration() {
     // The recorded profiles are camera-frame points triangulated in 2019;
     // projecting them with the MATLAB camera model gives back the camera's
     // own pixels (whole columns, rows in 1/64 px), which we triangulate anew.
-    let matlab = matlab_camera_2019().unwrap();
+    let matlab =
+        weldscan::calibration_file::load_camera(&root.join("calibration/matlab_reference.json"), 0.0).unwrap();
     let profiles: Vec<Vec<Point2<f64>>> = (1..=44)
         .map(|k| read_profile_pixels(&root.join(format!("scan/profiles/{k:02}.csv")), &matlab).unwrap())
         .collect();
