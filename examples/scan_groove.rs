@@ -76,14 +76,6 @@ struct Args {
     force: bool,
 }
 
-fn parse_board(s: &str) -> Result<(usize, usize), String> {
-    let (c, r) = s
-        .split_once(['x', 'X'])
-        .ok_or(format!("--board {s:?}: expected CxR, e.g. 9x6"))?;
-    let n = |v: &str| v.trim().parse::<usize>().map_err(|e| format!("--board {s:?}: {e}"));
-    Ok((n(c)?, n(r)?))
-}
-
 fn parse() -> Result<Option<Args>, String> {
     let mut a = Args::default();
     let mut it = std::env::args().skip(1);
@@ -99,11 +91,8 @@ fn parse() -> Result<Option<Args>, String> {
                 a.options.data = PathBuf::from(val("--data")?);
                 a.data = true;
             }
-            "--board" => o.board = Some(parse_board(&val("--board")?)?),
-            "--square" => {
-                let v = val("--square")?;
-                o.square_mm = Some(v.parse().map_err(|e| format!("--square {v:?}: {e}"))?)
-            }
+            "--board" => o.board = Some(cli::board(&val("--board")?)?),
+            "--square" => o.square_mm = Some(cli::square(&val("--square")?)?),
             "--row-offset" => {
                 let v = val("--row-offset")?;
                 o.row_offset = Some(v.parse().map_err(|e| format!("--row-offset {v:?}: {e}"))?)
@@ -136,37 +125,45 @@ fn parse() -> Result<Option<Args>, String> {
     Ok(Some(a))
 }
 
-/// Refuses to overwrite an existing output without `--force`, or an input.
-fn check_output(path: &Path, force: bool, inputs: &[&Path]) -> Result<(), String> {
-    let canon = |p: &Path| std::fs::canonicalize(p).ok();
-    if let Some(c) = canon(path)
-        && inputs.iter().any(|i| canon(i).as_ref() == Some(&c))
-    {
-        return Err(format!("{}: output would overwrite an input", path.display()));
-    }
-    if path.exists() && !force {
-        return Err(format!("{} exists (use --force to overwrite)", path.display()));
-    }
-    Ok(())
-}
-
 fn run(a: &Args) -> Result<(), String> {
-    let inputs: Vec<&Path> = a.options.calibration.iter().map(PathBuf::as_path).collect();
-    for p in a.ply.iter().chain(&a.save) {
-        check_output(p, a.force, &inputs)?;
+    let mut inputs: Vec<&Path> = a.options.calibration.iter().map(PathBuf::as_path).collect();
+    if a.data {
+        inputs.push(&a.options.data);
     }
-    eprintln!("[scan_groove] {}", if a.data { "calibrating and scanning the session" } else { "rendering and scanning the built-in simulated rig" });
+    let outputs: Vec<&Path> = a.ply.iter().chain(&a.save).map(PathBuf::as_path).collect();
+    cli::check_outputs(&outputs, &inputs, a.force)?;
+    cli::progress(if a.data {
+        "[scan_groove] calibrating and scanning the session"
+    } else {
+        "[scan_groove] rendering and scanning the built-in simulated rig"
+    });
     let run: GrooveRun = if a.data {
         scan_groove(&a.options)
     } else {
         run_builtin_simulation(a.model.unwrap_or_default())
     }
     .map_err(|e| e.to_string())?;
+    cli::end_progress();
     if let Some(p) = &a.ply {
-        run.scan.cloud.write_ply(p, !a.ascii).map_err(|e| e.to_string())?;
+        // Written beside the target, then renamed over it.
+        let mut name = std::ffi::OsString::from(".");
+        name.push(p.file_name().unwrap_or_default());
+        name.push(format!(".tmp-{}", std::process::id()));
+        let tmp = p.with_file_name(name);
+        let written = run
+            .scan
+            .cloud
+            .write_ply(&tmp, !a.ascii)
+            .map_err(|e| e.to_string())
+            .and_then(|()| std::fs::rename(&tmp, p).map_err(|e| format!("cannot write {}: {e}", p.display())));
+        if written.is_err() {
+            std::fs::remove_file(&tmp).ok();
+        }
+        written?;
     }
     if let Some(p) = &a.save {
-        run.calibration.save(p).map_err(|e| e.to_string())?;
+        let text = run.calibration.to_json_string().map_err(|e| e.to_string())?;
+        cli::write_atomic(p, text.as_bytes())?;
     }
     if a.json {
         println!("{}", run.to_json());

@@ -8,7 +8,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use weldscan::session::{BoardSpec, SimulatedSession, write_simulated_session};
+use weldscan::session::{SimulatedSession, write_simulated_session};
 use weldscan::sim::JointKind;
 
 mod cli;
@@ -68,15 +68,10 @@ fn parse() -> Result<Option<(PathBuf, SimulatedSession, bool)>, String> {
             "-h" | "--help" => return Ok(None),
             "--scene" => scene = Some(val("--scene")?),
             "--out" => out = Some(val("--out")?),
-            "--board" => {
-                let v = val("--board")?;
-                let (c, r) = v.split_once(['x', 'X']).ok_or(format!("--board {v:?}: expected CxR, e.g. 9x6"))?;
-                spec.board.cols = c.parse().map_err(|e| format!("--board {v:?}: {e}"))?;
-                spec.board.rows = r.parse().map_err(|e| format!("--board {v:?}: {e}"))?;
-            }
-            "--square" => spec.board.square_mm = val("--square")?.parse().map_err(|e| format!("--square: {e}"))?,
-            "--views" => spec.views = val("--views")?.parse().map_err(|e| format!("--views: {e}"))?,
-            "--snaps" => spec.snaps = val("--snaps")?.parse().map_err(|e| format!("--snaps: {e}"))?,
+            "--board" => (spec.board.cols, spec.board.rows) = cli::board(&val("--board")?)?,
+            "--square" => spec.board.square_mm = cli::square(&val("--square")?)?,
+            "--views" => spec.views = cli::count_in("--views", &val("--views")?, 3, MAX_VIEWS)?,
+            "--snaps" => spec.snaps = cli::count_in("--snaps", &val("--snaps")?, 1, MAX_SNAPS)?,
             "--seed" => spec.seed = val("--seed")?.parse().map_err(|e| format!("--seed: {e}"))?,
             "--stripe-row-origin" => {
                 spec.stripe_row_origin = match val("--stripe-row-origin")?.as_str() {
@@ -97,27 +92,12 @@ fn parse() -> Result<Option<(PathBuf, SimulatedSession, bool)>, String> {
         "fillet" => JointKind::Fillet,
         other => return Err(format!("unknown --scene {other:?} (see --help)")),
     };
-    if !(3..=MAX_VIEWS).contains(&spec.views) {
-        return Err(format!("--views {}: 3 to {MAX_VIEWS}", spec.views));
-    }
-    if !(1..=MAX_SNAPS).contains(&spec.snaps) {
-        return Err(format!("--snaps {}: 1 to {MAX_SNAPS}", spec.snaps));
-    }
-    BoardSpec::validate(&spec.board).map_err(|e| e.to_string())?;
     let out = PathBuf::from(out.ok_or("missing --out (see --help)")?);
     Ok(Some((out, spec, force)))
 }
 
 fn run((out, spec, force): &(PathBuf, SimulatedSession, bool)) -> Result<(), String> {
-    if out.exists() {
-        let mut entries = std::fs::read_dir(out).map_err(|e| format!("--out {}: {e}", out.display()))?;
-        if entries.next().is_some() && !force {
-            return Err(format!(
-                "--out {} is not empty: name a new or empty folder (or --force to write into it)",
-                out.display()
-            ));
-        }
-    }
+    cli::check_output_folder(out, &[], *force)?;
     eprintln!("rendering {} calibration views and {} scan snaps …", spec.views, spec.snaps);
     write_simulated_session(out, spec).map_err(|e| e.to_string())?;
     println!(

@@ -37,16 +37,28 @@ struct BundleFile {
 }
 
 impl Calibration {
-    /// Writes the bundle as versioned JSON.
-    pub fn save(&self, path: &Path) -> Result<(), Error> {
+    fn file(&self) -> BundleFile {
         let m = self.flange_from_camera.to_homogeneous();
-        let file = BundleFile {
+        BundleFile {
             format: BUNDLE_FORMAT.into(),
             version: BUNDLE_VERSION,
             sensor: SensorFile::from_sensor(&self.sensor, None),
             flange_from_camera: std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)])),
-        };
-        save_json(&file, path)
+        }
+    }
+
+    /// Writes the bundle as versioned JSON.
+    pub fn save(&self, path: &Path) -> Result<(), Error> {
+        save_json(&self.file(), path)
+    }
+
+    /// The bundle's JSON text (what [`Calibration::save`] writes).
+    pub fn to_json_string(&self) -> Result<String, Error> {
+        serde_json::to_string_pretty(&self.file()).map_err(|e| Error::Parse {
+            path: "calibration bundle".into(),
+            line: 0,
+            message: e.to_string(),
+        })
     }
 
     /// Reads a bundle written by [`Calibration::save`].

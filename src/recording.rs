@@ -14,12 +14,20 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
-use weldscan_kinematics::{ROTATION_TOLERANCE, pose_from_parts, unit_quaternion};
+use weldscan_kinematics::{pose_from_parts, unit_quaternion};
 
 use crate::Error;
 
 /// Millimetres per metre.
 pub const METRES_TO_MM: f64 = 1000.0;
+
+/// Largest element of `|RᵀR − I|` (and `|det R − 1|`) accepted for a
+/// rotation block read from a file; the block is then replaced by the
+/// nearest exact rotation. Files printed with 6 decimals round each element
+/// by up to 5e-7, which moves `RᵀR − I` by up to about 3e-6 (1.2e-6 is
+/// typical): 1e-5 accepts them and still rejects any matrix that is not a
+/// rotation (a 0.1 % scale error gives 2e-3).
+pub const FILE_ROTATION_TOLERANCE: f64 = 1e-5;
 
 /// One recorded robot pose.
 #[derive(Debug, Clone, PartialEq)]
@@ -144,12 +152,12 @@ fn parse_quaternion_poses(text: &str, path: &Path, unit_to_mm: f64) -> Result<Ve
             })
             .collect::<Result<_, _>>()?;
         let norm = (v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]).sqrt();
-        if !((norm - 1.0).abs() <= ROTATION_TOLERANCE.sqrt()) {
+        if !((norm - 1.0).abs() <= FILE_ROTATION_TOLERANCE) {
             return Err(parse_error(path, line_no, format!("quaternion norm {norm}, not a unit quaternion")));
         }
         let q = unit_quaternion(v[6], v[3], v[4], v[5]).map_err(|e| parse_error(path, line_no, e.to_string()))?;
         let t = Vector3::new(v[0], v[1], v[2]) * unit_to_mm;
-        let base_from_flange = pose_from_parts(q.to_rotation_matrix().matrix(), &t, ROTATION_TOLERANCE)
+        let base_from_flange = pose_from_parts(q.to_rotation_matrix().matrix(), &t, FILE_ROTATION_TOLERANCE)
             .map_err(|e| parse_error(path, line_no, e.to_string()))?;
         out.push(RobotPoseRecord {
             id,
@@ -244,7 +252,17 @@ pub fn read_robot_poses_scaled(path: &Path, unit_to_mm: f64) -> Result<Vec<Robot
 }
 
 /// [`parse_robot_poses`] for translations with `unit_to_mm` mm per unit.
+///
+/// Rotation blocks are accepted within [`FILE_ROTATION_TOLERANCE`]; every
+/// value must be a finite number. Errors name the file and 1-based line.
 pub fn parse_robot_poses_scaled(text: &str, path: &Path, unit_to_mm: f64) -> Result<Vec<RobotPoseRecord>, Error> {
+    if !(unit_to_mm.is_finite() && unit_to_mm > 0.0) {
+        return Err(parse_error(
+            path,
+            0,
+            format!("unit scale {unit_to_mm} mm per unit must be a positive finite number"),
+        ));
+    }
     let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
     let (_, header) = lines.next().ok_or_else(|| parse_error(path, 1, "empty file".into()))?;
     let names: Vec<&str> = header.split(',').map(str::trim).collect();
@@ -267,10 +285,18 @@ pub fn parse_robot_poses_scaled(text: &str, path: &Path, unit_to_mm: f64) -> Res
                 format!("{} fields, header has {}", fields.len(), names.len()),
             ));
         }
-        let num = |c: usize| {
-            fields[c]
-                .parse::<f64>()
-                .map_err(|e| parse_error(path, line_no, format!("column {}: {e}", names[c])))
+        let num = |c: usize| match fields[c].parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            Ok(_) => Err(parse_error(
+                path,
+                line_no,
+                format!("column {}: {} is not a finite number", names[c], fields[c]),
+            )),
+            Err(e) => Err(parse_error(
+                path,
+                line_no,
+                format!("column {} \"{}\": {e}", names[c], fields[c]),
+            )),
         };
         let id = fields[0]
             .parse::<usize>()
@@ -281,7 +307,7 @@ pub fn parse_robot_poses_scaled(text: &str, path: &Path, unit_to_mm: f64) -> Res
         }
         let t = Vector3::new(num(t_cols[0])?, num(t_cols[1])?, num(t_cols[2])?) * unit_to_mm;
         let base_from_flange =
-            pose_from_parts(&r, &t, ROTATION_TOLERANCE).map_err(|e| parse_error(path, line_no, e.to_string()))?;
+            pose_from_parts(&r, &t, FILE_ROTATION_TOLERANCE).map_err(|e| parse_error(path, line_no, e.to_string()))?;
         let joints = match &q_cols {
             Some(cols) => {
                 let mut q = [0.0; 6];
@@ -320,9 +346,13 @@ fn numeric_rows<const N: usize>(path: &Path, layout: &str) -> Result<Vec<[f64; N
         }
         let v: Vec<f64> = line
             .split(',')
-            .map(|x| x.trim().parse::<f64>())
+            .map(|x| match x.trim().parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                Ok(_) => Err(format!("{} is not a finite number", x.trim())),
+                Err(e) => Err(format!("\"{}\": {e}", x.trim())),
+            })
             .collect::<Result<_, _>>()
-            .map_err(|e| parse_error(path, i + 1, e.to_string()))?;
+            .map_err(|e| parse_error(path, i + 1, e))?;
         let row: [f64; N] = v[..]
             .try_into()
             .map_err(|_| parse_error(path, i + 1, format!("{} fields, expected {layout}", v.len())))?;
@@ -340,23 +370,85 @@ pub fn read_profile_pixels(path: &Path, camera: &weldscan_camera::Camera) -> Res
         .collect())
 }
 
-/// Reads a stripe profile CSV in the layout of the recording's
-/// `calibration/laser/NN.csv`: a header, then `u,v` per image column with
-/// `v = 0` for "no stripe". Returns the `(u, v)` of the columns with a
-/// stripe, rows as recorded.
+/// Reads a stripe profile CSV: a header naming the columns, then one row
+/// per image column. The columns `u` and `v` are found by their header
+/// names and any others are ignored, so both the recording's
+/// `calibration/laser/NN.csv` (`u,v`, `v = 0` for "no stripe") and the
+/// `u,v,intensity,width` files of `extract_profile --csv` are read. Returns
+/// the `(u, v)` of the columns with a stripe, rows as recorded.
+///
+/// Errors ([`Error::Parse`], with the file and 1-based line): no `u` or `v`
+/// column, a row with another number of fields than the header, a value
+/// that is not a finite number.
 pub fn read_stripe_csv(path: &Path) -> Result<Vec<nalgebra::Point2<f64>>, Error> {
-    read_stripe_csv_with_origin(path, 0.0)
+    parse_stripe_csv(&read_text(path)?, path)
+}
+
+/// [`read_stripe_csv`] of the text of a file; `path` is only used in errors.
+///
+/// ```
+/// use weldscan::recording::parse_stripe_csv;
+/// let text = "u,v,intensity,width\n3,10.5,200,4.0\n4,0,0,0\n";
+/// let stripe = parse_stripe_csv(text, std::path::Path::new("mem.csv"))?;
+/// assert_eq!(stripe, vec![nalgebra::Point2::new(3.0, 10.5)]);
+/// assert!(parse_stripe_csv("u,v\n1,NaN\n", std::path::Path::new("mem.csv")).is_err());
+/// # Ok::<(), weldscan::Error>(())
+/// ```
+pub fn parse_stripe_csv(text: &str, path: &Path) -> Result<Vec<nalgebra::Point2<f64>>, Error> {
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let (_, header) = lines
+        .next()
+        .ok_or_else(|| parse_error(path, 1, "empty file: expected a header with columns u and v".into()))?;
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let column = |name: &str| {
+        names.iter().position(|n| *n == name).ok_or_else(|| {
+            parse_error(
+                path,
+                1,
+                format!(
+                    "header \"{}\" has no column {name}: a stripe file needs columns u and v",
+                    header.trim()
+                ),
+            )
+        })
+    };
+    let (cu, cv) = (column("u")?, column("v")?);
+    let mut out = Vec::new();
+    for (i, line) in lines {
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        if fields.len() != names.len() {
+            return Err(parse_error(
+                path,
+                i + 1,
+                format!("{} fields, the header has {}", fields.len(), names.len()),
+            ));
+        }
+        let num = |c: usize| match fields[c].parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            Ok(_) => Err(parse_error(
+                path,
+                i + 1,
+                format!("{}: {} is not a finite number", names[c], fields[c]),
+            )),
+            Err(e) => Err(parse_error(path, i + 1, format!("{} \"{}\": {e}", names[c], fields[c]))),
+        };
+        let (u, v) = (num(cu)?, num(cv)?);
+        if v != 0.0 {
+            out.push(nalgebra::Point2::new(u, v));
+        }
+    }
+    Ok(out)
 }
 
 /// [`read_stripe_csv`] for files whose rows count from `row_origin` (0 or
 /// 1, or the offset in pixels the camera adds): returns 0-based rows
 /// `v − row_origin`. `v = 0` still means "no stripe".
 pub fn read_stripe_csv_with_origin(path: &Path, row_origin: f64) -> Result<Vec<nalgebra::Point2<f64>>, Error> {
-    Ok(numeric_rows::<2>(path, "u,v")?
-        .into_iter()
-        .filter(|[_, v]| *v != 0.0)
-        .map(|[u, v]| nalgebra::Point2::new(u, v - row_origin))
-        .collect())
+    let mut stripe = read_stripe_csv(path)?;
+    for p in &mut stripe {
+        p.y -= row_origin;
+    }
+    Ok(stripe)
 }
 
 /// The PNG and JPEG files of `dir` (extension `png`, `jpg` or `jpeg`, any
