@@ -141,11 +141,16 @@ impl Scanner {
         base_from_flange: &[Isometry3<f64>],
         profiles: &[Vec<Point2<f64>>],
     ) -> Result<(PointCloud, SeamReport), Error> {
-        let c = &self.calibration;
         let cloud = self.assemble(base_from_flange, profiles)?;
-        let cams: Vec<Isometry3<f64>> = base_from_flange.iter().map(|p| p * c.flange_from_camera).collect();
-        let report = measure_scan(&cloud, &c.sensor.plane, &cams, &self.params)?;
+        let report = self.measure(&cloud, base_from_flange)?;
         Ok((cloud, report))
+    }
+
+    /// Measures an assembled cloud whose snap `i` was taken at `base_from_flange[i]`.
+    pub fn measure(&self, cloud: &PointCloud, base_from_flange: &[Isometry3<f64>]) -> Result<SeamReport, Error> {
+        let c = &self.calibration;
+        let cams: Vec<Isometry3<f64>> = base_from_flange.iter().map(|p| p * c.flange_from_camera).collect();
+        Ok(measure_scan(cloud, &c.sensor.plane, &cams, &self.params)?)
     }
 
     /// The table of the current calibration (rebuilt, not cached, when

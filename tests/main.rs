@@ -11,5 +11,6 @@ mod laser_real;
 mod pipeline;
 mod profile_real;
 mod recording;
+mod session;
 mod sim_chain;
 mod sim_real;

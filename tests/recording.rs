@@ -60,7 +60,7 @@ fn stripe_csv_skips_empty_columns_and_names_bad_lines() {
     assert!(matches!(read_stripe_csv(&bad_num), Err(Error::Parse { line: 3, .. })));
     let short = file("short.csv", "u,v\n7\n");
     let err = read_stripe_csv(&short).unwrap_err();
-    assert!(err.to_string().contains("expected u,v"), "{err}");
+    assert!(err.to_string().contains("the header has 2"), "{err}");
     assert!(matches!(
         read_stripe_csv(&dir.join("missing.csv")),
         Err(Error::Io { .. })
@@ -83,5 +83,66 @@ fn image_listing_is_sorted_and_an_empty_folder_is_an_error() {
         .collect();
     assert_eq!(names, ["01.JPG", "02.png", "03.jpeg"]);
     assert!(matches!(list_images(&dir.join("absent")), Err(Error::Io { .. })));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn files_pair_by_the_number_in_their_stem_not_sort_order() {
+    use weldscan::recording::{numbered_files, stem_number};
+    assert_eq!(stem_number(Path::new("img10.png")), Some(10));
+    assert_eq!(stem_number(Path::new("view_3_left.csv")), Some(3));
+    assert_eq!(stem_number(Path::new("notes.png")), None);
+    let dir = std::env::temp_dir().join(format!("weldscan-numbered-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for name in ["img10.png", "img2.png", "img1.PNG", "readme.txt"] {
+        std::fs::write(dir.join(name), b"").unwrap();
+    }
+    let files = numbered_files(&dir, &["png"]).unwrap();
+    let keys: Vec<usize> = files.keys().copied().collect();
+    assert_eq!(keys, [1, 2, 10]);
+    assert!(files[&10].ends_with("img10.png"));
+    std::fs::write(dir.join("02.png"), b"").unwrap();
+    assert!(matches!(
+        numbered_files(&dir, &["png"]),
+        Err(Error::DuplicateNumber { number: 2, .. })
+    ));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn quaternion_pose_files_and_units() {
+    use weldscan::recording::{LengthUnit, PoseLayout, parse_pose_file};
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    let text = format!("snap,x,y,z,qx,qy,qz,qw\n7,0.1,0.2,0.3,0,0,{h},{h}\n");
+    let p = parse_pose_file(&text, Path::new("mem"), LengthUnit::Metres, PoseLayout::Quaternion).unwrap();
+    assert_eq!(p[0].id, 7);
+    assert!((p[0].base_from_flange.translation.vector - nalgebra::Vector3::new(100.0, 200.0, 300.0)).norm() < 1e-12);
+    let x = p[0].base_from_flange.rotation * nalgebra::Vector3::x();
+    assert!((x - nalgebra::Vector3::y()).norm() < 1e-12, "90° about z");
+    let bad = "snap,x,y,z,qx,qy,qz,qw\n1,0,0,0,0,0,0,2\n";
+    let err = parse_pose_file(bad, Path::new("mem"), LengthUnit::Millimetres, PoseLayout::Quaternion).unwrap_err();
+    assert!(err.to_string().contains("quaternion norm"), "{err}");
+}
+
+#[test]
+fn hand_eye_files_and_bundles_serve_where_a_calibration_is_needed() {
+    use nalgebra::{Isometry3, Vector3};
+    use weldscan::calibration_file::{HandEyeFile, load_camera, load_hand_eye};
+    let dir = std::env::temp_dir().join(format!("weldscan-handeye-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let x = Isometry3::new(Vector3::new(57.0, 136.4, 104.9), Vector3::new(0.01, 1.57, -0.02));
+    let path = dir.join("handeye.json");
+    HandEyeFile::from_pose(&x).save(&path).unwrap();
+    let back = load_hand_eye(&path).unwrap();
+    assert!((back.to_homogeneous() - x.to_homogeneous()).norm() < 1e-12);
+    assert!(load_camera(&path, 0.0).is_err(), "a hand-eye file holds no camera");
+    std::fs::write(
+        dir.join("matlab.json"),
+        r#"{"image_size": [640, 480], "camera_matrix": [[500, 0, 320.5], [0, 501, 240.5], [0, 0, 1]],
+            "radial_distortion_k1_k2": [-0.1, 0.2]}"#,
+    )
+    .unwrap();
+    let cam = load_camera(&dir.join("matlab.json"), 1.0).unwrap();
+    assert_eq!((cam.intrinsics.cx, cam.intrinsics.cy, cam.distortion.k2), (319.5, 239.5, 0.2));
     std::fs::remove_dir_all(&dir).unwrap();
 }

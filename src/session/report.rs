@@ -72,7 +72,14 @@ impl Scanner {
         let snaps = session.scan_snaps(plausibility)?;
         let profiles = session.scan_profiles(&snaps, &self.calibration.sensor.camera, calibration_file)?;
         let poses: Vec<Isometry3<f64>> = snaps.iter().map(|s| s.base_from_flange).collect();
-        let (cloud, report) = self.scan(&poses, &profiles)?;
+        let cloud = self.assemble(&poses, &profiles)?;
+        if cloud.points.is_empty() {
+            return Err(Error::NoProfileMeasured {
+                snaps: snaps.len(),
+                first_error: "no stripe pixel gave a point".into(),
+            });
+        }
+        let report = self.measure(&cloud, &poses)?;
         let scan = SessionScan {
             snap_ids: snaps.iter().map(|s| s.id).collect(),
             cloud,

@@ -105,6 +105,22 @@ pub fn scene_name(kind: JointKind) -> &'static str {
     }
 }
 
+/// The `groove` block of `ground_truth.json`: the groove values in the
+/// JSON names of `scan_groove` (`top_area_mm2`: the part of the area seen
+/// from above, the top V of a double V); for a fillet (T) joint, the
+/// included angle between the web and the flange (the web stands square on
+/// the flange) and the corner.
+fn groove_truth(kind: JointKind, t: &weldscan_sim::GrooveTruth) -> serde_json::Value {
+    if kind == JointKind::Fillet {
+        return json!({"included_angle_deg": std::f64::consts::FRAC_PI_2.to_degrees(),
+                      "corner_mm": [t.left_edge.x, t.left_edge.y]});
+    }
+    json!({"top_width_mm": t.top_width, "depth_mm": t.depth, "left_bevel_deg": t.bevels.0.to_degrees(),
+           "right_bevel_deg": t.bevels.1.to_degrees(), "included_angle_deg": (t.bevels.0 + t.bevels.1).to_degrees(),
+           "root_gap_mm": t.root_gap, "root_face_mm": t.root_face, "misalignment_mm": t.misalignment,
+           "area_mm2": t.area, "top_area_mm2": t.top_area, "thickness_mm": t.thickness})
+}
+
 /// Renders a session with the 2019 rig and writes it to `out` (created):
 /// board images, stripe files (rows counting from `stripe_row_origin`),
 /// robot poses (m), scan images, camera-frame profile points and the
@@ -219,9 +235,7 @@ pub fn write_simulated_session(out: &Path, spec: &SimulatedSession) -> Result<()
                   "right_bevel_deg": joint.right_bevel.to_degrees(), "root_gap_mm": joint.root_gap,
                   "root_face_mm": joint.root_face, "misalignment_mm": joint.misalignment, "length_mm": joint.length},
         "scan": {"aim_mm": [side.aim.0, side.aim.1], "tilt_deg": side.tilt.to_degrees(), "distance_mm": side.distance_mm},
-        "groove": {"top_width_mm": t.top_width, "depth_mm": t.depth, "left_bevel_deg": t.bevels.0.to_degrees(),
-                   "right_bevel_deg": t.bevels.1.to_degrees(), "root_gap_mm": t.root_gap, "root_face_mm": t.root_face,
-                   "misalignment_mm": t.misalignment, "area_mm2": t.area, "thickness_mm": t.thickness},
+        "groove": groove_truth(spec.kind, &t),
     });
     write(
         &out.join("ground_truth.json"),

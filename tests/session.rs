@@ -1,0 +1,416 @@
+//! Sessions end to end: simulated sessions with several boards and joints
+//! through `scan_groove --data` (the library function the example wraps,
+//! and once the example binary), calibrate once and scan with the saved
+//! bundle, the recording with and without a manifest, and bad sessions.
+
+use std::path::{Path, PathBuf};
+
+use weldscan::Error;
+use weldscan::session::{
+    BoardSpec, GrooveRun, ScanGrooveOptions, ScanSource, SessionOverrides, SimulatedSession, scan_groove,
+    write_simulated_session,
+};
+use weldscan::sim::JointKind;
+
+use crate::common::data_dir;
+
+/// A fresh, empty temporary folder.
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("weldscan-session-{name}-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Renders a session: few views and snaps to keep the test time modest;
+/// stripe rows written 1-based and declared so in the manifest.
+fn render(name: &str, kind: JointKind, cols: usize, rows: usize, seed: u64) -> PathBuf {
+    let dir = temp_dir(name);
+    write_simulated_session(
+        &dir,
+        &SimulatedSession {
+            kind,
+            board: BoardSpec {
+                cols,
+                rows,
+                square_mm: 20.0,
+            },
+            views: 8,
+            snaps: 3,
+            seed,
+            stripe_row_origin: 1.0,
+        },
+    )
+    .unwrap();
+    dir
+}
+
+fn truth(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("ground_truth.json")).unwrap();
+    serde_json::from_str::<serde_json::Value>(&text).unwrap()["groove"].clone()
+}
+
+fn run(dir: &Path, overrides: SessionOverrides, calibration: Option<PathBuf>) -> GrooveRun {
+    scan_groove(&ScanGrooveOptions {
+        data: dir.to_path_buf(),
+        overrides,
+        calibration,
+        ..Default::default()
+    })
+    .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+}
+
+/// The groove within the targets of issue 13: thickness ±0.05 mm, top
+/// width, depth, gap ±0.1 mm, angles ±0.2°, area ±1 %.
+fn check_groove(label: &str, run: &GrooveRun, truth: &serde_json::Value) {
+    let got = |k: &str| run.median(k).unwrap_or_else(|| panic!("{label}: no {k}"));
+    let want = |k: &str| truth[k].as_f64().unwrap();
+    let mut line = format!("{label}:");
+    for (k, tol) in [
+        ("thickness_mm", 0.05),
+        ("top_width_mm", 0.1),
+        ("depth_mm", 0.1),
+        ("root_gap_mm", 0.1),
+        ("left_bevel_deg", 0.2),
+        ("right_bevel_deg", 0.2),
+        ("included_angle_deg", 0.2),
+        ("area_mm2", 0.01),
+    ] {
+        if truth.get(k).is_none() {
+            continue;
+        }
+        let (g, w) = if k == "area_mm2" {
+            (got(k), want("top_area_mm2"))
+        } else {
+            (got(k), want(k))
+        };
+        line += &format!(" {k} {g:.3} ({w:.3})");
+        let err = if k == "area_mm2" { (g - w).abs() / w } else { (g - w).abs() };
+        assert!(err <= tol, "{line}: {k} off by {err} > {tol}");
+    }
+    eprintln!("{line}");
+}
+
+/// Each joint scene with one of the boards 9×6, 8×5, 10×6 (the three
+/// square parities), from images and from points.
+/// With `script_board`, also through the example binary.
+fn scene_with_board(kind: JointKind, cols: usize, rows: usize, seed: u64, script_board: Option<&str>) {
+    let name = format!("{}-{cols}x{rows}", weldscan::session::scene_name(kind));
+    let dir = render(&name, kind, cols, rows, seed);
+    let t = truth(&dir);
+    let from_images = run(&dir, SessionOverrides::default(), None);
+    assert_eq!(from_images.scan.measured(), 3, "{name}: snaps measured");
+    check_groove(&format!("{name} images"), &from_images, &t);
+    let bundle = dir.join("calibration.json");
+    from_images.calibration.save(&bundle).unwrap();
+    let from_points = run(
+        &dir,
+        SessionOverrides {
+            scan_source: Some(ScanSource::Points),
+            ..Default::default()
+        },
+        Some(bundle.clone()),
+    );
+    check_groove(&format!("{name} points"), &from_points, &t);
+    // Calibrate once, save, scan with the bundle: the same groove to 1e-9.
+    let again = run(&dir, SessionOverrides::default(), Some(bundle.clone()));
+    let keys = ["thickness_mm", "top_width_mm", "depth_mm", "left_bevel_deg", "right_bevel_deg", "included_angle_deg", "area_mm2"];
+    for k in keys {
+        let (a, b) = (from_images.median(k), again.median(k));
+        assert!(
+            a.zip(b).map_or(a.is_none() && b.is_none(), |(a, b)| (a - b).abs() <= 1e-9),
+            "{name} {k}: {a:?} vs {b:?}"
+        );
+    }
+    if let Some(board) = script_board {
+        let args = ["--data", dir.to_str().unwrap(), "--board", board, "--square", "20", "--calibration", bundle.to_str().unwrap(), "--json"];
+        if let Some((code, out, err)) = binary_json(&args) {
+            assert_eq!(code, Some(0), "{err}");
+            let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+            for k in keys {
+                let (a, b) = (from_images.median(k), v[k].as_f64());
+                assert!(a.zip(b).is_some_and(|(a, b)| (a - b).abs() <= 1e-9), "binary {name} {k}: {a:?} vs {b:?}");
+            }
+            assert!(v["reference"]["source"].as_str().unwrap().contains("ground truth"));
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn session_v_groove_board_9x6() {
+    scene_with_board(JointKind::SingleV, 9, 6, 11, Some("9x6"));
+}
+
+#[test]
+fn session_single_bevel_board_8x5() {
+    scene_with_board(JointKind::SingleBevel, 8, 5, 12, None);
+}
+
+#[test]
+fn session_u_groove_board_10x6() {
+    scene_with_board(JointKind::U, 10, 6, 13, None);
+}
+
+#[test]
+fn session_double_v_board_8x5() {
+    scene_with_board(JointKind::DoubleV, 8, 5, 14, None);
+}
+
+#[test]
+fn session_fillet_board_9x6() {
+    scene_with_board(JointKind::Fillet, 9, 6, 15, None);
+}
+
+/// The example binary (built by `cargo test` beside the test binary), with
+/// the flags scripts use: `--data DIR --board CxR --square MM --json` and
+/// `--calibration FILE`; and `--data` without a value.
+fn binary_json(args: &[&str]) -> Option<(Option<i32>, String, String)> {
+    let exe = std::env::current_exe().unwrap();
+    let bin = exe.parent()?.parent()?.join("examples/scan_groove");
+    if !bin.is_file() {
+        eprintln!("SKIP scan_groove binary: {} not built", bin.display());
+        return None;
+    }
+    let out = std::process::Command::new(&bin).args(args).output().unwrap();
+    Some((
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    ))
+}
+
+#[test]
+fn session_data_flag_without_value_is_refused() {
+    if let Some((code, _, err)) = binary_json(&["--data"]) {
+        assert_eq!(code, Some(2), "{err}");
+        assert!(err.contains("--data needs a value"), "{err}");
+    }
+}
+
+/// The recording with no manifest (board by flags) and with one (linking
+/// its folders, declaring the board and the caliper thickness as expected).
+#[test]
+fn session_recording_with_and_without_manifest() {
+    let Some(data) = data_dir("session_recording_with_and_without_manifest") else {
+        return;
+    };
+    let rec = data.join("kr16-vgroove-2019");
+    let plain = run(
+        &rec,
+        SessionOverrides {
+            board: Some((10, 6)),
+            square_mm: Some(20.0),
+            ..Default::default()
+        },
+        None,
+    );
+    assert!(plain.reference.is_none(), "no manifest, no ground truth: no reference");
+    let th = plain.median("thickness_mm").unwrap();
+    assert!(plain.scan.measured() >= 30, "{} profiles", plain.scan.measured());
+    assert!((th - 15.01).abs() < 0.2, "thickness {th}");
+    let dir = temp_dir("recording");
+    for sub in ["calibration", "scan"] {
+        std::os::unix::fs::symlink(rec.join(sub), dir.join(sub)).unwrap();
+    }
+    std::fs::write(
+        dir.join("session.json"),
+        r#"{"format": "weldscan-session", "version": 1,
+            "board": {"cols": 10, "rows": 6, "square_mm": 20},
+            "calibration": {"robot": {"file": "calibration/robot_poses.csv", "units": "m", "layout": "matrix"},
+                            "stripes": {"folder": "calibration/laser", "row_origin": 0}},
+            "scan": {"source": "points",
+                     "points": {"folder": "scan/profiles",
+                                "camera": {"file": "calibration/matlab_reference.json", "pixel_origin": 0}}},
+            "expected": {"thickness_mm": 15.01, "top_width_mm": 30.0}}"#,
+    )
+    .unwrap();
+    let with = run(&dir, SessionOverrides::default(), None);
+    assert_eq!(with.reference.as_ref().unwrap().values["thickness_mm"], 15.01);
+    assert!((with.median("thickness_mm").unwrap() - th).abs() < 1e-9);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+// ---------------------------------------------------------------------------
+// Bad sessions: small synthetic folders, each a named error.
+
+const HEADER: &str = "view,r11,r12,r13,tx,r21,r22,r23,ty,r31,r32,r33,tz";
+
+/// A folder with `images` tiny images, `rows` robot rows (translation
+/// `t` in the file's unit) and a stripe file per image.
+fn bad_session(name: &str, images: usize, rows: usize, t: f64) -> PathBuf {
+    let dir = temp_dir(name);
+    let cal = dir.join("calibration");
+    std::fs::create_dir_all(cal.join("images")).unwrap();
+    std::fs::create_dir_all(cal.join("laser")).unwrap();
+    for k in 1..=images {
+        image::save_buffer(cal.join(format!("images/img{k}.png")), &[0u8; 64], 8, 8, image::ExtendedColorType::L8)
+            .unwrap();
+        std::fs::write(cal.join(format!("laser/{k:02}.csv")), "u,v\n0,0\n").unwrap();
+    }
+    let mut robot = format!("{HEADER}\n");
+    for k in 1..=rows {
+        robot += &format!("{k},1,0,0,{t},0,1,0,{t},0,0,1,{t}\n");
+    }
+    std::fs::write(cal.join("robot_poses.csv"), robot).unwrap();
+    dir
+}
+
+fn open_and_calibrate(dir: &Path) -> Error {
+    let overrides = SessionOverrides {
+        board: Some((9, 6)),
+        square_mm: Some(20.0),
+        ..Default::default()
+    };
+    let session = weldscan::session::Session::open(dir, &overrides).unwrap();
+    weldscan::session::calibrate_session(&session, &Default::default()).unwrap_err()
+}
+
+#[test]
+fn session_robot_rows_other_than_images_is_an_error() {
+    let dir = bad_session("rows", 3, 2, 1.0);
+    let err = open_and_calibrate(&dir);
+    assert!(
+        matches!(&err, Error::RowCountMismatch { rows: 2, images: 3, unpaired, .. } if unpaired == &[3]),
+        "{err}"
+    );
+    assert!(err.to_string().contains("robot_poses.csv"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn session_millimetres_declared_as_metres_is_an_error() {
+    let dir = bad_session("units", 3, 3, 900.0);
+    let err = open_and_calibrate(&dir);
+    assert!(
+        matches!(&err, Error::ImplausibleUnits { declared: "m", likely: "mm", flag: "--robot-units", .. }),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn session_missing_stripe_file_is_named() {
+    let dir = bad_session("partner", 3, 3, 1.0);
+    std::fs::remove_file(dir.join("calibration/laser/02.csv")).unwrap();
+    let err = open_and_calibrate(&dir);
+    match &err {
+        Error::MissingPartner { file, number: 2, .. } => assert!(file.ends_with("img2.png"), "{err}"),
+        other => panic!("{other}"),
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn session_without_board_says_which_flag() {
+    let dir = bad_session("board", 3, 3, 1.0);
+    let session = weldscan::session::Session::open(&dir, &SessionOverrides::default()).unwrap();
+    let err = weldscan::session::calibrate_session(&session, &Default::default()).unwrap_err();
+    assert!(matches!(err, Error::MissingSetting { .. }) && err.to_string().contains("--board"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A small synthetic calibration bundle for a `w × h` camera.
+fn bundle(dir: &Path, w: usize, h: usize) -> PathBuf {
+    use nalgebra::{Isometry3, Point3, Vector3};
+    let camera = weldscan::camera::Camera::new(
+        weldscan::camera::Intrinsics {
+            fx: 500.0,
+            fy: 500.0,
+            cx: (w as f64 - 1.0) / 2.0,
+            cy: (h as f64 - 1.0) / 2.0,
+            skew: 0.0,
+        },
+        Default::default(),
+        (w, h),
+    )
+    .unwrap();
+    let plane =
+        weldscan::geometry::Plane::from_point_normal(&Point3::new(0.0, 0.0, 500.0), &Vector3::new(0.0, 0.9, 0.43))
+            .unwrap();
+    let cal = weldscan::pipeline::Calibration {
+        sensor: weldscan::laser::LaserSensor::new(camera, plane),
+        flange_from_camera: Isometry3::translation(50.0, 100.0, 100.0),
+    };
+    let path = dir.join("bundle.json");
+    cal.save(&path).unwrap();
+    path
+}
+
+/// A scan-only session: `snaps` poses 1 m from the base and stripe files
+/// without any stripe, or images of `w × h`.
+fn scan_only(name: &str, snaps: usize, image: Option<(u32, u32)>) -> PathBuf {
+    let dir = temp_dir(name);
+    let scan = dir.join("scan");
+    std::fs::create_dir_all(scan.join("stripes")).unwrap();
+    std::fs::create_dir_all(scan.join("images")).unwrap();
+    let mut poses = "snap,r11,r12,r13,tx,r21,r22,r23,ty,r31,r32,r33,tz\n".to_string();
+    for k in 1..=snaps {
+        poses += &format!("{k},1,0,0,1.0,0,1,0,{},0,0,1,0.5\n", 0.005 * k as f64);
+        match image {
+            Some((w, h)) => image::save_buffer(
+                scan.join(format!("images/{k:02}.png")),
+                &vec![0u8; (w * h) as usize],
+                w,
+                h,
+                image::ExtendedColorType::L8,
+            )
+            .unwrap(),
+            None => std::fs::write(scan.join(format!("stripes/{k:02}.csv")), "u,v\n0,0\n1,0\n").unwrap(),
+        }
+    }
+    std::fs::write(scan.join("flange_poses.csv"), poses).unwrap();
+    dir
+}
+
+#[test]
+fn session_no_profile_measured_is_an_error() {
+    let dir = scan_only("empty", 3, None);
+    let b = bundle(&dir, 64, 48);
+    let err = scan_groove(&ScanGrooveOptions {
+        data: dir.clone(),
+        calibration: Some(b),
+        ..Default::default()
+    })
+    .unwrap_err();
+    assert!(matches!(err, Error::NoProfileMeasured { snaps: 3, .. }), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn session_camera_of_another_image_size_is_an_error() {
+    let dir = scan_only("size", 2, Some((32, 24)));
+    let b = bundle(&dir, 64, 48);
+    let err = scan_groove(&ScanGrooveOptions {
+        data: dir.clone(),
+        calibration: Some(b.clone()),
+        ..Default::default()
+    })
+    .unwrap_err();
+    match &err {
+        Error::ImageSizeMismatch {
+            file,
+            camera: (64, 48),
+            image: (32, 24),
+            ..
+        } => assert_eq!(file, &b),
+        other => panic!("{other}"),
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn session_manifest_is_checked() {
+    let dir = temp_dir("manifest");
+    std::fs::write(dir.join("session.json"), r#"{"format": "weldscan-session", "version": 2}"#).unwrap();
+    let err = weldscan::session::Session::open(&dir, &SessionOverrides::default()).unwrap_err();
+    assert!(err.to_string().contains("version 2"), "{err}");
+    std::fs::write(
+        dir.join("session.json"),
+        r#"{"format": "weldscan-session", "version": 1, "bord": {}}"#,
+    )
+    .unwrap();
+    let err = weldscan::session::Session::open(&dir, &SessionOverrides::default()).unwrap_err();
+    assert!(err.to_string().contains("bord"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
