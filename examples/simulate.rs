@@ -8,7 +8,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use weldscan::session::{SimulatedSession, write_simulated_session};
+use weldscan::session::{SimulatedSession, scene_joint, write_simulated_session};
 use weldscan::sim::JointKind;
 
 mod cli;
@@ -26,9 +26,11 @@ USAGE:
              [--seed S] [--stripe-row-origin 0|1] [--force]
 
 OPTIONS:
-    --scene SCENE   v-groove | single-bevel | double-v | u-groove | fillet (a T-joint,
-                    scanned from the side: sensor rolled 45° about the seam, aimed at
-                    the web's left foot; the grooves are scanned straight down)
+    --scene SCENE   v-groove (15 mm plate, 45° bevels) | single-bevel (1 mm root gap) |
+                    double-v | u-groove (25° walls, 5 mm radius; both with a 2 mm root
+                    face) | fillet (a T-joint, scanned from the side: sensor rolled 45°
+                    about the seam, aimed at the web's left foot; the grooves are
+                    scanned straight down)
     --out DIR       output folder: new or empty (created), or any folder with --force
     --board CxR     board inner corners (default 10x6)
     --square MM     board square size (default 20)
@@ -84,14 +86,14 @@ fn parse() -> Result<Option<(PathBuf, SimulatedSession, bool)>, String> {
             other => return Err(format!("unknown argument {other:?} (see --help)")),
         }
     }
-    spec.kind = match scene.ok_or("missing --scene (see --help)")?.as_str() {
+    spec.joint = scene_joint(match scene.ok_or("missing --scene (see --help)")?.as_str() {
         "v-groove" => JointKind::SingleV,
         "single-bevel" => JointKind::SingleBevel,
         "double-v" => JointKind::DoubleV,
         "u-groove" => JointKind::U,
         "fillet" => JointKind::Fillet,
         other => return Err(format!("unknown --scene {other:?} (see --help)")),
-    };
+    });
     let out = PathBuf::from(out.ok_or("missing --out (see --help)")?);
     Ok(Some((out, spec, force)))
 }

@@ -29,7 +29,7 @@ fn render(name: &str, kind: JointKind, cols: usize, rows: usize, seed: u64) -> P
     write_simulated_session(
         &dir,
         &SimulatedSession {
-            kind,
+            joint: weldscan::session::scene_joint(kind),
             board: BoardSpec {
                 cols,
                 rows,

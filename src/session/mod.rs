@@ -61,7 +61,7 @@ pub use calibrate::{
     calibrate_session, calibrate_views,
 };
 pub use report::{GrooveRun, Reference, ScanGrooveOptions, SessionScan, scan_groove};
-pub use simulated::{SimulatedSession, run_builtin_simulation, scene_name, write_simulated_session};
+pub use simulated::{SimulatedSession, run_builtin_simulation, scene_joint, scene_name, write_simulated_session};
 
 /// The `format` field of a session manifest.
 pub const SESSION_FORMAT: &str = "weldscan-session";

@@ -15,8 +15,8 @@ use crate::calibration_file::CameraFile;
 /// What to render.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimulatedSession {
-    /// The joint scanned.
-    pub kind: JointKind,
+    /// The joint scanned (see [`scene_joint`]).
+    pub joint: JointSpec,
     /// The board.
     pub board: BoardSpec,
     /// Calibration views (≥ 3).
@@ -35,7 +35,7 @@ impl Default for SimulatedSession {
     fn default() -> Self {
         let b = BoardTarget::board_2019();
         Self {
-            kind: JointKind::SingleV,
+            joint: JointSpec::v_groove(),
             board: BoardSpec {
                 cols: b.cols,
                 rows: b.rows,
@@ -94,6 +94,29 @@ fn png(path: &Path, data: &[u8], w: usize, h: usize) -> Result<(), Error> {
     })
 }
 
+/// The joint of a scene: the 15 mm single V of [`JointSpec::v_groove`]
+/// with the kind's own features: a single bevel with a 1 mm root gap (the
+/// square face's foot is seen through it), a double V and a U (25° walls,
+/// 5 mm radius) with a 2 mm root face, a T-joint for `Fillet`.
+pub fn scene_joint(kind: JointKind) -> JointSpec {
+    let base = JointSpec {
+        kind,
+        ..JointSpec::v_groove()
+    };
+    match kind {
+        JointKind::SingleBevel => JointSpec { root_gap: 1.0, ..base },
+        JointKind::DoubleV => JointSpec { root_face: 2.0, ..base },
+        JointKind::U => JointSpec {
+            left_bevel: 25f64.to_radians(),
+            right_bevel: 25f64.to_radians(),
+            root_face: 2.0,
+            u_radius: 5.0,
+            ..base
+        },
+        JointKind::SingleV | JointKind::Fillet => base,
+    }
+}
+
 /// The scene names of [`JointKind`]s.
 pub fn scene_name(kind: JointKind) -> &'static str {
     match kind {
@@ -135,10 +158,7 @@ pub fn write_simulated_session(out: &Path, spec: &SimulatedSession) -> Result<()
             reason: "0 or 1",
         });
     }
-    let joint = JointSpec {
-        kind: spec.kind,
-        ..JointSpec::v_groove()
-    };
+    let joint = spec.joint;
     let rig = Rig::rig_2019();
     let target = BoardTarget {
         cols: spec.board.cols,
@@ -182,7 +202,7 @@ pub fn write_simulated_session(out: &Path, spec: &SimulatedSession) -> Result<()
     // Grooves are scanned straight down; a fillet's corner from the side:
     // the sensor rolled 45° about the seam, aimed at the web's left foot,
     // 640 mm away (the laser line then crosses the image's middle rows).
-    let side = match spec.kind {
+    let side = match joint.kind {
         JointKind::Fillet => {
             let corner = build_joint(&joint)?.1.left_edge;
             SessionParams {
@@ -231,11 +251,11 @@ pub fn write_simulated_session(out: &Path, spec: &SimulatedSession) -> Result<()
         "base_from_board": matrix_json(&cal.base_from_board),
         "board": {"cols": target.cols, "rows": target.rows, "square_mm": target.square_mm},
         "base_from_workpiece": matrix_json(&scan.base_from_workpiece),
-        "joint": {"kind": scene_name(spec.kind), "thickness_mm": joint.thickness, "left_bevel_deg": joint.left_bevel.to_degrees(),
+        "joint": {"kind": scene_name(joint.kind), "thickness_mm": joint.thickness, "left_bevel_deg": joint.left_bevel.to_degrees(),
                   "right_bevel_deg": joint.right_bevel.to_degrees(), "root_gap_mm": joint.root_gap,
                   "root_face_mm": joint.root_face, "misalignment_mm": joint.misalignment, "length_mm": joint.length},
         "scan": {"aim_mm": [side.aim.0, side.aim.1], "tilt_deg": side.tilt.to_degrees(), "distance_mm": side.distance_mm},
-        "groove": groove_truth(spec.kind, &t),
+        "groove": groove_truth(joint.kind, &t),
     });
     write(
         &out.join("ground_truth.json"),
