@@ -40,6 +40,7 @@
 
 mod calibrate;
 mod report;
+#[cfg(feature = "sim")]
 mod simulated;
 
 use std::collections::BTreeMap;
@@ -61,6 +62,7 @@ pub use calibrate::{
     calibrate_session, calibrate_views,
 };
 pub use report::{GrooveRun, Reference, ScanGrooveOptions, SessionScan, scan_groove};
+#[cfg(feature = "sim")]
 pub use simulated::{SimulatedSession, run_builtin_simulation, scene_joint, scene_name, write_simulated_session};
 
 /// The `format` field of a session manifest.
@@ -580,6 +582,18 @@ impl Session {
         if let Some(m) = overrides.model {
             manifest.model = Some(m);
         }
+        if let Some(k) = manifest
+            .expected
+            .iter()
+            .flat_map(|e| e.keys())
+            .find(|k| weldscan_groove::GrooveParameter::from_key(k).is_none())
+        {
+            return Err(Error::InvalidSetting {
+                name: "expected",
+                value: k.clone(),
+                reason: "keys are the groove parameters' JSON names (thickness_mm, top_width_mm, depth_mm, left_bevel_deg, …)",
+            });
+        }
         manifest.extraction.params()?;
         let scan_source = match overrides.scan_source.or(manifest.scan.source) {
             Some(s) => s,
@@ -867,10 +881,5 @@ pub fn extract_stripe(
     let view = ImageView::new(data, width, height, width)?;
     let mut out = vec![ColumnResult::default(); width];
     extractor.extract(&view, &mut out)?;
-    Ok(out
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| c.is_valid())
-        .map(|(u, c)| Point2::new(u as f64, c.row))
-        .collect())
+    Ok(weldscan_profile::stripe_pixels(&out))
 }

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Isometry3;
 use serde_json::json;
-use weldscan_groove::{Joint, PointCloud, SeamReport};
+use weldscan_groove::{GrooveParameter, Joint, PointCloud, SeamReport};
 
 use super::{CalibrateParams, PlausibilityParams, Session, SessionOverrides, calibrate_session};
 use crate::Error;
@@ -159,31 +159,19 @@ pub fn scan_groove(options: &ScanGrooveOptions) -> Result<GrooveRun, Error> {
     })
 }
 
-fn med(report: &SeamReport, name: &str) -> Option<f64> {
-    report.stats.iter().find(|(n, _)| *n == name).map(|(_, s)| s.median)
-}
-
-/// The median fields of the report: (JSON name, value in JSON units).
-fn medians(report: &SeamReport) -> Vec<(&'static str, Option<f64>)> {
-    let deg = |v: Option<f64>| v.map(f64::to_degrees);
-    vec![
-        ("thickness_mm", med(report, "thickness")),
-        ("top_width_mm", med(report, "top_width")),
-        ("depth_mm", med(report, "depth")),
-        ("left_bevel_deg", deg(med(report, "left_bevel"))),
-        ("right_bevel_deg", deg(med(report, "right_bevel"))),
-        ("included_angle_deg", deg(med(report, "included_angle"))),
-        ("area_mm2", med(report, "area")),
-        ("misalignment_mm", med(report, "misalignment")),
-        ("root_gap_mm", med(report, "root_gap")),
-    ]
+/// The median fields of the report: (parameter, median in its JSON unit).
+fn medians(report: &SeamReport) -> impl Iterator<Item = (GrooveParameter, Option<f64>)> + '_ {
+    GrooveParameter::ALL
+        .into_iter()
+        .map(|p| (p, report.stats.get(&p).map(|s| s.median)))
 }
 
 impl GrooveRun {
     /// The median over the profiles of a parameter, by JSON name
     /// (`thickness_mm`, `left_bevel_deg`, …; degrees for angles).
     pub fn median(&self, key: &str) -> Option<f64> {
-        medians(&self.scan.report).into_iter().find(|(k, _)| *k == key).and_then(|(_, v)| v)
+        let p = GrooveParameter::from_key(key)?;
+        self.scan.report.stats.get(&p).map(|s| s.median)
     }
 
     /// The JSON report of `scan_groove --json`.
@@ -200,14 +188,22 @@ impl GrooveRun {
                 match p {
                     Ok(Joint::Fillet(f)) => json!({"snap": snap, "class": "Fillet", "corner_mm": [f.corner.x, f.corner.y],
                         "included_angle_deg": f.included_angle.to_degrees(), "bisector": [f.bisector.x, f.bisector.y],
-                        "standard_errors": {"corner_mm": f.standard_errors[0], "included_angle_deg": f.standard_errors[1].to_degrees()}}),
-                    Ok(Joint::Groove(m)) => json!({"snap": snap, "class": format!("{:?}", m.class), "top_width_mm": m.top_width, "depth_mm": m.depth,
-                        "bottom_radius_mm": m.bottom_radius, "root_gap_mm": m.root_gap,
-                        "left_bevel_deg": m.left_bevel.to_degrees(), "right_bevel_deg": m.right_bevel.to_degrees(),
-                        "area_mm2": m.area, "thickness_mm": m.thickness, "misalignment_mm": m.misalignment,
-                        "standard_errors": {"top_width_mm": m.standard_errors[0], "depth_mm": m.standard_errors[1],
-                            "left_bevel_deg": m.standard_errors[2].to_degrees(), "right_bevel_deg": m.standard_errors[3].to_degrees(),
-                            "area_mm2": m.standard_errors[4], "thickness_mm": m.standard_errors[5]}}),
+                        "standard_errors": {"corner_mm": f.corner_standard_error,
+                                            "included_angle_deg": f.included_angle_standard_error.to_degrees()}}),
+                    Ok(Joint::Groove(m)) => {
+                        let mut o = serde_json::Map::new();
+                        o.insert("snap".into(), json!(snap));
+                        o.insert("class".into(), json!(format!("{:?}", m.class)));
+                        let mut se = serde_json::Map::new();
+                        for p in GrooveParameter::ALL {
+                            o.insert(p.key().into(), json!(m.value(p)));
+                            if let Some(e) = m.standard_error(p) {
+                                se.insert(p.key().into(), json!(e));
+                            }
+                        }
+                        o.insert("standard_errors".into(), serde_json::Value::Object(se));
+                        serde_json::Value::Object(o)
+                    }
                     Err(e) => json!({"snap": snap, "error": e.to_string()}),
                 }
             })
@@ -224,8 +220,8 @@ impl GrooveRun {
             })
             .collect();
         let mut m = serde_json::Map::new();
-        for (k, v) in medians(&r.report) {
-            m.insert(k.into(), json!(v));
+        for (p, v) in medians(&r.report) {
+            m.insert(p.key().into(), json!(v));
         }
         m.insert("profiles_measured".into(), json!(r.measured()));
         m.insert("profiles".into(), json!(per));
@@ -253,22 +249,12 @@ impl GrooveRun {
             r.cloud.points.len()
         );
         let _ = writeln!(s, "{:<20} {:>12} {:>12}", "median over profiles", "measured", "reference");
-        let label = |k: &str| match k {
-            "thickness_mm" => "thickness (mm)",
-            "top_width_mm" => "top width (mm)",
-            "depth_mm" => "depth (mm)",
-            "left_bevel_deg" => "left bevel (°)",
-            "right_bevel_deg" => "right bevel (°)",
-            "included_angle_deg" => "included (°)",
-            "area_mm2" => "area (mm²)",
-            "misalignment_mm" => "misalignment (mm)",
-            "root_gap_mm" => "root gap (mm)",
-            _ => "",
-        };
         let fmt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.3}"));
-        for (k, v) in medians(&r.report) {
-            let reference = self.reference.as_ref().and_then(|x| x.values.get(k).copied());
-            let _ = writeln!(s, "{:<20} {:>12} {:>12}", label(k), fmt(v), fmt(reference));
+        for (p, v) in medians(&r.report) {
+            let reference = self.reference.as_ref().and_then(|x| x.values.get(p.key()).copied());
+            if v.is_some() || reference.is_some() {
+                let _ = writeln!(s, "{:<20} {:>12} {:>12}", p.to_string(), fmt(v), fmt(reference));
+            }
         }
         if let Some(x) = &self.reference {
             let _ = writeln!(s, "reference: {}", x.source);
