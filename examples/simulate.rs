@@ -100,7 +100,10 @@ fn parse() -> Result<Option<(PathBuf, SimulatedSession, bool)>, String> {
 
 fn run((out, spec, force): &(PathBuf, SimulatedSession, bool)) -> Result<(), String> {
     cli::check_output_folder(out, &[], *force)?;
-    eprintln!("rendering {} calibration views and {} scan snaps …", spec.views, spec.snaps);
+    eprintln!(
+        "rendering {} calibration views and {} scan snaps …",
+        spec.views, spec.snaps
+    );
     write_simulated_session(out, spec).map_err(|e| e.to_string())?;
     println!(
         "wrote {} calibration views and {} scan snaps to {}",

@@ -91,7 +91,9 @@ pub enum Error {
         extensions: String,
     },
     /// A file to be paired by the number in its stem has none.
-    #[error("{file}: no number in the file name (files are paired by the number in their name: 01.png, view 1, 01.csv)")]
+    #[error(
+        "{file}: no number in the file name (files are paired by the number in their name: 01.png, view 1, 01.csv)"
+    )]
     Unnumbered {
         /// The file.
         file: PathBuf,
@@ -119,7 +121,9 @@ pub enum Error {
         partner: String,
     },
     /// A robot pose file has another number of rows than there are images.
-    #[error("{file}: {rows} robot rows for {images} images in {images_dir} (one row per image, paired by number; numbers without a partner: {unpaired:?})")]
+    #[error(
+        "{file}: {rows} robot rows for {images} images in {images_dir} (one row per image, paired by number; numbers without a partner: {unpaired:?})"
+    )]
     RowCountMismatch {
         /// The robot pose file.
         file: PathBuf,
@@ -133,7 +137,9 @@ pub enum Error {
         unpaired: Vec<usize>,
     },
     /// Flange translations implausible for the declared unit.
-    #[error("{file}: flange translations are {median_mm:.3} mm from the base (median) read as {declared}; expected {min_mm}..{max_mm} mm: the file is probably in {likely} (use {flag} {likely}, or units in session.json)")]
+    #[error(
+        "{file}: flange translations are {median_mm:.3} mm from the base (median) read as {declared}; expected {min_mm}..{max_mm} mm: the file is probably in {likely} (use {flag} {likely}, or units in session.json)"
+    )]
     ImplausibleUnits {
         /// The pose file.
         file: PathBuf,
@@ -151,7 +157,9 @@ pub enum Error {
         max_mm: f64,
     },
     /// A camera model's image size differs from the images'.
-    #[error("{file}: camera image size {camera:?} but the images are {image:?} ({image_file}); use the calibration of this camera")]
+    #[error(
+        "{file}: camera image size {camera:?} but the images are {image:?} ({image_file}); use the calibration of this camera"
+    )]
     ImageSizeMismatch {
         /// The camera or calibration file.
         file: PathBuf,
@@ -163,7 +171,9 @@ pub enum Error {
         image: (usize, usize),
     },
     /// No profile of a scan gave a groove.
-    #[error("no profile measured: {snaps} snaps, none gave a groove (first error: {first_error}); check the scan source, the calibration and the extraction settings")]
+    #[error(
+        "no profile measured: {snaps} snaps, none gave a groove (first error: {first_error}); check the scan source, the calibration and the extraction settings"
+    )]
     NoProfileMeasured {
         /// Snaps in the scan.
         snaps: usize,

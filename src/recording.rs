@@ -104,7 +104,12 @@ pub enum PoseLayout {
 /// assert_eq!(poses[0].base_from_flange.translation.vector.z, 30.0);
 /// # Ok::<(), weldscan::Error>(())
 /// ```
-pub fn parse_pose_file(text: &str, path: &Path, unit: LengthUnit, layout: PoseLayout) -> Result<Vec<RobotPoseRecord>, Error> {
+pub fn parse_pose_file(
+    text: &str,
+    path: &Path,
+    unit: LengthUnit,
+    layout: PoseLayout,
+) -> Result<Vec<RobotPoseRecord>, Error> {
     match layout {
         PoseLayout::Matrix => parse_robot_poses_scaled(text, path, unit.to_mm()),
         PoseLayout::Quaternion => parse_quaternion_poses(text, path, unit.to_mm()),
@@ -153,7 +158,11 @@ fn parse_quaternion_poses(text: &str, path: &Path, unit_to_mm: f64) -> Result<Ve
             .collect::<Result<_, _>>()?;
         let norm = (v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]).sqrt();
         if !((norm - 1.0).abs() <= FILE_ROTATION_TOLERANCE) {
-            return Err(parse_error(path, line_no, format!("quaternion norm {norm}, not a unit quaternion")));
+            return Err(parse_error(
+                path,
+                line_no,
+                format!("quaternion norm {norm}, not a unit quaternion"),
+            ));
         }
         let q = unit_quaternion(v[6], v[3], v[4], v[5]).map_err(|e| parse_error(path, line_no, e.to_string()))?;
         let t = Vector3::new(v[0], v[1], v[2]) * unit_to_mm;

@@ -36,8 +36,7 @@ fn recorded_scan_with_our_calibration() {
     // The recorded profiles are camera-frame points triangulated in 2019;
     // projecting them with the MATLAB camera model gives back the camera's
     // own pixels (whole columns, rows in 1/64 px), which we triangulate anew.
-    let matlab =
-        weldscan::calibration_file::load_camera(&root.join("calibration/matlab_reference.json"), 0.0).unwrap();
+    let matlab = weldscan::calibration_file::load_camera(&root.join("calibration/matlab_reference.json"), 0.0).unwrap();
     let profiles: Vec<Vec<Point2<f64>>> = (1..=44)
         .map(|k| read_profile_pixels(&root.join(format!("scan/profiles/{k:02}.csv")), &matlab).unwrap())
         .collect();

@@ -143,6 +143,9 @@ fn hand_eye_files_and_bundles_serve_where_a_calibration_is_needed() {
     )
     .unwrap();
     let cam = load_camera(&dir.join("matlab.json"), 1.0).unwrap();
-    assert_eq!((cam.intrinsics.cx, cam.intrinsics.cy, cam.distortion.k2), (319.5, 239.5, 0.2));
+    assert_eq!(
+        (cam.intrinsics.cx, cam.intrinsics.cy, cam.distortion.k2),
+        (319.5, 239.5, 0.2)
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

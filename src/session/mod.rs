@@ -529,13 +529,14 @@ impl Session {
             (Manifest::default(), None)
         };
         if let Some((cols, rows)) = overrides.board {
-            let square_mm = overrides
-                .square_mm
-                .or(manifest.board.map(|b| b.square_mm))
-                .ok_or(Error::MissingSetting {
-                    what: "the board's square size",
-                    hint: "give --square MM (or board.square_mm in session.json)",
-                })?;
+            let square_mm =
+                overrides
+                    .square_mm
+                    .or(manifest.board.map(|b| b.square_mm))
+                    .ok_or(Error::MissingSetting {
+                        what: "the board's square size",
+                        hint: "give --square MM (or board.square_mm in session.json)",
+                    })?;
             manifest.board = Some(BoardSpec { cols, rows, square_mm });
         } else if let Some(square_mm) = overrides.square_mm {
             let b = manifest.board.as_mut().ok_or(Error::MissingSetting {
@@ -762,7 +763,12 @@ impl Session {
     /// The scan's stripe pixels, one profile per snap, from the session's
     /// source. `camera` is the calibrated camera (its image size must match
     /// the scan images').
-    pub fn scan_profiles(&self, snaps: &[SnapFiles], camera: &Camera, camera_file: &Path) -> Result<Vec<Vec<Point2<f64>>>, Error> {
+    pub fn scan_profiles(
+        &self,
+        snaps: &[SnapFiles],
+        camera: &Camera,
+        camera_file: &Path,
+    ) -> Result<Vec<Vec<Point2<f64>>>, Error> {
         match self.scan_source {
             ScanSource::Images => {
                 let mut extractor = ProfileExtractor::new(self.extraction()?)?;
@@ -784,7 +790,10 @@ impl Session {
             }
             ScanSource::Stripes => {
                 let origin = self.manifest.scan.stripes.row_origin;
-                snaps.iter().map(|s| read_stripe_csv_with_origin(&s.file, origin)).collect()
+                snaps
+                    .iter()
+                    .map(|s| read_stripe_csv_with_origin(&s.file, origin))
+                    .collect()
             }
             ScanSource::Points => {
                 let made_by = self.points_camera()?;
@@ -800,7 +809,10 @@ impl Session {
             return Ok(Some(Reference {
                 source: format!(
                     "expected values of {}",
-                    self.manifest_path.as_deref().unwrap_or(Path::new(MANIFEST_NAME)).display()
+                    self.manifest_path
+                        .as_deref()
+                        .unwrap_or(Path::new(MANIFEST_NAME))
+                        .display()
                 ),
                 values: e.clone(),
             }));
@@ -821,8 +833,10 @@ impl Session {
         let Some(groove) = v.get("groove").and_then(|g| g.as_object()) else {
             return Ok(None);
         };
-        let mut values: BTreeMap<String, f64> =
-            groove.iter().filter_map(|(k, v)| v.as_f64().map(|x| (k.clone(), x))).collect();
+        let mut values: BTreeMap<String, f64> = groove
+            .iter()
+            .filter_map(|(k, v)| v.as_f64().map(|x| (k.clone(), x)))
+            .collect();
         if let (Some(l), Some(r)) = (values.get("left_bevel_deg"), values.get("right_bevel_deg")) {
             let included = l + r;
             values.entry("included_angle_deg".into()).or_insert(included);

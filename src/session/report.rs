@@ -186,10 +186,12 @@ impl GrooveRun {
             .map(|(k, p)| {
                 let snap = ids[k];
                 match p {
-                    Ok(Joint::Fillet(f)) => json!({"snap": snap, "class": "Fillet", "corner_mm": [f.corner.x, f.corner.y],
+                    Ok(Joint::Fillet(f)) => {
+                        json!({"snap": snap, "class": "Fillet", "corner_mm": [f.corner.x, f.corner.y],
                         "included_angle_deg": f.included_angle.to_degrees(), "bisector": [f.bisector.x, f.bisector.y],
                         "standard_errors": {"corner_mm": f.corner_standard_error,
-                                            "included_angle_deg": f.included_angle_standard_error.to_degrees()}}),
+                                            "included_angle_deg": f.included_angle_standard_error.to_degrees()}})
+                    }
                     Ok(Joint::Groove(m)) => {
                         let mut o = serde_json::Map::new();
                         o.insert("snap".into(), json!(snap));
@@ -230,7 +232,9 @@ impl GrooveRun {
         m.insert("calibration".into(), self.figures.clone());
         m.insert(
             "reference".into(),
-            self.reference.as_ref().map_or(serde_json::Value::Null, Reference::to_json),
+            self.reference
+                .as_ref()
+                .map_or(serde_json::Value::Null, Reference::to_json),
         );
         serde_json::Value::Object(m)
     }
@@ -248,7 +252,11 @@ impl GrooveRun {
             r.report.profiles.len(),
             r.cloud.points.len()
         );
-        let _ = writeln!(s, "{:<20} {:>12} {:>12}", "median over profiles", "measured", "reference");
+        let _ = writeln!(
+            s,
+            "{:<20} {:>12} {:>12}",
+            "median over profiles", "measured", "reference"
+        );
         let fmt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.3}"));
         for (p, v) in medians(&r.report) {
             let reference = self.reference.as_ref().and_then(|x| x.values.get(p.key()).copied());

@@ -6,7 +6,9 @@ use std::path::Path;
 
 use nalgebra::Isometry3;
 use serde_json::json;
-use weldscan_sim::{BoardTarget, JointKind, JointSpec, Rig, SessionParams, build_joint, calibration_session, scan_session};
+use weldscan_sim::{
+    BoardTarget, JointKind, JointSpec, Rig, SessionParams, build_joint, calibration_session, scan_session,
+};
 
 use super::{BoardSpec, ExtractionSpec, Manifest, PointFiles, PointsCamera, ScanSource, StripeFiles};
 use crate::Error;
