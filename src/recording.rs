@@ -157,7 +157,7 @@ fn parse_quaternion_poses(text: &str, path: &Path, unit_to_mm: f64) -> Result<Ve
             })
             .collect::<Result<_, _>>()?;
         let norm = (v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]).sqrt();
-        if !((norm - 1.0).abs() <= FILE_ROTATION_TOLERANCE) {
+        if (norm - 1.0).abs().is_nan() || (norm - 1.0).abs() > FILE_ROTATION_TOLERANCE {
             return Err(parse_error(
                 path,
                 line_no,

@@ -659,15 +659,15 @@ impl Session {
             Some(s) => Some(numbered_files(&self.path(&s.folder), &["csv"])?),
             None => None,
         };
-        if let Some(stripes) = &stripes {
-            if let Some((n, file)) = stripes.iter().find(|(n, _)| !images.contains_key(n)) {
-                return Err(Error::MissingPartner {
-                    file: file.clone(),
-                    what: "stripe file",
-                    number: *n,
-                    partner: format!("image in {}", images_dir.display()),
-                });
-            }
+        if let Some(stripes) = &stripes
+            && let Some((n, file)) = stripes.iter().find(|(n, _)| !images.contains_key(n))
+        {
+            return Err(Error::MissingPartner {
+                file: file.clone(),
+                what: "stripe file",
+                number: *n,
+                partner: format!("image in {}", images_dir.display()),
+            });
         }
         let mut out = Vec::with_capacity(images.len());
         for (&id, image) in &images {

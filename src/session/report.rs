@@ -159,6 +159,16 @@ pub fn scan_groove(options: &ScanGrooveOptions) -> Result<GrooveRun, Error> {
     })
 }
 
+/// A parameter's name for the text report: `thickness (mm)`, `left bevel (°)`.
+fn label(p: GrooveParameter) -> String {
+    let key = p.key();
+    let (name, unit) = [("_mm2", "mm²"), ("_mm", "mm"), ("_deg", "°")]
+        .into_iter()
+        .find_map(|(suffix, unit)| key.strip_suffix(suffix).map(|n| (n, unit)))
+        .unwrap_or((key, ""));
+    format!("{} ({unit})", name.replace('_', " "))
+}
+
 /// The median fields of the report: (parameter, median in its JSON unit).
 fn medians(report: &SeamReport) -> impl Iterator<Item = (GrooveParameter, Option<f64>)> + '_ {
     GrooveParameter::ALL
@@ -261,7 +271,7 @@ impl GrooveRun {
         for (p, v) in medians(&r.report) {
             let reference = self.reference.as_ref().and_then(|x| x.values.get(p.key()).copied());
             if v.is_some() || reference.is_some() {
-                let _ = writeln!(s, "{:<20} {:>12} {:>12}", p.to_string(), fmt(v), fmt(reference));
+                let _ = writeln!(s, "{:<20} {:>12} {:>12}", label(p), fmt(v), fmt(reference));
             }
         }
         if let Some(x) = &self.reference {
