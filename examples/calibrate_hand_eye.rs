@@ -154,7 +154,7 @@ fn run() -> Result<bool, String> {
             .iter()
             .enumerate()
             .map(|(i, v)| {
-                json!({"view": ids[i], "used": v.used, "reason": v.reason, "turned": v.turned,
+                json!({"view": ids[i], "used": v.used, "reason": v.reason.map(|r| r.to_string()), "turned": v.turned,
                        "board_origin_deviation_mm": v.board_origin_deviation_mm,
                        "chain_reprojection_error_px": chain[i]})
             })

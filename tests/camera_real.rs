@@ -4,6 +4,7 @@
 use crate::common::data_dir;
 
 #[test]
+#[cfg_attr(not(weldscan_data), ignore = "needs WELDSCAN_DATA (kr16-vgroove-2019)")]
 fn calibration_of_the_18_images_beats_the_2019_reference() {
     let Some(dir) = data_dir("calibration_of_the_18_images_beats_the_2019_reference") else {
         return;

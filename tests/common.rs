@@ -3,9 +3,13 @@
 use std::path::PathBuf;
 
 /// The real-data folder: `$WELDSCAN_DATA` (default `../shared/data`, relative
-/// paths taken from the repository root), or `None` with a skip message.
-/// With `WELDSCAN_REQUIRE_DATA=1` (set by `.ci/run`) a missing folder fails
-/// the test instead.
+/// paths taken from the repository root). Tests that need it carry
+/// `#[cfg_attr(not(weldscan_data), ignore = "needs WELDSCAN_DATA")]`: the
+/// facade's `build.rs` sets `weldscan_data` when the recording is there, so
+/// without it they are reported as ignored, never as passed. When the
+/// recording was found at build time (or `WELDSCAN_REQUIRE_DATA=1`, set by
+/// `.ci/run`) a missing folder fails the test; otherwise (a test not marked
+/// yet) it prints a `SKIP` line and gives `None`.
 pub fn data_dir(test: &str) -> Option<PathBuf> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let dir = std::env::var_os("WELDSCAN_DATA")
@@ -20,7 +24,7 @@ pub fn data_dir(test: &str) -> Option<PathBuf> {
         dir.display()
     );
     assert!(
-        std::env::var("WELDSCAN_REQUIRE_DATA").as_deref() != Ok("1"),
+        !cfg!(weldscan_data) && std::env::var("WELDSCAN_REQUIRE_DATA").as_deref() != Ok("1"),
         "{message}"
     );
     eprintln!("{message}");

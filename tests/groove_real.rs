@@ -9,6 +9,7 @@ use weldscan::recording::{matlab_camera_2019, read_profile_pixels, read_robot_po
 use crate::common::{data_dir, recording_camera, recording_laser_views};
 
 #[test]
+#[cfg_attr(not(weldscan_data), ignore = "needs WELDSCAN_DATA (kr16-vgroove-2019)")]
 fn recorded_scan_with_our_calibration() {
     let Some(dir) = data_dir("recorded_scan_with_our_calibration") else {
         return;

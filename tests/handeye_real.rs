@@ -6,6 +6,7 @@ use weldscan::recording::read_robot_poses;
 use crate::common::{data_dir, recording_camera};
 
 #[test]
+#[cfg_attr(not(weldscan_data), ignore = "needs WELDSCAN_DATA (kr16-vgroove-2019)")]
 fn hand_eye_finds_the_inconsistent_views_and_a_consistent_board() {
     let Some(dir) = data_dir("hand_eye_finds_the_inconsistent_views_and_a_consistent_board") else {
         return;

@@ -6,6 +6,7 @@ use weldscan::recording::read_robot_poses;
 use crate::common::data_dir;
 
 #[test]
+#[cfg_attr(not(weldscan_data), ignore = "needs WELDSCAN_DATA (kr16-vgroove-2019)")]
 fn kr16_fk_reproduces_all_18_recorded_flange_poses() {
     let Some(dir) = data_dir("kr16_fk_reproduces_all_18_recorded_flange_poses") else {
         return;
@@ -32,6 +33,7 @@ fn kr16_fk_reproduces_all_18_recorded_flange_poses() {
 }
 
 #[test]
+#[cfg_attr(not(weldscan_data), ignore = "needs WELDSCAN_DATA (kr16-vgroove-2019)")]
 fn scan_flange_poses_parse_without_joints() {
     let Some(dir) = data_dir("scan_flange_poses_parse_without_joints") else {
         return;

@@ -6,6 +6,7 @@ use weldscan::laser::{JointParams, PlaneCalibrationParams, calibrate_plane, refi
 use crate::common::{data_dir, recording_camera, recording_laser_views};
 
 #[test]
+#[cfg_attr(not(weldscan_data), ignore = "needs WELDSCAN_DATA (kr16-vgroove-2019)")]
 fn laser_plane_of_the_recording() {
     let Some(dir) = data_dir("laser_plane_of_the_recording") else {
         return;

@@ -6,6 +6,7 @@ use weldscan::profile::{Background, ColumnResult, ImageView, Method, PeakPolicy,
 use crate::common::data_dir;
 
 #[test]
+#[cfg_attr(not(weldscan_data), ignore = "needs WELDSCAN_DATA (kr16-vgroove-2019)")]
 fn cog_agrees_with_the_cameras_on_chip_cog() {
     let Some(dir) = data_dir("cog_agrees_with_the_cameras_on_chip_cog") else {
         return;

@@ -5,6 +5,7 @@ use weldscan::sim::{Mesh, Scene};
 use crate::common::data_dir;
 
 #[test]
+#[cfg_attr(not(weldscan_data), ignore = "needs WELDSCAN_DATA (kr16-vgroove-2019)")]
 fn testpiece_stl_loads_with_the_stated_size() {
     let Some(dir) = data_dir("testpiece_stl_loads_with_the_stated_size") else {
         return;

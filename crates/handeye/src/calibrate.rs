@@ -32,7 +32,8 @@ pub enum Refinement {
 /// Settings of [`calibrate_hand_eye`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HandEyeParams {
-    /// Closed-form method.
+    /// Closed-form method, used both for the 3-view hypotheses and for the
+    /// solve on the consensus views.
     pub method: Method,
     /// Final refinement.
     pub refinement: Refinement,
@@ -94,13 +95,102 @@ pub fn board_half_turn(cols: usize, rows: usize, square_mm: f64) -> Isometry3<f6
     )
 }
 
+/// Why a view was left out of the final estimate. Deviations are measured
+/// between the view's `base_from_board` (through the final X) and the
+/// consensus `base_from_board`; thresholds are those of [`HandEyeParams`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ViewRejection {
+    /// The board origin is farther from the consensus than
+    /// [`HandEyeParams::origin_threshold_mm`].
+    OriginOff {
+        /// Distance (mm).
+        deviation_mm: f64,
+        /// The threshold (mm).
+        threshold_mm: f64,
+    },
+    /// The board orientation is farther from the consensus than
+    /// [`HandEyeParams::rotation_threshold`].
+    OrientationOff {
+        /// Angle (rad).
+        deviation: f64,
+        /// The threshold (rad).
+        threshold: f64,
+    },
+    /// Both the origin and the orientation are off.
+    OriginAndOrientationOff {
+        /// Distance (mm).
+        deviation_mm: f64,
+        /// Angle (rad).
+        deviation: f64,
+    },
+    /// Within both thresholds of the final estimate but outside the
+    /// consensus set it was computed from (the set stopped growing, or
+    /// regrowing it would have left fewer than 3 views).
+    OutsideConsensus {
+        /// Distance (mm).
+        deviation_mm: f64,
+        /// Angle (rad).
+        deviation: f64,
+    },
+}
+
+impl ViewRejection {
+    fn classify(deviation_mm: f64, deviation: f64, params: &HandEyeParams) -> Self {
+        match (
+            deviation_mm > params.origin_threshold_mm,
+            deviation > params.rotation_threshold,
+        ) {
+            (true, true) => Self::OriginAndOrientationOff { deviation_mm, deviation },
+            (true, false) => Self::OriginOff {
+                deviation_mm,
+                threshold_mm: params.origin_threshold_mm,
+            },
+            (false, true) => Self::OrientationOff {
+                deviation,
+                threshold: params.rotation_threshold,
+            },
+            (false, false) => Self::OutsideConsensus { deviation_mm, deviation },
+        }
+    }
+}
+
+impl std::fmt::Display for ViewRejection {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Self::OriginOff {
+                deviation_mm,
+                threshold_mm,
+            } => write!(
+                f,
+                "board origin {deviation_mm:.2} mm from the consensus (threshold {threshold_mm:.2} mm)"
+            ),
+            Self::OrientationOff { deviation, threshold } => write!(
+                f,
+                "board orientation {:.3}° from the consensus (threshold {:.3}°)",
+                deviation.to_degrees(),
+                threshold.to_degrees()
+            ),
+            Self::OriginAndOrientationOff { deviation_mm, deviation } => write!(
+                f,
+                "inconsistent with the other views: board origin {deviation_mm:.2} mm from the consensus, orientation {:.3}° off",
+                deviation.to_degrees()
+            ),
+            Self::OutsideConsensus { deviation_mm, deviation } => write!(
+                f,
+                "outside the consensus set (board origin {deviation_mm:.2} mm, orientation {:.3}° from the consensus)",
+                deviation.to_degrees()
+            ),
+        }
+    }
+}
+
 /// What happened to one view.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ViewStatus {
     /// Used in the final estimate.
     pub used: bool,
     /// Why not, when not used.
-    pub reason: Option<String>,
+    pub reason: Option<ViewRejection>,
     /// The board detection was taken turned by 180°.
     pub turned: bool,
     /// Distance of this view's board origin in the base from the median of
@@ -381,7 +471,7 @@ pub fn calibrate_hand_eye(
             turned[s[2]] = f2;
             let b = turned_poses(camera_from_board, &turned, params);
             let (motions, _) = motion_pairs(base_from_flange, &b, &s, params.min_pair_angle, params.max_pair_angle);
-            let Ok(x) = solve(&motions, Method::ParkMartin) else {
+            let Ok(x) = solve(&motions, params.method) else {
                 continue;
             };
             let boards: Vec<Isometry3<f64>> = s.iter().map(|&i| base_from_flange[i] * x * b[i]).collect();
@@ -454,15 +544,10 @@ pub fn calibrate_hand_eye(
     let views = (0..n)
         .map(|i| {
             let board = base_from_flange[i] * x * b[i];
-            let (_, rot) = deviation(&board, &z);
+            let (origin_off, rot) = deviation(&board, &z);
             let dev = (origins[i] - median).norm();
             let used = hyp.inliers.contains(&i);
-            let reason = (!used).then(|| {
-                format!(
-                    "inconsistent with the other views: board origin {dev:.2} mm from the consensus, orientation {:.3}° off",
-                    rot.to_degrees()
-                )
-            });
+            let reason = (!used).then(|| ViewRejection::classify(origin_off, rot, params));
             ViewStatus {
                 used,
                 reason,

@@ -35,7 +35,7 @@ mod lm;
 mod solvers;
 
 pub use calibrate::{
-    HandEye, HandEyeParams, Refinement, ViewStatus, board_half_turn, calibrate_hand_eye, chain_reprojection_error,
+    HandEye, HandEyeParams, Refinement, ViewRejection, ViewStatus, board_half_turn, calibrate_hand_eye, chain_reprojection_error,
     refine_ax_xb, refine_ax_zb, refine_reprojection, turn_view,
 };
 pub use error::HandEyeError;

@@ -1,6 +1,7 @@
 //! Ground-truth and bad-input tests of weldscan-handeye.
 
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Point2, Point3, Vector3};
+use weldscan_camera::{Camera, Distortion, Intrinsics, PlanarView};
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
 use weldscan_handeye::*;
@@ -79,8 +80,7 @@ fn every_solver_is_exact_on_exact_motions() {
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
+    weldscan_numeric::median(&mut v).unwrap()
 }
 
 /// 15 views, camera noise 0.05° / 0.2 mm, robot noise 0.01° / 0.05 mm:
@@ -189,4 +189,136 @@ fn bad_input_is_a_typed_error() {
         solve(&motions, Method::ParkMartin),
         Err(HandEyeError::DegenerateMotion { .. })
     ));
+}
+
+/// A pose `d` (rotation vector, translation) away from `p`, composed on the
+/// left like the refinements' own perturbation.
+fn nudged(p: &Isometry3<f64>, rot: f64, mm: f64) -> Isometry3<f64> {
+    pose(Vector3::new(rot, -0.5 * rot, 0.7 * rot), Vector3::new(mm, -mm, 0.5 * mm)) * p
+}
+
+#[test]
+fn refine_ax_xb_recovers_x_from_a_perturbed_start_on_exact_motions() {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
+    let (x, z, a) = scene(10, &mut rng);
+    let b: Vec<Isometry3<f64>> = a.iter().map(|ai| (ai * x).inverse() * z).collect();
+    let views: Vec<usize> = (0..10).collect();
+    let (motions, _) = motion_pairs(&a, &b, &views, 0.05, 3.0);
+    let start = nudged(&x, 0.02, 3.0);
+    let (r0, t0) = errors(&start, &x);
+    let est = refine_ax_xb(&start, &motions, 200.0);
+    let (r, t) = errors(&est, &x);
+    assert!(r0 > 1.0 && t0 > 3.0);
+    assert!(r < 1e-6 && t < 1e-5, "{r}° {t} mm");
+}
+
+#[test]
+fn refine_ax_zb_recovers_x_and_z_from_a_perturbed_start() {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(12);
+    let (x, z, a) = scene(8, &mut rng);
+    let b: Vec<Isometry3<f64>> = a.iter().map(|ai| (ai * x).inverse() * z).collect();
+    let (ex, ez) = refine_ax_zb(&nudged(&x, 0.01, 2.0), &nudged(&z, -0.01, 4.0), &a, &b, 200.0);
+    let ((rx, tx), (rz, tz)) = (errors(&ex, &x), errors(&ez, &z));
+    assert!(rx < 1e-6 && tx < 1e-5 && rz < 1e-6 && tz < 1e-5, "{rx} {tx} {rz} {tz}");
+}
+
+/// A 3000 px camera and the 10 × 6 corners (20 mm) of the board seen
+/// through the exact chain `X⁻¹ A⁻¹ Z`.
+fn corner_views(x: &Isometry3<f64>, z: &Isometry3<f64>, a: &[Isometry3<f64>]) -> (Camera, Vec<PlanarView>) {
+    let camera = Camera::new(
+        Intrinsics {
+            fx: 3000.0,
+            fy: 3000.0,
+            cx: 1024.0,
+            cy: 544.0,
+            skew: 0.0,
+        },
+        Distortion::default(),
+        (2048, 1088),
+    )
+    .unwrap();
+    let object: Vec<Point2<f64>> = (0..60)
+        .map(|k| Point2::new(20.0 * (k % 10) as f64, 20.0 * (k / 10) as f64))
+        .collect();
+    let views = a
+        .iter()
+        .map(|ai| {
+            let b = x.inverse() * ai.inverse() * z;
+            let image = object
+                .iter()
+                .map(|o| camera.project(&(b * Point3::new(o.x, o.y, 0.0))).unwrap())
+                .collect();
+            PlanarView {
+                object: object.clone(),
+                image,
+            }
+        })
+        .collect();
+    (camera, views)
+}
+
+#[test]
+fn refine_reprojection_recovers_x_and_z_from_exact_corners() {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(13);
+    let (x, z, a) = scene(8, &mut rng);
+    let (camera, views) = corner_views(&x, &z, &a);
+    let (sx, sz) = (nudged(&x, 0.005, 1.0), nudged(&z, 0.005, 2.0));
+    let before = chain_reprojection_error(&sx, &sz, &camera, &a[0], &views[0]);
+    let (ex, ez) = refine_reprojection(&sx, &sz, &camera, &a, &views);
+    let ((rx, tx), (rz, tz)) = (errors(&ex, &x), errors(&ez, &z));
+    assert!(before > 1.0, "{before}");
+    assert!(rx < 1e-5 && tx < 1e-4 && rz < 1e-5 && tz < 1e-4, "{rx} {tx} {rz} {tz}");
+    assert!(chain_reprojection_error(&ex, &ez, &camera, &a[0], &views[0]) < 1e-6);
+}
+
+#[test]
+fn every_refinement_and_every_method_is_exact_through_calibrate_hand_eye() {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(14);
+    let (x, z, a) = scene(10, &mut rng);
+    let b: Vec<Isometry3<f64>> = a.iter().map(|ai| (ai * x).inverse() * z).collect();
+    let (camera, views) = corner_views(&x, &z, &a);
+    for method in [Method::ParkMartin, Method::TsaiLenz, Method::Daniilidis, Method::Andreff] {
+        for refinement in [Refinement::None, Refinement::AxXb, Refinement::AxZb, Refinement::Reprojection] {
+            let params = HandEyeParams {
+                method,
+                refinement,
+                iterations: 30,
+                ..Default::default()
+            };
+            let he = calibrate_hand_eye(&a, &b, &params, Some((&camera, &views))).unwrap();
+            let (r, t) = errors(&he.flange_from_camera, &x);
+            assert!(he.views.iter().all(|v| v.used && v.reason.is_none()));
+            assert!(r < 1e-5 && t < 1e-4, "{method:?} {refinement:?}: {r}° {t} mm");
+        }
+    }
+}
+
+#[test]
+fn a_left_out_view_says_why_in_a_typed_reason() {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(15);
+    let (x, z, a) = scene(10, &mut rng);
+    let mut b: Vec<Isometry3<f64>> = a.iter().map(|ai| (ai * x).inverse() * z).collect();
+    // View 2's board moved 30 mm, view 6's turned by 3° about its origin.
+    b[2] *= Isometry3::translation(30.0, 0.0, 0.0);
+    b[6] *= pose(Vector3::new(0.0, 0.0, 3f64.to_radians()), Vector3::zeros());
+    let params = HandEyeParams::default();
+    let he = calibrate_hand_eye(&a, &b, &params, None).unwrap();
+    match he.views[2].reason {
+        Some(ViewRejection::OriginOff {
+            deviation_mm,
+            threshold_mm,
+        }) => {
+            assert!((deviation_mm - 30.0).abs() < 1e-6 && threshold_mm == params.origin_threshold_mm);
+        }
+        ref other => panic!("view 2: {other:?}"),
+    }
+    match he.views[6].reason {
+        Some(ViewRejection::OrientationOff { deviation, threshold }) => {
+            assert!((deviation.to_degrees() - 3.0).abs() < 1e-6 && threshold == params.rotation_threshold);
+        }
+        ref other => panic!("view 6: {other:?}"),
+    }
+    let text = he.views[2].reason.unwrap().to_string();
+    assert!(text.contains("30.00 mm") && text.contains("threshold 2.00 mm"), "{text}");
+    assert!(he.views.iter().filter(|v| !v.used).count() == 2);
 }

@@ -69,10 +69,10 @@ fn rms_error(method: Method, threshold: u32, sigma: f64, noise: f64) -> (f64, us
 
 const METHODS: [(&str, Method); 7] = [
     ("MAX", Method::Max { plateau_centre: false }),
-    ("MAX plateau", Method::Max { plateau_centre: true }),
+    ("MAX plateau centre", Method::Max { plateau_centre: true }),
     ("TRSH", Method::Threshold),
     (
-        "COG",
+        "COG (camera semantics)",
         Method::Cog {
             background: Background::None,
         },
@@ -83,39 +83,54 @@ const METHODS: [(&str, Method); 7] = [
             background: Background::Threshold,
         },
     ),
-    ("log-parabola", Method::GaussianThreePoint),
-    ("Gaussian LSQ", Method::GaussianFit { margin: 3 }),
+    ("3-point log-parabola", Method::GaussianThreePoint),
+    ("Gaussian least squares", Method::GaussianFit { margin: 3 }),
 ];
 
-/// Prints the accuracy table of the crate docs and checks the two targets:
-/// at σ = 2 px and 5 DN noise, COG ≤ 0.05 px and Gaussian LSQ ≤ 0.04 px RMS.
+/// The accuracy table of the README and the crate docs (RMS error, px), in
+/// the order of [`METHODS`] and of the cases of [`accuracy_table`].
+const TABLE: [[f64; 6]; 7] = [
+    [0.2884, 0.2900, 0.2880, 0.3191, 0.2871, 0.4137],
+    [0.2860, 0.2882, 0.2721, 0.3113, 0.2546, 0.3996],
+    [0.0394, 0.0658, 0.0116, 0.1005, 0.0092, 0.1504],
+    [0.0709, 0.0777, 0.0733, 0.0821, 0.0747, 0.0920],
+    [0.0076, 0.0310, 0.0027, 0.0400, 0.0029, 0.0487],
+    [0.0026, 0.0326, 0.0058, 0.0989, 0.0129, 0.2131],
+    [0.0015, 0.0266, 0.0020, 0.0344, 0.0023, 0.0427],
+];
+
+/// Computes and prints (as the README's markdown rows) the accuracy table
+/// and checks every one of its 42 cells against [`TABLE`]: within 10 % +
+/// 0.002 px (the draws are seeded, so the margin only absorbs harmless
+/// floating-point changes); plus the two targets at σ = 2 px and 5 DN noise:
+/// COG − threshold ≤ 0.05 px and Gaussian LSQ ≤ 0.04 px RMS.
 #[test]
 fn accuracy_table() {
     let threshold = 40;
     println!("RMS error (px), 8-bit, peak 220 DN on 10 DN background, threshold {threshold}, 2000 columns");
-    print!("{:<18}", "method");
     let cases = [(1.0, 0.0), (1.0, 5.0), (2.0, 0.0), (2.0, 5.0), (3.0, 0.0), (3.0, 5.0)];
-    for (s, n) in cases {
-        print!(" | σ {s} n {n}");
-    }
-    println!();
-    for (name, method) in METHODS {
-        print!("{name:<18}");
-        for (sigma, noise) in cases {
-            let (rms, valid) = rms_error(method, threshold, sigma, noise);
+    let mut off = Vec::new();
+    for ((name, method), expected) in METHODS.iter().zip(&TABLE) {
+        let mut row = format!("| {name} |");
+        for (&(sigma, noise), &want) in cases.iter().zip(expected) {
+            let (rms, valid) = rms_error(*method, threshold, sigma, noise);
             assert!(valid > 1900, "{name}: only {valid} valid columns");
-            print!(" | {rms:>9.4}");
+            row += &format!(" {rms:.4} |");
+            if (rms - want).abs() > 0.1 * want + 0.002 {
+                off.push(format!("{name}, σ {sigma}, {noise} DN: {rms:.4} px, table {want}"));
+            }
             if sigma == 2.0 && noise == 5.0 {
-                if name == "COG − threshold" {
+                if *name == "COG − threshold" {
                     assert!(rms <= 0.05, "{name} RMS {rms} > 0.05 px");
                 }
-                if name == "Gaussian LSQ" {
+                if *name == "Gaussian least squares" {
                     assert!(rms <= 0.04, "{name} RMS {rms} > 0.04 px");
                 }
             }
         }
-        println!();
+        println!("{row}");
     }
+    assert!(off.is_empty(), "cells off the table: {off:#?}");
 }
 
 /// One column, rows given; returns its result.
