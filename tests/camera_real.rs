@@ -36,24 +36,19 @@ fn calibration_of_the_18_images_beats_the_2019_reference() {
         cal.camera.distortion.k1,
         cal.camera.distortion.k2
     );
-    assert!(
-        cal.mean_error_px <= 0.19,
-        "mean reprojection error {}",
-        cal.mean_error_px
-    );
-    assert!((i.fx / m_fx - 1.0).abs() <= 0.005, "fx {}", i.fx);
-    assert!((i.fy / m_fy - 1.0).abs() <= 0.005, "fy {}", i.fy);
-    assert!(
-        (i.cx - m_cx).abs() <= 5.0 && (i.cy - m_cy).abs() <= 5.0,
-        "principal point {} {}",
-        i.cx,
-        i.cy
-    );
-    assert!(
-        cal.standard_errors[0] <= 1.5 * m_se_fx,
-        "SE fx {}",
-        cal.standard_errors[0]
-    );
-    // The laser line crosses few corners: leaving them out must stay rare.
-    assert!(left_out <= 54, "{left_out} corners left out (more than 5 %)");
+    // The README's figures (camera section), with margins of about one unit
+    // in their last stated digit; the MATLAB comparison stays as a sanity
+    // bound.
+    assert_eq!(left_out, 18, "corners left out as disturbed");
+    assert!((cal.mean_error_px - 0.1851).abs() < 0.0002, "mean {}", cal.mean_error_px);
+    assert!((cal.rms_error_px - 0.2095).abs() < 0.0002, "RMS {}", cal.rms_error_px);
+    assert!((i.fx - 3026.22).abs() < 0.02 && (i.fy - 3029.41).abs() < 0.02, "fx {} fy {}", i.fx, i.fy);
+    assert!((i.cx - 1038.26).abs() < 0.02 && (i.cy - 570.49).abs() < 0.02, "principal point {} {}", i.cx, i.cy);
+    assert!((cal.standard_errors[0] - 2.33).abs() < 0.01, "SE fx {}", cal.standard_errors[0]);
+    let d = cal.camera.distortion;
+    assert!((d.k1 + 0.0467).abs() < 0.0001 && (d.k2 - 0.387).abs() < 0.001, "k1 {} k2 {}", d.k1, d.k2);
+    assert!(cal.mean_error_px < 0.1955, "MATLAB's mean error is 0.1955 px");
+    assert!((i.fx / m_fx - 1.0).abs() <= 0.001 && (i.fy / m_fy - 1.0).abs() <= 0.001);
+    assert!((i.cx - m_cx).abs() <= 2.0 && (i.cy - m_cy).abs() <= 2.0);
+    assert!(cal.standard_errors[0] <= m_se_fx);
 }

@@ -51,9 +51,37 @@ fn laser_plane_of_the_recording() {
         lc.inlier_stats.max_abs,
         lc.outlier_views
     );
-    assert!(mean_all <= 0.07, "mean |residual| {mean_all} mm");
-    assert!(worst_loo <= 0.25, "worst leave-one-view-out residual {worst_loo} mm");
-    assert!(used.len() >= 15, "only {} views usable", used.len());
+    // The README's figures (laser-plane section), with margins of about
+    // one unit in their last stated digit (the chain is deterministic).
+    let n = lc.plane.normal;
+    assert!(
+        (n.x - 0.00690).abs() < 5e-5 && (n.y - 0.91621).abs() < 5e-5 && (n.z - 0.40065).abs() < 5e-5,
+        "normal {n:?}"
+    );
+    assert!((lc.plane.distance - 271.61).abs() < 0.02, "d {}", lc.plane.distance);
+    assert_eq!((lc.points.len(), used.len()), (7252, 17));
+    assert!(!lc.views[0].used, "view 1 is outside the board region");
+    assert!((mean_all - 0.0555).abs() < 0.0005, "mean |residual| {mean_all} mm");
+    assert!((lc.inlier_stats.rms - 0.069).abs() < 0.0015 && lc.inlier_stats.count == 7243);
+    let rms_all = (all.iter().map(|r| r * r).sum::<f64>() / all.len() as f64).sqrt();
+    assert!((rms_all - 0.070).abs() < 0.0015, "RMS {rms_all} mm");
+    let worst_view = used
+        .iter()
+        .copied()
+        .max_by(|&a, &b| lc.views[a].held_out_mean_abs_residual_mm.total_cmp(&lc.views[b].held_out_mean_abs_residual_mm))
+        .unwrap();
+    assert!((worst_loo - 0.170).abs() < 0.002 && worst_view == 7, "leave-one-out {worst_loo} mm at view {}", worst_view + 1);
+    assert!((axis_angle - 23.6).abs() < 0.05, "{axis_angle}°");
+    // Where the plane crosses the optical axis, and the calibrated sensor's
+    // depth resolution at the image centre (sensor design section).
+    let crossing = lc.plane.distance / n.z.abs();
+    assert!((crossing - 678.0).abs() < 0.5, "{crossing} mm");
+    let sensor = weldscan::laser::LaserSensor::new(cal.camera, lc.plane);
+    let (cu, cv) = (cal.camera.intrinsics.cx, cal.camera.intrinsics.cy);
+    let (per_px, _) = weldscan::laser::design::depth_per_pixel(&sensor, cu, cv).unwrap();
+    let (noise_z, _) = weldscan::laser::design::depth_noise(&sensor, cu, cv, 0.1).unwrap();
+    eprintln!("calibrated sensor at the image centre: {per_px:.4} mm per pixel, {noise_z:.4} mm depth noise for 0.1 px");
+    assert!((per_px - 0.58).abs() < 0.005 && (noise_z - 0.053).abs() < 0.0005, "{per_px} {noise_z}");
 
     let joint = refine_jointly(
         &cal.camera,
@@ -74,6 +102,8 @@ fn laser_plane_of_the_recording() {
         100.0 * rise,
         joint.stripe_stats.mean_abs
     );
-    assert!(rise <= 0.05, "corner error rose by {:.1} %", 100.0 * rise);
-    assert!(joint.stripe_stats.mean_abs < lc.inlier_stats.mean_abs);
+    // README: corner error 0.1851 -> 0.1862 px (+0.6 %), stripe mean |r| 0.038 mm.
+    assert!((joint.corner_error_px.0 - 0.1851).abs() < 0.0002 && (joint.corner_error_px.1 - 0.1862).abs() < 0.0002);
+    assert!((rise - 0.006).abs() < 0.002, "corner error rose by {:.2} %", 100.0 * rise);
+    assert!((joint.stripe_stats.mean_abs - 0.038).abs() < 0.001);
 }

@@ -11,5 +11,6 @@ mod laser_real;
 mod pipeline;
 mod profile_real;
 mod recording;
+mod reference_2019;
 mod sim_chain;
 mod sim_real;

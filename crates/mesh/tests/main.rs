@@ -29,17 +29,17 @@ fn bad_meshes_are_typed_errors() {
         Mesh::extrude(&square()[..2], 0.0, 1.0),
         Err(MeshError::TooFewSectionPoints { got: 2 })
     );
-    // A bow tie is not simple.
-    let bow = [
+    // Collinear corners enclose nothing: no ear to clip.
+    let flat = [
         Point2::new(0.0, 0.0),
-        Point2::new(1.0, 1.0),
         Point2::new(1.0, 0.0),
-        Point2::new(0.0, 1.0),
+        Point2::new(2.0, 0.0),
+        Point2::new(3.0, 0.0),
     ];
-    assert!(matches!(
-        Mesh::extrude(&bow, 0.0, 1.0),
-        Err(MeshError::NotSimplePolygon { .. })
-    ));
+    assert_eq!(
+        Mesh::extrude(&flat, 0.0, 1.0),
+        Err(MeshError::NotSimplePolygon { remaining: 4 })
+    );
     assert!(matches!(
         Mesh::from_stl(std::path::Path::new("/nonexistent.stl")),
         Err(MeshError::Stl { .. })

@@ -48,7 +48,8 @@
 //! RMS error (px) on synthetic stripes: pixel-integrated Gaussian beam of
 //! peak 220 DN on a 10 DN background, 8-bit, Gaussian noise 0 or 5 DN,
 //! threshold 40, 2000 columns at random sub-pixel rows. Computed, printed and
-//! checked by `accuracy_table` in this crate's `tests/main.rs`:
+//! checked cell by cell (within 10 % + 0.002 px) by `accuracy_table` in this
+//! crate's `tests/main.rs`:
 //!
 //! | method | σ 1, 0 DN | σ 1, 5 DN | σ 2, 0 DN | σ 2, 5 DN | σ 3, 0 DN | σ 3, 5 DN |
 //! | --- | --- | --- | --- | --- | --- | --- |
