@@ -7,7 +7,7 @@ use nalgebra::{Isometry3, Matrix6, Point3, Translation3, Vector3, Vector6};
 use weldscan_kinematics::{exp_so3, quaternion_from_rotation};
 use weldscan_mesh::{Mesh, QueryMesh};
 
-use crate::GrooveError;
+use crate::{GrooveError, NoGrooveReason};
 
 /// Settings of [`compare_with_mesh`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -48,6 +48,12 @@ pub struct CadComparison {
 /// from the starting pose `base_from_mesh`, then reports the point-to-mesh
 /// distances. An invalid mesh is [`GrooveError::Mesh`]. A prism-shaped part slides freely along its axis; distances
 /// do not depend on that slide.
+///
+/// # Errors
+///
+/// [`GrooveError::Empty`] without points, [`GrooveError::NonFinite`] for a
+/// NaN or infinite point, [`GrooveError::Mesh`] for a mesh that is not
+/// valid (a non-finite vertex, a triangle index beyond the vertices, …).
 pub fn compare_with_mesh(
     points: &[Point3<f64>],
     vertices: &[Point3<f64>],
@@ -83,9 +89,10 @@ pub fn compare_with_mesh(
             })
             .collect();
         if pairs.len() < 6 {
-            return Err(GrooveError::NoGroove {
-                reason: "fewer than 6 points near the mesh".into(),
-            });
+            return Err(GrooveError::no(NoGrooveReason::TooFewNearMesh {
+                found: pairs.len(),
+                needed: 6,
+            }));
         }
         let centre = pairs.iter().fold(Vector3::zeros(), |a, (q, _, _)| a + q.coords) / pairs.len() as f64;
         let (mut a, mut b) = (Matrix6::zeros(), Vector6::zeros());
@@ -127,9 +134,7 @@ pub fn compare_with_mesh(
         .filter(|d| *d <= params.trim_mm)
         .collect();
     if d.is_empty() {
-        return Err(GrooveError::NoGroove {
-            reason: "no point near the aligned mesh".into(),
-        });
+        return Err(GrooveError::no(NoGrooveReason::TooFewNearMesh { found: 0, needed: 1 }));
     }
     let n = d.len() as f64;
     Ok(CadComparison {
