@@ -77,7 +77,8 @@ fn laser_plane_of_the_recording() {
     let crossing = lc.plane.distance / n.z.abs();
     assert!((crossing - 678.0).abs() < 0.5, "{crossing} mm");
     let sensor = weldscan::laser::LaserSensor::new(cal.camera, lc.plane);
-    let (cu, cv) = (cal.camera.intrinsics.cx, cal.camera.intrinsics.cy);
+    let (w, h) = cal.camera.image_size;
+    let (cu, cv) = (0.5 * (w as f64 - 1.0), 0.5 * (h as f64 - 1.0));
     let (per_px, _) = weldscan::laser::design::depth_per_pixel(&sensor, cu, cv).unwrap();
     let (noise_z, _) = weldscan::laser::design::depth_noise(&sensor, cu, cv, 0.1).unwrap();
     eprintln!("calibrated sensor at the image centre: {per_px:.4} mm per pixel, {noise_z:.4} mm depth noise for 0.1 px");

@@ -82,7 +82,11 @@ fn camera_calibration_recovers_the_simulated_camera() {
         cal.camera.distortion.k2,
         cal.mean_error_px
     );
-    assert!((i.fx / truth.fx - 1.0).abs() < 0.002 && (i.fy / truth.fy - 1.0).abs() < 0.002);
+    // README (simulator section): fx within 0.03 % (asserted with a 0.005 %
+    // margin; this session is seeded, so the margin only absorbs harmless
+    // numerical changes).
+    assert!((i.fx / truth.fx - 1.0).abs() < 0.00035, "fx {} vs {}", i.fx, truth.fx);
+    assert!((i.fy / truth.fy - 1.0).abs() < 0.002);
     assert!((i.cx - truth.cx).abs() < 3.0 && (i.cy - truth.cy).abs() < 3.0);
 }
 
@@ -119,7 +123,8 @@ fn laser_plane_from_simulated_views_matches_the_rig() {
         "simulated laser plane: normal off by {angle:.4}°, distance off by {offset:.4} mm, mean |r| {:.4} mm",
         plane.inlier_stats.mean_abs
     );
-    assert!(angle < 0.05 && offset < 0.3, "{angle}° {offset} mm");
+    // README: normal within 0.032°, distance within 0.09 mm.
+    assert!(angle < 0.035 && offset < 0.10, "{angle}° {offset} mm");
 }
 
 #[test]
@@ -144,7 +149,8 @@ fn hand_eye_from_simulated_views_matches_the_rig() {
         he.views.iter().filter(|v| v.used).count()
     );
     assert!(he.views.iter().all(|v| v.used));
-    assert!(rot < 0.05 && t < 1.0, "{rot}° {t} mm");
+    // README: within 0.020° and 0.19 mm.
+    assert!(rot < 0.022 && t < 0.21, "{rot}° {t} mm");
     let _ = &chain().views;
 }
 
@@ -221,6 +227,7 @@ fn laser_plane_estimator_on_rendered_stripes_with_true_poses() {
         errors.len()
     );
     assert!(tri_rms <= 0.02, "{tri_rms} mm");
-    assert!(angle < 0.01 && offset < 0.01, "{angle}° {offset} mm");
+    // README: within 0.00016° and 0.0015 mm.
+    assert!(angle < 0.0002 && offset < 0.0017, "{angle}° {offset} mm");
     assert!(tri_exact < 1e-6);
 }

@@ -222,6 +222,12 @@ fn refine_ax_zb_recovers_x_and_z_from_a_perturbed_start() {
     assert!(rx < 1e-6 && tx < 1e-5 && rz < 1e-6 && tz < 1e-5, "{rx} {tx} {rz} {tz}");
 }
 
+/// A board 600 mm in front of view 0's camera, facing it (the scene's own
+/// board need not be in front of the cameras for the pose-only tests).
+fn board_in_front(x: &Isometry3<f64>, a: &[Isometry3<f64>]) -> Isometry3<f64> {
+    a[0] * x * Isometry3::translation(-90.0, -50.0, 600.0)
+}
+
 /// A 3000 px camera and the 10 × 6 corners (20 mm) of the board seen
 /// through the exact chain `X⁻¹ A⁻¹ Z`.
 fn corner_views(x: &Isometry3<f64>, z: &Isometry3<f64>, a: &[Isometry3<f64>]) -> (Camera, Vec<PlanarView>) {
@@ -260,7 +266,8 @@ fn corner_views(x: &Isometry3<f64>, z: &Isometry3<f64>, a: &[Isometry3<f64>]) ->
 #[test]
 fn refine_reprojection_recovers_x_and_z_from_exact_corners() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(13);
-    let (x, z, a) = scene(8, &mut rng);
+    let (x, _, a) = scene(8, &mut rng);
+    let z = board_in_front(&x, &a);
     let (camera, views) = corner_views(&x, &z, &a);
     let (sx, sz) = (nudged(&x, 0.005, 1.0), nudged(&z, 0.005, 2.0));
     let before = chain_reprojection_error(&sx, &sz, &camera, &a[0], &views[0]);
@@ -274,7 +281,8 @@ fn refine_reprojection_recovers_x_and_z_from_exact_corners() {
 #[test]
 fn every_refinement_and_every_method_is_exact_through_calibrate_hand_eye() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(14);
-    let (x, z, a) = scene(10, &mut rng);
+    let (x, _, a) = scene(10, &mut rng);
+    let z = board_in_front(&x, &a);
     let b: Vec<Isometry3<f64>> = a.iter().map(|ai| (ai * x).inverse() * z).collect();
     let (camera, views) = corner_views(&x, &z, &a);
     for method in [Method::ParkMartin, Method::TsaiLenz, Method::Daniilidis, Method::Andreff] {
