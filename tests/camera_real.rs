@@ -40,13 +40,36 @@ fn calibration_of_the_18_images_beats_the_2019_reference() {
     // in their last stated digit; the MATLAB comparison stays as a sanity
     // bound.
     assert_eq!(left_out, 18, "corners left out as disturbed");
-    assert!((cal.mean_error_px - 0.1851).abs() < 0.0002, "mean {}", cal.mean_error_px);
+    assert!(
+        (cal.mean_error_px - 0.1851).abs() < 0.0002,
+        "mean {}",
+        cal.mean_error_px
+    );
     assert!((cal.rms_error_px - 0.2095).abs() < 0.0002, "RMS {}", cal.rms_error_px);
-    assert!((i.fx - 3026.22).abs() < 0.02 && (i.fy - 3029.41).abs() < 0.02, "fx {} fy {}", i.fx, i.fy);
-    assert!((i.cx - 1038.26).abs() < 0.02 && (i.cy - 570.49).abs() < 0.02, "principal point {} {}", i.cx, i.cy);
-    assert!((cal.standard_errors[0] - 2.33).abs() < 0.01, "SE fx {}", cal.standard_errors[0]);
+    assert!(
+        (i.fx - 3026.22).abs() < 0.02 && (i.fy - 3029.41).abs() < 0.02,
+        "fx {} fy {}",
+        i.fx,
+        i.fy
+    );
+    assert!(
+        (i.cx - 1038.26).abs() < 0.02 && (i.cy - 570.49).abs() < 0.02,
+        "principal point {} {}",
+        i.cx,
+        i.cy
+    );
+    assert!(
+        (cal.standard_errors[0] - 2.33).abs() < 0.01,
+        "SE fx {}",
+        cal.standard_errors[0]
+    );
     let d = cal.camera.distortion;
-    assert!((d.k1 + 0.0467).abs() < 0.0001 && (d.k2 - 0.387).abs() < 0.001, "k1 {} k2 {}", d.k1, d.k2);
+    assert!(
+        (d.k1 + 0.0467).abs() < 0.0001 && (d.k2 - 0.387).abs() < 0.001,
+        "k1 {} k2 {}",
+        d.k1,
+        d.k2
+    );
     assert!(cal.mean_error_px < 0.1955, "MATLAB's mean error is 0.1955 px");
     assert!((i.fx / m_fx - 1.0).abs() <= 0.001 && (i.fy / m_fy - 1.0).abs() <= 0.001);
     assert!((i.cx - m_cx).abs() <= 2.0 && (i.cy - m_cy).abs() <= 2.0);

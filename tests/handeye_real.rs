@@ -51,7 +51,10 @@ fn hand_eye_finds_the_inconsistent_views_and_a_consistent_board() {
     // The README's figures (hand-eye section), with margins of about one
     // unit in their last stated digit.
     assert_eq!(unused, vec![12, 15, 16, 17, 18]);
-    assert!((mean_dev - 0.285).abs() < 0.002, "mean board-origin deviation {mean_dev} mm");
+    assert!(
+        (mean_dev - 0.285).abs() < 0.002,
+        "mean board-origin deviation {mean_dev} mm"
+    );
     assert!((chain - 1.23).abs() < 0.01, "chain reprojection {chain} px");
     assert!(
         (t.x - 56.94).abs() < 0.01 && (t.y - 136.40).abs() < 0.01 && (t.z - 104.93).abs() < 0.01,
@@ -62,7 +65,10 @@ fn hand_eye_finds_the_inconsistent_views_and_a_consistent_board() {
         let s = &he.views[v - 1];
         let reason = s.reason.unwrap_or_else(|| panic!("view {v} left out without a reason"));
         eprintln!("view {v}: {reason}");
-        assert!(s.board_origin_deviation_mm > 42.5 && s.board_origin_deviation_mm < 184.5, "view {v}: {reason}");
+        assert!(
+            s.board_origin_deviation_mm > 42.5 && s.board_origin_deviation_mm < 184.5,
+            "view {v}: {reason}"
+        );
         let deg = s.board_rotation_deviation.to_degrees();
         assert!(deg > 4.5 && deg < 28.5, "view {v}: {deg}°");
     }

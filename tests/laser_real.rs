@@ -68,9 +68,17 @@ fn laser_plane_of_the_recording() {
     let worst_view = used
         .iter()
         .copied()
-        .max_by(|&a, &b| lc.views[a].held_out_mean_abs_residual_mm.total_cmp(&lc.views[b].held_out_mean_abs_residual_mm))
+        .max_by(|&a, &b| {
+            lc.views[a]
+                .held_out_mean_abs_residual_mm
+                .total_cmp(&lc.views[b].held_out_mean_abs_residual_mm)
+        })
         .unwrap();
-    assert!((worst_loo - 0.170).abs() < 0.002 && worst_view == 7, "leave-one-out {worst_loo} mm at view {}", worst_view + 1);
+    assert!(
+        (worst_loo - 0.170).abs() < 0.002 && worst_view == 7,
+        "leave-one-out {worst_loo} mm at view {}",
+        worst_view + 1
+    );
     assert!((axis_angle - 23.6).abs() < 0.05, "{axis_angle}°");
     // Where the plane crosses the optical axis, and the calibrated sensor's
     // depth resolution at the image centre (sensor design section).
@@ -81,8 +89,13 @@ fn laser_plane_of_the_recording() {
     let (cu, cv) = (0.5 * (w as f64 - 1.0), 0.5 * (h as f64 - 1.0));
     let (per_px, _) = weldscan::laser::design::depth_per_pixel(&sensor, cu, cv).unwrap();
     let (noise_z, _) = weldscan::laser::design::depth_noise(&sensor, cu, cv, 0.1).unwrap();
-    eprintln!("calibrated sensor at the image centre: {per_px:.4} mm per pixel, {noise_z:.4} mm depth noise for 0.1 px");
-    assert!((per_px - 0.58).abs() < 0.005 && (noise_z - 0.053).abs() < 0.0005, "{per_px} {noise_z}");
+    eprintln!(
+        "calibrated sensor at the image centre: {per_px:.4} mm per pixel, {noise_z:.4} mm depth noise for 0.1 px"
+    );
+    assert!(
+        (per_px - 0.58).abs() < 0.005 && (noise_z - 0.053).abs() < 0.0005,
+        "{per_px} {noise_z}"
+    );
 
     let joint = refine_jointly(
         &cal.camera,
@@ -105,6 +118,10 @@ fn laser_plane_of_the_recording() {
     );
     // README: corner error 0.1851 -> 0.1862 px (+0.6 %), stripe mean |r| 0.038 mm.
     assert!((joint.corner_error_px.0 - 0.1851).abs() < 0.0002 && (joint.corner_error_px.1 - 0.1862).abs() < 0.0002);
-    assert!((rise - 0.006).abs() < 0.002, "corner error rose by {:.2} %", 100.0 * rise);
+    assert!(
+        (rise - 0.006).abs() < 0.002,
+        "corner error rose by {:.2} %",
+        100.0 * rise
+    );
     assert!((joint.stripe_stats.mean_abs - 0.038).abs() < 0.001);
 }

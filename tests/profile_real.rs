@@ -102,6 +102,10 @@ fn cog_agrees_with_the_cameras_on_chip_cog() {
     // bound MAX would pass proves nothing.
     assert_eq!((cog.both_valid, cog.camera_valid), (17897, 20504));
     assert!((cog.offset + 1.1875).abs() < 0.01, "offset {} px", cog.offset);
-    assert!((cog.median_abs - 0.3375).abs() < 0.005, "median |diff| {} px", cog.median_abs);
+    assert!(
+        (cog.median_abs - 0.3375).abs() < 0.005,
+        "median |diff| {} px",
+        cog.median_abs
+    );
     assert!(max.median_abs > 4.0 * cog.median_abs, "MAX {} px", max.median_abs);
 }

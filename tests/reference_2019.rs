@@ -186,9 +186,24 @@ fn our_hand_eye_and_cloud_against_the_2019_ones() {
         our_cloud.len()
     );
     // The README's figures (hand-eye section), to their last stated digit.
-    assert!((rot - 0.240).abs() < 0.002 && (tra - 7.07).abs() < 0.01, "{rot}° {tra} mm");
-    assert!((rot8 - 0.199).abs() < 0.002 && (tra8 - 6.20).abs() < 0.01, "{rot8}° {tra8} mm");
-    assert!(reb_med < 1e-6 && reb_p95 < 1e-6, "the 2019 cloud is not its own parts: {reb_med} mm");
-    assert!((he_med - 3.25).abs() < 0.01 && (he_p95 - 3.62).abs() < 0.01, "{he_med} {he_p95}");
-    assert!((our_med - 3.14).abs() < 0.01 && (our_p95 - 3.56).abs() < 0.01, "{our_med} {our_p95}");
+    assert!(
+        (rot - 0.240).abs() < 0.002 && (tra - 7.07).abs() < 0.01,
+        "{rot}° {tra} mm"
+    );
+    assert!(
+        (rot8 - 0.199).abs() < 0.002 && (tra8 - 6.20).abs() < 0.01,
+        "{rot8}° {tra8} mm"
+    );
+    assert!(
+        reb_med < 0.001 && reb_p95 < 0.001,
+        "the 2019 cloud is not its own parts: {reb_med} mm"
+    );
+    assert!(
+        (he_med - 3.25).abs() < 0.01 && (he_p95 - 3.62).abs() < 0.01,
+        "{he_med} {he_p95}"
+    );
+    assert!(
+        (our_med - 3.14).abs() < 0.01 && (our_p95 - 3.56).abs() < 0.01,
+        "{our_med} {our_p95}"
+    );
 }

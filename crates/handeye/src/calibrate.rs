@@ -140,7 +140,10 @@ impl ViewRejection {
             deviation_mm > params.origin_threshold_mm,
             deviation > params.rotation_threshold,
         ) {
-            (true, true) => Self::OriginAndOrientationOff { deviation_mm, deviation },
+            (true, true) => Self::OriginAndOrientationOff {
+                deviation_mm,
+                deviation,
+            },
             (true, false) => Self::OriginOff {
                 deviation_mm,
                 threshold_mm: params.origin_threshold_mm,
@@ -149,7 +152,10 @@ impl ViewRejection {
                 deviation,
                 threshold: params.rotation_threshold,
             },
-            (false, false) => Self::OutsideConsensus { deviation_mm, deviation },
+            (false, false) => Self::OutsideConsensus {
+                deviation_mm,
+                deviation,
+            },
         }
     }
 }
@@ -170,12 +176,18 @@ impl std::fmt::Display for ViewRejection {
                 deviation.to_degrees(),
                 threshold.to_degrees()
             ),
-            Self::OriginAndOrientationOff { deviation_mm, deviation } => write!(
+            Self::OriginAndOrientationOff {
+                deviation_mm,
+                deviation,
+            } => write!(
                 f,
                 "inconsistent with the other views: board origin {deviation_mm:.2} mm from the consensus, orientation {:.3}° off",
                 deviation.to_degrees()
             ),
-            Self::OutsideConsensus { deviation_mm, deviation } => write!(
+            Self::OutsideConsensus {
+                deviation_mm,
+                deviation,
+            } => write!(
                 f,
                 "outside the consensus set (board origin {deviation_mm:.2} mm, orientation {:.3}° from the consensus)",
                 deviation.to_degrees()

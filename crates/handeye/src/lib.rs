@@ -35,8 +35,8 @@ mod lm;
 mod solvers;
 
 pub use calibrate::{
-    HandEye, HandEyeParams, Refinement, ViewRejection, ViewStatus, board_half_turn, calibrate_hand_eye, chain_reprojection_error,
-    refine_ax_xb, refine_ax_zb, refine_reprojection, turn_view,
+    HandEye, HandEyeParams, Refinement, ViewRejection, ViewStatus, board_half_turn, calibrate_hand_eye,
+    chain_reprojection_error, refine_ax_xb, refine_ax_zb, refine_reprojection, turn_view,
 };
 pub use error::HandEyeError;
 pub use solvers::{MIN_CONDITIONING, Method, Motion, conditioning, motion_pairs, solve, solve_translation};

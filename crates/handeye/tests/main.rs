@@ -1,9 +1,9 @@
 //! Ground-truth and bad-input tests of weldscan-handeye.
 
 use nalgebra::{Isometry3, Point2, Point3, Vector3};
-use weldscan_camera::{Camera, Distortion, Intrinsics, PlanarView};
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
+use weldscan_camera::{Camera, Distortion, Intrinsics, PlanarView};
 use weldscan_handeye::*;
 use weldscan_kinematics::{exp_so3, geodesic_angle, quaternion_from_rotation};
 
@@ -194,7 +194,10 @@ fn bad_input_is_a_typed_error() {
 /// A pose `d` (rotation vector, translation) away from `p`, composed on the
 /// left like the refinements' own perturbation.
 fn nudged(p: &Isometry3<f64>, rot: f64, mm: f64) -> Isometry3<f64> {
-    pose(Vector3::new(rot, -0.5 * rot, 0.7 * rot), Vector3::new(mm, -mm, 0.5 * mm)) * p
+    pose(
+        Vector3::new(rot, -0.5 * rot, 0.7 * rot),
+        Vector3::new(mm, -mm, 0.5 * mm),
+    ) * p
 }
 
 #[test]
@@ -285,8 +288,18 @@ fn every_refinement_and_every_method_is_exact_through_calibrate_hand_eye() {
     let z = board_in_front(&x, &a);
     let b: Vec<Isometry3<f64>> = a.iter().map(|ai| (ai * x).inverse() * z).collect();
     let (camera, views) = corner_views(&x, &z, &a);
-    for method in [Method::ParkMartin, Method::TsaiLenz, Method::Daniilidis, Method::Andreff] {
-        for refinement in [Refinement::None, Refinement::AxXb, Refinement::AxZb, Refinement::Reprojection] {
+    for method in [
+        Method::ParkMartin,
+        Method::TsaiLenz,
+        Method::Daniilidis,
+        Method::Andreff,
+    ] {
+        for refinement in [
+            Refinement::None,
+            Refinement::AxXb,
+            Refinement::AxZb,
+            Refinement::Reprojection,
+        ] {
             let params = HandEyeParams {
                 method,
                 refinement,
@@ -327,6 +340,9 @@ fn a_left_out_view_says_why_in_a_typed_reason() {
         ref other => panic!("view 6: {other:?}"),
     }
     let text = he.views[2].reason.unwrap().to_string();
-    assert!(text.contains("30.00 mm") && text.contains("threshold 2.00 mm"), "{text}");
+    assert!(
+        text.contains("30.00 mm") && text.contains("threshold 2.00 mm"),
+        "{text}"
+    );
     assert!(he.views.iter().filter(|v| !v.used).count() == 2);
 }

@@ -189,11 +189,18 @@ fn design_figures_of_the_2019_rig() {
     assert!((fan_for_line_length(full, 500.0).unwrap().to_degrees() - 45.0).abs() < 1e-9);
     assert!((nominal_triangulation_angle(325.0, 500.0).unwrap().to_degrees() - 33.02).abs() < 0.01);
     // The README's figures (sensor design section), to their last digit.
-    assert!((fov.diagonal.to_degrees() - 43.46).abs() < 0.005, "{}", fov.diagonal.to_degrees());
+    assert!(
+        (fov.diagonal.to_degrees() - 43.46).abs() < 0.005,
+        "{}",
+        fov.diagonal.to_degrees()
+    );
     assert!((fov.width_mm - 340.7).abs() < 0.05 && (fov.height_mm - 181.0).abs() < 0.05);
     assert!((o.mm_per_pixel(500.0).unwrap() - 0.1664).abs() < 5e-5);
     let (near, far) = o.depth_of_field(500.0, 1.4, 0.011).unwrap();
-    assert!((near - 485.9).abs() < 0.05 && (far - 515.0).abs() < 0.05, "{near} {far}");
+    assert!(
+        (near - 485.9).abs() < 0.05 && (far - 515.0).abs() < 0.05,
+        "{near} {far}"
+    );
     assert!(o.magnification(10.0).is_err());
     assert!(laser_line_length(0.0, 500.0, 0.8).is_err());
     assert!(depth_resolution_small_angle(0.17, 0.0).is_err());
