@@ -2,9 +2,12 @@
 //! concern). Tests on the real recording find it through `WELDSCAN_DATA`.
 
 mod camera_real;
+mod cli_bad_input;
 mod common;
 mod groove_real;
 mod groove_sim;
+mod interop;
+mod interop_report;
 mod handeye_real;
 mod kr16_robot;
 mod laser_real;
@@ -14,3 +17,4 @@ mod recording;
 mod reference_2019;
 mod sim_chain;
 mod sim_real;
+mod boards_sim;
