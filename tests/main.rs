@@ -14,6 +14,7 @@ mod laser_real;
 mod pipeline;
 mod profile_real;
 mod recording;
+mod reference_2019;
 mod session;
 mod sim_chain;
 mod sim_real;
