@@ -1,11 +1,11 @@
 //! Calibrates a camera from a folder of checkerboard images.
 //!
 //! ```text
-//! cargo run --release --example calibrate_camera -- --images DIR --board 10x6 --square 20 [--model k1k2|full|auto] [--laser DIR] [--out camera.json] [--json]
+//! cargo run --release --example calibrate_camera -- --images DIR --board 10x6 --square 20 [--model k1k2|full|auto] [--laser DIR] [--out camera.json [--force]] [--json]
 //! ```
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -24,7 +24,8 @@ calibrate_camera: Zhang calibration from checkerboard images
 
 USAGE:
     calibrate_camera --images DIR --board COLSxROWS --square MM [--model k1k2|full|auto]
-                     [--laser DIR] [--stripe-half-width PX] [--out camera.json] [--json]
+                     [--laser DIR] [--stripe-half-width PX] [--out camera.json] [--force]
+                     [--json]
 
 OPTIONS:
     --images DIR   folder of PNG/JPEG images (sorted by name; all the same size)
@@ -40,6 +41,7 @@ OPTIONS:
     --stripe-half-width PX
                    half-width of the stripe band for --laser (default 3)
     --out FILE     write a versioned camera file (weldscan-camera, version 1)
+    --force        replace an existing --out file
     --json         print one JSON object on stdout: fx, fy, cx, cy, skew,
                    distortion [k1,k2,p1,p2,k3], mean_reprojection_error_px,
                    rms_reprojection_error_px, standard_errors {name: value},
@@ -67,13 +69,14 @@ struct Args {
     laser: Option<PathBuf>,
     stripe_half_width: f64,
     out: Option<PathBuf>,
+    force: bool,
     json: bool,
 }
 
 fn parse_args() -> Result<Option<Args>, String> {
     let (mut images, mut board, mut square, mut out) = (None, None, None, None);
     let (mut model, mut json) = (DistortionModel::K1K2, false);
-    let (mut laser, mut stripe_half_width) = (None, 3.0);
+    let (mut laser, mut stripe_half_width, mut force) = (None, 3.0, false);
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -91,13 +94,16 @@ fn parse_args() -> Result<Option<Args>, String> {
             "--laser" => laser = Some(PathBuf::from(it.next().ok_or("--laser needs a folder")?)),
             "--stripe-half-width" => {
                 let s = it.next().ok_or("--stripe-half-width needs a value")?;
-                stripe_half_width = s.parse::<f64>().map_err(|e| format!("--stripe-half-width {s:?}: {e}"))?;
+                stripe_half_width = s
+                    .parse::<f64>()
+                    .map_err(|e| format!("--stripe-half-width {s:?}: {e}"))?;
                 if !(stripe_half_width.is_finite() && stripe_half_width >= 0.0) {
                     return Err("--stripe-half-width must be ≥ 0".into());
                 }
             }
             "--out" => out = Some(PathBuf::from(it.next().ok_or("--out needs a file")?)),
             "--json" => json = true,
+            "--force" => force = true,
             other => return Err(format!("unknown argument {other:?} (see --help)")),
         }
     }
@@ -118,12 +124,19 @@ fn parse_args() -> Result<Option<Args>, String> {
         laser,
         stripe_half_width,
         out,
+        force,
         json,
     }))
 }
 
 fn run(args: &Args) -> Result<(), String> {
     let files = list_images(&args.images).map_err(|e| e.to_string())?;
+    // Nothing read may be overwritten, and an unwritable --out must fail now.
+    let mut inputs: Vec<&Path> = vec![&args.images];
+    inputs.extend(files.iter().map(PathBuf::as_path));
+    inputs.extend(args.laser.iter().map(PathBuf::as_path));
+    let outputs: Vec<&Path> = args.out.iter().map(PathBuf::as_path).collect();
+    cli::check_outputs(&outputs, &inputs, args.force)?;
     let detect_params = DetectParams::new(args.cols, args.rows);
     let mut views = Vec::new();
     let mut records = Vec::new();
@@ -147,7 +160,10 @@ fn run(args: &Args) -> Result<(), String> {
         let gray = GrayImage::new(img.as_raw(), w, h, w).map_err(|e| e.to_string())?;
         let exclusion = match &args.laser {
             Some(dir) => {
-                let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+                let stem = path
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default();
                 let stripe = dir.join(format!("{stem}.csv"));
                 Some(Exclusion {
                     points: read_stripe_csv(&stripe).map_err(|e| e.to_string())?,
@@ -193,9 +209,9 @@ fn run(args: &Args) -> Result<(), String> {
     let cal = calibrate(&views, size, &params).map_err(|e| e.to_string())?;
     let calibrate_seconds = t.elapsed().as_secs_f64();
     if let Some(out) = &args.out {
-        CameraFile::from_camera(&cal.camera, Some(cal.mean_error_px))
-            .save(out)
-            .map_err(|e| e.to_string())?;
+        let file = CameraFile::from_camera(&cal.camera, Some(cal.mean_error_px));
+        let text = serde_json::to_string_pretty(&file).map_err(|e| e.to_string())?;
+        cli::write_atomic(out, text.as_bytes())?;
     }
     let i = cal.camera.intrinsics;
     let d = cal.camera.distortion.to_array();
@@ -237,7 +253,11 @@ fn run(args: &Args) -> Result<(), String> {
                     .unwrap_or("")
             })
             .collect();
-        let views_left_out: Vec<&str> = if cal.outliers_excluded { outliers.clone() } else { Vec::new() };
+        let views_left_out: Vec<&str> = if cal.outliers_excluded {
+            outliers.clone()
+        } else {
+            Vec::new()
+        };
         let model_choice = cal.model_choice.as_ref().map(|c| {
             json!({
                 "reason": c.reason.to_string(),

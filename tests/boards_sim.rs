@@ -170,16 +170,24 @@ fn boards_of_both_parities_are_found_oriented_and_clean() {
         let s = session(&rig, cols, rows, 2, 100 + k as u64, None);
         for (i, v) in s.views.iter().enumerate() {
             let f = detect(&s, v).unwrap_or_else(|e| panic!("{cols}x{rows} view {i}: {e}"));
-            let symmetric = (cols + rows) % 2 == 0;
+            let symmetric = (cols + rows).is_multiple_of(2);
             assert_eq!(f.board.ambiguous_180, symmetric, "{cols}x{rows}");
             assert!(symmetric || f.direct, "{cols}x{rows} view {i} turned by 180°");
             eprintln!(
                 "{cols}x{rows} {:.1} mm view {i}: worst kept corner {:.3} px, left out {:?}",
                 s.target.square_mm,
                 f.worst_kept_px,
-                f.board.left_out().iter().map(|(k, f)| format!("{k}: {f}")).collect::<Vec<_>>()
+                f.board
+                    .left_out()
+                    .iter()
+                    .map(|(k, f)| format!("{k}: {f}"))
+                    .collect::<Vec<_>>()
             );
-            assert!(f.worst_kept_px <= 0.25, "{cols}x{rows} view {i}: {} px", f.worst_kept_px);
+            assert!(
+                f.worst_kept_px <= 0.25,
+                "{cols}x{rows} view {i}: {} px",
+                f.worst_kept_px
+            );
         }
     }
 }
@@ -239,7 +247,10 @@ fn the_lens_model_is_chosen_by_the_data() {
     };
     let cal = calibrate(&views, s.rig.camera.image_size, &auto).unwrap();
     let choice = cal.model_choice.clone().unwrap();
-    eprintln!("k1k2 lens: chose {} ({}); {:?}", choice.chosen, choice.reason, choice.candidates);
+    eprintln!(
+        "k1k2 lens: chose {} ({}); {:?}",
+        choice.chosen, choice.reason, choice.candidates
+    );
     assert_eq!(cal.model, DistortionModel::K1K2);
     let hand = calibrate(&views, s.rig.camera.image_size, &CalibrationParams::default()).unwrap();
     assert!(camera_errors(&s.rig.camera, &cal).1 <= camera_errors(&s.rig.camera, &hand).1 + 1e-9);
@@ -267,7 +278,10 @@ fn the_lens_model_is_chosen_by_the_data() {
     )
     .unwrap();
     let choice = cal.model_choice.clone().unwrap();
-    eprintln!("full lens: chose {} ({}); {:?}", choice.chosen, choice.reason, choice.candidates);
+    eprintln!(
+        "full lens: chose {} ({}); {:?}",
+        choice.chosen, choice.reason, choice.candidates
+    );
     assert_eq!(cal.model, DistortionModel::Full);
     assert!(camera_errors(&s.rig.camera, &cal).1 <= camera_errors(&s.rig.camera, &full).1 + 1e-9);
 }
@@ -294,12 +308,14 @@ fn images_without_the_board_are_rejected_with_a_reason() {
         let e = detect_checkerboard(&gray, &DetectParams::new(cols, rows)).unwrap_err();
         eprintln!("9x6 image as {cols}x{rows}: {e}");
         assert!(
-            matches!(e, DetectError::Rejected(_) | DetectError::Ambiguous { .. } | DetectError::NotFound { .. }),
+            matches!(
+                e,
+                DetectError::Rejected(_) | DetectError::Ambiguous { .. } | DetectError::NotFound { .. }
+            ),
             "{e}"
         );
     }
 }
-
 
 /// Median and 95th percentile (nearest rank).
 fn median_p95(mut v: Vec<f64>) -> (f64, f64) {
@@ -317,7 +333,7 @@ fn sweep(seeds: std::ops::Range<u64>, label: &str) {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
         let (cols, rows) = BOARDS[rng.random_range(0..BOARDS.len())];
         // Half the seeds: a lens with tangential and k3 terms.
-        let full_lens = seed % 2 == 1;
+        let full_lens = !seed.is_multiple_of(2);
         let mut rig = Rig::rig_2019();
         if full_lens {
             rig.camera.distortion = Distortion {
@@ -335,7 +351,7 @@ fn sweep(seeds: std::ops::Range<u64>, label: &str) {
             .enumerate()
             .map(|(i, v)| detect(&s, v).unwrap_or_else(|e| panic!("seed {seed} {cols}x{rows} view {i}: {e}")))
             .collect();
-        let asymmetric = (cols + rows) % 2 == 1;
+        let asymmetric = !(cols + rows).is_multiple_of(2);
         views += found.len();
         turned += found.iter().filter(|f| asymmetric && !f.direct).count();
         worst.extend(found.iter().map(|f| f.worst_kept_px));
@@ -349,7 +365,11 @@ fn sweep(seeds: std::ops::Range<u64>, label: &str) {
             },
         )
         .unwrap();
-        let right = if full_lens { DistortionModel::Full } else { DistortionModel::K1K2 };
+        let right = if full_lens {
+            DistortionModel::Full
+        } else {
+            DistortionModel::K1K2
+        };
         wrong_model += usize::from(cal.model != right);
         let (f, p) = camera_errors(&s.rig.camera, &cal);
         eprintln!(
@@ -399,7 +419,10 @@ fn boards_sim_recording_like_sweep() {
         };
         let cal = calibrate(&views, rig.camera.image_size, &auto).unwrap();
         let (f, p) = camera_errors(&rig.camera, &cal);
-        eprintln!("recording-like seed {seed}: model {}, fx {f:.4} %, principal point {p:.3} px", cal.model);
+        eprintln!(
+            "recording-like seed {seed}: model {}, fx {f:.4} %, principal point {p:.3} px",
+            cal.model
+        );
         fx.push(f);
         pp.push(p);
     }

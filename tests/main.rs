@@ -1,6 +1,7 @@
 //! Integration tests of the weldscan workspace (one binary, one module per
 //! concern). Tests on the real recording find it through `WELDSCAN_DATA`.
 
+mod boards_sim;
 mod camera_real;
 mod common;
 mod groove_real;
@@ -13,4 +14,3 @@ mod profile_real;
 mod recording;
 mod sim_chain;
 mod sim_real;
-mod boards_sim;

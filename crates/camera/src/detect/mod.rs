@@ -221,7 +221,11 @@ impl DetectParams {
             }
         }
         if !(self.max_asymmetry_ratio.is_finite() && self.max_asymmetry_ratio > 1.0) {
-            return bad("max_asymmetry_ratio", self.max_asymmetry_ratio, "must be finite and > 1");
+            return bad(
+                "max_asymmetry_ratio",
+                self.max_asymmetry_ratio,
+                "must be finite and > 1",
+            );
         }
         if !(self.min_contrast > 0.0 && self.min_contrast < 1.0) {
             return bad("min_contrast", self.min_contrast, "must be in (0, 1)");
@@ -568,9 +572,7 @@ pub fn detect_checkerboard_excluding(
         *c = subpix::refine(image, *c, half);
     }
     let asymmetries: Vec<f64> = corners.iter().map(|&c| corner_asymmetry(image, c, half)).collect();
-    let mut sorted = asymmetries.clone();
-    sorted.sort_by(f64::total_cmp);
-    let limit = params.max_asymmetry_ratio * sorted[sorted.len() / 2];
+    let limit = params.max_asymmetry_ratio * weldscan_numeric::median(&mut asymmetries.clone()).unwrap_or(0.0);
     let mut flaws: Vec<Option<CornerFlaw>> = corners
         .iter()
         .zip(&asymmetries)
@@ -578,12 +580,18 @@ pub fn detect_checkerboard_excluding(
             if let Some(distance_px) = exclusion.and_then(|e| corner_check::excluded(c, half, e)) {
                 return Some(CornerFlaw::UnderStripe { distance_px });
             }
-            (!(asymmetry <= limit)).then_some(CornerFlaw::Asymmetric { asymmetry })
+            (asymmetry.is_nan() || asymmetry > limit).then_some(CornerFlaw::Asymmetric { asymmetry })
         })
         .collect();
-    local_outliers(&corners, params.cols, params.rows, params.max_local_error_px, &mut flaws);
+    local_outliers(
+        &corners,
+        params.cols,
+        params.rows,
+        params.max_local_error_px,
+        &mut flaws,
+    );
     let colours = verify::verify(image, &corners, &flaws, params, spacing).map_err(DetectError::Rejected)?;
-    let ambiguous_180 = (params.cols + params.rows) % 2 == 0;
+    let ambiguous_180 = (params.cols + params.rows).is_multiple_of(2);
     let flip = if ambiguous_180 {
         let (first, last) = (corners[0], corners[corners.len() - 1]);
         last.x + last.y < first.x + first.y

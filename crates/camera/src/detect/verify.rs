@@ -6,6 +6,8 @@
 use nalgebra::{Matrix3, Point2, Vector3};
 
 use super::{BoardRejection, BoardSide, CornerFlaw, DetectParams, GrayImage};
+use weldscan_numeric::median;
+
 use crate::homography_dlt;
 
 /// Sample offsets (square units) inside a square's central half.
@@ -21,19 +23,6 @@ pub struct Colours {
 fn apply(h: &Matrix3<f64>, x: f64, y: f64) -> Option<Point2<f64>> {
     let q = h * Vector3::new(x, y, 1.0);
     (q.z.abs() > 1e-12).then(|| Point2::new(q.x / q.z, q.y / q.z))
-}
-
-fn median(v: &mut [f64]) -> Option<f64> {
-    if v.is_empty() {
-        return None;
-    }
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    Some(if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    })
 }
 
 /// Median grey level of square `(i, j)` (its centre at grid coordinates
@@ -123,7 +112,7 @@ pub fn verify(
         .map(|(g, p)| apply(&h, g.x, g.y).map_or(f64::INFINITY, |q| (q - p).norm_squared()))
         .sum();
     let rms_squares = (sq / grid.len() as f64).sqrt() / spacing.max(1e-9);
-    if !(rms_squares <= params.max_homography_residual) {
+    if rms_squares.is_nan() || rms_squares > params.max_homography_residual {
         return Err(BoardRejection::HomographyResidual {
             rms_squares,
             limit: params.max_homography_residual,
@@ -140,14 +129,14 @@ pub fn verify(
             }
         }
     }
-    let (Some(m0), Some(m1)) = (median(&mut by_parity[0].clone()), median(&mut by_parity[1].clone())) else {
+    let (Some(m0), Some(m1)) = (median(&mut by_parity[0]), median(&mut by_parity[1])) else {
         return Err(BoardRejection::LowContrast {
             contrast: 0.0,
             limit: params.min_contrast,
         });
     };
     let contrast = (m0 - m1).abs() / m0.max(m1).max(1.0);
-    if !(contrast >= params.min_contrast) {
+    if contrast.is_nan() || contrast < params.min_contrast {
         return Err(BoardRejection::LowContrast {
             contrast,
             limit: params.min_contrast,
@@ -170,9 +159,15 @@ pub fn verify(
     // background); alternating squares mean the board is larger.
     let sides: [(BoardSide, Vec<(i64, i64)>); 4] = [
         (BoardSide::Top, (0..=cols as i64).map(|i| (i, -1)).collect()),
-        (BoardSide::Bottom, (0..=cols as i64).map(|i| (i, rows as i64 + 1)).collect()),
+        (
+            BoardSide::Bottom,
+            (0..=cols as i64).map(|i| (i, rows as i64 + 1)).collect(),
+        ),
         (BoardSide::Left, (0..=rows as i64).map(|j| (-1, j)).collect()),
-        (BoardSide::Right, (0..=rows as i64).map(|j| (cols as i64 + 1, j)).collect()),
+        (
+            BoardSide::Right,
+            (0..=rows as i64).map(|j| (cols as i64 + 1, j)).collect(),
+        ),
     ];
     for (side, cells) in sides {
         let values: Vec<(usize, f64)> = cells
@@ -199,8 +194,7 @@ pub fn verify(
             .iter()
             .filter(|(p, v)| is_dark(*v) == ((*p == 0) == parity0_dark))
             .count();
-        if l - d > 0.5 * (m0 - m1).abs() && continues as f64 >= (1.0 - params.max_wrong_squares) * values.len() as f64
-        {
+        if l - d > 0.5 * (m0 - m1).abs() && continues as f64 >= (1.0 - params.max_wrong_squares) * values.len() as f64 {
             return Err(BoardRejection::LargerBoard { side });
         }
     }
