@@ -1,6 +1,7 @@
 //! Integration tests of the weldscan workspace (one binary, one module per
 //! concern). Tests on the real recording find it through `WELDSCAN_DATA`.
 
+mod boards_sim;
 mod camera_real;
 mod cli_bad_input;
 mod common;
@@ -18,4 +19,3 @@ mod reference_2019;
 mod session;
 mod sim_chain;
 mod sim_real;
-mod boards_sim;

@@ -16,7 +16,8 @@ use weldscan::groove::assemble;
 use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
 use weldscan::kinematics::{geodesic_angle, pose_from_matrix};
 use weldscan::laser::{LaserSensor, PlaneCalibrationParams, calibrate_plane};
-use weldscan::recording::{matlab_camera_2019, read_profile_pixels, read_robot_poses};
+use weldscan::calibration_file::load_camera;
+use weldscan::recording::{read_profile_pixels, read_robot_poses};
 
 use crate::common::{data_dir, recording_camera, recording_laser_views};
 
@@ -158,7 +159,8 @@ fn our_hand_eye_and_cloud_against_the_2019_ones() {
     };
     let rebuilt_2019 = through(&x_2019);
     let with_our_hand_eye = through(&x);
-    let matlab = matlab_camera_2019().unwrap();
+    // The camera that made the recorded profiles (MATLAB's pixels, as written).
+    let matlab = load_camera(&root.join("calibration/matlab_reference.json"), 0.0).unwrap();
     let pixels: Vec<_> = (1..=44)
         .map(|k| read_profile_pixels(&root.join(format!("scan/profiles/{k:02}.csv")), &matlab).unwrap())
         .collect();

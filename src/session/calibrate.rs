@@ -220,7 +220,7 @@ impl SessionCalibration {
             "hand_eye": {"translation_mm": [t.x, t.y, t.z],
                          "views_used": used.iter().map(|&k| self.used_ids[k]).collect::<Vec<_>>(),
                          "views_left_out": (0..he.views.len()).filter(|&k| !he.views[k].used)
-                             .map(|k| json!({"view": self.used_ids[k], "reason": he.views[k].reason})).collect::<Vec<_>>(),
+                             .map(|k| json!({"view": self.used_ids[k], "reason": he.views[k].reason.as_ref().map(ToString::to_string)})).collect::<Vec<_>>(),
                          "mean_board_origin_deviation_mm": dev},
         })
     }
