@@ -259,7 +259,12 @@ pub fn parse_stripe_csv(text: &str, path: &Path) -> Result<Vec<nalgebra::Point2<
             return Err(parse_error(
                 path,
                 i + 1,
-                format!("{} fields, the header has {}", fields.len(), names.len()),
+                format!(
+                    "{} fields, expected {} (the header's {} columns)",
+                    fields.len(),
+                    header.trim(),
+                    names.len()
+                ),
             ));
         }
         let num = |c: usize| match fields[c].parse::<f64>() {
