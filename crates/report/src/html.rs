@@ -10,11 +10,22 @@ use crate::{Figure, ReportError};
 #[derive(Debug, Clone, Default)]
 pub struct Report {
     title: String,
-    sections: Vec<(String, Vec<(String, String)>, Vec<Figure>)>,
+    sections: Vec<Section>,
+}
+
+/// A heading, key figures (name, value with unit) and pictures.
+#[derive(Debug, Clone, Default)]
+struct Section {
+    heading: String,
+    keys: Vec<(String, String)>,
+    figures: Vec<Figure>,
 }
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 impl Report {
@@ -29,7 +40,11 @@ impl Report {
     /// Adds a section: a heading, key figures (name, value with unit) and
     /// pictures.
     pub fn section(&mut self, heading: &str, key_figures: Vec<(String, String)>, figures: Vec<Figure>) -> &mut Self {
-        self.sections.push((heading.to_string(), key_figures, figures));
+        self.sections.push(Section {
+            heading: heading.to_string(),
+            keys: key_figures,
+            figures,
+        });
         self
     }
 
@@ -41,7 +56,7 @@ impl Report {
             "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{t}</title>\n<style>body{{font-family:sans-serif;margin:2em;max-width:1100px}}table{{border-collapse:collapse;margin:1em 0}}td,th{{border:1px solid #ccc;padding:3px 10px;text-align:left}}figure{{margin:1.5em 0}}img{{max-width:100%;border:1px solid #eee}}</style>\n</head>\n<body>\n<h1>{t}</h1>\n",
             t = escape(&self.title)
         );
-        for (heading, keys, figures) in &self.sections {
+        for Section { heading, keys, figures } in &self.sections {
             let _ = writeln!(s, "<h2>{}</h2>", escape(heading));
             if !keys.is_empty() {
                 s.push_str("<table>\n");
@@ -65,7 +80,7 @@ impl Report {
 
     /// All figures of all sections.
     pub fn figures(&self) -> impl Iterator<Item = &Figure> {
-        self.sections.iter().flat_map(|(_, _, f)| f.iter())
+        self.sections.iter().flat_map(|s| s.figures.iter())
     }
 
     /// Writes every figure and `index.html` into `dir` (created if missing;
