@@ -165,8 +165,9 @@ fn run(args: &Args) -> Result<(), String> {
         cli::check_output_folder(dir, &inputs, args.force)?;
     }
     let camera = CameraFile::load(&args.camera)
-        .and_then(|f| f.camera())
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| e.to_string())?
+        .camera()
+        .map_err(|e| format!("{}: {e}", args.camera.display()))?;
     cli::check_camera(&camera, &args.camera)?;
     let robot = read_robot_poses_as(&args.robot, args.robot_format, args.to_mm).map_err(|e| e.to_string())?;
     if files.len() != robot.len() {

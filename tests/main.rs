@@ -2,6 +2,7 @@
 //! concern). Tests on the real recording find it through `WELDSCAN_DATA`.
 
 mod camera_real;
+mod cli_bad_input;
 mod common;
 mod groove_real;
 mod groove_sim;
@@ -15,3 +16,4 @@ mod profile_real;
 mod recording;
 mod sim_chain;
 mod sim_real;
+mod boards_sim;

@@ -57,8 +57,21 @@
 //! | TRSH | 0.0394 | 0.0658 | 0.0116 | 0.1005 | 0.0092 | 0.1504 |
 //! | COG (camera semantics) | 0.0709 | 0.0777 | 0.0733 | 0.0821 | 0.0747 | 0.0920 |
 //! | COG − threshold | 0.0076 | 0.0310 | 0.0027 | 0.0400 | 0.0029 | 0.0487 |
-//! | 3-point log-parabola | 0.0026 | 0.0326 | 0.0058 | 0.0989 | 0.0129 | 0.2131 |
+//! | 3-point log-parabola | 0.0026 | 0.0326 | 0.0058 | 0.0989 | 0.0129 | 0.2123 |
 //! | Gaussian least squares | 0.0015 | 0.0266 | 0.0020 | 0.0344 | 0.0023 | 0.0427 |
+//!
+//! ## Saturated and flat-topped stripes
+//!
+//! A stripe brighter than the sensor's full scale is clipped: its top is a
+//! plateau of equal samples. Every method then reports the plateau centre
+//! (or, for TRSH, COG and the Gaussian fit, which use the whole run, the
+//! centre of the symmetric run they see), except [`Method::Max`] with
+//! `plateau_centre: false`, which keeps the camera's first maximum. On a
+//! flat 30-row stripe every other method is exact; on a Gaussian beam of
+//! σ 3 px clipped at 255 (peak 800 DN, 200 random centres) the largest
+//! errors are ≤ 0.37 px for the 3-point log-parabola and MAX plateau centre
+//! and ≤ 0.06 px for TRSH, COG and the Gaussian fit: checked by
+//! `saturated::clipped_stripes_give_the_plateau_centre` in `tests/main.rs`.
 //!
 //! Plain COG keeps the background pedestal and the asymmetric cut at the
 //! threshold in its weights (≈ 0.07 px bias here); [`Background::Threshold`]
