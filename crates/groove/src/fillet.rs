@@ -104,8 +104,9 @@ pub fn measure_fillet(points: &[Point2<f64>], params: &GrooveParams) -> Result<F
     // legs without them.
     let trimmed = |sg: &Segment| -> Segment {
         let far = [sg.points[0], sg.points[sg.points.len() - 1]];
+        let trim = sg.corner_trim(params);
         sg.refit_keeping(
-            |p| (p - c0).norm() > params.corner_trim_mm && far.iter().all(|f| (p - f).norm() > params.corner_trim_mm),
+            |p| (p - c0).norm() > trim && far.iter().all(|f| (p - f).norm() > trim),
             params.min_segment_points,
         )
     };

@@ -226,3 +226,62 @@ fn assembly_exports_ply_and_csv() {
         Err(GrooveError::Empty { .. })
     ));
 }
+
+/// A single-V (Y with a root face) butt joint seen from above, sampled
+/// every `step` mm over `s` in [−`view`, `view`]: plates `t` thick on a
+/// table at h = −t, included angle `alpha`, root gap `b`, root face `c`,
+/// the plates' outer edges at |s| = `outer` (the table beyond them and in
+/// the gap; the square faces give no points from above).
+fn y_joint(t: f64, alpha: f64, b: f64, c: f64, outer: f64, view: f64, step: f64) -> Vec<Point2<f64>> {
+    let half = 0.5 * alpha;
+    let n = (2.0 * view / step).round() as usize;
+    (0..=n)
+        // Half a step off the corners (their phase is random in a scan).
+        .map(|i| -view + step * (i as f64 + 0.5))
+        .map(|s: f64| {
+            let a = s.abs();
+            let h = if a > outer || a < 0.5 * b {
+                -t
+            } else {
+                (-t + c + (a - 0.5 * b) / half.tan()).min(0.0)
+            };
+            Point2::new(s, h)
+        })
+        .collect()
+}
+
+#[test]
+fn y_joint_with_plate_edges_and_table_in_view_is_a_groove() {
+    // The joint of issue 15: 20 mm, 60°, b = 2, c = 1.5, both outer plate
+    // edges and the table in view.
+    let (t, alpha, b, c) = (20.0, 60f64.to_radians(), 2.0, 1.5);
+    let pts = y_joint(t, alpha, b, c, 45.0, 60.0, 0.1);
+    let j = classify_profile(&pts, &GrooveParams::default()).unwrap();
+    let m = j.groove().cloned().expect("a groove");
+    assert_eq!(m.class, JointClass::SingleV);
+    let w = b + 2.0 * (t - c) * (0.5 * alpha).tan();
+    eprintln!(
+        "width {} ({w}), depth {} ({}), gap {} ({b}), face {:?} ({c}), thickness {:?}, angle {}",
+        m.top_width,
+        m.depth,
+        t - c,
+        m.root_gap,
+        m.root_face,
+        m.thickness,
+        m.included_angle.to_degrees()
+    );
+    assert!((m.top_width - w).abs() < 0.1);
+    assert!((m.root_gap - b).abs() < 0.1, "gap {}", m.root_gap);
+    assert!((m.root_face.unwrap() - c).abs() < 0.1, "face {:?}", m.root_face);
+    assert!((m.thickness.unwrap() - t).abs() < 0.05);
+    assert!((m.included_angle - alpha).abs().to_degrees() < 0.2);
+}
+
+#[test]
+fn a_small_v_sampled_finely_is_measured() {
+    // A 2 mm wide, 90° V sampled every 0.01 mm.
+    let pts = y_joint(5.0, 90f64.to_radians(), 0.0, 4.0, 1e9, 10.0, 0.01);
+    let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+    assert!((m.top_width - 2.0).abs() < 0.01, "width {}", m.top_width);
+    assert!((m.depth - 1.0).abs() < 0.01, "depth {}", m.depth);
+}

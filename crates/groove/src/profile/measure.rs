@@ -132,15 +132,20 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     // the fits: refit the four key lines without them.
     let corners = [d0.left_edge, d0.right_edge, d0.root];
     let trimmed = |k: usize| -> Segment {
+        let trim = segments[k].corner_trim(params);
         segments[k].refit_keeping(
             |p| {
-                corners.iter().all(|c| (p - c).norm() > params.corner_trim_mm)
+                corners.iter().all(|c| (p - c).norm() > trim)
                     // A U's flanks without the start of the arc: only points
                     // above the tangent point by more than the trim distance.
                     && match bottom {
                         Some((c, _)) if Some(k) == fl || Some(k) == fr => {
-                            (p - segments[k].line.project(&c)).dot(&up) > params.corner_trim_mm
+                            (p - segments[k].line.project(&c)).dot(&up) > trim
                         }
+                        // Other flanks without the points past their lower
+                        // end (floor points in line with the flank).
+                        None if Some(k) == fl => end_l.is_none_or(|e| (p - e).dot(&up) >= 0.0),
+                        None if Some(k) == fr => end_r.is_none_or(|e| (p - e).dot(&up) >= 0.0),
                         _ => true,
                     }
             },

@@ -10,6 +10,8 @@ pub struct GrooveParams {
     /// Fewest points of a piece.
     pub min_segment_points: usize,
     /// Largest hole (mm along `s`) inside one piece.
+    /// (A piece also ends at `min_segment_points` or more points in a row
+    /// off its line: a feature of its own, however small.)
     pub max_gap_mm: f64,
     /// Pieces within this angle (rad) of the plate tops count as flat.
     pub flat_angle: f64,
@@ -18,7 +20,8 @@ pub struct GrooveParams {
     /// Seed of the line RANSAC.
     pub seed: u64,
     /// Points this close (mm) to an edge or the root are left out of the
-    /// final line fits (they lie within the threshold of both lines).
+    /// final line fits (they lie within the threshold of both lines); at
+    /// most a quarter of a piece's length is trimmed at each corner.
     pub corner_trim_mm: f64,
     /// A hole wider than this (mm) ends a flank at the root.
     pub end_hole_mm: f64,

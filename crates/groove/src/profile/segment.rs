@@ -42,6 +42,14 @@ impl Segment {
         Segment::from_points(pts).unwrap_or_else(|_| self.clone())
     }
 
+    /// How far (mm) from a corner the piece's points are left out of its
+    /// refit: `corner_trim_mm`, at most a quarter of the piece's length (a
+    /// small groove keeps the middle of its flanks).
+    pub(crate) fn corner_trim(&self, params: &GrooveParams) -> f64 {
+        let length = (self.points[self.points.len() - 1] - self.points[0]).norm();
+        params.corner_trim_mm.min(0.25 * length)
+    }
+
     pub(crate) fn s_range(&self) -> (f64, f64) {
         (self.points[0].x, self.points[self.points.len() - 1].x)
     }
@@ -104,14 +112,22 @@ pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
             .iter()
             .map(|p| fit.model.signed_distance(p).abs() <= params.line_threshold_mm)
             .collect();
-        // Longest contiguous run of inliers (holes up to max_gap_mm), by
-        // inlier count, in one pass.
+        // Longest contiguous run of inliers, by inlier count, in one pass.
+        // A run ends at a hole (no points) wider than max_gap_mm, or at
+        // min_segment_points or more points in a row off the line: they are
+        // a feature of their own (a small groove between two collinear
+        // tops), not spatter.
         let (mut best, mut best_count) = ((0usize, 0usize), 0usize);
         let (mut start, mut count) = (0usize, 0usize);
         let mut last_in: Option<usize> = None;
         for i in (0..remaining.len()).filter(|&i| is_in[i]) {
             match last_in {
-                Some(l) if remaining[i].x - remaining[l].x <= params.max_gap_mm => count += 1,
+                Some(l)
+                    if remaining[i].x - remaining[l].x <= params.max_gap_mm
+                        && i - l - 1 < params.min_segment_points =>
+                {
+                    count += 1
+                }
                 _ => {
                     start = i;
                     count = 1;
