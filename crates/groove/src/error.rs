@@ -41,12 +41,6 @@ pub enum GrooveError {
         /// Why.
         reason: NoGrooveReason,
     },
-    /// The mesh given for a CAD comparison is unusable.
-    #[error("invalid mesh: {message}")]
-    InvalidMesh {
-        /// What the mesh library said.
-        message: String,
-    },
     /// Writing an export failed.
     #[error("cannot write {path}: {message}")]
     Io {
@@ -58,6 +52,10 @@ pub enum GrooveError {
     /// From the geometry crate.
     #[error(transparent)]
     Geometry(#[from] weldscan_geometry::GeometryError),
+    /// An invalid CAD mesh (feature `cad`).
+    #[cfg(feature = "cad")]
+    #[error(transparent)]
+    Mesh(#[from] weldscan_mesh::MeshError),
 }
 
 impl GrooveError {
