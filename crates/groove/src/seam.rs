@@ -2,8 +2,8 @@
 
 use std::collections::BTreeMap;
 
-use nalgebra::{Isometry3, Point2, Point3, Vector3};
-use weldscan_geometry::{Line3, Plane, RansacParams, Threshold, fit_line3_tls, ransac};
+use nalgebra::{DMatrix, Isometry3, Point2, Point3, Vector3};
+use weldscan_geometry::{Plane, fit_line3_tls};
 
 use crate::{GrooveError, GrooveParameter, GrooveParams, Joint, PointCloud, ProfileFrame, ScanPoint, classify_profile};
 
@@ -68,18 +68,19 @@ pub struct SeamPoint {
     pub root: Point3<f64>,
     /// The groove centre between the top edges (mm).
     pub centre: Point3<f64>,
-    /// Unit tangent along the seam (the line fitted through all roots).
+    /// Unit tangent along the seam at this snap, from the local fit of the
+    /// roots within `seam_window_mm` (the cross-section is normal to it).
     pub tangent: Vector3<f64>,
     /// Unit normal of the groove (out of the part, orthogonal to the tangent).
     pub normal: Vector3<f64>,
     /// Unit bisector from the root towards the opening (orthogonal to the tangent).
     pub bisector: Vector3<f64>,
-    /// The root smoothed along the seam: projected onto the line fitted
-    /// through the on-seam roots within `seam_window_mm` (a local linear
-    /// fit, so curved seams keep their shape).
+    /// The root smoothed along the seam: the local fit (a quadratic along
+    /// the seam) of the on-seam roots within `seam_window_mm` at this root,
+    /// so curved seams keep their shape.
     pub smoothed_root: Point3<f64>,
-    /// The root lies farther than `seam_threshold_mm` from the seam line (a
-    /// RANSAC line through all roots): a plate end, a tack or a stray piece.
+    /// The root lies farther than `seam_threshold_mm` from the local fit of
+    /// the on-seam roots: a plate end, a tack or a stray piece.
     pub off_seam: bool,
 }
 
@@ -143,28 +144,37 @@ pub fn measure_scan(
             seam: Vec::new(),
         });
     }
-    // Robustly: snaps at the ends of a plate or with a stray piece put
-    // their root millimetres off the seam line.
-    let seam_line = ransac::<Line3>(
-        &roots,
-        &RansacParams {
-            threshold: Threshold::Fixed(params.seam_threshold_mm),
-            ..Default::default()
-        },
-    )
-    .map(|fit| fit.model)
-    .or_else(|_| fit_line3_tls(&roots));
-    let mut tangent = seam_line.map(|l| l.direction.into_inner()).unwrap_or(Vector3::x());
-    if (roots[roots.len() - 1] - roots[0]).dot(&tangent) < 0.0 {
-        tangent = -tangent;
+    // The seam direction per snap from a local fit of the roots around it
+    // (a curved seam has no one direction); the chord through all roots
+    // where no local fit exists.
+    let root_snaps: Vec<usize> = first
+        .iter()
+        .enumerate()
+        .filter_map(|(s, m)| m.is_ok().then_some(s))
+        .collect();
+    let mut chord = fit_line3_tls(&roots).map_or(Vector3::x(), |l| l.direction.into_inner());
+    if (roots[roots.len() - 1] - roots[0]).dot(&chord) < 0.0 {
+        chord = -chord;
     }
+    let fits = local_seam_fits(&roots, chord, params);
+    let tangents: Vec<Vector3<f64>> = (0..by_snap.len())
+        .map(|snap| {
+            root_snaps
+                .iter()
+                .zip(&fits)
+                .filter_map(|(&s, f)| Some((s, f.as_ref()?.tangent)))
+                .min_by_key(|(s, _)| s.abs_diff(snap))
+                .map_or(chord, |(_, t)| t)
+        })
+        .collect();
     // Pass 2, in the true cross-section: points projected along the seam
     // onto the plane normal to it (an oblique laser plane stretches heights
     // and angles). Per snap its axes: across (the laser line's direction
     // without its seam component) and up (towards the camera).
     let axes: Vec<(Vector3<f64>, Vector3<f64>)> = base_from_camera
         .iter()
-        .map(|pose| {
+        .zip(&tangents)
+        .map(|(pose, &tangent)| {
             let r = pose.rotation;
             let across = r * frame.e_s;
             let across = (across - tangent * across.dot(&tangent)).normalize();
@@ -192,6 +202,7 @@ pub fn measure_scan(
         .filter_map(|(snap, m)| {
             let m = m.as_ref().ok()?;
             let (across, up) = axes[snap];
+            let tangent = tangents[snap];
             // The section point nearest the snap's own laser line.
             let pts = &by_snap[snap];
             let along = pts.iter().map(|p| p.base.coords.dot(&tangent)).sum::<f64>() / pts.len().max(1) as f64;
@@ -220,39 +231,97 @@ pub fn measure_scan(
     })
 }
 
-/// Flags the roots off the seam line and smooths the others (see
+/// Flags the roots off the seam and smooths the others (see
 /// [`SeamPoint::smoothed_root`]).
 fn smooth_seam(seam: &mut [SeamPoint], params: &GrooveParams) {
     let roots: Vec<Point3<f64>> = seam.iter().map(|p| p.root).collect();
-    let Ok(fit) = ransac::<Line3>(
-        &roots,
-        &RansacParams {
-            threshold: Threshold::Fixed(params.seam_threshold_mm),
-            ..Default::default()
-        },
-    ) else {
+    let Some(first) = seam.first() else {
         return;
     };
-    for p in seam.iter_mut() {
-        p.off_seam = fit.model.distance(&p.root) > params.seam_threshold_mm;
+    let fits = local_seam_fits(&roots, first.tangent, params);
+    for (p, fit) in seam.iter_mut().zip(fits) {
+        if let Some(f) = fit {
+            p.smoothed_root = f.point;
+            p.off_seam = f.off_seam;
+        }
     }
-    let smoothed: Vec<Point3<f64>> = seam
+}
+
+/// The seam around one root, fitted through the roots near it.
+struct LocalSeam {
+    /// The fitted seam point at the root.
+    point: Point3<f64>,
+    /// The unit tangent there.
+    tangent: Vector3<f64>,
+    /// The root lies farther than `seam_threshold_mm` from the fit.
+    off_seam: bool,
+}
+
+/// Per root, the seam fitted through the roots within half
+/// `seam_window_mm` of it: a quadratic in the distance along their line
+/// (a line for fewer than five roots; curved seams keep their shape),
+/// refit without the roots farther than `seam_threshold_mm` from the first
+/// fit (plate ends, tacks, stray pieces). Tangents are oriented along
+/// `chord`; `None` with fewer than three roots near.
+fn local_seam_fits(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GrooveParams) -> Vec<Option<LocalSeam>> {
+    let half = 0.5 * params.seam_window_mm;
+    roots
         .iter()
-        .map(|p| {
-            let near: Vec<Point3<f64>> = seam
-                .iter()
-                .filter(|q| !q.off_seam && (q.root - p.root).dot(&p.tangent).abs() <= 0.5 * params.seam_window_mm)
-                .map(|q| q.root)
-                .collect();
-            match fit_line3_tls(&near) {
-                Ok(line) if near.len() >= 3 => line.at(line.parameter(&p.root)),
-                _ => fit.model.at(fit.model.parameter(&p.root)),
+        .map(|r0| {
+            let near: Vec<Point3<f64>> = roots.iter().filter(|r| (*r - r0).norm() <= half).copied().collect();
+            if near.len() < 3 {
+                return None;
             }
+            let mut dir = fit_line3_tls(&near).ok()?.direction.into_inner();
+            if dir.dot(&chord) < 0.0 {
+                dir = -dir;
+            }
+            let degree = if near.len() >= 5 { 2 } else { 1 };
+            let t: Vec<f64> = near.iter().map(|r| (r - r0).dot(&dir) / half).collect();
+            let all = vec![true; near.len()];
+            let mut coef = polynomial_fit(&near, &t, &all, degree)?;
+            let on: Vec<bool> = near
+                .iter()
+                .zip(&t)
+                .map(|(r, &tj)| (r - polynomial_at(&coef, tj)).norm() <= params.seam_threshold_mm)
+                .collect();
+            if on.iter().filter(|k| **k).count() > degree + 1 {
+                coef = polynomial_fit(&near, &t, &on, degree)?;
+            }
+            let point = polynomial_at(&coef, 0.0);
+            let mut tangent = coef.get(1).copied()?.try_normalize(1e-12)?;
+            if tangent.dot(&chord) < 0.0 {
+                tangent = -tangent;
+            }
+            Some(LocalSeam {
+                point,
+                tangent,
+                off_seam: (r0 - point).norm() > params.seam_threshold_mm,
+            })
         })
-        .collect();
-    for (p, s) in seam.iter_mut().zip(smoothed) {
-        p.smoothed_root = s;
+        .collect()
+}
+
+/// Least-squares polynomial of `degree` through the points `keep` selects,
+/// each coordinate in `t`: its coefficient vectors, constant first.
+fn polynomial_fit(points: &[Point3<f64>], t: &[f64], keep: &[bool], degree: usize) -> Option<Vec<Vector3<f64>>> {
+    let rows: Vec<usize> = (0..points.len()).filter(|&j| keep[j]).collect();
+    if rows.len() <= degree {
+        return None;
     }
+    let a = DMatrix::from_fn(rows.len(), degree + 1, |i, k| t[rows[i]].powi(k as i32));
+    let b = DMatrix::from_fn(rows.len(), 3, |i, c| points[rows[i]][c]);
+    let x = a.svd(true, true).solve(&b, 1e-12).ok()?;
+    Some(
+        (0..=degree)
+            .map(|k| Vector3::new(x[(k, 0)], x[(k, 1)], x[(k, 2)]))
+            .collect(),
+    )
+}
+
+/// The polynomial of [`polynomial_fit`] at `t`.
+fn polynomial_at(coef: &[Vector3<f64>], t: f64) -> Point3<f64> {
+    Point3::from(coef.iter().rev().fold(Vector3::zeros(), |acc, c| acc * t + c))
 }
 
 fn statistics(profiles: &[Result<Joint, GrooveError>]) -> BTreeMap<GrooveParameter, ParameterStats> {

@@ -285,3 +285,78 @@ fn a_small_v_sampled_finely_is_measured() {
     assert!((m.top_width - 2.0).abs() < 0.01, "width {}", m.top_width);
     assert!((m.depth - 1.0).abs() < 0.01, "depth {}", m.depth);
 }
+
+/// A 90° V (20 mm wide, 10 mm deep, tops at z = 0) along a seam bent in
+/// the plate plane: a circle of `radius` about the base z axis, scanned at
+/// `snaps` positions `spacing` mm apart along it by a laser plane turned
+/// `tilt` from the seam's normal plane. Cloud, laser plane (camera frame)
+/// and camera poses.
+fn curved_v_scan(radius: f64, snaps: usize, spacing: f64, tilt: f64) -> (PointCloud, Plane, Vec<Isometry3<f64>>) {
+    use nalgebra::{Matrix3, Rotation3, UnitQuaternion};
+    let depth_at = |r: f64| {
+        let u = (r - radius).abs();
+        if u < 10.0 { -10.0 + u } else { 0.0 }
+    };
+    let mut cloud = PointCloud::default();
+    let mut poses = Vec::new();
+    for k in 0..snaps {
+        let theta = (k as f64 - 0.5 * (snaps - 1) as f64) * spacing / radius;
+        let (radial, tangent) = (
+            Vector3::new(theta.cos(), theta.sin(), 0.0),
+            Vector3::new(-theta.sin(), theta.cos(), 0.0),
+        );
+        let d = radial * tilt.cos() + tangent * tilt.sin();
+        let z_cam = -Vector3::z();
+        let y_cam = z_cam.cross(&d);
+        let rot = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[d, y_cam, z_cam]));
+        let seam = Point3::from(radial * radius);
+        let pose = Isometry3::from_parts(
+            (seam.coords + Vector3::z() * 300.0).into(),
+            UnitQuaternion::from_rotation_matrix(&rot),
+        );
+        for i in 0..=600 {
+            let u = -30.0 + 0.1 * (i as f64 + 0.37);
+            let q = seam + d * u;
+            let base = Point3::new(q.x, q.y, depth_at(q.coords.xy().norm()));
+            cloud.points.push(ScanPoint {
+                base,
+                camera: pose.inverse_transform_point(&base),
+                snap: k,
+                column: i as f64,
+            });
+        }
+        poses.push(pose);
+    }
+    cloud.dropouts = vec![0; snaps];
+    let plane = Plane::from_point_normal(&Point3::new(0.0, 0.0, 300.0), &Vector3::y()).unwrap();
+    (cloud, plane, poses)
+}
+
+#[test]
+fn a_seam_bent_to_a_50_mm_radius_is_measured_in_its_local_cross_sections() {
+    // 21 snaps over 50 mm of arc (±29° of turn), the laser 5° off normal.
+    let (cloud, plane, poses) = curved_v_scan(50.0, 21, 2.5, 5f64.to_radians());
+    let report = measure_scan(&cloud, &plane, &poses, &GrooveParams::default()).unwrap();
+    assert_eq!(report.seam.len(), 21);
+    let mut worst = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for (p, j) in report.seam.iter().zip(&report.profiles) {
+        let m = j.as_ref().unwrap().groove().unwrap();
+        let theta = p.root.coords.xy().y.atan2(p.root.coords.xy().x);
+        let true_tangent = Vector3::new(-theta.sin(), theta.cos(), 0.0);
+        worst.0 = worst.0.max((m.top_width - 20.0).abs());
+        worst.1 = worst.1.max((m.depth - 10.0).abs());
+        worst.2 = worst.2.max((m.included_angle.to_degrees() - 90.0).abs());
+        worst.3 = worst.3.max(p.tangent.dot(&true_tangent).min(1.0).acos().to_degrees());
+        assert!(!p.off_seam, "snap {} off the seam", p.snap);
+        assert!((p.smoothed_root.coords.xy().norm() - 50.0).abs() < 0.01);
+    }
+    eprintln!(
+        "50 mm radius seam: worst width error {:.4} mm, depth {:.4} mm, included angle {:.4}°, tangent {:.4}°",
+        worst.0, worst.1, worst.2, worst.3
+    );
+    // The straight seam's targets: width and depth ±0.1 mm, angles ±0.2°.
+    assert!(
+        worst.0 < 0.05 && worst.1 < 0.05 && worst.2 < 0.1 && worst.3 < 0.2,
+        "{worst:?}"
+    );
+}

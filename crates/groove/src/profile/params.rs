@@ -41,10 +41,12 @@ pub struct GrooveParams {
     /// About one rib pitch (mm): the neighbourhood in which a crest is the
     /// highest point and rises by `rib_prominence_mm` on each side.
     pub rib_window_mm: f64,
-    /// Roots farther than this (mm) from the seam line do not steer its
-    /// direction ([`measure_scan`](crate::measure_scan), a RANSAC line).
+    /// Roots farther than this (mm) from the local seam fit are off the
+    /// seam and do not steer it ([`measure_scan`](crate::measure_scan)).
     pub seam_threshold_mm: f64,
-    /// Length (mm) along the seam over which roots are smoothed.
+    /// Length (mm) along the seam of the local fit that gives each snap's
+    /// seam tangent and smoothed root (a quadratic: curved seams keep their
+    /// shape).
     pub seam_window_mm: f64,
     /// Flat pieces within this height (mm) of the highest flat level are
     /// plate tops; a support lies lower than the tops by more.
