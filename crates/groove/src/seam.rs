@@ -68,8 +68,10 @@ pub struct SeamPoint {
     pub root: Point3<f64>,
     /// The groove centre between the top edges (mm).
     pub centre: Point3<f64>,
-    /// Unit tangent along the seam at this snap, from the local fit of the
-    /// roots within `seam_window_mm` (the cross-section is normal to it).
+    /// Unit tangent along the seam at this snap (the cross-section is
+    /// normal to it): the line through the on-seam roots when they all lie
+    /// within `seam_threshold_mm` of it, else the local fit of the roots
+    /// within `seam_window_mm`.
     pub tangent: Vector3<f64>,
     /// Unit normal of the groove (out of the part, orthogonal to the tangent).
     pub normal: Vector3<f64>,
@@ -157,14 +159,21 @@ pub fn measure_scan(
         chord = -chord;
     }
     let fits = local_seam_fits(&roots, chord, params);
+    // A straight seam keeps one direction for every snap (a local fit only
+    // adds the roots' noise to it): straight when the quadratic through all
+    // roots (refit without those off it) bows less than
+    // `seam_threshold_mm` from its chord over the roots' span.
+    let straight = straight_seam(&roots, chord, params);
     let tangents: Vec<Vector3<f64>> = (0..by_snap.len())
         .map(|snap| {
-            root_snaps
-                .iter()
-                .zip(&fits)
-                .filter_map(|(&s, f)| Some((s, f.as_ref()?.tangent)))
-                .min_by_key(|(s, _)| s.abs_diff(snap))
-                .map_or(chord, |(_, t)| t)
+            straight.unwrap_or_else(|| {
+                root_snaps
+                    .iter()
+                    .zip(&fits)
+                    .filter_map(|(&s, f)| Some((s, f.as_ref()?.tangent)))
+                    .min_by_key(|(s, _)| s.abs_diff(snap))
+                    .map_or(chord, |(_, t)| t)
+            })
         })
         .collect();
     // Pass 2, in the true cross-section: points projected along the seam
@@ -245,6 +254,43 @@ fn smooth_seam(seam: &mut [SeamPoint], params: &GrooveParams) {
             p.off_seam = f.off_seam;
         }
     }
+}
+
+/// The seam's direction when it is straight (see [`measure_scan`]): the
+/// line through the roots within `seam_threshold_mm` of their quadratic
+/// fit along `chord`, oriented along it; `None` for a curved seam.
+fn straight_seam(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GrooveParams) -> Option<Vector3<f64>> {
+    let mid = Point3::from(roots.iter().fold(Vector3::zeros(), |a, r| a + r.coords) / roots.len() as f64);
+    let along: Vec<f64> = roots.iter().map(|r| (r - mid).dot(&chord)).collect();
+    let (lo, hi) = along
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| (a.min(t), b.max(t)));
+    let half = 0.5 * (hi - lo);
+    if !(half > 0.0) {
+        return None;
+    }
+    let t: Vec<f64> = along.iter().map(|a| (a - 0.5 * (lo + hi)) / half).collect();
+    let all = vec![true; roots.len()];
+    let degree = if roots.len() >= 5 { 2 } else { 1 };
+    let mut coef = polynomial_fit(roots, &t, &all, degree)?;
+    let on: Vec<bool> = roots
+        .iter()
+        .zip(&t)
+        .map(|(r, &tj)| (r - polynomial_at(&coef, tj)).norm() <= params.seam_threshold_mm)
+        .collect();
+    if on.iter().filter(|k| **k).count() > degree + 1 {
+        coef = polynomial_fit(roots, &t, &on, degree)?;
+    }
+    // Over t in [−1, 1] the quadratic term bows |c₂| from its chord.
+    if coef.get(2).is_some_and(|c2| c2.norm() > params.seam_threshold_mm) {
+        return None;
+    }
+    let kept: Vec<Point3<f64>> = roots.iter().zip(&on).filter(|(_, k)| **k).map(|(r, _)| *r).collect();
+    let d = fit_line3_tls(if kept.len() >= 2 { &kept } else { roots })
+        .ok()?
+        .direction
+        .into_inner();
+    Some(if d.dot(&chord) < 0.0 { -d } else { d })
 }
 
 /// The seam around one root, fitted through the roots near it.

@@ -20,6 +20,36 @@ pub enum JointClass {
     U,
 }
 
+impl JointClass {
+    /// The class's name in WelDX's ISO 9692-1 groove types (`"VGroove"`,
+    /// `"HVGroove"` for the single bevel, `"UGroove"`, `"FFGroove"`).
+    pub fn weldx_name(self) -> &'static str {
+        match self {
+            JointClass::SingleV => "VGroove",
+            JointClass::SingleBevel => "HVGroove",
+            JointClass::U => "UGroove",
+            JointClass::Fillet => "FFGroove",
+        }
+    }
+
+    /// The ISO 9692-1 reference numbers WelDX lists for the class's groove
+    /// type (a single V is 1.3, or 1.5 with a root face; for the fillet the
+    /// T joint's 3.1.1 of WelDX's FF-groove).
+    ///
+    /// ```
+    /// use weldscan_groove::JointClass;
+    /// assert_eq!(JointClass::SingleV.iso_9692_1_numbers(), ["1.3", "1.5"]);
+    /// ```
+    pub fn iso_9692_1_numbers(self) -> &'static [&'static str] {
+        match self {
+            JointClass::SingleV => &["1.3", "1.5"],
+            JointClass::SingleBevel => &["1.9.1", "1.9.2", "2.8"],
+            JointClass::U => &["1.8"],
+            JointClass::Fillet => &["3.1.1"],
+        }
+    }
+}
+
 /// Parameters of a groove in one profile. Lengths in mm, angles in rad,
 /// points in the profile frame `(s, h)`.
 #[derive(Debug, Clone, PartialEq)]
