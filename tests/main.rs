@@ -2,9 +2,12 @@
 //! concern). Tests on the real recording find it through `WELDSCAN_DATA`.
 
 mod camera_real;
+mod cli_bad_input;
 mod common;
 mod groove_real;
 mod groove_sim;
+mod interop;
+mod interop_report;
 mod handeye_real;
 mod kr16_robot;
 mod laser_real;
@@ -13,3 +16,4 @@ mod profile_real;
 mod recording;
 mod sim_chain;
 mod sim_real;
+mod boards_sim;
