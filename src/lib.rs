@@ -50,6 +50,7 @@ pub use weldscan_laser as laser;
 #[cfg(feature = "cad")]
 pub use weldscan_mesh as mesh;
 pub use weldscan_numeric as numeric;
+pub use weldscan_passes as passes;
 pub use weldscan_profile as profile;
 #[cfg(feature = "sim")]
 pub use weldscan_sim as sim;

@@ -8,6 +8,7 @@ mod groove_sim;
 mod handeye_real;
 mod kr16_robot;
 mod laser_real;
+mod passes;
 mod pipeline;
 mod profile_real;
 mod recording;

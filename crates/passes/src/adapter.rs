@@ -4,9 +4,9 @@
 use nalgebra::{Point2, Vector3};
 use weldscan_groove::{GrooveMeasurement, Joint, PointCloud, SeamReport};
 
+use crate::PassError;
 use crate::seam::SeamSection;
 use crate::section::CrossSection;
-use crate::PassError;
 
 /// Settings of the groove adapter.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -69,7 +69,9 @@ pub fn section_from_groove(
     params.validate()?;
     let finite = |p: &Point2<f64>| p.x.is_finite() && p.y.is_finite();
     if ![m.left_edge, m.right_edge, m.root].iter().all(finite) {
-        return Err(PassError::NonFinite { what: "groove edges or root" });
+        return Err(PassError::NonFinite {
+            what: "groove edges or root",
+        });
     }
     if !points.iter().all(finite) {
         return Err(PassError::NonFinite { what: "profile point" });
@@ -89,14 +91,22 @@ pub fn section_from_groove(
     let surface = simplify(&surface, params.simplify_mm);
     let origin = m.root;
     let shift = |p: &Point2<f64>| Point2::from(p - origin);
-    let section = CrossSection::new(surface.iter().map(shift).collect(), shift(&m.left_edge), shift(&m.right_edge))?;
+    let section = CrossSection::new(
+        surface.iter().map(shift).collect(),
+        shift(&m.left_edge),
+        shift(&m.right_edge),
+    )?;
     Ok((section, origin))
 }
 
 /// The sections of a measured seam (the on-seam snaps whose joint is a
 /// groove), each placed in the base frame at its measured root, with the
 /// axes [`measure_scan`](weldscan_groove::measure_scan) measured it in.
-pub fn seam_sections(cloud: &PointCloud, report: &SeamReport, params: &SectionParams) -> Result<Vec<SeamSection>, PassError> {
+pub fn seam_sections(
+    cloud: &PointCloud,
+    report: &SeamReport,
+    params: &SectionParams,
+) -> Result<Vec<SeamSection>, PassError> {
     params.validate()?;
     let by_snap = cloud.indices_by_snap();
     let mut out = Vec::new();
@@ -108,7 +118,11 @@ pub fn seam_sections(cloud: &PointCloud, report: &SeamReport, params: &SectionPa
         // measure_scan's across, up and tangent form a frame; which sign of
         // up × tangent is across shows in where the root lands.
         let a: Vector3<f64> = up.cross(&sp.tangent);
-        let across = if (sp.root.coords.dot(&a) - m.root.x).abs() <= (sp.root.coords.dot(&-a) - m.root.x).abs() { a } else { -a };
+        let across = if (sp.root.coords.dot(&a) - m.root.x).abs() <= (sp.root.coords.dot(&-a) - m.root.x).abs() {
+            a
+        } else {
+            -a
+        };
         let pts: Vec<Point2<f64>> = by_snap
             .get(sp.snap)
             .map(|idx| {
@@ -153,9 +167,15 @@ fn simplify(points: &[Point2<f64>], tolerance: f64) -> Vec<Point2<f64>> {
         let d = q - p;
         let len = d.norm();
         let dist = |r: &Point2<f64>| {
-            if len < 1e-12 { (r - p).norm() } else { (d.x * (r.y - p.y) - d.y * (r.x - p.x)).abs() / len }
+            if len < 1e-12 {
+                (r - p).norm()
+            } else {
+                (d.x * (r.y - p.y) - d.y * (r.x - p.x)).abs() / len
+            }
         };
-        let worst = (a + 1..b).map(|i| (i, dist(&points[i]))).max_by(|x, y| x.1.total_cmp(&y.1));
+        let worst = (a + 1..b)
+            .map(|i| (i, dist(&points[i])))
+            .max_by(|x, y| x.1.total_cmp(&y.1));
         if let Some((i, e)) = worst
             && e > tolerance
         {
@@ -173,8 +193,13 @@ mod tests {
 
     #[test]
     fn simplify_keeps_corners_only() {
-        let pts: Vec<Point2<f64>> = (0..=20).map(|i| Point2::new(i as f64, (i as f64 - 10.0).abs())).collect();
+        let pts: Vec<Point2<f64>> = (0..=20)
+            .map(|i| Point2::new(i as f64, (i as f64 - 10.0).abs()))
+            .collect();
         let s = simplify(&pts, 0.01);
-        assert_eq!(s, vec![Point2::new(0.0, 10.0), Point2::new(10.0, 0.0), Point2::new(20.0, 10.0)]);
+        assert_eq!(
+            s,
+            vec![Point2::new(0.0, 10.0), Point2::new(10.0, 0.0), Point2::new(20.0, 10.0)]
+        );
     }
 }

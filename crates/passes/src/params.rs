@@ -20,7 +20,12 @@ pub struct Process {
 impl Process {
     /// A process with the wire speed in m/min, the unit on welding power
     /// sources (converted here, once).
-    pub fn from_wire_speed_m_min(wire_diameter_mm: f64, wire_speed_m_min: f64, travel_speed_mm_s: f64, efficiency: f64) -> Self {
+    pub fn from_wire_speed_m_min(
+        wire_diameter_mm: f64,
+        wire_speed_m_min: f64,
+        travel_speed_mm_s: f64,
+        efficiency: f64,
+    ) -> Self {
         Self {
             wire_diameter_mm,
             wire_speed_mm_s: wire_speed_m_min * 1000.0 / 60.0,
@@ -181,7 +186,13 @@ impl PassParams {
         within("reinforcement_mm", self.reinforcement_mm, 0.0, 10.0, "[0, 10] mm")?;
         within("cap_overhang_mm", self.cap_overhang_mm, 0.0, 20.0, "[0, 20] mm")?;
         within("crown_points", self.crown_points as f64, 4.0, 256.0, "[4, 256]")?;
-        within("max_work_angle", self.max_work_angle, 0.0, std::f64::consts::FRAC_PI_3, "[0, π/3] rad")?;
+        within(
+            "max_work_angle",
+            self.max_work_angle,
+            0.0,
+            std::f64::consts::FRAC_PI_3,
+            "[0, π/3] rad",
+        )?;
         within("wall_tilt", self.wall_tilt, 0.0, 1.0, "[0, 1]")?;
         within("cap_slack_beads", self.cap_slack_beads, 0.0, 2.0, "[0, 2]")?;
         within("fullness_weight", self.fullness_weight, 0.0, 1.0, "[0, 1]")

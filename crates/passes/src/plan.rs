@@ -257,7 +257,10 @@ pub(crate) fn layers_from_layout(fill: &Region, layout: &Layout, params: &PassPa
     let n_layers = layout.counts.len();
     let mut layers = Vec::with_capacity(n_layers);
     let mut order = 0;
-    let span = fill.bounds().map(|(lo, hi)| (lo.x - 1.0, hi.x + 1.0)).unwrap_or((-1.0, 1.0));
+    let span = fill
+        .bounds()
+        .map(|(lo, hi)| (lo.x - 1.0, hi.x + 1.0))
+        .unwrap_or((-1.0, 1.0));
     for (k, &n) in layout.counts.iter().enumerate() {
         let (y0, y1) = (layout.levels[k], layout.levels[k + 1]);
         let last = k + 1 == n_layers;
@@ -343,7 +346,11 @@ pub(crate) fn layers_from_layout(fill: &Region, layout: &Layout, params: &PassPa
             layer: k + 1,
             kind,
             bottom_mm: y0,
-            top_mm: if last { polygon::bounds_of(slab.iter()).map_or(y1, |(_, h)| h.y) } else { y1 },
+            top_mm: if last {
+                polygon::bounds_of(slab.iter()).map_or(y1, |(_, h)| h.y)
+            } else {
+                y1
+            },
             beads,
         });
     }
@@ -356,7 +363,10 @@ pub(crate) fn layers_from_layout(fill: &Region, layout: &Layout, params: &PassPa
 fn wall_angles(slab: &[Vec<[f64; 2]>], y0: f64, y1: f64) -> (f64, f64) {
     let top = polygon::bounds_of(slab.iter()).map_or(y1, |(_, h)| h.y.min(y1));
     let (ya, yb) = (y0 + 0.25 * (top - y0), y0 + 0.75 * (top - y0));
-    match (polygon::crossings(slab.iter(), Axis::Up, ya), polygon::crossings(slab.iter(), Axis::Up, yb)) {
+    match (
+        polygon::crossings(slab.iter(), Axis::Up, ya),
+        polygon::crossings(slab.iter(), Axis::Up, yb),
+    ) {
         (Some((la, ra)), Some((lb, rb))) if yb > ya => ((la - lb).atan2(yb - ya), (rb - ra).atan2(yb - ya)),
         _ => (0.0, 0.0),
     }

@@ -12,6 +12,8 @@
 use i_overlay::core::fill_rule::FillRule;
 use i_overlay::core::overlay_rule::OverlayRule;
 use i_overlay::float::single::SingleFloatOverlay;
+use i_overlay::mesh::float::outline::offset::OutlineOffset;
+use i_overlay::mesh::float::style::{LineJoin, OutlineStyle};
 use nalgebra::Point2;
 
 /// A region of the cross-section (mm): shapes, each an outer contour
@@ -91,6 +93,18 @@ impl Region {
         let empty: Vec<Vec<Vec<[f64; 2]>>> = Vec::new();
         Region {
             shapes: shapes.overlay(&empty, OverlayRule::Subject, FillRule::NonZero),
+        }
+    }
+
+    /// The region grown by `by` mm in every direction (`by` > 0; mitred
+    /// corners).
+    pub fn grown(&self, by: f64) -> Region {
+        if !(by > 0.0 && by.is_finite()) || self.is_empty() {
+            return self.clone();
+        }
+        let style = OutlineStyle::new(by).line_join(LineJoin::Miter(0.1));
+        Region {
+            shapes: self.shapes.outline(&style),
         }
     }
 
@@ -175,30 +189,30 @@ pub(crate) fn area_of(contours: &[Vec<[f64; 2]>]) -> f64 {
 
 /// Centroid of contours, `None` without area.
 pub(crate) fn centroid_of<'a>(contours: impl Iterator<Item = &'a Vec<[f64; 2]>>) -> Option<Point2<f64>> {
-        let (mut a, mut cx, mut cy) = (0.0, 0.0, 0.0);
-        for c in contours {
-            for (p, q) in edges(c) {
-                let cross = p[0] * q[1] - q[0] * p[1];
-                a += 0.5 * cross;
-                cx += (p[0] + q[0]) * cross / 6.0;
-                cy += (p[1] + q[1]) * cross / 6.0;
-            }
+    let (mut a, mut cx, mut cy) = (0.0, 0.0, 0.0);
+    for c in contours {
+        for (p, q) in edges(c) {
+            let cross = p[0] * q[1] - q[0] * p[1];
+            a += 0.5 * cross;
+            cx += (p[0] + q[0]) * cross / 6.0;
+            cy += (p[1] + q[1]) * cross / 6.0;
         }
-        (a.abs() > 1e-12).then(|| Point2::new(cx / a, cy / a))
+    }
+    (a.abs() > 1e-12).then(|| Point2::new(cx / a, cy / a))
 }
 
 /// Bounding box of contours.
 pub(crate) fn bounds_of<'a>(contours: impl Iterator<Item = &'a Vec<[f64; 2]>>) -> Option<(Point2<f64>, Point2<f64>)> {
-        let mut it = contours.flatten();
-        let first = it.next()?;
-        let (mut lo, mut hi) = (Point2::new(first[0], first[1]), Point2::new(first[0], first[1]));
-        for p in it {
-            lo.x = lo.x.min(p[0]);
-            lo.y = lo.y.min(p[1]);
-            hi.x = hi.x.max(p[0]);
-            hi.y = hi.y.max(p[1]);
-        }
-        Some((lo, hi))
+    let mut it = contours.flatten();
+    let first = it.next()?;
+    let (mut lo, mut hi) = (Point2::new(first[0], first[1]), Point2::new(first[0], first[1]));
+    for p in it {
+        lo.x = lo.x.min(p[0]);
+        lo.y = lo.y.min(p[1]);
+        hi.x = hi.x.max(p[0]);
+        hi.y = hi.y.max(p[1]);
+    }
+    Some((lo, hi))
 }
 
 fn edges(c: &[[f64; 2]]) -> impl Iterator<Item = ([f64; 2], [f64; 2])> + '_ {
@@ -284,13 +298,21 @@ pub(crate) fn level_for_area(contours: &[Vec<[f64; 2]>], axis: Axis, target: f64
     // cancellation-free form (also right for q → 0); p < 0 only when
     // f'(0) ≈ 0, and then q > 0.
     let disc = (p * p + 4.0 * q * r).max(0.0).sqrt();
-    let t = if p >= 0.0 { 2.0 * r / (p + disc) } else { (disc - p) / (2.0 * q) };
+    let t = if p >= 0.0 {
+        2.0 * r / (p + disc)
+    } else {
+        (disc - p) / (2.0 * q)
+    };
     let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.5 };
     a + t * (b - a)
 }
 
 /// Lowest and highest crossing of the line `axis = value` with the boundary.
-pub(crate) fn crossings<'a>(contours: impl Iterator<Item = &'a Vec<[f64; 2]>>, axis: Axis, value: f64) -> Option<(f64, f64)> {
+pub(crate) fn crossings<'a>(
+    contours: impl Iterator<Item = &'a Vec<[f64; 2]>>,
+    axis: Axis,
+    value: f64,
+) -> Option<(f64, f64)> {
     let k = axis as usize;
     let o = 1 - k;
     let mut range: Option<(f64, f64)> = None;
@@ -303,7 +325,11 @@ pub(crate) fn crossings<'a>(contours: impl Iterator<Item = &'a Vec<[f64; 2]>>, a
                 } else {
                     p[o] + (value - p[k]) / (q[k] - p[k]) * (q[o] - p[o])
                 };
-                let w = if (q[k] - p[k]).abs() < 1e-300 { p[o].max(q[o]) } else { v };
+                let w = if (q[k] - p[k]).abs() < 1e-300 {
+                    p[o].max(q[o])
+                } else {
+                    v
+                };
                 range = Some(match range {
                     None => (v.min(w), v.max(w)),
                     Some((lo, hi)) => (lo.min(v), hi.max(w)),
@@ -350,7 +376,13 @@ mod tests {
         let right = t.difference(&r);
         assert!((left.area() - 2.0).abs() < 1e-6 && (right.area() - 2.0).abs() < 1e-6);
         assert!((left.union(&right).area() - 4.0).abs() < 1e-6);
-        assert_eq!(t.horizontal_extent(1.0).map(|(a, b)| (a.round(), b.round())), Some((-1.0, 1.0)));
-        assert_eq!(t.vertical_extent(0.0).map(|(a, b)| (a.round(), b.round())), Some((0.0, 2.0)));
+        assert_eq!(
+            t.horizontal_extent(1.0).map(|(a, b)| (a.round(), b.round())),
+            Some((-1.0, 1.0))
+        );
+        assert_eq!(
+            t.vertical_extent(0.0).map(|(a, b)| (a.round(), b.round())),
+            Some((0.0, 2.0))
+        );
     }
 }

@@ -58,6 +58,8 @@ pub struct SeamPlan {
     /// Index (into the sections given) of the reference section: the one
     /// with the median area to fill.
     pub reference: usize,
+    /// The reference section.
+    pub reference_section: CrossSection,
     /// The plan of the reference section (with bead polygons).
     pub plan: PassPlan,
     /// Area to fill per section (mm²), in the order given.
@@ -100,11 +102,19 @@ pub fn plan_seam(sections: &[SeamSection], params: &PassParams) -> Result<SeamPl
         });
     }
     for s in sections {
-        let finite = s.origin.iter().chain(s.across.iter()).chain(s.up.iter()).all(|v| v.is_finite());
+        let finite = s
+            .origin
+            .iter()
+            .chain(s.across.iter())
+            .chain(s.up.iter())
+            .all(|v| v.is_finite());
         if !finite {
-            return Err(PassError::NonFinite { what: "seam section frame" });
+            return Err(PassError::NonFinite {
+                what: "seam section frame",
+            });
         }
-        if (s.across.norm() - 1.0).abs() > 1e-6 || (s.up.norm() - 1.0).abs() > 1e-6 || s.across.dot(&s.up).abs() > 1e-6 {
+        if (s.across.norm() - 1.0).abs() > 1e-6 || (s.up.norm() - 1.0).abs() > 1e-6 || s.across.dot(&s.up).abs() > 1e-6
+        {
             return Err(PassError::Degenerate {
                 reason: "a seam section's across and up must be orthonormal",
             });
@@ -112,7 +122,10 @@ pub fn plan_seam(sections: &[SeamSection], params: &PassParams) -> Result<SeamPl
     }
     let regions = sections
         .iter()
-        .map(|s| s.section.regions(params.reinforcement_mm, params.cap_overhang_mm, params.crown_points))
+        .map(|s| {
+            s.section
+                .regions(params.reinforcement_mm, params.cap_overhang_mm, params.crown_points)
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let areas: Vec<f64> = regions.iter().map(|r| r.fill.area()).collect();
     let mut by_area: Vec<usize> = (0..areas.len()).collect();
@@ -142,7 +155,11 @@ pub fn plan_seam(sections: &[SeamSection], params: &PassParams) -> Result<SeamPl
             return Err(PassError::NothingToFill { area_mm2: total });
         };
         let mut levels = vec![lo.y];
-        levels.extend(shares.iter().map(|f| polygon::level_for_area(&contours, Axis::Up, f * total)));
+        levels.extend(
+            shares
+                .iter()
+                .map(|f| polygon::level_for_area(&contours, Axis::Up, f * total)),
+        );
         levels.push(hi.y);
         let local = Layout {
             levels,
@@ -166,6 +183,7 @@ pub fn plan_seam(sections: &[SeamSection], params: &PassParams) -> Result<SeamPl
     }
     Ok(SeamPlan {
         reference,
+        reference_section: sections[reference].section.clone(),
         plan,
         section_areas_mm2: areas,
         stations,

@@ -31,6 +31,10 @@ pub struct CrossSection {
     pub right_plate: Vector2<f64>,
 }
 
+/// Material is grown by this share of the section's extent before it is
+/// laid on the surface (a numerical contact tolerance, not a weld setting).
+const CONTACT_SHARE: f64 = 1e-6;
+
 /// The far sides of an air region (mm).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct AirFrame {
@@ -169,7 +173,11 @@ impl CrossSection {
         let right_far = last + self.right_plate * ((frame.right - last.x) / self.right_plate.x);
         let mut air = vec![left_far];
         air.extend(&self.surface);
-        air.extend([right_far, Point2::new(frame.right, frame.top), Point2::new(frame.left, frame.top)]);
+        air.extend([
+            right_far,
+            Point2::new(frame.right, frame.top),
+            Point2::new(frame.left, frame.top),
+        ]);
         (Region::from_polygon(&air), left_far, right_far)
     }
 
@@ -200,7 +208,10 @@ impl CrossSection {
         let frame = self.air_frame(margin);
         let top = frame.top;
         let (air, left_far, right_far) = self.air(&frame);
-        let rest = air.difference(added);
+        // Grown by a millionth of the section's size: material laid on the
+        // surface touches it, whatever the rounding of the polygon engine
+        // (its grid is about 1e-8 of the extent) left between them.
+        let rest = air.difference(&added.grown(CONTACT_SHARE * self.extent()));
         let Some(outer) = rest
             .shapes
             .iter()
@@ -257,12 +268,13 @@ impl CrossSection {
         let frame = self.air_frame(overhang + reinforcement);
         let (air, _, _) = self.air(&frame);
         let bottom = frame.bottom;
+        // Below a crest, between its ends: no edge runs along the plate
+        // tops, which the air already bounds (shared edges would leave
+        // rounding slivers along the plates).
         let under = |crest: &[Point2<f64>]| {
-            let l = self.left_edge + self.left_plate * ((frame.left - self.left_edge.x) / self.left_plate.x);
-            let r = self.right_edge + self.right_plate * ((frame.right - self.right_edge.x) / self.right_plate.x);
-            let mut pts = vec![l];
-            pts.extend(crest);
-            pts.extend([r, Point2::new(r.x, bottom), Point2::new(l.x, bottom)]);
+            let (l, r) = (crest[0], crest[crest.len() - 1]);
+            let mut pts = crest.to_vec();
+            pts.extend([Point2::new(r.x, bottom), Point2::new(l.x, bottom)]);
             Region::from_polygon(&pts)
         };
         let groove = air.intersection(&under(&[self.left_edge, self.right_edge]));
@@ -406,21 +418,51 @@ impl IdealJoint {
             IdealJoint::U { bevel, radius, .. } => {
                 check("bevel", bevel, (0.0..1.4).contains(&bevel), "[0, 80°)")?;
                 let below_top = c + radius * (1.0 - bevel.sin()) < t;
-                check("radius", radius, radius > 0.0 && below_top, "(0, c + R(1 − sin β) < t) mm")
+                check(
+                    "radius",
+                    radius,
+                    radius > 0.0 && below_top,
+                    "(0, c + R(1 − sin β) < t) mm",
+                )
             }
             IdealJoint::DoubleV { angle, front_depth, .. } => {
                 check("angle", angle, angle > 0.0 && angle < 2.0 * 1.4, "(0, 160°)")?;
-                check("front_depth", front_depth, front_depth > 0.0 && front_depth < t - c, "(0, t − c) mm")
+                check(
+                    "front_depth",
+                    front_depth,
+                    front_depth > 0.0 && front_depth < t - c,
+                    "(0, t − c) mm",
+                )
             }
         }
     }
 
     fn common(&self) -> (f64, f64, f64) {
         match *self {
-            IdealJoint::V { thickness, gap, root_face, .. }
-            | IdealJoint::SingleBevel { thickness, gap, root_face, .. }
-            | IdealJoint::U { thickness, gap, root_face, .. }
-            | IdealJoint::DoubleV { thickness, gap, root_face, .. } => (thickness, gap, root_face),
+            IdealJoint::V {
+                thickness,
+                gap,
+                root_face,
+                ..
+            }
+            | IdealJoint::SingleBevel {
+                thickness,
+                gap,
+                root_face,
+                ..
+            }
+            | IdealJoint::U {
+                thickness,
+                gap,
+                root_face,
+                ..
+            }
+            | IdealJoint::DoubleV {
+                thickness,
+                gap,
+                root_face,
+                ..
+            } => (thickness, gap, root_face),
         }
     }
 
@@ -448,7 +490,10 @@ impl IdealJoint {
                 angle,
                 gap,
                 root_face,
-            } => Ok(vec![front(v_surface(thickness, angle * 0.5, angle * 0.5, gap, root_face), 0.0)?]),
+            } => Ok(vec![front(
+                v_surface(thickness, angle * 0.5, angle * 0.5, gap, root_face),
+                0.0,
+            )?]),
             IdealJoint::SingleBevel {
                 thickness,
                 bevel,
@@ -481,7 +526,10 @@ impl IdealJoint {
             } => {
                 let back_depth = thickness - root_face - front_depth;
                 let half = angle * 0.5;
-                let mut out = vec![front(v_surface(front_depth + root_face, half, half, gap, root_face), back_depth)?];
+                let mut out = vec![front(
+                    v_surface(front_depth + root_face, half, half, gap, root_face),
+                    back_depth,
+                )?];
                 if back_depth > 1e-9 {
                     out.push(JointSection {
                         side: Side::Back,
@@ -496,7 +544,11 @@ impl IdealJoint {
 }
 
 fn check(name: &'static str, value: f64, ok: bool, range: &'static str) -> Result<(), PassError> {
-    if value.is_finite() && ok { Ok(()) } else { Err(PassError::BadParameter { name, value, range }) }
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(PassError::BadParameter { name, value, range })
+    }
 }
 
 /// A V (or bevel) from the top edges down the flanks to the root face and gap.
@@ -530,7 +582,12 @@ fn u_surface(t: f64, bevel: f64, radius: f64, gap: f64, c: f64) -> Vec<Point2<f6
     let top_x = h + radius * bevel.cos() + (t - tangent_y) * bevel.tan();
     let mut s = vec![Point2::new(-top_x, t)];
     s.extend(&left_arc);
-    s.extend([Point2::new(-h, c), Point2::new(-h, 0.0), Point2::new(h, 0.0), Point2::new(h, c)]);
+    s.extend([
+        Point2::new(-h, c),
+        Point2::new(-h, 0.0),
+        Point2::new(h, 0.0),
+        Point2::new(h, c),
+    ]);
     s.extend(arc(1.0).into_iter().rev());
     s.push(Point2::new(top_x, t));
     s
@@ -540,7 +597,11 @@ fn u_surface(t: f64, bevel: f64, radius: f64, gap: f64, c: f64) -> Vec<Point2<f6
 /// (the ends interpolated on the first and last crossing).
 fn trim_x(path: &[Point2<f64>], x_min: f64, x_max: f64) -> Vec<Point2<f64>> {
     let lerp = |p: Point2<f64>, q: Point2<f64>, x: f64| {
-        let t = if (q.x - p.x).abs() > 1e-300 { (x - p.x) / (q.x - p.x) } else { 0.0 };
+        let t = if (q.x - p.x).abs() > 1e-300 {
+            (x - p.x) / (q.x - p.x)
+        } else {
+            0.0
+        };
         p + (q - p) * t
     };
     let start = path.iter().position(|p| p.x >= x_min).unwrap_or(0);
@@ -619,13 +680,19 @@ mod tests {
     fn bad_sections_are_errors() {
         assert!(CrossSection::from_surface(vec![Point2::new(0.0, 0.0)]).is_err());
         let nan = vec![Point2::new(0.0, 1.0), Point2::new(f64::NAN, 0.0), Point2::new(2.0, 1.0)];
-        assert!(matches!(CrossSection::from_surface(nan), Err(PassError::NonFinite { .. })));
+        assert!(matches!(
+            CrossSection::from_surface(nan),
+            Err(PassError::NonFinite { .. })
+        ));
         let v = IdealJoint::V {
             thickness: -1.0,
             angle: 1.0,
             gap: 0.0,
             root_face: 0.0,
         };
-        assert!(matches!(v.sections(), Err(PassError::BadParameter { name: "thickness", .. })));
+        assert!(matches!(
+            v.sections(),
+            Err(PassError::BadParameter { name: "thickness", .. })
+        ));
     }
 }

@@ -35,7 +35,12 @@ impl JointPlan {
             let map = |q: Point2<f64>| s.joint_from_section(&q);
             for l in &p.layers {
                 for b in &l.beads {
-                    beads.push((l.layer + layer_base, b.order + order_base, b.polygon.mapped(map), map(b.target)));
+                    beads.push((
+                        l.layer + layer_base,
+                        b.order + order_base,
+                        b.polygon.mapped(map),
+                        map(b.target),
+                    ));
                 }
             }
             airs.push(p.regions.air.mapped(map));
@@ -82,14 +87,30 @@ impl JointPlan {
             r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}" font-family="sans-serif">"#
         );
         let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
-        let _ = writeln!(s, r##"<text x="{MARGIN_PX}" y="24" font-size="16">{}</text>"##, escape(title));
-        let _ = writeln!(s, r##"<path d="{}" fill="#c8ccd2" stroke="#555" stroke-width="1" fill-rule="nonzero"/>"##, path(&plates));
+        let _ = writeln!(
+            s,
+            r##"<text x="{MARGIN_PX}" y="24" font-size="16">{}</text>"##,
+            escape(title)
+        );
+        let _ = writeln!(
+            s,
+            r##"<path d="{}" fill="#c8ccd2" stroke="#555" stroke-width="1" fill-rule="nonzero"/>"##,
+            path(&plates)
+        );
         for (layer, order, r, target) in &beads {
             let fill = LAYER_FILLS[(layer - 1) % LAYER_FILLS.len()];
-            let _ = writeln!(s, r##"<path d="{}" fill="{fill}" stroke="#7a3b10" stroke-width="1"/>"##, path(r));
+            let _ = writeln!(
+                s,
+                r##"<path d="{}" fill="{fill}" stroke="#7a3b10" stroke-width="1"/>"##,
+                path(r)
+            );
             if let Some(c) = r.centroid() {
                 let (x, y) = px([c.x, c.y]);
-                let _ = writeln!(s, r#"<text x="{x:.1}" y="{:.1}" font-size="12" text-anchor="middle">{order}</text>"#, y + 4.0);
+                let _ = writeln!(
+                    s,
+                    r#"<text x="{x:.1}" y="{:.1}" font-size="12" text-anchor="middle">{order}</text>"#,
+                    y + 4.0
+                );
             }
             let (tx, ty) = px([target.x, target.y]);
             let _ = writeln!(s, r##"<circle cx="{tx:.1}" cy="{ty:.1}" r="2" fill="#1f4e79"/>"##);
@@ -97,7 +118,10 @@ impl JointPlan {
         // Axes: across along the bottom, up along the left, ticks every 5 mm.
         let (ax0, ay0) = px([x0, y0]);
         let (ax1, ay1) = px([x1, y1]);
-        let _ = writeln!(s, r##"<path d="M{ax0:.1},{ay0:.1} L{ax1:.1},{ay0:.1} M{ax0:.1},{ay0:.1} L{ax0:.1},{ay1:.1}" stroke="black"/>"##);
+        let _ = writeln!(
+            s,
+            r##"<path d="M{ax0:.1},{ay0:.1} L{ax1:.1},{ay0:.1} M{ax0:.1},{ay0:.1} L{ax0:.1},{ay1:.1}" stroke="black"/>"##
+        );
         let tick = |v: f64| (v / 5.0).ceil() as i64 * 5;
         for t in (tick(x0)..=x1.floor() as i64).step_by(5) {
             let (x, _) = px([t as f64, y0]);
@@ -124,7 +148,12 @@ impl JointPlan {
             ax1,
             ay0 + 34.0
         );
-        let _ = writeln!(s, r#"<text x="{:.1}" y="{:.1}" font-size="12">up (mm)</text>"#, ax0 + 6.0, ay1 - 8.0);
+        let _ = writeln!(
+            s,
+            r#"<text x="{:.1}" y="{:.1}" font-size="12">up (mm)</text>"#,
+            ax0 + 6.0,
+            ay1 - 8.0
+        );
         s.push_str("</svg>\n");
         s
     }

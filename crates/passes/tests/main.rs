@@ -28,7 +28,11 @@ fn check(plan: &PassPlan, what: &str) {
             let outside = b.polygon.difference(fill).area();
             let (lo, hi) = b.polygon.bounds().unwrap();
             // Any part outside the fill is a sliver thinner than 0.1 mm.
-            assert!(outside <= 0.1 * (hi - lo).norm(), "{what}: bead {} outside by {outside} mm²", b.order);
+            assert!(
+                outside <= 0.1 * (hi - lo).norm(),
+                "{what}: bead {} outside by {outside} mm²",
+                b.order
+            );
             assert!(b.target.y >= l.bottom_mm - 1e-6 && b.target.y <= l.top_mm + 1e-6);
             assert!(b.area_mm2 > 0.0 && b.width_mm > 0.0 && b.height_mm > 0.0);
             orders.push(b.order);
@@ -45,13 +49,52 @@ fn check(plan: &PassPlan, what: &str) {
 
 fn joints() -> Vec<(&'static str, IdealJoint)> {
     vec![
-        ("V 20 mm 60°", IdealJoint::V { thickness: 20.0, angle: deg(60.0), gap: 2.0, root_face: 0.0 }),
-        ("Y 20 mm 60° c 1.5", IdealJoint::V { thickness: 20.0, angle: deg(60.0), gap: 2.0, root_face: 1.5 }),
-        ("U 30 mm β 10° R 6", IdealJoint::U { thickness: 30.0, bevel: deg(10.0), radius: 6.0, gap: 0.0, root_face: 2.0 }),
-        ("bevel 16 mm 45°", IdealJoint::SingleBevel { thickness: 16.0, bevel: deg(45.0), gap: 3.0, root_face: 1.0 }),
+        (
+            "V 20 mm 60°",
+            IdealJoint::V {
+                thickness: 20.0,
+                angle: deg(60.0),
+                gap: 2.0,
+                root_face: 0.0,
+            },
+        ),
+        (
+            "Y 20 mm 60° c 1.5",
+            IdealJoint::V {
+                thickness: 20.0,
+                angle: deg(60.0),
+                gap: 2.0,
+                root_face: 1.5,
+            },
+        ),
+        (
+            "U 30 mm β 10° R 6",
+            IdealJoint::U {
+                thickness: 30.0,
+                bevel: deg(10.0),
+                radius: 6.0,
+                gap: 0.0,
+                root_face: 2.0,
+            },
+        ),
+        (
+            "bevel 16 mm 45°",
+            IdealJoint::SingleBevel {
+                thickness: 16.0,
+                bevel: deg(45.0),
+                gap: 3.0,
+                root_face: 1.0,
+            },
+        ),
         (
             "double V 40 mm 60°",
-            IdealJoint::DoubleV { thickness: 40.0, angle: deg(60.0), gap: 2.0, root_face: 2.0, front_depth: 19.0 },
+            IdealJoint::DoubleV {
+                thickness: 40.0,
+                angle: deg(60.0),
+                gap: 2.0,
+                root_face: 2.0,
+                front_depth: 19.0,
+            },
         ),
     ]
 }
@@ -74,8 +117,16 @@ fn ideal_joints_fill_to_the_cap() {
 
 #[test]
 fn the_cap_reaches_the_reinforcement() {
-    let params = PassParams { reinforcement_mm: 2.0, ..Default::default() };
-    let y = IdealJoint::V { thickness: 20.0, angle: deg(60.0), gap: 2.0, root_face: 1.5 };
+    let params = PassParams {
+        reinforcement_mm: 2.0,
+        ..Default::default()
+    };
+    let y = IdealJoint::V {
+        thickness: 20.0,
+        angle: deg(60.0),
+        gap: 2.0,
+        root_face: 1.5,
+    };
     let plan = JointPlan::ideal(&y, &params).unwrap();
     let cap = plan.sides[0].1.layers.last().unwrap();
     assert!((cap.top_mm - 22.0).abs() < 1e-3, "{}", cap.top_mm);
@@ -84,9 +135,20 @@ fn the_cap_reaches_the_reinforcement() {
 
 #[test]
 fn a_bead_area_given_directly() {
-    let y = IdealJoint::V { thickness: 20.0, angle: deg(60.0), gap: 2.0, root_face: 1.5 };
-    let small = PassParams { deposit: weldscan_passes::Deposit::Area(12.0), ..Default::default() };
-    let big = PassParams { deposit: weldscan_passes::Deposit::Area(40.0), ..Default::default() };
+    let y = IdealJoint::V {
+        thickness: 20.0,
+        angle: deg(60.0),
+        gap: 2.0,
+        root_face: 1.5,
+    };
+    let small = PassParams {
+        deposit: weldscan_passes::Deposit::Area(12.0),
+        ..Default::default()
+    };
+    let big = PassParams {
+        deposit: weldscan_passes::Deposit::Area(40.0),
+        ..Default::default()
+    };
     let s = &JointPlan::ideal(&y, &small).unwrap().sides[0].1;
     let b = &JointPlan::ideal(&y, &big).unwrap().sides[0].1;
     check(s, "small beads");
@@ -97,14 +159,34 @@ fn a_bead_area_given_directly() {
 
 #[test]
 fn bad_parameters_are_errors() {
-    let y = IdealJoint::V { thickness: 20.0, angle: deg(60.0), gap: 2.0, root_face: 1.5 };
+    let y = IdealJoint::V {
+        thickness: 20.0,
+        angle: deg(60.0),
+        gap: 2.0,
+        root_face: 1.5,
+    };
     for bad in [
-        PassParams { overlap: 0.95, ..Default::default() },
-        PassParams { width_to_height: f64::NAN, ..Default::default() },
-        PassParams { deposit: weldscan_passes::Deposit::Area(0.0), ..Default::default() },
-        PassParams { crown_points: 1, ..Default::default() },
+        PassParams {
+            overlap: 0.95,
+            ..Default::default()
+        },
+        PassParams {
+            width_to_height: f64::NAN,
+            ..Default::default()
+        },
+        PassParams {
+            deposit: weldscan_passes::Deposit::Area(0.0),
+            ..Default::default()
+        },
+        PassParams {
+            crown_points: 1,
+            ..Default::default()
+        },
         // Beyond MAX_BEADS.
-        PassParams { deposit: weldscan_passes::Deposit::Area(1e-4), ..Default::default() },
+        PassParams {
+            deposit: weldscan_passes::Deposit::Area(1e-4),
+            ..Default::default()
+        },
     ] {
         assert!(JointPlan::ideal(&y, &bad).is_err(), "{bad:?}");
     }
