@@ -12,6 +12,7 @@ mod interop;
 mod interop_report;
 mod kr16_robot;
 mod laser_real;
+mod passes;
 mod pipeline;
 mod profile_real;
 mod recording;
