@@ -8,8 +8,8 @@ use rand::{RngExt, SeedableRng};
 use weldscan_kinematics::{IkParams, KukaKr16_2, exp_so3, quaternion_from_rotation};
 
 use crate::{
-    BoardParams, BoardTarget, ColumnTruth, GrooveTruth, JointSpec, Mesh, Rig, Scene, SimError, StripeImage,
-    StripeParams, build_joint, look_down, ray_table, render_board, render_stripe, table,
+    BoardParams, BoardTarget, ColumnTruth, GrooveTruth, JointSpec, Mesh, Rig, Scene, SectionTruth, SimError,
+    StripeImage, StripeParams, Workpiece, build_joint, look_down, ray_table, render_board, render_stripe, table,
 };
 
 /// Joint values A1…A6 (rad) near which the sessions place the robot: view 1
@@ -259,37 +259,18 @@ pub fn scan_session(rig: &Rig, spec: &JointSpec, params: &SessionParams) -> Resu
     }
     let (mut mesh, truth) = build_joint(spec)?;
     mesh.append(&table(4.0 * spec.plate_width.max(spec.length))?);
-    let robot = KukaKr16_2::nominal();
-    let c0 = robot
-        .base_from_flange(&REFERENCE_JOINTS)
-        .map_err(|_| SimError::DegenerateRig {
-            reason: "reference joints outside the robot's limits",
-        })?
-        * rig.flange_from_camera;
-    // The workpiece under the reference camera position.
-    let p = c0.translation.vector;
-    let base_from_workpiece = Isometry3::translation(p.x, p.y, p.z - params.distance_mm);
+    let base_from_workpiece = workpiece_under_reference_camera(rig, params.distance_mm)?;
     let scene = Scene::new(mesh.transformed(&base_from_workpiece))?;
-    let first = -0.5 * (params.count - 1) as f64 * params.step_mm;
-    // The joint's cross-section (x across, y up) lies in the workpiece's
-    // x-z plane; the seam runs along y.
-    let aim = Isometry3::from_parts(
-        Translation3::new(params.aim.0, 0.0, params.aim.1),
-        UnitQuaternion::from_axis_angle(&Vector3::y_axis(), params.tilt),
-    );
     let mut snaps = Vec::with_capacity(params.count);
-    for k in 0..params.count {
-        let along = Isometry3::translation(0.0, first + k as f64 * params.step_mm, 0.0);
-        let world_from_camera = base_from_workpiece * along * aim * look_down(rig, params.distance_mm);
-        let stripe_params = StripeParams {
-            seed: params.seed.wrapping_add(k as u64),
-            ..params.stripe
-        };
-        let image = render_stripe(&scene, rig, &world_from_camera, &stripe_params)?;
-        snaps.push(ScanSnap {
-            base_from_flange: world_from_camera * rig.flange_from_camera.inverse(),
-            image,
-        });
+    for (k, s) in snap_stations(params).into_iter().enumerate() {
+        let workpiece_from_camera = Isometry3::translation(0.0, s, 0.0) * sensor_over_section(rig, params);
+        snaps.push(render_snap(
+            &scene,
+            rig,
+            &(base_from_workpiece * workpiece_from_camera),
+            params,
+            k,
+        )?);
     }
     Ok(ScanSession {
         rig: *rig,
@@ -297,5 +278,121 @@ pub fn scan_session(rig: &Rig, spec: &JointSpec, params: &SessionParams) -> Resu
         truth,
         base_from_workpiece,
         snaps,
+    })
+}
+
+/// The workpiece frame placed `distance_mm` below the camera of the robot
+/// at [`REFERENCE_JOINTS`].
+fn workpiece_under_reference_camera(rig: &Rig, distance_mm: f64) -> Result<Isometry3<f64>, SimError> {
+    let c0 = KukaKr16_2::nominal()
+        .base_from_flange(&REFERENCE_JOINTS)
+        .map_err(|_| SimError::DegenerateRig {
+            reason: "reference joints outside the robot's limits",
+        })?
+        * rig.flange_from_camera;
+    let p = c0.translation.vector;
+    Ok(Isometry3::translation(p.x, p.y, p.z - distance_mm))
+}
+
+/// Arc lengths of the snaps: `count` steps of `step_mm` centred on `s = 0`.
+fn snap_stations(params: &SessionParams) -> Vec<f64> {
+    let first = -0.5 * params.count.saturating_sub(1) as f64 * params.step_mm;
+    (0..params.count).map(|k| first + k as f64 * params.step_mm).collect()
+}
+
+/// The camera in a section's frame (x across, y along the seam, z up):
+/// aimed at `params.aim`, rolled by `params.tilt` about the seam,
+/// `distance_mm` away, the laser line crossing the seam.
+fn sensor_over_section(rig: &Rig, params: &SessionParams) -> Isometry3<f64> {
+    let aim = Isometry3::from_parts(
+        Translation3::new(params.aim.0, 0.0, params.aim.1),
+        UnitQuaternion::from_axis_angle(&Vector3::y_axis(), params.tilt),
+    );
+    aim * look_down(rig, params.distance_mm)
+}
+
+fn render_snap(
+    scene: &Scene,
+    rig: &Rig,
+    world_from_camera: &Isometry3<f64>,
+    params: &SessionParams,
+    k: usize,
+) -> Result<ScanSnap, SimError> {
+    let stripe_params = StripeParams {
+        seed: params.seed.wrapping_add(k as u64),
+        ..params.stripe
+    };
+    let image = render_stripe(scene, rig, world_from_camera, &stripe_params)?;
+    Ok(ScanSnap {
+        base_from_flange: world_from_camera * rig.flange_from_camera.inverse(),
+        image,
+    })
+}
+
+/// A scan along a [`Workpiece`]'s seam with the truth of every snap.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorkpieceScan {
+    /// The rig.
+    pub rig: Rig,
+    /// The workpiece scanned.
+    pub workpiece: Workpiece,
+    /// The workpiece frame in the base.
+    pub base_from_workpiece: Isometry3<f64>,
+    /// The snaps.
+    pub snaps: Vec<ScanSnap>,
+    /// Per snap, the truth of the section the laser line crosses at the
+    /// aim point (arc length `truth[k].s`).
+    pub truth: Vec<SectionTruth>,
+}
+
+/// Scans `workpiece` along its seam: snap `k` sits over the section at arc
+/// length `s_k` (`count` steps of `step_mm` centred on the seam's middle),
+/// the sensor turned with the seam's tangent, so the laser line crosses the
+/// seam at right angles in the plate plane (it is inclined along the seam
+/// by the rig's triangulation angle), aimed at `aim`, rolled by `tilt`,
+/// `distance_mm` away.
+///
+/// ```no_run
+/// use weldscan_sim::*;
+/// let joint = IsoJoint::random(IsoClass::Y, &JointRanges::default(), 3)?;
+/// let w = Workpiece::new(joint, SeamPath::Bent { radius: 300.0, length: 80.0 })?;
+/// let params = SessionParams { count: 3, aim: (0.0, joint.thickness), distance_mm: 560.0, ..Default::default() };
+/// let scan = scan_workpiece(&Rig::rig_2019(), &w, &params)?;
+/// assert_eq!(scan.truth.len(), 3);
+/// # Ok::<(), SimError>(())
+/// ```
+pub fn scan_workpiece(rig: &Rig, workpiece: &Workpiece, params: &SessionParams) -> Result<WorkpieceScan, SimError> {
+    if params.count == 0 {
+        return Err(SimError::InvalidParameter {
+            name: "count",
+            value: 0.0,
+            reason: "need ≥ 1 snap",
+        });
+    }
+    let stations = snap_stations(params);
+    let h = 0.5 * workpiece.seam.length();
+    if let Some(&s) = stations.iter().find(|s| s.abs() > h) {
+        return Err(SimError::InvalidParameter {
+            name: "step_mm",
+            value: s,
+            reason: "snaps run past the seam's ends",
+        });
+    }
+    let base_from_workpiece = workpiece_under_reference_camera(rig, params.distance_mm)?;
+    let scene = Scene::new(workpiece.mesh()?.transformed(&base_from_workpiece))?;
+    let over = sensor_over_section(rig, params);
+    let mut snaps = Vec::with_capacity(params.count);
+    let mut truth = Vec::with_capacity(params.count);
+    for (k, &s) in stations.iter().enumerate() {
+        let world_from_camera = base_from_workpiece * workpiece.seam.workpiece_from_section(s) * over;
+        snaps.push(render_snap(&scene, rig, &world_from_camera, params, k)?);
+        truth.push(workpiece.truth_at(s)?);
+    }
+    Ok(WorkpieceScan {
+        rig: *rig,
+        workpiece: workpiece.clone(),
+        base_from_workpiece,
+        snaps,
+        truth,
     })
 }

@@ -30,21 +30,27 @@
 mod board;
 mod dataset;
 mod error;
+pub mod iso;
 mod joints;
 mod mesh;
+mod polygon;
 mod rig;
 mod stripe;
+mod workpiece;
 
 pub use board::{BoardImage, BoardParams, BoardTarget, ray_table, render_board};
 pub use dataset::{
-    CalibrationSession, CalibrationView, REFERENCE_JOINTS, ScanSession, ScanSnap, SessionParams, calibration_session,
-    scan_session,
+    CalibrationSession, CalibrationView, REFERENCE_JOINTS, ScanSession, ScanSnap, SessionParams, WorkpieceScan,
+    calibration_session, scan_session, scan_workpiece,
 };
 pub use error::SimError;
+pub use iso::{IsoClass, IsoJoint, JointRanges, JointSection, Support};
 pub use joints::{GrooveTruth, JointKind, JointSpec, build_joint, table};
 pub use mesh::{Hit, Mesh, Scene};
+pub use polygon::Polygon;
 pub use rig::Rig;
 pub use stripe::{ColumnTruth, StripeImage, StripeParams, render_stripe};
+pub use workpiece::{Bead, Deposit, DepositionParams, SLIVER_MM2, SeamPath, SectionTruth, Workpiece};
 
 use nalgebra::{Isometry3, Matrix3, Translation3, Vector3};
 

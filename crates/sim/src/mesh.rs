@@ -89,25 +89,48 @@ impl Mesh {
     /// A prism: the polygon `section` (x, z; counter-clockwise) swept along
     /// y from `y0` to `y1`, with both end caps.
     pub fn extrude(section: &[Point2<f64>], y0: f64, y1: f64) -> Result<Self, SimError> {
+        Self::sweep(
+            section,
+            &[
+                Isometry3::translation(0.0, y0, 0.0),
+                Isometry3::translation(0.0, y1, 0.0),
+            ],
+        )
+    }
+
+    /// The polygon `section` (x, z; counter-clockwise) swept through the
+    /// frames `frames` (each maps the section plane's point `(x, 0, z)`
+    /// into the mesh frame; consecutive frames are joined by quads), with
+    /// end caps at the first and last frame.
+    pub fn sweep(section: &[Point2<f64>], frames: &[Isometry3<f64>]) -> Result<Self, SimError> {
         if section.len() < 3 {
             return Err(SimError::InvalidMesh {
                 reason: "a cross-section needs 3 or more points".into(),
             });
         }
+        if frames.len() < 2 {
+            return Err(SimError::InvalidMesh {
+                reason: "a sweep needs 2 or more frames".into(),
+            });
+        }
         let n = section.len() as u32;
-        let mut vertices = Vec::with_capacity(2 * section.len());
-        for y in [y0, y1] {
-            vertices.extend(section.iter().map(|p| Point3::new(p.x, y, p.y)));
+        let mut vertices = Vec::with_capacity(frames.len() * section.len());
+        for f in frames {
+            vertices.extend(section.iter().map(|p| f * Point3::new(p.x, 0.0, p.y)));
         }
         let mut triangles = Vec::new();
-        for i in 0..n {
-            let j = (i + 1) % n;
-            triangles.push([i, j, n + j]);
-            triangles.push([i, n + j, n + i]);
+        for r in 0..frames.len() as u32 - 1 {
+            let (a, b) = (r * n, (r + 1) * n);
+            for i in 0..n {
+                let j = (i + 1) % n;
+                triangles.push([a + i, a + j, b + j]);
+                triangles.push([a + i, b + j, b + i]);
+            }
         }
+        let last = (frames.len() as u32 - 1) * n;
         for tri in ear_clip(section)? {
             triangles.push([tri[0], tri[2], tri[1]]);
-            triangles.push([n + tri[0], n + tri[1], n + tri[2]]);
+            triangles.push([last + tri[0], last + tri[1], last + tri[2]]);
         }
         let mesh = Self { vertices, triangles };
         mesh.validate()?;

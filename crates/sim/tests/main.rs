@@ -4,6 +4,8 @@ use nalgebra::{Isometry3, Point2, Point3, Vector3};
 use weldscan_camera::{DetectParams, GrayImage, detect_checkerboard};
 use weldscan_sim::*;
 
+mod iso_joints;
+
 fn v_scene() -> (Scene, GrooveTruth) {
     let (mut mesh, truth) = build_joint(&JointSpec::v_groove()).unwrap();
     mesh.append(&table(500.0).unwrap());
