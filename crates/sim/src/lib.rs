@@ -35,6 +35,7 @@ mod joints;
 mod mesh;
 mod polygon;
 mod rig;
+mod scene;
 mod stripe;
 mod workpiece;
 
@@ -46,10 +47,12 @@ pub use dataset::{
 pub use error::SimError;
 pub use iso::{IsoClass, IsoJoint, JointRanges, JointSection, Support};
 pub use joints::{GrooveTruth, JointKind, JointSpec, build_joint, table};
-pub use mesh::{Hit, Mesh, Scene};
+pub use mesh::{Hit, Scene};
 pub use polygon::Polygon;
 pub use rig::Rig;
+pub use scene::{SceneParams, random_workpiece, scene_view};
 pub use stripe::{ColumnTruth, StripeImage, StripeParams, render_stripe};
+pub use weldscan_mesh::Mesh;
 pub use workpiece::{Bead, Deposit, DepositionParams, SLIVER_MM2, SeamPath, SectionTruth, Workpiece};
 
 use nalgebra::{Isometry3, Matrix3, Translation3, Vector3};

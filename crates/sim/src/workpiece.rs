@@ -615,7 +615,10 @@ impl Workpiece {
         parts.extend(self.beads.iter().map(|b| (b.section.clone(), b.span)));
         let reach = xlo.abs().max(xhi.abs()) + room.0.max(room.1);
         let h = 0.5 * self.seam.length();
-        let mut mesh: Option<Mesh> = None;
+        let mut mesh = Mesh {
+            vertices: Vec::new(),
+            triangles: Vec::new(),
+        };
         for (poly, span) in parts {
             let (a, b) = span.unwrap_or((-h, h));
             let frames: Vec<Isometry3<f64>> = self
@@ -624,14 +627,8 @@ impl Workpiece {
                 .into_iter()
                 .map(|s| self.seam.workpiece_from_section(s))
                 .collect();
-            let m = Mesh::sweep(&poly, &frames)?;
-            match &mut mesh {
-                Some(all) => all.append(&m),
-                None => mesh = Some(m),
-            }
+            mesh.append(&Mesh::sweep(&poly, &frames)?);
         }
-        mesh.ok_or(SimError::InvalidMesh {
-            reason: "no parts".into(),
-        })
+        Ok(mesh)
     }
 }
