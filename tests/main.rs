@@ -5,6 +5,7 @@ mod camera_real;
 mod common;
 mod groove_real;
 mod groove_sim;
+mod groove_sweep;
 mod handeye_real;
 mod kr16_robot;
 mod laser_real;

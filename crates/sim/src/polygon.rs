@@ -85,6 +85,31 @@ pub(crate) fn outers(r: &Region) -> Vec<Polygon> {
         .collect()
 }
 
+/// The polygon without spikes and collinear vertices (a vertex whose two
+/// edges turn by less than 1e-6 rad or fold back), which polygon overlays
+/// leave where regions touch along an edge.
+pub(crate) fn clean(p: &[Point2<f64>]) -> Polygon {
+    let mut v: Polygon = p.to_vec();
+    loop {
+        let n = v.len();
+        if n < 3 {
+            return v;
+        }
+        let bad = (0..n).find(|&i| {
+            let (a, b, c) = (v[(i + n - 1) % n], v[i], v[(i + 1) % n]);
+            let (e, f) = (b - a, c - b);
+            let (le, lf) = (e.norm(), f.norm());
+            le < 1e-9 || lf < 1e-9 || e.perp(&f).abs() < 1e-6 * le * lf
+        });
+        match bad {
+            Some(i) => {
+                v.remove(i);
+            }
+            None => return v,
+        }
+    }
+}
+
 /// Whether a polygon is simple: ≥ 3 finite vertices, nonzero area and no
 /// two non-adjacent edges crossing.
 pub(crate) fn is_simple(p: &[Point2<f64>]) -> bool {

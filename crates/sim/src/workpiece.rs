@@ -13,7 +13,7 @@ use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
 
 use crate::iso::{IsoClass, IsoJoint, JointSection, Support};
-use crate::polygon::{Polygon, difference, intersection, is_simple, outers, region_area, signed_area, union};
+use crate::polygon::{Polygon, clean, difference, intersection, is_simple, outers, region_area, signed_area, union};
 use crate::{Mesh, SimError};
 
 /// The seam's path in the plate plane.
@@ -162,8 +162,8 @@ impl Default for DepositionParams {
 /// What [`Workpiece::deposit`] put into the joint.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Deposit {
-    /// The material added (mm polygons; the bead as deposited, less what
-    /// was there already, plus any void it closed over).
+    /// The polygons added (mm): the bead as deposited (it may overlap what
+    /// was there already), then the voids it closed over.
     pub added: Vec<Polygon>,
     /// Area of the planned bead polygon (mm²).
     pub planned_area: f64,
@@ -389,21 +389,25 @@ impl Workpiece {
         region.push(Point2::new(xc + 2.0 * w, -1.0));
         region.push(Point2::new(xc - 2.0 * w, -1.0));
         region.reverse(); // counter-clockwise
+        // The layer is the opening below the surface; where it overlaps
+        // earlier material nothing changes (the truth is of the union).
         let s_probe = span.map_or(0.0, |(a, b)| 0.5 * (a + b));
-        let free = difference(&self.section.opening, &self.material_at(s_probe));
-        let free = outers(&free);
-        let fill = intersection(&free, std::slice::from_ref(&region));
+        let before = self.material_at(s_probe);
+        let layer = intersection(&self.section.opening, std::slice::from_ref(&region));
         let mut added = 0.0;
-        for shape in fill.iter().filter(|s| region_area(&vec![(*s).clone()]) > SLIVER_MM2) {
-            // Filled regions of a groove have no holes.
-            if let Some(c) = shape.first() {
-                let mut c = c.clone();
-                if signed_area(&c) < 0.0 {
-                    c.reverse();
-                }
-                added += signed_area(&c);
-                self.beads.push(Bead { section: c, span });
+        for shape in &layer {
+            let Some(c) = shape.first().map(|c| clean(c)) else {
+                continue;
+            };
+            if !is_simple(&c) || signed_area(&c).abs() <= SLIVER_MM2 {
+                continue;
             }
+            added += region_area(&difference(std::slice::from_ref(&c), &before));
+            let mut c = c;
+            if signed_area(&c) < 0.0 {
+                c.reverse();
+            }
+            self.beads.push(Bead { section: c, span });
         }
         Ok(added)
     }
@@ -485,15 +489,27 @@ impl Workpiece {
                     .map(|b| b.section.clone()),
             )
             .collect();
-        let merged = outers(&union(&material, std::slice::from_ref(&bead)));
-        // Rounding in the overlay leaves slivers along shared edges; pieces
-        // below `SLIVER_MM2` are not material.
-        let gained: Vec<Vec<Polygon>> = difference(&merged, &material)
-            .into_iter()
-            .filter(|shape| region_area(&vec![shape.clone()]) > SLIVER_MM2)
+        // The joint gains the bead and every void the bead closes over (the
+        // holes the union gains); pieces below `SLIVER_MM2` are rounding.
+        let covered = |r: &[Polygon]| region_area(&outers(&union(r, &[])).into_iter().map(|c| vec![c]).collect());
+        let area0 = covered(&material);
+        let with_bead: Vec<Polygon> = material.iter().cloned().chain([bead.clone()]).collect();
+        let voids: Vec<Polygon> = union(&with_bead, &[])
+            .iter()
+            .flat_map(|shape| shape.iter().skip(1))
+            .map(|h| clean(h))
+            .filter(|h| signed_area(h).abs() > SLIVER_MM2 && is_simple(h))
+            .map(|mut h| {
+                if signed_area(&h) < 0.0 {
+                    h.reverse();
+                }
+                h
+            })
             .collect();
-        let added: Vec<Polygon> = outers(&gained);
-        let added_area = region_area(&gained);
+        let mut added = vec![bead];
+        added.extend(voids);
+        let all: Vec<Polygon> = material.iter().cloned().chain(added.iter().cloned()).collect();
+        let added_area = covered(&all) - area0;
         for c in &added {
             self.beads.push(Bead {
                 section: c.clone(),

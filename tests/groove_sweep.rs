@@ -1,0 +1,264 @@
+//! Randomized sweep of the groove measurement over simulated ISO 9692-1
+//! scenes: every class, random dimensions (t 6–40 mm, α 30–90°, b 0–4, c
+//! 0–3, R 3–8, hi-lo 0–2), plate edges and the table in view, gaps with a
+//! floor or a hole, partial fills and tacks, straight and bent seams (radius
+//! down to 50 mm). Each scene is rendered, its stripes extracted as a real
+//! sensor would, assembled with the true calibration and measured by
+//! `measure_scan`; the truth of each profile is the section the laser line
+//! crosses at the aim point.
+//!
+//! The full sweep (≥ 200 scenes) prints the error table of the README's
+//! "Groove measurement" section:
+//!
+//! ```text
+//! cargo test --release --test main groove_sweep -- --ignored --nocapture
+//! ```
+
+use nalgebra::{Isometry3, Point2};
+use weldscan::groove::{GrooveParameter, GrooveParams, Joint, JointClass, assemble, measure_scan};
+use weldscan::laser::LaserSensor;
+use weldscan::profile::{ColumnResult, ImageView, stripe_pixels};
+use weldscan::sim::{IsoClass, Rig, SceneParams, SectionTruth, random_workpiece, scan_workpiece, scene_view};
+
+use crate::common::sim_extractor;
+
+/// Sections this close (mm) to a tack's end are ambiguous (the laser line
+/// crosses a range of arc lengths) and left out.
+const TACK_END_MARGIN_MM: f64 = 20.0;
+
+/// The groove crate's class for a joint of `class`, for the classes it
+/// tells apart today (`None`: not supported yet).
+fn expected_class(class: IsoClass) -> Option<JointClass> {
+    match class {
+        IsoClass::V | IsoClass::Y | IsoClass::DoubleV => Some(JointClass::SingleV),
+        IsoClass::SingleBevel | IsoClass::DoubleBevel => Some(JointClass::SingleBevel),
+        IsoClass::U | IsoClass::J => Some(JointClass::U),
+        IsoClass::Fillet | IsoClass::Lap => Some(JointClass::Fillet),
+        IsoClass::I => None,
+    }
+}
+
+fn joint_class(j: &Joint) -> JointClass {
+    match j {
+        Joint::Groove(m) => m.class,
+        Joint::Fillet(_) => JointClass::Fillet,
+    }
+}
+
+/// One measured profile against its truth.
+struct Outcome {
+    class: IsoClass,
+    truth: SectionTruth,
+    measured: Option<Joint>,
+}
+
+/// Renders and measures the scene of `seed` (class `IsoClass::ALL[seed %
+/// 10]` unless `class` is given), `snaps` profiles 15 mm apart.
+fn measure_scene(rig: &Rig, seed: u64, class: Option<IsoClass>, snaps: usize) -> Vec<Outcome> {
+    let class = class.unwrap_or(IsoClass::ALL[(seed % IsoClass::ALL.len() as u64) as usize]);
+    let w = random_workpiece(class, &SceneParams::default(), seed).unwrap();
+    let view = scene_view(&w, snaps, 15.0, seed);
+    let scan = scan_workpiece(rig, &w, &view).unwrap();
+    let mut extractor = sim_extractor();
+    let profiles: Vec<Vec<Point2<f64>>> = scan
+        .snaps
+        .iter()
+        .map(|sn| {
+            let img = sn.image.to_u8();
+            let v = ImageView::new(&img, sn.image.width, sn.image.height, sn.image.width).unwrap();
+            let mut out = vec![ColumnResult::default(); sn.image.width];
+            extractor.extract(&v, &mut out).unwrap();
+            stripe_pixels(&out)
+        })
+        .collect();
+    let poses: Vec<Isometry3<f64>> = scan.snaps.iter().map(|s| s.base_from_flange).collect();
+    let cams: Vec<_> = poses.iter().map(|p| p * rig.flange_from_camera).collect();
+    let report = assemble(
+        &LaserSensor::new(rig.camera, rig.laser_plane),
+        &rig.flange_from_camera,
+        &poses,
+        &profiles,
+    )
+    .ok()
+    .and_then(|cloud| measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).ok());
+    scan.truth
+        .into_iter()
+        .enumerate()
+        .map(|(k, truth)| Outcome {
+            class,
+            measured: report.as_ref().and_then(|r| r.profiles.get(k)?.as_ref().ok().cloned()),
+            truth,
+        })
+        .collect()
+}
+
+/// Per parameter, the absolute errors (area: relative, %), over profiles
+/// whose class is right; filled sections compare only what the fill leaves
+/// visible (t, top width, bevels, included angle, hi-lo).
+#[derive(Default)]
+struct Tally {
+    profiles: usize,
+    ambiguous: usize,
+    /// Per class: profiles, measured at all, class right.
+    per_class: Vec<(IsoClass, usize, usize, usize)>,
+    errors: Vec<(GrooveParameter, Vec<f64>)>,
+}
+
+fn visible_when_filled(p: GrooveParameter) -> bool {
+    matches!(
+        p,
+        GrooveParameter::Thickness
+            | GrooveParameter::TopWidth
+            | GrooveParameter::LeftBevel
+            | GrooveParameter::RightBevel
+            | GrooveParameter::IncludedAngle
+            | GrooveParameter::Misalignment
+    )
+}
+
+impl Tally {
+    fn add(&mut self, o: &Outcome) {
+        if o.truth.bead_end_distance.is_some_and(|d| d < TACK_END_MARGIN_MM) {
+            self.ambiguous += 1;
+            return;
+        }
+        self.profiles += 1;
+        let right = o
+            .measured
+            .as_ref()
+            .is_some_and(|m| Some(joint_class(m)) == expected_class(o.class));
+        let slot = match self.per_class.iter().position(|c| c.0 == o.class) {
+            Some(i) => i,
+            None => {
+                self.per_class.push((o.class, 0, 0, 0));
+                self.per_class.len() - 1
+            }
+        };
+        let c = &mut self.per_class[slot];
+        c.1 += 1;
+        c.2 += usize::from(o.measured.is_some());
+        c.3 += usize::from(right);
+        let Some(m) = o.measured.as_ref().filter(|_| right) else {
+            return;
+        };
+        let filled = o.truth.fill_depth.is_some();
+        let truth = o.truth.entries();
+        for p in GrooveParameter::ALL {
+            if filled && !visible_when_filled(p) {
+                continue;
+            }
+            let (Some(t), Some(v)) = (truth.iter().find(|(k, _)| *k == p.key()).map(|e| e.1), m.value(p)) else {
+                continue;
+            };
+            let e = if p == GrooveParameter::Area {
+                100.0 * (v / t - 1.0).abs()
+            } else {
+                (v - t).abs()
+            };
+            match self.errors.iter_mut().find(|(q, _)| *q == p) {
+                Some((_, v)) => v.push(e),
+                None => self.errors.push((p, vec![e])),
+            }
+        }
+    }
+
+    fn stats(&self, p: GrooveParameter) -> Option<(usize, f64, f64)> {
+        let (_, v) = self.errors.iter().find(|(q, _)| *q == p)?;
+        let mut v = v.clone();
+        v.sort_by(f64::total_cmp);
+        let n = v.len();
+        let median = weldscan::geometry::median(&mut v.clone())?;
+        let p95 = v[((0.95 * n as f64).ceil() as usize).clamp(1, n) - 1];
+        Some((n, median, p95))
+    }
+
+    fn print(&self, title: &str) {
+        eprintln!(
+            "\n{title}: {} profiles ({} near tack ends left out)",
+            self.profiles, self.ambiguous
+        );
+        eprintln!("| class | profiles | measured | class right |");
+        eprintln!("| --- | ---: | ---: | ---: |");
+        for (c, n, got, right) in &self.per_class {
+            let exp = expected_class(*c).map_or("unsupported".to_string(), |e| format!("{e:?}"));
+            eprintln!(
+                "| {c} (ISO {}; as {exp}) | {n} | {got} | {right} ({:.1} %) |",
+                c.iso_reference(),
+                100.0 * *right as f64 / (*n).max(1) as f64
+            );
+        }
+        eprintln!("| parameter | n | median abs error | p95 abs error |");
+        eprintln!("| --- | ---: | ---: | ---: |");
+        for p in GrooveParameter::ALL {
+            if let Some((n, med, p95)) = self.stats(p) {
+                let unit = if p == GrooveParameter::Area { "%" } else { "" };
+                eprintln!("| {} | {n} | {med:.3}{unit} | {p95:.3}{unit} |", p.key());
+            }
+        }
+    }
+}
+
+fn sweep(seeds: impl Iterator<Item = u64>, snaps: usize) -> Tally {
+    let rig = Rig::rig_2019();
+    let mut tally = Tally::default();
+    for seed in seeds {
+        for o in measure_scene(&rig, seed, None, snaps) {
+            tally.add(&o);
+        }
+    }
+    tally
+}
+
+/// The full sweep: 200 scenes (20 per class), 3 profiles each.
+#[test]
+#[ignore = "slow (a few minutes in release): cargo test --release --test main groove_sweep -- --ignored --nocapture"]
+fn groove_sweep_200_random_scenes() {
+    let t = sweep(0..200, 3);
+    t.print("groove sweep, seeds 0..200");
+    assert!(t.profiles >= 400);
+}
+
+/// Held-out seeds, not looked at during development: run last.
+#[test]
+#[ignore = "held-out seeds: cargo test --release --test main groove_sweep_held_out -- --ignored --nocapture"]
+fn groove_sweep_held_out() {
+    let t = sweep(1_000_000..1_000_100, 3);
+    t.print("groove sweep, held-out seeds 1000000..1000100");
+}
+
+/// Fast seeded subset in the default suite: one scene per class (seeds
+/// 0..10), 2 profiles each; asserts what the groove crate achieves on them
+/// today (medians over the profiles whose class is right).
+#[test]
+fn groove_sweep_fast_subset() {
+    let t = sweep(0..10, 2);
+    t.print("groove sweep, fast subset (seeds 0..10)");
+    let right: usize = t.per_class.iter().map(|c| c.3).sum();
+    let supported: usize = t
+        .per_class
+        .iter()
+        .filter(|c| expected_class(c.0).is_some())
+        .map(|c| c.1)
+        .sum();
+    eprintln!("class right in {right} of {supported} profiles of supported classes");
+    for (p, bound) in [
+        (GrooveParameter::TopWidth, FAST_MEDIAN_WIDTH_MM),
+        (GrooveParameter::Misalignment, FAST_MEDIAN_HILO_MM),
+        (GrooveParameter::IncludedAngle, FAST_MEDIAN_ANGLE_DEG),
+    ] {
+        let (n, med, _) = t.stats(p).unwrap();
+        assert!(n > 0 && med <= bound, "{p}: median {med} over {n}");
+    }
+    assert!(
+        right * 100 >= FAST_CLASS_RIGHT_PERCENT * supported,
+        "{right}/{supported}"
+    );
+}
+
+// What the fast subset measured on 2026-12-16 (top width 0.042 mm,
+// hi-lo 0.056 mm, included angle 0.026° medians, class right in 10 of 16
+// profiles of supported classes), with a small margin.
+const FAST_MEDIAN_WIDTH_MM: f64 = 0.05;
+const FAST_MEDIAN_HILO_MM: f64 = 0.07;
+const FAST_MEDIAN_ANGLE_DEG: f64 = 0.035;
+const FAST_CLASS_RIGHT_PERCENT: usize = 60;
