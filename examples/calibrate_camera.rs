@@ -1,21 +1,23 @@
 //! Calibrates a camera from a folder of checkerboard images.
 //!
 //! ```text
-//! cargo run --release --example calibrate_camera -- --images DIR --board 10x6 --square 20 [--model k1k2|full] [--out camera.json] [--json]
+//! cargo run --release --example calibrate_camera -- --images DIR --board 10x6 --square 20 [--model k1k2|full|auto] [--laser DIR] [--out camera.json|camera.yml [--force]] [--format json|opencv|ros] [--report DIR] [--json]
 //! ```
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
 use serde_json::json;
 use weldscan::calibration_file::CameraFile;
+use weldscan::formats::report::{ReportParams, camera_section, write_report};
+use weldscan::formats::{CameraFormat, camera_to_string, output_format};
 use weldscan::camera::{
-    CAMERA_PARAM_NAMES, CalibrationParams, DetectParams, DistortionModel, GrayImage, PlanarView, calibrate,
-    detect_checkerboard,
+    CAMERA_PARAM_NAMES, CalibrationParams, DetectParams, DistortionModel, Exclusion, GrayImage, PlanarView, calibrate,
+    detect_checkerboard_excluding,
 };
-use weldscan::recording::list_images;
+use weldscan::recording::{list_images, read_stripe_csv};
 
 mod cli;
 
@@ -23,25 +25,49 @@ const HELP: &str = "\
 calibrate_camera: Zhang calibration from checkerboard images
 
 USAGE:
-    calibrate_camera --images DIR --board COLSxROWS --square MM [--model k1k2|full]
-                     [--out camera.json] [--json]
+    calibrate_camera --images DIR --board COLSxROWS --square MM [--model k1k2|full|auto]
+                     [--laser DIR] [--stripe-half-width PX] [--out camera.json|camera.yml]
+                     [--force] [--format json|opencv|ros] [--report DIR] [--json]
 
 OPTIONS:
     --images DIR   folder of PNG/JPEG images (sorted by name; all the same size)
-    --board CxR    inner corners, e.g. 10x6
+    --board CxR    inner corners, e.g. 10x6 (exactly: a larger board is rejected)
     --square MM    square size in mm
-    --model M      k1k2 (default) or full (k1, k2, p1, p2, k3)
-    --out FILE     write a versioned camera file (weldscan-camera, version 1)
+    --model M      k1k2 (default), full (k1, k2, p1, p2, k3) or auto (the
+                   simplest of k1k2 and full that the data support, by
+                   leave-one-view-out reprojection error); also none,
+                   k1k2k3, k1k2p1p2
+    --laser DIR    stripe files NN.csv (u,v per column, v = 0 for none) named
+                   like the images: corners whose refinement window the stripe
+                   reaches are left out
+    --stripe-half-width PX
+                   half-width of the stripe band for --laser (default 3)
+    --out FILE     write the camera file; the format follows the extension: .json
+                   weldscan JSON (weldscan-camera, version 1), .yml/.yaml OpenCV
+                   FileStorage YAML (camera_matrix, distortion_coefficients,
+                   image_width, image_height, avg_reprojection_error)
+    --format F     json, opencv or ros (ROS camera_info YAML, plumb_bob): overrides
+                   the extension
+    --report DIR   write SVG pictures and DIR/index.html: reprojection error per
+                   view, corner residuals over the image, distortion field, board poses
+    --force        replace an existing --out file (and files in --report DIR)
     --json         print one JSON object on stdout: fx, fy, cx, cy, skew,
                    distortion [k1,k2,p1,p2,k3], mean_reprojection_error_px,
                    rms_reprojection_error_px, standard_errors {name: value},
                    outlier_views, corners_left_out (disturbed corners, e.g. under
-                   the laser line), detect_seconds, calibrate_seconds, and views:
-                   [{image, found, reason, reprojection_error_px,
-                     camera_from_board: {rotation (3x3 rows), translation_mm}}]
+                   the laser line), detect_seconds, calibrate_seconds, model
+                   (the model fitted), model_choice (auto only: {reason,
+                   candidates: [{model, mean_reprojection_error_px,
+                   rms_reprojection_error_px, held_out_rms_px}]}),
+                   views_left_out (outlier views not used in the final fit),
+                   and views: [{image, found, reason, reprojection_error_px,
+                     camera_from_board: {rotation (3x3 rows), translation_mm},
+                     used, corners_left_out: [{corner, reason}]}]
     -h, --help     this text
 
-Pixels are 0-based (MATLAB's principal point is ours + 1).";
+Views whose reprojection error stands out are named and left out of the final
+fit; fewer than 3 good views is an error. Pixels are 0-based (MATLAB's
+principal point is ours + 1).";
 
 struct Args {
     images: PathBuf,
@@ -49,13 +75,20 @@ struct Args {
     rows: usize,
     square: f64,
     model: DistortionModel,
+    laser: Option<PathBuf>,
+    stripe_half_width: f64,
     out: Option<PathBuf>,
+    format: Option<CameraFormat>,
+    report: Option<PathBuf>,
+    force: bool,
     json: bool,
 }
 
 fn parse_args() -> Result<Option<Args>, String> {
     let (mut images, mut board, mut square, mut out) = (None, None, None, None);
     let (mut model, mut json) = (DistortionModel::K1K2, false);
+    let (mut laser, mut stripe_half_width, mut force) = (None, 3.0, false);
+    let (mut format, mut report) = (None, None);
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -67,14 +100,27 @@ fn parse_args() -> Result<Option<Args>, String> {
                 square = Some(s.parse::<f64>().map_err(|e| format!("--square {s:?}: {e}"))?);
             }
             "--model" => {
-                model = match it.next().as_deref() {
-                    Some("k1k2") => DistortionModel::K1K2,
-                    Some("full") => DistortionModel::Full,
-                    other => return Err(format!("unknown --model {other:?}: k1k2 or full")),
+                let name = it.next().ok_or("--model needs k1k2, full or auto")?;
+                model = name.parse().map_err(|e| format!("--model: {e}"))?;
+            }
+            "--laser" => laser = Some(PathBuf::from(it.next().ok_or("--laser needs a folder")?)),
+            "--stripe-half-width" => {
+                let s = it.next().ok_or("--stripe-half-width needs a value")?;
+                stripe_half_width = s
+                    .parse::<f64>()
+                    .map_err(|e| format!("--stripe-half-width {s:?}: {e}"))?;
+                if !(stripe_half_width.is_finite() && stripe_half_width >= 0.0) {
+                    return Err("--stripe-half-width must be ≥ 0".into());
                 }
             }
             "--out" => out = Some(PathBuf::from(it.next().ok_or("--out needs a file")?)),
+            "--format" => {
+                let f = it.next().ok_or("--format needs json, opencv or ros")?;
+                format = Some(f.parse::<CameraFormat>().map_err(|e| format!("--format: {e}"))?);
+            }
+            "--report" => report = Some(PathBuf::from(it.next().ok_or("--report needs a folder")?)),
             "--json" => json = true,
+            "--force" => force = true,
             other => return Err(format!("unknown argument {other:?} (see --help)")),
         }
     }
@@ -92,13 +138,27 @@ fn parse_args() -> Result<Option<Args>, String> {
         rows,
         square,
         model,
+        laser,
+        stripe_half_width,
         out,
+        format,
+        report,
+        force,
         json,
     }))
 }
 
 fn run(args: &Args) -> Result<(), String> {
     let files = list_images(&args.images).map_err(|e| e.to_string())?;
+    // Nothing read may be overwritten, and an unwritable --out must fail now.
+    let mut inputs: Vec<&Path> = vec![&args.images];
+    inputs.extend(files.iter().map(PathBuf::as_path));
+    inputs.extend(args.laser.iter().map(PathBuf::as_path));
+    let outputs: Vec<&Path> = args.out.iter().map(PathBuf::as_path).collect();
+    cli::check_outputs(&outputs, &inputs, args.force)?;
+    if let Some(dir) = &args.report {
+        cli::check_output_folder(dir, &inputs, args.force)?;
+    }
     let detect_params = DetectParams::new(args.cols, args.rows);
     let mut views = Vec::new();
     let mut records = Vec::new();
@@ -120,8 +180,22 @@ fn run(args: &Args) -> Result<(), String> {
             ));
         }
         let gray = GrayImage::new(img.as_raw(), w, h, w).map_err(|e| e.to_string())?;
+        let exclusion = match &args.laser {
+            Some(dir) => {
+                let stem = path
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default();
+                let stripe = dir.join(format!("{stem}.csv"));
+                Some(Exclusion {
+                    points: read_stripe_csv(&stripe).map_err(|e| e.to_string())?,
+                    half_width_px: args.stripe_half_width,
+                })
+            }
+            None => None,
+        };
         let t = Instant::now();
-        let found = detect_checkerboard(&gray, &detect_params);
+        let found = detect_checkerboard_excluding(&gray, &detect_params, exclusion.as_ref());
         detect_seconds += t.elapsed().as_secs_f64();
         let name = path
             .file_name()
@@ -129,12 +203,17 @@ fn run(args: &Args) -> Result<(), String> {
             .unwrap_or_default();
         match found {
             Ok(board) => {
-                records.push((name, None, Some(views.len())));
+                let left_out: Vec<_> = board
+                    .left_out()
+                    .iter()
+                    .map(|(k, f)| json!({"corner": k, "reason": f.to_string()}))
+                    .collect();
+                records.push((name, None, Some(views.len()), left_out));
                 let (object, image) = board.usable(args.square);
                 suspects += board.corners.len() - object.len();
                 views.push(PlanarView { object, image });
             }
-            Err(e) => records.push((name, Some(e.to_string()), None)),
+            Err(e) => records.push((name, Some(e.to_string()), None, Vec::new())),
         }
     }
     eprintln!(
@@ -152,16 +231,21 @@ fn run(args: &Args) -> Result<(), String> {
     let cal = calibrate(&views, size, &params).map_err(|e| e.to_string())?;
     let calibrate_seconds = t.elapsed().as_secs_f64();
     if let Some(out) = &args.out {
-        CameraFile::from_camera(&cal.camera, Some(cal.mean_error_px))
-            .save(out)
-            .map_err(|e| e.to_string())?;
+        let file = CameraFile::from_camera(&cal.camera, Some(cal.mean_error_px));
+        let text = camera_to_string(&file, output_format(out, args.format)).map_err(|e| e.to_string())?;
+        cli::write_atomic(out, text.as_bytes())?;
+    }
+    if let Some(dir) = &args.report {
+        let labels: Vec<String> = records.iter().filter(|r| r.2.is_some()).map(|r| r.0.clone()).collect();
+        let section = camera_section(&cal, &views, &labels, &ReportParams::default()).map_err(|e| e.to_string())?;
+        write_report(dir, "calibrate_camera", vec![section]).map_err(|e| e.to_string())?;
     }
     let i = cal.camera.intrinsics;
     let d = cal.camera.distortion.to_array();
     if args.json {
         let view_json: Vec<_> = records
             .iter()
-            .map(|(name, reason, idx)| match idx {
+            .map(|(name, reason, idx, left_out)| match idx {
                 Some(v) => {
                     let pose = cal.camera_from_board[*v];
                     let r = pose.rotation.to_rotation_matrix();
@@ -172,10 +256,12 @@ fn run(args: &Args) -> Result<(), String> {
                         "camera_from_board": {
                             "rotation": [[m[(0,0)], m[(0,1)], m[(0,2)]], [m[(1,0)], m[(1,1)], m[(1,2)]], [m[(2,0)], m[(2,1)], m[(2,2)]]],
                             "translation_mm": [pose.translation.vector.x, pose.translation.vector.y, pose.translation.vector.z],
-                        }
+                        },
+                        "used": !(cal.outliers_excluded && cal.outlier_views.contains(v)),
+                        "corners_left_out": left_out,
                     })
                 }
-                None => json!({"image": name, "found": false, "reason": reason, "reprojection_error_px": null, "camera_from_board": null}),
+                None => json!({"image": name, "found": false, "reason": reason, "reprojection_error_px": null, "camera_from_board": null, "used": false, "corners_left_out": []}),
             })
             .collect();
         let se: serde_json::Map<String, serde_json::Value> = CAMERA_PARAM_NAMES
@@ -194,6 +280,22 @@ fn run(args: &Args) -> Result<(), String> {
                     .unwrap_or("")
             })
             .collect();
+        let views_left_out: Vec<&str> = if cal.outliers_excluded {
+            outliers.clone()
+        } else {
+            Vec::new()
+        };
+        let model_choice = cal.model_choice.as_ref().map(|c| {
+            json!({
+                "reason": c.reason.to_string(),
+                "candidates": c.candidates.iter().map(|f| json!({
+                    "model": f.model.to_string(),
+                    "mean_reprojection_error_px": f.mean_error_px,
+                    "rms_reprojection_error_px": f.rms_error_px,
+                    "held_out_rms_px": f.held_out_rms_px,
+                })).collect::<Vec<_>>(),
+            })
+        });
         let doc = json!({
             "fx": i.fx, "fy": i.fy, "cx": i.cx, "cy": i.cy, "skew": i.skew,
             "distortion": d,
@@ -204,14 +306,25 @@ fn run(args: &Args) -> Result<(), String> {
             "corners_left_out": suspects,
             "detect_seconds": detect_seconds,
             "calibrate_seconds": calibrate_seconds,
+            "model": cal.model.to_string(),
+            "model_choice": model_choice,
+            "views_left_out": views_left_out,
             "views": view_json,
         });
         println!("{doc}");
     } else {
         println!("views used: {} of {}", views.len(), files.len());
-        for (name, reason, idx) in &records {
+        for (name, reason, idx, left_out) in &records {
             match idx {
-                Some(v) => println!("  {name}: {:.4} px", cal.views[*v].mean_error_px),
+                Some(v) if cal.outliers_excluded && cal.outlier_views.contains(v) => println!(
+                    "  {name}: {:.4} px, stands out: left out of the final fit",
+                    cal.views[*v].mean_error_px
+                ),
+                Some(v) => println!(
+                    "  {name}: {:.4} px, {} corners left out",
+                    cal.views[*v].mean_error_px,
+                    left_out.len()
+                ),
                 None => println!("  {name}: not used ({})", reason.as_deref().unwrap_or("")),
             }
         }
@@ -233,6 +346,16 @@ fn run(args: &Args) -> Result<(), String> {
         );
         if !cal.outlier_views.is_empty() {
             println!("views that stand out: {:?}", cal.outlier_views);
+        }
+        println!("lens model: {}", cal.model);
+        if let Some(c) = &cal.model_choice {
+            for f in &c.candidates {
+                println!(
+                    "  candidate {}: mean {:.4} px, held-out RMS {:.4} px",
+                    f.model, f.mean_error_px, f.held_out_rms_px
+                );
+            }
+            println!("  chosen {}: {}", c.chosen, c.reason);
         }
         println!(
             "time: detection {:.3} s, calibration {:.3} s (decoding excluded)",

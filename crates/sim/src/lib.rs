@@ -39,7 +39,7 @@ mod scene;
 mod stripe;
 mod workpiece;
 
-pub use board::{BoardImage, BoardParams, BoardTarget, ray_table, render_board};
+pub use board::{BoardImage, BoardParams, BoardTarget, Decoy, ray_table, render_board, render_decoy};
 pub use dataset::{
     CalibrationSession, CalibrationView, REFERENCE_JOINTS, ScanSession, ScanSnap, SessionParams, WorkpieceScan,
     calibration_session, scan_session, scan_workpiece,
