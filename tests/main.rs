@@ -7,6 +7,7 @@ mod cli_bad_input;
 mod common;
 mod groove_real;
 mod groove_sim;
+mod groove_sweep;
 mod handeye_real;
 mod interop;
 mod interop_report;
