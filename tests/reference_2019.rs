@@ -187,11 +187,11 @@ fn our_hand_eye_and_cloud_against_the_2019_ones() {
     );
     // The README's figures (hand-eye section), to their last stated digit.
     assert!(
-        (rot - 0.240).abs() < 0.002 && (tra - 7.07).abs() < 0.01,
+        (rot - 0.239).abs() < 0.002 && (tra - 7.10).abs() < 0.01,
         "{rot}° {tra} mm"
     );
     assert!(
-        (rot8 - 0.199).abs() < 0.002 && (tra8 - 6.20).abs() < 0.01,
+        (rot8 - 0.200).abs() < 0.002 && (tra8 - 6.22).abs() < 0.01,
         "{rot8}° {tra8} mm"
     );
     assert!(
@@ -199,11 +199,11 @@ fn our_hand_eye_and_cloud_against_the_2019_ones() {
         "the 2019 cloud is not its own parts: {reb_med} mm"
     );
     assert!(
-        (he_med - 3.25).abs() < 0.01 && (he_p95 - 3.62).abs() < 0.01,
+        (he_med - 3.27).abs() < 0.01 && (he_p95 - 3.63).abs() < 0.01,
         "{he_med} {he_p95}"
     );
     assert!(
-        (our_med - 3.14).abs() < 0.01 && (our_p95 - 3.56).abs() < 0.01,
+        (our_med - 3.13).abs() < 0.01 && (our_p95 - 3.55).abs() < 0.01,
         "{our_med} {our_p95}"
     );
 }

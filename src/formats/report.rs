@@ -252,7 +252,7 @@ pub fn hand_eye_section(he: &HandEye, labels: &[String]) -> Result<Section, Erro
         .map(|(i, v)| ViewBar {
             label: label_of(labels, i),
             value: v.board_origin_deviation_mm,
-            left_out: (!v.used).then(|| v.reason.clone().unwrap_or_else(|| "left out".into())),
+            left_out: (!v.used).then(|| v.reason.map_or_else(|| "left out".to_string(), |r| r.to_string())),
         })
         .collect();
     let t = he.flange_from_camera.translation.vector;
