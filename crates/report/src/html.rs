@@ -6,11 +6,14 @@ use std::path::Path;
 
 use crate::{Figure, ReportError};
 
+/// One section: its title, its key figures (name, value) and its pictures.
+type Section = (String, Vec<(String, String)>, Vec<Figure>);
+
 /// A report: sections of key figures and pictures.
 #[derive(Debug, Clone, Default)]
 pub struct Report {
     title: String,
-    sections: Vec<(String, Vec<(String, String)>, Vec<Figure>)>,
+    sections: Vec<Section>,
 }
 
 fn escape(s: &str) -> String {
