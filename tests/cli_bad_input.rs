@@ -144,11 +144,28 @@ fn run_unchanged(dir: &Scratch, name: &str, args: &[&str]) -> Run {
     r
 }
 
-/// The recording's camera as a camera file, with distortion `k`.
+/// A 2048 × 1088 camera with a 16 mm lens on 5.5 µm pixels (the shape of
+/// the recording's), 0-based principal point.
+fn rig_like_camera() -> weldscan::camera::Camera {
+    use weldscan::camera::{Camera, Distortion, Intrinsics};
+    let intrinsics = Intrinsics {
+        fx: 3026.0,
+        fy: 3029.0,
+        cx: 1038.0,
+        cy: 570.0,
+        skew: 0.0,
+    };
+    Camera::new(
+        intrinsics,
+        Distortion::from_array([-0.05, 0.4, 0.0, 0.0, 0.0]),
+        (2048, 1088),
+    )
+    .unwrap()
+}
+
+/// A camera file of [`rig_like_camera`], with distortion `k`.
 fn camera_json(k: [f64; 5]) -> String {
-    let mut cam = weldscan::recording::matlab_camera_2019().unwrap();
-    cam.intrinsics.cx -= 1.0; // 0-based
-    cam.intrinsics.cy -= 1.0;
+    let cam = rig_like_camera();
     let mut file = CameraFile::from_camera(&cam, None);
     file.distortion = k;
     serde_json::to_string_pretty(&file).unwrap()
@@ -595,9 +612,7 @@ fn sensor_design_rejects_nonsense_with_the_range() {
 #[test]
 fn sensor_design_rejects_a_sensor_file_without_a_unit_normal() {
     let d = Scratch::new("sd_sensor");
-    let mut cam = weldscan::recording::matlab_camera_2019().unwrap();
-    cam.intrinsics.cx -= 1.0;
-    cam.intrinsics.cy -= 1.0;
+    let cam = rig_like_camera();
     let plane = weldscan::geometry::Plane::from_abcd([0.0, 0.917, 0.399, -270.8]).unwrap();
     let mut file = SensorFile::from_sensor(&weldscan::laser::LaserSensor::new(cam, plane), None);
     std::fs::write(d.path("good.json"), serde_json::to_string(&file).unwrap()).unwrap();
@@ -707,7 +722,7 @@ fn library_entry_points_reject_bad_values() {
 #[test]
 fn odd_flag_values_never_panic() {
     let d = Scratch::new("odd");
-    let mut cam = weldscan::recording::matlab_camera_2019().unwrap();
+    let mut cam = rig_like_camera();
     cam.image_size = (64, 48);
     cam.intrinsics.cx = 31.5;
     cam.intrinsics.cy = 23.5;

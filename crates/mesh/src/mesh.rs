@@ -127,29 +127,60 @@ impl Mesh {
     /// # Ok::<(), weldscan_mesh::MeshError>(())
     /// ```
     pub fn extrude(section: &[Point2<f64>], y0: f64, y1: f64) -> Result<Self, MeshError> {
+        if !(y0.is_finite() && y1.is_finite()) {
+            return Err(MeshError::NonFiniteVertex { index: section.len() });
+        }
+        Self::sweep(
+            section,
+            &[
+                Isometry3::translation(0.0, y0, 0.0),
+                Isometry3::translation(0.0, y1, 0.0),
+            ],
+        )
+    }
+
+    /// The polygon `section` (x, z) swept through `frames`: each frame maps
+    /// the section's point `(x, 0, z)` into the mesh frame, consecutive
+    /// frames are joined by quads, and the first and last carry end caps
+    /// (a curved seam is a sweep through frames along the curve; an
+    /// extrusion is a sweep through two translations).
+    ///
+    /// ```
+    /// use nalgebra::{Isometry3, Point2, Vector3};
+    /// let tri = [Point2::new(0.0, 0.0), Point2::new(1.0, 0.0), Point2::new(0.0, 1.0)];
+    /// let frames: Vec<_> = (0..4).map(|k| Isometry3::rotation(Vector3::z() * 0.1 * k as f64)).collect();
+    /// let bent = weldscan_mesh::Mesh::sweep(&tri, &frames)?;
+    /// assert_eq!((bent.vertices.len(), bent.triangles.len()), (12, 20));
+    /// # Ok::<(), weldscan_mesh::MeshError>(())
+    /// ```
+    pub fn sweep(section: &[Point2<f64>], frames: &[Isometry3<f64>]) -> Result<Self, MeshError> {
         if section.len() < 3 {
             return Err(MeshError::TooFewSectionPoints { got: section.len() });
         }
         if let Some(index) = section.iter().position(|p| !(p.x.is_finite() && p.y.is_finite())) {
             return Err(MeshError::NonFiniteVertex { index });
         }
-        if !(y0.is_finite() && y1.is_finite()) {
-            return Err(MeshError::NonFiniteVertex { index: section.len() });
+        if frames.len() < 2 {
+            return Err(MeshError::TooFewFrames { got: frames.len() });
         }
         let n = section.len() as u32;
-        let mut vertices = Vec::with_capacity(2 * section.len());
-        for y in [y0, y1] {
-            vertices.extend(section.iter().map(|p| Point3::new(p.x, y, p.y)));
+        let mut vertices = Vec::with_capacity(frames.len() * section.len());
+        for f in frames {
+            vertices.extend(section.iter().map(|p| f * Point3::new(p.x, 0.0, p.y)));
         }
         let mut triangles = Vec::new();
-        for i in 0..n {
-            let j = (i + 1) % n;
-            triangles.push([i, j, n + j]);
-            triangles.push([i, n + j, n + i]);
+        for r in 0..frames.len() as u32 - 1 {
+            let (a, b) = (r * n, (r + 1) * n);
+            for i in 0..n {
+                let j = (i + 1) % n;
+                triangles.push([a + i, a + j, b + j]);
+                triangles.push([a + i, b + j, b + i]);
+            }
         }
+        let last = (frames.len() as u32 - 1) * n;
         for tri in ear_clip(section)? {
             triangles.push([tri[0], tri[2], tri[1]]);
-            triangles.push([n + tri[0], n + tri[1], n + tri[2]]);
+            triangles.push([last + tri[0], last + tri[1], last + tri[2]]);
         }
         let mesh = Self { vertices, triangles };
         mesh.validate()?;
