@@ -170,7 +170,7 @@ fn boards_of_both_parities_are_found_oriented_and_clean() {
         let s = session(&rig, cols, rows, 2, 100 + k as u64, None);
         for (i, v) in s.views.iter().enumerate() {
             let f = detect(&s, v).unwrap_or_else(|e| panic!("{cols}x{rows} view {i}: {e}"));
-            let symmetric = (cols + rows) % 2 == 0;
+            let symmetric = (cols + rows).is_multiple_of(2);
             assert_eq!(f.board.ambiguous_180, symmetric, "{cols}x{rows}");
             assert!(symmetric || f.direct, "{cols}x{rows} view {i} turned by 180°");
             eprintln!(
@@ -333,7 +333,7 @@ fn sweep(seeds: std::ops::Range<u64>, label: &str) {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
         let (cols, rows) = BOARDS[rng.random_range(0..BOARDS.len())];
         // Half the seeds: a lens with tangential and k3 terms.
-        let full_lens = seed % 2 == 1;
+        let full_lens = !seed.is_multiple_of(2);
         let mut rig = Rig::rig_2019();
         if full_lens {
             rig.camera.distortion = Distortion {
@@ -351,7 +351,7 @@ fn sweep(seeds: std::ops::Range<u64>, label: &str) {
             .enumerate()
             .map(|(i, v)| detect(&s, v).unwrap_or_else(|e| panic!("seed {seed} {cols}x{rows} view {i}: {e}")))
             .collect();
-        let asymmetric = (cols + rows) % 2 == 1;
+        let asymmetric = !(cols + rows).is_multiple_of(2);
         views += found.len();
         turned += found.iter().filter(|f| asymmetric && !f.direct).count();
         worst.extend(found.iter().map(|f| f.worst_kept_px));

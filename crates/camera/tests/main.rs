@@ -604,7 +604,7 @@ fn the_origin_follows_the_square_colours_and_the_size_must_match() {
             let (img, w, h) = synthetic_board(sq_cols, sq_rows, turned);
             let gray = GrayImage::new(&img, w, h, w).unwrap();
             let b = detect_checkerboard(&gray, &DetectParams::new(cols, rows)).unwrap();
-            let symmetric = (cols + rows) % 2 == 0;
+            let symmetric = (cols + rows).is_multiple_of(2);
             assert_eq!(b.ambiguous_180, symmetric);
             assert!(b.left_out().is_empty(), "{:?}", b.left_out());
             let first = b.corners[0];
