@@ -9,6 +9,8 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use weldscan::formats::report::{ReportParams, groove_section, write_report};
+use weldscan::groove::PcdEncoding;
 use weldscan::session::{
     GrooveRun, LensModel, ScanGrooveOptions, SessionOverrides, run_builtin_simulation, scan_groove,
 };
@@ -20,7 +22,8 @@ scan_groove: the whole chain, from calibration images to weld-groove parameters
 
 USAGE:
     scan_groove [--data DIR [--board CxR --square MM] [--calibration FILE] [...]] [--json]
-                [--ply FILE] [--ascii-ply] [--save-calibration FILE] [--force]
+                [--ply FILE] [--ascii-ply] [--pcd FILE] [--ascii-pcd] [--report DIR]
+                [--save-calibration FILE] [--force]
 
 With no --data it runs on the simulator's built-in rig (2019-like camera, laser and mounting,
 a 15 mm single-V plate pair): renders 12 board views and their laser frames, calibrates camera,
@@ -58,6 +61,11 @@ OPTIONS:
                             views_left_out)}, reference: the manifest's expected values or
                             the session's ground_truth.json (null with neither)
     --ply FILE              write the point cloud (binary PLY; --ascii-ply for text)
+    --pcd FILE              write the point cloud as PCD v0.7 (binary; --ascii-pcd for
+                            text): x y z (mm, base frame), snap, column; no intensity
+    --report DIR            write SVG pictures and DIR/index.html: cross-sections with
+                            fitted flanks, edges, root, gap and parameters; the seam
+                            from above; the cloud as a height map
     --save-calibration F    write the calibration bundle (camera, laser plane, hand-eye)
     --force                 overwrite existing output files
     -h, --help              this text
@@ -72,6 +80,9 @@ struct Args {
     json: bool,
     ply: Option<PathBuf>,
     ascii: bool,
+    pcd: Option<PathBuf>,
+    ascii_pcd: bool,
+    report: Option<PathBuf>,
     save: Option<PathBuf>,
     force: bool,
 }
@@ -109,6 +120,9 @@ fn parse() -> Result<Option<Args>, String> {
             "--json" => a.json = true,
             "--ply" => a.ply = Some(PathBuf::from(val("--ply")?)),
             "--ascii-ply" => a.ascii = true,
+            "--pcd" => a.pcd = Some(PathBuf::from(val("--pcd")?)),
+            "--ascii-pcd" => a.ascii_pcd = true,
+            "--report" => a.report = Some(PathBuf::from(val("--report")?)),
             "--save-calibration" => a.save = Some(PathBuf::from(val("--save-calibration")?)),
             "--force" => a.force = true,
             other => return Err(format!("unknown argument {other:?} (see --help)")),
@@ -130,8 +144,15 @@ fn run(a: &Args) -> Result<(), String> {
     if a.data {
         inputs.push(&a.options.data);
     }
-    let outputs: Vec<&Path> = a.ply.iter().chain(&a.save).map(PathBuf::as_path).collect();
+    let outputs: Vec<&Path> = a
+        .ply
+        .iter()
+        .chain(&a.pcd)
+        .chain(&a.save)
+        .map(PathBuf::as_path)
+        .collect();
     cli::check_outputs(&outputs, &inputs, a.force)?;
+
     cli::progress(if a.data {
         "[scan_groove] calibrating and scanning the session"
     } else {
@@ -160,6 +181,19 @@ fn run(a: &Args) -> Result<(), String> {
             std::fs::remove_file(&tmp).ok();
         }
         written?;
+    }
+    if let Some(p) = &a.pcd {
+        let encoding = if a.ascii_pcd {
+            PcdEncoding::Ascii
+        } else {
+            PcdEncoding::Binary
+        };
+        run.scan.cloud.write_pcd(p, encoding, None).map_err(|e| e.to_string())?;
+    }
+    if let Some(dir) = &a.report {
+        groove_section(&run.scan.report, &run.scan.cloud, &ReportParams::default())
+            .and_then(|s| write_report(dir, "scan_groove", vec![s]))
+            .map_err(|e| e.to_string())?;
     }
     if let Some(p) = &a.save {
         let text = run.calibration.to_json_string().map_err(|e| e.to_string())?;

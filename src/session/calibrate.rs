@@ -135,7 +135,8 @@ impl PlausibilityParams {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CalibrateParams {
     /// Camera calibration settings; `distortion` is set by the session's
-    /// lens model.
+    /// lens model (`auto`: the camera crate's held-out-view rule, see
+    /// [`weldscan_camera::ModelChoice`]).
     pub camera: CalibrationParams,
     /// Hand-eye settings; `board_turn` is set from the board when `None`
     /// and the board looks the same turned by 180°.
@@ -209,7 +210,7 @@ impl SessionCalibration {
             "camera": {"fx": i.fx, "fy": i.fy, "cx": i.cx, "cy": i.cy, "distortion": cam.camera.distortion.to_array(),
                        "mean_reprojection_error_px": cam.mean_error_px, "views": self.used_ids.len(),
                        "image_size": [cam.camera.image_size.0, cam.camera.image_size.1],
-                       "model": format!("{:?}", self.model.chosen), "model_requested": self.model.requested.name(),
+                       "model": self.model.chosen.to_string(), "model_requested": self.model.requested.name(),
                        "model_reason": self.model.reason,
                        "views_left_out": self.views.iter().filter_map(|v| v.left_out.as_ref().map(|r| json!({"view": v.id, "reason": r}))).collect::<Vec<_>>()},
             "laser_plane": {"normal": [n.x, n.y, n.z], "distance_mm": self.laser.plane.distance,
@@ -263,26 +264,12 @@ pub fn calibrate_session(session: &Session, params: &CalibrateParams) -> Result<
     calibrate_views(&board, &views, session.model, &session.extraction()?, params)
 }
 
-/// The distortion model of a lens-model choice. `Auto` is resolved to the
-/// camera crate's default model (k1, k2) until the camera crate offers a
-/// data-driven choice.
-fn resolve_model(model: LensModel, base: &CalibrationParams) -> ModelChoice {
+/// The camera crate's distortion model of a lens-model choice.
+fn distortion_model(model: LensModel) -> DistortionModel {
     match model {
-        LensModel::K1k2 => ModelChoice {
-            requested: model,
-            chosen: DistortionModel::K1K2,
-            reason: "requested".into(),
-        },
-        LensModel::Full => ModelChoice {
-            requested: model,
-            chosen: DistortionModel::Full,
-            reason: "requested".into(),
-        },
-        LensModel::Auto => ModelChoice {
-            requested: model,
-            chosen: base.distortion,
-            reason: "auto: the camera calibration's default model (no data-driven choice in this build)".into(),
-        },
+        LensModel::K1k2 => DistortionModel::K1K2,
+        LensModel::Full => DistortionModel::Full,
+        LensModel::Auto => DistortionModel::Auto,
     }
 }
 
@@ -334,12 +321,19 @@ pub fn calibrate_views(
             }),
         }
     }
-    let choice = resolve_model(model, &params.camera);
     let cam_params = CalibrationParams {
-        distortion: choice.chosen,
+        distortion: distortion_model(model),
         ..params.camera
     };
     let cam = calibrate(&planar, size, &cam_params)?;
+    let choice = ModelChoice {
+        requested: model,
+        chosen: cam.model,
+        reason: cam
+            .model_choice
+            .as_ref()
+            .map_or_else(|| "requested".to_string(), |c| format!("auto: {}", c.reason)),
+    };
     let mut extractor = ProfileExtractor::new(*extraction)?;
     let mut laser_views = Vec::with_capacity(used.len());
     for (v, pose) in used.iter().zip(&cam.camera_from_board) {
