@@ -144,9 +144,28 @@ fn run_unchanged(dir: &Scratch, name: &str, args: &[&str]) -> Run {
     r
 }
 
+/// The MATLAB camera of kr16-vgroove-2019 (`matlab_reference.json`, pixel
+/// coordinates as recorded): a realistic camera for files these tests write.
+fn recording_matlab_camera() -> weldscan::camera::Camera {
+    use weldscan::camera::{Camera, Distortion, Intrinsics};
+    let intrinsics = Intrinsics {
+        fx: 3026.4,
+        fy: 3029.8,
+        cx: 1039.8,
+        cy: 570.45,
+        skew: 0.0,
+    };
+    let distortion = Distortion {
+        k1: -0.04676,
+        k2: 0.37044,
+        ..Default::default()
+    };
+    Camera::new(intrinsics, distortion, (2048, 1088)).unwrap()
+}
+
 /// The recording's camera as a camera file, with distortion `k`.
 fn camera_json(k: [f64; 5]) -> String {
-    let mut cam = weldscan::recording::matlab_camera_2019().unwrap();
+    let mut cam = recording_matlab_camera();
     cam.intrinsics.cx -= 1.0; // 0-based
     cam.intrinsics.cy -= 1.0;
     let mut file = CameraFile::from_camera(&cam, None);
@@ -595,7 +614,7 @@ fn sensor_design_rejects_nonsense_with_the_range() {
 #[test]
 fn sensor_design_rejects_a_sensor_file_without_a_unit_normal() {
     let d = Scratch::new("sd_sensor");
-    let mut cam = weldscan::recording::matlab_camera_2019().unwrap();
+    let mut cam = recording_matlab_camera();
     cam.intrinsics.cx -= 1.0;
     cam.intrinsics.cy -= 1.0;
     let plane = weldscan::geometry::Plane::from_abcd([0.0, 0.917, 0.399, -270.8]).unwrap();
@@ -707,7 +726,7 @@ fn library_entry_points_reject_bad_values() {
 #[test]
 fn odd_flag_values_never_panic() {
     let d = Scratch::new("odd");
-    let mut cam = weldscan::recording::matlab_camera_2019().unwrap();
+    let mut cam = recording_matlab_camera();
     cam.image_size = (64, 48);
     cam.intrinsics.cx = 31.5;
     cam.intrinsics.cy = 23.5;

@@ -14,7 +14,7 @@ use weldscan::formats::report::{
 use weldscan::groove::{GrooveParams, assemble, measure_scan};
 use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
 use weldscan::laser::{LaserSensor, PlaneCalibrationParams, calibrate_plane};
-use weldscan::recording::{matlab_camera_2019, read_profile_pixels, read_robot_poses};
+use weldscan::recording::{read_profile_pixels, read_robot_poses};
 
 use crate::common::{data_dir, recording_camera, recording_laser_views};
 
@@ -59,7 +59,7 @@ fn report_of_the_recording() {
         ..Default::default()
     };
     let he = calibrate_hand_eye(&a, &cal.camera_from_board, &hp, None).unwrap();
-    let matlab = matlab_camera_2019().unwrap();
+    let matlab = weldscan::calibration_file::load_camera(&root.join("calibration/matlab_reference.json"), 0.0).unwrap();
     let profiles: Vec<Vec<Point2<f64>>> = (1..=44)
         .map(|k| read_profile_pixels(&root.join(format!("scan/profiles/{k:02}.csv")), &matlab).unwrap())
         .collect();
