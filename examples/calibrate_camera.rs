@@ -1,11 +1,11 @@
 //! Calibrates a camera from a folder of checkerboard images.
 //!
 //! ```text
-//! cargo run --release --example calibrate_camera -- --images DIR --board 10x6 --square 20 [--model k1k2|full|auto] [--laser DIR] [--out camera.json|camera.yml] [--format json|opencv|ros] [--report DIR] [--json]
+//! cargo run --release --example calibrate_camera -- --images DIR --board 10x6 --square 20 [--model k1k2|full|auto] [--laser DIR] [--out camera.json|camera.yml [--force]] [--format json|opencv|ros] [--report DIR] [--json]
 //! ```
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -27,7 +27,7 @@ calibrate_camera: Zhang calibration from checkerboard images
 USAGE:
     calibrate_camera --images DIR --board COLSxROWS --square MM [--model k1k2|full|auto]
                      [--laser DIR] [--stripe-half-width PX] [--out camera.json|camera.yml]
-                     [--format json|opencv|ros] [--report DIR] [--json]
+                     [--force] [--format json|opencv|ros] [--report DIR] [--json]
 
 OPTIONS:
     --images DIR   folder of PNG/JPEG images (sorted by name; all the same size)
@@ -50,6 +50,7 @@ OPTIONS:
                    the extension
     --report DIR   write SVG pictures and DIR/index.html: reprojection error per
                    view, corner residuals over the image, distortion field, board poses
+    --force        replace an existing --out file (and files in --report DIR)
     --json         print one JSON object on stdout: fx, fy, cx, cy, skew,
                    distortion [k1,k2,p1,p2,k3], mean_reprojection_error_px,
                    rms_reprojection_error_px, standard_errors {name: value},
@@ -79,13 +80,14 @@ struct Args {
     out: Option<PathBuf>,
     format: Option<CameraFormat>,
     report: Option<PathBuf>,
+    force: bool,
     json: bool,
 }
 
 fn parse_args() -> Result<Option<Args>, String> {
     let (mut images, mut board, mut square, mut out) = (None, None, None, None);
     let (mut model, mut json) = (DistortionModel::K1K2, false);
-    let (mut laser, mut stripe_half_width) = (None, 3.0);
+    let (mut laser, mut stripe_half_width, mut force) = (None, 3.0, false);
     let (mut format, mut report) = (None, None);
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
@@ -118,6 +120,7 @@ fn parse_args() -> Result<Option<Args>, String> {
             }
             "--report" => report = Some(PathBuf::from(it.next().ok_or("--report needs a folder")?)),
             "--json" => json = true,
+            "--force" => force = true,
             other => return Err(format!("unknown argument {other:?} (see --help)")),
         }
     }
@@ -140,12 +143,22 @@ fn parse_args() -> Result<Option<Args>, String> {
         out,
         format,
         report,
+        force,
         json,
     }))
 }
 
 fn run(args: &Args) -> Result<(), String> {
     let files = list_images(&args.images).map_err(|e| e.to_string())?;
+    // Nothing read may be overwritten, and an unwritable --out must fail now.
+    let mut inputs: Vec<&Path> = vec![&args.images];
+    inputs.extend(files.iter().map(PathBuf::as_path));
+    inputs.extend(args.laser.iter().map(PathBuf::as_path));
+    let outputs: Vec<&Path> = args.out.iter().map(PathBuf::as_path).collect();
+    cli::check_outputs(&outputs, &inputs, args.force)?;
+    if let Some(dir) = &args.report {
+        cli::check_output_folder(dir, &inputs, args.force)?;
+    }
     let detect_params = DetectParams::new(args.cols, args.rows);
     let mut views = Vec::new();
     let mut records = Vec::new();

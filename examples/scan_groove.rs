@@ -65,7 +65,7 @@ OPTIONS:
                             text): x y z (mm, base frame), snap, column; no intensity
     --report DIR            write SVG pictures and DIR/index.html: cross-sections with
                             fitted flanks, edges, root, gap and parameters; the seam
-                            from above; the cloud as a height map
+                            from above; the cloud as a height map (a new or empty folder)
     --save-calibration F    write the calibration bundle (camera, laser plane, hand-eye)
     --force                 overwrite existing output files
     -h, --help              this text
@@ -152,7 +152,9 @@ fn run(a: &Args) -> Result<(), String> {
         .map(PathBuf::as_path)
         .collect();
     cli::check_outputs(&outputs, &inputs, a.force)?;
-
+    if let Some(dir) = &a.report {
+        cli::check_output_folder(dir, &inputs, a.force)?;
+    }
     cli::progress(if a.data {
         "[scan_groove] calibrating and scanning the session"
     } else {
@@ -188,12 +190,13 @@ fn run(a: &Args) -> Result<(), String> {
         } else {
             PcdEncoding::Binary
         };
-        run.scan.cloud.write_pcd(p, encoding, None).map_err(|e| e.to_string())?;
+        let bytes = run.scan.cloud.to_pcd(encoding, None).map_err(|e| e.to_string())?;
+        cli::write_atomic(p, &bytes)?;
     }
     if let Some(dir) = &a.report {
-        groove_section(&run.scan.report, &run.scan.cloud, &ReportParams::default())
-            .and_then(|s| write_report(dir, "scan_groove", vec![s]))
-            .map_err(|e| e.to_string())?;
+        let section =
+            groove_section(&run.scan.report, &run.scan.cloud, &ReportParams::default()).map_err(|e| e.to_string())?;
+        write_report(dir, "scan_groove", vec![section]).map_err(|e| e.to_string())?;
     }
     if let Some(p) = &a.save {
         let text = run.calibration.to_json_string().map_err(|e| e.to_string())?;

@@ -8,6 +8,7 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 
 use nalgebra::Point2;
+use weldscan::calibration_file::load_camera;
 use weldscan::formats::report::{
     ReportParams, camera_section, groove_section, hand_eye_section, laser_section, write_report,
 };
@@ -59,7 +60,8 @@ fn report_of_the_recording() {
         ..Default::default()
     };
     let he = calibrate_hand_eye(&a, &cal.camera_from_board, &hp, None).unwrap();
-    let matlab = weldscan::calibration_file::load_camera(&root.join("calibration/matlab_reference.json"), 0.0).unwrap();
+    // The camera that made the recorded profiles, as they were written (MATLAB's 1-based pixels).
+    let matlab = load_camera(&root.join("calibration/matlab_reference.json"), 0.0).unwrap();
     let profiles: Vec<Vec<Point2<f64>>> = (1..=44)
         .map(|k| read_profile_pixels(&root.join(format!("scan/profiles/{k:02}.csv")), &matlab).unwrap())
         .collect();
