@@ -11,12 +11,12 @@ use std::time::Instant;
 
 use serde_json::json;
 use weldscan::calibration_file::CameraFile;
-use weldscan::formats::report::{ReportParams, camera_section, write_report};
-use weldscan::formats::{CameraFormat, camera_to_string, output_format};
 use weldscan::camera::{
     CAMERA_PARAM_NAMES, CalibrationParams, DetectParams, DistortionModel, Exclusion, GrayImage, PlanarView, calibrate,
     detect_checkerboard_excluding,
 };
+use weldscan::formats::report::{ReportParams, camera_section, write_report};
+use weldscan::formats::{CameraFormat, camera_to_string, output_format};
 use weldscan::recording::{list_images, read_stripe_csv};
 
 mod cli;
