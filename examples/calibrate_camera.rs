@@ -11,12 +11,12 @@ use std::time::Instant;
 
 use serde_json::json;
 use weldscan::calibration_file::CameraFile;
-use weldscan::formats::report::{ReportParams, camera_section, write_report};
-use weldscan::formats::{CameraFormat, camera_to_string, output_format};
 use weldscan::camera::{
     CAMERA_PARAM_NAMES, CalibrationParams, DetectParams, DistortionModel, Exclusion, GrayImage, PlanarView, calibrate,
     detect_checkerboard_excluding,
 };
+use weldscan::formats::report::{ReportParams, camera_section, write_report};
+use weldscan::formats::{CameraFormat, camera_to_string, output_format};
 use weldscan::recording::{list_images, read_stripe_csv};
 
 mod cli;
@@ -104,7 +104,9 @@ fn parse_args() -> Result<Option<Args>, String> {
             "--laser" => laser = Some(PathBuf::from(it.next().ok_or("--laser needs a folder")?)),
             "--stripe-half-width" => {
                 let s = it.next().ok_or("--stripe-half-width needs a value")?;
-                stripe_half_width = s.parse::<f64>().map_err(|e| format!("--stripe-half-width {s:?}: {e}"))?;
+                stripe_half_width = s
+                    .parse::<f64>()
+                    .map_err(|e| format!("--stripe-half-width {s:?}: {e}"))?;
                 if !(stripe_half_width.is_finite() && stripe_half_width >= 0.0) {
                     return Err("--stripe-half-width must be ≥ 0".into());
                 }
@@ -167,7 +169,10 @@ fn run(args: &Args) -> Result<(), String> {
         let gray = GrayImage::new(img.as_raw(), w, h, w).map_err(|e| e.to_string())?;
         let exclusion = match &args.laser {
             Some(dir) => {
-                let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+                let stem = path
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default();
                 let stripe = dir.join(format!("{stem}.csv"));
                 Some(Exclusion {
                     points: read_stripe_csv(&stripe).map_err(|e| e.to_string())?,
@@ -262,7 +267,11 @@ fn run(args: &Args) -> Result<(), String> {
                     .unwrap_or("")
             })
             .collect();
-        let views_left_out: Vec<&str> = if cal.outliers_excluded { outliers.clone() } else { Vec::new() };
+        let views_left_out: Vec<&str> = if cal.outliers_excluded {
+            outliers.clone()
+        } else {
+            Vec::new()
+        };
         let model_choice = cal.model_choice.as_ref().map(|c| {
             json!({
                 "reason": c.reason.to_string(),

@@ -11,11 +11,11 @@ use nalgebra::Isometry3;
 use serde_json::json;
 use weldscan::calibration_file::CameraFile;
 use weldscan::camera::{DetectParams, GrayImage, PlanarView, detect_checkerboard, planar_target_pose};
+use weldscan::formats::report::{hand_eye_section, write_report};
+use weldscan::formats::{CameraFormat, RobotFormat, hand_eye_to_yaml, read_robot_poses_as};
 use weldscan::handeye::{
     HandEyeParams, Method, Refinement, board_half_turn, calibrate_hand_eye, chain_reprojection_error, turn_view,
 };
-use weldscan::formats::report::{hand_eye_section, write_report};
-use weldscan::formats::{CameraFormat, RobotFormat, hand_eye_to_yaml, read_robot_poses_as};
 use weldscan::recording::list_images;
 
 mod cli;

@@ -10,8 +10,8 @@ use std::process::ExitCode;
 use nalgebra::Point2;
 use serde_json::json;
 use weldscan::calibration_file::{CameraFile, SensorFile};
-use weldscan::formats::report::{laser_section, write_report};
 use weldscan::camera::{DetectParams, GrayImage, PlanarView, detect_checkerboard, planar_target_pose};
+use weldscan::formats::report::{laser_section, write_report};
 use weldscan::laser::{JointParams, LaserSensor, LaserView, PlaneCalibrationParams, calibrate_plane, refine_jointly};
 use weldscan::recording::{list_images, read_stripe_csv};
 

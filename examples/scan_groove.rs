@@ -300,7 +300,11 @@ fn main() -> ExitCode {
         eprintln!("error: {e}");
         return ExitCode::FAILURE;
     }
-    let encoding = if ascii_pcd { PcdEncoding::Ascii } else { PcdEncoding::Binary };
+    let encoding = if ascii_pcd {
+        PcdEncoding::Ascii
+    } else {
+        PcdEncoding::Binary
+    };
     if let Some(p) = &pcd
         && let Err(e) = o.cloud.write_pcd(p, encoding, None)
     {

@@ -177,9 +177,17 @@ fn boards_of_both_parities_are_found_oriented_and_clean() {
                 "{cols}x{rows} {:.1} mm view {i}: worst kept corner {:.3} px, left out {:?}",
                 s.target.square_mm,
                 f.worst_kept_px,
-                f.board.left_out().iter().map(|(k, f)| format!("{k}: {f}")).collect::<Vec<_>>()
+                f.board
+                    .left_out()
+                    .iter()
+                    .map(|(k, f)| format!("{k}: {f}"))
+                    .collect::<Vec<_>>()
             );
-            assert!(f.worst_kept_px <= 0.25, "{cols}x{rows} view {i}: {} px", f.worst_kept_px);
+            assert!(
+                f.worst_kept_px <= 0.25,
+                "{cols}x{rows} view {i}: {} px",
+                f.worst_kept_px
+            );
         }
     }
 }
@@ -239,7 +247,10 @@ fn the_lens_model_is_chosen_by_the_data() {
     };
     let cal = calibrate(&views, s.rig.camera.image_size, &auto).unwrap();
     let choice = cal.model_choice.clone().unwrap();
-    eprintln!("k1k2 lens: chose {} ({}); {:?}", choice.chosen, choice.reason, choice.candidates);
+    eprintln!(
+        "k1k2 lens: chose {} ({}); {:?}",
+        choice.chosen, choice.reason, choice.candidates
+    );
     assert_eq!(cal.model, DistortionModel::K1K2);
     let hand = calibrate(&views, s.rig.camera.image_size, &CalibrationParams::default()).unwrap();
     assert!(camera_errors(&s.rig.camera, &cal).1 <= camera_errors(&s.rig.camera, &hand).1 + 1e-9);
@@ -267,7 +278,10 @@ fn the_lens_model_is_chosen_by_the_data() {
     )
     .unwrap();
     let choice = cal.model_choice.clone().unwrap();
-    eprintln!("full lens: chose {} ({}); {:?}", choice.chosen, choice.reason, choice.candidates);
+    eprintln!(
+        "full lens: chose {} ({}); {:?}",
+        choice.chosen, choice.reason, choice.candidates
+    );
     assert_eq!(cal.model, DistortionModel::Full);
     assert!(camera_errors(&s.rig.camera, &cal).1 <= camera_errors(&s.rig.camera, &full).1 + 1e-9);
 }
@@ -294,12 +308,14 @@ fn images_without_the_board_are_rejected_with_a_reason() {
         let e = detect_checkerboard(&gray, &DetectParams::new(cols, rows)).unwrap_err();
         eprintln!("9x6 image as {cols}x{rows}: {e}");
         assert!(
-            matches!(e, DetectError::Rejected(_) | DetectError::Ambiguous { .. } | DetectError::NotFound { .. }),
+            matches!(
+                e,
+                DetectError::Rejected(_) | DetectError::Ambiguous { .. } | DetectError::NotFound { .. }
+            ),
             "{e}"
         );
     }
 }
-
 
 /// Median and 95th percentile (nearest rank).
 fn median_p95(mut v: Vec<f64>) -> (f64, f64) {
@@ -349,7 +365,11 @@ fn sweep(seeds: std::ops::Range<u64>, label: &str) {
             },
         )
         .unwrap();
-        let right = if full_lens { DistortionModel::Full } else { DistortionModel::K1K2 };
+        let right = if full_lens {
+            DistortionModel::Full
+        } else {
+            DistortionModel::K1K2
+        };
         wrong_model += usize::from(cal.model != right);
         let (f, p) = camera_errors(&s.rig.camera, &cal);
         eprintln!(
@@ -399,7 +419,10 @@ fn boards_sim_recording_like_sweep() {
         };
         let cal = calibrate(&views, rig.camera.image_size, &auto).unwrap();
         let (f, p) = camera_errors(&rig.camera, &cal);
-        eprintln!("recording-like seed {seed}: model {}, fx {f:.4} %, principal point {p:.3} px", cal.model);
+        eprintln!(
+            "recording-like seed {seed}: model {}, fx {f:.4} %, principal point {p:.3} px",
+            cal.model
+        );
         fx.push(f);
         pp.push(p);
     }

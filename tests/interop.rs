@@ -16,7 +16,9 @@ use weldscan::groove::{PcdEncoding, PointCloud, ScanPoint, parse_pcd};
 use weldscan::recording::parse_robot_poses_scaled;
 
 fn golden(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/golden")
+        .join(name)
 }
 
 /// The camera `tests/golden/make_opencv_golden.py` writes.
@@ -40,11 +42,19 @@ fn opencv_golden_files_read_back() {
     // Written by cv2.FileStorage (OpenCV 4: `%YAML:1.0`; OpenCV 5: `%YAML 1.2`),
     // distortion as 1x5 and 5x1; OpenCV prints 17 significant digits, which
     // parse back to the same f64.
-    for name in ["opencv4_camera.yml", "opencv4_camera_5x1.yml", "opencv5_camera.yml", "opencv5_camera_5x1.yml"] {
+    for name in [
+        "opencv4_camera.yml",
+        "opencv4_camera_5x1.yml",
+        "opencv5_camera.yml",
+        "opencv5_camera_5x1.yml",
+    ] {
         let path = golden(name);
         let file = CameraFile::load(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(file, golden_camera(), "{name}");
-        assert_eq!(CameraFormat::detect(&std::fs::read_to_string(&path).unwrap()), CameraFormat::OpenCv);
+        assert_eq!(
+            CameraFormat::detect(&std::fs::read_to_string(&path).unwrap()),
+            CameraFormat::OpenCv
+        );
         file.camera().unwrap();
     }
 }
@@ -65,7 +75,9 @@ fn opencv_writer_matches_golden() {
     // (`make_opencv_golden.py --check`); it must stay what the writer writes.
     let text = to_opencv_yaml(&golden_camera());
     assert_eq!(text, std::fs::read_to_string(golden("weldscan_camera.yml")).unwrap());
-    assert!(text.starts_with("%YAML:1.0\n---\nimage_width: 2048\nimage_height: 1088\ncamera_matrix: !!opencv-matrix\n"));
+    assert!(
+        text.starts_with("%YAML:1.0\n---\nimage_width: 2048\nimage_height: 1088\ncamera_matrix: !!opencv-matrix\n")
+    );
     assert_eq!(parse_camera(&text, Path::new("w.yml")).unwrap(), golden_camera());
     let ros = to_ros_yaml(&golden_camera());
     assert_eq!(ros, std::fs::read_to_string(golden("ros_camera_info.yaml")).unwrap());
@@ -88,12 +100,22 @@ fn ros_camera_info_has_the_ros_fields_and_round_trips() {
     ] {
         assert_eq!(doc[key]["rows"].as_i64(), Some(rows), "{key}");
         assert_eq!(doc[key]["cols"].as_i64(), Some(cols), "{key}");
-        assert_eq!(doc[key]["data"].as_vec().map(Vec::len), Some((rows * cols) as usize), "{key}");
+        assert_eq!(
+            doc[key]["data"].as_vec().map(Vec::len),
+            Some((rows * cols) as usize),
+            "{key}"
+        );
     }
     assert_eq!(CameraFormat::detect(&text), CameraFormat::Ros);
     let back = parse_camera(&text, Path::new("c.yaml")).unwrap();
     // ROS keeps no reprojection error.
-    assert_eq!(back, CameraFile { mean_reprojection_error_px: None, ..golden_camera() });
+    assert_eq!(
+        back,
+        CameraFile {
+            mean_reprojection_error_px: None,
+            ..golden_camera()
+        }
+    );
 }
 
 #[test]
@@ -112,7 +134,10 @@ fn every_camera_input_format_is_detected_by_content() {
     assert_eq!(CameraFormat::from_path(Path::new("a.JSON")), Some(CameraFormat::Json));
     assert_eq!(CameraFormat::from_path(Path::new("a.yaml")), Some(CameraFormat::OpenCv));
     assert_eq!(CameraFormat::from_path(Path::new("a.txt")), None);
-    assert_eq!(weldscan::formats::output_format(Path::new("a.yml"), Some(CameraFormat::Ros)), CameraFormat::Ros);
+    assert_eq!(
+        weldscan::formats::output_format(Path::new("a.yml"), Some(CameraFormat::Ros)),
+        CameraFormat::Ros
+    );
     assert!("matlab".parse::<CameraFormat>().is_err());
 }
 
@@ -123,19 +148,38 @@ fn bad_camera_yaml_is_refused_with_a_reason() {
         ("", "empty"),
         ("%YAML:1.0\n---\n[unclosed", "YAML"),
         (&good.replace("image_width: 2048\n", ""), "image_width"),
-        (&good.replace("rows: 3\n   cols: 3", "rows: 2\n   cols: 3"), "values for a 2x3"),
+        (
+            &good.replace("rows: 3\n   cols: 3", "rows: 2\n   cols: 3"),
+            "values for a 2x3",
+        ),
         (&good.replace("3026.4127", ".nan"), "finite"),
         (&good.replace("dt: d", "dt: u"), "dt"),
-        (&good.replace("cols: 5", "cols: 3").replace("[ -0.046812, 0.370345, 0.000123, -0.000456, -1.234567 ]", "[ 0.1, 0.2, 0.0 ]"), "at least 4"),
+        (
+            &good.replace("cols: 5", "cols: 3").replace(
+                "[ -0.046812, 0.370345, 0.000123, -0.000456, -1.234567 ]",
+                "[ 0.1, 0.2, 0.0 ]",
+            ),
+            "at least 4",
+        ),
         (&good.replace("0.0, 0.0, 1.0 ]", "0.0, 0.0, 2.0 ]"), "0 0 1"),
-        (&good.replace("cols: 5", "cols: 8").replace("-1.234567 ]", "-1.234567, 0.5, 0.0, 0.0 ]"), "beyond k3"),
+        (
+            &good
+                .replace("cols: 5", "cols: 8")
+                .replace("-1.234567 ]", "-1.234567, 0.5, 0.0, 0.0 ]"),
+            "beyond k3",
+        ),
     ];
     for (text, expect) in cases {
         let err = parse_camera(text, Path::new("bad.yml")).expect_err(expect).to_string();
         assert!(err.contains(expect), "{expect:?} not in {err:?}");
     }
     let ros = to_ros_yaml(&golden_camera()).replace("plumb_bob", "equidistant");
-    assert!(parse_camera(&ros, Path::new("r.yaml")).unwrap_err().to_string().contains("plumb_bob"));
+    assert!(
+        parse_camera(&ros, Path::new("r.yaml"))
+            .unwrap_err()
+            .to_string()
+            .contains("plumb_bob")
+    );
     // A camera file with an impossible focal length parses but does not
     // become a camera.
     let neg = good.replace("3026.4127", "-3026.4127");
@@ -151,8 +195,16 @@ fn opencv_rational_model_with_zero_extra_terms_is_read() {
 }
 
 fn random_pose(rng: &mut StdRng) -> Isometry3<f64> {
-    let t = Vector3::new(rng.random_range(-500.0..500.0), rng.random_range(-500.0..500.0), rng.random_range(-500.0..500.0));
-    let axis = Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+    let t = Vector3::new(
+        rng.random_range(-500.0..500.0),
+        rng.random_range(-500.0..500.0),
+        rng.random_range(-500.0..500.0),
+    );
+    let axis = Vector3::new(
+        rng.random_range(-1.0..1.0),
+        rng.random_range(-1.0..1.0),
+        rng.random_range(-1.0..1.0),
+    );
     Isometry3::new(t, axis * rng.random_range(0.0..3.1))
 }
 
@@ -164,8 +216,15 @@ fn hand_eye_yaml_round_trips_to_1e_9() {
         let x = random_pose(&mut rng);
         let text = hand_eye_to_yaml(&x, "flange", "camera");
         let back = hand_eye_from_yaml(&text, Path::new("he.yaml")).unwrap();
-        assert_eq!((back.parent_frame.as_str(), back.child_frame.as_str()), ("flange", "camera"));
-        worst = worst.max((back.parent_from_child.to_homogeneous() - x.to_homogeneous()).abs().max());
+        assert_eq!(
+            (back.parent_frame.as_str(), back.child_frame.as_str()),
+            ("flange", "camera")
+        );
+        worst = worst.max(
+            (back.parent_from_child.to_homogeneous() - x.to_homogeneous())
+                .abs()
+                .max(),
+        );
     }
     eprintln!("hand-eye YAML round trip: worst matrix entry difference {worst:.2e} over 500 seeded poses");
     assert!(worst < 1e-9, "{worst}");
@@ -191,27 +250,62 @@ fn quaternion_pose_files_match_the_matrix_layout() {
     let mut matrix = String::from("view,r11,r12,r13,tx,r21,r22,r23,ty,r31,r32,r33,tz\n");
     for (i, p) in poses.iter().enumerate() {
         let (t, q) = (p.translation.vector / 1000.0, p.rotation.coords);
-        quat.push_str(&format!("{},{},{},{},{},{},{},{}\n", i + 1, t.x, t.y, t.z, q.x, q.y, q.z, q.w));
+        quat.push_str(&format!(
+            "{},{},{},{},{},{},{},{}\n",
+            i + 1,
+            t.x,
+            t.y,
+            t.z,
+            q.x,
+            q.y,
+            q.z,
+            q.w
+        ));
         let r = p.rotation.to_rotation_matrix();
         let m = r.matrix();
         matrix.push_str(&format!(
             "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
             i + 1,
-            m[(0, 0)], m[(0, 1)], m[(0, 2)], t.x, m[(1, 0)], m[(1, 1)], m[(1, 2)], t.y, m[(2, 0)], m[(2, 1)], m[(2, 2)], t.z
+            m[(0, 0)],
+            m[(0, 1)],
+            m[(0, 2)],
+            t.x,
+            m[(1, 0)],
+            m[(1, 1)],
+            m[(1, 2)],
+            t.y,
+            m[(2, 0)],
+            m[(2, 1)],
+            m[(2, 2)],
+            t.z
         ));
     }
     let a = parse_quaternion_poses(&quat, Path::new("q.csv"), 1000.0).unwrap();
     let b = parse_robot_poses_scaled(&matrix, Path::new("m.csv"), 1000.0).unwrap();
     for (x, y) in a.iter().zip(&b) {
         assert_eq!(x.id, y.id);
-        assert!((x.base_from_flange.to_homogeneous() - y.base_from_flange.to_homogeneous()).abs().max() < 1e-9);
+        assert!(
+            (x.base_from_flange.to_homogeneous() - y.base_from_flange.to_homogeneous())
+                .abs()
+                .max()
+                < 1e-9
+        );
     }
     // Header-less, space separated, 7 columns: rows numbered from 1.
-    let bare: String = quat.lines().skip(1).map(|l| l.split(',').skip(1).collect::<Vec<_>>().join(" ") + "\n").collect();
+    let bare: String = quat
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').skip(1).collect::<Vec<_>>().join(" ") + "\n")
+        .collect();
     let c = parse_quaternion_poses(&bare, Path::new("bare.txt"), 1000.0).unwrap();
     assert_eq!(c.len(), 20);
     assert_eq!(c[19].id, 20);
-    assert!((c[3].base_from_flange.to_homogeneous() - a[3].base_from_flange.to_homogeneous()).abs().max() < 1e-12);
+    assert!(
+        (c[3].base_from_flange.to_homogeneous() - a[3].base_from_flange.to_homogeneous())
+            .abs()
+            .max()
+            < 1e-12
+    );
     assert_eq!("quaternion".parse::<RobotFormat>(), Ok(RobotFormat::Quaternion));
     assert!("euler".parse::<RobotFormat>().is_err());
     for bad in [
@@ -223,7 +317,10 @@ fn quaternion_pose_files_match_the_matrix_layout() {
         "x,y,z,qx,qy,qz,qw\n0,0,0,0,0,1\n",
         "1 2 3\n",
     ] {
-        assert!(parse_quaternion_poses(bad, Path::new("bad.csv"), 1000.0).is_err(), "{bad:?}");
+        assert!(
+            parse_quaternion_poses(bad, Path::new("bad.csv"), 1000.0).is_err(),
+            "{bad:?}"
+        );
     }
     assert!(parse_quaternion_poses(&quat, Path::new("q.csv"), 0.0).is_err());
 }
@@ -232,11 +329,23 @@ fn sample_cloud(n: usize, seed: u64) -> PointCloud {
     let mut rng = StdRng::seed_from_u64(seed);
     let points = (0..n)
         .map(|i| {
-            let p = Point3::new(rng.random_range(800.0..1600.0), rng.random_range(-400.0..400.0), rng.random_range(0.0..900.0));
-            ScanPoint { base: p, camera: p, snap: i / 50, column: rng.random_range(0.0..2047.0) }
+            let p = Point3::new(
+                rng.random_range(800.0..1600.0),
+                rng.random_range(-400.0..400.0),
+                rng.random_range(0.0..900.0),
+            );
+            ScanPoint {
+                base: p,
+                camera: p,
+                snap: i / 50,
+                column: rng.random_range(0.0..2047.0),
+            }
         })
         .collect();
-    PointCloud { points, dropouts: vec![0; n.div_ceil(50)] }
+    PointCloud {
+        points,
+        dropouts: vec![0; n.div_ceil(50)],
+    }
 }
 
 #[test]
@@ -282,7 +391,9 @@ fn malformed_pcd_is_refused() {
         (&good.replace("TYPE F F F U F", "TYPE F F F X F"), "not read"),
         (&good.replace("COUNT 1 1 1 1 1", "COUNT 1 1 1 3 1"), "COUNT"),
     ] {
-        let err = parse_pcd(text.as_bytes(), Path::new("bad.pcd")).expect_err(expect).to_string();
+        let err = parse_pcd(text.as_bytes(), Path::new("bad.pcd"))
+            .expect_err(expect)
+            .to_string();
         assert!(err.contains(expect), "{expect:?} not in {err:?}");
     }
     let bin = sample_cloud(3, 1).to_pcd(PcdEncoding::Binary, None).unwrap();

@@ -8,7 +8,9 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 
 use nalgebra::Point2;
-use weldscan::formats::report::{ReportParams, camera_section, groove_section, hand_eye_section, laser_section, write_report};
+use weldscan::formats::report::{
+    ReportParams, camera_section, groove_section, hand_eye_section, laser_section, write_report,
+};
 use weldscan::groove::{GrooveParams, assemble, measure_scan};
 use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
 use weldscan::laser::{LaserSensor, PlaneCalibrationParams, calibrate_plane};
@@ -44,7 +46,12 @@ fn report_of_the_recording() {
     let rec = recording_camera(&dir);
     let cal = &rec.calibration;
     let labels: Vec<String> = (1..=18).map(|v| v.to_string()).collect();
-    let lc = calibrate_plane(&cal.camera, &recording_laser_views(&dir), &PlaneCalibrationParams::for_checkerboard(10, 6, 20.0)).unwrap();
+    let lc = calibrate_plane(
+        &cal.camera,
+        &recording_laser_views(&dir),
+        &PlaneCalibrationParams::for_checkerboard(10, 6, 20.0),
+    )
+    .unwrap();
     let robot = read_robot_poses(&root.join("calibration/robot_poses.csv")).unwrap();
     let a: Vec<_> = robot.iter().map(|r| r.base_from_flange).collect();
     let hp = HandEyeParams {
@@ -56,8 +63,18 @@ fn report_of_the_recording() {
     let profiles: Vec<Vec<Point2<f64>>> = (1..=44)
         .map(|k| read_profile_pixels(&root.join(format!("scan/profiles/{k:02}.csv")), &matlab).unwrap())
         .collect();
-    let poses: Vec<_> = read_robot_poses(&root.join("scan/flange_poses.csv")).unwrap().iter().map(|r| r.base_from_flange).collect();
-    let cloud = assemble(&LaserSensor::new(cal.camera, lc.plane), &he.flange_from_camera, &poses, &profiles).unwrap();
+    let poses: Vec<_> = read_robot_poses(&root.join("scan/flange_poses.csv"))
+        .unwrap()
+        .iter()
+        .map(|r| r.base_from_flange)
+        .collect();
+    let cloud = assemble(
+        &LaserSensor::new(cal.camera, lc.plane),
+        &he.flange_from_camera,
+        &poses,
+        &profiles,
+    )
+    .unwrap();
     let cams: Vec<_> = poses.iter().map(|p| p * he.flange_from_camera).collect();
     let scan = measure_scan(&cloud, &lc.plane, &cams, &GrooveParams::default()).unwrap();
 
@@ -71,7 +88,10 @@ fn report_of_the_recording() {
     let out = std::env::var_os("WELDSCAN_REPORT_DIR")
         .map(|d| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(d))
         .unwrap_or_else(|| std::env::temp_dir().join(format!("weldscan-report-{}", std::process::id())));
-    let names: Vec<String> = sections.iter().flat_map(|s| s.2.iter().map(|f| f.file_name.clone())).collect();
+    let names: Vec<String> = sections
+        .iter()
+        .flat_map(|s| s.2.iter().map(|f| f.file_name.clone()))
+        .collect();
     write_report(&out, "kr16-vgroove-2019", sections).unwrap();
 
     let index = std::fs::read_to_string(out.join("index.html")).unwrap();
@@ -83,7 +103,10 @@ fn report_of_the_recording() {
         let (classes, _, texts) = svg(name);
         // Axes with units on every picture.
         assert!(classes.get("axes").is_some_and(|&n| n >= 1), "{name}: no axes");
-        assert!(texts.iter().any(|t| t.contains("(mm)") || t.contains("(px)")), "{name}: no unit on an axis");
+        assert!(
+            texts.iter().any(|t| t.contains("(mm)") || t.contains("(px)")),
+            "{name}: no unit on an axis"
+        );
     }
     let count = |m: &HashMap<String, usize>, k: &str| m.get(k).copied().unwrap_or(0);
     let (c, _, _) = svg("camera_reprojection.svg");
@@ -99,7 +122,12 @@ fn report_of_the_recording() {
     assert_eq!(count(&c, "board"), 18);
     let (c, _, texts) = svg("laser_residuals.svg");
     assert_eq!(count(&c, "view"), 18);
-    let laser_out = lc.views.iter().enumerate().filter(|(i, v)| !v.used || lc.outlier_views.contains(i)).count();
+    let laser_out = lc
+        .views
+        .iter()
+        .enumerate()
+        .filter(|(i, v)| !v.used || lc.outlier_views.contains(i))
+        .count();
     assert_eq!(count(&c, "reason"), laser_out);
     assert!(texts.iter().any(|t| t == "view 18"));
     let (c, _, _) = svg("laser_plane.svg");

@@ -1,14 +1,15 @@
 //! Integration tests of the weldscan workspace (one binary, one module per
 //! concern). Tests on the real recording find it through `WELDSCAN_DATA`.
 
+mod boards_sim;
 mod camera_real;
 mod cli_bad_input;
 mod common;
 mod groove_real;
 mod groove_sim;
+mod handeye_real;
 mod interop;
 mod interop_report;
-mod handeye_real;
 mod kr16_robot;
 mod laser_real;
 mod pipeline;
@@ -16,4 +17,3 @@ mod profile_real;
 mod recording;
 mod sim_chain;
 mod sim_real;
-mod boards_sim;

@@ -79,7 +79,11 @@ pub fn to_ros_yaml(file: &CameraFile) -> String {
     let _ = writeln!(s, "image_height: {}", file.image_size[1]);
     let _ = writeln!(s, "camera_name: {ROS_CAMERA_NAME}");
     let matrix = |s: &mut String, name: &str, rows: usize, cols: usize, data: &[f64]| {
-        let _ = writeln!(s, "{name}:\n  rows: {rows}\n  cols: {cols}\n  data: {}", data_list(data));
+        let _ = writeln!(
+            s,
+            "{name}:\n  rows: {rows}\n  cols: {cols}\n  data: {}",
+            data_list(data)
+        );
     };
     matrix(&mut s, "camera_matrix", 3, 3, &k);
     let _ = writeln!(s, "distortion_model: plumb_bob");
@@ -102,22 +106,37 @@ pub(crate) fn parse_yaml_camera(text: &str, path: &Path) -> Result<CameraFile, E
     let height = usize_field(&doc, "image_height", path)?;
     let (rows, cols, k) = matrix_field(&doc, "camera_matrix", path)?;
     if (rows, cols) != (3, 3) {
-        return Err(parse_error(path, 0, format!("camera_matrix is {rows}x{cols}, expected 3x3")));
+        return Err(parse_error(
+            path,
+            0,
+            format!("camera_matrix is {rows}x{cols}, expected 3x3"),
+        ));
     }
     let tol = 1e-12;
     if k[3].abs() > tol || k[6].abs() > tol || k[7].abs() > tol || (k[8] - 1.0).abs() > tol {
         return Err(parse_error(
             path,
             0,
-            format!("camera_matrix last row / k21 must be 0 0 1 and 0, found [{}, {}, {}], {}", k[6], k[7], k[8], k[3]),
+            format!(
+                "camera_matrix last row / k21 must be 0 0 1 and 0, found [{}, {}, {}], {}",
+                k[6], k[7], k[8], k[3]
+            ),
         ));
     }
     let (rows, cols, d) = matrix_field(&doc, "distortion_coefficients", path)?;
     if rows != 1 && cols != 1 {
-        return Err(parse_error(path, 0, format!("distortion_coefficients is {rows}x{cols}, expected a vector")));
+        return Err(parse_error(
+            path,
+            0,
+            format!("distortion_coefficients is {rows}x{cols}, expected a vector"),
+        ));
     }
     if d.len() < 4 {
-        return Err(parse_error(path, 0, format!("{} distortion coefficients, expected at least 4", d.len())));
+        return Err(parse_error(
+            path,
+            0,
+            format!("{} distortion coefficients, expected at least 4", d.len()),
+        ));
     }
     if let Some(extra) = d.iter().skip(5).find(|v| **v != 0.0) {
         return Err(parse_error(
@@ -130,7 +149,11 @@ pub(crate) fn parse_yaml_camera(text: &str, path: &Path) -> Result<CameraFile, E
         && model != "plumb_bob"
         && d.len() <= 5
     {
-        return Err(parse_error(path, 0, format!("distortion_model {model:?}: only plumb_bob is read")));
+        return Err(parse_error(
+            path,
+            0,
+            format!("distortion_model {model:?}: only plumb_bob is read"),
+        ));
     }
     let mean = match &doc["avg_reprojection_error"] {
         v if v.is_badvalue() => None,

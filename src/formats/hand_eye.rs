@@ -62,7 +62,13 @@ pub fn hand_eye_to_yaml(parent_from_child: &Isometry3<f64>, parent_frame: &str, 
         "# weldscan hand-eye: {parent_frame}_from_{child_frame} maps points in the {child_frame} frame into the {parent_frame} frame"
     );
     let _ = writeln!(s, "parent_frame: {parent_frame}\nchild_frame: {child_frame}");
-    let _ = writeln!(s, "translation:  # metres\n  x: {}\n  y: {}\n  z: {}", real(t.x), real(t.y), real(t.z));
+    let _ = writeln!(
+        s,
+        "translation:  # metres\n  x: {}\n  y: {}\n  z: {}",
+        real(t.x),
+        real(t.y),
+        real(t.z)
+    );
     let _ = writeln!(
         s,
         "rotation:  # unit quaternion (x, y, z, w)\n  x: {}\n  y: {}\n  z: {}\n  w: {}",
@@ -97,7 +103,10 @@ pub fn hand_eye_from_yaml(text: &str, path: &Path) -> Result<HandEyeYaml, Error>
         let t = field(&doc, "translation", path)?;
         let r = field(&doc, "rotation", path)?;
         let v = |m, k| float_field(m, k, path);
-        ([v(t, "x")?, v(t, "y")?, v(t, "z")?], [v(r, "x")?, v(r, "y")?, v(r, "z")?, v(r, "w")?])
+        (
+            [v(t, "x")?, v(t, "y")?, v(t, "z")?],
+            [v(r, "x")?, v(r, "y")?, v(r, "z")?, v(r, "w")?],
+        )
     } else {
         let m = field(&doc, "transformation", path)?;
         let v = |k| float_field(m, k, path);

@@ -83,10 +83,16 @@ impl CameraFormat {
         if text.trim_start().starts_with('{') {
             return CameraFormat::Json;
         }
-        let ros_key = text
-            .lines()
-            .any(|l| ["distortion_model:", "camera_name:", "projection_matrix:"].iter().any(|k| l.starts_with(k)));
-        if ros_key { CameraFormat::Ros } else { CameraFormat::OpenCv }
+        let ros_key = text.lines().any(|l| {
+            ["distortion_model:", "camera_name:", "projection_matrix:"]
+                .iter()
+                .any(|k| l.starts_with(k))
+        });
+        if ros_key {
+            CameraFormat::Ros
+        } else {
+            CameraFormat::OpenCv
+        }
     }
 }
 
@@ -126,7 +132,9 @@ pub fn parse_camera(text: &str, path: &Path) -> Result<CameraFile, Error> {
 /// The text of a camera file in `format`.
 pub fn camera_to_string(file: &CameraFile, format: CameraFormat) -> Result<String, Error> {
     match format {
-        CameraFormat::Json => serde_json::to_string_pretty(file).map_err(|e| yaml::parse_error(Path::new("-"), 0, e.to_string())),
+        CameraFormat::Json => {
+            serde_json::to_string_pretty(file).map_err(|e| yaml::parse_error(Path::new("-"), 0, e.to_string()))
+        }
         CameraFormat::OpenCv => Ok(to_opencv_yaml(file)),
         CameraFormat::Ros => Ok(to_ros_yaml(file)),
     }
@@ -135,5 +143,7 @@ pub fn camera_to_string(file: &CameraFile, format: CameraFormat) -> Result<Strin
 /// The format to write `path` in: `format` when given, else the one its
 /// extension names ([`CameraFormat::from_path`]), else JSON.
 pub fn output_format(path: &Path, format: Option<CameraFormat>) -> CameraFormat {
-    format.or_else(|| CameraFormat::from_path(path)).unwrap_or(CameraFormat::Json)
+    format
+        .or_else(|| CameraFormat::from_path(path))
+        .unwrap_or(CameraFormat::Json)
 }

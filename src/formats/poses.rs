@@ -84,7 +84,11 @@ fn split_fields(line: &str) -> Vec<&str> {
 /// ```
 pub fn parse_quaternion_poses(text: &str, path: &Path, unit_to_mm: f64) -> Result<Vec<RobotPoseRecord>, Error> {
     if !(unit_to_mm.is_finite() && unit_to_mm > 0.0) {
-        return Err(parse_error(path, 0, format!("unit scale {unit_to_mm} mm per unit must be positive")));
+        return Err(parse_error(
+            path,
+            0,
+            format!("unit scale {unit_to_mm} mm per unit must be positive"),
+        ));
     }
     let mut lines = text
         .lines()
@@ -92,7 +96,9 @@ pub fn parse_quaternion_poses(text: &str, path: &Path, unit_to_mm: f64) -> Resul
         .map(|(i, l)| (i + 1, l.trim()))
         .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'))
         .peekable();
-    let (first_no, first) = *lines.peek().ok_or_else(|| parse_error(path, 1, "no poses in the file"))?;
+    let (first_no, first) = *lines
+        .peek()
+        .ok_or_else(|| parse_error(path, 1, "no poses in the file"))?;
     let header_fields = split_fields(first);
     let has_header = header_fields.iter().any(|f| f.parse::<f64>().is_err());
     // Column of each quaternion-layout quantity, and of the identifier.
@@ -127,14 +133,20 @@ pub fn parse_quaternion_poses(text: &str, path: &Path, unit_to_mm: f64) -> Resul
     for (row, (line_no, line)) in lines.enumerate() {
         let fields = split_fields(line);
         if fields.len() != n_fields {
-            return Err(parse_error(path, line_no, format!("{} fields, expected {n_fields}", fields.len())));
+            return Err(parse_error(
+                path,
+                line_no,
+                format!("{} fields, expected {n_fields}", fields.len()),
+            ));
         }
         let num = |c: usize| {
-            fields[c]
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| parse_error(path, line_no, format!("field {} ({:?}) is not a finite number", c + 1, fields[c])))
+            fields[c].parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
+                parse_error(
+                    path,
+                    line_no,
+                    format!("field {} ({:?}) is not a finite number", c + 1, fields[c]),
+                )
+            })
         };
         let v: Vec<f64> = cols.iter().map(|&c| num(c)).collect::<Result<_, _>>()?;
         let id = match id_col {

@@ -18,11 +18,11 @@
 use std::path::Path;
 
 use nalgebra::{Point2, Point3, Vector3};
-pub use weldscan_report::{Figure, Report, ReportError};
 use weldscan_report::{
     BoardOutline, CameraData, CornerResidual, FieldSample, Frustum, GrooveData, HandEyeData, LaserData, LaserViewData,
     ProfileData, SeamSample, ViewBar, camera_figures, groove_figures, hand_eye_figures, laser_figures,
 };
+pub use weldscan_report::{Figure, Report, ReportError};
 
 use crate::Error;
 use crate::camera::{Calibration, Camera, PlanarView};
@@ -152,7 +152,10 @@ pub fn camera_section(
     let keys = vec![
         ("mean reprojection error".into(), format!("{:.3} px", cal.mean_error_px)),
         ("RMS reprojection error".into(), format!("{:.3} px", cal.rms_error_px)),
-        ("views".into(), format!("{} ({} flagged)", cal.views.len(), cal.outlier_views.len())),
+        (
+            "views".into(),
+            format!("{} ({} flagged)", cal.views.len(), cal.outlier_views.len()),
+        ),
         ("fx, fy".into(), format!("{:.2}, {:.2} px", i.fx, i.fy)),
         ("cx, cy (0-based)".into(), format!("{:.2}, {:.2} px", i.cx, i.cy)),
         (
@@ -231,13 +234,22 @@ pub fn laser_section(cal: &PlaneCalibration, camera: &Camera, labels: &[String])
     };
     let s = &cal.inlier_stats;
     let keys = vec![
-        ("plane normal (camera frame)".into(), format!("({:.5}, {:.5}, {:.5})", n.x, n.y, n.z)),
+        (
+            "plane normal (camera frame)".into(),
+            format!("({:.5}, {:.5}, {:.5})", n.x, n.y, n.z),
+        ),
         ("plane distance".into(), format!("{:.3} mm", cal.plane.distance)),
         (
             "inlier residual mean |r|, RMS, max |r|".into(),
-            format!("{:.4}, {:.4}, {:.4} mm ({} points)", s.mean_abs, s.rms, s.max_abs, s.count),
+            format!(
+                "{:.4}, {:.4}, {:.4} mm ({} points)",
+                s.mean_abs, s.rms, s.max_abs, s.count
+            ),
         ),
-        ("views".into(), format!("{} ({} flagged)", cal.views.len(), cal.outlier_views.len())),
+        (
+            "views".into(),
+            format!("{} ({} flagged)", cal.views.len(), cal.outlier_views.len()),
+        ),
     ];
     Ok(("Laser plane".into(), keys, laser_figures(&data)?))
 }
@@ -257,7 +269,10 @@ pub fn hand_eye_section(he: &HandEye, labels: &[String]) -> Result<Section, Erro
         .collect();
     let t = he.flange_from_camera.translation.vector;
     let keys = vec![
-        ("flange_from_camera translation".into(), format!("({:.3}, {:.3}, {:.3}) mm", t.x, t.y, t.z)),
+        (
+            "flange_from_camera translation".into(),
+            format!("({:.3}, {:.3}, {:.3}) mm", t.x, t.y, t.z),
+        ),
         (
             "views used".into(),
             format!("{} of {}", he.views.iter().filter(|v| v.used).count(), he.views.len()),
@@ -296,13 +311,26 @@ pub fn groove_section(report: &SeamReport, cloud: &PointCloud, params: &ReportPa
                 .iter()
                 .filter_map(|s| {
                     let dir = s.line.direction();
-                    let foot = |p: &Point2<f64>| p - s.line.normal.into_inner() * (s.line.normal.dot(&p.coords) - s.line.distance);
-                    let (a, b) = s.points.iter().fold((None::<(f64, Point2<f64>)>, None::<(f64, Point2<f64>)>), |(lo, hi), p| {
-                        let t = dir.dot(&p.coords);
-                        let lo = if lo.is_none_or(|(v, _)| t < v) { Some((t, *p)) } else { lo };
-                        let hi = if hi.is_none_or(|(v, _)| t > v) { Some((t, *p)) } else { hi };
-                        (lo, hi)
-                    });
+                    let foot = |p: &Point2<f64>| {
+                        p - s.line.normal.into_inner() * (s.line.normal.dot(&p.coords) - s.line.distance)
+                    };
+                    let (a, b) = s.points.iter().fold(
+                        (None::<(f64, Point2<f64>)>, None::<(f64, Point2<f64>)>),
+                        |(lo, hi), p| {
+                            let t = dir.dot(&p.coords);
+                            let lo = if lo.is_none_or(|(v, _)| t < v) {
+                                Some((t, *p))
+                            } else {
+                                lo
+                            };
+                            let hi = if hi.is_none_or(|(v, _)| t > v) {
+                                Some((t, *p))
+                            } else {
+                                hi
+                            };
+                            (lo, hi)
+                        },
+                    );
                     Some([to2(&foot(&a?.1)), to2(&foot(&b?.1))])
                 })
                 .collect();
@@ -346,7 +374,11 @@ pub fn groove_section(report: &SeamReport, cloud: &PointCloud, params: &ReportPa
             annotation: match by_snap(s.snap) {
                 Some(m) if annotated.contains(&k) => {
                     let v = |p| m.value(p).map_or("-".to_string(), |v| format!("{v:.1}"));
-                    format!("w {} mm, d {} mm", v(GrooveParameter::TopWidth), v(GrooveParameter::Depth))
+                    format!(
+                        "w {} mm, d {} mm",
+                        v(GrooveParameter::TopWidth),
+                        v(GrooveParameter::Depth)
+                    )
                 }
                 _ => String::new(),
             },
@@ -363,7 +395,10 @@ pub fn groove_section(report: &SeamReport, cloud: &PointCloud, params: &ReportPa
         format!("{} of {}", measured.len(), report.profiles.len()),
     )];
     for (name, st) in &report.stats {
-        keys.push((format!("{name} (median ± robust σ, JSON units)"), format!("{:.3} ± {:.3}", st.median, st.robust_sigma)));
+        keys.push((
+            format!("{name} (median ± robust σ, JSON units)"),
+            format!("{:.3} ± {:.3}", st.median, st.robust_sigma),
+        ));
     }
     Ok(("Groove".into(), keys, groove_figures(&data)?))
 }

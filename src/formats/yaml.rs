@@ -73,12 +73,18 @@ pub(crate) fn usize_field(doc: &Yaml, key: &str, path: &Path) -> Result<usize, E
 /// `!!opencv-matrix` and ROS's layout): its shape and row-major data.
 pub(crate) fn matrix_field(doc: &Yaml, key: &str, path: &Path) -> Result<(usize, usize, Vec<f64>), Error> {
     let m = field(doc, key, path)?;
-    let rows = usize_field(m, "rows", path).map_err(|_| parse_error(path, 0, format!("{key}.rows missing or not an integer")))?;
-    let cols = usize_field(m, "cols", path).map_err(|_| parse_error(path, 0, format!("{key}.cols missing or not an integer")))?;
+    let rows = usize_field(m, "rows", path)
+        .map_err(|_| parse_error(path, 0, format!("{key}.rows missing or not an integer")))?;
+    let cols = usize_field(m, "cols", path)
+        .map_err(|_| parse_error(path, 0, format!("{key}.cols missing or not an integer")))?;
     if let Some(dt) = m["dt"].as_str()
         && !matches!(dt, "d" | "f")
     {
-        return Err(parse_error(path, 0, format!("{key}.dt {dt:?}: only d (f64) or f (f32) matrices are read")));
+        return Err(parse_error(
+            path,
+            0,
+            format!("{key}.dt {dt:?}: only d (f64) or f (f32) matrices are read"),
+        ));
     }
     let data = m["data"]
         .as_vec()
@@ -103,5 +109,9 @@ pub(crate) fn matrix_field(doc: &Yaml, key: &str, path: &Path) -> Result<(usize,
 /// real, not an integer.
 pub(crate) fn real(x: f64) -> String {
     let s = format!("{x:?}");
-    if s.contains(['.', 'e', 'E', 'n', 'N']) { s } else { format!("{s}.0") }
+    if s.contains(['.', 'e', 'E', 'n', 'N']) {
+        s
+    } else {
+        format!("{s}.0")
+    }
 }

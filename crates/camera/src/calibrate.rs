@@ -134,9 +134,7 @@ pub enum ModelReason {
 impl std::fmt::Display for ModelReason {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Self::SimplestSufficient => {
-                f.write_str("no richer model predicts held-out views significantly better")
-            }
+            Self::SimplestSufficient => f.write_str("no richer model predicts held-out views significantly better"),
             Self::HeldOutBetter {
                 over,
                 gain_px,
@@ -659,7 +657,11 @@ fn held_out_errors(
                 .object
                 .iter()
                 .zip(&views[i].image)
-                .map(|(o, obs)| camera.project(&(pose * object_point(o))).map(|p| (p - obs).norm_squared()))
+                .map(|(o, obs)| {
+                    camera
+                        .project(&(pose * object_point(o)))
+                        .map(|p| (p - obs).norm_squared())
+                })
                 .sum::<Result<f64, _>>()?;
             Ok((sq / views[i].object.len() as f64).sqrt())
         })
@@ -698,7 +700,12 @@ fn choose_model(
     let mut current = 0;
     let mut reason = ModelReason::SimplestSufficient;
     for richer in 1..fits.len() {
-        let d: Vec<f64> = fits[current].1.iter().zip(&fits[richer].1).map(|(a, b)| a - b).collect();
+        let d: Vec<f64> = fits[current]
+            .1
+            .iter()
+            .zip(&fits[richer].1)
+            .map(|(a, b)| a - b)
+            .collect();
         let n = d.len() as f64;
         let mean = d.iter().sum::<f64>() / n;
         let var = d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);

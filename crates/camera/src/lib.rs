@@ -48,7 +48,7 @@ mod undistort_map;
 mod zhang;
 
 pub use calibrate::{
-    CandidateFit, Calibration, CalibrationParams, DistortionModel, ModelChoice, ModelReason, PlanarView, ViewReport,
+    Calibration, CalibrationParams, CandidateFit, DistortionModel, ModelChoice, ModelReason, PlanarView, ViewReport,
     calibrate, planar_target_pose, refine,
 };
 pub use detect::{

@@ -611,16 +611,17 @@ fn the_origin_follows_the_square_colours_and_the_size_must_match() {
             // Upright, corner 0 is the top-left inner corner (79.5, 79.5);
             // turned, an asymmetric board's corner 0 is at the bottom right.
             let top_left = (first - Point2::new(79.5, 79.5)).norm() < 0.1;
-            assert_eq!(top_left, symmetric || !turned, "{sq_cols}x{sq_rows} turned {turned}: {first}");
+            assert_eq!(
+                top_left,
+                symmetric || !turned,
+                "{sq_cols}x{sq_rows} turned {turned}: {first}"
+            );
         }
         let (img, w, h) = synthetic_board(sq_cols, sq_rows, false);
         let gray = GrayImage::new(&img, w, h, w).unwrap();
         let smaller = detect_checkerboard(&gray, &DetectParams::new(cols - 1, rows));
         assert!(
-            matches!(
-                smaller,
-                Err(DetectError::Rejected(BoardRejection::LargerBoard { .. }))
-            ),
+            matches!(smaller, Err(DetectError::Rejected(BoardRejection::LargerBoard { .. }))),
             "{smaller:?}"
         );
     }

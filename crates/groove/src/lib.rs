@@ -52,9 +52,9 @@ mod seam;
 pub use cad::{CadComparison, CadParams, compare_with_mesh};
 pub use cloud::{PointCloud, ScanPoint, assemble};
 pub use error::{GrooveError, NoGrooveReason, Side};
-pub use pcd::{PcdEncoding, PcdPoint, parse_pcd, read_pcd};
 pub use fillet::{FilletMeasurement, Joint, classify_profile, measure_fillet};
 pub use parameter::{GrooveParameter, ParameterUnit};
+pub use pcd::{PcdEncoding, PcdPoint, parse_pcd, read_pcd};
 pub use planes::{PlaneMethodParams, PlaneMethodResult, measure_planes};
 pub use profile::{
     GrooveMeasurement, GrooveParams, JointClass, ProfileFrame, Segment, measure_profile, segment_profile,

@@ -94,7 +94,12 @@ impl PointCloud {
         }
         let n = self.points.len();
         let (fields, sizes, types, counts) = if intensity.is_some() {
-            ("x y z intensity snap column", "4 4 4 4 4 4", "F F F F U F", "1 1 1 1 1 1")
+            (
+                "x y z intensity snap column",
+                "4 4 4 4 4 4",
+                "F F F F U F",
+                "1 1 1 1 1 1",
+            )
         } else {
             ("x y z snap column", "4 4 4 4 4", "F F F U F", "1 1 1 1 1")
         };
@@ -109,7 +114,8 @@ impl PointCloud {
         for (k, p) in self.points.iter().enumerate() {
             let xyz = [p.base.x as f32, p.base.y as f32, p.base.z as f32];
             let inten = intensity.map(|i| i[k]);
-            let snap = u32::try_from(p.snap).map_err(|_| pcd_err(Path::new("-"), 0, format!("snap {} exceeds u32", p.snap)))?;
+            let snap = u32::try_from(p.snap)
+                .map_err(|_| pcd_err(Path::new("-"), 0, format!("snap {} exceeds u32", p.snap)))?;
             match encoding {
                 PcdEncoding::Ascii => {
                     let mut line = format!("{} {} {}", xyz[0], xyz[1], xyz[2]);
@@ -173,14 +179,22 @@ pub fn parse_pcd(bytes: &[u8], path: &Path) -> Result<Vec<PcdPoint>, GrooveError
     let mut binary = None;
     while binary.is_none() {
         let rest = &bytes[offset..];
-        let end = rest.iter().position(|&b| b == b'\n').ok_or_else(|| pcd_err(path, line_no + 1, "header ends before DATA"))?;
+        let end = rest
+            .iter()
+            .position(|&b| b == b'\n')
+            .ok_or_else(|| pcd_err(path, line_no + 1, "header ends before DATA"))?;
         line_no += 1;
-        let line = std::str::from_utf8(&rest[..end]).map_err(|_| pcd_err(path, line_no, "header is not text"))?.trim();
+        let line = std::str::from_utf8(&rest[..end])
+            .map_err(|_| pcd_err(path, line_no, "header is not text"))?
+            .trim();
         offset += end + 1;
         let mut words = line.split_whitespace();
         let Some(key) = words.next() else { continue };
         let values: Vec<&str> = words.collect();
-        let num = |v: &str| v.parse::<usize>().map_err(|_| pcd_err(path, line_no, format!("{key}: {v:?} is not a count")));
+        let num = |v: &str| {
+            v.parse::<usize>()
+                .map_err(|_| pcd_err(path, line_no, format!("{key}: {v:?} is not a count")))
+        };
         match key {
             k if k.starts_with('#') => {}
             "FIELDS" => {
@@ -194,7 +208,11 @@ pub fn parse_pcd(bytes: &[u8], path: &Path) -> Result<Vec<PcdPoint>, GrooveError
                     .collect()
             }
             "SIZE" | "TYPE" | "COUNT" if values.len() != fields.len() => {
-                return Err(pcd_err(path, line_no, format!("{key} has {} entries for {} fields", values.len(), fields.len())));
+                return Err(pcd_err(
+                    path,
+                    line_no,
+                    format!("{key} has {} entries for {} fields", values.len(), fields.len()),
+                ));
             }
             "SIZE" => {
                 for (f, v) in fields.iter_mut().zip(&values) {
@@ -208,7 +226,11 @@ pub fn parse_pcd(bytes: &[u8], path: &Path) -> Result<Vec<PcdPoint>, GrooveError
             }
             "COUNT" => {
                 if let Some(v) = values.iter().find(|v| **v != "1") {
-                    return Err(pcd_err(path, line_no, format!("COUNT {v}: only one value per field is read")));
+                    return Err(pcd_err(
+                        path,
+                        line_no,
+                        format!("COUNT {v}: only one value per field is read"),
+                    ));
                 }
             }
             "POINTS" => points = Some(num(values.first().copied().unwrap_or(""))?),
@@ -223,7 +245,11 @@ pub fn parse_pcd(bytes: &[u8], path: &Path) -> Result<Vec<PcdPoint>, GrooveError
     let n = points.ok_or_else(|| pcd_err(path, line_no, "no POINTS line"))?;
     for f in &fields {
         if decode(&vec![0; f.size], f.kind).is_none() {
-            return Err(pcd_err(path, 0, format!("field {} has type {} size {}: not read", f.name, f.kind, f.size)));
+            return Err(pcd_err(
+                path,
+                0,
+                format!("field {} has type {} size {}: not read", f.name, f.kind, f.size),
+            ));
         }
     }
     let col = |name: &str| fields.iter().position(|f| f.name == name);
@@ -235,7 +261,11 @@ pub fn parse_pcd(bytes: &[u8], path: &Path) -> Result<Vec<PcdPoint>, GrooveError
     let make = |v: &[f64], line: usize| -> Result<PcdPoint, GrooveError> {
         let snap = isnap.map_or(0.0, |i| v[i]);
         if !(snap >= 0.0 && snap.fract() == 0.0) {
-            return Err(pcd_err(path, line, format!("snap {snap} is not a non-negative integer")));
+            return Err(pcd_err(
+                path,
+                line,
+                format!("snap {snap} is not a non-negative integer"),
+            ));
         }
         Ok(PcdPoint {
             base: Point3::new(v[ix], v[iy], v[iz]),
@@ -249,7 +279,11 @@ pub fn parse_pcd(bytes: &[u8], path: &Path) -> Result<Vec<PcdPoint>, GrooveError
     if binary == Some(true) {
         let record: usize = fields.iter().map(|f| f.size).sum();
         if body.len() < n * record {
-            return Err(pcd_err(path, 0, format!("{} data bytes for {n} points of {record} bytes", body.len())));
+            return Err(pcd_err(
+                path,
+                0,
+                format!("{} data bytes for {n} points of {record} bytes", body.len()),
+            ));
         }
         for rec in body.chunks_exact(record).take(n) {
             let mut v = Vec::with_capacity(fields.len());
@@ -270,7 +304,11 @@ pub fn parse_pcd(bytes: &[u8], path: &Path) -> Result<Vec<PcdPoint>, GrooveError
                 .collect::<Result<_, _>>()
                 .map_err(|e| pcd_err(path, ln, e.to_string()))?;
             if v.len() != fields.len() {
-                return Err(pcd_err(path, ln, format!("{} values for {} fields", v.len(), fields.len())));
+                return Err(pcd_err(
+                    path,
+                    ln,
+                    format!("{} values for {} fields", v.len(), fields.len()),
+                ));
             }
             out.push(make(&v, ln)?);
         }

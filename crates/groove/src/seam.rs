@@ -266,7 +266,7 @@ fn straight_seam(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GroovePara
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| (a.min(t), b.max(t)));
     let half = 0.5 * (hi - lo);
-    if !(half > 0.0) {
+    if half.is_nan() || half <= 0.0 {
         return None;
     }
     let t: Vec<f64> = along.iter().map(|a| (a - 0.5 * (lo + hi)) / half).collect();

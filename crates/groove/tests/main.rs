@@ -260,21 +260,13 @@ fn y_joint_with_plate_edges_and_table_in_view_is_a_groove() {
     let m = j.groove().cloned().expect("a groove");
     assert_eq!(m.class, JointClass::SingleV);
     let w = b + 2.0 * (t - c) * (0.5 * alpha).tan();
-    eprintln!(
-        "width {} ({w}), depth {} ({}), gap {} ({b}), face {:?} ({c}), thickness {:?}, angle {}",
-        m.top_width,
-        m.depth,
-        t - c,
-        m.root_gap,
-        m.root_face,
-        m.thickness,
-        m.included_angle.to_degrees()
-    );
-    assert!((m.top_width - w).abs() < 0.1);
-    assert!((m.root_gap - b).abs() < 0.1, "gap {}", m.root_gap);
-    assert!((m.root_face.unwrap() - c).abs() < 0.1, "face {:?}", m.root_face);
-    assert!((m.thickness.unwrap() - t).abs() < 0.05);
-    assert!((m.included_angle - alpha).abs().to_degrees() < 0.2);
+    // Noise-free and sampled off the corners: exact (README figure).
+    assert!((m.top_width - w).abs() < 1e-6);
+    assert!((m.depth - (t - c)).abs() < 1e-6);
+    assert!((m.root_gap - b).abs() < 1e-6, "gap {}", m.root_gap);
+    assert!((m.root_face.unwrap() - c).abs() < 1e-6, "face {:?}", m.root_face);
+    assert!((m.thickness.unwrap() - t).abs() < 1e-6);
+    assert!((m.included_angle - alpha).abs().to_degrees() < 1e-6);
 }
 
 #[test]
@@ -359,4 +351,31 @@ fn a_seam_bent_to_a_50_mm_radius_is_measured_in_its_local_cross_sections() {
         worst.0 < 0.05 && worst.1 < 0.05 && worst.2 < 0.1 && worst.3 < 0.2,
         "{worst:?}"
     );
+}
+
+#[test]
+fn bad_settings_are_refused_by_name_not_by_a_panic() {
+    let cases = [
+        GrooveParams {
+            min_segment_points: 0,
+            ..Default::default()
+        },
+        GrooveParams {
+            line_threshold_mm: f64::NAN,
+            ..Default::default()
+        },
+        GrooveParams {
+            fillet_angle_range: (2.0, 1.0),
+            ..Default::default()
+        },
+    ];
+    for p in cases {
+        for r in [
+            measure_profile(&v_profile(), &p).err(),
+            measure_fillet(&v_profile(), &p).err(),
+            classify_profile(&v_profile(), &p).err(),
+        ] {
+            assert!(matches!(r, Some(GrooveError::InvalidParameter { .. })), "{r:?}");
+        }
+    }
 }

@@ -80,14 +80,19 @@ fn arrows(p: &Plot, items: &[([f64; 2], [f64; 2], &str)], unit: &str, bar_at: [f
         return Err(ReportError::NonFinite { what: "arrow vectors" });
     }
     lengths.sort_by(f64::total_cmp);
-    let p95 = lengths.get(((lengths.len() as f64 * 0.95) as usize).min(lengths.len().saturating_sub(1))).copied().unwrap_or(0.0);
+    let p95 = lengths
+        .get(((lengths.len() as f64 * 0.95) as usize).min(lengths.len().saturating_sub(1)))
+        .copied()
+        .unwrap_or(0.0);
     let reference = if p95 > 0.0 { p95 } else { 1.0 };
     // The 95th-percentile arrow spans 6 % of the image width.
     let scale = 0.06 * p.x.span() / reference;
     let mut g = Group::new().set("class", "arrows");
     for (from, v, colour) in items {
         let to = [from[0] + scale * v[0], from[1] + scale * v[1]];
-        g = g.add(p.segment(*from, to, colour, 1.0).set("class", "arrow")).add(p.dot(*from, 1.2, colour));
+        g = g
+            .add(p.segment(*from, to, colour, 1.0).set("class", "arrow"))
+            .add(p.dot(*from, 1.2, colour));
     }
     let bar = nice_length(reference);
     let bar_px = bar * scale * p.scale_x();
@@ -103,7 +108,12 @@ fn arrows(p: &Plot, items: &[([f64; 2], [f64; 2], &str)], unit: &str, bar_at: [f
                 .set("stroke", "black")
                 .set("stroke-width", 2),
         )
-        .add(label([bx + bar_px + 8.0, by + 4.0], &format!("= {bar} {unit} (arrows × {:.0})", scale), 11.0, "start"));
+        .add(label(
+            [bx + bar_px + 8.0, by + 4.0],
+            &format!("= {bar} {unit} (arrows × {:.0})", scale),
+            11.0,
+            "start",
+        ));
     Ok(g)
 }
 
@@ -131,7 +141,9 @@ pub fn camera_figures(data: &CameraData) -> Result<Vec<Figure>, ReportError> {
     let height = 40.0 + ph + 90.0;
 
     if data.residuals.is_empty() {
-        return Err(ReportError::Empty { what: "corner residuals" });
+        return Err(ReportError::Empty {
+            what: "corner residuals",
+        });
     }
     let items: Vec<([f64; 2], [f64; 2], &str)> = data
         .residuals
@@ -153,9 +165,12 @@ pub fn camera_figures(data: &CameraData) -> Result<Vec<Figure>, ReportError> {
     });
 
     if data.distortion.is_empty() {
-        return Err(ReportError::Empty { what: "distortion samples" });
+        return Err(ReportError::Empty {
+            what: "distortion samples",
+        });
     }
-    let items: Vec<([f64; 2], [f64; 2], &str)> = data.distortion.iter().map(|s| (s.pixel, s.displacement, FIT)).collect();
+    let items: Vec<([f64; 2], [f64; 2], &str)> =
+        data.distortion.iter().map(|s| (s.pixel, s.displacement, FIT)).collect();
     let max = data
         .distortion
         .iter()
@@ -164,7 +179,12 @@ pub fn camera_figures(data: &CameraData) -> Result<Vec<Figure>, ReportError> {
     let doc = canvas(width, height, "Camera: lens distortion field")
         .add(p.axes("u (px)", "v (px)"))
         .add(arrows(&p, &items, "px", [70.0, 40.0 + ph + 70.0])?)
-        .add(label([width - 30.0, 40.0 + ph + 74.0], &format!("largest shift {max:.1} px"), 11.0, "end"));
+        .add(label(
+            [width - 30.0, 40.0 + ph + 74.0],
+            &format!("largest shift {max:.1} px"),
+            11.0,
+            "end",
+        ));
     out.push(Figure {
         file_name: "camera_distortion.svg".into(),
         caption: "Where distortion moves an ideal pinhole pixel (arrows magnified, scale bar below)".into(),
@@ -184,7 +204,10 @@ pub fn camera_figures(data: &CameraData) -> Result<Vec<Figure>, ReportError> {
         }
         let colour = if b.left_out { LEFT_OUT } else { USED };
         let n = b.corners.len() as f64;
-        let c = b.corners.iter().fold([0.0, 0.0], |a, q| [a[0] + q[0] / n, a[1] + q[1] / n]);
+        let c = b
+            .corners
+            .iter()
+            .fold([0.0, 0.0], |a, q| [a[0] + q[0] / n, a[1] + q[1] / n]);
         doc = doc
             .add(p.polygon(&b.corners, colour, colour).set("class", "board"))
             .add(p.dot(b.corners[0], 3.0, GREY))
@@ -193,7 +216,12 @@ pub fn camera_figures(data: &CameraData) -> Result<Vec<Figure>, ReportError> {
     doc = doc
         .add(legend([70.0, 40.0 + ph + 74.0], USED, "used"))
         .add(legend([140.0, 40.0 + ph + 74.0], LEFT_OUT, "left out"))
-        .add(label([230.0, 40.0 + ph + 74.0], "grey dot: board origin corner", 11.0, "start"));
+        .add(label(
+            [230.0, 40.0 + ph + 74.0],
+            "grey dot: board origin corner",
+            11.0,
+            "start",
+        ));
     out.push(Figure {
         file_name: "camera_boards.svg".into(),
         caption: "Every view's board outline projected into the image (label: view)".into(),

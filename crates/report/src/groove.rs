@@ -87,31 +87,40 @@ fn profile_figure(i: usize, pr: &ProfileData) -> Result<Figure, ReportError> {
         doc = doc.add(p.dot(*q, 1.0, "#333333").set("class", "point"));
     }
     for (k, e) in pr.edges.iter().enumerate() {
-        doc = doc.add(p.dot(*e, 4.0, USED).set("class", "edge")).add(p.text(
-            [e[0], e[1]],
-            &format!("edge {}", k + 1),
-            10.0,
-            "middle",
-        ).set("dy", -8));
+        doc = doc.add(p.dot(*e, 4.0, USED).set("class", "edge")).add(
+            p.text([e[0], e[1]], &format!("edge {}", k + 1), 10.0, "middle")
+                .set("dy", -8),
+        );
     }
     if let Some(r) = pr.root {
-        doc = doc.add(p.dot(r, 4.0, "black").set("class", "root")).add(p.text(r, "root", 10.0, "middle").set("dy", 16));
+        doc = doc
+            .add(p.dot(r, 4.0, "black").set("class", "root"))
+            .add(p.text(r, "root", 10.0, "middle").set("dy", 16));
     }
     if let Some([a, b]) = pr.gap {
-        doc = doc
-            .add(p.segment(a, b, LEFT_OUT, 3.0).set("class", "gap"))
-            .add(p.text([0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])], "gap", 10.0, "middle").set("dy", 28));
+        doc = doc.add(p.segment(a, b, LEFT_OUT, 3.0).set("class", "gap")).add(
+            p.text([0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])], "gap", 10.0, "middle")
+                .set("dy", 28),
+        );
     }
     for (k, (name, value)) in pr.parameters.iter().enumerate() {
         let (col, row) = (k % 3, k / 3);
         doc = doc.add(
-            label([70.0 + 230.0 * col as f64, 40.0 + ph + 56.0 + 16.0 * row as f64], &format!("{name} = {value}"), 11.0, "start")
-                .set("class", "parameter"),
+            label(
+                [70.0 + 230.0 * col as f64, 40.0 + ph + 56.0 + 16.0 * row as f64],
+                &format!("{name} = {value}"),
+                11.0,
+                "start",
+            )
+            .set("class", "parameter"),
         );
     }
     Ok(Figure {
         file_name: format!("groove_profile_{i:03}.svg"),
-        caption: format!("{}: points (grey), fitted lines (orange), edges, root and gap, with the measured parameters", pr.label),
+        caption: format!(
+            "{}: points (grey), fitted lines (orange), edges, root and gap, with the measured parameters",
+            pr.label
+        ),
         svg: doc.to_string(),
     })
 }
@@ -127,12 +136,16 @@ fn seam_figure(seam: &[SeamSample]) -> Result<Figure, ReportError> {
         .add(p.axes("x, robot base (mm)", "y, robot base (mm)"))
         .add(p.polyline(&pts, USED, 2.0).set("class", "seam"));
     for s in seam.iter().filter(|s| !s.annotation.is_empty()) {
-        doc = doc
-            .add(p.dot(s.position, 3.0, FIT).set("class", "annotated"))
-            .add(p.text(s.position, &s.annotation, 10.0, "start").set("dx", 6).set("dy", -6));
+        doc = doc.add(p.dot(s.position, 3.0, FIT).set("class", "annotated")).add(
+            p.text(s.position, &s.annotation, 10.0, "start")
+                .set("dx", 6)
+                .set("dy", -6),
+        );
     }
     if let (Some(a), Some(b)) = (pts.first(), pts.last()) {
-        doc = doc.add(p.text(*a, "start", 10.0, "end").set("dx", -6)).add(p.text(*b, "end", 10.0, "start").set("dx", 6));
+        doc = doc
+            .add(p.text(*a, "start", 10.0, "end").set("dx", -6))
+            .add(p.text(*b, "end", 10.0, "start").set("dx", 6));
     }
     Ok(Figure {
         file_name: "groove_seam.svg".into(),
@@ -161,7 +174,10 @@ fn height_map_figure(cloud: &[[f64; 3]], cells: usize) -> Result<Figure, ReportE
     let at = |q: f64| zs[((zs.len() - 1) as f64 * q).round() as usize];
     let z = Range::of([at(0.02), at(0.98)], 0.0, "point cloud")?;
     let cell = x.span().max(y.span()) / cells as f64;
-    let (nx, ny) = (((x.span() / cell).ceil() as usize).max(1), ((y.span() / cell).ceil() as usize).max(1));
+    let (nx, ny) = (
+        ((x.span() / cell).ceil() as usize).max(1),
+        ((y.span() / cell).ceil() as usize).max(1),
+    );
     let mut sum = vec![(0.0f64, 0usize); nx * ny];
     for q in cloud {
         let i = (((q[0] - x.lo) / cell) as usize).min(nx - 1);
@@ -171,10 +187,17 @@ fn height_map_figure(cloud: &[[f64; 3]], cells: usize) -> Result<Figure, ReportE
         s.1 += 1;
     }
     let (w, ph) = (760.0, 420.0);
-    let xr = Range { lo: x.lo, hi: x.lo + nx as f64 * cell };
-    let yr = Range { lo: y.lo, hi: y.lo + ny as f64 * cell };
+    let xr = Range {
+        lo: x.lo,
+        hi: x.lo + nx as f64 * cell,
+    };
+    let yr = Range {
+        lo: y.lo,
+        hi: y.lo + ny as f64 * cell,
+    };
     let p = Plot::new([70.0, 40.0, w - 170.0, ph], xr, yr, true, false);
-    let mut doc = canvas(w, ph + 90.0, "Groove: point cloud as a height map").add(p.axes("x, robot base (mm)", "y, robot base (mm)"));
+    let mut doc = canvas(w, ph + 90.0, "Groove: point cloud as a height map")
+        .add(p.axes("x, robot base (mm)", "y, robot base (mm)"));
     let zspan = if z.span() > 0.0 { z.span() } else { 1.0 };
     for j in 0..ny {
         for i in 0..nx {
@@ -200,7 +223,10 @@ fn height_map_figure(cloud: &[[f64; 3]], cells: usize) -> Result<Figure, ReportE
     let steps = 50;
     for k in 0..steps {
         let t0 = k as f64 / steps as f64;
-        let (ya, yb) = (bar.py(z.lo + t0 * z.span()), bar.py(z.lo + (t0 + 1.0 / steps as f64) * z.span()));
+        let (ya, yb) = (
+            bar.py(z.lo + t0 * z.span()),
+            bar.py(z.lo + (t0 + 1.0 / steps as f64) * z.span()),
+        );
         doc = doc.add(
             Rectangle::new()
                 .set("x", w - 70.0)
@@ -212,7 +238,12 @@ fn height_map_figure(cloud: &[[f64; 3]], cells: usize) -> Result<Figure, ReportE
     }
     doc = doc
         .add(label([w - 61.0, 34.0], &format!("{:.2} mm", z.hi), 10.0, "middle"))
-        .add(label([w - 61.0, 40.0 + ph + 14.0], &format!("{:.2} mm", z.lo), 10.0, "middle"))
+        .add(label(
+            [w - 61.0, 40.0 + ph + 14.0],
+            &format!("{:.2} mm", z.lo),
+            10.0,
+            "middle",
+        ))
         .add(label([w - 61.0, 40.0 + ph + 30.0], "z (mm)", 11.0, "middle"));
     Ok(Figure {
         file_name: "groove_height_map.svg".into(),
@@ -229,7 +260,9 @@ fn height_map_figure(cloud: &[[f64; 3]], cells: usize) -> Result<Figure, ReportE
 /// annotations) and `groove_height_map.svg` (the cloud as a height map).
 pub fn groove_figures(data: &GrooveData) -> Result<Vec<Figure>, ReportError> {
     if data.profiles.is_empty() {
-        return Err(ReportError::Empty { what: "groove profiles" });
+        return Err(ReportError::Empty {
+            what: "groove profiles",
+        });
     }
     let mut out: Vec<Figure> = data
         .profiles

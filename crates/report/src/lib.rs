@@ -104,7 +104,12 @@ pub struct ViewBar {
 
 /// The bar chart of one value per view, left-out views in red with their
 /// reasons listed under the chart.
-pub(crate) fn view_bars(title: &str, y_label: &str, views: &[ViewBar], what: &'static str) -> Result<String, ReportError> {
+pub(crate) fn view_bars(
+    title: &str,
+    y_label: &str,
+    views: &[ViewBar],
+    what: &'static str,
+) -> Result<String, ReportError> {
     use plot::{LEFT_OUT, Plot, Range, USED, canvas, label, legend};
     if views.is_empty() {
         return Err(ReportError::Empty { what });
@@ -115,9 +120,15 @@ pub(crate) fn view_bars(title: &str, y_label: &str, views: &[ViewBar], what: &'s
         .collect();
     let (w, plot_h) = (760.0, 300.0);
     let h = 40.0 + plot_h + 60.0 + 16.0 * reasons.len() as f64 + 20.0;
-    let x = Range { lo: 0.0, hi: views.len() as f64 };
+    let x = Range {
+        lo: 0.0,
+        hi: views.len() as f64,
+    };
     let y = Range::of(views.iter().map(|v| v.value), 0.0, what)?.with(0.0);
-    let y = Range { lo: y.lo, hi: y.hi + 0.08 * y.span() };
+    let y = Range {
+        lo: y.lo,
+        hi: y.hi + 0.08 * y.span(),
+    };
     let p = Plot::new([70.0, 40.0, w - 90.0, plot_h], x, y, false, false);
     let mut doc = canvas(w, h, title).add(p.axes_categorical("view", y_label));
     let bw = 0.7 * p.scale_x();
@@ -132,7 +143,10 @@ pub(crate) fn view_bars(title: &str, y_label: &str, views: &[ViewBar], what: &'s
                 .set("width", format!("{bw:.2}"))
                 .set("height", format!("{:.2}", (base - top).max(0.5)))
                 .set("fill", colour)
-                .add(svg::node::element::Title::new(format!("view {}: {:.4}", v.label, v.value))),
+                .add(svg::node::element::Title::new(format!(
+                    "view {}: {:.4}",
+                    v.label, v.value
+                ))),
         );
         if views.len() <= 40 {
             let x = p.px(i as f64 + 0.5);
@@ -142,7 +156,9 @@ pub(crate) fn view_bars(title: &str, y_label: &str, views: &[ViewBar], what: &'s
         }
     }
     let ly = 40.0 + plot_h + 52.0;
-    doc = doc.add(legend([70.0, ly], USED, "used")).add(legend([140.0, ly], LEFT_OUT, "left out"));
+    doc = doc
+        .add(legend([70.0, ly], USED, "used"))
+        .add(legend([140.0, ly], LEFT_OUT, "left out"));
     for (k, r) in reasons.iter().enumerate() {
         doc = doc.add(label([70.0, ly + 18.0 + 16.0 * k as f64], r, 11.0, "start").set("class", "reason"));
     }

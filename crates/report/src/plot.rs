@@ -114,11 +114,17 @@ impl Plot {
             if sx > sy {
                 let w = area[2] / sy;
                 let c = 0.5 * (x.lo + x.hi);
-                x = Range { lo: c - 0.5 * w, hi: c + 0.5 * w };
+                x = Range {
+                    lo: c - 0.5 * w,
+                    hi: c + 0.5 * w,
+                };
             } else {
                 let h = area[3] / sx;
                 let c = 0.5 * (y.lo + y.hi);
-                y = Range { lo: c - 0.5 * h, hi: c + 0.5 * h };
+                y = Range {
+                    lo: c - 0.5 * h,
+                    hi: c + 0.5 * h,
+                };
             }
         }
         Plot { area, x, y, y_down }
@@ -154,7 +160,10 @@ impl Plot {
 
     fn axes_ticked(&self, x_label: &str, y_label: &str, x_ticks: bool) -> Group {
         let [l, t, w, h] = self.area;
-        let mut g = Group::new().set("class", "axes").set("font-size", 11).set("font-family", "sans-serif");
+        let mut g = Group::new()
+            .set("class", "axes")
+            .set("font-size", 11)
+            .set("font-family", "sans-serif");
         g = g.add(
             Rectangle::new()
                 .set("x", l)
@@ -169,8 +178,22 @@ impl Plot {
         for v in xs {
             let p = self.px(v);
             g = g
-                .add(Line::new().set("x1", p).set("x2", p).set("y1", t + h).set("y2", t + h + 5.0).set("stroke", "black"))
-                .add(Line::new().set("x1", p).set("x2", p).set("y1", t).set("y2", t + h).set("stroke", "#e0e0e0"))
+                .add(
+                    Line::new()
+                        .set("x1", p)
+                        .set("x2", p)
+                        .set("y1", t + h)
+                        .set("y2", t + h + 5.0)
+                        .set("stroke", "black"),
+                )
+                .add(
+                    Line::new()
+                        .set("x1", p)
+                        .set("x2", p)
+                        .set("y1", t)
+                        .set("y2", t + h)
+                        .set("stroke", "#e0e0e0"),
+                )
                 .add(
                     Text::new(fmt_tick(v, xstep))
                         .set("x", p)
@@ -183,8 +206,22 @@ impl Plot {
         for v in ys {
             let p = self.py(v);
             g = g
-                .add(Line::new().set("x1", l - 5.0).set("x2", l).set("y1", p).set("y2", p).set("stroke", "black"))
-                .add(Line::new().set("x1", l).set("x2", l + w).set("y1", p).set("y2", p).set("stroke", "#e0e0e0"))
+                .add(
+                    Line::new()
+                        .set("x1", l - 5.0)
+                        .set("x2", l)
+                        .set("y1", p)
+                        .set("y2", p)
+                        .set("stroke", "black"),
+                )
+                .add(
+                    Line::new()
+                        .set("x1", l)
+                        .set("x2", l + w)
+                        .set("y1", p)
+                        .set("y2", p)
+                        .set("stroke", "#e0e0e0"),
+                )
                 .add(
                     Text::new(fmt_tick(v, ystep))
                         .set("x", l - 8.0)
@@ -201,7 +238,10 @@ impl Plot {
         )
         .add(
             Text::new(y_label)
-                .set("transform", format!("translate({} {}) rotate(-90)", l - 48.0, t + 0.5 * h))
+                .set(
+                    "transform",
+                    format!("translate({} {}) rotate(-90)", l - 48.0, t + 0.5 * h),
+                )
                 .set("text-anchor", "middle")
                 .set("font-size", 12),
         )
@@ -209,7 +249,10 @@ impl Plot {
 
     /// A polyline through data points.
     pub fn polyline(&self, pts: &[[f64; 2]], colour: &str, width: f64) -> Polyline {
-        let coords: Vec<String> = pts.iter().map(|p| format!("{:.2},{:.2}", self.px(p[0]), self.py(p[1]))).collect();
+        let coords: Vec<String> = pts
+            .iter()
+            .map(|p| format!("{:.2},{:.2}", self.px(p[0]), self.py(p[1])))
+            .collect();
         Polyline::new()
             .set("points", coords.join(" "))
             .set("fill", "none")
@@ -219,7 +262,10 @@ impl Plot {
 
     /// A filled polygon through data points.
     pub fn polygon(&self, pts: &[[f64; 2]], fill: &str, stroke: &str) -> Polygon {
-        let coords: Vec<String> = pts.iter().map(|p| format!("{:.2},{:.2}", self.px(p[0]), self.py(p[1]))).collect();
+        let coords: Vec<String> = pts
+            .iter()
+            .map(|p| format!("{:.2},{:.2}", self.px(p[0]), self.py(p[1])))
+            .collect();
         Polygon::new()
             .set("points", coords.join(" "))
             .set("fill", fill)
@@ -271,7 +317,12 @@ pub(crate) fn canvas(width: f64, height: f64, title: &str) -> Document {
         .set("height", height)
         .set("viewBox", (0, 0, width, height))
         .add(Title::new(title))
-        .add(Rectangle::new().set("width", width).set("height", height).set("fill", "white"))
+        .add(
+            Rectangle::new()
+                .set("width", width)
+                .set("height", height)
+                .set("fill", "white"),
+        )
         .add(label([width / 2.0, 22.0], title, 15.0, "middle").set("font-weight", "bold"))
 }
 
@@ -312,7 +363,11 @@ pub(crate) fn legend(p: [f64; 2], colour: &str, text: &str) -> Group {
 /// A length that reads well on a scale bar: 1, 2 or 5 × 10ⁿ not above `max`.
 pub(crate) fn nice_length(max: f64) -> f64 {
     let mag = 10f64.powf(max.log10().floor());
-    [5.0, 2.0, 1.0].into_iter().map(|m| m * mag).find(|v| *v <= max).unwrap_or(mag)
+    [5.0, 2.0, 1.0]
+        .into_iter()
+        .map(|m| m * mag)
+        .find(|v| *v <= max)
+        .unwrap_or(mag)
 }
 
 #[cfg(test)]
@@ -329,7 +384,13 @@ mod tests {
 
     #[test]
     fn equal_aspect_keeps_units_square() {
-        let p = Plot::new([0.0, 0.0, 400.0, 100.0], Range { lo: 0.0, hi: 10.0 }, Range { lo: 0.0, hi: 10.0 }, true, false);
+        let p = Plot::new(
+            [0.0, 0.0, 400.0, 100.0],
+            Range { lo: 0.0, hi: 10.0 },
+            Range { lo: 0.0, hi: 10.0 },
+            true,
+            false,
+        );
         let sx = p.scale_x();
         let sy = p.area[3] / p.y.span();
         assert!((sx - sy).abs() < 1e-9);

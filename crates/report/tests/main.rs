@@ -8,7 +8,9 @@ use weldscan_report::{
 
 fn count(svg: &str, class: &str) -> usize {
     let doc = roxmltree::Document::parse(svg).expect("SVG is XML");
-    doc.descendants().filter(|n| n.attribute("class") == Some(class)).count()
+    doc.descendants()
+        .filter(|n| n.attribute("class") == Some(class))
+        .count()
 }
 
 fn bars(n: usize) -> Vec<ViewBar> {
@@ -69,7 +71,14 @@ fn laser_and_groove_figures_hold_their_elements() {
                 residuals: (0..50).map(|k| [k as f64, 0.01 * (k as f64).sin()]).collect(),
             })
             .collect(),
-        frustum: Frustum { fx: 1000.0, fy: 1000.0, cx: 320.0, cy: 240.0, image_size: (640, 480), depth_mm: (0.0, 600.0) },
+        frustum: Frustum {
+            fx: 1000.0,
+            fy: 1000.0,
+            cx: 320.0,
+            cy: 240.0,
+            image_size: (640, 480),
+            depth_mm: (0.0, 600.0),
+        },
         plane_normal: [0.0, -0.5f64.sqrt(), 0.5f64.sqrt()],
         plane_distance_mm: 300.0,
     };
@@ -80,15 +89,24 @@ fn laser_and_groove_figures_hold_their_elements() {
     let g = groove_figures(&GrooveData {
         profiles: vec![ProfileData {
             label: "p".into(),
-            points: (0..100).map(|k| [k as f64 - 50.0, -(10.0 - (k as f64 - 50.0).abs()).max(0.0)]).collect(),
+            points: (0..100)
+                .map(|k| [k as f64 - 50.0, -(10.0 - (k as f64 - 50.0).abs()).max(0.0)])
+                .collect(),
             flanks: vec![[[-10.0, 0.0], [0.0, -10.0]], [[0.0, -10.0], [10.0, 0.0]]],
             edges: vec![[-10.0, 0.0], [10.0, 0.0]],
             root: Some([0.0, -10.0]),
             gap: Some([[-1.0, -9.0], [1.0, -9.0]]),
             parameters: vec![("top width".into(), "20.00 mm".into())],
         }],
-        seam: (0..10).map(|k| SeamSample { position: [0.0, k as f64], annotation: if k == 5 { "w 20".into() } else { String::new() } }).collect(),
-        cloud: (0..400).map(|k| [(k % 20) as f64, (k / 20) as f64, (k % 7) as f64]).collect(),
+        seam: (0..10)
+            .map(|k| SeamSample {
+                position: [0.0, k as f64],
+                annotation: if k == 5 { "w 20".into() } else { String::new() },
+            })
+            .collect(),
+        cloud: (0..400)
+            .map(|k| [(k % 20) as f64, (k / 20) as f64, (k % 7) as f64])
+            .collect(),
         height_map_cells: 20,
     })
     .unwrap();
@@ -102,10 +120,16 @@ fn laser_and_groove_figures_hold_their_elements() {
 
 #[test]
 fn bad_input_gives_typed_errors() {
-    assert!(matches!(hand_eye_figures(&HandEyeData::default()), Err(ReportError::Empty { .. })));
+    assert!(matches!(
+        hand_eye_figures(&HandEyeData::default()),
+        Err(ReportError::Empty { .. })
+    ));
     let mut nan = bars(3);
     nan[1].value = f64::NAN;
-    assert!(matches!(hand_eye_figures(&HandEyeData { views: nan }), Err(ReportError::NonFinite { .. })));
+    assert!(matches!(
+        hand_eye_figures(&HandEyeData { views: nan }),
+        Err(ReportError::NonFinite { .. })
+    ));
     let mut c = camera();
     c.image_size = (0, 480);
     assert!(matches!(camera_figures(&c), Err(ReportError::OutOfRange { .. })));
@@ -118,15 +142,33 @@ fn bad_input_gives_typed_errors() {
     let empty = GrooveData::default();
     assert!(matches!(groove_figures(&empty), Err(ReportError::Empty { .. })));
     let g = GrooveData {
-        profiles: vec![ProfileData { label: "p".into(), points: vec![[0.0, 0.0], [1.0, 1.0]], ..Default::default() }],
-        seam: vec![SeamSample { position: [0.0, 0.0], annotation: String::new() }],
+        profiles: vec![ProfileData {
+            label: "p".into(),
+            points: vec![[0.0, 0.0], [1.0, 1.0]],
+            ..Default::default()
+        }],
+        seam: vec![SeamSample {
+            position: [0.0, 0.0],
+            annotation: String::new(),
+        }],
         cloud: vec![[0.0, 0.0, 0.0], [1.0, 1.0, 1.0]],
         height_map_cells: 1,
     };
     assert!(matches!(groove_figures(&g), Err(ReportError::OutOfRange { .. })));
-    let frustum = Frustum { fx: -1.0, fy: 1.0, cx: 0.0, cy: 0.0, image_size: (10, 10), depth_mm: (0.0, 1.0) };
+    let frustum = Frustum {
+        fx: -1.0,
+        fy: 1.0,
+        cx: 0.0,
+        cy: 0.0,
+        image_size: (10, 10),
+        depth_mm: (0.0, 1.0),
+    };
     let l = LaserData {
-        views: vec![LaserViewData { label: "1".into(), left_out: None, residuals: vec![[0.0, 0.0]] }],
+        views: vec![LaserViewData {
+            label: "1".into(),
+            left_out: None,
+            residuals: vec![[0.0, 0.0]],
+        }],
         frustum,
         plane_normal: [0.0, 0.0, 1.0],
         plane_distance_mm: 1.0,

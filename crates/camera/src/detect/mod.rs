@@ -221,7 +221,11 @@ impl DetectParams {
             }
         }
         if !(self.max_asymmetry_ratio.is_finite() && self.max_asymmetry_ratio > 1.0) {
-            return bad("max_asymmetry_ratio", self.max_asymmetry_ratio, "must be finite and > 1");
+            return bad(
+                "max_asymmetry_ratio",
+                self.max_asymmetry_ratio,
+                "must be finite and > 1",
+            );
         }
         if !(self.min_contrast > 0.0 && self.min_contrast < 1.0) {
             return bad("min_contrast", self.min_contrast, "must be in (0, 1)");
@@ -581,7 +585,13 @@ pub fn detect_checkerboard_excluding(
             (!(asymmetry <= limit)).then_some(CornerFlaw::Asymmetric { asymmetry })
         })
         .collect();
-    local_outliers(&corners, params.cols, params.rows, params.max_local_error_px, &mut flaws);
+    local_outliers(
+        &corners,
+        params.cols,
+        params.rows,
+        params.max_local_error_px,
+        &mut flaws,
+    );
     let colours = verify::verify(image, &corners, &flaws, params, spacing).map_err(DetectError::Rejected)?;
     let ambiguous_180 = (params.cols + params.rows) % 2 == 0;
     let flip = if ambiguous_180 {

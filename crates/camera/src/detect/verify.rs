@@ -170,9 +170,15 @@ pub fn verify(
     // background); alternating squares mean the board is larger.
     let sides: [(BoardSide, Vec<(i64, i64)>); 4] = [
         (BoardSide::Top, (0..=cols as i64).map(|i| (i, -1)).collect()),
-        (BoardSide::Bottom, (0..=cols as i64).map(|i| (i, rows as i64 + 1)).collect()),
+        (
+            BoardSide::Bottom,
+            (0..=cols as i64).map(|i| (i, rows as i64 + 1)).collect(),
+        ),
         (BoardSide::Left, (0..=rows as i64).map(|j| (-1, j)).collect()),
-        (BoardSide::Right, (0..=rows as i64).map(|j| (cols as i64 + 1, j)).collect()),
+        (
+            BoardSide::Right,
+            (0..=rows as i64).map(|j| (cols as i64 + 1, j)).collect(),
+        ),
     ];
     for (side, cells) in sides {
         let values: Vec<(usize, f64)> = cells
@@ -199,8 +205,7 @@ pub fn verify(
             .iter()
             .filter(|(p, v)| is_dark(*v) == ((*p == 0) == parity0_dark))
             .count();
-        if l - d > 0.5 * (m0 - m1).abs() && continues as f64 >= (1.0 - params.max_wrong_squares) * values.len() as f64
-        {
+        if l - d > 0.5 * (m0 - m1).abs() && continues as f64 >= (1.0 - params.max_wrong_squares) * values.len() as f64 {
             return Err(BoardRejection::LargerBoard { side });
         }
     }

@@ -100,9 +100,10 @@ pub struct GrooveMeasurement {
     pub segments: Vec<Segment>,
 }
 
-/// One optional value per [`GrooveParameter`], in internal units.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub(crate) struct ParameterValues([Option<f64>; GrooveParameter::ALL.len()]);
+/// One optional value per [`GrooveParameter`], in internal units (boxed:
+/// a [`Joint`](crate::Joint) stays small).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub(crate) struct ParameterValues(Box<[Option<f64>; GrooveParameter::ALL.len()]>);
 
 impl ParameterValues {
     /// The value of `p`.
