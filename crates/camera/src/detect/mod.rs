@@ -572,9 +572,7 @@ pub fn detect_checkerboard_excluding(
         *c = subpix::refine(image, *c, half);
     }
     let asymmetries: Vec<f64> = corners.iter().map(|&c| corner_asymmetry(image, c, half)).collect();
-    let mut sorted = asymmetries.clone();
-    sorted.sort_by(f64::total_cmp);
-    let limit = params.max_asymmetry_ratio * sorted[sorted.len() / 2];
+    let limit = params.max_asymmetry_ratio * weldscan_numeric::median(&mut asymmetries.clone()).unwrap_or(0.0);
     let mut flaws: Vec<Option<CornerFlaw>> = corners
         .iter()
         .zip(&asymmetries)
@@ -582,7 +580,7 @@ pub fn detect_checkerboard_excluding(
             if let Some(distance_px) = exclusion.and_then(|e| corner_check::excluded(c, half, e)) {
                 return Some(CornerFlaw::UnderStripe { distance_px });
             }
-            (!(asymmetry <= limit)).then_some(CornerFlaw::Asymmetric { asymmetry })
+            (asymmetry.is_nan() || asymmetry > limit).then_some(CornerFlaw::Asymmetric { asymmetry })
         })
         .collect();
     local_outliers(
@@ -593,7 +591,7 @@ pub fn detect_checkerboard_excluding(
         &mut flaws,
     );
     let colours = verify::verify(image, &corners, &flaws, params, spacing).map_err(DetectError::Rejected)?;
-    let ambiguous_180 = (params.cols + params.rows) % 2 == 0;
+    let ambiguous_180 = (params.cols + params.rows).is_multiple_of(2);
     let flip = if ambiguous_180 {
         let (first, last) = (corners[0], corners[corners.len() - 1]);
         last.x + last.y < first.x + first.y
