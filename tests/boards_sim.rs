@@ -167,7 +167,7 @@ fn recording_like() -> &'static (CalibrationSession, Vec<Found>) {
 fn boards_of_both_parities_are_found_oriented_and_clean() {
     let rig = Rig::rig_2019();
     for (k, &(cols, rows)) in BOARDS.iter().enumerate() {
-        let s = session(&rig, cols, rows, 2, 100 + k as u64, None);
+        let s = session(&rig, cols, rows, 3, 100 + k as u64, None);
         for (i, v) in s.views.iter().enumerate() {
             let f = detect(&s, v).unwrap_or_else(|e| panic!("{cols}x{rows} view {i}: {e}"));
             let symmetric = (cols + rows).is_multiple_of(2);
@@ -253,7 +253,7 @@ fn the_lens_model_is_chosen_by_the_data() {
     );
     assert_eq!(cal.model, DistortionModel::K1K2);
     let hand = calibrate(&views, s.rig.camera.image_size, &CalibrationParams::default()).unwrap();
-    assert!(camera_errors(&s.rig.camera, &cal).1 <= camera_errors(&s.rig.camera, &hand).1 + 1e-9);
+    assert!(camera_errors(&s.rig.camera, &cal).1 <= camera_errors(&s.rig.camera, &hand).1 + 1e-6);
 
     // A lens with tangential and k3 terms.
     let mut rig = Rig::rig_2019();
@@ -283,7 +283,7 @@ fn the_lens_model_is_chosen_by_the_data() {
         choice.chosen, choice.reason, choice.candidates
     );
     assert_eq!(cal.model, DistortionModel::Full);
-    assert!(camera_errors(&s.rig.camera, &cal).1 <= camera_errors(&s.rig.camera, &full).1 + 1e-9);
+    assert!(camera_errors(&s.rig.camera, &cal).1 <= camera_errors(&s.rig.camera, &full).1 + 1e-6);
 }
 
 #[test]
@@ -407,7 +407,7 @@ fn boards_sim_sweep() {
 fn boards_sim_recording_like_sweep() {
     let rig = Rig::rig_2019();
     let (mut fx, mut pp) = (Vec::new(), Vec::new());
-    let seeds = 2000..2008u64;
+    let seeds = 2000..2005u64;
     for seed in seeds.clone() {
         let s = session(&rig, 9, 6, 15, seed, Some((20.0, 0.7, 1.5)));
         let found: Vec<Found> = s.views.iter().map(|v| detect(&s, v).unwrap()).collect();

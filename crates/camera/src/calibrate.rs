@@ -540,10 +540,11 @@ pub fn calibrate(
 
 /// Levenberg-Marquardt refinement of a camera and view poses from given
 /// starting values (the second stage of [`calibrate`]): a first fit to all
-/// views (with k1, k2 when the model is `Auto`); with
+/// views (with the richest candidate when the model is `Auto`); with
 /// [`CalibrationParams::exclude_outlier_views`], a refit without the
 /// views that stand out; with [`DistortionModel::Auto`], the model chosen
-/// on the kept views by the rule of [`ModelChoice`].
+/// on the views the richest candidate keeps, by the rule of [`ModelChoice`],
+/// and the result that of the chosen model given by hand.
 pub fn refine(
     views: &[PlanarView],
     camera0: Camera,
@@ -558,10 +559,13 @@ pub fn refine(
             need: views.len(),
         });
     }
+    // Auto judges the views with the richest candidate: a simpler model's
+    // misfit on a lens that needs more would make good views stand out.
     let first_model = match params.distortion {
-        DistortionModel::Auto => DistortionModel::AUTO_CANDIDATES[0],
+        DistortionModel::Auto => DistortionModel::AUTO_CANDIDATES[DistortionModel::AUTO_CANDIDATES.len() - 1],
         m => m,
     };
+    let poses0_copy = poses0.clone();
     let first = fit(views, camera0, poses0, params, first_model)?;
     let outlier_views = first.outlier_views.clone();
     let excluded = params.exclude_outlier_views && !outlier_views.is_empty();
@@ -576,20 +580,28 @@ pub fn refine(
     }
     let kept_views: Vec<PlanarView> = kept.iter().map(|&i| views[i].clone()).collect();
     let kept_poses: Vec<Isometry3<f64>> = kept.iter().map(|&i| first.camera_from_board[i]).collect();
-    let (mut cal, model_choice) = match params.distortion {
-        DistortionModel::Auto => {
-            let (cal, choice) = choose_model(&kept_views, first.camera, kept_poses, params)?;
-            (cal, Some(choice))
-        }
-        m if excluded => (fit(&kept_views, first.camera, kept_poses, params, m)?, None),
-        _ => (first, None),
+    if params.distortion == DistortionModel::Auto {
+        // The choice is made on the views the richest model keeps; the
+        // result is then exactly the calibration with the chosen model.
+        let choice = choose_model(&kept_views, first.camera, kept_poses, params)?;
+        let chosen = CalibrationParams {
+            distortion: choice.chosen,
+            ..*params
+        };
+        let mut cal = refine(views, camera0, poses0_copy, &chosen)?;
+        cal.model_choice = Some(choice);
+        return Ok(cal);
+    }
+    let mut cal = if excluded {
+        fit(&kept_views, first.camera, kept_poses, params, params.distortion)?
+    } else {
+        first
     };
     if kept.len() < views.len() {
         cal = expand(views, &kept, cal)?;
     }
     cal.outlier_views = outlier_views;
     cal.outliers_excluded = excluded;
-    cal.model_choice = model_choice;
     Ok(cal)
 }
 
@@ -675,7 +687,7 @@ fn choose_model(
     camera0: Camera,
     poses0: Vec<Isometry3<f64>>,
     params: &CalibrationParams,
-) -> Result<(Calibration, ModelChoice), CameraError> {
+) -> Result<ModelChoice, CameraError> {
     if views.len() < 3 {
         return Err(CameraError::TooFewViews {
             got: views.len(),
@@ -719,16 +731,11 @@ fn choose_model(
             current = richer;
         }
     }
-    let chosen = fits[current].0.model;
-    let cal = fits.swap_remove(current).0;
-    Ok((
-        cal,
-        ModelChoice {
-            candidates,
-            chosen,
-            reason,
-        },
-    ))
+    Ok(ModelChoice {
+        candidates,
+        chosen: fits[current].0.model,
+        reason,
+    })
 }
 
 /// Levenberg-Marquardt with one fixed distortion model.
@@ -740,7 +747,18 @@ fn fit(
     model: DistortionModel,
 ) -> Result<Calibration, CameraError> {
     check_views(views, params.min_views)?;
-    let p0 = camera0.params();
+    // Coefficients the model does not estimate stay 0 (see DistortionModel).
+    let mut p0 = camera0.params();
+    let estimated: Vec<usize> = parameter_map(params, model, &p0)
+        .iter()
+        .filter_map(|c| c.iter().position(|&x| x == 1.0).filter(|&i| i >= 5))
+        .collect();
+    for (i, p) in p0.iter_mut().enumerate().skip(5) {
+        if !estimated.contains(&i) {
+            *p = 0.0;
+        }
+    }
+    let camera0 = camera0.with_params(&p0);
     let cols = parameter_map(params, model, &p0);
     let k = cols.len();
     let m = DMatrix::from_fn(N_CAMERA_PARAMS, k, |i, j| cols[j][i]);
