@@ -1,7 +1,7 @@
 //! Calibrates a camera from a folder of checkerboard images.
 //!
 //! ```text
-//! cargo run --release --example calibrate_camera -- --images DIR --board 10x6 --square 20 [--model k1k2|full|auto] [--laser DIR] [--out camera.json [--force]] [--json]
+//! cargo run --release --example calibrate_camera -- --images DIR --board 10x6 --square 20 [--model k1k2|full|auto] [--laser DIR] [--out camera.json|camera.yml [--force]] [--format json|opencv|ros] [--report DIR] [--json]
 //! ```
 
 use std::io::Write;
@@ -15,6 +15,8 @@ use weldscan::camera::{
     CAMERA_PARAM_NAMES, CalibrationParams, DetectParams, DistortionModel, Exclusion, GrayImage, PlanarView, calibrate,
     detect_checkerboard_excluding,
 };
+use weldscan::formats::report::{ReportParams, camera_section, write_report};
+use weldscan::formats::{CameraFormat, camera_to_string, output_format};
 use weldscan::recording::{list_images, read_stripe_csv};
 
 mod cli;
@@ -24,8 +26,8 @@ calibrate_camera: Zhang calibration from checkerboard images
 
 USAGE:
     calibrate_camera --images DIR --board COLSxROWS --square MM [--model k1k2|full|auto]
-                     [--laser DIR] [--stripe-half-width PX] [--out camera.json] [--force]
-                     [--json]
+                     [--laser DIR] [--stripe-half-width PX] [--out camera.json|camera.yml]
+                     [--force] [--format json|opencv|ros] [--report DIR] [--json]
 
 OPTIONS:
     --images DIR   folder of PNG/JPEG images (sorted by name; all the same size)
@@ -40,8 +42,15 @@ OPTIONS:
                    reaches are left out
     --stripe-half-width PX
                    half-width of the stripe band for --laser (default 3)
-    --out FILE     write a versioned camera file (weldscan-camera, version 1)
-    --force        replace an existing --out file
+    --out FILE     write the camera file; the format follows the extension: .json
+                   weldscan JSON (weldscan-camera, version 1), .yml/.yaml OpenCV
+                   FileStorage YAML (camera_matrix, distortion_coefficients,
+                   image_width, image_height, avg_reprojection_error)
+    --format F     json, opencv or ros (ROS camera_info YAML, plumb_bob): overrides
+                   the extension
+    --report DIR   write SVG pictures and DIR/index.html: reprojection error per
+                   view, corner residuals over the image, distortion field, board poses
+    --force        replace an existing --out file (and files in --report DIR)
     --json         print one JSON object on stdout: fx, fy, cx, cy, skew,
                    distortion [k1,k2,p1,p2,k3], mean_reprojection_error_px,
                    rms_reprojection_error_px, standard_errors {name: value},
@@ -69,6 +78,8 @@ struct Args {
     laser: Option<PathBuf>,
     stripe_half_width: f64,
     out: Option<PathBuf>,
+    format: Option<CameraFormat>,
+    report: Option<PathBuf>,
     force: bool,
     json: bool,
 }
@@ -77,6 +88,7 @@ fn parse_args() -> Result<Option<Args>, String> {
     let (mut images, mut board, mut square, mut out) = (None, None, None, None);
     let (mut model, mut json) = (DistortionModel::K1K2, false);
     let (mut laser, mut stripe_half_width, mut force) = (None, 3.0, false);
+    let (mut format, mut report) = (None, None);
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -102,6 +114,11 @@ fn parse_args() -> Result<Option<Args>, String> {
                 }
             }
             "--out" => out = Some(PathBuf::from(it.next().ok_or("--out needs a file")?)),
+            "--format" => {
+                let f = it.next().ok_or("--format needs json, opencv or ros")?;
+                format = Some(f.parse::<CameraFormat>().map_err(|e| format!("--format: {e}"))?);
+            }
+            "--report" => report = Some(PathBuf::from(it.next().ok_or("--report needs a folder")?)),
             "--json" => json = true,
             "--force" => force = true,
             other => return Err(format!("unknown argument {other:?} (see --help)")),
@@ -124,6 +141,8 @@ fn parse_args() -> Result<Option<Args>, String> {
         laser,
         stripe_half_width,
         out,
+        format,
+        report,
         force,
         json,
     }))
@@ -137,6 +156,9 @@ fn run(args: &Args) -> Result<(), String> {
     inputs.extend(args.laser.iter().map(PathBuf::as_path));
     let outputs: Vec<&Path> = args.out.iter().map(PathBuf::as_path).collect();
     cli::check_outputs(&outputs, &inputs, args.force)?;
+    if let Some(dir) = &args.report {
+        cli::check_output_folder(dir, &inputs, args.force)?;
+    }
     let detect_params = DetectParams::new(args.cols, args.rows);
     let mut views = Vec::new();
     let mut records = Vec::new();
@@ -210,8 +232,13 @@ fn run(args: &Args) -> Result<(), String> {
     let calibrate_seconds = t.elapsed().as_secs_f64();
     if let Some(out) = &args.out {
         let file = CameraFile::from_camera(&cal.camera, Some(cal.mean_error_px));
-        let text = serde_json::to_string_pretty(&file).map_err(|e| e.to_string())?;
+        let text = camera_to_string(&file, output_format(out, args.format)).map_err(|e| e.to_string())?;
         cli::write_atomic(out, text.as_bytes())?;
+    }
+    if let Some(dir) = &args.report {
+        let labels: Vec<String> = records.iter().filter(|r| r.2.is_some()).map(|r| r.0.clone()).collect();
+        let section = camera_section(&cal, &views, &labels, &ReportParams::default()).map_err(|e| e.to_string())?;
+        write_report(dir, "calibrate_camera", vec![section]).map_err(|e| e.to_string())?;
     }
     let i = cal.camera.intrinsics;
     let d = cal.camera.distortion.to_array();

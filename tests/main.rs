@@ -3,14 +3,21 @@
 
 mod boards_sim;
 mod camera_real;
+mod cli_bad_input;
 mod common;
 mod groove_real;
 mod groove_sim;
+mod groove_sweep;
 mod handeye_real;
+mod interop;
+mod interop_report;
 mod kr16_robot;
 mod laser_real;
+mod passes;
 mod pipeline;
 mod profile_real;
 mod recording;
+mod reference_2019;
+mod session;
 mod sim_chain;
 mod sim_real;

@@ -42,6 +42,7 @@ mod cloud;
 mod error;
 mod fillet;
 mod parameter;
+mod pcd;
 mod planes;
 mod profile;
 mod ribs;
@@ -53,6 +54,7 @@ pub use cloud::{PointCloud, ScanPoint, assemble};
 pub use error::{GrooveError, NoGrooveReason, Side};
 pub use fillet::{FilletMeasurement, Joint, classify_profile, measure_fillet};
 pub use parameter::{GrooveParameter, ParameterUnit};
+pub use pcd::{PcdEncoding, PcdPoint, parse_pcd, read_pcd};
 pub use planes::{PlaneMethodParams, PlaneMethodResult, measure_planes};
 pub use profile::{
     GrooveMeasurement, GrooveParams, JointClass, ProfileFrame, Segment, measure_profile, segment_profile,

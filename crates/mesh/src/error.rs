@@ -34,6 +34,12 @@ pub enum MeshError {
         /// Points given.
         got: usize,
     },
+    /// A sweep through fewer than 2 frames.
+    #[error("a sweep needs 2 or more frames, got {got}")]
+    TooFewFrames {
+        /// Frames given.
+        got: usize,
+    },
     /// A cross-section that is not a simple polygon (self-intersecting or
     /// degenerate): ear clipping found no ear.
     #[error("cross-section is not a simple polygon ({remaining} corners left untriangulated)")]

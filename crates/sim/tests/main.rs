@@ -5,6 +5,8 @@ use weldscan_camera::{DetectParams, GrayImage, detect_checkerboard};
 use weldscan_mesh::MeshError;
 use weldscan_sim::*;
 
+mod iso_joints;
+
 fn v_scene() -> (Scene, GrooveTruth) {
     let (mut mesh, truth) = build_joint(&JointSpec::v_groove()).unwrap();
     mesh.append(&table(500.0).unwrap());

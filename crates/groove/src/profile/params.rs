@@ -10,6 +10,8 @@ pub struct GrooveParams {
     /// Fewest points of a piece.
     pub min_segment_points: usize,
     /// Largest hole (mm along `s`) inside one piece.
+    /// (A piece also ends at `min_segment_points` or more points in a row
+    /// off its line: a feature of its own, however small.)
     pub max_gap_mm: f64,
     /// Pieces within this angle (rad) of the plate tops count as flat.
     pub flat_angle: f64,
@@ -18,7 +20,8 @@ pub struct GrooveParams {
     /// Seed of the line RANSAC.
     pub seed: u64,
     /// Points this close (mm) to an edge or the root are left out of the
-    /// final line fits (they lie within the threshold of both lines).
+    /// final line fits (they lie within the threshold of both lines); at
+    /// most a quarter of a piece's length is trimmed at each corner.
     pub corner_trim_mm: f64,
     /// A hole wider than this (mm) ends a flank at the root.
     pub end_hole_mm: f64,
@@ -38,10 +41,12 @@ pub struct GrooveParams {
     /// About one rib pitch (mm): the neighbourhood in which a crest is the
     /// highest point and rises by `rib_prominence_mm` on each side.
     pub rib_window_mm: f64,
-    /// Roots farther than this (mm) from the seam line do not steer its
-    /// direction ([`measure_scan`](crate::measure_scan), a RANSAC line).
+    /// Roots farther than this (mm) from the local seam fit are off the
+    /// seam and do not steer it ([`measure_scan`](crate::measure_scan)).
     pub seam_threshold_mm: f64,
-    /// Length (mm) along the seam over which roots are smoothed.
+    /// Length (mm) along the seam of the local fit that gives each snap's
+    /// seam tangent and smoothed root (a quadratic: curved seams keep their
+    /// shape).
     pub seam_window_mm: f64,
     /// Flat pieces within this height (mm) of the highest flat level are
     /// plate tops; a support lies lower than the tops by more.
