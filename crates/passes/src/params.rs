@@ -213,7 +213,7 @@ impl PassParams {
     pub fn beads_for_width(&self, width: f64) -> usize {
         let (_, w) = self.bead_size(self.bead_area_mm2());
         let pitch = w * (1.0 - self.overlap);
-        (((width - w) / pitch).round() + 1.0).max(1.0).min(1e4) as usize
+        (((width - w) / pitch).round() + 1.0).clamp(1.0, 1e4) as usize
     }
 }
 

@@ -156,7 +156,7 @@ pub(crate) fn layout(regions: &FillRegions, params: &PassParams) -> Result<Layou
     let contours = regions.fill.cut_contours(&[]);
     let total = polygon::area_of(&contours);
     let a = params.bead_area_mm2();
-    if !(total > 1e-3 * a) {
+    if total.is_nan() || total <= 1e-3 * a {
         return Err(PassError::NothingToFill { area_mm2: total });
     }
     if total / a > MAX_BEADS as f64 {

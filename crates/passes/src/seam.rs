@@ -147,7 +147,7 @@ pub fn plan_seam(sections: &[SeamSection], params: &PassParams) -> Result<SeamPl
         .map(|l| vec![Vec::with_capacity(sections.len()); l.beads.len()])
         .collect();
     for ((s, r), &total) in sections.iter().zip(&regions).zip(&areas) {
-        if !(total > 0.0) {
+        if total.is_nan() || total <= 0.0 {
             return Err(PassError::NothingToFill { area_mm2: total });
         }
         let contours = r.fill.cut_contours(&[]);
