@@ -1,7 +1,7 @@
 //! Calibrates the laser plane from board images and stripe profiles.
 //!
 //! ```text
-//! cargo run --release --example calibrate_laser_plane -- --camera camera.json --images DIR --laser DIR [--out sensor.json [--force]] [--json]
+//! cargo run --release --example calibrate_laser_plane -- --camera camera.json --images DIR --laser DIR [--out sensor.json [--force]] [--report DIR] [--json]
 //! ```
 
 use std::path::{Path, PathBuf};
@@ -11,6 +11,7 @@ use nalgebra::Point2;
 use serde_json::json;
 use weldscan::calibration_file::{CameraFile, SensorFile};
 use weldscan::camera::{DetectParams, GrayImage, PlanarView, detect_checkerboard, planar_target_pose};
+use weldscan::formats::report::{laser_section, write_report};
 use weldscan::laser::{JointParams, LaserSensor, LaserView, PlaneCalibrationParams, calibrate_plane, refine_jointly};
 use weldscan::recording::{list_images, read_stripe_csv};
 
@@ -22,7 +23,7 @@ calibrate_laser_plane: laser-plane calibration from board images and stripe prof
 USAGE:
     calibrate_laser_plane --camera camera.json --images DIR --laser DIR
                           [--board COLSxROWS] [--square MM] [--row-offset PX] [--joint]
-                          [--out sensor.json] [--force] [--json]
+                          [--out sensor.json] [--report DIR] [--force] [--json]
 
 OPTIONS:
     --camera FILE     camera file written by calibrate_camera --out
@@ -38,7 +39,10 @@ OPTIONS:
                       under \"joint\"; --out then saves the joint plane)
     --out FILE        write a versioned sensor file (weldscan-sensor, version 1); checked
                       before the calibration runs: not an input, folder writable
-    --force           replace an existing --out file
+    --report DIR      write SVG pictures and DIR/index.html: residual per stripe point
+                      along the line per view (left-out views marked), the plane in
+                      the camera's field of view
+    --force           replace an existing --out file or a non-empty --report folder
     --json            print one JSON object: normal, distance_mm, mean_abs_residual_mm,
                       rms_residual_mm, max_residual_mm, plane_axis_angle_deg,
                       views: [{image, points, inliers, mean_abs_residual_mm,
@@ -58,6 +62,7 @@ struct Args {
     row_offset: f64,
     joint: bool,
     out: Option<PathBuf>,
+    report: Option<PathBuf>,
     force: bool,
     json: bool,
 }
@@ -76,6 +81,7 @@ fn parse_args() -> Result<Option<Args>, String> {
         row_offset: 0.0,
         joint: false,
         out: None,
+        report: None,
         force: false,
         json: false,
     };
@@ -95,6 +101,7 @@ fn parse_args() -> Result<Option<Args>, String> {
             }
             "--joint" => a.joint = true,
             "--out" => a.out = Some(PathBuf::from(cli::value(&mut it, "--out", "a file")?)),
+            "--report" => a.report = Some(PathBuf::from(cli::value(&mut it, "--report", "a folder")?)),
             "--force" => a.force = true,
             "--json" => a.json = true,
             other => return Err(format!("unknown argument \"{other}\" (see --help)")),
@@ -125,18 +132,45 @@ fn run(a: &Args) -> Result<(), String> {
     inputs.extend(stripe_files.iter().map(PathBuf::as_path));
     let outputs: Vec<&Path> = a.out.iter().map(PathBuf::as_path).collect();
     cli::check_outputs(&outputs, &inputs, a.force)?;
+    if let Some(dir) = &a.report {
+        cli::check_output_folder(dir, &inputs, a.force)?;
+    }
     let camera = CameraFile::load(&a.camera)
-        .and_then(|f| f.camera())
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| e.to_string())?
+        .camera()
+        .map_err(|e| format!("{}: {e}", a.camera.display()))?;
     cli::check_camera(&camera, &a.camera)?;
-    if let Some(missing) = stripe_files.iter().find(|p| !p.is_file()) {
-        return Err(format!(
-            "no stripe file {} for the image of the same name; --laser must hold one CSV per image",
-            missing.display()
-        ));
+    // Every stripe file is read and checked before the slow board search.
+    let mut stripes = Vec::with_capacity(stripe_files.len());
+    for stripe_path in &stripe_files {
+        if !stripe_path.is_file() {
+            return Err(format!(
+                "no stripe file {} for the image of the same name; --laser must hold one CSV per image",
+                stripe_path.display()
+            ));
+        }
+        let (w, h) = (camera.image_size.0 as f64, camera.image_size.1 as f64);
+        let stripe: Vec<Point2<f64>> = read_stripe_csv(stripe_path)
+            .map_err(|e| e.to_string())?
+            .into_iter()
+            .map(|p| Point2::new(p.x, p.y + a.row_offset))
+            .collect();
+        if let Some(p) = stripe
+            .iter()
+            .find(|p| !(p.x >= -0.5 && p.y >= -0.5 && p.x <= w - 0.5 && p.y <= h - 0.5))
+        {
+            return Err(format!(
+                "{}: stripe pixel ({}, {}) (after --row-offset {}) is outside the {w} × {h} image of the camera",
+                stripe_path.display(),
+                p.x,
+                p.y,
+                a.row_offset
+            ));
+        }
+        stripes.push(stripe);
     }
     let (mut laser_views, mut corner_views, mut names, mut skipped) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    for (path, stripe_path) in files.iter().zip(&stripe_files) {
+    for (path, stripe) in files.iter().zip(stripes) {
         let name = path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
@@ -166,23 +200,6 @@ fn run(a: &Args) -> Result<(), String> {
         let (object, image) = board.usable(a.square);
         let view = PlanarView { object, image };
         let (pose, _) = planar_target_pose(&camera, &view).map_err(|e| format!("{}: {e}", path.display()))?;
-        let stripe: Vec<Point2<f64>> = read_stripe_csv(stripe_path)
-            .map_err(|e| e.to_string())?
-            .into_iter()
-            .map(|p| Point2::new(p.x, p.y + a.row_offset))
-            .collect();
-        if let Some(p) = stripe
-            .iter()
-            .find(|p| !(p.x >= -0.5 && p.y >= -0.5 && p.x <= w as f64 - 0.5 && p.y <= h as f64 - 0.5))
-        {
-            return Err(format!(
-                "{}: stripe pixel ({}, {}) (after --row-offset {}) is outside the {w} × {h} image",
-                stripe_path.display(),
-                p.x,
-                p.y,
-                a.row_offset
-            ));
-        }
         laser_views.push(LaserView {
             camera_from_board: pose,
             stripe,
@@ -218,6 +235,10 @@ fn run(a: &Args) -> Result<(), String> {
         let file = SensorFile::from_sensor(&LaserSensor::new(camera, saved), Some(stats.mean_abs));
         let text = serde_json::to_string_pretty(&file).map_err(|e| e.to_string())?;
         cli::write_atomic(out, text.as_bytes())?;
+    }
+    if let Some(dir) = &a.report {
+        let section = laser_section(&cal, &camera, &names).map_err(|e| e.to_string())?;
+        write_report(dir, "calibrate_laser_plane", vec![section]).map_err(|e| e.to_string())?;
     }
     if a.json {
         let views: Vec<_> = names

@@ -1,5 +1,5 @@
 //! Plans the weld passes of a groove: an ideal joint (`--groove`) or a
-//! scanned seam (`--data DIR --calibration FILE`).
+//! scanned seam (`--data DIR [--calibration FILE]`).
 //!
 //! ```text
 //! cargo run --release --example plan_passes -- --groove t=20,alpha=60,b=2,c=1.5 --json
@@ -9,13 +9,11 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use nalgebra::Isometry3;
 use serde_json::{Value, json};
 use weldscan::passes::{
     Deposit, IdealJoint, JointPlan, PassParams, Process, SeamPlan, SectionParams, plan_seam, seam_sections,
 };
-use weldscan::pipeline::{Calibration, Scanner};
-use weldscan::recording::{matlab_camera_2019, read_profile_pixels, read_robot_poses};
+use weldscan::session::{ScanGrooveOptions, scan_groove};
 
 mod cli;
 
@@ -24,7 +22,7 @@ plan_passes: layers and beads from root to cap for a weld groove
 
 USAGE:
     plan_passes --groove SPEC [process] [--json] [--svg FILE] [--force]
-    plan_passes --data DIR --calibration FILE [process] [--json] [--svg FILE] [--force]
+    plan_passes --data DIR [--calibration FILE] [process] [--json] [--svg FILE] [--force]
 
 INPUT (one of):
     --groove SPEC           an ideal joint, comma-separated key=value (angles in degrees, mm):
@@ -35,9 +33,11 @@ INPUT (one of):
                               r=BOTTOM_RADIUS       (u)
                               h=FRONT_DEPTH         (double-v; default (t - c) / 2)
                             e.g. t=20,alpha=60,b=2,c=1.5
-    --data DIR              a recording in the layout of kr16-vgroove-2019 (scan/flange_poses.csv,
-                            scan/profiles/NN.csv): the seam is measured and planned section by section
-    --calibration FILE      the calibration bundle for --data (scan_groove --save-calibration FILE)
+    --data DIR              a session folder, read as scan_groove reads it (session.json, or the
+                            layout of kr16-vgroove-2019): calibrated from its board views (or
+                            --calibration), scanned, and the seam planned section by section
+    --calibration FILE      scan --data with this calibration bundle (scan_groove
+                            --save-calibration FILE) instead of calibrating
 
 PROCESS (defaults in brackets):
     --wire-mm D             wire diameter [1.2]
@@ -179,9 +179,6 @@ fn parse_args() -> Result<Option<Args>, String> {
     match (&a.groove, &a.data) {
         (Some(_), Some(_)) => Err("give either --groove or --data, not both".into()),
         (None, None) => Err("nothing to plan: give --groove SPEC or --data DIR (see --help)".into()),
-        (None, Some(_)) if a.calibration.is_none() => Err(
-            "--data needs --calibration FILE (write one with scan_groove --data DIR --save-calibration FILE)".into(),
-        ),
         _ => Ok(Some(a)),
     }
 }
@@ -199,24 +196,16 @@ fn process_json(params: &PassParams) -> Value {
     }
 }
 
-fn scan_seam(dir: &Path, calibration: &Path, params: &PassParams) -> Result<SeamPlan, String> {
-    let calibration = Calibration::load(calibration).map_err(|e| e.to_string())?;
-    cli::progress("reading and measuring the scan");
-    // The recording's profiles are camera-frame points from 2019; the
-    // MATLAB camera model they were made with gives back the camera's pixels.
-    let matlab = matlab_camera_2019().map_err(|e| e.to_string())?;
-    let scan = read_robot_poses(&dir.join("scan/flange_poses.csv")).map_err(|e| e.to_string())?;
-    let profiles = scan
-        .iter()
-        .map(|s| read_profile_pixels(&dir.join(format!("scan/profiles/{:02}.csv", s.id)), &matlab))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| e.to_string())?;
-    let flange: Vec<Isometry3<f64>> = scan.iter().map(|s| s.base_from_flange).collect();
-    let (cloud, report) = Scanner::new(calibration)
-        .scan(&flange, &profiles)
-        .map_err(|e| e.to_string())?;
+fn scan_seam(dir: &Path, calibration: Option<&Path>, params: &PassParams) -> Result<SeamPlan, String> {
+    cli::progress("calibrating (or loading the calibration), scanning and measuring the session");
+    let options = ScanGrooveOptions {
+        data: dir.to_path_buf(),
+        calibration: calibration.map(Path::to_path_buf),
+        ..Default::default()
+    };
+    let run = scan_groove(&options).map_err(|e| e.to_string())?;
     cli::end_progress();
-    let sections = seam_sections(&cloud, &report, &SectionParams::default()).map_err(|e| e.to_string())?;
+    let sections = seam_sections(&run.scan.cloud, &run.scan.report, &SectionParams::default()).map_err(|e| e.to_string())?;
     plan_seam(&sections, params).map_err(|e| e.to_string())
 }
 
@@ -313,8 +302,7 @@ fn run(a: &Args) -> Result<(), String> {
         (plan, out, joint_title(joint))
     } else {
         let dir = a.data.as_deref().ok_or("no --data")?;
-        let calibration = a.calibration.as_deref().ok_or("no --calibration")?;
-        let seam = scan_seam(dir, calibration, &a.params)?;
+        let seam = scan_seam(dir, a.calibration.as_deref(), &a.params)?;
         let out = seam.to_json();
         let plan = JointPlan::single(seam.reference_section.clone(), seam.plan.clone());
         (plan, out, format!("{} (reference section)", dir.display()))

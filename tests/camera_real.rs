@@ -4,6 +4,7 @@
 use crate::common::data_dir;
 
 #[test]
+#[cfg_attr(not(weldscan_data), ignore = "needs WELDSCAN_DATA (kr16-vgroove-2019)")]
 fn calibration_of_the_18_images_beats_the_2019_reference() {
     let Some(dir) = data_dir("calibration_of_the_18_images_beats_the_2019_reference") else {
         return;
@@ -35,24 +36,42 @@ fn calibration_of_the_18_images_beats_the_2019_reference() {
         cal.camera.distortion.k1,
         cal.camera.distortion.k2
     );
+    // The README's figures (camera section), with margins of about one unit
+    // in their last stated digit; the MATLAB comparison stays as a sanity
+    // bound.
+    assert_eq!(left_out, 21, "corners left out (window asymmetry, off the grid)");
     assert!(
-        cal.mean_error_px <= 0.19,
-        "mean reprojection error {}",
+        (cal.mean_error_px - 0.1837).abs() < 0.0002,
+        "mean {}",
         cal.mean_error_px
     );
-    assert!((i.fx / m_fx - 1.0).abs() <= 0.005, "fx {}", i.fx);
-    assert!((i.fy / m_fy - 1.0).abs() <= 0.005, "fy {}", i.fy);
+    assert!((cal.rms_error_px - 0.2074).abs() < 0.0002, "RMS {}", cal.rms_error_px);
     assert!(
-        (i.cx - m_cx).abs() <= 5.0 && (i.cy - m_cy).abs() <= 5.0,
+        (i.fx - 3026.26).abs() < 0.02 && (i.fy - 3029.47).abs() < 0.02,
+        "fx {} fy {}",
+        i.fx,
+        i.fy
+    );
+    assert!(
+        (i.cx - 1038.21).abs() < 0.02 && (i.cy - 570.62).abs() < 0.02,
         "principal point {} {}",
         i.cx,
         i.cy
     );
     assert!(
-        cal.standard_errors[0] <= 1.5 * m_se_fx,
+        (cal.standard_errors[0] - 2.32).abs() < 0.01,
         "SE fx {}",
         cal.standard_errors[0]
     );
-    // The laser line crosses few corners: leaving them out must stay rare.
-    assert!(left_out <= 54, "{left_out} corners left out (more than 5 %)");
+    let d = cal.camera.distortion;
+    assert!(
+        (d.k1 + 0.0469).abs() < 0.0001 && (d.k2 - 0.388).abs() < 0.001,
+        "k1 {} k2 {}",
+        d.k1,
+        d.k2
+    );
+    assert!(cal.mean_error_px < 0.1955, "MATLAB's mean error is 0.1955 px");
+    assert!((i.fx / m_fx - 1.0).abs() <= 0.001 && (i.fy / m_fy - 1.0).abs() <= 0.001);
+    assert!((i.cx - m_cx).abs() <= 2.0 && (i.cy - m_cy).abs() <= 2.0);
+    assert!(cal.standard_errors[0] <= m_se_fx);
 }

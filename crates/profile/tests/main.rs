@@ -1,5 +1,7 @@
 //! Ground-truth accuracy, policies and bad input of weldscan-profile.
 
+mod saturated;
+
 use proptest::prelude::*;
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
@@ -69,10 +71,10 @@ fn rms_error(method: Method, threshold: u32, sigma: f64, noise: f64) -> (f64, us
 
 const METHODS: [(&str, Method); 7] = [
     ("MAX", Method::Max { plateau_centre: false }),
-    ("MAX plateau", Method::Max { plateau_centre: true }),
+    ("MAX plateau centre", Method::Max { plateau_centre: true }),
     ("TRSH", Method::Threshold),
     (
-        "COG",
+        "COG (camera semantics)",
         Method::Cog {
             background: Background::None,
         },
@@ -83,39 +85,54 @@ const METHODS: [(&str, Method); 7] = [
             background: Background::Threshold,
         },
     ),
-    ("log-parabola", Method::GaussianThreePoint),
-    ("Gaussian LSQ", Method::GaussianFit { margin: 3 }),
+    ("3-point log-parabola", Method::GaussianThreePoint),
+    ("Gaussian least squares", Method::GaussianFit { margin: 3 }),
 ];
 
-/// Prints the accuracy table of the crate docs and checks the two targets:
-/// at σ = 2 px and 5 DN noise, COG ≤ 0.05 px and Gaussian LSQ ≤ 0.04 px RMS.
+/// The accuracy table of the README and the crate docs (RMS error, px), in
+/// the order of [`METHODS`] and of the cases of [`accuracy_table`].
+const TABLE: [[f64; 6]; 7] = [
+    [0.2884, 0.2900, 0.2880, 0.3191, 0.2871, 0.4137],
+    [0.2860, 0.2882, 0.2721, 0.3113, 0.2546, 0.3996],
+    [0.0394, 0.0658, 0.0116, 0.1005, 0.0092, 0.1504],
+    [0.0709, 0.0777, 0.0733, 0.0821, 0.0747, 0.0920],
+    [0.0076, 0.0310, 0.0027, 0.0400, 0.0029, 0.0487],
+    [0.0026, 0.0326, 0.0058, 0.0989, 0.0129, 0.2123],
+    [0.0015, 0.0266, 0.0020, 0.0344, 0.0023, 0.0427],
+];
+
+/// Computes and prints (as the README's markdown rows) the accuracy table
+/// and checks every one of its 42 cells against [`TABLE`]: within 10 % +
+/// 0.002 px (the draws are seeded, so the margin only absorbs harmless
+/// floating-point changes); plus the two targets at σ = 2 px and 5 DN noise:
+/// COG − threshold ≤ 0.05 px and Gaussian LSQ ≤ 0.04 px RMS.
 #[test]
 fn accuracy_table() {
     let threshold = 40;
     println!("RMS error (px), 8-bit, peak 220 DN on 10 DN background, threshold {threshold}, 2000 columns");
-    print!("{:<18}", "method");
     let cases = [(1.0, 0.0), (1.0, 5.0), (2.0, 0.0), (2.0, 5.0), (3.0, 0.0), (3.0, 5.0)];
-    for (s, n) in cases {
-        print!(" | σ {s} n {n}");
-    }
-    println!();
-    for (name, method) in METHODS {
-        print!("{name:<18}");
-        for (sigma, noise) in cases {
-            let (rms, valid) = rms_error(method, threshold, sigma, noise);
+    let mut off = Vec::new();
+    for ((name, method), expected) in METHODS.iter().zip(&TABLE) {
+        let mut row = format!("| {name} |");
+        for (&(sigma, noise), &want) in cases.iter().zip(expected) {
+            let (rms, valid) = rms_error(*method, threshold, sigma, noise);
             assert!(valid > 1900, "{name}: only {valid} valid columns");
-            print!(" | {rms:>9.4}");
+            row += &format!(" {rms:.4} |");
+            if (rms - want).abs() > 0.1 * want + 0.002 {
+                off.push(format!("{name}, σ {sigma}, {noise} DN: {rms:.4} px, table {want}"));
+            }
             if sigma == 2.0 && noise == 5.0 {
-                if name == "COG − threshold" {
+                if *name == "COG − threshold" {
                     assert!(rms <= 0.05, "{name} RMS {rms} > 0.05 px");
                 }
-                if name == "Gaussian LSQ" {
+                if *name == "Gaussian least squares" {
                     assert!(rms <= 0.04, "{name} RMS {rms} > 0.04 px");
                 }
             }
         }
-        println!();
+        println!("{row}");
     }
+    assert!(off.is_empty(), "cells off the table: {off:#?}");
 }
 
 /// One column, rows given; returns its result.
@@ -414,6 +431,83 @@ proptest! {
             for c in &out {
                 prop_assert!(c.is_valid());
                 prop_assert!((c.row - centre).abs() < 1e-6, "{method:?}: {} vs {centre}", c.row);
+            }
+        }
+    }
+}
+
+/// Any method, with any field values.
+fn any_method() -> impl Strategy<Value = Method> {
+    prop_oneof![
+        any::<bool>().prop_map(|plateau_centre| Method::Max { plateau_centre }),
+        Just(Method::Threshold),
+        prop_oneof![
+            Just(Background::None),
+            Just(Background::Threshold),
+            any::<f64>().prop_map(Background::Level),
+        ]
+        .prop_map(|background| Method::Cog { background }),
+        Just(Method::GaussianThreePoint),
+        (0usize..1000).prop_map(|margin| Method::GaussianFit { margin }),
+    ]
+}
+
+/// Any settings, in and out of range.
+fn any_params() -> impl Strategy<Value = ProfileParams> {
+    (
+        any_method(),
+        prop_oneof![0u32..300, any::<u32>()],
+        proptest::option::of((0usize..40, 0usize..40, 0usize..40, 0usize..40)),
+        prop_oneof![
+            Just(PeakPolicy::Strongest),
+            Just(PeakPolicy::Widest),
+            any::<f64>().prop_map(|max_jump| PeakPolicy::NearestToPrevious { max_jump }),
+        ],
+        0usize..80,
+        prop_oneof![0usize..80, any::<usize>()],
+    )
+        .prop_map(
+            |(method, threshold, aoi, peak_policy, min_width, max_width)| ProfileParams {
+                method,
+                threshold,
+                aoi: aoi.map(|(x, y, width, height)| Aoi { x, y, width, height }),
+                peak_policy,
+                min_width,
+                max_width,
+            },
+        )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// No settings and no image (8- or 16-bit, any size, stride and buffer
+    /// length, any output length) make the public entry points panic; a
+    /// valid column's row lies within the image.
+    #[test]
+    fn never_panics(
+        params in any_params(),
+        (w, h, pad) in (0usize..24, 0usize..40, 0usize..3),
+        short in 0usize..3,
+        out_len_delta in -1isize..2,
+        samples in proptest::collection::vec(any::<u16>(), 0..1200),
+        sixteen in any::<bool>(),
+    ) {
+        let stride = w + pad;
+        let need = (h.max(1) - 1) * stride + w;
+        let len = need.saturating_sub(short).min(samples.len());
+        let out_len = (w as isize + out_len_delta).max(0) as usize;
+        let mut out = vec![ColumnResult::default(); out_len];
+        let Ok(mut ex) = ProfileExtractor::new(params) else { return Ok(()) };
+        let result = if sixteen {
+            ImageView::new(&samples[..len], w, h, stride).and_then(|img| ex.extract(&img, &mut out))
+        } else {
+            let bytes: Vec<u8> = samples[..len].iter().map(|&s| (s >> 8) as u8).collect();
+            ImageView::new(&bytes, w, h, stride).and_then(|img| ex.extract(&img, &mut out))
+        };
+        if result.is_ok() {
+            for c in out.iter().filter(|c| c.is_valid()) {
+                prop_assert!(c.row.is_finite() && c.row >= -1.0 && c.row <= h as f64, "{c:?}");
             }
         }
     }
