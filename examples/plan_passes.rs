@@ -205,7 +205,8 @@ fn scan_seam(dir: &Path, calibration: Option<&Path>, params: &PassParams) -> Res
     };
     let run = scan_groove(&options).map_err(|e| e.to_string())?;
     cli::end_progress();
-    let sections = seam_sections(&run.scan.cloud, &run.scan.report, &SectionParams::default()).map_err(|e| e.to_string())?;
+    let sections =
+        seam_sections(&run.scan.cloud, &run.scan.report, &SectionParams::default()).map_err(|e| e.to_string())?;
     plan_seam(&sections, params).map_err(|e| e.to_string())
 }
 

@@ -144,7 +144,13 @@ fn run(a: &Args) -> Result<(), String> {
     if a.data {
         inputs.push(&a.options.data);
     }
-    let outputs: Vec<&Path> = a.ply.iter().chain(&a.pcd).chain(&a.save).map(PathBuf::as_path).collect();
+    let outputs: Vec<&Path> = a
+        .ply
+        .iter()
+        .chain(&a.pcd)
+        .chain(&a.save)
+        .map(PathBuf::as_path)
+        .collect();
     cli::check_outputs(&outputs, &inputs, a.force)?;
     if let Some(dir) = &a.report {
         cli::check_output_folder(dir, &inputs, a.force)?;
@@ -179,12 +185,17 @@ fn run(a: &Args) -> Result<(), String> {
         written?;
     }
     if let Some(p) = &a.pcd {
-        let encoding = if a.ascii_pcd { PcdEncoding::Ascii } else { PcdEncoding::Binary };
+        let encoding = if a.ascii_pcd {
+            PcdEncoding::Ascii
+        } else {
+            PcdEncoding::Binary
+        };
         let bytes = run.scan.cloud.to_pcd(encoding, None).map_err(|e| e.to_string())?;
         cli::write_atomic(p, &bytes)?;
     }
     if let Some(dir) = &a.report {
-        let section = groove_section(&run.scan.report, &run.scan.cloud, &ReportParams::default()).map_err(|e| e.to_string())?;
+        let section =
+            groove_section(&run.scan.report, &run.scan.cloud, &ReportParams::default()).map_err(|e| e.to_string())?;
         write_report(dir, "scan_groove", vec![section]).map_err(|e| e.to_string())?;
     }
     if let Some(p) = &a.save {

@@ -155,7 +155,12 @@ fn rig_like_camera() -> weldscan::camera::Camera {
         cy: 570.0,
         skew: 0.0,
     };
-    Camera::new(intrinsics, Distortion::from_array([-0.05, 0.4, 0.0, 0.0, 0.0]), (2048, 1088)).unwrap()
+    Camera::new(
+        intrinsics,
+        Distortion::from_array([-0.05, 0.4, 0.0, 0.0, 0.0]),
+        (2048, 1088),
+    )
+    .unwrap()
 }
 
 /// A camera file of [`rig_like_camera`], with distortion `k`.

@@ -8,13 +8,13 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 
 use nalgebra::Point2;
+use weldscan::calibration_file::load_camera;
 use weldscan::formats::report::{
     ReportParams, camera_section, groove_section, hand_eye_section, laser_section, write_report,
 };
 use weldscan::groove::{GrooveParams, assemble, measure_scan};
 use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
 use weldscan::laser::{LaserSensor, PlaneCalibrationParams, calibrate_plane};
-use weldscan::calibration_file::load_camera;
 use weldscan::recording::{read_profile_pixels, read_robot_poses};
 
 use crate::common::{data_dir, recording_camera, recording_laser_views};

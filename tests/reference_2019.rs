@@ -12,11 +12,11 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use nalgebra::{Isometry3, Matrix4, Point3};
+use weldscan::calibration_file::load_camera;
 use weldscan::groove::assemble;
 use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
 use weldscan::kinematics::{geodesic_angle, pose_from_matrix};
 use weldscan::laser::{LaserSensor, PlaneCalibrationParams, calibrate_plane};
-use weldscan::calibration_file::load_camera;
 use weldscan::recording::{read_profile_pixels, read_robot_poses};
 
 use crate::common::{data_dir, recording_camera, recording_laser_views};

@@ -264,7 +264,11 @@ pub fn hand_eye_section(he: &HandEye, labels: &[String]) -> Result<Section, Erro
         .map(|(i, v)| ViewBar {
             label: label_of(labels, i),
             value: v.board_origin_deviation_mm,
-            left_out: (!v.used).then(|| v.reason.as_ref().map_or_else(|| "left out".to_string(), ToString::to_string)),
+            left_out: (!v.used).then(|| {
+                v.reason
+                    .as_ref()
+                    .map_or_else(|| "left out".to_string(), ToString::to_string)
+            }),
         })
         .collect();
     let t = he.flange_from_camera.translation.vector;
