@@ -197,13 +197,13 @@ fn process_json(params: &PassParams) -> Value {
 }
 
 fn scan_seam(dir: &Path, calibration: Option<&Path>, params: &PassParams) -> Result<SeamPlan, String> {
-    cli::progress("calibrating (or loading the calibration), scanning and measuring the session");
-    let options = ScanGrooveOptions {
+    cli::progress("calibrating (or loading the calibration) and measuring the scan");
+    let run = scan_groove(&ScanGrooveOptions {
         data: dir.to_path_buf(),
         calibration: calibration.map(Path::to_path_buf),
         ..Default::default()
-    };
-    let run = scan_groove(&options).map_err(|e| e.to_string())?;
+    })
+    .map_err(|e| e.to_string())?;
     cli::end_progress();
     let sections =
         seam_sections(&run.scan.cloud, &run.scan.report, &SectionParams::default()).map_err(|e| e.to_string())?;
