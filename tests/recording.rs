@@ -60,7 +60,10 @@ fn stripe_csv_skips_empty_columns_and_names_bad_lines() {
     assert!(matches!(read_stripe_csv(&bad_num), Err(Error::Parse { line: 3, .. })));
     let short = file("short.csv", "u,v\n7\n");
     let err = read_stripe_csv(&short).unwrap_err();
-    assert!(err.to_string().contains("the header has 2"), "{err}");
+    assert!(
+        err.to_string().contains("short.csv:2") && err.to_string().contains("expected u,v"),
+        "{err}"
+    );
     assert!(matches!(
         read_stripe_csv(&dir.join("missing.csv")),
         Err(Error::Io { .. })
