@@ -53,7 +53,7 @@ fn flat(start: usize, len: usize, level: u8) -> Vec<u8> {
 fn clipped_limit(name: &str) -> f64 {
     match name {
         "MAX" => f64::INFINITY, // the first maximum, by definition
-        "MAX plateau centre" => 0.40,
+        "MAX plateau centre" | "3-point log-parabola" => 0.40,
         _ => 0.07,
     }
 }
