@@ -1,13 +1,12 @@
 //! Groove measurement of simulated scans (V, single bevel, U, double V,
 //! fillet) against their exact geometry.
 
-use nalgebra::{Isometry3, Point2};
+use nalgebra::Isometry3;
 use weldscan::groove::{GrooveParameter, GrooveParams, JointClass, PointCloud, SeamReport, assemble, measure_scan};
 use weldscan::laser::LaserSensor;
-use weldscan::profile::{ColumnResult, ImageView, stripe_pixels};
 use weldscan::sim::{JointSpec, Rig, ScanSession, SessionParams, scan_session};
 
-use crate::common::sim_extractor;
+use crate::common::sim_profiles;
 
 /// A simulated scan measured with the true calibration: stripe images
 /// rendered, profiles extracted as a real sensor would, assembled into the
@@ -21,18 +20,7 @@ struct SimScan {
 
 fn simulated_scan(rig: &Rig, spec: &JointSpec, params: &SessionParams) -> SimScan {
     let session = scan_session(rig, spec, params).unwrap();
-    let mut extractor = sim_extractor();
-    let profiles: Vec<Vec<Point2<f64>>> = session
-        .snaps
-        .iter()
-        .map(|sn| {
-            let img = sn.image.to_u8();
-            let v = ImageView::new(&img, sn.image.width, sn.image.height, sn.image.width).unwrap();
-            let mut out = vec![ColumnResult::default(); sn.image.width];
-            extractor.extract(&v, &mut out).unwrap();
-            stripe_pixels(&out)
-        })
-        .collect();
+    let profiles = sim_profiles(&session.snaps);
     let poses: Vec<_> = session.snaps.iter().map(|x| x.base_from_flange).collect();
     let cloud = assemble(
         &LaserSensor::new(rig.camera, rig.laser_plane),

@@ -14,13 +14,12 @@
 //! cargo test --release --test main groove_sweep -- --ignored --nocapture
 //! ```
 
-use nalgebra::{Isometry3, Point2};
+use nalgebra::Isometry3;
 use weldscan::groove::{GrooveParameter, GrooveParams, Joint, JointClass, assemble, measure_scan};
 use weldscan::laser::LaserSensor;
-use weldscan::profile::{ColumnResult, ImageView, stripe_pixels};
 use weldscan::sim::{IsoClass, Rig, SceneParams, SectionTruth, random_workpiece, scan_workpiece, scene_view};
 
-use crate::common::sim_extractor;
+use crate::common::sim_profiles;
 
 /// Sections this close (mm) to a tack's end are ambiguous (the laser line
 /// crosses a range of arc lengths) and left out.
@@ -59,18 +58,7 @@ fn measure_scene(rig: &Rig, seed: u64, class: Option<IsoClass>, snaps: usize) ->
     let w = random_workpiece(class, &SceneParams::default(), seed).unwrap();
     let view = scene_view(&w, snaps, 15.0, seed);
     let scan = scan_workpiece(rig, &w, &view).unwrap();
-    let mut extractor = sim_extractor();
-    let profiles: Vec<Vec<Point2<f64>>> = scan
-        .snaps
-        .iter()
-        .map(|sn| {
-            let img = sn.image.to_u8();
-            let v = ImageView::new(&img, sn.image.width, sn.image.height, sn.image.width).unwrap();
-            let mut out = vec![ColumnResult::default(); sn.image.width];
-            extractor.extract(&v, &mut out).unwrap();
-            stripe_pixels(&out)
-        })
-        .collect();
+    let profiles = sim_profiles(&scan.snaps);
     let poses: Vec<Isometry3<f64>> = scan.snaps.iter().map(|s| s.base_from_flange).collect();
     let cams: Vec<_> = poses.iter().map(|p| p * rig.flange_from_camera).collect();
     let report = assemble(

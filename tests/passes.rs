@@ -1,14 +1,12 @@
 //! Pass planning on simulated scans: the measured seam's sections planned
 //! against the plan of the joint's exact geometry.
 
-use nalgebra::Point2;
 use weldscan::groove::{GrooveParams, assemble, measure_scan};
 use weldscan::laser::LaserSensor;
 use weldscan::passes::{IdealJoint, PassParams, SectionParams, plan_seam, plan_section, seam_sections};
-use weldscan::profile::{ColumnResult, ImageView, stripe_pixels};
 use weldscan::sim::{JointSpec, Rig, SessionParams, scan_session};
 
-use crate::common::sim_extractor;
+use crate::common::sim_profiles;
 
 #[test]
 fn a_scanned_v_groove_is_planned_like_its_exact_section() {
@@ -25,18 +23,7 @@ fn a_scanned_v_groove_is_planned_like_its_exact_section() {
         },
     )
     .unwrap();
-    let mut extractor = sim_extractor();
-    let profiles: Vec<Vec<Point2<f64>>> = session
-        .snaps
-        .iter()
-        .map(|sn| {
-            let img = sn.image.to_u8();
-            let v = ImageView::new(&img, sn.image.width, sn.image.height, sn.image.width).unwrap();
-            let mut out = vec![ColumnResult::default(); sn.image.width];
-            extractor.extract(&v, &mut out).unwrap();
-            stripe_pixels(&out)
-        })
-        .collect();
+    let profiles = sim_profiles(&session.snaps);
     let poses: Vec<_> = session.snaps.iter().map(|x| x.base_from_flange).collect();
     let sensor = LaserSensor::new(rig.camera, rig.laser_plane);
     let cloud = assemble(&sensor, &rig.flange_from_camera, &poses, &profiles).unwrap();
