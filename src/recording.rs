@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
-use weldscan_kinematics::{pose_from_parts, unit_quaternion};
+use weldscan_kinematics::pose_from_parts;
 
 use crate::Error;
 
@@ -112,69 +112,15 @@ pub fn parse_pose_file(
 ) -> Result<Vec<RobotPoseRecord>, Error> {
     match layout {
         PoseLayout::Matrix => parse_robot_poses_scaled(text, path, unit.to_mm()),
-        PoseLayout::Quaternion => parse_quaternion_poses(text, path, unit.to_mm()),
+        PoseLayout::Quaternion => {
+            crate::formats::poses::parse_quaternion_poses_within(text, path, unit.to_mm(), FILE_ROTATION_TOLERANCE)
+        }
     }
 }
 
 /// [`parse_pose_file`] on a file.
 pub fn read_pose_file(path: &Path, unit: LengthUnit, layout: PoseLayout) -> Result<Vec<RobotPoseRecord>, Error> {
     parse_pose_file(&read_text(path)?, path, unit, layout)
-}
-
-fn parse_quaternion_poses(text: &str, path: &Path, unit_to_mm: f64) -> Result<Vec<RobotPoseRecord>, Error> {
-    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
-    let (_, header) = lines.next().ok_or_else(|| parse_error(path, 1, "empty file".into()))?;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
-    let cols: Vec<usize> = ["x", "y", "z", "qx", "qy", "qz", "qw"]
-        .iter()
-        .map(|n| {
-            names
-                .iter()
-                .position(|c| c == n)
-                .ok_or_else(|| parse_error(path, 1, format!("missing column {n}")))
-        })
-        .collect::<Result<_, _>>()?;
-    let mut out = Vec::new();
-    for (i, line) in lines {
-        let line_no = i + 1;
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-        if fields.len() != names.len() {
-            return Err(parse_error(
-                path,
-                line_no,
-                format!("{} fields, header has {}", fields.len(), names.len()),
-            ));
-        }
-        let id = fields[0]
-            .parse::<usize>()
-            .map_err(|e| parse_error(path, line_no, format!("identifier: {e}")))?;
-        let v: Vec<f64> = cols
-            .iter()
-            .map(|&c| {
-                fields[c]
-                    .parse::<f64>()
-                    .map_err(|e| parse_error(path, line_no, format!("column {}: {e}", names[c])))
-            })
-            .collect::<Result<_, _>>()?;
-        let norm = (v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]).sqrt();
-        if (norm - 1.0).abs().is_nan() || (norm - 1.0).abs() > FILE_ROTATION_TOLERANCE {
-            return Err(parse_error(
-                path,
-                line_no,
-                format!("quaternion norm {norm}, not a unit quaternion"),
-            ));
-        }
-        let q = unit_quaternion(v[6], v[3], v[4], v[5]).map_err(|e| parse_error(path, line_no, e.to_string()))?;
-        let t = Vector3::new(v[0], v[1], v[2]) * unit_to_mm;
-        let base_from_flange = pose_from_parts(q.to_rotation_matrix().matrix(), &t, FILE_ROTATION_TOLERANCE)
-            .map_err(|e| parse_error(path, line_no, e.to_string()))?;
-        out.push(RobotPoseRecord {
-            id,
-            joints: None,
-            base_from_flange,
-        });
-    }
-    Ok(out)
 }
 
 /// The number in a file stem: its last run of ASCII digits (`01` → 1,

@@ -84,10 +84,23 @@ pub fn hand_eye_to_yaml(parent_from_child: &Isometry3<f64>, parent_frame: &str, 
 /// 1 by more than [`QUATERNION_NORM_TOLERANCE`] (a sign of another order or
 /// unit); renormalised.
 pub(crate) fn checked_quaternion(x: f64, y: f64, z: f64, w: f64) -> Result<UnitQuaternion<f64>, String> {
+    checked_quaternion_within(x, y, z, w, QUATERNION_NORM_TOLERANCE)
+}
+
+/// [`checked_quaternion`] with the norm tolerance given.
+pub(crate) fn checked_quaternion_within(
+    x: f64,
+    y: f64,
+    z: f64,
+    w: f64,
+    norm_tolerance: f64,
+) -> Result<UnitQuaternion<f64>, String> {
     let q = Quaternion::new(w, x, y, z);
     let n = q.norm();
-    if !n.is_finite() || (n - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
-        return Err(format!("quaternion ({x}, {y}, {z}, {w}) has norm {n}, expected 1"));
+    if !n.is_finite() || (n - 1.0).abs() > norm_tolerance {
+        return Err(format!(
+            "quaternion ({x}, {y}, {z}, {w}): quaternion norm {n}, expected 1"
+        ));
     }
     Ok(UnitQuaternion::from_quaternion(q))
 }

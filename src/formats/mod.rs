@@ -21,7 +21,7 @@
 
 mod camera_yaml;
 mod hand_eye;
-mod poses;
+pub(crate) mod poses;
 #[cfg(feature = "report")]
 pub mod report;
 mod yaml;

@@ -11,7 +11,7 @@ use nalgebra::{Isometry3, Vector3};
 use crate::Error;
 use crate::recording::{RobotPoseRecord, read_robot_poses_scaled};
 
-use super::hand_eye::checked_quaternion;
+use super::hand_eye::checked_quaternion_within;
 use super::yaml::parse_error;
 
 /// How far a file's quaternion norm may be from 1 before the row is refused
@@ -83,6 +83,18 @@ fn split_fields(line: &str) -> Vec<&str> {
 /// # Ok::<(), weldscan::Error>(())
 /// ```
 pub fn parse_quaternion_poses(text: &str, path: &Path, unit_to_mm: f64) -> Result<Vec<RobotPoseRecord>, Error> {
+    parse_quaternion_poses_within(text, path, unit_to_mm, QUATERNION_NORM_TOLERANCE)
+}
+
+/// [`parse_quaternion_poses`] with the quaternion-norm tolerance given (the
+/// session reader holds robot files to
+/// [`crate::recording::FILE_ROTATION_TOLERANCE`]).
+pub(crate) fn parse_quaternion_poses_within(
+    text: &str,
+    path: &Path,
+    unit_to_mm: f64,
+    norm_tolerance: f64,
+) -> Result<Vec<RobotPoseRecord>, Error> {
     if !(unit_to_mm.is_finite() && unit_to_mm > 0.0) {
         return Err(parse_error(
             path,
@@ -155,7 +167,8 @@ pub fn parse_quaternion_poses(text: &str, path: &Path, unit_to_mm: f64) -> Resul
                 .map_err(|e| parse_error(path, line_no, format!("identifier {:?}: {e}", fields[c])))?,
             None => row + 1,
         };
-        let rotation = checked_quaternion(v[3], v[4], v[5], v[6]).map_err(|m| parse_error(path, line_no, m))?;
+        let rotation = checked_quaternion_within(v[3], v[4], v[5], v[6], norm_tolerance)
+            .map_err(|m| parse_error(path, line_no, m))?;
         out.push(RobotPoseRecord {
             id,
             joints: None,
