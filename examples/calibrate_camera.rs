@@ -4,7 +4,6 @@
 //! cargo run --release --example calibrate_camera -- --images DIR --board 10x6 --square 20 [--model k1k2|full|auto] [--laser DIR] [--out camera.json|camera.yml [--force]] [--format json|opencv|ros] [--report DIR] [--json]
 //! ```
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -95,10 +94,7 @@ fn parse_args() -> Result<Option<Args>, String> {
             "-h" | "--help" => return Ok(None),
             "--images" => images = Some(PathBuf::from(it.next().ok_or("--images needs a folder")?)),
             "--board" => board = Some(it.next().ok_or("--board needs COLSxROWS")?),
-            "--square" => {
-                let s = it.next().ok_or("--square needs a value")?;
-                square = Some(s.parse::<f64>().map_err(|e| format!("--square {s:?}: {e}"))?);
-            }
+            "--square" => square = Some(it.next().ok_or("--square needs a value")?),
             "--model" => {
                 let name = it.next().ok_or("--model needs k1k2, full or auto")?;
                 model = name.parse().map_err(|e| format!("--model: {e}"))?;
@@ -124,14 +120,8 @@ fn parse_args() -> Result<Option<Args>, String> {
             other => return Err(format!("unknown argument {other:?} (see --help)")),
         }
     }
-    let board = board.ok_or("missing --board (see --help)")?;
-    let (c, r) = board.split_once('x').ok_or("--board must look like 10x6")?;
-    let cols = c.parse().map_err(|e| format!("--board columns: {e}"))?;
-    let rows = r.parse().map_err(|e| format!("--board rows: {e}"))?;
-    let square = square.ok_or("missing --square (see --help)")?;
-    if !(square.is_finite() && square > 0.0) {
-        return Err("--square must be positive".into());
-    }
+    let (cols, rows) = cli::board(&board.ok_or("missing --board (see --help)")?)?;
+    let square = cli::square(&square.ok_or("missing --square (see --help)")?)?;
     Ok(Some(Args {
         images: images.ok_or("missing --images (see --help)")?,
         cols,
@@ -166,17 +156,16 @@ fn run(args: &Args) -> Result<(), String> {
     let mut detect_seconds = 0.0;
     let mut suspects = 0usize;
     for (k, path) in files.iter().enumerate() {
-        eprint!("\rdetecting {}/{}: {}   ", k + 1, files.len(), path.display());
-        std::io::stderr().flush().ok();
+        cli::progress(&format!("detecting {}/{}: {}", k + 1, files.len(), path.display()));
         let img = image::open(path)
             .map_err(|e| format!("{}: {e}", path.display()))?
             .into_luma8();
         let (w, h) = (img.width() as usize, img.height() as usize);
         if *size.get_or_insert((w, h)) != (w, h) {
+            let (w0, h0) = size.unwrap_or((w, h));
             return Err(format!(
-                "{} is {w} × {h}, the first image is {:?}",
-                path.display(),
-                size
+                "{} is {w} × {h}, the first image is {w0} × {h0}; all images must come from one camera",
+                path.display()
             ));
         }
         let gray = GrayImage::new(img.as_raw(), w, h, w).map_err(|e| e.to_string())?;
@@ -216,12 +205,13 @@ fn run(args: &Args) -> Result<(), String> {
             Err(e) => records.push((name, Some(e.to_string()), None, Vec::new())),
         }
     }
-    eprintln!(
-        "\rdetected the board in {} of {} images; {suspects} corners left out as disturbed{:20}",
+    cli::progress(&format!(
+        "detected the board in {} of {} images; {suspects} corners left out as disturbed{:20}",
         views.len(),
         files.len(),
         ""
-    );
+    ));
+    cli::end_progress();
     let size = size.ok_or("no images")?;
     let params = CalibrationParams {
         distortion: args.model,
@@ -345,7 +335,10 @@ fn run(args: &Args) -> Result<(), String> {
             cal.mean_error_px, cal.rms_error_px
         );
         if !cal.outlier_views.is_empty() {
-            println!("views that stand out: {:?}", cal.outlier_views);
+            // Views are numbered among the images with a board: name the images.
+            let used: Vec<&str> = records.iter().filter(|r| r.2.is_some()).map(|r| r.0.as_str()).collect();
+            let names: Vec<&str> = cal.outlier_views.iter().filter_map(|&k| used.get(k).copied()).collect();
+            println!("views that stand out: {}", names.join(", "));
         }
         println!("lens model: {}", cal.model);
         if let Some(c) = &cal.model_choice {

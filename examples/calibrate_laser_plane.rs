@@ -67,9 +67,6 @@ struct Args {
     json: bool,
 }
 
-/// Largest `--row-offset` accepted (pixels).
-const MAX_ROW_OFFSET_PX: f64 = 10_000.0;
-
 fn parse_args() -> Result<Option<Args>, String> {
     let mut a = Args {
         camera: PathBuf::new(),
@@ -97,7 +94,7 @@ fn parse_args() -> Result<Option<Args>, String> {
             "--square" => a.square = cli::square(&cli::value(&mut it, "--square", "a size in mm")?)?,
             "--row-offset" => {
                 let v = cli::value(&mut it, "--row-offset", "a value")?;
-                a.row_offset = cli::number_in("--row-offset", &v, -MAX_ROW_OFFSET_PX, MAX_ROW_OFFSET_PX)?;
+                a.row_offset = cli::row_offset(&v)?;
             }
             "--joint" => a.joint = true,
             "--out" => a.out = Some(PathBuf::from(cli::value(&mut it, "--out", "a file")?)),

@@ -44,7 +44,7 @@ PROCESS (defaults in brackets):
     --wire-speed-m-min V    wire feed speed [8]
     --travel-mm-s S         travel speed [6]
     --efficiency E          deposition efficiency, 0..1 [0.95]
-    --bead-area-mm2 A       give the bead area directly instead of the process
+    --bead-area-mm2 A       give the bead area directly instead of the process (0.01 to 10000)
     --reinforcement-mm H    cap height above the edge chord [1.5]
     --overhang-mm O         cap run past each top edge [1.5]
     --width-to-height R     free bead width over height [3]
@@ -79,11 +79,16 @@ struct Args {
 fn parse_groove(spec: &str) -> Result<IdealJoint, String> {
     let mut class = "v".to_string();
     let (mut t, mut alpha, mut beta, mut b, mut c, mut r, mut h) = (None, None, None, 0.0, 0.0, None, None);
+    let mut seen: Vec<&str> = Vec::new();
     for item in spec.split(',').filter(|s| !s.trim().is_empty()) {
         let (k, v) = item
             .split_once('=')
             .ok_or_else(|| format!("--groove {item:?}: expected key=value"))?;
         let k = k.trim();
+        if seen.contains(&k) {
+            return Err(format!("--groove {spec:?}: {k} is given twice"));
+        }
+        seen.push(k);
         let num = |lo, hi| cli::number_in(&format!("--groove {k}"), v, lo, hi);
         match k {
             "class" => class = v.trim().to_ascii_lowercase(),
@@ -160,7 +165,9 @@ fn parse_args() -> Result<Option<Args>, String> {
             "--wire-speed-m-min" => speed = cli::number_open(&flag, &val("a speed")?, 0.0, 100.0)?,
             "--travel-mm-s" => travel = cli::number_open(&flag, &val("a speed")?, 0.0, 1000.0)?,
             "--efficiency" => eff = cli::number_in(&flag, &val("a share")?, 0.01, 1.0)?,
-            "--bead-area-mm2" => area = Some(cli::number_open(&flag, &val("an area")?, 0.0, 1e4)?),
+            "--bead-area-mm2" => {
+                area = Some(cli::number_in(&flag, &val("an area")?, MIN_BEAD_AREA_MM2, MAX_BEAD_AREA_MM2)?)
+            }
             "--reinforcement-mm" => a.params.reinforcement_mm = cli::number_in(&flag, &val("a height")?, 0.0, 10.0)?,
             "--overhang-mm" => a.params.cap_overhang_mm = cli::number_in(&flag, &val("a length")?, 0.0, 20.0)?,
             "--width-to-height" => a.params.width_to_height = cli::number_in(&flag, &val("a ratio")?, 1.0, 10.0)?,

@@ -18,7 +18,8 @@ USAGE:
 
 OPTIONS:
     --q LIST     six comma-separated axis values A1..A6, in radians
-                 (the controller's axis values; --degrees for degrees)
+                 (the controller's axis values; --degrees for degrees),
+                 each within one turn (±2π rad, ±360°)
     --degrees    read --q in degrees
     --json       print one JSON object instead of text:
                  {\"base_from_flange\": 4x4 row-major (mm), \"translation_mm\": [x,y,z],
@@ -65,6 +66,14 @@ fn parse_args() -> Result<Option<Args>, String> {
         if !x.is_finite() {
             return Err(format!(
                 "--q: A{} is {x}: every axis value must be a finite number",
+                k + 1
+            ));
+        }
+        // No axis turns more than a full turn either way.
+        let (turn, unit) = if degrees { (360.0, "°") } else { (std::f64::consts::TAU, " rad") };
+        if x.abs() > turn {
+            return Err(format!(
+                "--q: A{} is {x}: axis values must be from -{turn:.4}{unit} to {turn:.4}{unit} (one turn)",
                 k + 1
             ));
         }

@@ -40,7 +40,8 @@ OPTIONS:
     --data DIR              a session folder
     --board CxR             calibration board inner corners, e.g. 9x6
     --square MM             board square size (mm)
-    --row-offset PX         what the stripe files' rows count from (0 or 1; any offset in px)
+    --row-offset PX         what the stripe files' rows count from (0 or 1; any offset in px,
+                            -10000 to 10000)
     --robot-units m|mm      unit of the translations in the robot pose files
     --calibration FILE      scan with this saved calibration bundle (--save-calibration);
                             no calibration images needed
@@ -104,10 +105,7 @@ fn parse() -> Result<Option<Args>, String> {
             }
             "--board" => o.board = Some(cli::board(&val("--board")?)?),
             "--square" => o.square_mm = Some(cli::square(&val("--square")?)?),
-            "--row-offset" => {
-                let v = val("--row-offset")?;
-                o.row_offset = Some(v.parse().map_err(|e| format!("--row-offset {v:?}: {e}"))?)
-            }
+            "--row-offset" => o.row_offset = Some(cli::row_offset(&val("--row-offset")?)?),
             "--robot-units" => o.robot_units = Some(val("--robot-units")?.parse()?),
             "--scan-source" => o.scan_source = Some(val("--scan-source")?.parse()?),
             "--profiles-camera" => o.profiles_camera = Some(PathBuf::from(val("--profiles-camera")?)),
@@ -140,7 +138,13 @@ fn parse() -> Result<Option<Args>, String> {
 }
 
 fn run(a: &Args) -> Result<(), String> {
-    let mut inputs: Vec<&Path> = a.options.calibration.iter().map(PathBuf::as_path).collect();
+    let mut inputs: Vec<&Path> = a
+        .options
+        .calibration
+        .iter()
+        .chain(&a.options.overrides.profiles_camera)
+        .map(PathBuf::as_path)
+        .collect();
     if a.data {
         inputs.push(&a.options.data);
     }

@@ -44,7 +44,7 @@ pub(crate) fn save_json<T: Serialize>(value: &T, path: &Path) -> Result<(), Erro
         line: 0,
         message: e.to_string(),
     })?;
-    std::fs::write(path, text).map_err(|source| Error::Io {
+    std::fs::write(path, text).map_err(|source| Error::Write {
         path: path.to_path_buf(),
         source,
     })

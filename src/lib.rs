@@ -60,10 +60,18 @@ pub use weldscan_sim as sim;
 /// Errors of the facade: file access and parsing, and those of the crates.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// A file could not be read.
+    /// A file or folder could not be read.
     #[error("cannot read {path}: {source}")]
     Io {
         /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// A file could not be written, or its folder not created.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// The file or folder.
         path: PathBuf,
         /// The underlying error.
         source: std::io::Error,
@@ -160,7 +168,7 @@ pub enum Error {
     },
     /// A camera model's image size differs from the images'.
     #[error(
-        "{file}: camera image size {camera:?} but the images are {image:?} ({image_file}); use the calibration of this camera"
+        "{file}: camera image size {} × {} but the images are {} × {} ({image_file}); use the calibration of this camera", camera.0, camera.1, image.0, image.1
     )]
     ImageSizeMismatch {
         /// The camera or calibration file.

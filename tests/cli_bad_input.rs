@@ -21,6 +21,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use weldscan::calibration_file::{CameraFile, SensorFile};
 
+mod runs;
+mod unseen;
+
 /// The folder of the example binaries (see the module docs).
 fn examples_dir() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();

@@ -12,6 +12,7 @@ mod handeye_real;
 mod interop;
 mod interop_report;
 mod kr16_robot;
+mod never_panics;
 mod laser_real;
 mod passes;
 mod pipeline;

@@ -340,6 +340,15 @@ pub fn board(text: &str) -> Result<(usize, usize), String> {
     Ok((cols, rows))
 }
 
+/// Largest `--row-offset` accepted (pixels).
+pub const MAX_ROW_OFFSET_PX: f64 = 10_000.0;
+
+/// Parses `--row-offset PX`: a finite number of pixels within
+/// ±[`MAX_ROW_OFFSET_PX`].
+pub fn row_offset(text: &str) -> Result<f64, String> {
+    number_in("--row-offset", text, -MAX_ROW_OFFSET_PX, MAX_ROW_OFFSET_PX)
+}
+
 /// The largest board square accepted (mm).
 pub const MAX_SQUARE_MM: f64 = 1000.0;
 

@@ -442,7 +442,7 @@ impl Manifest {
             line: 0,
             message: e.to_string(),
         })?;
-        std::fs::write(path, text).map_err(|source| Error::Io {
+        std::fs::write(path, text).map_err(|source| Error::Write {
             path: path.to_path_buf(),
             source,
         })

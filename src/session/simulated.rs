@@ -72,8 +72,8 @@ fn matrix_json(p: &Isometry3<f64>) -> serde_json::Value {
     )
 }
 
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
-    move |source| Error::Io {
+fn cannot_write(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
+    move |source| Error::Write {
         path: path.to_path_buf(),
         source,
     }
@@ -81,18 +81,18 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
 
 fn write(path: &Path, text: &str) -> Result<(), Error> {
     if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(io(dir))?;
+        std::fs::create_dir_all(dir).map_err(cannot_write(dir))?;
     }
-    std::fs::write(path, text).map_err(io(path))
+    std::fs::write(path, text).map_err(cannot_write(path))
 }
 
 fn png(path: &Path, data: &[u8], w: usize, h: usize) -> Result<(), Error> {
     if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(io(dir))?;
+        std::fs::create_dir_all(dir).map_err(cannot_write(dir))?;
     }
-    image::save_buffer(path, data, w as u32, h as u32, image::ExtendedColorType::L8).map_err(|e| Error::Image {
+    image::save_buffer(path, data, w as u32, h as u32, image::ExtendedColorType::L8).map_err(|e| Error::Write {
         path: path.to_path_buf(),
-        message: e.to_string(),
+        source: std::io::Error::other(e),
     })
 }
 

@@ -59,9 +59,9 @@ pub enum CameraError {
         need: usize,
     },
     /// Object and image point lists differ in length.
-    #[error("view {view}: {object} object points but {image} image points")]
+    #[error("view {}: {object} object points but {image} image points", .view + 1)]
     CountMismatch {
-        /// 0-based view index.
+        /// 0-based view index (shown 1-based).
         view: usize,
         /// Object points.
         object: usize,

@@ -74,6 +74,13 @@ pub fn homography_dlt(src: &[Point2<f64>], dst: &[Point2<f64>]) -> Result<Matrix
     }
     // Null vector of A: eigenvector of AᵀA with the smallest eigenvalue.
     let ata = a.transpose() * &a;
+    // The eigen-decomposition of a matrix with a NaN or infinite entry
+    // does not converge (points too large to normalise).
+    if !ata.iter().all(|v| v.is_finite()) {
+        return Err(CameraError::NonFinite {
+            what: "homography system",
+        });
+    }
     let eig = nalgebra::SymmetricEigen::new(ata);
     let mut order: Vec<usize> = (0..9).collect();
     order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));

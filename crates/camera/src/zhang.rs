@@ -25,8 +25,8 @@ fn v_ij(h: &Matrix3<f64>, i: usize, j: usize) -> [f64; 6] {
 /// first expressed in pixel coordinates centred on the image and scaled by
 /// its size, for conditioning.
 ///
-/// Errors: too few views, or views whose boards are (nearly) parallel so
-/// that the conic is undetermined.
+/// Errors: too few views, non-finite or zero homographies, or views whose
+/// boards are (nearly) parallel so that the conic is undetermined.
 pub fn zhang_intrinsics(
     homographies: &[Matrix3<f64>],
     image_size: (usize, usize),
@@ -39,14 +39,26 @@ pub fn zhang_intrinsics(
             need,
         });
     }
+    if homographies.iter().any(|h| !h.iter().all(|v| v.is_finite())) {
+        return Err(CameraError::NonFinite { what: "homography" });
+    }
     let s = 0.5 * (image_size.0 + image_size.1) as f64;
     let (c0, r0) = (0.5 * image_size.0 as f64, 0.5 * image_size.1 as f64);
     let norm = Matrix3::new(1.0 / s, 0.0, -c0 / s, 0.0, 1.0 / s, -r0 / s, 0.0, 0.0, 1.0);
     let rows = 2 * homographies.len() + usize::from(zero_skew);
-    let mut v = DMatrix::<f64>::zeros(rows, 6);
+    // At least 6 rows (zero rows add no constraint): the thin SVD of fewer
+    // rows would not hold the null vector.
+    let mut v = DMatrix::<f64>::zeros(rows.max(6), 6);
     for (k, h) in homographies.iter().enumerate() {
         let hn = norm * h;
-        let hn = hn / hn.norm();
+        let scale = hn.norm();
+        if !(scale.is_finite() && scale > 0.0) {
+            return Err(CameraError::Degenerate {
+                what: "a homography is zero or overflows",
+                measure: scale,
+            });
+        }
+        let hn = hn / scale;
         let v12 = v_ij(&hn, 0, 1);
         let v11 = v_ij(&hn, 0, 0);
         let v22 = v_ij(&hn, 1, 1);
@@ -129,6 +141,9 @@ pub fn pose_from_homography(h: &Matrix3<f64>, k: &Matrix3<f64>) -> Result<Isomet
         reason: "camera matrix is singular",
     })?;
     let m = k_inv * h;
+    if !m.iter().all(|v| v.is_finite()) {
+        return Err(CameraError::NonFinite { what: "homography" });
+    }
     let (a1, a2, a3): (Vector3<f64>, Vector3<f64>, Vector3<f64>) =
         (m.column(0).into(), m.column(1).into(), m.column(2).into());
     let norm = 0.5 * (a1.norm() + a2.norm());

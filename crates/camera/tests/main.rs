@@ -1,5 +1,7 @@
 //! Ground-truth, derivative and bad-input tests of weldscan-camera.
 
+mod never_panics;
+
 use nalgebra::{Isometry3, Point2, Point3, Vector3};
 use proptest::prelude::*;
 use rand::rngs::Xoshiro256PlusPlus;

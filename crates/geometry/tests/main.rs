@@ -1,5 +1,7 @@
 //! Analytic, property and robustness tests of weldscan-geometry.
 
+mod never_panics;
+
 use nalgebra::{Point2, Point3, Vector3};
 use proptest::prelude::*;
 use rand::rngs::Xoshiro256PlusPlus;

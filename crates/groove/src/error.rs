@@ -49,6 +49,14 @@ pub enum GrooveError {
         /// The error.
         message: String,
     },
+    /// Reading an input file failed.
+    #[error("cannot read {path}: {message}")]
+    Read {
+        /// The file.
+        path: String,
+        /// The error.
+        message: String,
+    },
     /// A PCD file (or the data for one) is malformed.
     #[error("PCD {path}:{line}: {message}")]
     Pcd {

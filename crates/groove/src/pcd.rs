@@ -321,7 +321,7 @@ pub fn parse_pcd(bytes: &[u8], path: &Path) -> Result<Vec<PcdPoint>, GrooveError
 
 /// Reads a PCD file from disk ([`parse_pcd`]).
 pub fn read_pcd(path: &Path) -> Result<Vec<PcdPoint>, GrooveError> {
-    let bytes = std::fs::read(path).map_err(|e| GrooveError::Io {
+    let bytes = std::fs::read(path).map_err(|e| GrooveError::Read {
         path: path.display().to_string(),
         message: e.to_string(),
     })?;

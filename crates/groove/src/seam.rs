@@ -357,6 +357,10 @@ fn polynomial_fit(points: &[Point3<f64>], t: &[f64], keep: &[bool], degree: usiz
     }
     let a = DMatrix::from_fn(rows.len(), degree + 1, |i, k| t[rows[i]].powi(k as i32));
     let b = DMatrix::from_fn(rows.len(), 3, |i, c| points[rows[i]][c]);
+    // The SVD of a matrix with a NaN or infinite entry does not converge.
+    if !a.iter().chain(b.iter()).all(|v| v.is_finite()) {
+        return None;
+    }
     let x = a.svd(true, true).solve(&b, 1e-12).ok()?;
     Some(
         (0..=degree)

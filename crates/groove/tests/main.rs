@@ -1,5 +1,7 @@
 //! Analytic and bad-input tests of weldscan-groove.
 
+mod never_panics;
+
 use nalgebra::{Isometry3, Point2, Point3, Vector3};
 use weldscan_camera::{Camera, Distortion, Intrinsics};
 use weldscan_geometry::Plane;

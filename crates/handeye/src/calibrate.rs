@@ -80,6 +80,37 @@ impl Default for HandEyeParams {
     }
 }
 
+impl HandEyeParams {
+    /// Checks the ranges of the fields: pair angles within [0, π] with
+    /// `min_pair_angle < max_pair_angle`; thresholds and the rotation
+    /// weight finite and > 0; a finite board turn.
+    pub fn validate(&self) -> Result<(), HandEyeError> {
+        let bad = |name, value, reason| Err(HandEyeError::InvalidParameter { name, value, reason });
+        let pi = std::f64::consts::PI;
+        if !(self.min_pair_angle >= 0.0 && self.min_pair_angle < pi) {
+            return bad("min_pair_angle", self.min_pair_angle, "must be in [0, π) rad");
+        }
+        if !(self.max_pair_angle > self.min_pair_angle && self.max_pair_angle <= pi) {
+            return bad("max_pair_angle", self.max_pair_angle, "must be above min_pair_angle and at most π rad");
+        }
+        for (name, v) in [
+            ("origin_threshold_mm", self.origin_threshold_mm),
+            ("rotation_threshold", self.rotation_threshold),
+            ("rotation_weight_mm", self.rotation_weight_mm),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(name, v, "must be finite and > 0");
+            }
+        }
+        if let Some(t) = &self.board_turn
+            && !t.translation.vector.iter().chain(t.rotation.coords.iter()).all(|v| v.is_finite())
+        {
+            return bad("board_turn", f64::NAN, "must be finite");
+        }
+        Ok(())
+    }
+}
+
 /// The half turn of a `cols × rows` inner-corner board of `square_mm`
 /// squares about its normal through the grid centre:
 /// `board_from_turned_board`, mapping corner `k` of the turned ordering to
@@ -450,15 +481,17 @@ pub fn chain_reprojection_error(
 ///
 /// # Errors
 ///
-/// [`HandEyeError::CornerViewCount`] when `reprojection` holds another
-/// number of corner views than there are poses; the errors of the
-/// solvers otherwise.
+/// [`HandEyeError::InvalidParameter`] for settings out of range (see
+/// [`HandEyeParams::validate`]); [`HandEyeError::CornerViewCount`] when
+/// `reprojection` holds another number of corner views than there are
+/// poses; the errors of the solvers otherwise.
 pub fn calibrate_hand_eye(
     base_from_flange: &[Isometry3<f64>],
     camera_from_board: &[Isometry3<f64>],
     params: &HandEyeParams,
     reprojection: Option<(&Camera, &[PlanarView])>,
 ) -> Result<HandEye, HandEyeError> {
+    params.validate()?;
     check(base_from_flange, camera_from_board)?;
     let n = base_from_flange.len();
     if let Some((_, corners)) = reprojection

@@ -28,9 +28,9 @@ pub enum HandEyeError {
         views: usize,
     },
     /// A pose contains NaN or infinite values.
-    #[error("pose of view {view} is not finite")]
+    #[error("pose of view {} is not finite", .view + 1)]
     NonFinite {
-        /// 0-based view.
+        /// 0-based view index (shown 1-based).
         view: usize,
     },
     /// The motions do not determine X (too few usable pairs, or all
@@ -50,6 +50,16 @@ pub enum HandEyeError {
         best: usize,
         /// Views needed.
         need: usize,
+    },
+    /// A setting out of range.
+    #[error("parameter {name} = {value} is invalid: {reason}")]
+    InvalidParameter {
+        /// The setting.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// The valid range.
+        reason: &'static str,
     },
     /// A numerical routine failed.
     #[error("numerical failure: {what}")]

@@ -107,6 +107,13 @@ fn andreff(motions: &[Motion]) -> Result<Rotation3<f64>, HandEyeError> {
         let k = DMatrix::from_column_slice(9, 9, k.as_slice());
         ntn += k.transpose() * &k;
     }
+    // The eigen-decomposition of a matrix with a NaN or infinite entry
+    // does not converge.
+    if !ntn.iter().all(|v| v.is_finite()) {
+        return Err(HandEyeError::Numerical {
+            what: "the motions overflow the solver's system",
+        });
+    }
     let eig = nalgebra::SymmetricEigen::new(ntn);
     let i = (0..9)
         .min_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]))
@@ -169,6 +176,13 @@ fn daniilidis(motions: &[Motion]) -> Result<Isometry3<f64>, HandEyeError> {
         }
         tt += s.transpose() * &s;
     }
+    // The eigen-decomposition of a matrix with a NaN or infinite entry
+    // does not converge.
+    if !tt.iter().all(|v| v.is_finite()) {
+        return Err(HandEyeError::Numerical {
+            what: "the motions overflow the solver's system",
+        });
+    }
     let eig = nalgebra::SymmetricEigen::new(tt);
     let mut order: Vec<usize> = (0..8).collect();
     order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
@@ -209,6 +223,16 @@ fn daniilidis(motions: &[Motion]) -> Result<Isometry3<f64>, HandEyeError> {
 
 /// `flange_from_camera` from motion pairs by the chosen closed-form method.
 pub fn solve(motions: &[Motion], method: Method) -> Result<Isometry3<f64>, HandEyeError> {
+    let finite = |p: &Isometry3<f64>| {
+        p.translation
+            .vector
+            .iter()
+            .chain(p.rotation.coords.iter())
+            .all(|v| v.is_finite())
+    };
+    if let Some(m) = motions.iter().find(|m| !(finite(&m.a) && finite(&m.b))) {
+        return Err(HandEyeError::NonFinite { view: m.views.0 });
+    }
     if motions.len() < 2 {
         return Err(HandEyeError::DegenerateMotion {
             reason: "fewer than two usable motion pairs",
@@ -241,12 +265,15 @@ pub const MIN_CONDITIONING: f64 = 1e-3;
 /// Conditioning of a motion set: ratio of the second-largest to the largest
 /// singular value of the scatter of the flange rotation axes (weighted by
 /// angle). Near 0 when all rotations are about parallel axes, which leaves
-/// X undetermined.
+/// X undetermined; 0 for motions with a NaN or infinite entry.
 pub fn conditioning(motions: &[Motion]) -> f64 {
     let mut s = Matrix3::zeros();
     for m in motions {
         let w = log_so3(&m.a.rotation.to_rotation_matrix());
         s += w * w.transpose();
+    }
+    if !s.iter().all(|v| v.is_finite()) {
+        return 0.0;
     }
     let mut ev: Vec<f64> = nalgebra::SymmetricEigen::new(s)
         .eigenvalues
@@ -259,7 +286,8 @@ pub fn conditioning(motions: &[Motion]) -> f64 {
 
 /// Pairs of views whose flange rotation is between `min_angle` and
 /// `max_angle` (rad): all `n(n−1)/2` pairs by default; returns the pairs and
-/// the number left out.
+/// the number left out (pairs with an index beyond either pose list are
+/// left out too).
 pub fn motion_pairs(
     base_from_flange: &[Isometry3<f64>],
     camera_from_board: &[Isometry3<f64>],
@@ -271,8 +299,17 @@ pub fn motion_pairs(
     let mut left_out = 0;
     for (k, &i) in views.iter().enumerate() {
         for &j in &views[k + 1..] {
-            let a = base_from_flange[j].inverse() * base_from_flange[i];
-            let b = camera_from_board[j] * camera_from_board[i].inverse();
+            let (Some(ai), Some(aj), Some(bi), Some(bj)) = (
+                base_from_flange.get(i),
+                base_from_flange.get(j),
+                camera_from_board.get(i),
+                camera_from_board.get(j),
+            ) else {
+                left_out += 1;
+                continue;
+            };
+            let a = aj.inverse() * ai;
+            let b = bj * bi.inverse();
             let angle = rotation_angle(&a.rotation.to_rotation_matrix());
             if angle < min_angle || angle > max_angle {
                 left_out += 1;

@@ -1,5 +1,7 @@
 //! Ground-truth and bad-input tests of weldscan-handeye.
 
+mod never_panics;
+
 use nalgebra::{Isometry3, Point2, Point3, Vector3};
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
@@ -169,10 +171,9 @@ fn bad_input_is_a_typed_error() {
     ));
     let mut nan = a.clone();
     nan[1].translation.vector.x = f64::NAN;
-    assert!(matches!(
-        calibrate_hand_eye(&nan, &b, &p, None),
-        Err(HandEyeError::NonFinite { view: 1 })
-    ));
+    let err = calibrate_hand_eye(&nan, &b, &p, None).unwrap_err();
+    assert!(matches!(err, HandEyeError::NonFinite { view: 1 }));
+    assert_eq!(err.to_string(), "pose of view 2 is not finite");
     // all rotations about one axis: X is not determined
     let axis: Vec<Isometry3<f64>> = (0..6)
         .map(|i| {

@@ -88,6 +88,7 @@ pub fn rotation_from_matrix(m: &Matrix3<f64>, tolerance: f64) -> Result<Rotation
 /// Used to re-orthogonalise matrices that are rotations up to noise, such as
 /// the columns recovered from a homography. For a matrix far from a rotation
 /// the result is still a rotation, but the caller should have validated it.
+/// A matrix with a NaN or infinite entry gives a matrix of NaN.
 ///
 /// ```
 /// use weldscan_kinematics::nearest_rotation;
@@ -97,6 +98,10 @@ pub fn rotation_from_matrix(m: &Matrix3<f64>, tolerance: f64) -> Result<Rotation
 /// assert!((m.transpose() * m - nalgebra::Matrix3::identity()).norm() < 1e-14);
 /// ```
 pub fn nearest_rotation(m: &Matrix3<f64>) -> Rotation3<f64> {
+    // The SVD of a matrix with a NaN or infinite entry does not converge.
+    if !m.iter().all(|v| v.is_finite()) {
+        return Rotation3::from_matrix_unchecked(Matrix3::from_element(f64::NAN));
+    }
     let svd = m.svd(true, true);
     // Both factors are requested above, so both are present.
     let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {

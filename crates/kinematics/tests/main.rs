@@ -1,5 +1,7 @@
 //! Property and analytic tests of weldscan-kinematics.
 
+mod never_panics;
+
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use nalgebra::{Isometry3, Matrix3, Vector3};

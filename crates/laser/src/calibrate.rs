@@ -90,6 +90,31 @@ impl PlaneCalibrationParams {
             min_views: 2,
         }
     }
+
+    /// Checks the ranges of the fields: a finite region with `min < max`
+    /// on both axes, a finite positive stripe-line threshold (the RANSAC
+    /// settings are checked by the fit).
+    pub fn validate(&self) -> Result<(), LaserError> {
+        let r = &self.region;
+        for (name, min, max) in [("region.x", r.x_min, r.x_max), ("region.y", r.y_min, r.y_max)] {
+            if !(min.is_finite() && max.is_finite() && min < max) {
+                return Err(LaserError::InvalidParameter {
+                    name,
+                    value: if min.is_finite() { max } else { min },
+                    reason: "the region's bounds must be finite with min < max",
+                });
+            }
+        }
+        let t = self.stripe_line_threshold_mm;
+        if !(t.is_finite() && t > 0.0) {
+            return Err(LaserError::InvalidParameter {
+                name: "stripe_line_threshold_mm",
+                value: t,
+                reason: "must be finite and > 0",
+            });
+        }
+        Ok(())
+    }
 }
 
 /// Per-view outcome of [`calibrate_plane`].
@@ -135,6 +160,7 @@ pub fn view_points(
     view_index: usize,
     params: &PlaneCalibrationParams,
 ) -> Result<Vec<Point3<f64>>, LaserError> {
+    params.validate()?;
     let (w, h) = camera.image_size;
     let pose = &view.camera_from_board;
     let n: Vector3<f64> = pose.rotation * Vector3::z();
@@ -190,12 +216,14 @@ fn orient(plane: Plane) -> Plane {
 /// Calibrates the laser plane from views of a board (see the module docs).
 ///
 /// Errors: fewer than `min_views` usable views, stripe pixels outside the
-/// image, all points collinear (a single stripe line).
+/// image, all points collinear (a single stripe line),
+/// invalid parameters.
 pub fn calibrate_plane(
     camera: &Camera,
     views: &[LaserView],
     params: &PlaneCalibrationParams,
 ) -> Result<PlaneCalibration, LaserError> {
+    params.validate()?;
     let mut per_view = Vec::with_capacity(views.len());
     for (i, v) in views.iter().enumerate() {
         per_view.push(view_points(camera, v, i, params)?);

@@ -16,10 +16,22 @@ pub enum LaserError {
         need: usize,
     },
     /// A stripe pixel outside the image.
-    #[error("view {view}: stripe pixel ({u}, {v}) is outside the {width} × {height} image")]
+    #[error("view {}: stripe pixel ({u}, {v}) is outside the {width} × {height} image", .view + 1)]
     PixelOutsideImage {
-        /// 0-based view.
+        /// 0-based view index (shown 1-based).
         view: usize,
+        /// Column.
+        u: f64,
+        /// Row.
+        v: f64,
+        /// Image width.
+        width: usize,
+        /// Image height.
+        height: usize,
+    },
+    /// A pixel to triangulate lies outside the image.
+    #[error("pixel ({u}, {v}) is outside the {width} × {height} image")]
+    PixelOutside {
         /// Column.
         u: f64,
         /// Row.

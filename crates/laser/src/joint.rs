@@ -37,6 +37,20 @@ impl Default for JointParams {
     }
 }
 
+impl JointParams {
+    /// Checks the ranges of the fields: a finite positive `stripe_weight`.
+    pub fn validate(&self) -> Result<(), LaserError> {
+        if !(self.stripe_weight.is_finite() && self.stripe_weight > 0.0) {
+            return Err(LaserError::InvalidParameter {
+                name: "stripe_weight",
+                value: self.stripe_weight,
+                reason: "must be finite and > 0",
+            });
+        }
+        Ok(())
+    }
+}
+
 /// The outcome of [`refine_jointly`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointCalibration {
@@ -144,13 +158,7 @@ pub fn refine_jointly(
             reason: "corner views and laser views must pair up",
         });
     }
-    if !(params.stripe_weight.is_finite() && params.stripe_weight > 0.0) {
-        return Err(LaserError::InvalidParameter {
-            name: "stripe_weight",
-            value: params.stripe_weight,
-            reason: "must be finite and > 0",
-        });
-    }
+    params.validate()?;
     let mut poses: Vec<Isometry3<f64>> = laser_views.iter().map(|v| v.camera_from_board).collect();
     let mut rays = Vec::with_capacity(laser_views.len());
     for (i, v) in laser_views.iter().enumerate() {

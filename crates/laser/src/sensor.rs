@@ -63,8 +63,7 @@ impl LaserSensor {
     pub fn triangulate(&self, pixel: &Point2<f64>) -> Result<Option<Point3<f64>>, LaserError> {
         let (w, h) = self.camera.image_size;
         if !(pixel.x >= -0.5 && pixel.y >= -0.5 && pixel.x <= w as f64 - 0.5 && pixel.y <= h as f64 - 0.5) {
-            return Err(LaserError::PixelOutsideImage {
-                view: 0,
+            return Err(LaserError::PixelOutside {
                 u: pixel.x,
                 v: pixel.y,
                 width: w,

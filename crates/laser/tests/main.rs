@@ -1,5 +1,7 @@
 //! Analytic and bad-input tests of weldscan-laser.
 
+mod never_panics;
+
 use nalgebra::{Isometry3, Point2, Point3, Vector3};
 use proptest::prelude::*;
 use weldscan_camera::{Camera, Distortion, Intrinsics};
@@ -130,7 +132,7 @@ fn bad_input_is_a_typed_error() {
     let sensor = LaserSensor::new(cam, truth);
     assert!(matches!(
         sensor.triangulate(&Point2::new(3000.0, 10.0)),
-        Err(LaserError::PixelOutsideImage { .. })
+        Err(LaserError::PixelOutside { .. })
     ));
     // a ray in the laser plane itself is parallel to it: no point
     let edge = Plane::from_point_normal(&Point3::origin(), &Vector3::new(0.0, 1.0, 0.0)).unwrap();
@@ -154,10 +156,9 @@ fn bad_input_is_a_typed_error() {
     ));
     let mut outside = one[0].clone();
     outside.stripe.push(Point2::new(-5.0, 3.0));
-    assert!(matches!(
-        calibrate_plane(&cam, &[outside, one[0].clone()], &params),
-        Err(LaserError::PixelOutsideImage { view: 0, .. })
-    ));
+    let err = calibrate_plane(&cam, &[outside, one[0].clone()], &params).unwrap_err();
+    assert!(matches!(err, LaserError::PixelOutsideImage { view: 0, .. }));
+    assert!(err.to_string().starts_with("view 1: "), "{err}");
     let fast = ProfileTriangulator::new(sensor).unwrap();
     assert!(matches!(
         fast.triangulate(&[0.0; 10], &mut [None; 10]),

@@ -1,5 +1,7 @@
 //! Tests of weldscan-mesh: validation errors, STL round trip, queries.
 
+mod never_panics;
+
 use nalgebra::{Point2, Point3, Vector3};
 use proptest::prelude::*;
 use weldscan_mesh::{Mesh, MeshError, QueryMesh};

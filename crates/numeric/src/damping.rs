@@ -81,7 +81,8 @@ impl Damping {
 /// The Marquardt step of a dense problem: solves
 /// `(JᵀJ + λ · diag(JᵀJ)) δ = −Jᵀr` (diagonal entries floored at 1e-12, so
 /// a parameter the residuals ignore is still damped); `None` when the
-/// damped system is not positive definite.
+/// damped system is not positive definite, or when `jtj` is not square or
+/// `jtr` not of its size.
 ///
 /// ```
 /// use nalgebra::{DMatrix, DVector};
@@ -92,6 +93,9 @@ impl Damping {
 /// assert!((step[0] - 1.0).abs() < 1e-12 && step[1] == 0.0);
 /// ```
 pub fn marquardt_step(jtj: &DMatrix<f64>, jtr: &DVector<f64>, lambda: f64) -> Option<DVector<f64>> {
+    if !jtj.is_square() || jtr.len() != jtj.nrows() {
+        return None;
+    }
     let mut a = jtj.clone();
     for k in 0..a.nrows().min(a.ncols()) {
         a[(k, k)] += lambda * jtj[(k, k)].max(1e-12);

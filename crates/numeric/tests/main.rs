@@ -1,5 +1,7 @@
 //! Analytic and property tests of weldscan-numeric.
 
+mod never_panics;
+
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 use weldscan_numeric::*;

@@ -63,7 +63,7 @@ pub use replan::{DepositedBead, FillStatus, Replan, ReplanParams, measure_deposi
 pub use seam::{BeadStation, SeamPlan, SeamSection, plan_seam};
 
 pub use error::PassError;
-pub use params::{Deposit, LayerOrder, PassParams, Process};
+pub use params::{Deposit, LayerOrder, MAX_BEAD_AREA_MM2, MIN_BEAD_AREA_MM2, PassParams, Process};
 pub use plan::{Bead, Layer, LayerKind, MAX_BEADS, PassPlan, plan_section};
-pub use polygon::Region;
+pub use polygon::{MAX_COORDINATE_MM, Region};
 pub use section::{CrossSection, FillRegions, IdealJoint, JointSection, Side};

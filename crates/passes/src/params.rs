@@ -77,7 +77,8 @@ impl Default for Process {
 pub enum Deposit {
     /// From the process (the travel speed then adapts per bead).
     Process(Process),
-    /// A bead area (mm²) given directly, > 0.
+    /// A bead area (mm²) given directly, [`MIN_BEAD_AREA_MM2`] to
+    /// [`MAX_BEAD_AREA_MM2`].
     Area(f64),
 }
 
@@ -178,8 +179,18 @@ impl PassParams {
     /// Checks the ranges documented on the fields.
     pub fn validate(&self) -> Result<(), PassError> {
         match &self.deposit {
-            Deposit::Process(p) => p.validate()?,
-            Deposit::Area(a) => positive("bead_area_mm2", *a, 1e4, "(0, 1e4] mm²")?,
+            Deposit::Process(p) => {
+                p.validate()?;
+                // The process's bead must be one a torch can lay.
+                within(
+                    "bead area of the process (deposition rate / travel speed)",
+                    p.bead_area_mm2(),
+                    MIN_BEAD_AREA_MM2,
+                    MAX_BEAD_AREA_MM2,
+                    "[0.01, 1e4] mm²",
+                )?
+            }
+            Deposit::Area(a) => within("bead_area_mm2", *a, MIN_BEAD_AREA_MM2, MAX_BEAD_AREA_MM2, "[0.01, 1e4] mm²")?,
         }
         within("width_to_height", self.width_to_height, 1.0, 10.0, "[1, 10]")?;
         within("overlap", self.overlap, 0.0, 0.8, "[0, 0.8]")?;
@@ -216,6 +227,12 @@ impl PassParams {
         (((width - w) / pitch).round() + 1.0).clamp(1.0, 1e4) as usize
     }
 }
+
+/// Smallest bead cross-section accepted (mm²).
+pub const MIN_BEAD_AREA_MM2: f64 = 0.01;
+
+/// Largest bead cross-section accepted (mm²).
+pub const MAX_BEAD_AREA_MM2: f64 = 1e4;
 
 fn within(name: &'static str, value: f64, lo: f64, hi: f64, range: &'static str) -> Result<(), PassError> {
     if value.is_finite() && value >= lo && value <= hi {

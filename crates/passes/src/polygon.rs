@@ -42,9 +42,23 @@ pub(crate) struct Cut {
     pub below: bool,
 }
 
+/// Largest coordinate (mm) of a region's points: `i_overlay` panics on
+/// non-finite coordinates and on ones beyond about 1e150.
+pub const MAX_COORDINATE_MM: f64 = 1e12;
+
+/// Whether every coordinate of `shapes` is within ±[`MAX_COORDINATE_MM`].
+fn in_range(shapes: &[Vec<Vec<[f64; 2]>>]) -> bool {
+    shapes
+        .iter()
+        .flatten()
+        .flatten()
+        .all(|p| p[0].abs() <= MAX_COORDINATE_MM && p[1].abs() <= MAX_COORDINATE_MM)
+}
+
 impl Region {
     /// A region bounded by one closed polygon (any orientation; a
-    /// self-intersecting polygon is taken with the non-zero rule).
+    /// self-intersecting polygon is taken with the non-zero rule); empty
+    /// when a coordinate is NaN, infinite or beyond [`MAX_COORDINATE_MM`].
     pub fn from_polygon(points: &[Point2<f64>]) -> Self {
         let contour: Vec<[f64; 2]> = points.iter().map(|p| [p.x, p.y]).collect();
         Self::from_contour(contour)
@@ -52,6 +66,16 @@ impl Region {
 
     pub(crate) fn from_contour(contour: Vec<[f64; 2]>) -> Self {
         let shapes = vec![vec![contour]];
+        Self::normalised(shapes)
+    }
+
+    /// `shapes` through `i_overlay` (orientations and self-crossings
+    /// resolved); empty when a coordinate is NaN, infinite or beyond
+    /// [`MAX_COORDINATE_MM`] (which `i_overlay` would panic on).
+    fn normalised(shapes: Vec<Vec<Vec<[f64; 2]>>>) -> Self {
+        if !in_range(&shapes) {
+            return Self::default();
+        }
         let empty: Vec<Vec<Vec<[f64; 2]>>> = Vec::new();
         Self {
             shapes: shapes.overlay(&empty, OverlayRule::Subject, FillRule::NonZero),
@@ -66,6 +90,9 @@ impl Region {
     }
 
     fn overlay(&self, other: &Region, rule: OverlayRule) -> Region {
+        if !(in_range(&self.shapes) && in_range(&other.shapes)) {
+            return Region::default();
+        }
         Region {
             shapes: self.shapes.overlay(&other.shapes, rule, FillRule::NonZero),
         }
@@ -90,17 +117,17 @@ impl Region {
                     .collect()
             })
             .collect();
-        let empty: Vec<Vec<Vec<[f64; 2]>>> = Vec::new();
-        Region {
-            shapes: shapes.overlay(&empty, OverlayRule::Subject, FillRule::NonZero),
-        }
+        Self::normalised(shapes)
     }
 
     /// The region grown by `by` mm in every direction (`by` > 0; mitred
     /// corners).
     pub fn grown(&self, by: f64) -> Region {
-        if !(by > 0.0 && by.is_finite()) || self.is_empty() {
+        if !(by > 0.0 && by <= MAX_COORDINATE_MM) || self.is_empty() {
             return self.clone();
+        }
+        if !in_range(&self.shapes) {
+            return Region::default();
         }
         let style = OutlineStyle::new(by).line_join(LineJoin::Miter(0.1));
         Region {

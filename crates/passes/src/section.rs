@@ -263,8 +263,27 @@ impl CrossSection {
     /// The regions to fill with a cap of `reinforcement` mm above the edge
     /// chord, running `overhang` mm past each edge, its crown a parabola
     /// sampled at `crown_points`.
+    ///
+    /// Errors: an invalid section; `reinforcement` or `overhang` not in
+    /// [0, 1e4] mm; `crown_points` not in [2, 10000].
     pub fn regions(&self, reinforcement: f64, overhang: f64, crown_points: usize) -> Result<FillRegions, PassError> {
         self.validate()?;
+        for (name, value) in [("reinforcement", reinforcement), ("overhang", overhang)] {
+            if !(0.0..=1e4).contains(&value) {
+                return Err(PassError::BadParameter {
+                    name,
+                    value,
+                    range: "[0, 1e4] mm",
+                });
+            }
+        }
+        if !(2..=10_000).contains(&crown_points) {
+            return Err(PassError::BadParameter {
+                name: "crown_points",
+                value: crown_points as f64,
+                range: "[2, 10000]",
+            });
+        }
         let frame = self.air_frame(overhang + reinforcement);
         let (air, _, _) = self.air(&frame);
         let bottom = frame.bottom;

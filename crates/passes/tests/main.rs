@@ -1,6 +1,8 @@
 //! Plans of ideal joints (V, Y, U, single bevel, double V): areas, layer
 //! order, beads inside the groove; random dimensions never panic.
 
+mod never_panics;
+
 use proptest::prelude::*;
 use weldscan_passes::{IdealJoint, JointPlan, PassParams, PassPlan, Region, Side};
 

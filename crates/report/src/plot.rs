@@ -77,14 +77,19 @@ fn tick_step(span: f64, target: f64) -> f64 {
 /// Tick values inside `r`.
 fn ticks(r: Range, target: f64) -> Vec<f64> {
     let step = tick_step(r.span(), target);
-    let first = (r.lo / step).ceil() as i64;
-    let last = (r.hi / step).floor() as i64;
-    (first..=last).map(|i| i as f64 * step).collect()
+    let first = (r.lo / step).ceil();
+    let last = (r.hi / step).floor();
+    // A zero, overflowing or non-finite span has no ticks to draw.
+    if !(step.is_finite() && step > 0.0 && first.is_finite() && last.is_finite() && last - first <= 1000.0) {
+        return Vec::new();
+    }
+    (first as i64..=last as i64).map(|i| i as f64 * step).collect()
 }
 
 /// A tick label without noise digits.
 pub(crate) fn fmt_tick(v: f64, step_hint: f64) -> String {
-    let decimals = (-step_hint.log10().floor()).max(0.0) as usize;
+    // At most 15 decimals (f64 holds no more; a zero or NaN hint gives 0).
+    let decimals = (-step_hint.log10().floor()).clamp(0.0, 15.0) as usize;
     let s = format!("{v:.decimals$}");
     if s == "-0" || s.starts_with("-0.") && s.trim_start_matches(['-', '0', '.']).is_empty() {
         s[1..].to_string()

@@ -1,6 +1,8 @@
 //! The figures from plain data: element counts, and typed errors on bad
 //! input.
 
+mod never_panics;
+
 use weldscan_report::{
     BoardOutline, CameraData, CornerResidual, FieldSample, Frustum, GrooveData, HandEyeData, LaserData, LaserViewData,
     ProfileData, ReportError, SeamSample, ViewBar, camera_figures, groove_figures, hand_eye_figures, laser_figures,

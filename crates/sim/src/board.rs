@@ -126,6 +126,40 @@ impl Default for BoardParams {
     }
 }
 
+/// Largest blur σ (px) of [`BoardParams::blur_px`] and
+/// [`Decoy::BlurredNoise`]: the kernel spans ±3σ.
+pub const MAX_BLUR_PX: f64 = 1000.0;
+
+/// Largest [`BoardParams::supersample`].
+pub const MAX_SUPERSAMPLE: usize = 16;
+
+impl BoardParams {
+    /// Checks the ranges of the fields: supersample 1 to
+    /// [`MAX_SUPERSAMPLE`]; white and background levels finite; vignetting
+    /// in [0, 1]; blur σ from 0 to [`MAX_BLUR_PX`]; noise finite and ≥ 0.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let bad = |name, value, reason| Err(SimError::InvalidParameter { name, value, reason });
+        if !(1..=MAX_SUPERSAMPLE).contains(&self.supersample) {
+            return bad("supersample", self.supersample as f64, "must be 1 to 16");
+        }
+        for (name, v) in [("white", self.white), ("background", self.background)] {
+            if !v.is_finite() {
+                return bad(name, v, "must be finite");
+            }
+        }
+        if !(0.0..=1.0).contains(&self.vignetting) {
+            return bad("vignetting", self.vignetting, "must be in [0, 1]");
+        }
+        if !(0.0..=MAX_BLUR_PX).contains(&self.blur_px) {
+            return bad("blur_px", self.blur_px, "must be 0 to 1000 px");
+        }
+        if !(self.noise.is_finite() && self.noise >= 0.0) {
+            return bad("noise", self.noise, "must be finite and ≥ 0");
+        }
+        Ok(())
+    }
+}
+
 /// A rendered board view: 8-bit image and the exact corner pixels.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BoardImage {
@@ -141,9 +175,10 @@ pub struct BoardImage {
 
 /// Undistorted normalised coordinates for every pixel centre of a camera,
 /// row-major: the expensive part of rendering, computed once per camera.
+/// Errors for an image side of 0 or beyond `weldscan_camera::MAX_IMAGE_SIDE`.
 pub fn ray_table(camera: &Camera) -> Result<Vec<[f64; 2]>, SimError> {
     let (w, h) = camera.image_size;
-    let mut out = Vec::with_capacity(w * h);
+    let mut out = Vec::with_capacity(camera.pixel_count()?);
     for v in 0..h {
         for u in 0..w {
             let xy = camera.undistort_normalized(&Point2::new(u as f64, v as f64))?;
@@ -159,7 +194,8 @@ pub fn ray_table(camera: &Camera) -> Result<Vec<[f64; 2]>, SimError> {
 /// # Errors
 ///
 /// [`SimError::InvalidParameter`] for a camera image side below 2 pixels,
-/// a `rays` table of another camera, or `supersample = 0`.
+/// a `rays` table of another camera, or settings out of range (see
+/// [`BoardParams::validate`]).
 pub fn render_board(
     camera: &Camera,
     rays: &[[f64; 2]],
@@ -182,13 +218,7 @@ pub fn render_board(
             reason: "must be ray_table(camera)",
         });
     }
-    if params.supersample == 0 {
-        return Err(SimError::InvalidParameter {
-            name: "supersample",
-            value: 0.0,
-            reason: "must be ≥ 1",
-        });
-    }
+    params.validate()?;
     let n = camera_from_board.rotation * Vector3::z();
     let d = n.dot(&camera_from_board.translation.vector);
     let board_from_camera = camera_from_board.inverse();
@@ -323,7 +353,7 @@ pub enum Decoy {
     /// σ (px): blobs the size of a few σ, the texture that corner detectors
     /// take for corners.
     BlurredNoise {
-        /// Blur σ (px) of the random field, > 0.
+        /// Blur σ (px) of the random field, above 0 and at most [`MAX_BLUR_PX`].
         blob_px: f64,
     },
 }
@@ -331,6 +361,7 @@ pub enum Decoy {
 /// Renders a [`Decoy`] of `width × height` with the sensor effects of
 /// `params` (vignetting, blur, noise; seed `params.seed`).
 pub fn render_decoy(width: usize, height: usize, decoy: Decoy, params: &BoardParams) -> Result<Vec<u8>, SimError> {
+    params.validate()?;
     if width < 2 || height < 2 {
         return Err(SimError::InvalidParameter {
             name: "width/height",
@@ -342,11 +373,11 @@ pub fn render_decoy(width: usize, height: usize, decoy: Decoy, params: &BoardPar
     let mut img = match decoy {
         Decoy::Blank => vec![params.white; width * height],
         Decoy::BlurredNoise { blob_px } => {
-            if !(blob_px.is_finite() && blob_px > 0.0) {
+            if !(blob_px > 0.0 && blob_px <= MAX_BLUR_PX) {
                 return Err(SimError::InvalidParameter {
                     name: "blob_px",
                     value: blob_px,
-                    reason: "must be finite and > 0",
+                    reason: "must be above 0 and at most 1000 px",
                 });
             }
             let field: Vec<f64> = (0..width * height).map(|_| rng.random::<f64>()).collect();

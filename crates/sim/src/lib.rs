@@ -39,7 +39,9 @@ mod scene;
 mod stripe;
 mod workpiece;
 
-pub use board::{BoardImage, BoardParams, BoardTarget, Decoy, ray_table, render_board, render_decoy};
+pub use board::{
+    BoardImage, BoardParams, BoardTarget, Decoy, MAX_BLUR_PX, MAX_SUPERSAMPLE, ray_table, render_board, render_decoy,
+};
 pub use dataset::{
     CalibrationSession, CalibrationView, REFERENCE_JOINTS, ScanSession, ScanSnap, SessionParams, WorkpieceScan,
     calibration_session, scan_session, scan_workpiece,

@@ -51,7 +51,22 @@ fn from_raw(shapes: Vec<Vec<Vec<[f64; 2]>>>) -> Region {
         .collect()
 }
 
+/// Largest coordinate (mm) the boolean operations take: `i_overlay`
+/// panics on non-finite coordinates and on ones beyond about 1e150.
+const MAX_COORDINATE_MM: f64 = 1e12;
+
 fn overlay(subject: &[Polygon], clip: &[Polygon], rule: OverlayRule) -> Region {
+    let in_range = |polys: &[Polygon]| {
+        polys
+            .iter()
+            .flatten()
+            .all(|p| p.x.abs() <= MAX_COORDINATE_MM && p.y.abs() <= MAX_COORDINATE_MM)
+    };
+    // Out of range or NaN: no region (the callers check their inputs; this
+    // keeps a bad value from becoming a panic).
+    if !(in_range(subject) && in_range(clip)) {
+        return Region::new();
+    }
     let (s, c) = (to_raw(subject), to_raw(clip));
     from_raw(s.overlay_as::<i64>(&c, rule, FillRule::NonZero))
 }

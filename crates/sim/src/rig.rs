@@ -60,8 +60,13 @@ impl Rig {
         }
     }
 
-    /// Checks that the camera centre is off the laser plane and the emitter on it.
+    /// Checks that the camera image has no zero side (and none beyond
+    /// `weldscan_camera::MAX_IMAGE_SIDE`), the camera centre is off the laser
+    /// plane and the emitter on it.
     pub fn validate(&self) -> Result<(), SimError> {
+        // An image with a zero side (or one too large to tabulate) cannot be
+        // rendered.
+        self.camera.pixel_count()?;
         if self.laser_plane.distance.abs() < 1.0 {
             return Err(SimError::DegenerateRig {
                 reason: "the laser plane passes through the camera centre",

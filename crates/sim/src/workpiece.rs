@@ -362,11 +362,11 @@ impl Workpiece {
     /// ```
     pub fn fill_to(&mut self, level: f64, crown: f64, span: Option<(f64, f64)>) -> Result<f64, SimError> {
         self.check_span(span)?;
-        if !(level.is_finite() && crown.is_finite()) {
+        if !(level.abs() <= 1e6 && crown.abs() <= 1e6) {
             return Err(SimError::InvalidParameter {
                 name: "fill level",
-                value: if level.is_finite() { crown } else { level },
-                reason: "level and crown must be finite",
+                value: if level.abs() <= 1e6 { crown } else { level },
+                reason: "level and crown must be finite, within ±1e6 mm",
             });
         }
         if self.section.opening.is_empty() {

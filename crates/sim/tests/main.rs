@@ -6,6 +6,7 @@ use weldscan_mesh::MeshError;
 use weldscan_sim::*;
 
 mod iso_joints;
+mod never_panics;
 
 fn v_scene() -> (Scene, GrooveTruth) {
     let (mut mesh, truth) = build_joint(&JointSpec::v_groove()).unwrap();
