@@ -11,7 +11,8 @@ use std::process::ExitCode;
 
 use serde_json::{Value, json};
 use weldscan::passes::{
-    Deposit, IdealJoint, JointPlan, PassParams, Process, SeamPlan, SectionParams, plan_seam, seam_sections,
+    Deposit, IdealJoint, JointPlan, MAX_BEAD_AREA_MM2, MIN_BEAD_AREA_MM2, PassParams, Process, SeamPlan, SectionParams,
+    plan_seam, seam_sections,
 };
 use weldscan::session::{ScanGrooveOptions, scan_groove};
 
@@ -166,7 +167,12 @@ fn parse_args() -> Result<Option<Args>, String> {
             "--travel-mm-s" => travel = cli::number_open(&flag, &val("a speed")?, 0.0, 1000.0)?,
             "--efficiency" => eff = cli::number_in(&flag, &val("a share")?, 0.01, 1.0)?,
             "--bead-area-mm2" => {
-                area = Some(cli::number_in(&flag, &val("an area")?, MIN_BEAD_AREA_MM2, MAX_BEAD_AREA_MM2)?)
+                area = Some(cli::number_in(
+                    &flag,
+                    &val("an area")?,
+                    MIN_BEAD_AREA_MM2,
+                    MAX_BEAD_AREA_MM2,
+                )?)
             }
             "--reinforcement-mm" => a.params.reinforcement_mm = cli::number_in(&flag, &val("a height")?, 0.0, 10.0)?,
             "--overhang-mm" => a.params.cap_overhang_mm = cli::number_in(&flag, &val("a length")?, 0.0, 20.0)?,

@@ -70,11 +70,16 @@ fn parse_args() -> Result<Option<Args>, String> {
             ));
         }
         // No axis turns more than a full turn either way.
-        let (turn, unit) = if degrees { (360.0, "°") } else { (std::f64::consts::TAU, " rad") };
+        let (turn, unit) = if degrees {
+            (360.0, "°")
+        } else {
+            (std::f64::consts::TAU, " rad")
+        };
         if x.abs() > turn {
             return Err(format!(
-                "--q: A{} is {x}: axis values must be from -{turn:.4}{unit} to {turn:.4}{unit} (one turn)",
-                k + 1
+                "--q: A{} is {}: axis values must be from -{turn:.4}{unit} to {turn:.4}{unit} (one turn)",
+                k + 1,
+                s.trim()
             ));
         }
         *v = if degrees { x.to_radians() } else { x };

@@ -106,11 +106,23 @@ fn parse() -> Result<Option<Args>, String> {
             "--board" => o.board = Some(cli::board(&val("--board")?)?),
             "--square" => o.square_mm = Some(cli::square(&val("--square")?)?),
             "--row-offset" => o.row_offset = Some(cli::row_offset(&val("--row-offset")?)?),
-            "--robot-units" => o.robot_units = Some(val("--robot-units")?.parse()?),
-            "--scan-source" => o.scan_source = Some(val("--scan-source")?.parse()?),
+            "--robot-units" => {
+                o.robot_units = Some(
+                    val("--robot-units")?
+                        .parse()
+                        .map_err(|e| format!("--robot-units: {e}"))?,
+                )
+            }
+            "--scan-source" => {
+                o.scan_source = Some(
+                    val("--scan-source")?
+                        .parse()
+                        .map_err(|e| format!("--scan-source: {e}"))?,
+                )
+            }
             "--profiles-camera" => o.profiles_camera = Some(PathBuf::from(val("--profiles-camera")?)),
             "--model" => {
-                let m: LensModel = val("--model")?.parse()?;
+                let m: LensModel = val("--model")?.parse().map_err(|e| format!("--model: {e}"))?;
                 o.model = Some(m);
                 a.model = Some(m);
             }

@@ -22,7 +22,13 @@ use weldscan::session::Manifest;
 /// Valid files of every kind the facade reads.
 fn templates() -> Vec<String> {
     let camera = Camera::new(
-        Intrinsics { fx: 3026.0, fy: 3029.0, cx: 1038.0, cy: 570.0, skew: 0.0 },
+        Intrinsics {
+            fx: 3026.0,
+            fy: 3029.0,
+            cx: 1038.0,
+            cy: 570.0,
+            skew: 0.0,
+        },
         Distortion::from_array([-0.05, 0.4, 0.001, -0.001, 0.0]),
         (2048, 1088),
     )
@@ -31,7 +37,10 @@ fn templates() -> Vec<String> {
     let plane = Plane::from_abcd([0.0, 0.917, 0.399, -270.8]).unwrap();
     let sensor = LaserSensor::new(camera, plane);
     let pose = Isometry3::new(Vector3::new(63.5, 134.8, 107.1), Vector3::new(0.1, 1.5, -0.2));
-    let bundle = Calibration { sensor, flange_from_camera: pose };
+    let bundle = Calibration {
+        sensor,
+        flange_from_camera: pose,
+    };
     vec![
         serde_json::to_string_pretty(&file).unwrap(),
         camera_to_string(&file, CameraFormat::OpenCv).unwrap(),
@@ -48,7 +57,20 @@ fn templates() -> Vec<String> {
 }
 
 /// Odd values put where a value was.
-const TOKENS: [&str; 12] = ["NaN", "inf", "-inf", "1e400", "-1", "0", "", "abc", "1e-300", "18446744073709551616", "\"x\"", "[]"];
+const TOKENS: [&str; 12] = [
+    "NaN",
+    "inf",
+    "-inf",
+    "1e400",
+    "-1",
+    "0",
+    "",
+    "abc",
+    "1e-300",
+    "18446744073709551616",
+    "\"x\"",
+    "[]",
+];
 
 /// `text` with the number-like run at or after `at` replaced by `token`.
 fn replace_number(text: &str, at: usize, token: &str) -> String {
@@ -57,7 +79,11 @@ fn replace_number(text: &str, at: usize, token: &str) -> String {
     let Some(start) = (at.min(bytes.len())..bytes.len()).find(|&i| bytes[i].is_ascii_digit()) else {
         return text.to_string();
     };
-    let start = (0..start).rev().take_while(|&i| is_num(bytes[i])).last().unwrap_or(start);
+    let start = (0..start)
+        .rev()
+        .take_while(|&i| is_num(bytes[i]))
+        .last()
+        .unwrap_or(start);
     let end = (start..bytes.len()).find(|&i| !is_num(bytes[i])).unwrap_or(bytes.len());
     format!("{}{token}{}", &text[..start], &text[end..])
 }
@@ -134,7 +160,12 @@ fn the_templates_are_valid() {
     hand_eye_from_yaml(&t[5], p).unwrap();
     Calibration::parse(&t[6], p).unwrap();
     assert_eq!(parse_robot_poses(&t[7], p).unwrap().len(), 2);
-    assert_eq!(parse_pose_file(&t[8], p, LengthUnit::Millimetres, PoseLayout::Quaternion).unwrap().len(), 2);
+    assert_eq!(
+        parse_pose_file(&t[8], p, LengthUnit::Millimetres, PoseLayout::Quaternion)
+            .unwrap()
+            .len(),
+        2
+    );
     assert_eq!(parse_stripe_csv(&t[9], p).unwrap().len(), 2);
     Manifest::parse(&t[10], p).unwrap();
 }

@@ -102,6 +102,14 @@ pub fn to_ros_yaml(file: &CameraFile) -> String {
 /// unless those extra terms are zero. `path` is only used in errors.
 pub(crate) fn parse_yaml_camera(text: &str, path: &Path) -> Result<CameraFile, Error> {
     let doc = load_document(text, path)?;
+    if doc.as_hash().is_none() {
+        return Err(parse_error(
+            path,
+            1,
+            "not a camera file: neither weldscan JSON (opening with `{`) nor OpenCV or ROS YAML \
+             (a mapping with image_width, image_height, camera_matrix, …)",
+        ));
+    }
     let width = usize_field(&doc, "image_width", path)?;
     let height = usize_field(&doc, "image_height", path)?;
     let (rows, cols, k) = matrix_field(&doc, "camera_matrix", path)?;

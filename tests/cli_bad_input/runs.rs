@@ -26,7 +26,11 @@ fn calibrate_camera_never_overwrites_an_input() {
         let out = d.s(target);
         let mut args = base.to_vec();
         args.extend(["--out", out.as_str(), "--force"]);
-        expect(&run_unchanged(&d, "calibrate_camera", &args), 1, &[target.rsplit('/').next().unwrap(), "input"]);
+        expect(
+            &run_unchanged(&d, "calibrate_camera", &args),
+            1,
+            &[target.rsplit('/').next().unwrap(), "input"],
+        );
     }
     // The image folder itself, as --out (a folder) and as --report.
     let mut args = base.to_vec();
@@ -34,7 +38,11 @@ fn calibrate_camera_never_overwrites_an_input() {
     expect(&run_unchanged(&d, "calibrate_camera", &args), 1, &["folder"]);
     let mut args = base.to_vec();
     args.extend(["--report", img.as_str(), "--force"]);
-    expect(&run_unchanged(&d, "calibrate_camera", &args), 1, &["overlaps the input"]);
+    expect(
+        &run_unchanged(&d, "calibrate_camera", &args),
+        1,
+        &["overlaps the input"],
+    );
 }
 
 #[test]
@@ -47,7 +55,11 @@ fn calibrate_camera_checks_its_output_before_the_detection() {
         (d.s("camera.json"), 1, vec!["camera.json", "exists", "--force"]),
         (d.s("missing/camera.json"), 1, vec!["missing", "does not exist"]),
         (String::new(), 1, vec!["empty"]),
-        ("/proc/weldscan-camera.json".to_string(), 1, vec!["cannot write", "/proc"]),
+        (
+            "/proc/weldscan-camera.json".to_string(),
+            1,
+            vec!["cannot write", "/proc"],
+        ),
     ] {
         let mut args = base.to_vec();
         args.extend(["--out", out.as_str()]);
@@ -87,13 +99,23 @@ fn calibrate_camera_flags_are_checked_with_their_range() {
         args.extend(extra.iter());
         expect(&run_unchanged(&d, "calibrate_camera", &args), 2, &words);
     }
-    for flag in ["--images", "--board", "--square", "--model", "--out", "--laser", "--report", "--format"] {
+    for flag in [
+        "--images", "--board", "--square", "--model", "--out", "--laser", "--report", "--format",
+    ] {
         let mut args = vec!["--images", img.as_str(), "--board", "10x6", "--square", "20"];
         args.push(flag);
         expect(&run_unchanged(&d, "calibrate_camera", &args), 2, &["needs"]);
     }
-    expect(&run_unchanged(&d, "calibrate_camera", &["--images", &img, "--square", "20"]), 2, &["missing --board"]);
-    expect(&run_unchanged(&d, "calibrate_camera", &["--board", "10x6", "--square", "20"]), 2, &["missing --images"]);
+    expect(
+        &run_unchanged(&d, "calibrate_camera", &["--images", &img, "--square", "20"]),
+        2,
+        &["missing --board"],
+    );
+    expect(
+        &run_unchanged(&d, "calibrate_camera", &["--board", "10x6", "--square", "20"]),
+        2,
+        &["missing --images"],
+    );
 }
 
 #[test]
@@ -102,19 +124,31 @@ fn calibrate_camera_names_the_bad_image() {
     write_png(&d.path("img/03.png"), 32, 48, 0..0, 0);
     let img = d.s("img");
     let base = ["--images", img.as_str(), "--board", "10x6", "--square", "20"];
-    expect(&run_unchanged(&d, "calibrate_camera", &base), 1, &["03.png", "32 × 48", "64 × 48"]);
+    expect(
+        &run_unchanged(&d, "calibrate_camera", &base),
+        1,
+        &["03.png", "32 × 48", "64 × 48"],
+    );
     std::fs::write(d.path("img/03.png"), b"not a png").unwrap();
     expect(&run_unchanged(&d, "calibrate_camera", &base), 1, &["03.png"]);
     let empty = d.s("none");
     std::fs::create_dir_all(&empty).unwrap();
     expect(
-        &run_unchanged(&d, "calibrate_camera", &["--images", &empty, "--board", "10x6", "--square", "20"]),
+        &run_unchanged(
+            &d,
+            "calibrate_camera",
+            &["--images", &empty, "--board", "10x6", "--square", "20"],
+        ),
         1,
         &["no png or jpeg"],
     );
     let missing = d.s("absent");
     expect(
-        &run_unchanged(&d, "calibrate_camera", &["--images", &missing, "--board", "10x6", "--square", "20"]),
+        &run_unchanged(
+            &d,
+            "calibrate_camera",
+            &["--images", &missing, "--board", "10x6", "--square", "20"],
+        ),
         1,
         &["absent"],
     );
@@ -146,7 +180,11 @@ fn simulate_writes_only_into_a_new_or_empty_folder() {
         // Nothing rendered.
         assert!(!r.stderr.contains("rendering"), "{}", r.stderr);
     }
-    expect(&run_unchanged(&d, "simulate", &["--scene", "v-groove", "--out", ""]), 2, &["--out", "needs a value"]);
+    expect(
+        &run_unchanged(&d, "simulate", &["--scene", "v-groove", "--out", ""]),
+        2,
+        &["--out", "needs a value"],
+    );
 }
 
 #[test]
@@ -174,15 +212,29 @@ fn simulate_flags_are_checked_with_their_range() {
         args.extend(extra.iter());
         expect(&run_unchanged(&d, "simulate", &args), 2, &words);
     }
-    for flag in ["--scene", "--out", "--board", "--square", "--views", "--snaps", "--seed"] {
+    for flag in [
+        "--scene", "--out", "--board", "--square", "--views", "--snaps", "--seed",
+    ] {
         let mut args = vec!["--scene", "v-groove", "--out", out.as_str()];
         args.push(flag);
         expect(&run_unchanged(&d, "simulate", &args), 2, &["needs a value"]);
     }
     // A flag where the value should be.
-    expect(&run_unchanged(&d, "simulate", &["--out", "--scene", "v-groove"]), 2, &["--out", "needs a value"]);
-    expect(&run_unchanged(&d, "simulate", &["--out", &out]), 2, &["missing --scene"]);
-    expect(&run_unchanged(&d, "simulate", &["--scene", "v-groove"]), 2, &["missing --out"]);
+    expect(
+        &run_unchanged(&d, "simulate", &["--out", "--scene", "v-groove"]),
+        2,
+        &["--out", "needs a value"],
+    );
+    expect(
+        &run_unchanged(&d, "simulate", &["--out", &out]),
+        2,
+        &["missing --scene"],
+    );
+    expect(
+        &run_unchanged(&d, "simulate", &["--scene", "v-groove"]),
+        2,
+        &["missing --out"],
+    );
 }
 
 // ---- scan_groove ---------------------------------------------------------
@@ -196,8 +248,16 @@ fn groove_session(test: &str) -> Scratch {
     mk("data/calibration/laser");
     mk("data/scan/stripes");
     for n in ["01", "02"] {
-        std::fs::copy(d.path(&format!("img/{n}.png")), d.path(&format!("data/calibration/images/{n}.png"))).unwrap();
-        std::fs::copy(d.path(&format!("las/{n}.csv")), d.path(&format!("data/calibration/laser/{n}.csv"))).unwrap();
+        std::fs::copy(
+            d.path(&format!("img/{n}.png")),
+            d.path(&format!("data/calibration/images/{n}.png")),
+        )
+        .unwrap();
+        std::fs::copy(
+            d.path(&format!("las/{n}.csv")),
+            d.path(&format!("data/calibration/laser/{n}.csv")),
+        )
+        .unwrap();
         std::fs::write(d.path(&format!("data/scan/stripes/{n}.csv")), "u,v\n0,500\n1,500.5\n").unwrap();
     }
     std::fs::copy(d.path("robot.csv"), d.path("data/calibration/robot_poses.csv")).unwrap();
@@ -228,10 +288,30 @@ fn scan_groove_never_overwrites_an_input() {
     let (cam, bundle) = (d.s("cam.json"), d.s("bundle.json"));
     std::fs::write(&bundle, "{}").unwrap();
     for args in [
-        vec!["--data", data.as_str(), "--calibration", bundle.as_str(), "--save-calibration", bundle.as_str(), "--force"],
-        vec!["--data", data.as_str(), "--profiles-camera", cam.as_str(), "--ply", cam.as_str(), "--force"],
+        vec![
+            "--data",
+            data.as_str(),
+            "--calibration",
+            bundle.as_str(),
+            "--save-calibration",
+            bundle.as_str(),
+            "--force",
+        ],
+        vec![
+            "--data",
+            data.as_str(),
+            "--profiles-camera",
+            cam.as_str(),
+            "--ply",
+            cam.as_str(),
+            "--force",
+        ],
     ] {
-        expect(&run_unchanged(&d, "scan_groove", &args), 1, &["is the input", "overwritten"]);
+        expect(
+            &run_unchanged(&d, "scan_groove", &args),
+            1,
+            &["is the input", "overwritten"],
+        );
     }
     // --report into the session folder.
     let mut args = base.to_vec();
@@ -248,7 +328,10 @@ fn scan_groove_checks_its_outputs_before_the_run() {
         (vec!["--ply", ply.as_str()], vec!["cloud.ply", "exists", "--force"]),
         (vec!["--pcd", pcd.as_str(), "--ply", pcd.as_str()], vec!["named twice"]),
         (vec!["--ply", "/proc/weldscan.ply"], vec!["cannot write", "/proc"]),
-        (vec!["--save-calibration", "/no/such/folder/cal.json"], vec!["does not exist"]),
+        (
+            vec!["--save-calibration", "/no/such/folder/cal.json"],
+            vec!["does not exist"],
+        ),
         (vec!["--report", ply.as_str()], vec!["is a file"]),
     ] {
         let r = run_unchanged(&d, "scan_groove", &args);
@@ -277,11 +360,33 @@ fn scan_groove_flags_are_checked_with_their_range() {
         args.extend(extra.iter());
         expect(&run_unchanged(&d, "scan_groove", &args), 2, &words);
     }
-    for flag in ["--data", "--board", "--square", "--row-offset", "--ply", "--pcd", "--report", "--save-calibration", "--calibration"] {
-        expect(&run_unchanged(&d, "scan_groove", &["--data", &data, flag]), 2, &["needs a value"]);
+    for flag in [
+        "--data",
+        "--board",
+        "--square",
+        "--row-offset",
+        "--ply",
+        "--pcd",
+        "--report",
+        "--save-calibration",
+        "--calibration",
+    ] {
+        expect(
+            &run_unchanged(&d, "scan_groove", &["--data", &data, flag]),
+            2,
+            &["needs a value"],
+        );
     }
-    expect(&run_unchanged(&d, "scan_groove", &["--ply", ""]), 2, &["--ply", "needs a value"]);
-    expect(&run_unchanged(&d, "scan_groove", &["--board", "10x6"]), 2, &["need --data"]);
+    expect(
+        &run_unchanged(&d, "scan_groove", &["--ply", ""]),
+        2,
+        &["--ply", "needs a value"],
+    );
+    expect(
+        &run_unchanged(&d, "scan_groove", &["--board", "10x6"]),
+        2,
+        &["need --data"],
+    );
 }
 
 #[test]
@@ -301,10 +406,18 @@ fn scan_groove_bad_session_files_name_file_and_line() {
     // A calibration bundle that is not one.
     std::fs::write(d.path("bundle.json"), "{\"format\": \"weldscan-camera\"}").unwrap();
     let bundle = d.s("bundle.json");
-    expect(&run_unchanged(&d, "scan_groove", &["--data", &data, "--calibration", &bundle]), 1, &["bundle.json"]);
+    expect(
+        &run_unchanged(&d, "scan_groove", &["--data", &data, "--calibration", &bundle]),
+        1,
+        &["bundle.json"],
+    );
     // A NaN in the scan's flange poses.
     let good = std::fs::read_to_string(d.path("data/scan/flange_poses.csv")).unwrap();
-    std::fs::write(d.path("data/scan/flange_poses.csv"), good.replace("2,1,0,0,0.5", "2,1,0,0,NaN")).unwrap();
+    std::fs::write(
+        d.path("data/scan/flange_poses.csv"),
+        good.replace("2,1,0,0,0.5", "2,1,0,0,NaN"),
+    )
+    .unwrap();
     let r = run_unchanged(&d, "scan_groove", &base);
     assert_eq!(r.code, 1, "{}", r.stderr);
     std::fs::write(d.path("data/scan/flange_poses.csv"), good).unwrap();

@@ -24,17 +24,40 @@ fn odd_flag_values_of_the_long_runs_never_panic() {
         (
             "calibrate_camera",
             vec!["--images", &img, "--board", "10x6", "--square", "20", "--out", &old],
-            &["--board", "--square", "--model", "--stripe-half-width", "--format", "--images"],
+            &[
+                "--board",
+                "--square",
+                "--model",
+                "--stripe-half-width",
+                "--format",
+                "--images",
+            ],
         ),
         (
             "simulate",
             vec!["--scene", "v-groove", "--out", &full],
-            &["--scene", "--board", "--square", "--views", "--snaps", "--seed", "--stripe-row-origin"],
+            &[
+                "--scene",
+                "--board",
+                "--square",
+                "--views",
+                "--snaps",
+                "--seed",
+                "--stripe-row-origin",
+            ],
         ),
         (
             "scan_groove",
             vec!["--ply", &old],
-            &["--model", "--data", "--board", "--square", "--row-offset", "--robot-units", "--scan-source"],
+            &[
+                "--model",
+                "--data",
+                "--board",
+                "--square",
+                "--row-offset",
+                "--robot-units",
+                "--scan-source",
+            ],
         ),
         (
             "plan_passes",
@@ -81,9 +104,13 @@ fn robot_pose_rejects_axis_values_beyond_one_turn() {
     expect(&r, 2, &["A1", "one turn"]);
     // The message is short: no 300-digit number.
     assert!(r.stderr.len() < 200, "{}", r.stderr);
-    expect(&run("robot_pose", &["--q", "0,0,0,0,400,0", "--degrees"]), 2, &["A5", "360"]);
+    expect(
+        &run("robot_pose", &["--q", "0,0,0,0,400,0", "--degrees"]),
+        2,
+        &["A5", "360"],
+    );
     // Within a turn but outside the limits: the run fails, naming the limits.
-    expect(&run("robot_pose", &["--q", "0,0,0,0,0,6"]), 1, &["A6", "limits"]);
+    expect(&run("robot_pose", &["--q", "0,0,0,0,0,6.2"]), 1, &["A6", "limits"]);
     expect(&run("robot_pose", &["--q", ",,,,,"]), 2, &["A1"]);
 }
 
@@ -99,9 +126,17 @@ fn plan_passes_rejects_beads_no_torch_lays() {
     // A travel speed that makes a 10⁹ mm² bead (was: "nothing to fill").
     let mut args = g.to_vec();
     args.extend(["--travel-mm-s", "1e-9"]);
-    expect(&run("plan_passes", &args), 2, &["bead area of the process", "[0.01, 1e4]"]);
+    expect(
+        &run("plan_passes", &args),
+        2,
+        &["bead area of the process", "[0.01, 1e4]"],
+    );
     // A key given twice.
-    expect(&run("plan_passes", &["--groove", "t=20,alpha=60,t=30"]), 2, &["t is given twice"]);
+    expect(
+        &run("plan_passes", &["--groove", "t=20,alpha=60,t=30"]),
+        2,
+        &["t is given twice"],
+    );
     expect(&run("plan_passes", &["--groove", "class=z,t=20"]), 2, &["class=z"]);
     expect(&run("plan_passes", &["--groove", "t=20,alpha"]), 2, &["key=value"]);
     expect(&run("plan_passes", &g), 0, &[]);
@@ -114,32 +149,74 @@ fn odd_images_and_camera_files_are_named() {
     std::fs::write(d.path("empty.png"), b"").unwrap();
     std::fs::write(d.path("text.png"), b"hello").unwrap();
     // A 1 × 1 image: no stripe, a hint, exit 0.
-    expect(&run_unchanged(&d, "extract_profile", &["--image", &d.s("one.png")]), 0, &["no valid column"]);
+    expect(
+        &run_unchanged(&d, "extract_profile", &["--image", &d.s("one.png")]),
+        0,
+        &["no valid column"],
+    );
     for bad in ["empty.png", "text.png"] {
-        expect(&run_unchanged(&d, "extract_profile", &["--image", &d.s(bad)]), 1, &[bad]);
+        expect(
+            &run_unchanged(&d, "extract_profile", &["--image", &d.s(bad)]),
+            1,
+            &[bad],
+        );
     }
     // A folder where a file is expected.
-    expect(&run_unchanged(&d, "extract_profile", &["--image", &d.0.display().to_string()]), 1, &["weldscan-cli"]);
-    expect(&run_unchanged(&d, "sensor_design", &["--sensor", &d.0.display().to_string()]), 1, &["cannot read"]);
+    expect(
+        &run_unchanged(&d, "extract_profile", &["--image", &d.0.display().to_string()]),
+        1,
+        &["weldscan-cli"],
+    );
+    expect(
+        &run_unchanged(&d, "sensor_design", &["--sensor", &d.0.display().to_string()]),
+        1,
+        &["cannot read"],
+    );
     // Camera files that are not camera files.
     std::fs::create_dir_all(d.path("img")).unwrap();
     write_png(&d.path("img/01.png"), 64, 48, 20..23, 200);
     std::fs::create_dir_all(d.path("las")).unwrap();
     std::fs::write(d.path("las/01.csv"), "u,v\n1,21\n").unwrap();
-    std::fs::write(d.path("robot.csv"), "view,r11,r12,r13,tx,r21,r22,r23,ty,r31,r32,r33,tz\n1,1,0,0,0,0,1,0,0,0,0,1,0\n").unwrap();
+    std::fs::write(
+        d.path("robot.csv"),
+        "view,r11,r12,r13,tx,r21,r22,r23,ty,r31,r32,r33,tz\n1,1,0,0,0,0,1,0,0,0,0,1,0\n",
+    )
+    .unwrap();
     let (img, las, robot) = (d.s("img"), d.s("las"), d.s("robot.csv"));
-    for text in ["{}", "not json", "", "[1,2,3]", "{\"format\": \"weldscan-sensor\", \"version\": 1}"] {
+    for text in [
+        "{}",
+        "not json",
+        "",
+        "[1,2,3]",
+        "{\"format\": \"weldscan-sensor\", \"version\": 1}",
+    ] {
         std::fs::write(d.path("cam.json"), text).unwrap();
         let cam = d.s("cam.json");
         expect(
-            &run_unchanged(&d, "calibrate_laser_plane", &["--camera", &cam, "--images", &img, "--laser", &las]),
+            &run_unchanged(
+                &d,
+                "calibrate_laser_plane",
+                &["--camera", &cam, "--images", &img, "--laser", &las],
+            ),
             1,
             &["cam.json"],
         );
         expect(
-            &run_unchanged(&d, "calibrate_hand_eye", &["--camera", &cam, "--robot", &robot, "--images", &img]),
+            &run_unchanged(
+                &d,
+                "calibrate_hand_eye",
+                &["--camera", &cam, "--robot", &robot, "--images", &img],
+            ),
             1,
             &["cam.json"],
         );
     }
+    // Text that is neither JSON nor a YAML mapping says so.
+    std::fs::write(d.path("cam.json"), "not json").unwrap();
+    let cam = d.s("cam.json");
+    expect(
+        &run_unchanged(&d, "calibrate_laser_plane", &["--camera", &cam, "--images", &img, "--laser", &las]),
+        1,
+        &["cam.json:1", "not a camera file"],
+    );
 }

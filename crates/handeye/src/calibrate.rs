@@ -91,7 +91,11 @@ impl HandEyeParams {
             return bad("min_pair_angle", self.min_pair_angle, "must be in [0, π) rad");
         }
         if !(self.max_pair_angle > self.min_pair_angle && self.max_pair_angle <= pi) {
-            return bad("max_pair_angle", self.max_pair_angle, "must be above min_pair_angle and at most π rad");
+            return bad(
+                "max_pair_angle",
+                self.max_pair_angle,
+                "must be above min_pair_angle and at most π rad",
+            );
         }
         for (name, v) in [
             ("origin_threshold_mm", self.origin_threshold_mm),
@@ -103,7 +107,12 @@ impl HandEyeParams {
             }
         }
         if let Some(t) = &self.board_turn
-            && !t.translation.vector.iter().chain(t.rotation.coords.iter()).all(|v| v.is_finite())
+            && !t
+                .translation
+                .vector
+                .iter()
+                .chain(t.rotation.coords.iter())
+                .all(|v| v.is_finite())
         {
             return bad("board_turn", f64::NAN, "must be finite");
         }

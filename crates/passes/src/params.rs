@@ -190,7 +190,13 @@ impl PassParams {
                     "[0.01, 1e4] mm²",
                 )?
             }
-            Deposit::Area(a) => within("bead_area_mm2", *a, MIN_BEAD_AREA_MM2, MAX_BEAD_AREA_MM2, "[0.01, 1e4] mm²")?,
+            Deposit::Area(a) => within(
+                "bead_area_mm2",
+                *a,
+                MIN_BEAD_AREA_MM2,
+                MAX_BEAD_AREA_MM2,
+                "[0.01, 1e4] mm²",
+            )?,
         }
         within("width_to_height", self.width_to_height, 1.0, 10.0, "[1, 10]")?;
         within("overlap", self.overlap, 0.0, 0.8, "[0, 0.8]")?;

@@ -43,13 +43,34 @@ fn views() -> impl Strategy<Value = Vec<PlanarView>> {
 }
 
 fn camera() -> Camera {
-    Camera::new(Intrinsics { fx: 800.0, fy: 800.0, cx: 319.5, cy: 239.5, skew: 0.0 }, Distortion::default(), (640, 480)).unwrap()
+    Camera::new(
+        Intrinsics {
+            fx: 800.0,
+            fy: 800.0,
+            cx: 319.5,
+            cy: 239.5,
+            skew: 0.0,
+        },
+        Distortion::default(),
+        (640, 480),
+    )
+    .unwrap()
 }
 
 fn params() -> impl Strategy<Value = HandEyeParams> {
     (
-        prop::sample::select(vec![Method::ParkMartin, Method::TsaiLenz, Method::Daniilidis, Method::Andreff]),
-        prop::sample::select(vec![Refinement::None, Refinement::AxXb, Refinement::AxZb, Refinement::Reprojection]),
+        prop::sample::select(vec![
+            Method::ParkMartin,
+            Method::TsaiLenz,
+            Method::Daniilidis,
+            Method::Andreff,
+        ]),
+        prop::sample::select(vec![
+            Refinement::None,
+            Refinement::AxXb,
+            Refinement::AxZb,
+            Refinement::Reprojection,
+        ]),
         prop::collection::vec(wild(), 5),
         0usize..40,
         any::<u64>(),
@@ -57,7 +78,14 @@ fn params() -> impl Strategy<Value = HandEyeParams> {
         any::<bool>(),
     )
         .prop_map(|(method, refinement, v, iterations, seed, board_turn, ordinary)| {
-            let mut p = HandEyeParams { method, refinement, iterations, seed, board_turn, ..Default::default() };
+            let mut p = HandEyeParams {
+                method,
+                refinement,
+                iterations,
+                seed,
+                board_turn,
+                ..Default::default()
+            };
             if !ordinary {
                 p.min_pair_angle = v[0];
                 p.max_pair_angle = v[1];

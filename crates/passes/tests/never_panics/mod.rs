@@ -24,21 +24,27 @@ fn surface() -> impl Strategy<Value = Vec<Point2<f64>>> {
     prop_oneof![
         prop::collection::vec(p2(), 0..6),
         (p2(), p2(), 0usize..20).prop_map(|(a, b, n)| (0..n).map(|i| a + (b - a) * (i as f64 / 20.0)).collect()),
-        (1.0..30.0f64, 0.0..20.0f64, 0.0..4.0f64, prop::collection::vec((0usize..8, p2()), 0..2)).prop_map(|(depth, half, gap, odd)| {
-            let mut s = vec![
-                Point2::new(-half - depth - 10.0, 0.0),
-                Point2::new(-half - depth, 0.0),
-                Point2::new(-0.5 * gap, -depth),
-                Point2::new(0.5 * gap, -depth),
-                Point2::new(half + depth, 0.0),
-                Point2::new(half + depth + 10.0, 0.0),
-            ];
-            for (i, p) in odd {
-                let k = i % s.len();
-                s[k] = p;
-            }
-            s
-        }),
+        (
+            1.0..30.0f64,
+            0.0..20.0f64,
+            0.0..4.0f64,
+            prop::collection::vec((0usize..8, p2()), 0..2)
+        )
+            .prop_map(|(depth, half, gap, odd)| {
+                let mut s = vec![
+                    Point2::new(-half - depth - 10.0, 0.0),
+                    Point2::new(-half - depth, 0.0),
+                    Point2::new(-0.5 * gap, -depth),
+                    Point2::new(0.5 * gap, -depth),
+                    Point2::new(half + depth, 0.0),
+                    Point2::new(half + depth + 10.0, 0.0),
+                ];
+                for (i, p) in odd {
+                    let k = i % s.len();
+                    s[k] = p;
+                }
+                s
+            }),
     ]
 }
 
@@ -50,7 +56,12 @@ fn pass_params() -> impl Strategy<Value = PassParams> {
             match field {
                 0 => p.deposit = Deposit::Area(v),
                 1 => p.deposit = Deposit::Process(Process::from_wire_speed_m_min(v, 8.0, 6.0, 0.95)),
-                2 => p.deposit = Deposit::Process(Process { travel_speed_mm_s: v, ..Process::default() }),
+                2 => {
+                    p.deposit = Deposit::Process(Process {
+                        travel_speed_mm_s: v,
+                        ..Process::default()
+                    })
+                }
                 3 => p.width_to_height = v,
                 4 => p.overlap = v,
                 5 => p.reinforcement_mm = v,
@@ -73,7 +84,11 @@ fn replan_params() -> impl Strategy<Value = ReplanParams> {
         if ordinary {
             ReplanParams::default()
         } else {
-            ReplanParams { fill_tolerance: a, toe_run_mm: b, done_share: c }
+            ReplanParams {
+                fill_tolerance: a,
+                toe_run_mm: b,
+                done_share: c,
+            }
         }
     })
 }

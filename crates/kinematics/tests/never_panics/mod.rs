@@ -35,15 +35,24 @@ fn wild_pose() -> impl Strategy<Value = Isometry3<f64>> {
 }
 
 fn joint() -> impl Strategy<Value = DhJoint> {
-    (any::<bool>(), wild(), wild(), wild(), prop::option::of((wild(), wild(), wild(), wild()))).prop_map(
-        |(revolute, a, alpha, d, extra)| {
-            let j = if revolute { DhJoint::revolute(a, alpha, d) } else { DhJoint::prismatic(a, alpha, d) };
+    (
+        any::<bool>(),
+        wild(),
+        wild(),
+        wild(),
+        prop::option::of((wild(), wild(), wild(), wild())),
+    )
+        .prop_map(|(revolute, a, alpha, d, extra)| {
+            let j = if revolute {
+                DhJoint::revolute(a, alpha, d)
+            } else {
+                DhJoint::prismatic(a, alpha, d)
+            };
             match extra {
                 Some((sign, offset, min, max)) => j.with_sign_offset(sign, offset).with_limits(min, max),
                 None => j,
             }
-        },
-    )
+        })
 }
 
 proptest! {

@@ -26,11 +26,15 @@ fn mesh() -> impl Strategy<Value = Mesh> {
         prop::collection::vec(p3(), 0..6),
         prop::collection::vec((0u32..7, 0u32..7, 0u32..7), 0..5),
     )
-        .prop_map(|(vertices, t)| Mesh { vertices, triangles: t.into_iter().map(|(a, b, c)| [a, b, c]).collect() })
+        .prop_map(|(vertices, t)| Mesh {
+            vertices,
+            triangles: t.into_iter().map(|(a, b, c)| [a, b, c]).collect(),
+        })
 }
 
 fn pose() -> impl Strategy<Value = Isometry3<f64>> {
-    prop::collection::vec(wild(), 6).prop_map(|v| Isometry3::new(Vector3::new(v[0], v[1], v[2]), Vector3::new(v[3], v[4], v[5])))
+    prop::collection::vec(wild(), 6)
+        .prop_map(|v| Isometry3::new(Vector3::new(v[0], v[1], v[2]), Vector3::new(v[3], v[4], v[5])))
 }
 
 proptest! {

@@ -20,16 +20,37 @@ fn wild() -> impl Strategy<Value = f64> {
 /// A small camera (validated) or one with any field values.
 fn camera() -> impl Strategy<Value = Camera> {
     prop_oneof![
-        (50.0..500.0f64, prop::collection::vec(-1.0..1.0f64, 5), (1usize..40, 1usize..40)).prop_map(|(f, k, (w, h))| {
-            Camera::new(
-                Intrinsics { fx: f, fy: f, cx: 0.5 * (w as f64 - 1.0), cy: 0.5 * (h as f64 - 1.0), skew: 0.0 },
-                Distortion::from_array(k.try_into().unwrap()),
-                (w, h),
-            )
-            .unwrap()
-        }),
+        (
+            50.0..500.0f64,
+            prop::collection::vec(-1.0..1.0f64, 5),
+            (1usize..40, 1usize..40)
+        )
+            .prop_map(|(f, k, (w, h))| {
+                Camera::new(
+                    Intrinsics {
+                        fx: f,
+                        fy: f,
+                        cx: 0.5 * (w as f64 - 1.0),
+                        cy: 0.5 * (h as f64 - 1.0),
+                        skew: 0.0,
+                    },
+                    Distortion::from_array(k.try_into().unwrap()),
+                    (w, h),
+                )
+                .unwrap()
+            }),
         (prop::collection::vec(wild(), 10), (0usize..40, 0usize..40)).prop_map(|(p, image_size)| {
-            let base = Camera { intrinsics: Intrinsics { fx: 1.0, fy: 1.0, cx: 0.0, cy: 0.0, skew: 0.0 }, distortion: Distortion::default(), image_size };
+            let base = Camera {
+                intrinsics: Intrinsics {
+                    fx: 1.0,
+                    fy: 1.0,
+                    cx: 0.0,
+                    cy: 0.0,
+                    skew: 0.0,
+                },
+                distortion: Distortion::default(),
+                image_size,
+            };
             base.with_params(&p.try_into().unwrap())
         }),
     ]
@@ -41,14 +62,19 @@ fn plane() -> impl Strategy<Value = Plane> {
         ((-1.0..1.0f64, -1.0..1.0f64), 10.0..500.0f64).prop_map(|((a, b), d)| {
             Plane::from_point_normal(&nalgebra::Point3::new(0.0, 0.0, d), &Vector3::new(a, b, 1.0)).unwrap()
         }),
-        (wild(), wild(), wild(), wild()).prop_map(|(a, b, c, distance)| Plane { normal: Unit::new_unchecked(Vector3::new(a, b, c)), distance }),
+        (wild(), wild(), wild(), wild()).prop_map(|(a, b, c, distance)| Plane {
+            normal: Unit::new_unchecked(Vector3::new(a, b, c)),
+            distance
+        }),
     ]
 }
 
 fn pose() -> impl Strategy<Value = Isometry3<f64>> {
     prop_oneof![
-        ((-0.5..0.5f64, -0.5..0.5f64), 100.0..600.0f64).prop_map(|((a, b), z)| Isometry3::new(Vector3::new(-50.0, -30.0, z), Vector3::new(a, b, 0.0))),
-        prop::collection::vec(wild(), 6).prop_map(|v| Isometry3::new(Vector3::new(v[0], v[1], v[2]), Vector3::new(v[3], v[4], v[5]))),
+        ((-0.5..0.5f64, -0.5..0.5f64), 100.0..600.0f64)
+            .prop_map(|((a, b), z)| Isometry3::new(Vector3::new(-50.0, -30.0, z), Vector3::new(a, b, 0.0))),
+        prop::collection::vec(wild(), 6)
+            .prop_map(|v| Isometry3::new(Vector3::new(v[0], v[1], v[2]), Vector3::new(v[3], v[4], v[5]))),
     ]
 }
 
@@ -56,26 +82,48 @@ fn pixels() -> impl Strategy<Value = Vec<Point2<f64>>> {
     prop_oneof![
         prop::collection::vec((wild(), wild()).prop_map(|(u, v)| Point2::new(u, v)), 0..8),
         // a straight stripe across a small image
-        (0.0..40.0f64, -0.5..0.5f64, 0usize..40).prop_map(|(v0, slope, n)| (0..n).map(|u| Point2::new(u as f64, v0 + slope * u as f64)).collect()),
+        (0.0..40.0f64, -0.5..0.5f64, 0usize..40)
+            .prop_map(|(v0, slope, n)| (0..n).map(|u| Point2::new(u as f64, v0 + slope * u as f64)).collect()),
     ]
 }
 
 fn views() -> impl Strategy<Value = Vec<LaserView>> {
-    prop::collection::vec((pose(), pixels()).prop_map(|(camera_from_board, stripe)| LaserView { camera_from_board, stripe }), 0..4)
+    prop::collection::vec(
+        (pose(), pixels()).prop_map(|(camera_from_board, stripe)| LaserView {
+            camera_from_board,
+            stripe,
+        }),
+        0..4,
+    )
 }
 
 fn selection() -> impl Strategy<Value = PlaneCalibrationParams> {
-    (prop::collection::vec(wild(), 6), 0usize..60, 0usize..4, (0usize..5, 0usize..50)).prop_map(|(v, min_points, min_views, (cols, square))| {
-        let mut p = PlaneCalibrationParams::for_checkerboard(cols, cols, square as f64);
-        if v[5] > 0.0 {
-            p.region = BoardRegion { x_min: v[0], x_max: v[1], y_min: v[2], y_max: v[3] };
-            p.stripe_line_threshold_mm = v[4];
-            p.ransac = RansacParams { threshold: Threshold::Fixed(v[4]), max_iterations: 50, ..Default::default() };
-        }
-        p.min_points_per_view = min_points;
-        p.min_views = min_views;
-        p
-    })
+    (
+        prop::collection::vec(wild(), 6),
+        0usize..60,
+        0usize..4,
+        (0usize..5, 0usize..50),
+    )
+        .prop_map(|(v, min_points, min_views, (cols, square))| {
+            let mut p = PlaneCalibrationParams::for_checkerboard(cols, cols, square as f64);
+            if v[5] > 0.0 {
+                p.region = BoardRegion {
+                    x_min: v[0],
+                    x_max: v[1],
+                    y_min: v[2],
+                    y_max: v[3],
+                };
+                p.stripe_line_threshold_mm = v[4];
+                p.ransac = RansacParams {
+                    threshold: Threshold::Fixed(v[4]),
+                    max_iterations: 50,
+                    ..Default::default()
+                };
+            }
+            p.min_points_per_view = min_points;
+            p.min_views = min_views;
+            p
+        })
 }
 
 proptest! {

@@ -19,7 +19,13 @@ fn wild() -> impl Strategy<Value = f64> {
 fn wild_camera() -> impl Strategy<Value = Camera> {
     (prop::collection::vec(wild(), 10), (0usize..40, 0usize..40)).prop_map(|(p, size)| {
         let base = Camera {
-            intrinsics: Intrinsics { fx: 1.0, fy: 1.0, cx: 0.0, cy: 0.0, skew: 0.0 },
+            intrinsics: Intrinsics {
+                fx: 1.0,
+                fy: 1.0,
+                cx: 0.0,
+                cy: 0.0,
+                skew: 0.0,
+            },
             distortion: Distortion::default(),
             image_size: size,
         };
@@ -29,14 +35,25 @@ fn wild_camera() -> impl Strategy<Value = Camera> {
 
 /// A plausible small camera with any distortion.
 fn small_camera() -> impl Strategy<Value = Camera> {
-    (50.0..500.0f64, prop::collection::vec(-2.0..2.0f64, 5), (1usize..48, 1usize..48)).prop_map(|(f, k, (w, h))| {
-        Camera::new(
-            Intrinsics { fx: f, fy: f, cx: 0.5 * (w as f64 - 1.0), cy: 0.5 * (h as f64 - 1.0), skew: 0.0 },
-            Distortion::from_array(k.try_into().unwrap()),
-            (w, h),
-        )
-        .unwrap()
-    })
+    (
+        50.0..500.0f64,
+        prop::collection::vec(-2.0..2.0f64, 5),
+        (1usize..48, 1usize..48),
+    )
+        .prop_map(|(f, k, (w, h))| {
+            Camera::new(
+                Intrinsics {
+                    fx: f,
+                    fy: f,
+                    cx: 0.5 * (w as f64 - 1.0),
+                    cy: 0.5 * (h as f64 - 1.0),
+                    skew: 0.0,
+                },
+                Distortion::from_array(k.try_into().unwrap()),
+                (w, h),
+            )
+            .unwrap()
+        })
 }
 
 fn p2() -> impl Strategy<Value = Point2<f64>> {
@@ -58,7 +75,9 @@ fn view() -> impl Strategy<Value = PlanarView> {
         // a plausible board seen from a random pose, pixels maybe perturbed
         ((-0.5..0.5f64, -0.5..0.5f64), 100.0..1000.0f64, prop::option::of(p2())).prop_map(|((a, b), z, bad)| {
             let pose = Isometry3::new(Vector3::new(-30.0, -20.0, z), Vector3::new(a, b, 0.0));
-            let object: Vec<Point2<f64>> = (0..12).map(|k| Point2::new((k % 4) as f64 * 20.0, (k / 4) as f64 * 20.0)).collect();
+            let object: Vec<Point2<f64>> = (0..12)
+                .map(|k| Point2::new((k % 4) as f64 * 20.0, (k / 4) as f64 * 20.0))
+                .collect();
             let mut image: Vec<Point2<f64>> = object
                 .iter()
                 .map(|o| {
@@ -86,19 +105,29 @@ fn model() -> impl Strategy<Value = DistortionModel> {
 }
 
 fn calibration_params() -> impl Strategy<Value = CalibrationParams> {
-    (model(), any::<(bool, bool, bool, bool)>(), prop::option::of(wild()), 0usize..6, 0usize..5, wild()).prop_map(
-        |(distortion, (skew, aspect, pp, exclude), huber_px, max_iterations, min_views, auto_z)| CalibrationParams {
-            distortion,
-            estimate_skew: skew,
-            fix_aspect_ratio: aspect,
-            fix_principal_point: pp,
-            huber_px,
-            max_iterations,
-            min_views,
-            exclude_outlier_views: exclude,
-            auto_z,
-        },
+    (
+        model(),
+        any::<(bool, bool, bool, bool)>(),
+        prop::option::of(wild()),
+        0usize..6,
+        0usize..5,
+        wild(),
     )
+        .prop_map(
+            |(distortion, (skew, aspect, pp, exclude), huber_px, max_iterations, min_views, auto_z)| {
+                CalibrationParams {
+                    distortion,
+                    estimate_skew: skew,
+                    fix_aspect_ratio: aspect,
+                    fix_principal_point: pp,
+                    huber_px,
+                    max_iterations,
+                    min_views,
+                    exclude_outlier_views: exclude,
+                    auto_z,
+                }
+            },
+        )
 }
 
 fn detect_params() -> impl Strategy<Value = DetectParams> {

@@ -19,7 +19,13 @@ fn wild() -> impl Strategy<Value = f64> {
 /// A camera of at most 24 × 24 pixels (fields not validated).
 fn camera() -> impl Strategy<Value = Camera> {
     ((0usize..24, 0usize..24), prop::option::of(wild())).prop_map(|((w, h), odd)| Camera {
-        intrinsics: Intrinsics { fx: odd.unwrap_or(30.0), fy: 30.0, cx: 0.5 * w as f64, cy: 0.5 * h as f64, skew: 0.0 },
+        intrinsics: Intrinsics {
+            fx: odd.unwrap_or(30.0),
+            fy: 30.0,
+            cx: 0.5 * w as f64,
+            cy: 0.5 * h as f64,
+            skew: 0.0,
+        },
         distortion: Distortion::default(),
         image_size: (w, h),
     })
@@ -66,22 +72,43 @@ fn stripe_params() -> impl Strategy<Value = StripeParams> {
 
 fn target() -> impl Strategy<Value = BoardTarget> {
     (0usize..6, 0usize..6, wild(), wild(), any::<bool>()).prop_map(|(cols, rows, square_mm, margin_mm, real)| {
-        if real { BoardTarget::board_2019() } else { BoardTarget { cols, rows, square_mm, margin_mm } }
+        if real {
+            BoardTarget::board_2019()
+        } else {
+            BoardTarget {
+                cols,
+                rows,
+                square_mm,
+                margin_mm,
+            }
+        }
     })
 }
 
 /// A rig with a small camera looking at the laser plane of the 2019 rig.
 fn rig(camera: Camera) -> Rig {
-    Rig { camera, ..Rig::rig_2019() }
+    Rig {
+        camera,
+        ..Rig::rig_2019()
+    }
 }
 
 fn spec() -> impl Strategy<Value = JointSpec> {
     (
-        prop::sample::select(vec![JointKind::SingleV, JointKind::SingleBevel, JointKind::DoubleV, JointKind::U, JointKind::Fillet]),
+        prop::sample::select(vec![
+            JointKind::SingleV,
+            JointKind::SingleBevel,
+            JointKind::DoubleV,
+            JointKind::U,
+            JointKind::Fillet,
+        ]),
         prop::collection::vec((0usize..10, wild()), 0..3),
     )
         .prop_map(|(kind, changes)| {
-            let mut s = JointSpec { kind, ..JointSpec::v_groove() };
+            let mut s = JointSpec {
+                kind,
+                ..JointSpec::v_groove()
+            };
             for (field, v) in changes {
                 match field {
                     0 => s.left_bevel = v,
@@ -101,9 +128,19 @@ fn spec() -> impl Strategy<Value = JointSpec> {
 }
 
 fn session_params() -> impl Strategy<Value = SessionParams> {
-    (1usize..4, board_params(), stripe_params(), prop::collection::vec((0usize..8, wild()), 0..3)).prop_map(
-        |(count, board, stripe, changes)| {
-            let mut p = SessionParams { count, board, stripe, ..SessionParams::default() };
+    (
+        1usize..4,
+        board_params(),
+        stripe_params(),
+        prop::collection::vec((0usize..8, wild()), 0..3),
+    )
+        .prop_map(|(count, board, stripe, changes)| {
+            let mut p = SessionParams {
+                count,
+                board,
+                stripe,
+                ..SessionParams::default()
+            };
             for (field, v) in changes {
                 match field {
                     0 => p.max_tilt = v,
@@ -116,8 +153,7 @@ fn session_params() -> impl Strategy<Value = SessionParams> {
                 }
             }
             p
-        },
-    )
+        })
 }
 
 fn pose() -> impl Strategy<Value = Isometry3<f64>> {

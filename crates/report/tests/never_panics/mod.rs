@@ -27,13 +27,21 @@ fn label() -> impl Strategy<Value = String> {
 
 fn bars() -> impl Strategy<Value = Vec<ViewBar>> {
     prop::collection::vec(
-        (label(), wild(), prop::option::of(label())).prop_map(|(label, value, left_out)| ViewBar { label, value, left_out }),
+        (label(), wild(), prop::option::of(label())).prop_map(|(label, value, left_out)| ViewBar {
+            label,
+            value,
+            left_out,
+        }),
         0..5,
     )
 }
 
 fn size() -> impl Strategy<Value = (usize, usize)> {
-    prop_oneof![Just((640usize, 480usize)), (0usize..5, 0usize..5), Just((usize::MAX, 1))]
+    prop_oneof![
+        Just((640usize, 480usize)),
+        (0usize..5, 0usize..5),
+        Just((usize::MAX, 1))
+    ]
 }
 
 proptest! {

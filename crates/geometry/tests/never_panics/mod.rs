@@ -39,22 +39,34 @@ fn ransac_params() -> impl Strategy<Value = RansacParams> {
         ],
         any::<bool>(),
         wild(),
-        (0usize..60, 0usize..60, 0usize..4, 0usize..20, 0usize..4, 0usize..20, 0usize..8),
+        (
+            0usize..60,
+            0usize..60,
+            0usize..4,
+            0usize..20,
+            0usize..4,
+            0usize..20,
+            0usize..8,
+        ),
         any::<u64>(),
     )
-        .prop_map(|(threshold, msac, confidence, (max_i, min_i, lo, lo_max, refits, min_inliers, subset), seed)| RansacParams {
-            threshold,
-            scoring: if msac { Scoring::Msac } else { Scoring::Ransac },
-            confidence,
-            max_iterations: max_i,
-            min_iterations: min_i,
-            local_optimization: lo,
-            lo_max_points: lo_max,
-            final_refits: refits,
-            min_inliers,
-            preemptive_subset: subset,
-            seed,
-        })
+        .prop_map(
+            |(threshold, msac, confidence, (max_i, min_i, lo, lo_max, refits, min_inliers, subset), seed)| {
+                RansacParams {
+                    threshold,
+                    scoring: if msac { Scoring::Msac } else { Scoring::Ransac },
+                    confidence,
+                    max_iterations: max_i,
+                    min_iterations: min_i,
+                    local_optimization: lo,
+                    lo_max_points: lo_max,
+                    final_refits: refits,
+                    min_inliers,
+                    preemptive_subset: subset,
+                    seed,
+                }
+            },
+        )
 }
 
 proptest! {

@@ -84,22 +84,32 @@ fn profile() -> impl Strategy<Value = Vec<Point2<f64>>> {
         prop::collection::vec(p2(), 0..6),
         (p2(), p2(), 0usize..200).prop_map(|(a, b, n)| (0..n).map(|i| a + (b - a) * (i as f64 / 200.0)).collect()),
         (p2(), 0usize..50).prop_map(|(a, n)| vec![a; n]),
-        (0.1..2.0f64, -20.0..20.0f64, -0.3..0.3f64, prop::collection::vec((0usize..1200, p2()), 0..4)).prop_map(
-            |(step, shift, tilt, stray)| {
+        (
+            0.1..2.0f64,
+            -20.0..20.0f64,
+            -0.3..0.3f64,
+            prop::collection::vec((0usize..1200, p2()), 0..4)
+        )
+            .prop_map(|(step, shift, tilt, stray)| {
                 let mut pts = v_groove(step, shift, tilt);
                 for (i, p) in stray {
                     let k = i % pts.len();
                     pts[k] = p;
                 }
                 pts
-            }
-        ),
+            }),
     ]
 }
 
 fn sensor() -> LaserSensor {
     let camera = Camera::new(
-        Intrinsics { fx: 3000.0, fy: 3000.0, cx: 1024.0, cy: 544.0, skew: 0.0 },
+        Intrinsics {
+            fx: 3000.0,
+            fy: 3000.0,
+            cx: 1024.0,
+            cy: 544.0,
+            skew: 0.0,
+        },
         Distortion::default(),
         (2048, 1088),
     )
