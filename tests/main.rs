@@ -4,6 +4,7 @@
 mod boards_sim;
 mod camera_real;
 mod cli_bad_input;
+mod closed_loop_rendered;
 mod common;
 mod groove_real;
 mod groove_sim;

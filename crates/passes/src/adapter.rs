@@ -15,26 +15,39 @@ pub struct SectionParams {
     /// polyline through their neighbours are dropped (Douglas-Peucker; mm),
     /// in [0, 5]. 0 keeps every point.
     pub simplify_mm: f64,
+    /// A rescan ([`rescan_sections`]) keeps the plate tops this far beyond
+    /// the top edges (mm), in [0, 100]: it must reach past a cap's
+    /// overhang, so the cap's toes are seen.
+    pub plate_margin_mm: f64,
 }
 
 impl Default for SectionParams {
     fn default() -> Self {
-        Self { simplify_mm: 0.05 }
+        Self {
+            simplify_mm: 0.05,
+            plate_margin_mm: 5.0,
+        }
     }
 }
 
 impl SectionParams {
     /// Checks the ranges documented on the fields.
     pub fn validate(&self) -> Result<(), PassError> {
-        if (0.0..=5.0).contains(&self.simplify_mm) {
-            Ok(())
-        } else {
-            Err(PassError::BadParameter {
+        if !(0.0..=5.0).contains(&self.simplify_mm) {
+            return Err(PassError::BadParameter {
                 name: "simplify_mm",
                 value: self.simplify_mm,
                 range: "[0, 5] mm",
-            })
+            });
         }
+        if !(0.0..=100.0).contains(&self.plate_margin_mm) {
+            return Err(PassError::BadParameter {
+                name: "plate_margin_mm",
+                value: self.plate_margin_mm,
+                range: "[0, 100] mm",
+            });
+        }
+        Ok(())
     }
 }
 
@@ -146,6 +159,87 @@ pub fn seam_sections(
     if out.is_empty() {
         return Err(PassError::TooFewPoints {
             what: "seam sections with a groove",
+            got: 0,
+            need: 1,
+        });
+    }
+    Ok(out)
+}
+
+/// The sections of a later scan of a measured seam, e.g. after a pass: the
+/// points of each `reference` section's snap in `cloud` (same robot poses,
+/// so snap `k` lies over the same place of the seam) projected into that
+/// section's frame, from `plate_margin_mm` left of its left top edge to as
+/// far right of its right one. Edges, axes and origin stay the
+/// reference's (the joint's top edges do not move when beads cover them),
+/// so sections before and after a pass compare directly
+/// ([`measure_deposit`](crate::measure_deposit), [`replan`](crate::replan))
+/// and no groove measurement of the partly filled joint is needed.
+/// Sections whose snap has fewer than three points there are left out; an
+/// error when none is left.
+///
+/// ```
+/// use nalgebra::{Point2, Point3, Vector3};
+/// use weldscan_groove::{PointCloud, ScanPoint};
+/// use weldscan_passes::{CrossSection, SectionParams, SeamSection, rescan_sections};
+/// let v = CrossSection::from_surface(vec![Point2::new(-10.0, 10.0), Point2::new(0.0, 0.0), Point2::new(10.0, 10.0)])?;
+/// let reference = SeamSection { snap: 0, origin: Point3::new(0.0, 0.0, 5.0), across: Vector3::x(), up: Vector3::z(), section: v };
+/// // A rescan: the V filled flat at 4 mm (the base frame's z = 9), plate tops at z = 15.
+/// let points = (0..=300)
+///     .map(|i| {
+///         let x = -15.0 + 0.1 * i as f64;
+///         let base = Point3::new(x, 0.0, 5.0 + x.abs().clamp(4.0, 10.0));
+///         ScanPoint { base, camera: base, snap: 0, column: i as f64 }
+///     })
+///     .collect();
+/// let cloud = PointCloud { points, dropouts: vec![0] };
+/// let after = rescan_sections(&cloud, &[reference], &SectionParams::default())?;
+/// assert!((after[0].section.regions(0.0, 0.0, 4)?.groove.area() - 84.0).abs() < 0.05);
+/// # Ok::<(), weldscan_passes::PassError>(())
+/// ```
+pub fn rescan_sections(
+    cloud: &PointCloud,
+    reference: &[SeamSection],
+    params: &SectionParams,
+) -> Result<Vec<SeamSection>, PassError> {
+    params.validate()?;
+    let by_snap = cloud.indices_by_snap();
+    let mut out = Vec::new();
+    for r in reference {
+        let sec = &r.section;
+        sec.validate()?;
+        let (lo, hi) = (
+            sec.left_edge.x - params.plate_margin_mm,
+            sec.right_edge.x + params.plate_margin_mm,
+        );
+        let mut pts: Vec<Point2<f64>> = by_snap
+            .get(r.snap)
+            .map(|idx| {
+                idx.iter()
+                    .map(|&i| {
+                        let d = cloud.points[i].base - r.origin;
+                        Point2::new(d.dot(&r.across), d.dot(&r.up))
+                    })
+                    .filter(|p| p.x.is_finite() && p.y.is_finite() && (lo..=hi).contains(&p.x))
+                    .collect()
+            })
+            .unwrap_or_default();
+        pts.sort_by(|a, b| a.x.total_cmp(&b.x));
+        let surface = simplify(&pts, params.simplify_mm);
+        if surface.len() < 3 {
+            continue;
+        }
+        out.push(SeamSection {
+            section: CrossSection {
+                surface,
+                ..sec.clone()
+            },
+            ..r.clone()
+        });
+    }
+    if out.is_empty() {
+        return Err(PassError::TooFewPoints {
+            what: "rescanned sections with a surface",
             got: 0,
             need: 1,
         });

@@ -57,7 +57,7 @@ mod seam;
 mod section;
 mod svg;
 
-pub use adapter::{SectionParams, seam_sections, section_from_groove};
+pub use adapter::{SectionParams, rescan_sections, seam_sections, section_from_groove};
 pub use json::JointPlan;
 pub use replan::{DepositedBead, FillStatus, Replan, ReplanParams, measure_deposit, replan};
 pub use seam::{BeadStation, SeamPlan, SeamSection, plan_seam};

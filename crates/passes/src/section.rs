@@ -142,6 +142,29 @@ impl CrossSection {
         (self.right_edge - self.left_edge).norm()
     }
 
+    /// The reinforcement the surface shows: the largest height (mm) of a
+    /// surface point between the top edges above the chord between them
+    /// (negative while the groove is not full); `None` when no surface
+    /// point lies between the edges.
+    ///
+    /// ```
+    /// use nalgebra::Point2;
+    /// use weldscan_passes::CrossSection;
+    /// let capped = vec![Point2::new(-12.0, 10.0), Point2::new(-10.0, 10.0), Point2::new(0.0, 11.5), Point2::new(10.0, 10.0)];
+    /// let s = CrossSection::new(capped, Point2::new(-10.0, 10.0), Point2::new(10.0, 10.0))?;
+    /// assert_eq!(s.reinforcement(), Some(1.5));
+    /// # Ok::<(), weldscan_passes::PassError>(())
+    /// ```
+    pub fn reinforcement(&self) -> Option<f64> {
+        let chord = self.right_edge - self.left_edge;
+        let normal = Vector2::new(-chord.y, chord.x) / chord.norm();
+        self.surface
+            .iter()
+            .filter(|p| p.x > self.left_edge.x && p.x < self.right_edge.x)
+            .map(|p| (p - self.left_edge).dot(&normal))
+            .max_by(f64::total_cmp)
+    }
+
     fn extent(&self) -> f64 {
         let pts = self.surface.iter().chain([&self.left_edge, &self.right_edge]);
         let (mut lo, mut hi) = (Point2::new(f64::MAX, f64::MAX), Point2::new(f64::MIN, f64::MIN));
