@@ -4,16 +4,18 @@
 //! ```text
 //! cargo run --release --example plan_passes -- --groove t=20,alpha=60,b=2,c=1.5 --json
 //! cargo run --release --example plan_passes -- --groove class=double-v,t=40,alpha=60,b=2,c=2 --svg plan.svg
+//! cargo run --release --example plan_passes -- --groove t=20,alpha=60,b=2,c=1.5 --report plan_report
 //! ```
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use serde_json::{Value, json};
+use weldscan::formats::report::{Figure, Report};
 use weldscan::passes::{
     Deposit, IdealJoint, JointPlan, PassParams, Process, SeamPlan, SectionParams, plan_seam, seam_sections,
 };
-use weldscan::session::{ScanGrooveOptions, scan_groove};
+use weldscan::session::{ScanGrooveOptions, SessionOverrides, scan_groove};
 
 mod cli;
 
@@ -21,8 +23,8 @@ const HELP: &str = "\
 plan_passes: layers and beads from root to cap for a weld groove
 
 USAGE:
-    plan_passes --groove SPEC [process] [--json] [--svg FILE] [--force]
-    plan_passes --data DIR [--calibration FILE] [process] [--json] [--svg FILE] [--force]
+    plan_passes --groove SPEC [process] [--json] [--svg FILE] [--report DIR] [--force]
+    plan_passes --data DIR [--board CxR --square MM] [--calibration FILE] [process] [--json] [--svg FILE] [--report DIR] [--force]
 
 INPUT (one of):
     --groove SPEC           an ideal joint, comma-separated key=value (angles in degrees, mm):
@@ -36,6 +38,9 @@ INPUT (one of):
     --data DIR              a session folder, read as scan_groove reads it (session.json, or the
                             layout of kr16-vgroove-2019): calibrated from its board views (or
                             --calibration), scanned, and the seam planned section by section
+    --board CxR             --data: calibration board inner corners, e.g. 10x6 (when the folder
+                            has no session.json saying so; as scan_groove --board)
+    --square MM             --data: board square size (mm)
     --calibration FILE      scan --data with this calibration bundle (scan_groove
                             --save-calibration FILE) instead of calibrating
 
@@ -59,7 +64,11 @@ OUTPUT:
                             reference_snap, section_areas_mm2} and per bead a path: [{snap, area_mm2,
                             target_mm: [x, y, z] (robot base), torch_axis, work_angle_deg, travel_mm_s}]
     --svg FILE              the cross-section with every bead numbered in weld order, axes in mm
-    --force                 replace an existing --svg file
+    --report DIR            write DIR/index.html with the key figures (areas, passes, layers,
+                            process) and SVG pictures: passes_plan.svg (the --svg picture) and,
+                            with --data, passes_seam_areas.svg (area to fill per section along
+                            the seam, the reference section marked); a new or empty folder
+    --force                 replace an existing --svg file or files in the --report folder
     -h, --help              this text
 
 Cross-section frame: across from the root centre, up along the plate normal (mm); work angles
@@ -69,9 +78,11 @@ struct Args {
     groove: Option<IdealJoint>,
     data: Option<PathBuf>,
     calibration: Option<PathBuf>,
+    overrides: SessionOverrides,
     params: PassParams,
     json: bool,
     svg: Option<PathBuf>,
+    report: Option<PathBuf>,
     force: bool,
 }
 
@@ -143,9 +154,11 @@ fn parse_args() -> Result<Option<Args>, String> {
         groove: None,
         data: None,
         calibration: None,
+        overrides: SessionOverrides::default(),
         params: PassParams::default(),
         json: false,
         svg: None,
+        report: None,
         force: false,
     };
     let (mut wire, mut speed, mut travel, mut eff, mut area) = (1.2, 8.0, 6.0, 0.95, None);
@@ -156,6 +169,8 @@ fn parse_args() -> Result<Option<Args>, String> {
             "--groove" => a.groove = Some(parse_groove(&val("a joint, e.g. t=20,alpha=60,b=2,c=1.5")?)?),
             "--data" => a.data = Some(PathBuf::from(val("a folder")?)),
             "--calibration" => a.calibration = Some(PathBuf::from(val("a file")?)),
+            "--board" => a.overrides.board = Some(cli::board(&val("inner corners, e.g. 10x6")?)?),
+            "--square" => a.overrides.square_mm = Some(cli::square(&val("a size (mm)")?)?),
             "--wire-mm" => wire = cli::number_open(&flag, &val("a diameter")?, 0.0, 10.0)?,
             "--wire-speed-m-min" => speed = cli::number_open(&flag, &val("a speed")?, 0.0, 100.0)?,
             "--travel-mm-s" => travel = cli::number_open(&flag, &val("a speed")?, 0.0, 1000.0)?,
@@ -167,6 +182,7 @@ fn parse_args() -> Result<Option<Args>, String> {
             "--overlap" => a.params.overlap = cli::number_in(&flag, &val("a share")?, 0.0, 0.8)?,
             "--json" => a.json = true,
             "--svg" => a.svg = Some(PathBuf::from(val("a file")?)),
+            "--report" => a.report = Some(PathBuf::from(val("a folder")?)),
             "--force" => a.force = true,
             other => return Err(format!("unknown argument {other:?} (see --help)")),
         }
@@ -178,6 +194,9 @@ fn parse_args() -> Result<Option<Args>, String> {
     a.params.validate().map_err(|e| e.to_string())?;
     match (&a.groove, &a.data) {
         (Some(_), Some(_)) => Err("give either --groove or --data, not both".into()),
+        (Some(_), None) if a.overrides != SessionOverrides::default() || a.calibration.is_some() => {
+            Err("--board, --square and --calibration need --data DIR".into())
+        }
         (None, None) => Err("nothing to plan: give --groove SPEC or --data DIR (see --help)".into()),
         _ => Ok(Some(a)),
     }
@@ -196,11 +215,17 @@ fn process_json(params: &PassParams) -> Value {
     }
 }
 
-fn scan_seam(dir: &Path, calibration: Option<&Path>, params: &PassParams) -> Result<SeamPlan, String> {
+fn scan_seam(
+    dir: &Path,
+    calibration: Option<&Path>,
+    overrides: &SessionOverrides,
+    params: &PassParams,
+) -> Result<SeamPlan, String> {
     cli::progress("calibrating (or loading the calibration) and measuring the scan");
     let run = scan_groove(&ScanGrooveOptions {
         data: dir.to_path_buf(),
         calibration: calibration.map(Path::to_path_buf),
+        overrides: overrides.clone(),
         ..Default::default()
     })
     .map_err(|e| e.to_string())?;
@@ -297,16 +322,19 @@ fn run(a: &Args) -> Result<(), String> {
     if let Some(svg) = &a.svg {
         cli::check_outputs(&[svg], &inputs, a.force)?;
     }
-    let (plan, mut out, title) = if let Some(joint) = &a.groove {
+    if let Some(dir) = &a.report {
+        cli::check_output_folder(dir, &inputs, a.force)?;
+    }
+    let (plan, mut out, title, seam) = if let Some(joint) = &a.groove {
         let plan = JointPlan::ideal(joint, &a.params).map_err(|e| e.to_string())?;
         let out = plan.to_json();
-        (plan, out, joint_title(joint))
+        (plan, out, joint_title(joint), None)
     } else {
         let dir = a.data.as_deref().ok_or("no --data")?;
-        let seam = scan_seam(dir, a.calibration.as_deref(), &a.params)?;
+        let seam = scan_seam(dir, a.calibration.as_deref(), &a.overrides, &a.params)?;
         let out = seam.to_json();
         let plan = JointPlan::single(seam.reference_section.clone(), seam.plan.clone());
-        (plan, out, format!("{} (reference section)", dir.display()))
+        (plan, out, format!("{} (reference section)", dir.display()), Some(seam))
     };
     out["process"] = process_json(&a.params);
     if a.json {
@@ -314,11 +342,71 @@ fn run(a: &Args) -> Result<(), String> {
     } else {
         print_summary(&plan);
     }
+    let picture = plan.to_svg(&format!("{title}: {} passes", plan.passes()));
     if let Some(svg) = &a.svg {
-        let text = plan.to_svg(&format!("{title}: {} passes", plan.passes()));
-        cli::write_atomic(svg, text.as_bytes())?;
+        cli::write_atomic(svg, picture.as_bytes())?;
+    }
+    if let Some(dir) = &a.report {
+        write_report(dir, &plan, &title, picture, seam.as_ref(), &a.params)?;
     }
     Ok(())
+}
+
+/// The `--report` folder: key figures, the plan's picture and, along a
+/// scanned seam, the area to fill per section.
+fn write_report(
+    dir: &Path,
+    plan: &JointPlan,
+    title: &str,
+    picture: String,
+    seam: Option<&SeamPlan>,
+    params: &PassParams,
+) -> Result<(), String> {
+    let sum = |f: fn(&weldscan::passes::PassPlan) -> f64| plan.sides.iter().map(|(_, p)| f(p)).sum::<f64>();
+    let layers: usize = plan.sides.iter().map(|(_, p)| p.layers.len()).sum();
+    let mut keys = vec![
+        ("joint".to_string(), title.to_string()),
+        ("remaining groove area".into(), format!("{:.1} mm²", sum(|p| p.groove_area_mm2))),
+        ("cap area".into(), format!("{:.1} mm²", sum(|p| p.cap_area_mm2))),
+        ("planned area".into(), format!("{:.1} mm²", sum(|p| p.planned_area_mm2))),
+        ("passes".into(), plan.passes().to_string()),
+        ("layers".into(), layers.to_string()),
+        ("nominal bead area".into(), format!("{:.2} mm²", params.bead_area_mm2())),
+        ("cap reinforcement".into(), format!("{} mm", params.reinforcement_mm)),
+    ];
+    if let Some(p) = params.deposit.process() {
+        keys.push((
+            "process".into(),
+            format!(
+                "wire {} mm, {:.2} m/min, travel {} mm/s, efficiency {}",
+                p.wire_diameter_mm,
+                p.wire_speed_mm_s * 60.0 / 1000.0,
+                p.travel_speed_mm_s,
+                p.efficiency
+            ),
+        ));
+    }
+    let mut figures = vec![Figure {
+        file_name: "passes_plan.svg".into(),
+        caption: "The cross-section with every bead numbered in weld order (dots: torch targets), axes in mm".into(),
+        svg: picture,
+    }];
+    if let Some(seam) = seam {
+        keys.push(("sections along the seam".into(), seam.section_areas_mm2.len().to_string()));
+        let (lo, hi) = seam
+            .section_areas_mm2
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+        keys.push(("area to fill per section".into(), format!("{lo:.1} to {hi:.1} mm²")));
+        figures.push(Figure {
+            file_name: "passes_seam_areas.svg".into(),
+            caption: "Area to fill per section along the seam; red: the reference section whose layers and beads every section shares".into(),
+            svg: seam.areas_svg("area to fill along the seam"),
+        });
+    }
+    let mut report = Report::new("plan_passes");
+    report.section("Pass plan", keys, figures);
+    report.write(dir).map_err(|e| e.to_string())
 }
 
 fn main() -> ExitCode {

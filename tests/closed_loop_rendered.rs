@@ -103,17 +103,18 @@ fn weld(seed: u64, snaps: usize) -> Outcome {
         (20.0, 60f64.to_radians(), 2.0, 1.5)
     );
     let mut w = Workpiece::new(joint, SeamPath::Straight { length: 100.0 }).unwrap();
-    // The same poses for every scan (the rendering noise's seed too).
-    let view = SessionParams {
+    // The same poses for every scan, new rendering noise each time (the
+    // seed of snap k of scan n is `seed · 2²⁰ + n · 2⁸ + k`).
+    let view = |n: u64| SessionParams {
         count: snaps,
-        seed: 7,
+        seed: (seed << 20) + (n << 8),
         step_mm: 5.0,
         aim: (0.0, joint.thickness),
         distance_mm: 560.0,
         ..Default::default()
     };
     let (sp, params, rp) = (SectionParams::default(), PassParams::default(), ReplanParams::default());
-    let mut scan = scan_workpiece(&rig, &w, &view).unwrap();
+    let mut scan = scan_workpiece(&rig, &w, &view(0)).unwrap();
     let cloud = cloud_of(&rig, &scan);
     let cams: Vec<Isometry3<f64>> = scan.snaps.iter().map(|s| s.base_from_flange * rig.flange_from_camera).collect();
     let report = measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).unwrap();
@@ -131,13 +132,13 @@ fn weld(seed: u64, snaps: usize) -> Outcome {
             .deposit(
                 &outline,
                 &DepositionParams {
-                    seed: seed * 1000 + welded as u64,
+                    seed: (seed << 20) + welded as u64,
                     ..Default::default()
                 },
             )
             .unwrap();
         welded += 1;
-        scan = scan_workpiece(&rig, &w, &view).unwrap();
+        scan = scan_workpiece(&rig, &w, &view(welded as u64)).unwrap();
         let after = rescan_sections(&cloud_of(&rig, &scan), &frames, &sp).unwrap();
         assert_eq!(after.len(), snaps, "seed {seed} pass {welded}: a section lost its stripe");
         let next = replan(&sections[r].section, &after[r].section, Some(&bead), &params, &rp).unwrap();
@@ -212,7 +213,7 @@ fn run(seeds: std::ops::Range<u64>, snaps: usize) {
 
 #[test]
 fn a_rendered_y_groove_fills_to_the_cap_in_the_planned_passes() {
-    run(0..1, 3);
+    run(0..3, 5);
 }
 
 /// The sweep of the README (`cargo test --release --test main

@@ -7,6 +7,7 @@ use nalgebra::Point2;
 
 use crate::json::JointPlan;
 use crate::polygon::Region;
+use crate::seam::SeamPlan;
 
 /// Drawing scale and margins.
 const PX_PER_MM: f64 = 12.0;
@@ -164,6 +165,95 @@ impl JointPlan {
             .iter()
             .flat_map(|(s, _)| s.section.surface.iter().map(|p| s.joint_from_section(p).y))
             .fold(f64::MAX, f64::min)
+    }
+}
+
+impl SeamPlan {
+    /// An SVG chart of the area to fill (mm²) per section along the seam,
+    /// by snap, the reference section (whose layers and beads every section
+    /// shares) marked red.
+    ///
+    /// ```
+    /// use nalgebra::{Point3, Vector3};
+    /// use weldscan_passes::{IdealJoint, PassParams, SeamSection, plan_seam};
+    /// let sections: Vec<SeamSection> = (0..4)
+    ///     .map(|i| {
+    ///         let v = IdealJoint::V { thickness: 10.0 + i as f64, angle: 1.0, gap: 1.0, root_face: 1.0 };
+    ///         let section = v.sections().unwrap().remove(0).section;
+    ///         SeamSection { snap: i, origin: Point3::new(0.0, 5.0 * i as f64, 0.0), across: Vector3::x(), up: Vector3::z(), section }
+    ///     })
+    ///     .collect();
+    /// let svg = plan_seam(&sections, &PassParams::default())?.areas_svg("seam");
+    /// assert!(svg.starts_with("<svg") && svg.matches("<circle").count() == 4);
+    /// # Ok::<(), weldscan_passes::PassError>(())
+    /// ```
+    pub fn areas_svg(&self, title: &str) -> String {
+        let snaps: Vec<usize> = self
+            .stations
+            .first()
+            .and_then(|l| l.first())
+            .map(|b| b.iter().map(|st| st.snap).collect())
+            .unwrap_or_else(|| (0..self.section_areas_mm2.len()).collect());
+        let (w, h, m) = (640.0, 320.0, 60.0);
+        let (s0, s1) = snaps
+            .iter()
+            .fold((usize::MAX, 0), |(a, b), &k| (a.min(k), b.max(k)));
+        let (s0, s1) = (s0.min(s1) as f64, s1 as f64);
+        let a_hi = self.section_areas_mm2.iter().copied().fold(0.0, f64::max).max(1e-9) * 1.1;
+        let px = |snap: f64| m + (snap - s0) / (s1 - s0).max(1.0) * (w - 2.0 * m);
+        let py = |a: f64| h - m - a / a_hi * (h - 2.0 * m);
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif">"#
+        );
+        let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+        let _ = writeln!(s, r#"<text x="{m}" y="24" font-size="16">{}</text>"#, escape(title));
+        let _ = writeln!(
+            s,
+            r##"<path d="M{m},{y0} L{x1},{y0} M{m},{y0} L{m},{m}" stroke="black"/>"##,
+            y0 = h - m,
+            x1 = w - m
+        );
+        for k in 0..=4 {
+            let a = a_hi * k as f64 / 4.0;
+            let _ = writeln!(
+                s,
+                r#"<text x="{:.1}" y="{:.1}" font-size="11" text-anchor="end">{a:.0}</text>"#,
+                m - 6.0,
+                py(a) + 4.0
+            );
+        }
+        let _ = writeln!(
+            s,
+            r#"<text x="{:.1}" y="{:.1}" font-size="12" text-anchor="end">snap</text><text x="{m}" y="{:.1}" font-size="12">area to fill (mm²)</text>"#,
+            w - m,
+            h - m + 34.0,
+            m - 10.0
+        );
+        let pts: Vec<String> = snaps
+            .iter()
+            .zip(&self.section_areas_mm2)
+            .map(|(&k, &a)| format!("{:.1},{:.1}", px(k as f64), py(a)))
+            .collect();
+        let _ = writeln!(
+            s,
+            r##"<polyline points="{}" fill="none" stroke="#1f4e79" stroke-width="1.5"/>"##,
+            pts.join(" ")
+        );
+        for (i, (&k, &a)) in snaps.iter().zip(&self.section_areas_mm2).enumerate() {
+            let colour = if i == self.reference { "#c0392b" } else { "#1f4e79" };
+            let _ = writeln!(
+                s,
+                r#"<circle cx="{:.1}" cy="{:.1}" r="3" fill="{colour}"/><text x="{:.1}" y="{:.1}" font-size="10" text-anchor="middle">{k}</text>"#,
+                px(k as f64),
+                py(a),
+                px(k as f64),
+                h - m + 16.0
+            );
+        }
+        s.push_str("</svg>\n");
+        s
     }
 }
 
