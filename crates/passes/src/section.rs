@@ -142,10 +142,10 @@ impl CrossSection {
         (self.right_edge - self.left_edge).norm()
     }
 
-    /// The reinforcement the surface shows: the largest height (mm) of a
-    /// surface point between the top edges above the chord between them
-    /// (negative while the groove is not full); `None` when no surface
-    /// point lies between the edges.
+    /// The reinforcement the surface shows: the largest height (mm) above
+    /// the chord between the top edges of the surface polyline between the
+    /// edges' `across` (negative while the groove is not full); `None` when
+    /// the surface does not reach between the edges.
     ///
     /// ```
     /// use nalgebra::Point2;
@@ -158,9 +158,20 @@ impl CrossSection {
     pub fn reinforcement(&self) -> Option<f64> {
         let chord = self.right_edge - self.left_edge;
         let normal = Vector2::new(-chord.y, chord.x) / chord.norm();
+        let (l, r) = (self.left_edge.x, self.right_edge.x);
+        // The polyline's highest point over [l, r] is a vertex inside or
+        // where it crosses l or r.
+        let crossings = self.surface.windows(2).flat_map(|w| {
+            let (a, b) = (w[0], w[1]);
+            [l, r].into_iter().filter_map(move |x| {
+                ((a.x - x) * (b.x - x) <= 0.0 && a.x != b.x).then(|| a + (b - a) * ((x - a.x) / (b.x - a.x)))
+            })
+        });
         self.surface
             .iter()
-            .filter(|p| p.x > self.left_edge.x && p.x < self.right_edge.x)
+            .copied()
+            .filter(|p| p.x > l && p.x < r)
+            .chain(crossings)
             .map(|p| (p - self.left_edge).dot(&normal))
             .max_by(f64::total_cmp)
     }

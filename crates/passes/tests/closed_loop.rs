@@ -75,8 +75,8 @@ fn weld(seed: u64, params: &PassParams) -> Outcome {
         }
         assert!(welded < 3 * planned, "seed {seed}: no end");
     }
-    // The crest of the final surface above the edge chord (y = 20).
-    let crest = section.surface.iter().map(|p| p.y).fold(f64::MIN, f64::max) - 20.0;
+    // The crest of the final surface above the edge chord.
+    let crest = section.reinforcement().expect("a surface between the edges");
     Outcome {
         planned,
         welded,
