@@ -225,9 +225,13 @@ pub fn rescan_sections(
             })
             .unwrap_or_default();
         pts.sort_by(|a, b| a.x.total_cmp(&b.x));
-        let surface = simplify(&pts, params.simplify_mm);
-        if surface.len() < 3 {
+        if pts.len() < 3 {
             continue;
+        }
+        let mut surface = simplify(&pts, params.simplify_mm);
+        if surface.len() < 3 {
+            // A straight surface (a groove filled flush) keeps a middle point.
+            surface.insert(1, pts[pts.len() / 2]);
         }
         out.push(SeamSection {
             section: CrossSection {

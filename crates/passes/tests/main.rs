@@ -1,5 +1,6 @@
 //! Plans of ideal joints (V, Y, U, single bevel, double V): areas, layer
-//! order, beads inside the groove; random dimensions never panic.
+//! order, beads inside the groove; random dimensions never panic; rescans of bad or random clouds
+//! are errors or sections, never panics.
 
 use proptest::prelude::*;
 use weldscan_passes::{IdealJoint, JointPlan, PassParams, PassPlan, Region, Side};
@@ -217,6 +218,90 @@ proptest! {
             for (_, p) in &plan.sides {
                 check(p, "random joint");
             }
+        }
+    }
+}
+
+/// A reference section for rescans: a 20 mm Y's section placed at the
+/// base origin, across along x, up along z.
+fn reference() -> weldscan_passes::SeamSection {
+    let y = IdealJoint::V {
+        thickness: 20.0,
+        angle: deg(60.0),
+        gap: 2.0,
+        root_face: 1.5,
+    };
+    weldscan_passes::SeamSection {
+        snap: 0,
+        origin: nalgebra::Point3::origin(),
+        across: nalgebra::Vector3::x(),
+        up: nalgebra::Vector3::z(),
+        section: y.sections().unwrap().remove(0).section,
+    }
+}
+
+fn cloud(points: &[[f64; 2]]) -> weldscan_groove::PointCloud {
+    weldscan_groove::PointCloud {
+        points: points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let base = nalgebra::Point3::new(p[0], 0.0, p[1]);
+                weldscan_groove::ScanPoint {
+                    base,
+                    camera: base,
+                    snap: 0,
+                    column: i as f64,
+                }
+            })
+            .collect(),
+        dropouts: vec![0],
+    }
+}
+
+#[test]
+fn bad_rescans_are_errors() {
+    use weldscan_passes::{PassError, SectionParams, rescan_sections};
+    let r = [reference()];
+    let flat: Vec<[f64; 2]> = (0..100).map(|i| [-25.0 + 0.5 * i as f64, 20.0]).collect();
+    let bad = SectionParams {
+        plate_margin_mm: f64::NAN,
+        ..Default::default()
+    };
+    assert!(matches!(
+        rescan_sections(&cloud(&flat), &r, &bad),
+        Err(PassError::BadParameter {
+            name: "plate_margin_mm",
+            ..
+        })
+    ));
+    // No points of the snap, or only NaN ones, or all beyond the margin.
+    for pts in [vec![], vec![[f64::NAN, 1.0]; 10], vec![[100.0, 20.0]; 10]] {
+        assert!(matches!(
+            rescan_sections(&cloud(&pts), &r, &SectionParams::default()),
+            Err(PassError::TooFewPoints { .. })
+        ));
+    }
+    // A groove filled flush: the reinforcement is 0, nothing but the cap is left.
+    let s = rescan_sections(&cloud(&flat), &r, &SectionParams::default()).unwrap();
+    let sec = &s[0].section;
+    assert!(sec.reinforcement().unwrap().abs() < 1e-9);
+    assert!(sec.regions(0.0, 0.0, 8).unwrap().groove.area() < 1e-6);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn random_rescans_never_panic(
+        pts in proptest::collection::vec((-40.0f64..40.0, -5.0f64..30.0), 0..80),
+        margin in 0.0f64..20.0,
+    ) {
+        let pts: Vec<[f64; 2]> = pts.into_iter().map(|(x, y)| [x, y]).collect();
+        let params = weldscan_passes::SectionParams { plate_margin_mm: margin, ..Default::default() };
+        if let Ok(s) = weldscan_passes::rescan_sections(&cloud(&pts), &[reference()], &params) {
+            let _ = s[0].section.reinforcement();
+            let _ = weldscan_passes::plan_section(&s[0].section, &PassParams::default());
         }
     }
 }
