@@ -366,7 +366,10 @@ fn write_report(
     let layers: usize = plan.sides.iter().map(|(_, p)| p.layers.len()).sum();
     let mut keys = vec![
         ("joint".to_string(), title.to_string()),
-        ("remaining groove area".into(), format!("{:.1} mm²", sum(|p| p.groove_area_mm2))),
+        (
+            "remaining groove area".into(),
+            format!("{:.1} mm²", sum(|p| p.groove_area_mm2)),
+        ),
         ("cap area".into(), format!("{:.1} mm²", sum(|p| p.cap_area_mm2))),
         ("planned area".into(), format!("{:.1} mm²", sum(|p| p.planned_area_mm2))),
         ("passes".into(), plan.passes().to_string()),
@@ -392,7 +395,10 @@ fn write_report(
         svg: picture,
     }];
     if let Some(seam) = seam {
-        keys.push(("sections along the seam".into(), seam.section_areas_mm2.len().to_string()));
+        keys.push((
+            "sections along the seam".into(),
+            seam.section_areas_mm2.len().to_string(),
+        ));
         let (lo, hi) = seam
             .section_areas_mm2
             .iter()

@@ -20,7 +20,7 @@ use nalgebra::{Isometry3, Point2};
 use weldscan::groove::{GrooveParams, PointCloud, assemble, measure_scan};
 use weldscan::laser::LaserSensor;
 use weldscan::passes::{
-    Bead, FillStatus, PassParams, ReplanParams, SeamSection, SectionParams, plan_seam, replan, rescan_sections,
+    Bead, FillStatus, PassParams, Region, ReplanParams, SeamSection, SectionParams, plan_seam, replan, rescan_sections,
     seam_sections,
 };
 use weldscan::sim::{
@@ -42,25 +42,21 @@ fn cloud_of(rig: &Rig, scan: &WorkpieceScan) -> PointCloud {
     .unwrap()
 }
 
-fn shoelace(c: &[[f64; 2]]) -> f64 {
-    (0..c.len())
-        .map(|i| {
-            let (p, q) = (c[i], c[(i + 1) % c.len()]);
-            p[0] * q[1] - q[0] * p[1]
-        })
-        .sum::<f64>()
-        * 0.5
-}
-
 /// The planned bead's outline (planned in the measured section `at`) in the
 /// simulated joint's `(across, up)` frame at that snap's arc length.
 fn in_joint(bead: &Bead, at: &SeamSection, scan: &WorkpieceScan) -> Vec<Point2<f64>> {
-    let joint_from_base =
-        scan.workpiece.seam.workpiece_from_section(scan.truth[at.snap].s).inverse() * scan.base_from_workpiece.inverse();
+    let joint_from_base = scan
+        .workpiece
+        .seam
+        .workpiece_from_section(scan.truth[at.snap].s)
+        .inverse()
+        * scan.base_from_workpiece.inverse();
+    let area =
+        |c: &Vec<[f64; 2]>| Region::from_polygon(&c.iter().map(|q| Point2::new(q[0], q[1])).collect::<Vec<_>>()).area();
     let outer = bead
         .polygon
         .contours()
-        .max_by(|a, b| shoelace(a).abs().total_cmp(&shoelace(b).abs()))
+        .max_by(|a, b| area(a).total_cmp(&area(b)))
         .expect("a planned bead has an outline");
     outer
         .iter()
@@ -99,7 +95,12 @@ fn weld(seed: u64, snaps: usize) -> Outcome {
     let rig = Rig::rig_2019();
     let joint = IsoJoint::nominal(IsoClass::Y);
     assert_eq!(
-        (joint.thickness, joint.bevels.0 + joint.bevels.1, joint.root_gap, joint.root_face),
+        (
+            joint.thickness,
+            joint.bevels.0 + joint.bevels.1,
+            joint.root_gap,
+            joint.root_face
+        ),
         (20.0, 60f64.to_radians(), 2.0, 1.5)
     );
     let mut w = Workpiece::new(joint, SeamPath::Straight { length: 100.0 }).unwrap();
@@ -116,7 +117,11 @@ fn weld(seed: u64, snaps: usize) -> Outcome {
     let (sp, params, rp) = (SectionParams::default(), PassParams::default(), ReplanParams::default());
     let mut scan = scan_workpiece(&rig, &w, &view(0)).unwrap();
     let cloud = cloud_of(&rig, &scan);
-    let cams: Vec<Isometry3<f64>> = scan.snaps.iter().map(|s| s.base_from_flange * rig.flange_from_camera).collect();
+    let cams: Vec<Isometry3<f64>> = scan
+        .snaps
+        .iter()
+        .map(|s| s.base_from_flange * rig.flange_from_camera)
+        .collect();
     let report = measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).unwrap();
     let frames = seam_sections(&cloud, &report, &sp).unwrap();
     assert_eq!(frames.len(), snaps, "seed {seed}: every empty section measured");
@@ -140,7 +145,11 @@ fn weld(seed: u64, snaps: usize) -> Outcome {
         welded += 1;
         scan = scan_workpiece(&rig, &w, &view(welded as u64)).unwrap();
         let after = rescan_sections(&cloud_of(&rig, &scan), &frames, &sp).unwrap();
-        assert_eq!(after.len(), snaps, "seed {seed} pass {welded}: a section lost its stripe");
+        assert_eq!(
+            after.len(),
+            snaps,
+            "seed {seed} pass {welded}: a section lost its stripe"
+        );
         let next = replan(&sections[r].section, &after[r].section, Some(&bead), &params, &rp).unwrap();
         area_miss.push((next.deposit.area_mm2 - made.added_area).abs() / bead.area_mm2);
         drawn.push(made.area_factor - 1.0);
@@ -171,10 +180,7 @@ fn weld(seed: u64, snaps: usize) -> Outcome {
 fn run(seeds: std::ops::Range<u64>, snaps: usize) {
     let target = PassParams::default().reinforcement_mm;
     let outcomes: Vec<Outcome> = seeds.clone().map(|s| weld(s, snaps)).collect();
-    let pass_err: Vec<f64> = outcomes
-        .iter()
-        .map(|o| o.welded as f64 - o.planned as f64)
-        .collect();
+    let pass_err: Vec<f64> = outcomes.iter().map(|o| o.welded as f64 - o.planned as f64).collect();
     let cap_err: Vec<f64> = outcomes.iter().map(|o| (o.reinforcement - target).abs()).collect();
     let miss: Vec<f64> = outcomes.iter().flat_map(|o| o.area_miss.clone()).collect();
     let drawn: Vec<f64> = outcomes.iter().flat_map(|o| o.drawn.clone()).collect();

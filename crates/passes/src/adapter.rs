@@ -234,10 +234,7 @@ pub fn rescan_sections(
             surface.insert(1, pts[pts.len() / 2]);
         }
         out.push(SeamSection {
-            section: CrossSection {
-                surface,
-                ..sec.clone()
-            },
+            section: CrossSection { surface, ..sec.clone() },
             ..r.clone()
         });
     }

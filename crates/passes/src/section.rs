@@ -163,9 +163,10 @@ impl CrossSection {
         // where it crosses l or r.
         let crossings = self.surface.windows(2).flat_map(|w| {
             let (a, b) = (w[0], w[1]);
-            [l, r].into_iter().filter_map(move |x| {
-                ((a.x - x) * (b.x - x) <= 0.0 && a.x != b.x).then(|| a + (b - a) * ((x - a.x) / (b.x - a.x)))
-            })
+            [l, r]
+                .into_iter()
+                .filter(move |&x| (a.x - x) * (b.x - x) <= 0.0 && a.x != b.x)
+                .map(move |x| a + (b - a) * ((x - a.x) / (b.x - a.x)))
         });
         self.surface
             .iter()

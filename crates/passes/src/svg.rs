@@ -195,9 +195,7 @@ impl SeamPlan {
             .map(|b| b.iter().map(|st| st.snap).collect())
             .unwrap_or_else(|| (0..self.section_areas_mm2.len()).collect());
         let (w, h, m) = (640.0, 320.0, 60.0);
-        let (s0, s1) = snaps
-            .iter()
-            .fold((usize::MAX, 0), |(a, b), &k| (a.min(k), b.max(k)));
+        let (s0, s1) = snaps.iter().fold((usize::MAX, 0), |(a, b), &k| (a.min(k), b.max(k)));
         let (s0, s1) = (s0.min(s1) as f64, s1 as f64);
         let a_hi = self.section_areas_mm2.iter().copied().fold(0.0, f64::max).max(1e-9) * 1.1;
         let px = |snap: f64| m + (snap - s0) / (s1 - s0).max(1.0) * (w - 2.0 * m);
