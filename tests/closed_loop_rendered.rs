@@ -13,7 +13,7 @@
 //! "Pass planning" section):
 //!
 //! ```text
-//! cargo test --release --test main closed_loop_rendered -- --ignored --nocapture
+//! cargo test --release --test main closed_loop_rendered_sweep -- --ignored --nocapture
 //! ```
 
 use nalgebra::{Isometry3, Point2};
@@ -223,14 +223,15 @@ fn a_rendered_y_groove_fills_to_the_cap_in_the_planned_passes() {
 }
 
 /// The sweep of the README (`cargo test --release --test main
-/// closed_loop_rendered -- --ignored --nocapture`).
+/// closed_loop_rendered_sweep -- --ignored --nocapture`).
 #[test]
 #[ignore]
 fn closed_loop_rendered_sweep() {
     run(100..120, 5);
 }
 
-/// Seeds not looked at while the loop was written.
+/// Seeds not looked at while the loop was written (`cargo test --release
+/// --test main closed_loop_rendered_held_out -- --ignored --nocapture`).
 #[test]
 #[ignore]
 fn closed_loop_rendered_held_out() {
