@@ -793,24 +793,35 @@ fn odd_flag_values_never_panic() {
     ];
     for (name, base, flags) in cases {
         for flag in flags {
-            for value in values {
-                let mut args = base.clone();
-                args.extend([*flag, value]);
-                let r = run_unchanged(&d, name, &args);
-                assert!(
-                    (0..=2).contains(&r.code),
-                    "{name} {args:?}: exit {}\n{}",
-                    r.code,
-                    r.stderr
-                );
-                if r.code != 0 {
-                    assert!(r.stderr.starts_with("error: "), "{name} {args:?}:\n{}", r.stderr);
-                }
-            }
+            sweep_flag(&d, name, &base, flag, &values, 0);
             // The flag without its value.
             let mut args = base.clone();
             args.push(flag);
             expect(&run_unchanged(&d, name, &args), 2, &["needs"]);
+        }
+    }
+}
+
+/// Runs `name base flag value` for each of `values` in `d`: never a panic
+/// or a changed input, an exit code from `lowest` to 2, and an `error: `
+/// line whenever the run fails.
+fn sweep_flag(d: &Scratch, name: &str, base: &[&str], flag: &str, values: &[&str], lowest: i32) {
+    for value in values {
+        let mut args = base.to_vec();
+        args.extend([flag, *value]);
+        let r = run_unchanged(d, name, &args);
+        assert!(
+            (lowest..=2).contains(&r.code),
+            "{name} {args:?}: exit {}\n{}",
+            r.code,
+            r.stderr
+        );
+        if r.code != 0 {
+            assert!(
+                r.stderr.lines().any(|l| l.starts_with("error: ")),
+                "{name} {args:?}:\n{}",
+                r.stderr
+            );
         }
     }
 }

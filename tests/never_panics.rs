@@ -152,8 +152,8 @@ proptest! {
 fn the_templates_are_valid() {
     let t = templates();
     let p = Path::new("template");
-    for k in 0..3 {
-        parse_camera(&t[k], p).unwrap().camera().unwrap();
+    for camera in &t[..3] {
+        parse_camera(camera, p).unwrap().camera().unwrap();
     }
     serde_json::from_str::<SensorFile>(&t[3]).unwrap().sensor().unwrap();
     HandEyeFile::parse(&t[4], p).unwrap().flange_from_camera.pose().unwrap();

@@ -78,22 +78,7 @@ fn odd_flag_values_of_the_long_runs_never_panic() {
     ];
     for (name, base, flags) in cases {
         for flag in flags {
-            for value in values {
-                let mut args = base.clone();
-                args.extend([*flag, value]);
-                let r = run_unchanged(&d, name, &args);
-                assert!(
-                    (1..=2).contains(&r.code),
-                    "{name} {args:?}: exit {}\n{}",
-                    r.code,
-                    r.stderr
-                );
-                assert!(
-                    r.stderr.lines().any(|l| l.starts_with("error: ")),
-                    "{name} {args:?}:\n{}",
-                    r.stderr
-                );
-            }
+            sweep_flag(&d, name, &base, flag, &values, 1);
         }
     }
 }
@@ -215,7 +200,11 @@ fn odd_images_and_camera_files_are_named() {
     std::fs::write(d.path("cam.json"), "not json").unwrap();
     let cam = d.s("cam.json");
     expect(
-        &run_unchanged(&d, "calibrate_laser_plane", &["--camera", &cam, "--images", &img, "--laser", &las]),
+        &run_unchanged(
+            &d,
+            "calibrate_laser_plane",
+            &["--camera", &cam, "--images", &img, "--laser", &las],
+        ),
         1,
         &["cam.json:1", "not a camera file"],
     );

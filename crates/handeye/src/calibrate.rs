@@ -9,6 +9,7 @@ use weldscan_kinematics::{exp_so3, geodesic_angle, nearest_rotation, quaternion_
 use weldscan_numeric::median;
 
 use crate::lm::minimise;
+use crate::solvers::finite_pose;
 use crate::{HandEyeError, Method, Motion, conditioning, motion_pairs, solve};
 
 /// How `flange_from_camera` is finally estimated on the consistent views.
@@ -107,12 +108,7 @@ impl HandEyeParams {
             }
         }
         if let Some(t) = &self.board_turn
-            && !t
-                .translation
-                .vector
-                .iter()
-                .chain(t.rotation.coords.iter())
-                .all(|v| v.is_finite())
+            && !finite_pose(t)
         {
             return bad("board_turn", f64::NAN, "must be finite");
         }
@@ -281,14 +277,7 @@ fn check(base_from_flange: &[Isometry3<f64>], camera_from_board: &[Isometry3<f64
         });
     }
     for (i, (a, b)) in base_from_flange.iter().zip(camera_from_board).enumerate() {
-        let finite = |p: &Isometry3<f64>| {
-            p.translation
-                .vector
-                .iter()
-                .chain(p.rotation.coords.iter())
-                .all(|v| v.is_finite())
-        };
-        if !finite(a) || !finite(b) {
+        if !finite_pose(a) || !finite_pose(b) {
             return Err(HandEyeError::NonFinite { view: i });
         }
     }

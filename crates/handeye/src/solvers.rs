@@ -221,16 +221,18 @@ fn daniilidis(motions: &[Motion]) -> Result<Isometry3<f64>, HandEyeError> {
     Ok(Isometry3::from_parts(Translation3::new(t.i, t.j, t.k), rot))
 }
 
+/// Whether every entry of a pose (translation and quaternion) is finite.
+pub(crate) fn finite_pose(p: &Isometry3<f64>) -> bool {
+    p.translation
+        .vector
+        .iter()
+        .chain(p.rotation.coords.iter())
+        .all(|v| v.is_finite())
+}
+
 /// `flange_from_camera` from motion pairs by the chosen closed-form method.
 pub fn solve(motions: &[Motion], method: Method) -> Result<Isometry3<f64>, HandEyeError> {
-    let finite = |p: &Isometry3<f64>| {
-        p.translation
-            .vector
-            .iter()
-            .chain(p.rotation.coords.iter())
-            .all(|v| v.is_finite())
-    };
-    if let Some(m) = motions.iter().find(|m| !(finite(&m.a) && finite(&m.b))) {
+    if let Some(m) = motions.iter().find(|m| !(finite_pose(&m.a) && finite_pose(&m.b))) {
         return Err(HandEyeError::NonFinite { view: m.views.0 });
     }
     if motions.len() < 2 {

@@ -7,10 +7,7 @@ use std::path::Path;
 
 use nalgebra::{Isometry3, Point2, Point3, Vector3};
 use proptest::prelude::*;
-use weldscan_camera::{Camera, Distortion, Intrinsics};
-use weldscan_geometry::Plane;
 use weldscan_groove::*;
-use weldscan_laser::LaserSensor;
 
 /// Any number, ordinary or not.
 fn wild() -> impl Strategy<Value = f64> {
@@ -101,23 +98,6 @@ fn profile() -> impl Strategy<Value = Vec<Point2<f64>>> {
     ]
 }
 
-fn sensor() -> LaserSensor {
-    let camera = Camera::new(
-        Intrinsics {
-            fx: 3000.0,
-            fy: 3000.0,
-            cx: 1024.0,
-            cy: 544.0,
-            skew: 0.0,
-        },
-        Distortion::default(),
-        (2048, 1088),
-    )
-    .unwrap();
-    let plane = Plane::from_point_normal(&Point3::new(0.0, 0.0, 600.0), &Vector3::new(0.0, 0.9, 0.4)).unwrap();
-    LaserSensor::new(camera, plane)
-}
-
 fn pose() -> impl Strategy<Value = Isometry3<f64>> {
     prop_oneof![
         3 => (-100.0..100.0f64).prop_map(|x| Isometry3::translation(x, 0.0, 0.0)),
@@ -153,7 +133,7 @@ proptest! {
             .iter()
             .map(|(px, bad)| px.iter().map(|&(u, v)| Point2::new(u, v)).chain(*bad).collect())
             .collect();
-        let s = sensor();
+        let s = super::sensor();
         let Ok(cloud) = assemble(&s, &flange_from_camera, &poses, &profiles) else { return Ok(()) };
         let _ = (cloud.indices_by_snap(), cloud.snaps(), cloud.snap_points(poses.len()));
         let _ = measure_scan(&cloud, &s.plane, &poses, &params);

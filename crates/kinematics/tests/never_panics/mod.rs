@@ -109,7 +109,9 @@ proptest! {
         which in 0usize..6,
     ) {
         let convention = if modified { DhConvention::Modified } else { DhConvention::Standard };
-        let _ = joints.iter().map(|j| j.transform(q.first().copied().unwrap_or(0.0), convention)).count();
+        for j in &joints {
+            let _ = j.transform(q.first().copied().unwrap_or(0.0), convention);
+        }
         let Ok(chain) = DhChain::new(convention, joints, base, Isometry3::identity()) else { return Ok(()) };
         let chain = chain.with_tool(tool);
         let _ = (chain.check_joints(&q), chain.base_from_flange(&q), chain.base_from_tcp(&q));
