@@ -209,3 +209,23 @@ fn odd_images_and_camera_files_are_named() {
         &["cam.json:1", "not a camera file"],
     );
 }
+
+/// A failed write says "cannot write", a failed read "cannot read"
+/// (`Error::Write` and `Error::Io`).
+#[test]
+fn write_and_read_failures_are_told_apart() {
+    let file = CameraFile::from_camera(&rig_like_camera(), None);
+    let err = file.save(Path::new("/proc/weldscan-camera.json")).unwrap_err();
+    assert!(matches!(err, weldscan::Error::Write { .. }), "{err:?}");
+    assert!(
+        err.to_string().starts_with("cannot write /proc/weldscan-camera.json"),
+        "{err}"
+    );
+    let err = CameraFile::load(Path::new("/proc/weldscan-no-such-file.json")).unwrap_err();
+    assert!(matches!(err, weldscan::Error::Io { .. }), "{err:?}");
+    assert!(
+        err.to_string()
+            .starts_with("cannot read /proc/weldscan-no-such-file.json"),
+        "{err}"
+    );
+}
