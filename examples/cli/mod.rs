@@ -26,6 +26,7 @@ pub fn run_cli<A>(
     parse: impl FnOnce() -> Result<Option<A>, String>,
     run: impl FnOnce(&A) -> Result<(), String>,
 ) -> ExitCode {
+    quiet_on_closed_stdout();
     match parse() {
         Ok(None) => {
             println!("{help}");
@@ -47,6 +48,30 @@ pub fn run_cli<A>(
             ExitCode::from(2)
         }
     }
+}
+
+/// Exit code of a run whose standard output was closed by the reader
+/// (`example … | head`): 128 + SIGPIPE, as a shell reports a process ended
+/// by that signal.
+pub const CLOSED_STDOUT_EXIT: i32 = 141;
+
+/// `println!` panics when the reader of standard output has gone (a pipe
+/// into `head`); such a run ends quietly with [`CLOSED_STDOUT_EXIT`]
+/// instead of a panic message. Every other panic keeps the default report.
+fn quiet_on_closed_stdout() {
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let message = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if message.starts_with("failed printing to stdout") && message.contains("Broken pipe") {
+            std::process::exit(CLOSED_STDOUT_EXIT);
+        }
+        default_hook(info);
+    }));
 }
 
 /// Whether a [`progress`] line is open on standard error.

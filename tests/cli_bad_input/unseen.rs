@@ -229,3 +229,28 @@ fn write_and_read_failures_are_told_apart() {
         "{err}"
     );
 }
+
+/// `example … | head`: a reader that closes standard output early ends the
+/// run quietly with exit 141 (128 + SIGPIPE), no panic message.
+#[test]
+fn a_closed_standard_output_ends_the_run_quietly() {
+    use std::process::{Command, Stdio};
+    for name in ["robot_pose", "sensor_design", "plan_passes"] {
+        let mut child = Command::new(examples_dir().join(name))
+            .arg("--help")
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap_or_else(|e| panic!("cannot run example {name}: {e}"));
+        // The reader goes away before the example prints its help.
+        drop(child.stdout.take());
+        let out = child.wait_with_output().expect("wait for the example");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!stderr.contains("panicked"), "{name}: {stderr}");
+        assert!(
+            matches!(out.status.code(), Some(0) | Some(141)),
+            "{name}: exit {:?}, {stderr}",
+            out.status.code()
+        );
+    }
+}
