@@ -92,7 +92,12 @@ const VERTEX_REACH_PX: f64 = 2.0;
 /// Settings of [`render_board`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BoardParams {
-    /// Samples per pixel along each axis (anti-aliasing).
+    /// Samples per pixel along each axis (anti-aliasing) of the pixels near
+    /// a vertex of the pattern (where square edges or the sheet's edges
+    /// meet) and of any other pixel whose corners differ in a way one
+    /// straight boundary cannot explain; a pixel crossed by one boundary is
+    /// integrated exactly (area on each side of the straight segment
+    /// between its crossings of the pixel's sides).
     pub supersample: usize,
     /// Brightness of white paper (DN).
     pub white: f64,
@@ -109,13 +114,13 @@ pub struct BoardParams {
 }
 
 impl Default for BoardParams {
-    /// 4 × 4 supersampling, white 220 DN, background 40 DN, 15 % vignetting,
+    /// 8 × 8 supersampling near vertices, white 220 DN, background 40 DN, 15 % vignetting,
     /// 1.6 px optical blur (the σ of the edges in the kr16-vgroove-2019 board
     /// images: their 10–90 % rise is 4.3 px, median over 905 edges), 2 DN
     /// noise.
     fn default() -> Self {
         Self {
-            supersample: 4,
+            supersample: 8,
             white: 220.0,
             background: 40.0,
             vignetting: 0.15,
@@ -252,8 +257,23 @@ pub fn render_board(
                 && at_corner[v * (w + 1) + u + 1] == c
                 && at_corner[(v + 1) * (w + 1) + u] == c
                 && at_corner[(v + 1) * (w + 1) + u + 1] == c;
+            let corners = [
+                at_corner[v * (w + 1) + u],
+                at_corner[v * (w + 1) + u + 1],
+                at_corner[(v + 1) * (w + 1) + u + 1],
+                at_corner[(v + 1) * (w + 1) + u],
+            ];
+            let exact = if uniform || near_vertex[v * w + u] {
+                None
+            } else {
+                one_edge_mean(u as f64 - 0.5, v as f64 - 0.5, corners.map(level), &|x, y| {
+                    level(albedo_at(x, y))
+                })
+            };
             let mean = if uniform {
                 level(c)
+            } else if let Some(m) = exact {
+                m
             } else {
                 let mut acc = 0.0;
                 for sy in 0..ss {
@@ -285,6 +305,61 @@ pub fn render_board(
         data,
         corners,
     })
+}
+
+/// The exact mean level over the unit pixel with top-left corner `(x0, y0)`
+/// when one straight boundary crosses it: `levels` are the values at its
+/// corners (top-left, top-right, bottom-right, bottom-left), `level_at`
+/// the value anywhere. The boundary's crossings of the two sides whose
+/// ends differ are found by bisection and the pixel is split along the
+/// straight segment between them. `None` when the corners hold more than
+/// two values or the boundary does not cross exactly two sides (near a
+/// vertex: the caller supersamples).
+fn one_edge_mean(x0: f64, y0: f64, levels: [f64; 4], level_at: &dyn Fn(f64, f64) -> f64) -> Option<f64> {
+    let pos = [(x0, y0), (x0 + 1.0, y0), (x0 + 1.0, y0 + 1.0), (x0, y0 + 1.0)];
+    let a = levels[0];
+    let b = *levels.iter().find(|&&l| l != a)?;
+    if levels.iter().any(|&l| l != a && l != b) {
+        return None;
+    }
+    let changing: Vec<usize> = (0..4).filter(|&k| levels[k] != levels[(k + 1) % 4]).collect();
+    if changing.len() != 2 {
+        return None;
+    }
+    let crossing = |k: usize| -> (f64, f64) {
+        let (p, q) = (pos[k], pos[(k + 1) % 4]);
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..30 {
+            let t = 0.5 * (lo + hi);
+            if level_at(p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1)) == levels[k] {
+                lo = t;
+            } else {
+                hi = t;
+            }
+        }
+        let t = 0.5 * (lo + hi);
+        (p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1))
+    };
+    // The polygon of the part holding value `a`: walk the pixel's boundary.
+    let mut poly = Vec::with_capacity(6);
+    for k in 0..4 {
+        if levels[k] == a {
+            poly.push(pos[k]);
+        }
+        if changing.contains(&k) {
+            poly.push(crossing(k));
+        }
+    }
+    let area = 0.5
+        * (0..poly.len())
+            .map(|i| {
+                let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
+                p.0 * q.1 - q.0 * p.1
+            })
+            .sum::<f64>()
+            .abs();
+    let area = area.clamp(0.0, 1.0);
+    Some(area * a + (1.0 - area) * b)
 }
 
 /// Separable Gaussian blur with clamped borders.
