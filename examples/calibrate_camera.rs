@@ -1,7 +1,7 @@
 //! Calibrates a camera from a folder of checkerboard images.
 //!
 //! ```text
-//! cargo run --release --example calibrate_camera -- --images DIR --board 10x6 --square 20 [--model k1k2|full|auto] [--laser DIR] [--out camera.json|camera.yml [--force]] [--format json|opencv|ros] [--report DIR] [--json]
+//! cargo run --release --example calibrate_camera -- --images DIR --board 10x6 --square 20 [--model k1k2|full|auto] [--laser DIR | --no-stripe-search] [--out camera.json|camera.yml [--force]] [--format json|opencv|ros] [--report DIR] [--json]
 //! ```
 
 use std::io::Write;
@@ -10,10 +10,11 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use serde_json::json;
+use weldscan::board_stripe::{BoardStripeParams, find_board_stripe};
 use weldscan::calibration_file::CameraFile;
 use weldscan::camera::{
-    CAMERA_PARAM_NAMES, CalibrationParams, DetectParams, DistortionModel, Exclusion, GrayImage, PlanarView, calibrate,
-    detect_checkerboard_excluding,
+    CAMERA_PARAM_NAMES, CalibrationParams, CornerFlaw, DetectParams, DistortionModel, Exclusion, GrayImage, PlanarView,
+    calibrate, detect_checkerboard_excluding,
 };
 use weldscan::formats::report::{ReportParams, camera_section, write_report};
 use weldscan::formats::{CameraFormat, camera_to_string, output_format};
@@ -26,7 +27,8 @@ calibrate_camera: Zhang calibration from checkerboard images
 
 USAGE:
     calibrate_camera --images DIR --board COLSxROWS --square MM [--model k1k2|full|auto]
-                     [--laser DIR] [--stripe-half-width PX] [--out camera.json|camera.yml]
+                     [--laser DIR] [--stripe-half-width PX] [--no-stripe-search]
+                     [--out camera.json|camera.yml]
                      [--force] [--format json|opencv|ros] [--report DIR] [--json]
 
 OPTIONS:
@@ -42,6 +44,12 @@ OPTIONS:
                    reaches are left out
     --stripe-half-width PX
                    half-width of the stripe band for --laser (default 3)
+    --no-stripe-search
+                   without --laser, the laser line is found in each board image
+                   (weldscan::board_stripe: ridge response, the profile crate's
+                   centre of gravity, gaps on saturated squares bridged; band =
+                   half the stripe's measured width + 3 px) and the corners it
+                   reaches are left out; this flag turns that search off
     --out FILE     write the camera file; the format follows the extension: .json
                    weldscan JSON (weldscan-camera, version 1), .yml/.yaml OpenCV
                    FileStorage YAML (camera_matrix, distortion_coefficients,
@@ -60,9 +68,15 @@ OPTIONS:
                    candidates: [{model, mean_reprojection_error_px,
                    rms_reprojection_error_px, held_out_rms_px}]}),
                    views_left_out (outlier views not used in the final fit),
-                   and views: [{image, found, reason, reprojection_error_px,
+                   stripe_source (file, found or none), and views: [{image,
+                     found, reason, reprojection_error_px,
                      camera_from_board: {rotation (3x3 rows), translation_mm},
-                     used, corners_left_out: [{corner, reason}]}]
+                     used, corners_left_out: [{corner, reason, flaw, value}],
+                     stripe: {source, columns, half_width_px}}]; a left-out
+                   corner's flaw is under_stripe (value: distance px from the
+                   window's centre to the stripe), asymmetric (value: the
+                   window's point asymmetry) or off_grid (value: px off the
+                   local grid)
     -h, --help     this text
 
 Views whose reprojection error stands out are named and left out of the final
@@ -77,6 +91,7 @@ struct Args {
     model: DistortionModel,
     laser: Option<PathBuf>,
     stripe_half_width: f64,
+    stripe_search: bool,
     out: Option<PathBuf>,
     format: Option<CameraFormat>,
     report: Option<PathBuf>,
@@ -88,6 +103,7 @@ fn parse_args() -> Result<Option<Args>, String> {
     let (mut images, mut board, mut square, mut out) = (None, None, None, None);
     let (mut model, mut json) = (DistortionModel::K1K2, false);
     let (mut laser, mut stripe_half_width, mut force) = (None, 3.0, false);
+    let mut stripe_search = true;
     let (mut format, mut report) = (None, None);
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
@@ -113,6 +129,7 @@ fn parse_args() -> Result<Option<Args>, String> {
                     return Err("--stripe-half-width must be ≥ 0".into());
                 }
             }
+            "--no-stripe-search" => stripe_search = false,
             "--out" => out = Some(PathBuf::from(it.next().ok_or("--out needs a file")?)),
             "--format" => {
                 let f = it.next().ok_or("--format needs json, opencv or ros")?;
@@ -140,6 +157,7 @@ fn parse_args() -> Result<Option<Args>, String> {
         model,
         laser,
         stripe_half_width,
+        stripe_search,
         out,
         format,
         report,
@@ -160,6 +178,11 @@ fn run(args: &Args) -> Result<(), String> {
         cli::check_output_folder(dir, &inputs, args.force)?;
     }
     let detect_params = DetectParams::new(args.cols, args.rows);
+    let stripe_source = match (&args.laser, args.stripe_search) {
+        (Some(_), _) => "file",
+        (None, true) => "found",
+        (None, false) => "none",
+    };
     let mut views = Vec::new();
     let mut records = Vec::new();
     let mut size = None;
@@ -192,8 +215,16 @@ fn run(args: &Args) -> Result<(), String> {
                     half_width_px: args.stripe_half_width,
                 })
             }
+            None if args.stripe_search => {
+                Some(find_board_stripe(img.as_raw(), w, h, &BoardStripeParams::default()).map_err(|e| e.to_string())?)
+            }
             None => None,
         };
+        let stripe_json = json!({
+            "source": stripe_source,
+            "columns": exclusion.as_ref().map_or(0, |e| e.points.len()),
+            "half_width_px": exclusion.as_ref().map(|e| e.half_width_px),
+        });
         let t = Instant::now();
         let found = detect_checkerboard_excluding(&gray, &detect_params, exclusion.as_ref());
         detect_seconds += t.elapsed().as_secs_f64();
@@ -203,17 +234,13 @@ fn run(args: &Args) -> Result<(), String> {
             .unwrap_or_default();
         match found {
             Ok(board) => {
-                let left_out: Vec<_> = board
-                    .left_out()
-                    .iter()
-                    .map(|(k, f)| json!({"corner": k, "reason": f.to_string()}))
-                    .collect();
-                records.push((name, None, Some(views.len()), left_out));
+                let left_out: Vec<_> = board.left_out().iter().map(|(k, f)| flaw_json(*k, f)).collect();
+                records.push((name, None, Some(views.len()), left_out, stripe_json));
                 let (object, image) = board.usable(args.square);
                 suspects += board.corners.len() - object.len();
                 views.push(PlanarView { object, image });
             }
-            Err(e) => records.push((name, Some(e.to_string()), None, Vec::new())),
+            Err(e) => records.push((name, Some(e.to_string()), None, Vec::new(), stripe_json)),
         }
     }
     eprintln!(
@@ -245,7 +272,7 @@ fn run(args: &Args) -> Result<(), String> {
     if args.json {
         let view_json: Vec<_> = records
             .iter()
-            .map(|(name, reason, idx, left_out)| match idx {
+            .map(|(name, reason, idx, left_out, stripe)| match idx {
                 Some(v) => {
                     let pose = cal.camera_from_board[*v];
                     let r = pose.rotation.to_rotation_matrix();
@@ -259,9 +286,10 @@ fn run(args: &Args) -> Result<(), String> {
                         },
                         "used": !(cal.outliers_excluded && cal.outlier_views.contains(v)),
                         "corners_left_out": left_out,
+                        "stripe": stripe,
                     })
                 }
-                None => json!({"image": name, "found": false, "reason": reason, "reprojection_error_px": null, "camera_from_board": null, "used": false, "corners_left_out": []}),
+                None => json!({"image": name, "found": false, "reason": reason, "reprojection_error_px": null, "camera_from_board": null, "used": false, "corners_left_out": [], "stripe": stripe}),
             })
             .collect();
         let se: serde_json::Map<String, serde_json::Value> = CAMERA_PARAM_NAMES
@@ -309,12 +337,13 @@ fn run(args: &Args) -> Result<(), String> {
             "model": cal.model.to_string(),
             "model_choice": model_choice,
             "views_left_out": views_left_out,
+            "stripe_source": stripe_source,
             "views": view_json,
         });
         println!("{doc}");
     } else {
         println!("views used: {} of {}", views.len(), files.len());
-        for (name, reason, idx, left_out) in &records {
+        for (name, reason, idx, left_out, _) in &records {
             match idx {
                 Some(v) if cal.outliers_excluded && cal.outlier_views.contains(v) => println!(
                     "  {name}: {:.4} px, stands out: left out of the final fit",
@@ -363,6 +392,17 @@ fn run(args: &Args) -> Result<(), String> {
         );
     }
     Ok(())
+}
+
+/// A left-out corner in the JSON: its index, the reason in words, the flaw
+/// kind and its value.
+fn flaw_json(corner: usize, flaw: &CornerFlaw) -> serde_json::Value {
+    let (kind, value) = match *flaw {
+        CornerFlaw::UnderStripe { distance_px } => ("under_stripe", distance_px),
+        CornerFlaw::Asymmetric { asymmetry } => ("asymmetric", asymmetry),
+        CornerFlaw::OffGrid { deviation_px } => ("off_grid", deviation_px),
+    };
+    json!({"corner": corner, "reason": flaw.to_string(), "flaw": kind, "value": value})
 }
 
 fn main() -> ExitCode {

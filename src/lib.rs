@@ -35,6 +35,7 @@
 //! # Ok::<(), weldscan::kinematics::KinematicsError>(())
 //! ```
 
+pub mod board_stripe;
 pub mod calibration_file;
 pub mod formats;
 pub mod pipeline;
