@@ -14,9 +14,10 @@ use std::sync::OnceLock;
 use nalgebra::{Isometry3, Point2, Vector3};
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
+use weldscan::board_stripe::{BoardStripeParams, find_board_stripe};
 use weldscan::camera::{
-    Calibration, CalibrationParams, Camera, Checkerboard, DetectError, DetectParams, Distortion, DistortionModel,
-    Exclusion, GrayImage, PlanarView, calibrate, detect_checkerboard, detect_checkerboard_excluding,
+    Calibration, CalibrationParams, Camera, Checkerboard, CornerFlaw, DetectError, DetectParams, Distortion,
+    DistortionModel, Exclusion, GrayImage, PlanarView, calibrate, detect_checkerboard, detect_checkerboard_excluding,
 };
 use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
 use weldscan::sim::{
@@ -57,6 +58,9 @@ fn session(
         board: BoardParams {
             blur_px,
             noise,
+            supersample: std::env::var("DIAG_SS")
+                .map(|s| s.parse().unwrap())
+                .unwrap_or(BoardParams::default().supersample),
             ..Default::default()
         },
         distance_mm: (600.0 * extent / 220.0).clamp(400.0, 900.0),
@@ -89,9 +93,18 @@ struct Found {
 }
 
 fn detect(s: &CalibrationSession, view: &CalibrationView) -> Result<Found, DetectError> {
+    detect_with(s, view, |_| {})
+}
+
+fn detect_with(
+    s: &CalibrationSession,
+    view: &CalibrationView,
+    adjust: impl Fn(&mut DetectParams),
+) -> Result<Found, DetectError> {
     let (w, h) = s.rig.camera.image_size;
     let gray = GrayImage::new(&view.image, w, h, w).unwrap();
-    let params = DetectParams::new(s.target.cols, s.target.rows);
+    let mut params = DetectParams::new(s.target.cols, s.target.rows);
+    adjust(&mut params);
     let board = detect_checkerboard_excluding(&gray, &params, Some(&stripe_of(view)))?;
     let mean = |c: &[Point2<f64>]| c.iter().zip(&view.corners).map(|(a, b)| (a - b).norm()).sum::<f64>();
     let direct = mean(&board.corners) <= mean(&board.turned_180());
@@ -190,6 +203,57 @@ fn boards_of_both_parities_are_found_oriented_and_clean() {
             );
         }
     }
+}
+
+/// The laser line found in the board images (as `calibrate_camera` does
+/// without stripe files) against the rendered truth: every found point
+/// within 2.5 px of the true stripe (the band is 5 px wide each side),
+/// every corner the true stripe's band (±3σ) reaches also left out, and no
+/// kept corner more than 0.25 px from the truth.
+#[test]
+fn the_stripe_found_in_board_images_follows_the_truth() {
+    let (s, found) = recording_like();
+    let (w, h) = s.rig.camera.image_size;
+    let (mut worst_row, mut missed, mut worst_kept) = (0.0f64, 0usize, 0.0f64);
+    for (v, f) in s.views.iter().zip(found).take(6) {
+        let stripe = find_board_stripe(&v.image, w, h, &BoardStripeParams::default()).unwrap();
+        for p in &stripe.points {
+            let truth = v.stripe[p.x as usize].map(|t| t.row);
+            worst_row = worst_row.max(truth.map_or(f64::INFINITY, |t| (t - p.y).abs()));
+        }
+        let gray = GrayImage::new(&v.image, w, h, w).unwrap();
+        let board = detect_checkerboard_excluding(&gray, &DetectParams::new(9, 6), Some(&stripe)).unwrap();
+        let worst = board
+            .corners
+            .iter()
+            .zip(&v.corners)
+            .zip(&board.flaws)
+            .filter(|(_, f)| f.is_none())
+            .map(|((a, b), _)| (a - b).norm())
+            .fold(0.0, f64::max);
+        worst_kept = worst_kept.max(worst);
+        // Both detections of the same image share the corner order.
+        missed += f
+            .board
+            .flaws
+            .iter()
+            .zip(&board.flaws)
+            .filter(|(t, b)| matches!(t, Some(CornerFlaw::UnderStripe { .. })) && b.is_none())
+            .count();
+        eprintln!(
+            "found stripe: {} columns, half-width {:.1} px, {} corners left out (true stripe: {})",
+            stripe.points.len(),
+            stripe.half_width_px,
+            board.left_out().len(),
+            f.board.left_out().len()
+        );
+    }
+    eprintln!(
+        "found stripes: worst row error {worst_row:.3} px, {missed} corners under the true stripe kept, worst kept corner {worst_kept:.3} px"
+    );
+    assert!(worst_row <= 2.5, "{worst_row} px");
+    assert_eq!(missed, 0);
+    assert!(worst_kept <= 0.25, "{worst_kept} px");
 }
 
 #[test]
@@ -400,18 +464,17 @@ fn boards_sim_sweep() {
 }
 
 /// 15-view 9 × 6 sessions shot like the recording (20 mm, 0.7 px blur,
-/// 1.5 DN, the rig's k1, k2 lens) over seeds: fx and principal-point errors
-/// of the default (k1k2) and the auto calibration.
-#[test]
-#[ignore = "long sweep: cargo test --test main boards_sim_recording_like_sweep -- --ignored --nocapture"]
-fn boards_sim_recording_like_sweep() {
+/// 1.5 DN, the rig's k1, k2 lens) over `seeds`: fx and principal-point
+/// errors of the auto calibration; every session within the issue's
+/// targets (fx 0.035 %, principal point 0.35 px).
+fn recording_like_sweep(seeds: std::ops::Range<u64>, label: &str) {
     let rig = Rig::rig_2019();
     let (mut fx, mut pp) = (Vec::new(), Vec::new());
-    let seeds = 2000..2005u64;
     for seed in seeds.clone() {
         let s = session(&rig, 9, 6, 15, seed, Some((20.0, 0.7, 1.5)));
         let found: Vec<Found> = s.views.iter().map(|v| detect(&s, v).unwrap()).collect();
-        assert!(found.iter().all(|f| f.direct && f.worst_kept_px <= 0.25), "seed {seed}");
+        let worst = found.iter().map(|f| f.worst_kept_px).fold(0.0, f64::max);
+        assert!(found.iter().all(|f| f.direct) && worst <= 0.25, "seed {seed}");
         let views = planar_views(&s, &found);
         let auto = CalibrationParams {
             distortion: DistortionModel::Auto,
@@ -420,14 +483,146 @@ fn boards_sim_recording_like_sweep() {
         let cal = calibrate(&views, rig.camera.image_size, &auto).unwrap();
         let (f, p) = camera_errors(&rig.camera, &cal);
         eprintln!(
-            "recording-like seed {seed}: model {}, fx {f:.4} %, principal point {p:.3} px",
-            cal.model
+            "{label} seed {seed}: model {}, fx {f:.4} %, principal point {p:.3} px, worst kept corner {worst:.3} px, views left out {:?}",
+            cal.model, cal.outlier_views
         );
         fx.push(f);
         pp.push(p);
     }
+    let (worst_fx, worst_pp) = (
+        fx.iter().cloned().fold(0.0, f64::max),
+        pp.iter().cloned().fold(0.0, f64::max),
+    );
     let ((fx50, fx95), (pp50, pp95)) = (median_p95(fx), median_p95(pp));
     eprintln!(
-        "recording-like seeds {seeds:?}: fx error median {fx50:.4} % p95 {fx95:.4} %; principal point median {pp50:.3} px p95 {pp95:.3} px"
+        "{label} seeds {seeds:?}: fx error median {fx50:.4} % p95 {fx95:.4} % max {worst_fx:.4} %; principal point median {pp50:.3} px p95 {pp95:.3} px max {worst_pp:.3} px"
     );
+    assert!(
+        worst_fx <= 0.035 && worst_pp <= 0.35,
+        "{label}: fx {worst_fx} %, principal point {worst_pp} px"
+    );
+}
+
+#[test]
+#[ignore = "long sweep: cargo test --release --test main boards_sim_recording_like_sweep -- --ignored --nocapture"]
+fn boards_sim_recording_like_sweep() {
+    recording_like_sweep(2000..2010, "recording-like");
+    // Seeds never looked at while developing, run last.
+    recording_like_sweep(8100..8103, "recording-like unseen");
+}
+
+/// Diagnosis of the principal-point error on recording-like sessions: the
+/// detected corners' error against the truth, the calibration's own
+/// standard error, and calibrations from the true corners (exact, and with
+/// independent noise of the detected corners' RMS).
+#[test]
+#[ignore = "diagnosis: cargo test --release --test main boards_sim_pp_diagnosis -- --ignored --nocapture"]
+fn boards_sim_pp_diagnosis() {
+    let rig = Rig::rig_2019();
+    let seeds: Vec<u64> = std::env::var("DIAG_SEEDS")
+        .map(|s| s.split(',').map(|x| x.parse().unwrap()).collect())
+        .unwrap_or_else(|_| (2000..2005).collect());
+    let env = |k: &str, d: f64| std::env::var(k).map(|s| s.parse().unwrap()).unwrap_or(d);
+    let (noise, blur, half) = (
+        env("DIAG_NOISE", 1.5),
+        env("DIAG_BLUR", 0.7),
+        env("DIAG_HALF", 0.0) as usize,
+    );
+    for seed in seeds {
+        let s = session(&rig, 9, 6, 15, seed, Some((20.0, blur, noise)));
+        let found: Vec<Found> = s
+            .views
+            .iter()
+            .map(|v| detect_with(&s, v, |p| p.subpix_half_window = half).unwrap())
+            .collect();
+        eprintln!("half window {}", found[0].board.half_window);
+        let params = CalibrationParams {
+            exclude_outlier_views: std::env::var("DIAG_KEEP").is_err(),
+            ..Default::default()
+        };
+        let views = planar_views(&s, &found);
+        let cal = calibrate(&views, rig.camera.image_size, &params).unwrap();
+        let (_, p) = camera_errors(&rig.camera, &cal);
+        let t = rig.camera.intrinsics;
+        let e = cal.camera.intrinsics;
+        // Kept corners' error vectors.
+        let mut errs = Vec::new();
+        let mut truth_views = Vec::new();
+        let mut view_rms = Vec::new();
+        for (f, v) in found.iter().zip(&s.views) {
+            let truth: Vec<Point2<f64>> = if f.direct {
+                v.corners.clone()
+            } else {
+                v.corners.iter().rev().copied().collect()
+            };
+            let mut tv = PlanarView {
+                object: Vec::new(),
+                image: Vec::new(),
+            };
+            for ((o, c), (fl, tr)) in f
+                .board
+                .object_points(s.target.square_mm)
+                .iter()
+                .zip(&f.board.corners)
+                .zip(f.board.flaws.iter().zip(&truth))
+            {
+                if fl.is_none() {
+                    errs.push(c - tr);
+                    tv.object.push(*o);
+                    tv.image.push(*tr);
+                }
+            }
+            let k = tv.image.len();
+            let e2: f64 = errs[errs.len() - k..].iter().map(|e| e.norm_squared()).sum();
+            view_rms.push(format!("{:.3}", (e2 / k as f64).sqrt()));
+            truth_views.push(tv);
+        }
+        eprintln!("view corner rms vs truth {view_rms:?}");
+        let n = errs.len() as f64;
+        let mean = errs.iter().fold(nalgebra::Vector2::zeros(), |a, b| a + b) / n;
+        let rms = (errs.iter().map(|e| e.norm_squared()).sum::<f64>() / n).sqrt();
+        let exact = calibrate(&truth_views, rig.camera.image_size, &params).unwrap();
+        let (_, p_exact) = camera_errors(&rig.camera, &exact);
+        // Monte Carlo with iid noise of the same RMS per axis.
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let sd = rms / 2f64.sqrt();
+        let mut mc = Vec::new();
+        for _ in 0..20 {
+            let noisy: Vec<PlanarView> = truth_views
+                .iter()
+                .map(|v| PlanarView {
+                    object: v.object.clone(),
+                    image: v
+                        .image
+                        .iter()
+                        .map(|q| {
+                            let g = |r: &mut Xoshiro256PlusPlus| (0..12).map(|_| r.random::<f64>()).sum::<f64>() - 6.0;
+                            Point2::new(q.x + sd * g(&mut rng), q.y + sd * g(&mut rng))
+                        })
+                        .collect(),
+                })
+                .collect();
+            let c = calibrate(&noisy, rig.camera.image_size, &params).unwrap();
+            mc.push(camera_errors(&rig.camera, &c).1);
+        }
+        let (mc50, mc95) = median_p95(mc);
+        eprintln!(
+            "view errors {:?}",
+            cal.views
+                .iter()
+                .map(|v| format!("{:.3}", v.mean_error_px))
+                .collect::<Vec<_>>()
+        );
+        eprintln!(
+            "seed {seed}: pp {p:.3} px (dcx {:+.3} dcy {:+.3}; se cx {:.3} cy {:.3}); kept {} corners, error rms {rms:.4} px, mean ({:+.4}, {:+.4}); exact corners pp {p_exact:.4}; iid noise pp median {mc50:.3} p95 {mc95:.3}; outliers {:?}",
+            e.cx - t.cx,
+            e.cy - t.cy,
+            cal.standard_errors[2],
+            cal.standard_errors[3],
+            errs.len(),
+            mean.x,
+            mean.y,
+            cal.outlier_views
+        );
+    }
 }

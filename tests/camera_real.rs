@@ -75,3 +75,68 @@ fn calibration_of_the_18_images_beats_the_2019_reference() {
     assert!((i.cx - m_cx).abs() <= 2.0 && (i.cy - m_cy).abs() <= 2.0);
     assert!(cal.standard_errors[0] <= m_se_fx);
 }
+
+/// What `calibrate_camera` does without `--laser`: the laser line found in
+/// each image (`weldscan::board_stripe`) and the corners it reaches left
+/// out, besides the window and grid checks.
+#[test]
+#[cfg_attr(not(weldscan_data), ignore = "needs WELDSCAN_DATA (kr16-vgroove-2019)")]
+fn calibration_with_the_stripe_found_in_the_images() {
+    use weldscan::board_stripe::{BoardStripeParams, find_board_stripe};
+    use weldscan::camera::{
+        CalibrationParams, CornerFlaw, DetectParams, GrayImage, PlanarView, calibrate, detect_checkerboard_excluding,
+    };
+    let Some(dir) = data_dir("calibration_with_the_stripe_found_in_the_images") else {
+        return;
+    };
+    let cal_dir = dir.join("kr16-vgroove-2019/calibration");
+    let (mut views, mut under, mut other, mut stripe_off) = (Vec::new(), 0usize, 0usize, 0.0f64);
+    for view in 1..=18 {
+        let img = image::open(cal_dir.join(format!("images/{view:02}.png")))
+            .unwrap()
+            .into_luma8();
+        let (w, h) = (img.width() as usize, img.height() as usize);
+        let stripe = find_board_stripe(img.as_raw(), w, h, &BoardStripeParams::default()).unwrap();
+        // Against the camera's own stripe file (rows about 1.2 px apart: see
+        // the profile section of the README).
+        let camera: std::collections::HashMap<usize, f64> = crate::common::camera_stripe(&dir, view)
+            .iter()
+            .map(|p| (p.x as usize, p.y))
+            .collect();
+        let mut offs: Vec<f64> = stripe
+            .points
+            .iter()
+            .filter_map(|p| camera.get(&(p.x as usize)).map(|v| (p.y - v).abs()))
+            .collect();
+        offs.sort_by(f64::total_cmp);
+        if let Some(p90) = offs.get(offs.len() * 9 / 10) {
+            stripe_off = stripe_off.max(*p90);
+        }
+        let gray = GrayImage::new(img.as_raw(), w, h, w).unwrap();
+        let board = detect_checkerboard_excluding(&gray, &DetectParams::new(10, 6), Some(&stripe))
+            .unwrap_or_else(|e| panic!("view {view}: {e}"));
+        for (_, f) in board.left_out() {
+            if matches!(f, CornerFlaw::UnderStripe { .. }) {
+                under += 1;
+            } else {
+                other += 1;
+            }
+        }
+        eprintln!(
+            "view {view}: stripe {} columns, half-width {:.1} px, {} corners left out",
+            stripe.points.len(),
+            stripe.half_width_px,
+            board.left_out().len()
+        );
+        let (object, image) = board.usable(20.0);
+        views.push(PlanarView { object, image });
+    }
+    let cal = calibrate(&views, (2048, 1088), &CalibrationParams::default()).unwrap();
+    let i = cal.camera.intrinsics;
+    eprintln!(
+        "stripe found: {under} corners under it and {other} others left out; worst view's p90 row difference to the camera's stripe {stripe_off:.2} px; mean {:.4} px, RMS {:.4} px, fx {:.2}, fy {:.2}, cx {:.2}, cy {:.2}, views left out {:?}",
+        cal.mean_error_px, cal.rms_error_px, i.fx, i.fy, i.cx, i.cy, cal.outlier_views
+    );
+    assert_eq!(views.len(), 18);
+    assert!(cal.mean_error_px <= 0.19, "mean {}", cal.mean_error_px);
+}

@@ -3,11 +3,14 @@
 use std::sync::OnceLock;
 
 use nalgebra::Point2;
-use weldscan::camera::{CalibrationParams, DetectParams, GrayImage, PlanarView, calibrate, detect_checkerboard};
+use weldscan::board_stripe::{BoardStripeParams, find_board_stripe};
+use weldscan::camera::{
+    CalibrationParams, DetectParams, GrayImage, PlanarView, calibrate, detect_checkerboard_excluding,
+};
 use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
 use weldscan::kinematics::geodesic_angle;
 use weldscan::laser::{LaserView, PlaneCalibrationParams, calibrate_plane};
-use weldscan::sim::{BoardParams, BoardTarget, CalibrationSession, Rig, SessionParams, calibration_session};
+use weldscan::sim::{BoardTarget, CalibrationSession, Rig, SessionParams, calibration_session};
 
 fn session() -> &'static CalibrationSession {
     static CELL: OnceLock<CalibrationSession> = OnceLock::new();
@@ -15,10 +18,6 @@ fn session() -> &'static CalibrationSession {
         let params = SessionParams {
             count: 12,
             seed: 11,
-            board: BoardParams {
-                supersample: 2,
-                ..Default::default()
-            },
             ..Default::default()
         };
         calibration_session(&Rig::rig_2019(), &BoardTarget::board_2019(), &params).unwrap()
@@ -39,7 +38,11 @@ fn chain() -> &'static Chain {
             .iter()
             .map(|v| {
                 let gray = GrayImage::new(&v.image, 2048, 1088, 2048).unwrap();
-                let board = detect_checkerboard(&gray, &DetectParams::new(10, 6)).unwrap();
+                // As calibrate_camera without stripe files: the laser line
+                // is found in the board image and the corners it reaches
+                // are left out.
+                let stripe = find_board_stripe(&v.image, 2048, 1088, &BoardStripeParams::default()).unwrap();
+                let board = detect_checkerboard_excluding(&gray, &DetectParams::new(10, 6), Some(&stripe)).unwrap();
                 // The truth's ordering resolves the 180° ambiguity here.
                 let direct: f64 = board.corners.iter().zip(&v.corners).map(|(a, b)| (a - b).norm()).sum();
                 let turned: f64 = board
