@@ -5,9 +5,12 @@
 //! camera calibration of a 15-view session, the lens model chosen by the
 //! data and the hand-eye calibration with corrupted robot poses.
 //!
-//! The long sweep is `#[ignore]`d:
-//! `cargo test --test main boards_sim_sweep -- --ignored --nocapture`
-//! (about 25 s per 15-view session on 2 cores).
+//! The long sweeps are `#[ignore]`d:
+//! `cargo test --release --test main boards_sim_sweep -- --ignored --nocapture`
+//! (about 30 s per 15-view session on 2 busy cores) and
+//! `cargo test --release --test main boards_sim_recording_like_sweep -- --ignored --nocapture`;
+//! `boards_sim_pp_diagnosis` compares the principal point's error with
+//! what independent corner noise of the measured size gives.
 
 use std::sync::OnceLock;
 
@@ -456,7 +459,7 @@ fn sweep(seeds: std::ops::Range<u64>, label: &str) {
 }
 
 #[test]
-#[ignore = "long sweep: cargo test --test main boards_sim_sweep -- --ignored --nocapture"]
+#[ignore = "long sweep: cargo test --release --test main boards_sim_sweep -- --ignored --nocapture"]
 fn boards_sim_sweep() {
     sweep(1000..1012, "sweep");
     // Seeds never looked at while developing, run last.

@@ -41,31 +41,31 @@ fn calibration_of_the_18_images_beats_the_2019_reference() {
     // bound.
     assert_eq!(left_out, 21, "corners left out (window asymmetry, off the grid)");
     assert!(
-        (cal.mean_error_px - 0.1837).abs() < 0.0002,
+        (cal.mean_error_px - 0.1822).abs() < 0.0002,
         "mean {}",
         cal.mean_error_px
     );
-    assert!((cal.rms_error_px - 0.2074).abs() < 0.0002, "RMS {}", cal.rms_error_px);
+    assert!((cal.rms_error_px - 0.2060).abs() < 0.0002, "RMS {}", cal.rms_error_px);
     assert!(
-        (i.fx - 3026.26).abs() < 0.02 && (i.fy - 3029.47).abs() < 0.02,
+        (i.fx - 3026.74).abs() < 0.02 && (i.fy - 3029.99).abs() < 0.02,
         "fx {} fy {}",
         i.fx,
         i.fy
     );
     assert!(
-        (i.cx - 1038.21).abs() < 0.02 && (i.cy - 570.62).abs() < 0.02,
+        (i.cx - 1038.21).abs() < 0.02 && (i.cy - 570.73).abs() < 0.02,
         "principal point {} {}",
         i.cx,
         i.cy
     );
     assert!(
-        (cal.standard_errors[0] - 2.32).abs() < 0.01,
+        (cal.standard_errors[0] - 2.30).abs() < 0.01,
         "SE fx {}",
         cal.standard_errors[0]
     );
     let d = cal.camera.distortion;
     assert!(
-        (d.k1 + 0.0469).abs() < 0.0001 && (d.k2 - 0.388).abs() < 0.001,
+        (d.k1 + 0.0465).abs() < 0.0001 && (d.k2 - 0.386).abs() < 0.001,
         "k1 {} k2 {}",
         d.k1,
         d.k2
@@ -90,7 +90,7 @@ fn calibration_with_the_stripe_found_in_the_images() {
         return;
     };
     let cal_dir = dir.join("kr16-vgroove-2019/calibration");
-    let (mut views, mut under, mut other, mut stripe_off) = (Vec::new(), 0usize, 0usize, 0.0f64);
+    let (mut views, mut under, mut other, mut near_fraction) = (Vec::new(), 0usize, 0usize, 0.0f64);
     for view in 1..=18 {
         let img = image::open(cal_dir.join(format!("images/{view:02}.png")))
             .unwrap()
@@ -103,15 +103,13 @@ fn calibration_with_the_stripe_found_in_the_images() {
             .iter()
             .map(|p| (p.x as usize, p.y))
             .collect();
-        let mut offs: Vec<f64> = stripe
+        let offs: Vec<f64> = stripe
             .points
             .iter()
             .filter_map(|p| camera.get(&(p.x as usize)).map(|v| (p.y - v).abs()))
             .collect();
-        offs.sort_by(f64::total_cmp);
-        if let Some(p90) = offs.get(offs.len() * 9 / 10) {
-            stripe_off = stripe_off.max(*p90);
-        }
+        let near = offs.iter().filter(|d| **d <= 3.0).count();
+        near_fraction += near as f64 / offs.len().max(1) as f64 / 18.0;
         let gray = GrayImage::new(img.as_raw(), w, h, w).unwrap();
         let board = detect_checkerboard_excluding(&gray, &DetectParams::new(10, 6), Some(&stripe))
             .unwrap_or_else(|e| panic!("view {view}: {e}"));
@@ -123,8 +121,10 @@ fn calibration_with_the_stripe_found_in_the_images() {
             }
         }
         eprintln!(
-            "view {view}: stripe {} columns, half-width {:.1} px, {} corners left out",
+            "view {view}: stripe {} columns ({} in the camera's file; {near} of {} shared within 3 px), half-width {:.1} px, {} corners left out",
             stripe.points.len(),
+            camera.len(),
+            offs.len(),
             stripe.half_width_px,
             board.left_out().len()
         );
@@ -134,9 +134,20 @@ fn calibration_with_the_stripe_found_in_the_images() {
     let cal = calibrate(&views, (2048, 1088), &CalibrationParams::default()).unwrap();
     let i = cal.camera.intrinsics;
     eprintln!(
-        "stripe found: {under} corners under it and {other} others left out; worst view's p90 row difference to the camera's stripe {stripe_off:.2} px; mean {:.4} px, RMS {:.4} px, fx {:.2}, fy {:.2}, cx {:.2}, cy {:.2}, views left out {:?}",
-        cal.mean_error_px, cal.rms_error_px, i.fx, i.fy, i.cx, i.cy, cal.outlier_views
+        "stripe found: {under} corners under it and {other} others left out; on average {:.0} % of the columns shared with the camera's stripe within 3 px of it; mean {:.4} px, RMS {:.4} px, fx {:.2}, fy {:.2}, cx {:.2}, cy {:.2}, views left out {:?}",
+        100.0 * near_fraction,
+        cal.mean_error_px,
+        cal.rms_error_px,
+        i.fx,
+        i.fy,
+        i.cx,
+        i.cy,
+        cal.outlier_views
     );
+    // README (camera section), to about one unit of the last digit.
+    assert_eq!((under, other), (53, 4));
+    assert!((cal.mean_error_px - 0.1808).abs() < 0.0002, "mean {}", cal.mean_error_px);
+    assert!((cal.rms_error_px - 0.2037).abs() < 0.0002, "RMS {}", cal.rms_error_px);
     assert_eq!(views.len(), 18);
     assert!(cal.mean_error_px <= 0.19, "mean {}", cal.mean_error_px);
 }

@@ -52,12 +52,12 @@ fn hand_eye_finds_the_inconsistent_views_and_a_consistent_board() {
     // unit in their last stated digit.
     assert_eq!(unused, vec![12, 15, 16, 17, 18]);
     assert!(
-        (mean_dev - 0.284).abs() < 0.002,
+        (mean_dev - 0.283).abs() < 0.002,
         "mean board-origin deviation {mean_dev} mm"
     );
-    assert!((chain - 1.22).abs() < 0.01, "chain reprojection {chain} px");
+    assert!((chain - 1.213).abs() < 0.005, "chain reprojection {chain} px");
     assert!(
-        (t.x - 56.93).abs() < 0.01 && (t.y - 136.43).abs() < 0.01 && (t.z - 104.91).abs() < 0.01,
+        (t.x - 56.82).abs() < 0.01 && (t.y - 136.42).abs() < 0.01 && (t.z - 104.92).abs() < 0.01,
         "{t:?}"
     );
     // The views left out are far off, not borderline: 43-184 mm and 5-28°.

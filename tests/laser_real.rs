@@ -55,14 +55,14 @@ fn laser_plane_of_the_recording() {
     // one unit in their last stated digit (the chain is deterministic).
     let n = lc.plane.normal;
     assert!(
-        (n.x - 0.00690).abs() < 5e-5 && (n.y - 0.91618).abs() < 5e-5 && (n.z - 0.40070).abs() < 5e-5,
+        (n.x - 0.00691).abs() < 5e-5 && (n.y - 0.91618).abs() < 5e-5 && (n.z - 0.40071).abs() < 5e-5,
         "normal {n:?}"
     );
-    assert!((lc.plane.distance - 271.62).abs() < 0.02, "d {}", lc.plane.distance);
+    assert!((lc.plane.distance - 271.645).abs() < 0.01, "d {}", lc.plane.distance);
     assert_eq!((lc.points.len(), used.len()), (7251, 17));
     assert!(!lc.views[0].used, "view 1 is outside the board region");
     assert!((mean_all - 0.0556).abs() < 0.0005, "mean |residual| {mean_all} mm");
-    assert!((lc.inlier_stats.rms - 0.069).abs() < 0.0015 && lc.inlier_stats.count == 7240);
+    assert!((lc.inlier_stats.rms - 0.069).abs() < 0.0015 && lc.inlier_stats.count == 7243);
     let rms_all = (all.iter().map(|r| r * r).sum::<f64>() / all.len() as f64).sqrt();
     assert!((rms_all - 0.070).abs() < 0.0015, "RMS {rms_all} mm");
     let worst_view = used
@@ -75,7 +75,7 @@ fn laser_plane_of_the_recording() {
         })
         .unwrap();
     assert!(
-        (worst_loo - 0.171).abs() < 0.002 && worst_view == 7,
+        (worst_loo - 0.175).abs() < 0.002 && worst_view == 7,
         "leave-one-out {worst_loo} mm at view {}",
         worst_view + 1
     );
@@ -116,8 +116,8 @@ fn laser_plane_of_the_recording() {
         100.0 * rise,
         joint.stripe_stats.mean_abs
     );
-    // README: corner error 0.1837 -> 0.1848 px (+0.6 %), stripe mean |r| 0.038 mm.
-    assert!((joint.corner_error_px.0 - 0.1837).abs() < 0.0002 && (joint.corner_error_px.1 - 0.1848).abs() < 0.0005);
+    // README: corner error 0.1822 -> 0.1833 px (+0.6 %), stripe mean |r| 0.038 mm.
+    assert!((joint.corner_error_px.0 - 0.1822).abs() < 0.0002 && (joint.corner_error_px.1 - 0.1833).abs() < 0.0005);
     assert!(
         (rise - 0.006).abs() < 0.002,
         "corner error rose by {:.2} %",

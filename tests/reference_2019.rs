@@ -189,11 +189,11 @@ fn our_hand_eye_and_cloud_against_the_2019_ones() {
     );
     // The README's figures (hand-eye section), to their last stated digit.
     assert!(
-        (rot - 0.239).abs() < 0.002 && (tra - 7.10).abs() < 0.01,
+        (rot - 0.242).abs() < 0.002 && (tra - 7.19).abs() < 0.01,
         "{rot}° {tra} mm"
     );
     assert!(
-        (rot8 - 0.200).abs() < 0.002 && (tra8 - 6.22).abs() < 0.01,
+        (rot8 - 0.202).abs() < 0.002 && (tra8 - 6.31).abs() < 0.01,
         "{rot8}° {tra8} mm"
     );
     assert!(
@@ -201,11 +201,11 @@ fn our_hand_eye_and_cloud_against_the_2019_ones() {
         "the 2019 cloud is not its own parts: {reb_med} mm"
     );
     assert!(
-        (he_med - 3.27).abs() < 0.01 && (he_p95 - 3.63).abs() < 0.01,
+        (he_med - 3.36).abs() < 0.01 && (he_p95 - 3.72).abs() < 0.01,
         "{he_med} {he_p95}"
     );
     assert!(
-        (our_med - 3.13).abs() < 0.01 && (our_p95 - 3.55).abs() < 0.01,
+        (our_med - 3.134).abs() < 0.005 && (our_p95 - 3.554).abs() < 0.005,
         "{our_med} {our_p95}"
     );
 }

@@ -85,10 +85,10 @@ fn camera_calibration_recovers_the_simulated_camera() {
         cal.camera.distortion.k2,
         cal.mean_error_px
     );
-    // README (simulator section): fx within 0.035 % (asserted with a 0.005 %
-    // margin; this session is seeded, so the margin only absorbs harmless
-    // numerical changes).
-    assert!((i.fx / truth.fx - 1.0).abs() < 0.0004, "fx {} vs {}", i.fx, truth.fx);
+    // README (simulator section): fx within 0.0093 % (asserted with a
+    // 0.0012 % margin; this session is seeded, so the margin only absorbs
+    // harmless numerical changes).
+    assert!((i.fx / truth.fx - 1.0).abs() < 0.000105, "fx {} vs {}", i.fx, truth.fx);
     assert!((i.fy / truth.fy - 1.0).abs() < 0.002);
     assert!((i.cx - truth.cx).abs() < 3.0 && (i.cy - truth.cy).abs() < 3.0);
 }
@@ -126,8 +126,8 @@ fn laser_plane_from_simulated_views_matches_the_rig() {
         "simulated laser plane: normal off by {angle:.4}°, distance off by {offset:.4} mm, mean |r| {:.4} mm",
         plane.inlier_stats.mean_abs
     );
-    // README: normal within 0.012°, distance within 0.17 mm.
-    assert!(angle < 0.013 && offset < 0.18, "{angle}° {offset} mm");
+    // README: normal within 0.0063°, distance within 0.0063 mm.
+    assert!(angle < 0.007 && offset < 0.007, "{angle}° {offset} mm");
 }
 
 #[test]
@@ -152,8 +152,8 @@ fn hand_eye_from_simulated_views_matches_the_rig() {
         he.views.iter().filter(|v| v.used).count()
     );
     assert!(he.views.iter().all(|v| v.used));
-    // README: within 0.011° and 0.21 mm.
-    assert!(rot < 0.013 && t < 0.22, "{rot}° {t} mm");
+    // README: within 0.0072° and 0.052 mm.
+    assert!(rot < 0.008 && t < 0.056, "{rot}° {t} mm");
     let _ = &chain().views;
 }
 
