@@ -146,7 +146,11 @@ fn calibration_with_the_stripe_found_in_the_images() {
     );
     // README (camera section), to about one unit of the last digit.
     assert_eq!((under, other), (53, 4));
-    assert!((cal.mean_error_px - 0.1808).abs() < 0.0002, "mean {}", cal.mean_error_px);
+    assert!(
+        (cal.mean_error_px - 0.1808).abs() < 0.0002,
+        "mean {}",
+        cal.mean_error_px
+    );
     assert!((cal.rms_error_px - 0.2037).abs() < 0.0002, "RMS {}", cal.rms_error_px);
     assert_eq!(views.len(), 18);
     assert!(cal.mean_error_px <= 0.19, "mean {}", cal.mean_error_px);
