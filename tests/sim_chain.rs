@@ -3,11 +3,14 @@
 use std::sync::OnceLock;
 
 use nalgebra::Point2;
-use weldscan::camera::{CalibrationParams, DetectParams, GrayImage, PlanarView, calibrate, detect_checkerboard};
+use weldscan::board_stripe::{BoardStripeParams, find_board_stripe};
+use weldscan::camera::{
+    CalibrationParams, DetectParams, GrayImage, PlanarView, calibrate, detect_checkerboard_excluding,
+};
 use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
 use weldscan::kinematics::geodesic_angle;
 use weldscan::laser::{LaserView, PlaneCalibrationParams, calibrate_plane};
-use weldscan::sim::{BoardParams, BoardTarget, CalibrationSession, Rig, SessionParams, calibration_session};
+use weldscan::sim::{BoardTarget, CalibrationSession, Rig, SessionParams, calibration_session};
 
 fn session() -> &'static CalibrationSession {
     static CELL: OnceLock<CalibrationSession> = OnceLock::new();
@@ -15,10 +18,6 @@ fn session() -> &'static CalibrationSession {
         let params = SessionParams {
             count: 12,
             seed: 11,
-            board: BoardParams {
-                supersample: 2,
-                ..Default::default()
-            },
             ..Default::default()
         };
         calibration_session(&Rig::rig_2019(), &BoardTarget::board_2019(), &params).unwrap()
@@ -39,7 +38,11 @@ fn chain() -> &'static Chain {
             .iter()
             .map(|v| {
                 let gray = GrayImage::new(&v.image, 2048, 1088, 2048).unwrap();
-                let board = detect_checkerboard(&gray, &DetectParams::new(10, 6)).unwrap();
+                // As calibrate_camera without stripe files: the laser line
+                // is found in the board image and the corners it reaches
+                // are left out.
+                let stripe = find_board_stripe(&v.image, 2048, 1088, &BoardStripeParams::default()).unwrap();
+                let board = detect_checkerboard_excluding(&gray, &DetectParams::new(10, 6), Some(&stripe)).unwrap();
                 // The truth's ordering resolves the 180° ambiguity here.
                 let direct: f64 = board.corners.iter().zip(&v.corners).map(|(a, b)| (a - b).norm()).sum();
                 let turned: f64 = board
@@ -82,10 +85,10 @@ fn camera_calibration_recovers_the_simulated_camera() {
         cal.camera.distortion.k2,
         cal.mean_error_px
     );
-    // README (simulator section): fx within 0.035 % (asserted with a 0.005 %
-    // margin; this session is seeded, so the margin only absorbs harmless
-    // numerical changes).
-    assert!((i.fx / truth.fx - 1.0).abs() < 0.0004, "fx {} vs {}", i.fx, truth.fx);
+    // README (simulator section): fx within 0.0093 % (asserted with a
+    // 0.0012 % margin; this session is seeded, so the margin only absorbs
+    // harmless numerical changes).
+    assert!((i.fx / truth.fx - 1.0).abs() < 0.000105, "fx {} vs {}", i.fx, truth.fx);
     assert!((i.fy / truth.fy - 1.0).abs() < 0.002);
     assert!((i.cx - truth.cx).abs() < 3.0 && (i.cy - truth.cy).abs() < 3.0);
 }
@@ -123,8 +126,8 @@ fn laser_plane_from_simulated_views_matches_the_rig() {
         "simulated laser plane: normal off by {angle:.4}°, distance off by {offset:.4} mm, mean |r| {:.4} mm",
         plane.inlier_stats.mean_abs
     );
-    // README: normal within 0.012°, distance within 0.17 mm.
-    assert!(angle < 0.013 && offset < 0.18, "{angle}° {offset} mm");
+    // README: normal within 0.0063°, distance within 0.0063 mm.
+    assert!(angle < 0.007 && offset < 0.007, "{angle}° {offset} mm");
 }
 
 #[test]
@@ -149,8 +152,8 @@ fn hand_eye_from_simulated_views_matches_the_rig() {
         he.views.iter().filter(|v| v.used).count()
     );
     assert!(he.views.iter().all(|v| v.used));
-    // README: within 0.011° and 0.21 mm.
-    assert!(rot < 0.013 && t < 0.22, "{rot}° {t} mm");
+    // README: within 0.0072° and 0.052 mm.
+    assert!(rot < 0.008 && t < 0.056, "{rot}° {t} mm");
     let _ = &chain().views;
 }
 
