@@ -114,11 +114,17 @@ impl<'a> GrayImage<'a> {
         self.data[v * self.stride + u]
     }
 
+    /// Row `v` (`width` pixels).
+    pub(crate) fn row(&self, v: usize) -> &[u8] {
+        &self.data[v * self.stride..v * self.stride + self.width]
+    }
+
     /// Bilinear sample at a real position (clamped to the image).
     pub(crate) fn sample(&self, u: f64, v: f64) -> f64 {
         let u = u.clamp(0.0, (self.width - 1) as f64);
         let v = v.clamp(0.0, (self.height - 1) as f64);
-        let (u0, v0) = (u.floor() as usize, v.floor() as usize);
+        // u, v ≥ 0: truncation is the floor (and needs no libm call).
+        let (u0, v0) = (u as usize, v as usize);
         let (u1, v1) = ((u0 + 1).min(self.width - 1), (v0 + 1).min(self.height - 1));
         let (a, b) = (u - u0 as f64, v - v0 as f64);
         let p = |x, y| self.at(x, y) as f64;

@@ -11,21 +11,34 @@ pub struct Plane {
     pub data: Vec<f32>,
 }
 
-/// Box-filter downsampling by an integer factor.
+/// Box-filter downsampling by an integer factor (row by row: the pixel sums
+/// of each output row are accumulated over its `factor` input rows).
 pub fn downsample(image: &GrayImage<'_>, factor: usize) -> Plane {
     let factor = factor.max(1);
     let (w, h) = (image.width() / factor, image.height() / factor);
     let mut data = vec![0f32; w * h];
     let norm = 1.0 / (factor * factor) as f32;
-    for y in 0..h {
-        for x in 0..w {
-            let mut s = 0u32;
+    if factor == 2 {
+        // The automatic factor: each output pixel from two row slices.
+        for (y, out) in data.chunks_exact_mut(w.max(1)).take(h).enumerate() {
+            let (r0, r1) = (image.row(2 * y), image.row(2 * y + 1));
+            for ((o, a), b) in out.iter_mut().zip(r0.chunks_exact(2)).zip(r1.chunks_exact(2)) {
+                *o = (a[0] as u32 + a[1] as u32 + b[0] as u32 + b[1] as u32) as f32 * norm;
+            }
+        }
+    } else {
+        let mut sums = vec![0u32; w];
+        for (y, out) in data.chunks_exact_mut(w.max(1)).take(h).enumerate() {
+            sums.fill(0);
             for dy in 0..factor {
-                for dx in 0..factor {
-                    s += image.at(x * factor + dx, y * factor + dy) as u32;
+                let row = image.row(y * factor + dy);
+                for (s, px) in sums.iter_mut().zip(row.chunks_exact(factor)) {
+                    *s += px.iter().map(|&p| p as u32).sum::<u32>();
                 }
             }
-            data[y * w + x] = s as f32 * norm;
+            for (o, &s) in out.iter_mut().zip(&sums) {
+                *o = s as f32 * norm;
+            }
         }
     }
     Plane {
@@ -56,25 +69,46 @@ pub fn chess_response(img: &Plane, radius: usize) -> Plane {
         };
     }
     let d = &img.data;
+    // Row by row, each term of the response accumulated over the row's
+    // slices in the order of the per-pixel formula (the same sums, in a
+    // form the compiler vectorises).
+    let n = w - 2 * radius;
+    let (mut sr, mut dr, mut ring_sum) = (vec![0f32; n], vec![0f32; n], vec![0f32; n]);
     for y in radius..h - radius {
-        for x in radius..w - radius {
-            let c = (y * w + x) as isize;
-            let mut s = [0f32; 16];
-            for (k, o) in offsets.iter().enumerate() {
-                s[k] = d[(c + o) as usize];
+        let base = y * w + radius;
+        let at = |offset: isize| {
+            let start = (base as isize + offset) as usize;
+            &d[start..start + n]
+        };
+        let ring: [&[f32]; 16] = std::array::from_fn(|k| at(offsets[k]));
+        sr.fill(0.0);
+        for k in 0..4 {
+            for ((((o, a), b), c), e) in sr
+                .iter_mut()
+                .zip(ring[k])
+                .zip(ring[k + 8])
+                .zip(ring[k + 4])
+                .zip(ring[k + 12])
+            {
+                *o += ((a + b) - (c + e)).abs();
             }
-            let mut sr = 0f32;
-            for n in 0..4 {
-                sr += ((s[n] + s[n + 8]) - (s[n + 4] + s[n + 12])).abs();
+        }
+        dr.fill(0.0);
+        for k in 0..8 {
+            for ((o, a), b) in dr.iter_mut().zip(ring[k]).zip(ring[k + 8]) {
+                *o += (a - b).abs();
             }
-            let mut dr = 0f32;
-            for n in 0..8 {
-                dr += (s[n] - s[n + 8]).abs();
+        }
+        ring_sum.copy_from_slice(ring[0]);
+        for slice in &ring[1..] {
+            for (o, a) in ring_sum.iter_mut().zip(*slice) {
+                *o += a;
             }
-            let ring_mean = s.iter().sum::<f32>() / 16.0;
-            let ci = c as usize;
-            let local = (d[ci] + d[ci - 1] + d[ci + 1] + d[ci - w] + d[ci + w]) / 5.0;
-            out[ci] = sr - dr - 16.0 * (local - ring_mean).abs();
+        }
+        let (centre, left, right, up, down) = (at(0), at(-1), at(1), at(-(w as isize)), at(w as isize));
+        for (x, o) in out[base..base + n].iter_mut().enumerate() {
+            let local = (centre[x] + left[x] + right[x] + up[x] + down[x]) / 5.0;
+            *o = sr[x] - dr[x] - 16.0 * (local - ring_sum[x] / 16.0).abs();
         }
     }
     Plane {
@@ -94,7 +128,8 @@ pub struct Peak {
 /// with a quadratic sub-pixel offset.
 pub fn peaks(resp: &Plane, fraction: f64, nms: usize) -> Vec<Peak> {
     let (w, h) = (resp.width, resp.height);
-    let max = resp.data.iter().copied().fold(0f32, f32::max);
+    // (The response is finite: a plain comparison, which vectorises.)
+    let max = resp.data.iter().fold(0f32, |m, &v| if v > m { v } else { m });
     if max <= 0.0 || w <= 2 * nms || h <= 2 * nms {
         return Vec::new();
     }
@@ -105,6 +140,16 @@ pub fn peaks(resp: &Plane, fraction: f64, nms: usize) -> Vec<Peak> {
         for x in nms..w - nms {
             let v = d[y * w + x];
             if v <= t {
+                continue;
+            }
+            let beaten = |yy: usize, xx: usize| {
+                let o = d[yy * w + xx];
+                o > v || (o == v && (yy, xx) < (y, x))
+            };
+            // The 3 × 3 neighbours first: most pixels above the threshold
+            // are beaten there (the window test below gives the same answer).
+            if beaten(y, x - 1) || beaten(y, x + 1) || (x - 1..=x + 1).any(|xx| beaten(y - 1, xx) || beaten(y + 1, xx))
+            {
                 continue;
             }
             let mut is_max = true;
