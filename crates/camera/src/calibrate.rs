@@ -380,34 +380,21 @@ fn normal_equations(
     // Full-parameter accumulators, reduced by M at the end (M is 10 × k).
     let mut u_full = SMatrix::<f64, N_CAMERA_PARAMS, N_CAMERA_PARAMS>::zeros();
     let mut g_full = SMatrix::<f64, N_CAMERA_PARAMS, 1>::zeros();
-    for (pose, view) in poses.iter().zip(views) {
-        let mut w = SMatrix::<f64, N_CAMERA_PARAMS, 6>::zeros();
-        let mut v = Matrix6::<f64>::zeros();
-        let mut g = Vector6::<f64>::zeros();
-        for (o, obs) in view.object.iter().zip(&view.image) {
-            let pc = pose * object_point(o);
-            let (pix, jx, jc) = camera.project_with_jacobians(&pc)?;
-            let r = pix - obs;
-            let wt = huber_weight(r.norm(), huber);
-            cost += rho(r.norm(), huber);
-            // Left perturbation: X = exp(δ) R P + t + δt, ∂X/∂δ = −[R P]×.
-            let rp = pc.coords - pose.translation.vector;
-            let mut jpose = SMatrix::<f64, 3, 6>::zeros();
-            jpose.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-hat(&rp)));
-            jpose.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
-            let jp = jx * jpose; // 2 × 6
-            u_full += jc.transpose() * jc * wt;
-            g_full += jc.transpose() * r * wt;
-            w += jc.transpose() * jp * wt;
-            v += jp.transpose() * jp * wt;
-            g += jp.transpose() * r * wt;
-        }
-        let mw = m.transpose() * DMatrix::from_column_slice(N_CAMERA_PARAMS, 6, w.as_slice());
+    // Per view (in parallel with the `parallel` feature), then added in
+    // view order: the same sums either way.
+    let pairs: Vec<(&Isometry3<f64>, &PlanarView)> = poses.iter().zip(views).collect();
+    let blocks = weldscan_numeric::par::map(&pairs, |&(pose, view)| view_blocks(camera, pose, view, huber));
+    for block in blocks {
+        let b = block?;
+        u_full += b.u;
+        g_full += b.g;
+        cost += b.cost;
+        let mw = m.transpose() * DMatrix::from_column_slice(N_CAMERA_PARAMS, 6, b.w.as_slice());
         w_blocks.push(SMatrix::<f64, N_CAMERA_PARAMS, 6>::from_fn(|i, j| {
             if i < k { mw[(i, j)] } else { 0.0 }
         }));
-        v_blocks.push(v);
-        gp.push(g);
+        v_blocks.push(b.v);
+        gp.push(b.gp);
     }
     let uf = DMatrix::from_column_slice(N_CAMERA_PARAMS, N_CAMERA_PARAMS, u_full.as_slice());
     u += m.transpose() * uf * m;
@@ -420,6 +407,51 @@ fn normal_equations(
         gp,
         cost,
     })
+}
+
+/// One view's terms of the normal equations (full camera parameters).
+struct ViewBlocks {
+    u: SMatrix<f64, N_CAMERA_PARAMS, N_CAMERA_PARAMS>,
+    g: SMatrix<f64, N_CAMERA_PARAMS, 1>,
+    w: SMatrix<f64, N_CAMERA_PARAMS, 6>,
+    v: Matrix6<f64>,
+    gp: Vector6<f64>,
+    cost: f64,
+}
+
+fn view_blocks(
+    camera: &Camera,
+    pose: &Isometry3<f64>,
+    view: &PlanarView,
+    huber: Option<f64>,
+) -> Result<ViewBlocks, CameraError> {
+    let mut b = ViewBlocks {
+        u: SMatrix::zeros(),
+        g: SMatrix::zeros(),
+        w: SMatrix::zeros(),
+        v: Matrix6::zeros(),
+        gp: Vector6::zeros(),
+        cost: 0.0,
+    };
+    for (o, obs) in view.object.iter().zip(&view.image) {
+        let pc = pose * object_point(o);
+        let (pix, jx, jc) = camera.project_with_jacobians(&pc)?;
+        let r = pix - obs;
+        let wt = huber_weight(r.norm(), huber);
+        b.cost += rho(r.norm(), huber);
+        // Left perturbation: X = exp(δ) R P + t + δt, ∂X/∂δ = −[R P]×.
+        let rp = pc.coords - pose.translation.vector;
+        let mut jpose = SMatrix::<f64, 3, 6>::zeros();
+        jpose.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-hat(&rp)));
+        jpose.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
+        let jp = jx * jpose; // 2 × 6
+        b.u += jc.transpose() * jc * wt;
+        b.g += jc.transpose() * r * wt;
+        b.w += jc.transpose() * jp * wt;
+        b.v += jp.transpose() * jp * wt;
+        b.gp += jp.transpose() * r * wt;
+    }
+    Ok(b)
 }
 
 /// Solves the damped normal equations by the Schur complement; returns the
@@ -656,28 +688,30 @@ fn held_out_errors(
         min_views: params.min_views.saturating_sub(1).max(1),
         ..*params
     };
-    (0..views.len())
-        .map(|i| {
-            let others: Vec<PlanarView> = (0..views.len()).filter(|&j| j != i).map(|j| views[j].clone()).collect();
-            let poses: Vec<Isometry3<f64>> = (0..views.len())
-                .filter(|&j| j != i)
-                .map(|j| cal.camera_from_board[j])
-                .collect();
-            let camera = fit(&others, cal.camera, poses, &others_params, model)?.camera;
-            let (pose, _) = planar_target_pose(&camera, &views[i])?;
-            let sq: f64 = views[i]
-                .object
-                .iter()
-                .zip(&views[i].image)
-                .map(|(o, obs)| {
-                    camera
-                        .project(&(pose * object_point(o)))
-                        .map(|p| (p - obs).norm_squared())
-                })
-                .sum::<Result<f64, _>>()?;
-            Ok((sq / views[i].object.len() as f64).sqrt())
-        })
-        .collect()
+    // One refit per view, in parallel with the `parallel` feature.
+    let indices: Vec<usize> = (0..views.len()).collect();
+    weldscan_numeric::par::map(&indices, |&i| {
+        let others: Vec<PlanarView> = (0..views.len()).filter(|&j| j != i).map(|j| views[j].clone()).collect();
+        let poses: Vec<Isometry3<f64>> = (0..views.len())
+            .filter(|&j| j != i)
+            .map(|j| cal.camera_from_board[j])
+            .collect();
+        let camera = fit(&others, cal.camera, poses, &others_params, model)?.camera;
+        let (pose, _) = planar_target_pose(&camera, &views[i])?;
+        let sq: f64 = views[i]
+            .object
+            .iter()
+            .zip(&views[i].image)
+            .map(|(o, obs)| {
+                camera
+                    .project(&(pose * object_point(o)))
+                    .map(|p| (p - obs).norm_squared())
+            })
+            .sum::<Result<f64, _>>()?;
+        Ok((sq / views[i].object.len() as f64).sqrt())
+    })
+    .into_iter()
+    .collect()
 }
 
 /// Fits every candidate of `Auto` and keeps one by the rule of

@@ -58,6 +58,15 @@ pub enum CameraError {
         /// Views needed.
         need: usize,
     },
+    /// [`crate::detect_checkerboards`]: the exclusions are neither empty
+    /// nor one per image.
+    #[error("{exclusions} exclusions for {images} images (give none or one per image)")]
+    ExclusionCount {
+        /// Images.
+        images: usize,
+        /// Exclusions.
+        exclusions: usize,
+    },
     /// Object and image point lists differ in length.
     #[error("view {view}: {object} object points but {image} image points")]
     CountMismatch {

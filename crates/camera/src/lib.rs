@@ -53,7 +53,7 @@ pub use calibrate::{
 };
 pub use detect::{
     BoardRejection, BoardSide, Checkerboard, CornerFlaw, DetectError, DetectParams, Exclusion, GrayImage,
-    corner_asymmetry, detect_checkerboard, detect_checkerboard_excluding,
+    corner_asymmetry, detect_checkerboard, detect_checkerboard_excluding, detect_checkerboards,
 };
 pub use error::CameraError;
 pub use homography::homography_dlt;

@@ -11,7 +11,9 @@
 //!   parameter perturbation left to the caller so that poses can be moved on
 //!   their manifold;
 //! * [`median`] (averaging the two middle values for an even count) and
-//!   [`robust_sigma`] (1.4826 × the median absolute deviation).
+//!   [`robust_sigma`] (1.4826 × the median absolute deviation);
+//! * [`par`]: per-item work (views, frames, snaps) on all cores with the
+//!   `parallel` feature, in input order, the same bits as the serial loop.
 //!
 //! ## Conventions
 //!
@@ -37,6 +39,7 @@
 mod damping;
 mod error;
 mod jacobian;
+pub mod par;
 mod stats;
 
 pub use damping::{Damping, Trial, marquardt_step};

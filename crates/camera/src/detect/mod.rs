@@ -619,6 +619,44 @@ pub fn detect_checkerboard_excluding(
     })
 }
 
+/// [`detect_checkerboard_excluding`] on many images (the views of a
+/// calibration), one result per image in input order: on all cores with the
+/// crate's `parallel` feature (default), the same results as the loop over
+/// the images. `exclusions` is empty (none) or holds one entry per image.
+///
+/// ```
+/// use weldscan_camera::{detect_checkerboards, DetectParams, GrayImage};
+/// let (w, h) = (320, 260);
+/// let mut img = vec![200u8; w * h];
+/// for v in 0..h { for u in 0..w {
+///     let (i, j) = ((u as i64 - 60) / 40, (v as i64 - 50) / 40);
+///     if u >= 60 && v >= 50 && i < 5 && j < 4 && (i + j) % 2 == 0 { img[v * w + u] = 30; }
+/// } }
+/// let blank = vec![200u8; w * h];
+/// let images = [GrayImage::new(&img, w, h, w)?, GrayImage::new(&blank, w, h, w)?];
+/// let boards = detect_checkerboards(&images, &DetectParams::new(4, 3), &[])?;
+/// assert!(boards[0].is_ok() && boards[1].is_err());
+/// # Ok::<(), weldscan_camera::CameraError>(())
+/// ```
+pub fn detect_checkerboards(
+    images: &[GrayImage<'_>],
+    params: &DetectParams,
+    exclusions: &[Option<Exclusion>],
+) -> Result<Vec<Result<Checkerboard, DetectError>>, CameraError> {
+    params.validate()?;
+    if !exclusions.is_empty() && exclusions.len() != images.len() {
+        return Err(CameraError::ExclusionCount {
+            images: images.len(),
+            exclusions: exclusions.len(),
+        });
+    }
+    let indices: Vec<usize> = (0..images.len()).collect();
+    Ok(weldscan_numeric::par::map(&indices, |&i| {
+        let exclusion = exclusions.get(i).and_then(Option::as_ref);
+        detect_checkerboard_excluding(&images[i], params, exclusion)
+    }))
+}
+
 /// The point asymmetry of the `(2 half + 1)²` window about `corner`, the
 /// corner-level check of [`CornerFlaw::Asymmetric`]: 0 for an ideal
 /// X-junction seen under any local affine map, about 0.7 for pure noise.
