@@ -184,56 +184,83 @@ impl Scanner {
         if profiles.is_empty() {
             return Err(GrooveError::Empty { what: "scan" }.into());
         }
-        let c = self.calibration;
-        let width = c.sensor.camera.image_size.0;
+        let width = self.calibration.sensor.camera.image_size.0;
+        let snaps: Vec<(usize, (&Isometry3<f64>, &Vec<Point2<f64>>))> =
+            base_from_flange.iter().zip(profiles).enumerate().collect();
         self.with_table(|table| {
+            // Snaps on all cores with the `parallel` feature (per worker
+            // its row and point buffers), joined in snap order: the same
+            // cloud, and the first snap's error, as the loop over snaps.
+            let per_snap = weldscan_numeric::par::map_with(
+                &snaps,
+                || (vec![f64::NAN; width], vec![None; width]),
+                |(rows, out), &(snap, (pose, profile))| self.assemble_snap(table, snap, pose, profile, rows, out),
+            );
             let mut cloud = PointCloud::default();
-            let mut rows = vec![f64::NAN; width];
-            let mut out = vec![None; width];
-            for (snap, (pose, profile)) in base_from_flange.iter().zip(profiles).enumerate() {
-                if pose
-                    .translation
-                    .vector
-                    .iter()
-                    .chain(pose.rotation.coords.iter())
-                    .any(|v| !v.is_finite())
-                {
-                    return Err(GrooveError::NonFinite { what: "flange pose" }.into());
-                }
-                let base_from_camera = pose * c.flange_from_camera;
-                rows.fill(f64::NAN);
-                // Per pixel: Some(column) when it takes the table.
-                let mut on_table = Vec::with_capacity(profile.len());
-                for px in profile {
-                    let u = px.x.round();
-                    let whole = (px.x - u).abs() <= WHOLE_COLUMN_PX && u >= 0.0 && (u as usize) < width;
-                    if whole && rows[u as usize].is_nan() && px.y.is_finite() {
-                        rows[u as usize] = px.y;
-                        on_table.push(Some(u as usize));
-                    } else {
-                        on_table.push(None);
-                    }
-                }
-                table.triangulate(&rows, &mut out)?;
-                let mut dropped = 0;
-                for (px, t) in profile.iter().zip(&on_table) {
-                    let p = match t {
-                        Some(u) => out[*u],
-                        None => c.sensor.triangulate(px).ok().flatten(),
-                    };
-                    match p {
-                        Some(p) => cloud.points.push(ScanPoint {
-                            base: base_from_camera * p,
-                            camera: p,
-                            snap,
-                            column: px.x,
-                        }),
-                        None => dropped += 1,
-                    }
-                }
+            for snap in per_snap {
+                let (points, dropped) = snap?;
+                cloud.points.extend(points);
                 cloud.dropouts.push(dropped);
             }
             Ok(cloud)
         })?
+    }
+
+    /// One snap of [`Scanner::assemble`]: its points and the number of
+    /// stripe pixels that gave none. `rows` and `out` are scratch, one entry
+    /// per image column.
+    fn assemble_snap(
+        &self,
+        table: &ProfileTriangulator,
+        snap: usize,
+        pose: &Isometry3<f64>,
+        profile: &[Point2<f64>],
+        rows: &mut [f64],
+        out: &mut [Option<nalgebra::Point3<f64>>],
+    ) -> Result<(Vec<ScanPoint>, usize), Error> {
+        let c = self.calibration;
+        let width = rows.len();
+        if pose
+            .translation
+            .vector
+            .iter()
+            .chain(pose.rotation.coords.iter())
+            .any(|v| !v.is_finite())
+        {
+            return Err(GrooveError::NonFinite { what: "flange pose" }.into());
+        }
+        let base_from_camera = pose * c.flange_from_camera;
+        rows.fill(f64::NAN);
+        // Per pixel: Some(column) when it takes the table.
+        let mut on_table = Vec::with_capacity(profile.len());
+        for px in profile {
+            let u = px.x.round();
+            let whole = (px.x - u).abs() <= WHOLE_COLUMN_PX && u >= 0.0 && (u as usize) < width;
+            if whole && rows[u as usize].is_nan() && px.y.is_finite() {
+                rows[u as usize] = px.y;
+                on_table.push(Some(u as usize));
+            } else {
+                on_table.push(None);
+            }
+        }
+        table.triangulate(rows, out)?;
+        let mut points = Vec::with_capacity(profile.len());
+        let mut dropped = 0;
+        for (px, t) in profile.iter().zip(&on_table) {
+            let p = match t {
+                Some(u) => out[*u],
+                None => c.sensor.triangulate(px).ok().flatten(),
+            };
+            match p {
+                Some(p) => points.push(ScanPoint {
+                    base: base_from_camera * p,
+                    camera: p,
+                    snap,
+                    column: px.x,
+                }),
+                None => dropped += 1,
+            }
+        }
+        Ok((points, dropped))
     }
 }

@@ -106,16 +106,17 @@ pub fn sim_extractor() -> weldscan::profile::ProfileExtractor {
 
 /// Stripe pixels of each rendered scan frame, by [`sim_extractor`].
 pub fn sim_profiles(snaps: &[weldscan::sim::ScanSnap]) -> Vec<Vec<nalgebra::Point2<f64>>> {
-    use weldscan::profile::{ColumnResult, ImageView, stripe_pixels};
-    let mut extractor = sim_extractor();
-    snaps
+    use weldscan::profile::{ImageView, stripe_pixels};
+    let images: Vec<Vec<u8>> = snaps.iter().map(|sn| sn.image.to_u8()).collect();
+    let views: Vec<ImageView<'_, u8>> = snaps
         .iter()
-        .map(|sn| {
-            let img = sn.image.to_u8();
-            let v = ImageView::new(&img, sn.image.width, sn.image.height, sn.image.width).unwrap();
-            let mut out = vec![ColumnResult::default(); sn.image.width];
-            extractor.extract(&v, &mut out).unwrap();
-            stripe_pixels(&out)
-        })
+        .zip(&images)
+        .map(|(sn, img)| ImageView::new(img, sn.image.width, sn.image.height, sn.image.width).unwrap())
+        .collect();
+    sim_extractor()
+        .extract_frames(&views)
+        .unwrap()
+        .iter()
+        .map(|(out, _)| stripe_pixels(out))
         .collect()
 }

@@ -13,6 +13,7 @@ mod interop;
 mod interop_report;
 mod kr16_robot;
 mod laser_real;
+mod parallel;
 mod passes;
 mod pipeline;
 mod profile_real;

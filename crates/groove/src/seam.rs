@@ -123,16 +123,14 @@ pub fn measure_scan(
         .collect();
     // Pass 1, in the laser plane: the roots lie on the seam line whatever
     // the plane's tilt, so they give the seam direction.
-    let first: Vec<Result<Joint, GrooveError>> = by_snap
-        .iter()
-        .map(|snap| {
-            let pts: Vec<_> = snap.iter().map(|p| frame.to_2d(&p.camera)).collect();
-            if pts.is_empty() {
-                return Err(GrooveError::Empty { what: "snap profile" });
-            }
-            classify_profile(&pts, params)
-        })
-        .collect();
+    // (Snaps on all cores with the `parallel` feature, the same results.)
+    let first: Vec<Result<Joint, GrooveError>> = weldscan_numeric::par::map(&by_snap, |snap| {
+        let pts: Vec<_> = snap.iter().map(|p| frame.to_2d(&p.camera)).collect();
+        if pts.is_empty() {
+            return Err(GrooveError::Empty { what: "snap profile" });
+        }
+        classify_profile(&pts, params)
+    });
     let roots: Vec<Point3<f64>> = first
         .iter()
         .enumerate()
@@ -191,20 +189,17 @@ pub fn measure_scan(
             (across, if up.dot(&(r * frame.e_h)) < 0.0 { -up } else { up })
         })
         .collect();
-    let profiles: Vec<Result<Joint, GrooveError>> = by_snap
-        .iter()
-        .zip(&axes)
-        .map(|(snap, (across, up))| {
-            let pts: Vec<Point2<f64>> = snap
-                .iter()
-                .map(|p| Point2::new(p.base.coords.dot(across), p.base.coords.dot(up)))
-                .collect();
-            if pts.is_empty() {
-                return Err(GrooveError::Empty { what: "snap profile" });
-            }
-            classify_profile(&pts, params)
-        })
-        .collect();
+    let sections: Vec<(&Vec<&ScanPoint>, &(Vector3<f64>, Vector3<f64>))> = by_snap.iter().zip(&axes).collect();
+    let profiles: Vec<Result<Joint, GrooveError>> = weldscan_numeric::par::map(&sections, |&(snap, (across, up))| {
+        let pts: Vec<Point2<f64>> = snap
+            .iter()
+            .map(|p| Point2::new(p.base.coords.dot(across), p.base.coords.dot(up)))
+            .collect();
+        if pts.is_empty() {
+            return Err(GrooveError::Empty { what: "snap profile" });
+        }
+        classify_profile(&pts, params)
+    });
     let mut seam: Vec<SeamPoint> = profiles
         .iter()
         .enumerate()

@@ -142,6 +142,42 @@ impl ProfileExtractor {
         Ok(self.resolve(image, &aoi, out))
     }
 
+    /// [`ProfileExtractor::extract`] on many frames (the snaps of a scan):
+    /// one result list per frame (one entry per image column) with its
+    /// summary, in frame order; the first frame's error (in frame order)
+    /// otherwise. On all cores with the crate's `parallel` feature
+    /// (default), each worker with its own copy of the extractor's scratch
+    /// memory: the same results as extracting the frames one by one.
+    ///
+    /// ```
+    /// use weldscan_profile::*;
+    /// let (w, h) = (8, 6);
+    /// let frames: Vec<Vec<u8>> = (0..3).map(|k| {
+    ///     (0..w * h).map(|i| if i / w == k + 1 { 200 } else { 5 }).collect()
+    /// }).collect();
+    /// let views: Vec<ImageView<'_, u8>> = frames.iter().map(|f| ImageView::new(f, w, h, w)).collect::<Result<_, _>>()?;
+    /// let extractor = ProfileExtractor::new(ProfileParams { threshold: 100, ..Default::default() })?;
+    /// let results = extractor.extract_frames(&views)?;
+    /// assert!(results.iter().enumerate().all(|(k, (cols, _))| cols.iter().all(|c| c.row == (k + 1) as f64)));
+    /// # Ok::<(), ProfileError>(())
+    /// ```
+    pub fn extract_frames<T: Sample>(
+        &self,
+        frames: &[ImageView<'_, T>],
+    ) -> Result<Vec<(Vec<ColumnResult>, ProfileSummary)>, ProfileError> {
+        weldscan_numeric::par::map_with(
+            frames,
+            || self.clone(),
+            |extractor, frame| {
+                let mut out = vec![ColumnResult::default(); frame.width()];
+                let summary = extractor.extract(frame, &mut out)?;
+                Ok((out, summary))
+            },
+        )
+        .into_iter()
+        .collect()
+    }
+
     /// Pass 1: runs per column, streaming rows.
     fn scan_runs<T: Sample>(&mut self, image: &ImageView<'_, T>, aoi: &Aoi) {
         let p = self.params;
