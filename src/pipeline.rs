@@ -197,6 +197,9 @@ impl Scanner {
                 |(rows, out), &(snap, (pose, profile))| self.assemble_snap(table, snap, pose, profile, rows, out),
             );
             let mut cloud = PointCloud::default();
+            let total = per_snap.iter().map(|s| s.as_ref().map_or(0, |(p, _)| p.len())).sum();
+            cloud.points.reserve_exact(total);
+            cloud.dropouts.reserve_exact(per_snap.len());
             for snap in per_snap {
                 let (points, dropped) = snap?;
                 cloud.points.extend(points);

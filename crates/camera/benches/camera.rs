@@ -1,5 +1,8 @@
 //! Checkerboard detection on a 2048 × 1088 image and Levenberg-Marquardt
-//! calibration of 18 views × 60 corners.
+//! calibration of 18 views × 60 corners (rendered and projected), and the
+//! kr16-vgroove-2019 recording's 18 calibration images detected (all cores)
+//! and calibrated (`camera_recording`; found through `WELDSCAN_DATA`,
+//! skipped with a message when absent; PNG decoding is not timed).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::{Isometry3, Point2, Point3, Vector3};
@@ -90,5 +93,83 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+/// The 18 calibration images of the kr16-vgroove-2019 recording, decoded
+/// (`WELDSCAN_DATA`, default `../shared/data` from the workspace root);
+/// `None` with a message when the recording is absent.
+fn recording_images() -> Option<Vec<(Vec<u8>, usize, usize)>> {
+    let root = std::env::var_os("WELDSCAN_DATA")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data"));
+    let dir = root.join("kr16-vgroove-2019/calibration/images");
+    if !dir.is_dir() {
+        eprintln!(
+            "camera_recording benches skipped: {} not found (set WELDSCAN_DATA to the folder holding kr16-vgroove-2019)",
+            dir.display()
+        );
+        return None;
+    }
+    let images = (1..=18)
+        .map(|view| {
+            let img = image::open(dir.join(format!("{view:02}.png")))
+                .unwrap_or_else(|e| panic!("view {view}: {e}"))
+                .into_luma8();
+            let (w, h) = (img.width() as usize, img.height() as usize);
+            (img.into_raw(), w, h)
+        })
+        .collect();
+    Some(images)
+}
+
+/// The boards of all images ([`detect_checkerboards`]: on all cores) as
+/// calibration views of 20 mm squares.
+fn detect_all(images: &[(Vec<u8>, usize, usize)], params: &DetectParams) -> Vec<PlanarView> {
+    let grays: Vec<GrayImage<'_>> = images
+        .iter()
+        .map(|(data, w, h)| GrayImage::new(data, *w, *h, *w).unwrap())
+        .collect();
+    detect_checkerboards(&grays, params, &[])
+        .unwrap()
+        .into_iter()
+        .map(|board| {
+            let (object, image) = board.unwrap().usable(20.0);
+            PlanarView { object, image }
+        })
+        .collect()
+}
+
+/// Detection and calibration of the recording's 18 views (images decoded
+/// beforehand).
+fn bench_recording(c: &mut Criterion) {
+    let Some(images) = recording_images() else {
+        return;
+    };
+    let params = DetectParams::new(10, 6);
+    let views = detect_all(&images, &params);
+    let cal_params = CalibrationParams::default();
+    let cal = calibrate(&views, (2048, 1088), &cal_params).unwrap();
+    eprintln!(
+        "recording: 18/18 boards, {} corners left out, mean reprojection {:.4} px",
+        views.iter().map(|v| 60 - v.object.len()).sum::<usize>(),
+        cal.mean_error_px
+    );
+    let mut g = c.benchmark_group("camera_recording");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(18));
+    g.bench_function("detect_18_views", |b| {
+        b.iter(|| detect_all(black_box(&images), &params))
+    });
+    g.bench_function("calibrate_18_views", |b| {
+        b.iter(|| calibrate(black_box(&views), (2048, 1088), &cal_params).unwrap())
+    });
+    let detect_and_calibrate =
+        || calibrate(&detect_all(black_box(&images), &params), (2048, 1088), &cal_params).unwrap();
+    g.bench_function("detect_and_calibrate_18_views", |b| b.iter(detect_and_calibrate));
+    let one_thread = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    g.bench_function("detect_and_calibrate_18_views_1_thread", |b| {
+        b.iter(|| one_thread.install(detect_and_calibrate))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench, bench_recording);
 criterion_main!(benches);

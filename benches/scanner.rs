@@ -1,0 +1,97 @@
+//! A 1000-snap scan through `Scanner::scan` (the path users call): stripe
+//! pixels and flange poses in, cloud and groove report out, on the table
+//! fast path, snaps on all cores.
+//!
+//! The stripes are extracted (centre of gravity above 40 DN) from 10
+//! rendered snaps of the simulator's V-groove, 5 mm apart; snap `k` repeats
+//! the stripe of snap `k mod 10` with the sensor moved on by
+//! `50 mm · ⌊k / 10⌋` along the straight seam, so the scan covers a 5 m
+//! seam of the same cross-section.
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use nalgebra::{Isometry3, Point2, Vector3};
+use std::hint::black_box;
+use weldscan::laser::LaserSensor;
+use weldscan::pipeline::{Calibration, Scanner};
+use weldscan::profile::{Background, ImageView, Method, ProfileExtractor, ProfileParams, stripe_pixels};
+use weldscan::sim::{JointSpec, Rig, SessionParams, scan_session};
+
+const RENDERED: usize = 10;
+const SNAPS: usize = 1000;
+const STEP_MM: f64 = 5.0;
+
+fn scan() -> (Calibration, Vec<Isometry3<f64>>, Vec<Vec<Point2<f64>>>) {
+    let rig = Rig::rig_2019();
+    let session = scan_session(
+        &rig,
+        &JointSpec::v_groove(),
+        &SessionParams {
+            count: RENDERED,
+            step_mm: STEP_MM,
+            distance_mm: 560.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let extractor = ProfileExtractor::new(ProfileParams {
+        method: Method::Cog {
+            background: Background::Threshold,
+        },
+        threshold: 40,
+        min_width: 2,
+        ..Default::default()
+    })
+    .unwrap();
+    let images: Vec<Vec<u8>> = session.snaps.iter().map(|s| s.image.to_u8()).collect();
+    let views: Vec<ImageView<'_, u8>> = session
+        .snaps
+        .iter()
+        .zip(&images)
+        .map(|(s, data)| ImageView::new(data, s.image.width, s.image.height, s.image.width).unwrap())
+        .collect();
+    let rendered: Vec<Vec<Point2<f64>>> = extractor
+        .extract_frames(&views)
+        .unwrap()
+        .iter()
+        .map(|(out, _)| stripe_pixels(out))
+        .collect();
+    // The seam runs along the workpiece's y axis.
+    let seam = session.base_from_workpiece.rotation * Vector3::y();
+    let (poses, profiles) = (0..SNAPS)
+        .map(|k| {
+            let shift = nalgebra::Translation3::from(seam * (STEP_MM * (RENDERED * (k / RENDERED)) as f64));
+            (
+                shift * session.snaps[k % RENDERED].base_from_flange,
+                rendered[k % RENDERED].clone(),
+            )
+        })
+        .unzip();
+    let calibration = Calibration {
+        sensor: LaserSensor::new(rig.camera, rig.laser_plane),
+        flange_from_camera: rig.flange_from_camera,
+    };
+    (calibration, poses, profiles)
+}
+
+fn bench(c: &mut Criterion) {
+    let (calibration, poses, profiles) = scan();
+    let scanner = Scanner::new(calibration);
+    // Builds the triangulation table (once per scanner) and checks the scan.
+    let (_, report) = scanner.scan(&poses, &profiles).unwrap();
+    let measured = report.profiles.iter().filter(|p| p.is_ok()).count();
+    assert_eq!(measured, SNAPS, "every snap measured");
+    let mut g = c.benchmark_group("scanner");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(SNAPS as u64));
+    g.bench_function("scan_1000_snaps", |b| {
+        b.iter(|| scanner.scan(black_box(&poses), &profiles).unwrap())
+    });
+    let one_thread = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    g.bench_function("scan_1000_snaps_1_thread", |b| {
+        b.iter(|| one_thread.install(|| scanner.scan(black_box(&poses), &profiles).unwrap()))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
