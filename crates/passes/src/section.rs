@@ -142,6 +142,41 @@ impl CrossSection {
         (self.right_edge - self.left_edge).norm()
     }
 
+    /// The reinforcement the surface shows: the largest height (mm) above
+    /// the chord between the top edges of the surface polyline between the
+    /// edges' `across` (negative while the groove is not full); `None` when
+    /// the surface does not reach between the edges.
+    ///
+    /// ```
+    /// use nalgebra::Point2;
+    /// use weldscan_passes::CrossSection;
+    /// let capped = vec![Point2::new(-12.0, 10.0), Point2::new(-10.0, 10.0), Point2::new(0.0, 11.5), Point2::new(10.0, 10.0)];
+    /// let s = CrossSection::new(capped, Point2::new(-10.0, 10.0), Point2::new(10.0, 10.0))?;
+    /// assert_eq!(s.reinforcement(), Some(1.5));
+    /// # Ok::<(), weldscan_passes::PassError>(())
+    /// ```
+    pub fn reinforcement(&self) -> Option<f64> {
+        let chord = self.right_edge - self.left_edge;
+        let normal = Vector2::new(-chord.y, chord.x) / chord.norm();
+        let (l, r) = (self.left_edge.x, self.right_edge.x);
+        // The polyline's highest point over [l, r] is a vertex inside or
+        // where it crosses l or r.
+        let crossings = self.surface.windows(2).flat_map(|w| {
+            let (a, b) = (w[0], w[1]);
+            [l, r]
+                .into_iter()
+                .filter(move |&x| (a.x - x) * (b.x - x) <= 0.0 && a.x != b.x)
+                .map(move |x| a + (b - a) * ((x - a.x) / (b.x - a.x)))
+        });
+        self.surface
+            .iter()
+            .copied()
+            .filter(|p| p.x > l && p.x < r)
+            .chain(crossings)
+            .map(|p| (p - self.left_edge).dot(&normal))
+            .max_by(f64::total_cmp)
+    }
+
     fn extent(&self) -> f64 {
         let pts = self.surface.iter().chain([&self.left_edge, &self.right_edge]);
         let (mut lo, mut hi) = (Point2::new(f64::MAX, f64::MAX), Point2::new(f64::MIN, f64::MIN));
