@@ -20,7 +20,14 @@ const RENDERED: usize = 10;
 const SNAPS: usize = 1000;
 const STEP_MM: f64 = 5.0;
 
-fn scan() -> (Calibration, Vec<Isometry3<f64>>, Vec<Vec<Point2<f64>>>) {
+/// The scan: calibration, flange pose and stripe pixels per snap.
+struct Scan {
+    calibration: Calibration,
+    poses: Vec<Isometry3<f64>>,
+    profiles: Vec<Vec<Point2<f64>>>,
+}
+
+fn scan() -> Scan {
     let rig = Rig::rig_2019();
     let session = scan_session(
         &rig,
@@ -70,11 +77,19 @@ fn scan() -> (Calibration, Vec<Isometry3<f64>>, Vec<Vec<Point2<f64>>>) {
         sensor: LaserSensor::new(rig.camera, rig.laser_plane),
         flange_from_camera: rig.flange_from_camera,
     };
-    (calibration, poses, profiles)
+    Scan {
+        calibration,
+        poses,
+        profiles,
+    }
 }
 
 fn bench(c: &mut Criterion) {
-    let (calibration, poses, profiles) = scan();
+    let Scan {
+        calibration,
+        poses,
+        profiles,
+    } = scan();
     let scanner = Scanner::new(calibration);
     // Builds the triangulation table (once per scanner) and checks the scan.
     let (_, report) = scanner.scan(&poses, &profiles).unwrap();

@@ -185,8 +185,7 @@ impl Scanner {
             return Err(GrooveError::Empty { what: "scan" }.into());
         }
         let width = self.calibration.sensor.camera.image_size.0;
-        let snaps: Vec<(usize, (&Isometry3<f64>, &Vec<Point2<f64>>))> =
-            base_from_flange.iter().zip(profiles).enumerate().collect();
+        let snaps: Vec<usize> = (0..profiles.len()).collect();
         self.with_table(|table| {
             // Snaps on all cores with the `parallel` feature (per worker
             // its row and point buffers), joined in snap order: the same
@@ -194,7 +193,9 @@ impl Scanner {
             let per_snap = weldscan_numeric::par::map_with(
                 &snaps,
                 || (vec![f64::NAN; width], vec![None; width]),
-                |(rows, out), &(snap, (pose, profile))| self.assemble_snap(table, snap, pose, profile, rows, out),
+                |(rows, out), &snap| {
+                    self.assemble_snap(table, snap, &base_from_flange[snap], &profiles[snap], rows, out)
+                },
             );
             let mut cloud = PointCloud::default();
             let total = per_snap.iter().map(|s| s.as_ref().map_or(0, |(p, _)| p.len())).sum();

@@ -189,9 +189,10 @@ pub fn measure_scan(
             (across, if up.dot(&(r * frame.e_h)) < 0.0 { -up } else { up })
         })
         .collect();
-    let sections: Vec<(&Vec<&ScanPoint>, &(Vector3<f64>, Vector3<f64>))> = by_snap.iter().zip(&axes).collect();
-    let profiles: Vec<Result<Joint, GrooveError>> = weldscan_numeric::par::map(&sections, |&(snap, (across, up))| {
-        let pts: Vec<Point2<f64>> = snap
+    let snaps: Vec<usize> = (0..by_snap.len()).collect();
+    let profiles: Vec<Result<Joint, GrooveError>> = weldscan_numeric::par::map(&snaps, |&s| {
+        let (across, up) = &axes[s];
+        let pts: Vec<Point2<f64>> = by_snap[s]
             .iter()
             .map(|p| Point2::new(p.base.coords.dot(across), p.base.coords.dot(up)))
             .collect();
