@@ -15,6 +15,7 @@ mod interop_report;
 mod kr16_robot;
 mod laser_real;
 mod never_panics;
+mod parallel;
 mod passes;
 mod pipeline;
 mod profile_real;

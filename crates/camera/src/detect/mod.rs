@@ -114,11 +114,17 @@ impl<'a> GrayImage<'a> {
         self.data[v * self.stride + u]
     }
 
+    /// Row `v` (`width` pixels).
+    pub(crate) fn row(&self, v: usize) -> &[u8] {
+        &self.data[v * self.stride..v * self.stride + self.width]
+    }
+
     /// Bilinear sample at a real position (clamped to the image).
     pub(crate) fn sample(&self, u: f64, v: f64) -> f64 {
         let u = u.clamp(0.0, (self.width - 1) as f64);
         let v = v.clamp(0.0, (self.height - 1) as f64);
-        let (u0, v0) = (u.floor() as usize, v.floor() as usize);
+        // u, v ≥ 0: truncation is the floor (and needs no libm call).
+        let (u0, v0) = (u as usize, v as usize);
         let (u1, v1) = ((u0 + 1).min(self.width - 1), (v0 + 1).min(self.height - 1));
         let (a, b) = (u - u0 as f64, v - v0 as f64);
         let p = |x, y| self.at(x, y) as f64;
@@ -611,6 +617,44 @@ pub fn detect_checkerboard_excluding(
         flaws,
         half_window: half,
     })
+}
+
+/// [`detect_checkerboard_excluding`] on many images (the views of a
+/// calibration), one result per image in input order: on all cores with the
+/// crate's `parallel` feature (default), the same results as the loop over
+/// the images. `exclusions` is empty (none) or holds one entry per image.
+///
+/// ```
+/// use weldscan_camera::{detect_checkerboards, DetectParams, GrayImage};
+/// let (w, h) = (320, 260);
+/// let mut img = vec![200u8; w * h];
+/// for v in 0..h { for u in 0..w {
+///     let (i, j) = ((u as i64 - 60) / 40, (v as i64 - 50) / 40);
+///     if u >= 60 && v >= 50 && i < 5 && j < 4 && (i + j) % 2 == 0 { img[v * w + u] = 30; }
+/// } }
+/// let blank = vec![200u8; w * h];
+/// let images = [GrayImage::new(&img, w, h, w)?, GrayImage::new(&blank, w, h, w)?];
+/// let boards = detect_checkerboards(&images, &DetectParams::new(4, 3), &[])?;
+/// assert!(boards[0].is_ok() && boards[1].is_err());
+/// # Ok::<(), weldscan_camera::CameraError>(())
+/// ```
+pub fn detect_checkerboards(
+    images: &[GrayImage<'_>],
+    params: &DetectParams,
+    exclusions: &[Option<Exclusion>],
+) -> Result<Vec<Result<Checkerboard, DetectError>>, CameraError> {
+    params.validate()?;
+    if !exclusions.is_empty() && exclusions.len() != images.len() {
+        return Err(CameraError::ExclusionCount {
+            images: images.len(),
+            exclusions: exclusions.len(),
+        });
+    }
+    let indices: Vec<usize> = (0..images.len()).collect();
+    Ok(weldscan_numeric::par::map(&indices, |&i| {
+        let exclusion = exclusions.get(i).and_then(Option::as_ref);
+        detect_checkerboard_excluding(&images[i], params, exclusion)
+    }))
 }
 
 /// The point asymmetry of the `(2 half + 1)²` window about `corner`, the
