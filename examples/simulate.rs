@@ -3,13 +3,15 @@
 //!
 //! ```text
 //! cargo run --release --example simulate -- --scene v-groove --out DIR [--board 9x6 --square 20]
+//! cargo run --release --example simulate -- --scene iso:y --seed 7 --out DIR
 //! ```
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use weldscan::session::{SimulatedSession, scene_joint, write_simulated_session};
-use weldscan::sim::JointKind;
+use weldscan::recording::PoseLayout;
+use weldscan::session::{SimulatedScene, SimulatedSession, iso_scene, scene_joint, write_simulated_session};
+use weldscan::sim::{IsoClass, JointKind};
 
 mod cli;
 
@@ -23,14 +25,22 @@ simulate: a complete simulated session with exact ground truth
 
 USAGE:
     simulate --scene SCENE --out DIR [--board CxR] [--square MM] [--views N] [--snaps N]
-             [--seed S] [--stripe-row-origin 0|1] [--force]
+             [--seed S] [--stripe-row-origin 0|1] [--robot-units m|mm]
+             [--pose-layout matrix|quaternion] [--plain] [--force]
 
 OPTIONS:
     --scene SCENE   v-groove (15 mm plate, 45° bevels) | single-bevel (1 mm root gap) |
                     double-v | u-groove (25° walls, 5 mm radius; both with a 2 mm root
                     face) | fillet (a T-joint, scanned from the side: sensor rolled 45°
                     about the seam, aimed at the web's left foot; the grooves are
-                    scanned straight down)
+                    scanned straight down from 600 mm) |
+                    iso:CLASS, CLASS one of i, v, y, single_bevel, u, j, double_v,
+                    double_bevel, fillet, lap: an ISO 9692-1 joint with dimensions drawn
+                    from --seed (t 6-40 mm, included angle 30-90°, gap 0-4, root face
+                    0-3, radius 3-8, hi-lo 0-2), finite plates (their edges and the
+                    support beside them in view; table or bars), the seam bent with
+                    probability 0.3, earlier passes 0.3, a tack 0.2; grooves scanned
+                    straight down from 560 mm, T and lap corners from the side
     --out DIR       output folder: new or empty (created), or any folder with --force
     --board CxR     board inner corners (default 10x6)
     --square MM     board square size (default 20)
@@ -39,27 +49,37 @@ OPTIONS:
     --seed S        seed of poses and noise (default 0)
     --stripe-row-origin R  rows of the written stripe files count from R (0 or 1,
                     default 0); declared in session.json
+    --robot-units U translations of the robot files in m (default) or mm; declared
+    --pose-layout L matrix (default: q1..q6 and the top three matrix rows, as the
+                    recording) or quaternion (x,y,z,qx,qy,qz,qw); declared
+    --plain         iso scenes: a straight seam, no passes, no tack
     --force         write into a folder that is not empty
     -h, --help      this text
 
-WRITES (layout of kr16-vgroove-2019; translations in metres in the CSVs):
+WRITES (layout of kr16-vgroove-2019; translations in --robot-units):
     session.json                     the manifest describing all of it (board, stripe row
                                      origin, extraction settings, scan source images, the
                                      points' camera)
     calibration/images/NN.png        board images with the laser line across them
     calibration/laser/NN.csv         u,v exact stripe row per column (v = 0: none)
     calibration/robot_poses.csv      view,q1..q6,r11,r12,r13,tx,r21,r22,r23,ty,r31,r32,r33,tz
+                                     (or view,x,y,z,qx,qy,qz,qw)
     scan/images/NN.png               stripe images
     scan/profiles/NN.csv             x,y,z exact stripe points in the camera frame (mm)
     scan/profiles_camera.json        the camera that made them (weldscan-camera file)
-    scan/flange_poses.csv            snap,r11,...,tz
+    scan/flange_poses.csv            snap,r11,...,tz (or snap,x,y,z,qx,qy,qz,qw)
+    scan/profile_truth.json          per snap: snap, s_mm, class, and thickness_mm,
+                                     top_width_mm, ... in scan_groove's JSON names: the
+                                     exact section each snap's laser line crosses at its aim
     ground_truth.json                camera, laser plane, flange_from_camera, base_from_board,
-                                     base_from_workpiece, board, joint and groove truth, scan
-                                     (aim_mm in the cross-section, tilt_deg, distance_mm)";
+                                     base_from_workpiece, board, joint, scan (aim_mm in the
+                                     cross-section, tilt_deg, distance_mm, step_mm) and groove:
+                                     the median over the snaps of profile_truth.json's values
+                                     (scan_groove's reference)";
 
 fn parse() -> Result<Option<(PathBuf, SimulatedSession, bool)>, String> {
     let mut spec = SimulatedSession::default();
-    let (mut scene, mut out, mut force) = (None, None, false);
+    let (mut scene, mut out, mut force, mut plain) = (None, None, false, false);
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
         let mut val = |n: &str| match it.next() {
@@ -82,18 +102,39 @@ fn parse() -> Result<Option<(PathBuf, SimulatedSession, bool)>, String> {
                     other => return Err(format!("--stripe-row-origin {other:?}: 0 or 1")),
                 }
             }
+            "--robot-units" => spec.robot_units = cli::parse("--robot-units", &val("--robot-units")?)?,
+            "--pose-layout" => {
+                spec.pose_layout = match val("--pose-layout")?.as_str() {
+                    "matrix" => PoseLayout::Matrix,
+                    "quaternion" => PoseLayout::Quaternion,
+                    other => return Err(format!("--pose-layout {other:?}: matrix or quaternion")),
+                }
+            }
+            "--plain" => plain = true,
             "--force" => force = true,
             other => return Err(format!("unknown argument {other:?} (see --help)")),
         }
     }
-    spec.joint = scene_joint(match scene.ok_or("missing --scene (see --help)")?.as_str() {
-        "v-groove" => JointKind::SingleV,
-        "single-bevel" => JointKind::SingleBevel,
-        "double-v" => JointKind::DoubleV,
-        "u-groove" => JointKind::U,
-        "fillet" => JointKind::Fillet,
-        other => return Err(format!("unknown --scene {other:?} (see --help)")),
-    });
+    let scene = scene.ok_or("missing --scene (see --help)")?;
+    spec.scene = if let Some(class) = scene.strip_prefix("iso:") {
+        let class = IsoClass::ALL
+            .into_iter()
+            .find(|c| c.key() == class)
+            .ok_or_else(|| format!("unknown --scene {scene:?}: iso classes are i, v, y, single_bevel, u, j, double_v, double_bevel, fillet, lap"))?;
+        SimulatedScene::Workpiece(iso_scene(class, spec.snaps, spec.seed, plain).map_err(|e| e.to_string())?)
+    } else {
+        if plain {
+            return Err("--plain applies to iso:CLASS scenes only".into());
+        }
+        SimulatedScene::Joint(scene_joint(match scene.as_str() {
+            "v-groove" => JointKind::SingleV,
+            "single-bevel" => JointKind::SingleBevel,
+            "double-v" => JointKind::DoubleV,
+            "u-groove" => JointKind::U,
+            "fillet" => JointKind::Fillet,
+            other => return Err(format!("unknown --scene {other:?} (see --help)")),
+        }))
+    };
     let out = PathBuf::from(out.ok_or("missing --out (see --help)")?);
     Ok(Some((out, spec, force)))
 }

@@ -29,7 +29,7 @@ fn render(name: &str, kind: JointKind, cols: usize, rows: usize, seed: u64) -> P
     write_simulated_session(
         &dir,
         &SimulatedSession {
-            joint: weldscan::session::scene_joint(kind),
+            scene: weldscan::session::scene_joint(kind).into(),
             board: BoardSpec {
                 cols,
                 rows,
@@ -39,6 +39,7 @@ fn render(name: &str, kind: JointKind, cols: usize, rows: usize, seed: u64) -> P
             snaps: 3,
             seed,
             stripe_row_origin: 1.0,
+            ..Default::default()
         },
     )
     .unwrap();
@@ -470,4 +471,72 @@ fn session_manifest_is_checked() {
     let err = weldscan::session::Session::open(&dir, &SessionOverrides::default()).unwrap_err();
     assert!(err.to_string().contains("bord"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The simulator's exact calibration as a bundle in `dir`.
+fn truth_bundle(dir: &Path) -> PathBuf {
+    let rig = weldscan::sim::Rig::rig_2019();
+    let cal = weldscan::pipeline::Calibration {
+        sensor: weldscan::laser::LaserSensor::new(rig.camera, rig.laser_plane),
+        flange_from_camera: rig.flange_from_camera,
+    };
+    let path = dir.join("truth_calibration.json");
+    cal.save(&path).unwrap();
+    path
+}
+
+#[test]
+#[ignore = "diagnosis"]
+fn session_diagnose() {
+    for (kind, cols, rows, seed) in [(JointKind::DoubleV, 8, 5, 14), (JointKind::SingleBevel, 8, 5, 12)] {
+        let name = format!("diag-{}-{cols}x{rows}", weldscan::session::scene_name(kind));
+        let dir = render(&name, kind, cols, rows, seed);
+        let t = truth(&dir);
+        let tb = truth_bundle(&dir);
+        let calibrated = run(&dir, SessionOverrides::default(), None);
+        eprintln!("{name} calibrated: {}", calibrated.figures);
+        eprintln!("{name} calibrated hand-eye t {:?}", calibrated.calibration.flange_from_camera.translation.vector);
+        for (label, src, b) in [
+            ("images truth-cal", None, Some(tb.clone())),
+            ("points truth-cal", Some(ScanSource::Points), Some(tb.clone())),
+            ("images calibrated", None, None),
+        ] {
+            let r = run(
+                &dir,
+                SessionOverrides {
+                    scan_source: src,
+                    ..Default::default()
+                },
+                b,
+            );
+            let mut line = format!("{name} {label}:");
+            for k in ["thickness_mm", "top_width_mm", "depth_mm", "root_gap_mm", "left_bevel_deg", "right_bevel_deg", "area_mm2"] {
+                line += &format!(" {k} {:?} ({:?})", r.median(k), t.get(k));
+            }
+            eprintln!("{line}");
+            let j = r.to_json();
+            for p in j["profiles"].as_array().unwrap() {
+                eprintln!("   snap {} th {} w {} gap {} depth {}", p["snap"], p["thickness_mm"], p["top_width_mm"], p["root_gap_mm"], p["depth_mm"]);
+            }
+        }
+    }
+}
+
+#[test]
+#[ignore = "diagnosis"]
+fn session_diagnose_bevel() {
+    use weldscan::sim::{JointSpec, Rig, SessionParams, scan_session};
+    let rig = Rig::rig_2019();
+    let spec = weldscan::session::scene_joint(JointKind::SingleBevel);
+    for d in [540.0, 560.0, 580.0, 600.0, 620.0] {
+        for ax in [0.0, 0.05, 0.1] {
+            let s = scan_session(&rig, &spec, &SessionParams { count: 1, distance_mm: d, aim: (ax, 0.0), ..Default::default() }).unwrap();
+            let inv = s.base_from_workpiece.inverse();
+            let pts: Vec<nalgebra::Point2<f64>> = s.snaps[0].image.truth.iter().flatten().map(|t| { let p = inv * t.point_world; nalgebra::Point2::new(p.x, p.z) }).collect();
+            let m = weldscan::groove::measure_profile(&pts, &Default::default()).unwrap();
+            let near: Vec<_> = pts.iter().filter(|p| p.x > -1.0 && p.x < 1.5).map(|p| format!("({:.3},{:.3})", p.x, p.y)).collect();
+            eprintln!("d {d} aim {ax}: width {:.3} gap {:.3} depth {:.3} root ({:.3},{:.3}) right edge ({:.3},{:.3}) near {}", m.top_width, m.root_gap, m.depth, m.root.x, m.root.y, m.right_edge.x, m.right_edge.y, near.join(" "));
+        }
+    }
+    let _ = JointSpec::v_groove();
 }

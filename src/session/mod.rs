@@ -63,7 +63,10 @@ pub use calibrate::{
 };
 pub use report::{GrooveRun, Reference, ScanGrooveOptions, SessionScan, scan_groove};
 #[cfg(feature = "sim")]
-pub use simulated::{SimulatedSession, run_builtin_simulation, scene_joint, scene_name, write_simulated_session};
+pub use simulated::{
+    SNAP_STEP_MM, SimulatedScene, SimulatedSession, iso_scene, run_builtin_simulation, scene_joint, scene_name,
+    write_simulated_session,
+};
 
 /// The `format` field of a session manifest.
 pub const SESSION_FORMAT: &str = "weldscan-session";
