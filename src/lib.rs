@@ -172,6 +172,21 @@ pub enum Error {
         /// That image's size.
         image: (usize, usize),
     },
+    /// The camera that made a scan's camera-frame points has another image
+    /// size than the calibrated camera.
+    #[error(
+        "{points_camera}: the camera that made the scan points has image size {size:?} but the calibration ({calibration}) is for {calibrated:?}; give --profiles-camera the camera file of the sensor that made the points"
+    )]
+    PointsCameraMismatch {
+        /// The points' camera file.
+        points_camera: PathBuf,
+        /// Its image size.
+        size: (usize, usize),
+        /// The calibration (file or folder).
+        calibration: PathBuf,
+        /// The calibrated camera's image size.
+        calibrated: (usize, usize),
+    },
     /// No profile of a scan gave a groove.
     #[error(
         "no profile measured: {snaps} snaps, none gave a groove (first error: {first_error}); check the scan source, the calibration and the extraction settings"

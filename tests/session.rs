@@ -366,6 +366,11 @@ fn session_without_board_says_which_flag() {
 
 /// A small synthetic calibration bundle for a `w × h` camera.
 fn bundle(dir: &Path, w: usize, h: usize) -> PathBuf {
+    bundle_at(&dir.join("bundle.json"), w, h)
+}
+
+/// [`bundle`] written to `path`.
+fn bundle_at(path: &Path, w: usize, h: usize) -> PathBuf {
     use nalgebra::{Isometry3, Point3, Vector3};
     let camera = weldscan::camera::Camera::new(
         weldscan::camera::Intrinsics {
@@ -386,9 +391,8 @@ fn bundle(dir: &Path, w: usize, h: usize) -> PathBuf {
         sensor: weldscan::laser::LaserSensor::new(camera, plane),
         flange_from_camera: Isometry3::translation(50.0, 100.0, 100.0),
     };
-    let path = dir.join("bundle.json");
-    cal.save(&path).unwrap();
-    path
+    cal.save(path).unwrap();
+    path.to_path_buf()
 }
 
 /// A scan-only session: `snaps` poses 1 m from the base and stripe files
@@ -485,58 +489,212 @@ fn truth_bundle(dir: &Path) -> PathBuf {
     path
 }
 
+/// Why the two known failures fail (run by hand): the groove with the
+/// simulator's exact calibration, from images and from the exact points,
+/// beside the calibrated one. Measured: double V on 8×5 (seed 14) thickness
+/// 15.016 (images) / 15.000 (points) with the exact calibration, 15.060
+/// calibrated: the calibration's share; single bevel on 8×5 (seed 12) root
+/// gap 0.81 and depth 15.10 even from exact points with the exact
+/// calibration: the groove measurement's.
 #[test]
-#[ignore = "diagnosis"]
-fn session_diagnose() {
-    for (kind, cols, rows, seed) in [(JointKind::DoubleV, 8, 5, 14), (JointKind::SingleBevel, 8, 5, 12)] {
-        let name = format!("diag-{}-{cols}x{rows}", weldscan::session::scene_name(kind));
-        let dir = render(&name, kind, cols, rows, seed);
-        let t = truth(&dir);
-        let tb = truth_bundle(&dir);
-        let calibrated = run(&dir, SessionOverrides::default(), None);
-        eprintln!("{name} calibrated: {}", calibrated.figures);
-        eprintln!("{name} calibrated hand-eye t {:?}", calibrated.calibration.flange_from_camera.translation.vector);
-        for (label, src, b) in [
-            ("images truth-cal", None, Some(tb.clone())),
-            ("points truth-cal", Some(ScanSource::Points), Some(tb.clone())),
-            ("images calibrated", None, None),
+#[ignore = "diagnosis of the two known failures, run with --ignored --nocapture"]
+fn session_known_failures_with_exact_calibration() {
+    for (kind, seed) in [(JointKind::DoubleV, 14), (JointKind::SingleBevel, 12)] {
+        let name = format!("exact-{}-8x5", weldscan::session::scene_name(kind));
+        let dir = render(&name, kind, 8, 5, seed);
+        let exact = truth_bundle(&dir);
+        for (label, source, bundle) in [
+            ("images, exact calibration", None, Some(exact.clone())),
+            ("points, exact calibration", Some(ScanSource::Points), Some(exact.clone())),
+            ("images, calibrated", None, None),
         ] {
             let r = run(
                 &dir,
                 SessionOverrides {
-                    scan_source: src,
+                    scan_source: source,
                     ..Default::default()
                 },
-                b,
+                bundle,
             );
-            let mut line = format!("{name} {label}:");
-            for k in ["thickness_mm", "top_width_mm", "depth_mm", "root_gap_mm", "left_bevel_deg", "right_bevel_deg", "area_mm2"] {
-                line += &format!(" {k} {:?} ({:?})", r.median(k), t.get(k));
-            }
-            eprintln!("{line}");
-            let j = r.to_json();
-            for p in j["profiles"].as_array().unwrap() {
-                eprintln!("   snap {} th {} w {} gap {} depth {}", p["snap"], p["thickness_mm"], p["top_width_mm"], p["root_gap_mm"], p["depth_mm"]);
-            }
+            let keys = ["thickness_mm", "top_width_mm", "depth_mm", "root_gap_mm"];
+            let got: Vec<String> = keys.iter().map(|k| format!("{k} {:.3}", r.median(k).unwrap())).collect();
+            eprintln!("{name} {label}: {}", got.join(" "));
         }
+        std::fs::remove_dir_all(&dir).ok();
     }
 }
 
+// ---------------------------------------------------------------------------
+// A user's sessions built otherwise: an ISO V with its plate edges in
+// view, on a 10×6 board (both counts even), robot files in mm with
+// quaternion poses, 1-based stripe rows, another seed; then that session
+// broken in the ways users break sessions.
+
+fn render_user(name: &str, root_gap: f64) -> PathBuf {
+    use weldscan::recording::{LengthUnit, PoseLayout};
+    use weldscan::session::SimulatedScene;
+    let dir = temp_dir(name);
+    use weldscan::sim::{IsoClass, IsoJoint, SeamPath, Workpiece};
+    // A 12 mm V, 60°, with `root_gap` (the table seen through it), plates
+    // 35 and 45 mm wide: their outer edges and the table beside them in view.
+    let joint = IsoJoint {
+        thickness: 12.0,
+        root_gap,
+        plate_widths: (35.0, 45.0),
+        ..IsoJoint::nominal(IsoClass::V)
+    };
+    let workpiece = Workpiece::new(joint, SeamPath::Straight { length: 100.0 }).unwrap();
+    write_simulated_session(
+        &dir,
+        &SimulatedSession {
+            scene: SimulatedScene::Workpiece(workpiece),
+            board: BoardSpec {
+                cols: 10,
+                rows: 6,
+                square_mm: 20.0,
+            },
+            views: 8,
+            snaps: 3,
+            seed: 31,
+            stripe_row_origin: 1.0,
+            robot_units: LengthUnit::Millimetres,
+            pose_layout: PoseLayout::Quaternion,
+        },
+    )
+    .unwrap();
+    dir
+}
+
 #[test]
-#[ignore = "diagnosis"]
-fn session_diagnose_bevel() {
-    use weldscan::sim::{JointSpec, Rig, SessionParams, scan_session};
-    let rig = Rig::rig_2019();
-    let spec = weldscan::session::scene_joint(JointKind::SingleBevel);
-    for d in [540.0, 560.0, 580.0, 600.0, 620.0] {
-        for ax in [0.0, 0.05, 0.1] {
-            let s = scan_session(&rig, &spec, &SessionParams { count: 1, distance_mm: d, aim: (ax, 0.0), ..Default::default() }).unwrap();
-            let inv = s.base_from_workpiece.inverse();
-            let pts: Vec<nalgebra::Point2<f64>> = s.snaps[0].image.truth.iter().flatten().map(|t| { let p = inv * t.point_world; nalgebra::Point2::new(p.x, p.z) }).collect();
-            let m = weldscan::groove::measure_profile(&pts, &Default::default()).unwrap();
-            let near: Vec<_> = pts.iter().filter(|p| p.x > -1.0 && p.x < 1.5).map(|p| format!("({:.3},{:.3})", p.x, p.y)).collect();
-            eprintln!("d {d} aim {ax}: width {:.3} gap {:.3} depth {:.3} root ({:.3},{:.3}) right edge ({:.3},{:.3}) near {}", m.top_width, m.root_gap, m.depth, m.root.x, m.root.y, m.right_edge.x, m.right_edge.y, near.join(" "));
-        }
-    }
-    let _ = JointSpec::v_groove();
+fn session_user_iso_v_mm_quaternions_board_10x6() {
+    let dir = render_user("user", 0.0);
+    let t = truth(&dir);
+    let per = std::fs::read_to_string(dir.join("scan/profile_truth.json")).unwrap();
+    let per: serde_json::Value = serde_json::from_str(&per).unwrap();
+    assert_eq!(per["snaps"].as_array().unwrap().len(), 3, "a truth per snap");
+    assert_eq!(per["snaps"][1]["snap"], 2);
+    assert_eq!(per["snaps"][1]["class"], "v");
+    let from_images = run(&dir, SessionOverrides::default(), None);
+    assert_eq!(from_images.scan.measured(), 3);
+    check_groove("iso v 10x6 images", &from_images, &t);
+    let bundle = dir.join("calibration.json");
+    from_images.calibration.save(&bundle).unwrap();
+    let points = SessionOverrides {
+        scan_source: Some(ScanSource::Points),
+        ..Default::default()
+    };
+    check_groove("iso v 10x6 points", &run(&dir, points.clone(), Some(bundle.clone())), &t);
+
+    // The robot files in mm declared as metres (the flag overriding the
+    // manifest): the unit gate names the flag.
+    let metres = SessionOverrides {
+        robot_units: Some(weldscan::recording::LengthUnit::Metres),
+        ..Default::default()
+    };
+    let err = scan_groove(&ScanGrooveOptions {
+        data: dir.clone(),
+        overrides: metres,
+        calibration: Some(bundle.clone()),
+        ..Default::default()
+    })
+    .unwrap_err();
+    assert!(
+        matches!(&err, Error::ImplausibleUnits { declared: "m", likely: "mm", .. }),
+        "{err}"
+    );
+
+    // The camera that made the points, of another image size.
+    let small = bundle_at(&dir.join("small.json"), 640, 480);
+    let err = scan_groove(&ScanGrooveOptions {
+        data: dir.clone(),
+        overrides: SessionOverrides {
+            profiles_camera: Some(small.clone()),
+            ..points.clone()
+        },
+        calibration: Some(bundle.clone()),
+        ..Default::default()
+    })
+    .unwrap_err();
+    assert!(
+        matches!(&err, Error::PointsCameraMismatch { size: (640, 480), calibrated: (2048, 1088), .. }),
+        "{err}"
+    );
+    // A saved calibration of another camera size for the scan images.
+    let err = scan_groove(&ScanGrooveOptions {
+        data: dir.clone(),
+        calibration: Some(small.clone()),
+        ..Default::default()
+    })
+    .unwrap_err();
+    assert!(matches!(&err, Error::ImageSizeMismatch { camera: (640, 480), image: (2048, 1088), .. }), "{err}");
+
+    // A scan image missing: its robot row is named.
+    let moved = dir.join("02.png.away");
+    std::fs::rename(dir.join("scan/images/02.png"), &moved).unwrap();
+    let err = scan_groove(&ScanGrooveOptions {
+        data: dir.clone(),
+        calibration: Some(bundle.clone()),
+        ..Default::default()
+    })
+    .unwrap_err();
+    assert!(
+        matches!(&err, Error::MissingPartner { what: "robot row", number: 2, file, .. } if file.ends_with("flange_poses.csv")),
+        "{err}"
+    );
+    std::fs::rename(&moved, dir.join("scan/images/02.png")).unwrap();
+
+    // A calibration image missing: robot rows and images differ.
+    std::fs::rename(dir.join("calibration/images/05.png"), &moved).unwrap();
+    let err = weldscan::session::calibrate_session(
+        &weldscan::session::Session::open(&dir, &SessionOverrides::default()).unwrap(),
+        &Default::default(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(&err, Error::RowCountMismatch { rows: 8, images: 7, unpaired, .. } if unpaired == &[5]),
+        "{err}"
+    );
+    std::fs::rename(&moved, dir.join("calibration/images/05.png")).unwrap();
+
+    // Without its manifest the session has the recording's defaults: the
+    // board must be given, and quaternion files read as matrices say
+    // which columns are missing.
+    std::fs::rename(dir.join("session.json"), dir.join("session.json.away")).unwrap();
+    let err = scan_groove(&ScanGrooveOptions {
+        data: dir.clone(),
+        ..Default::default()
+    })
+    .unwrap_err();
+    assert!(err.to_string().contains("--board"), "{err}");
+    let err = scan_groove(&ScanGrooveOptions {
+        data: dir.clone(),
+        overrides: SessionOverrides {
+            board: Some((10, 6)),
+            square_mm: Some(20.0),
+            robot_units: Some(weldscan::recording::LengthUnit::Millimetres),
+            ..Default::default()
+        },
+        calibration: Some(bundle.clone()),
+        ..Default::default()
+    })
+    .unwrap_err();
+    assert!(
+        matches!(&err, Error::Parse { path, .. } if path.ends_with("flange_poses.csv")) && err.to_string().contains("r11"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Known failure (reported): the V of the test above with a 1.5 mm root
+/// gap, the table seen through it: measured root gap 0 and depth 13.27 for
+/// 12.00 (the flanks' crossing below the floor), thickness 12.026, top
+/// width 15.373 for 15.356 — the gap is not recognised by the groove
+/// measurement.
+#[test]
+#[ignore = "known failure of the groove measurement: a V's root gap with the floor seen (reported)"]
+fn session_user_iso_v_root_gap() {
+    let dir = render_user("user-gap", 1.5);
+    let r = run(&dir, SessionOverrides::default(), None);
+    check_groove("iso v gap 1.5 images", &r, &truth(&dir));
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -800,6 +800,14 @@ impl Session {
             }
             ScanSource::Points => {
                 let made_by = self.points_camera()?;
+                if made_by.image_size != camera.image_size {
+                    return Err(Error::PointsCameraMismatch {
+                        points_camera: self.path(&self.manifest.scan.points.camera.file),
+                        size: made_by.image_size,
+                        calibration: camera_file.to_path_buf(),
+                        calibrated: camera.image_size,
+                    });
+                }
                 snaps.iter().map(|s| read_profile_pixels(&s.file, &made_by)).collect()
             }
         }

@@ -56,7 +56,8 @@ impl Scanner {
     /// by number), assembles and measures it. Errors with
     /// [`Error::NoProfileMeasured`] when no snap gives a groove, and with
     /// [`Error::ImageSizeMismatch`] when the scan images are not the
-    /// calibrated camera's size.
+    /// calibrated camera's size ([`Error::PointsCameraMismatch`] for the
+    /// camera that made scan points).
     pub fn scan_session(&self, session: &Session) -> Result<SessionScan, Error> {
         self.scan_session_checked(session, &PlausibilityParams::default(), Path::new("the calibration"))
     }
