@@ -169,11 +169,13 @@ fn session_v_groove_board_9x6() {
     scene_with_board(JointKind::SingleV, 9, 6, 11, Some("9x6"));
 }
 
-/// Known failure (reported): root gap 0.81 mm for 1.0 (top width 15.94 for
-/// 16.0): the square face's edge lies between two columns (half a column
-/// is 0.1 mm at 600 mm); a groove-measurement matter.
+/// Known failure (reported): root gap 0.81 mm for 1.0, depth 15.10 for
+/// 15.0; the same from the exact points with the exact calibration
+/// (`session_known_failures_with_exact_calibration`): a groove-measurement
+/// matter (the square face's edge between two columns, and the root below
+/// the floor seen in the gap in some column phases).
 #[test]
-#[ignore = "long; known root-gap error of the single bevel, run with --include-ignored"]
+#[ignore = "known groove-measurement failure: single bevel root gap 0.81 for 1.0 (reported)"]
 fn session_single_bevel_board_8x5() {
     scene_with_board(JointKind::SingleBevel, 8, 5, 12, None);
 }
@@ -184,11 +186,12 @@ fn session_u_groove_board_10x6() {
     scene_with_board(JointKind::U, 10, 6, 13, None);
 }
 
-/// Fails since the merge of main at 17:00 (camera crate changes): thickness
-/// 15.060 for 15.000 (target ±0.05; 15.004 before, with k1k2 or auto alike);
-/// cause not investigated yet (reported).
+/// Known failure (reported): thickness 15.060 for 15.000 (target ±0.05).
+/// With the exact calibration the images give 15.016 and the exact points
+/// 15.000 (`session_known_failures_with_exact_calibration`): the extra
+/// 0.045 mm comes from the calibration of 8 views of the 8×5 board.
 #[test]
-#[ignore = "known failure since the 17:00 merge: thickness 15.060 (reported)"]
+#[ignore = "known calibration-side failure: double V thickness 15.060 (reported)"]
 fn session_double_v_board_8x5() {
     scene_with_board(JointKind::DoubleV, 8, 5, 14, None);
 }

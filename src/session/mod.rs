@@ -1,15 +1,10 @@
 //! A session: a folder of calibration views and a scan, described by an
 //! optional manifest `session.json`, and the whole chain on it.
 //!
-//! ```no_run
-//! use weldscan::session::{CalibrateParams, Session, SessionOverrides, calibrate_session};
-//! use weldscan::pipeline::Scanner;
-//! let session = Session::open("my_session".as_ref(), &SessionOverrides::default())?;
-//! let calibrated = calibrate_session(&session, &CalibrateParams::default())?;
-//! let scan = Scanner::new(calibrated.calibration).scan_session(&session)?;
-//! println!("{} of {} profiles measured", scan.measured(), scan.report.profiles.len());
-//! # Ok::<(), weldscan::Error>(())
-//! ```
+//! The whole chain in a few lines (`Session::open`, `calibrate_session`,
+//! `Scanner::scan_session`) runs as the doc example of
+//! `write_simulated_session` (feature `sim`) on a small simulated session
+//! written to a temporary folder.
 //!
 //! The manifest (every field optional except `format` and `version`; paths
 //! relative to the session folder; without a manifest every default
