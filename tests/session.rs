@@ -160,6 +160,22 @@ fn scene_with_board(kind: JointKind, cols: usize, rows: usize, seed: u64, script
             }
             assert!(v["reference"]["source"].as_str().unwrap().contains("ground truth"));
         }
+        // The same folder without its manifest, as a script would run it:
+        // board, square and the stripe files' row origin by flags, the
+        // default extraction settings.
+        std::fs::remove_file(dir.join("session.json")).unwrap();
+        let (cols, rows) = (board.split('x').next().unwrap(), board.split('x').nth(1).unwrap());
+        let plain = run(
+            &dir,
+            SessionOverrides {
+                board: Some((cols.parse().unwrap(), rows.parse().unwrap())),
+                square_mm: Some(20.0),
+                row_offset: Some(1.0),
+                ..Default::default()
+            },
+            None,
+        );
+        check_groove(&format!("{name} images, no manifest"), &plain, &t);
     }
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -700,4 +716,43 @@ fn session_user_iso_v_root_gap() {
     let r = run(&dir, SessionOverrides::default(), None);
     check_groove("iso v gap 1.5 images", &r, &truth(&dir));
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+#[ignore = "diagnosis"]
+fn session_diag_vgap() {
+    use weldscan::sim::{IsoClass, IsoJoint, Rig, SeamPath, Workpiece, scan_workpiece, scene_view};
+    let joint = IsoJoint {
+        thickness: 12.0,
+        root_gap: 1.5,
+        plate_widths: (35.0, 45.0),
+        ..IsoJoint::nominal(IsoClass::V)
+    };
+    let w = Workpiece::new(joint, SeamPath::Straight { length: 100.0 }).unwrap();
+    let s = scan_workpiece(&Rig::rig_2019(), &w, &scene_view(&w, 1, 5.0, 1)).unwrap();
+    let inv = s.base_from_workpiece.inverse();
+    let pts: Vec<nalgebra::Point2<f64>> = s.snaps[0]
+        .image
+        .truth
+        .iter()
+        .flatten()
+        .map(|t| {
+            let p = inv * t.point_world;
+            nalgebra::Point2::new(p.x, p.z)
+        })
+        .collect();
+    let near: Vec<_> = pts
+        .iter()
+        .filter(|p| p.x > -1.5 && p.x < 1.5)
+        .map(|p| format!("({:.3},{:.3})", p.x, p.y))
+        .collect();
+    eprintln!("near {}", near.join(" "));
+    let params = weldscan::groove::GrooveParams::default();
+    let segs = weldscan::groove::segment_profile(&pts, &params).unwrap();
+    for sg in &segs {
+        eprintln!("seg {:.3}..{:.3} n {}", sg.points[0].x, sg.points[sg.points.len() - 1].x, sg.points.len());
+    }
+    let m = weldscan::groove::measure_profile(&pts, &params).unwrap();
+    eprintln!("gap {:.3} depth {:.3} width {:.3} root ({:.3},{:.3})", m.root_gap, m.depth, m.top_width, m.root.x, m.root.y);
+    eprintln!("{params:?}");
 }
