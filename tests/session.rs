@@ -222,10 +222,16 @@ fn session_fillet_board_9x6() {
 /// the flags scripts use: `--data DIR --board CxR --square MM --json` and
 /// `--calibration FILE`; and `--data` without a value.
 fn binary_json(args: &[&str]) -> Option<(Option<i32>, String, String)> {
+    example("scan_groove", args)
+}
+
+/// Runs example `name` with `args`: (exit code, stdout, stderr); `None`
+/// when the binary was not built.
+fn example(name: &str, args: &[&str]) -> Option<(Option<i32>, String, String)> {
     let exe = std::env::current_exe().unwrap();
-    let bin = exe.parent()?.parent()?.join("examples/scan_groove");
+    let bin = exe.parent()?.parent()?.join("examples").join(name);
     if !bin.is_file() {
-        eprintln!("SKIP scan_groove binary: {} not built", bin.display());
+        eprintln!("SKIP {name} binary: {} not built", bin.display());
         return None;
     }
     let out = std::process::Command::new(&bin).args(args).output().unwrap();
@@ -234,6 +240,66 @@ fn binary_json(args: &[&str]) -> Option<(Option<i32>, String, String)> {
         String::from_utf8_lossy(&out.stdout).into_owned(),
         String::from_utf8_lossy(&out.stderr).into_owned(),
     ))
+}
+
+/// `simulate --scene iso:CLASS`: an ISO joint drawn from the seed, its
+/// truth per snap, the manifest declaring the robot files' unit and layout.
+#[test]
+fn session_simulate_iso_scene() {
+    let dir = temp_dir("iso-u");
+    std::fs::remove_dir_all(&dir).ok();
+    let out = dir.to_str().unwrap();
+    let common = ["--views", "3", "--snaps", "1", "--seed", "4", "--out", out];
+    if let Some((code, _, err)) = example("simulate", &[&["--scene", "iso:nope"][..], &common].concat()) {
+        assert_eq!(code, Some(2), "{err}");
+        assert!(err.contains("iso classes are"), "{err}");
+    }
+    if let Some((code, _, err)) = example("simulate", &[&["--scene", "v-groove", "--plain"][..], &common].concat()) {
+        assert_eq!(code, Some(2), "{err}");
+        assert!(err.contains("--plain"), "{err}");
+    }
+    let args = [
+        &[
+            "--scene",
+            "iso:u",
+            "--plain",
+            "--robot-units",
+            "mm",
+            "--pose-layout",
+            "quaternion",
+        ][..],
+        &common,
+    ]
+    .concat();
+    let Some((code, _, err)) = example("simulate", &args) else {
+        return;
+    };
+    assert_eq!(code, Some(0), "{err}");
+    let json = |f: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(dir.join(f)).unwrap()).unwrap()
+    };
+    let truth = json("ground_truth.json");
+    assert_eq!(truth["joint"]["kind"], "iso:u");
+    assert_eq!(truth["joint"]["seam"]["kind"], "straight");
+    let per = json("scan/profile_truth.json");
+    let snaps = per["snaps"].as_array().unwrap();
+    assert_eq!(snaps.len(), 1);
+    assert!(
+        snaps
+            .iter()
+            .all(|s| s["class"] == "u" && s["bottom_radius_mm"].as_f64().is_some())
+    );
+    // The same seed draws the same joint as the library.
+    let w = weldscan::session::iso_scene(weldscan::sim::IsoClass::U, 1, 4, true).unwrap();
+    assert!((truth["joint"]["thickness_mm"].as_f64().unwrap() - w.joint.thickness).abs() < 1e-12);
+    let m = json("session.json");
+    assert_eq!(m["scan"]["robot"]["units"], "mm");
+    assert_eq!(m["calibration"]["robot"]["layout"], "x,y,z,qx,qy,qz,qw");
+    let session = weldscan::session::Session::open(&dir, &SessionOverrides::default()).unwrap();
+    let views = session.calibration_views(&Default::default()).unwrap();
+    assert_eq!(views.len(), 3);
+    assert_eq!(session.scan_snaps(&Default::default()).unwrap().len(), 1);
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -524,7 +590,11 @@ fn session_known_failures_with_exact_calibration() {
         let exact = truth_bundle(&dir);
         for (label, source, bundle) in [
             ("images, exact calibration", None, Some(exact.clone())),
-            ("points, exact calibration", Some(ScanSource::Points), Some(exact.clone())),
+            (
+                "points, exact calibration",
+                Some(ScanSource::Points),
+                Some(exact.clone()),
+            ),
             ("images, calibrated", None, None),
         ] {
             let r = run(
@@ -536,7 +606,10 @@ fn session_known_failures_with_exact_calibration() {
                 bundle,
             );
             let keys = ["thickness_mm", "top_width_mm", "depth_mm", "root_gap_mm"];
-            let got: Vec<String> = keys.iter().map(|k| format!("{k} {:.3}", r.median(k).unwrap())).collect();
+            let got: Vec<String> = keys
+                .iter()
+                .map(|k| format!("{k} {}", r.median(k).map_or("none".into(), |v| format!("{v:.3}"))))
+                .collect();
             eprintln!("{name} {label}: {}", got.join(" "));
         }
         std::fs::remove_dir_all(&dir).ok();
@@ -602,7 +675,11 @@ fn session_user_iso_v_mm_quaternions_board_10x6() {
         scan_source: Some(ScanSource::Points),
         ..Default::default()
     };
-    check_groove("iso v 10x6 points", &run(&dir, points.clone(), Some(bundle.clone())), &t);
+    check_groove(
+        "iso v 10x6 points",
+        &run(&dir, points.clone(), Some(bundle.clone())),
+        &t,
+    );
 
     // The robot files in mm declared as metres (the flag overriding the
     // manifest): the unit gate names the flag.
@@ -618,7 +695,14 @@ fn session_user_iso_v_mm_quaternions_board_10x6() {
     })
     .unwrap_err();
     assert!(
-        matches!(&err, Error::ImplausibleUnits { declared: "m", likely: "mm", .. }),
+        matches!(
+            &err,
+            Error::ImplausibleUnits {
+                declared: "m",
+                likely: "mm",
+                ..
+            }
+        ),
         "{err}"
     );
 
@@ -635,7 +719,14 @@ fn session_user_iso_v_mm_quaternions_board_10x6() {
     })
     .unwrap_err();
     assert!(
-        matches!(&err, Error::PointsCameraMismatch { size: (640, 480), calibrated: (2048, 1088), .. }),
+        matches!(
+            &err,
+            Error::PointsCameraMismatch {
+                size: (640, 480),
+                calibrated: (2048, 1088),
+                ..
+            }
+        ),
         "{err}"
     );
     // A saved calibration of another camera size for the scan images.
@@ -645,7 +736,17 @@ fn session_user_iso_v_mm_quaternions_board_10x6() {
         ..Default::default()
     })
     .unwrap_err();
-    assert!(matches!(&err, Error::ImageSizeMismatch { camera: (640, 480), image: (2048, 1088), .. }), "{err}");
+    assert!(
+        matches!(
+            &err,
+            Error::ImageSizeMismatch {
+                camera: (640, 480),
+                image: (2048, 1088),
+                ..
+            }
+        ),
+        "{err}"
+    );
 
     // A scan image missing: its robot row is named.
     let moved = dir.join("02.png.away");
@@ -698,7 +799,8 @@ fn session_user_iso_v_mm_quaternions_board_10x6() {
     })
     .unwrap_err();
     assert!(
-        matches!(&err, Error::Parse { path, .. } if path.ends_with("flange_poses.csv")) && err.to_string().contains("r11"),
+        matches!(&err, Error::Parse { path, .. } if path.ends_with("flange_poses.csv"))
+            && err.to_string().contains("r11"),
         "{err}"
     );
     std::fs::remove_dir_all(&dir).ok();
@@ -716,43 +818,4 @@ fn session_user_iso_v_root_gap() {
     let r = run(&dir, SessionOverrides::default(), None);
     check_groove("iso v gap 1.5 images", &r, &truth(&dir));
     std::fs::remove_dir_all(&dir).ok();
-}
-
-#[test]
-#[ignore = "diagnosis"]
-fn session_diag_vgap() {
-    use weldscan::sim::{IsoClass, IsoJoint, Rig, SeamPath, Workpiece, scan_workpiece, scene_view};
-    let joint = IsoJoint {
-        thickness: 12.0,
-        root_gap: 1.5,
-        plate_widths: (35.0, 45.0),
-        ..IsoJoint::nominal(IsoClass::V)
-    };
-    let w = Workpiece::new(joint, SeamPath::Straight { length: 100.0 }).unwrap();
-    let s = scan_workpiece(&Rig::rig_2019(), &w, &scene_view(&w, 1, 5.0, 1)).unwrap();
-    let inv = s.base_from_workpiece.inverse();
-    let pts: Vec<nalgebra::Point2<f64>> = s.snaps[0]
-        .image
-        .truth
-        .iter()
-        .flatten()
-        .map(|t| {
-            let p = inv * t.point_world;
-            nalgebra::Point2::new(p.x, p.z)
-        })
-        .collect();
-    let near: Vec<_> = pts
-        .iter()
-        .filter(|p| p.x > -1.5 && p.x < 1.5)
-        .map(|p| format!("({:.3},{:.3})", p.x, p.y))
-        .collect();
-    eprintln!("near {}", near.join(" "));
-    let params = weldscan::groove::GrooveParams::default();
-    let segs = weldscan::groove::segment_profile(&pts, &params).unwrap();
-    for sg in &segs {
-        eprintln!("seg {:.3}..{:.3} n {}", sg.points[0].x, sg.points[sg.points.len() - 1].x, sg.points.len());
-    }
-    let m = weldscan::groove::measure_profile(&pts, &params).unwrap();
-    eprintln!("gap {:.3} depth {:.3} width {:.3} root ({:.3},{:.3})", m.root_gap, m.depth, m.top_width, m.root.x, m.root.y);
-    eprintln!("{params:?}");
 }

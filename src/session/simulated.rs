@@ -11,12 +11,10 @@ use weldscan_sim::{
     Support, Workpiece, build_joint, calibration_session, random_workpiece, scan_session, scan_workpiece, scene_view,
 };
 
-use super::{
-    BoardSpec, ExtractionSpec, Manifest, PointFiles, PointsCamera, PoseFileSpec, ScanSource, StripeFiles,
-};
-use crate::recording::{LengthUnit, PoseLayout};
+use super::{BoardSpec, ExtractionSpec, Manifest, PointFiles, PointsCamera, PoseFileSpec, ScanSource, StripeFiles};
 use crate::Error;
 use crate::calibration_file::CameraFile;
+use crate::recording::{LengthUnit, PoseLayout};
 
 /// What a simulated session scans.
 #[derive(Debug, Clone, PartialEq)]
@@ -108,13 +106,23 @@ pub fn iso_scene(class: IsoClass, snaps: usize, seed: u64, plain: bool) -> Resul
     Ok(random_workpiece(class, &params, seed)?)
 }
 
+/// A robot file's row: number, flange pose, joint values if known.
+type PoseRow = (usize, Isometry3<f64>, Option<[f64; 6]>);
+
 /// The rows of a robot file: the header and one line per pose (`n`,
 /// pose, and for the matrix layout optionally joint values).
-fn robot_file(id: &str, poses: &[(usize, Isometry3<f64>, Option<[f64; 6]>)], unit: LengthUnit, layout: PoseLayout) -> String {
+fn robot_file(
+    id: &str,
+    poses: &[PoseRow],
+    unit: LengthUnit,
+    layout: PoseLayout,
+) -> String {
     let scale = 1.0 / unit.to_mm();
     let joints = poses.iter().all(|p| p.2.is_some());
     let mut s = match layout {
-        PoseLayout::Matrix if joints => format!("{id},q1,q2,q3,q4,q5,q6,r11,r12,r13,tx,r21,r22,r23,ty,r31,r32,r33,tz\n"),
+        PoseLayout::Matrix if joints => {
+            format!("{id},q1,q2,q3,q4,q5,q6,r11,r12,r13,tx,r21,r22,r23,ty,r31,r32,r33,tz\n")
+        }
         PoseLayout::Matrix => format!("{id},r11,r12,r13,tx,r21,r22,r23,ty,r31,r32,r33,tz\n"),
         PoseLayout::Quaternion => format!("{id},x,y,z,qx,qy,qz,qw\n"),
     };
