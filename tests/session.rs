@@ -242,22 +242,55 @@ fn example(name: &str, args: &[&str]) -> Option<(Option<i32>, String, String)> {
     ))
 }
 
-/// `simulate --scene iso:CLASS`: an ISO joint drawn from the seed, its
-/// truth per snap, the manifest declaring the robot files' unit and layout.
+/// `simulate`'s scene and robot-file flags: in `--help`, and refused when
+/// wrong (exit 2, the message says what is accepted).
 #[test]
+fn session_simulate_flags() {
+    let out = std::env::temp_dir().join("weldscan-session-never-written");
+    let out = out.to_str().unwrap();
+    if let Some((code, help, _)) = example("simulate", &["--help"]) {
+        assert_eq!(code, Some(0));
+        for flag in [
+            "iso:CLASS",
+            "--robot-units",
+            "--pose-layout",
+            "--plain",
+            "profile_truth.json",
+        ] {
+            assert!(help.contains(flag), "--help lacks {flag}");
+        }
+    }
+    for (args, words) in [
+        (&["--scene", "iso:nope"][..], "iso classes are"),
+        (&["--scene", "v-groove", "--plain"][..], "--plain"),
+        (
+            &["--scene", "iso:v", "--pose-layout", "euler"][..],
+            "matrix or quaternion",
+        ),
+        (&["--scene", "iso:v", "--robot-units", "inch"][..], "m or mm"),
+    ] {
+        if let Some((code, _, err)) = example("simulate", &[args, &["--out", out]].concat()) {
+            assert_eq!(code, Some(2), "{args:?}: {err}");
+            assert!(err.contains(words), "{args:?}: {err}");
+        }
+    }
+    assert!(!Path::new(out).exists());
+    // The same seed draws the same joint.
+    let u = |seed| weldscan::session::iso_scene(weldscan::sim::IsoClass::U, 3, seed, true).unwrap();
+    assert_eq!(u(4), u(4));
+    assert_ne!(u(4), u(5));
+}
+
+/// `simulate --scene iso:CLASS` through the binary (built unoptimised by
+/// `cargo test`, so slow): an ISO joint drawn from the seed, its truth per
+/// snap, the manifest declaring the robot files' unit and layout.
+#[test]
+#[ignore = "slow (the example binary renders unoptimised): cargo test --test main session_simulate_iso_scene -- --ignored"]
 fn session_simulate_iso_scene() {
     let dir = temp_dir("iso-u");
     std::fs::remove_dir_all(&dir).ok();
     let out = dir.to_str().unwrap();
     let common = ["--views", "3", "--snaps", "1", "--seed", "4", "--out", out];
-    if let Some((code, _, err)) = example("simulate", &[&["--scene", "iso:nope"][..], &common].concat()) {
-        assert_eq!(code, Some(2), "{err}");
-        assert!(err.contains("iso classes are"), "{err}");
-    }
-    if let Some((code, _, err)) = example("simulate", &[&["--scene", "v-groove", "--plain"][..], &common].concat()) {
-        assert_eq!(code, Some(2), "{err}");
-        assert!(err.contains("--plain"), "{err}");
-    }
     let args = [
         &[
             "--scene",
@@ -661,11 +694,26 @@ fn render_user(name: &str, root_gap: f64) -> PathBuf {
 fn session_user_iso_v_mm_quaternions_board_10x6() {
     let dir = render_user("user", 0.0);
     let t = truth(&dir);
+    let fail = |overrides: SessionOverrides, calibration: Option<PathBuf>| {
+        scan_groove(&ScanGrooveOptions {
+            data: dir.clone(),
+            overrides,
+            calibration,
+            ..Default::default()
+        })
+        .unwrap_err()
+    };
     let per = std::fs::read_to_string(dir.join("scan/profile_truth.json")).unwrap();
     let per: serde_json::Value = serde_json::from_str(&per).unwrap();
     assert_eq!(per["snaps"].as_array().unwrap().len(), 3, "a truth per snap");
     assert_eq!(per["snaps"][1]["snap"], 2);
     assert_eq!(per["snaps"][1]["class"], "v");
+    let manifest = std::fs::read_to_string(dir.join("session.json")).unwrap();
+    let manifest: serde_json::Value = serde_json::from_str(&manifest).unwrap();
+    for part in ["calibration", "scan"] {
+        assert_eq!(manifest[part]["robot"]["units"], "mm");
+        assert_eq!(manifest[part]["robot"]["layout"], "x,y,z,qx,qy,qz,qw");
+    }
     let from_images = run(&dir, SessionOverrides::default(), None);
     assert_eq!(from_images.scan.measured(), 3);
     check_groove("iso v 10x6 images", &from_images, &t);
@@ -687,13 +735,7 @@ fn session_user_iso_v_mm_quaternions_board_10x6() {
         robot_units: Some(weldscan::recording::LengthUnit::Metres),
         ..Default::default()
     };
-    let err = scan_groove(&ScanGrooveOptions {
-        data: dir.clone(),
-        overrides: metres,
-        calibration: Some(bundle.clone()),
-        ..Default::default()
-    })
-    .unwrap_err();
+    let err = fail(metres, Some(bundle.clone()));
     assert!(
         matches!(
             &err,
@@ -708,16 +750,13 @@ fn session_user_iso_v_mm_quaternions_board_10x6() {
 
     // The camera that made the points, of another image size.
     let small = bundle_at(&dir.join("small.json"), 640, 480);
-    let err = scan_groove(&ScanGrooveOptions {
-        data: dir.clone(),
-        overrides: SessionOverrides {
+    let err = fail(
+        SessionOverrides {
             profiles_camera: Some(small.clone()),
             ..points.clone()
         },
-        calibration: Some(bundle.clone()),
-        ..Default::default()
-    })
-    .unwrap_err();
+        Some(bundle.clone()),
+    );
     assert!(
         matches!(
             &err,
@@ -730,12 +769,7 @@ fn session_user_iso_v_mm_quaternions_board_10x6() {
         "{err}"
     );
     // A saved calibration of another camera size for the scan images.
-    let err = scan_groove(&ScanGrooveOptions {
-        data: dir.clone(),
-        calibration: Some(small.clone()),
-        ..Default::default()
-    })
-    .unwrap_err();
+    let err = fail(SessionOverrides::default(), Some(small.clone()));
     assert!(
         matches!(
             &err,
@@ -751,12 +785,7 @@ fn session_user_iso_v_mm_quaternions_board_10x6() {
     // A scan image missing: its robot row is named.
     let moved = dir.join("02.png.away");
     std::fs::rename(dir.join("scan/images/02.png"), &moved).unwrap();
-    let err = scan_groove(&ScanGrooveOptions {
-        data: dir.clone(),
-        calibration: Some(bundle.clone()),
-        ..Default::default()
-    })
-    .unwrap_err();
+    let err = fail(SessionOverrides::default(), Some(bundle.clone()));
     assert!(
         matches!(&err, Error::MissingPartner { what: "robot row", number: 2, file, .. } if file.ends_with("flange_poses.csv")),
         "{err}"
@@ -780,24 +809,17 @@ fn session_user_iso_v_mm_quaternions_board_10x6() {
     // board must be given, and quaternion files read as matrices say
     // which columns are missing.
     std::fs::rename(dir.join("session.json"), dir.join("session.json.away")).unwrap();
-    let err = scan_groove(&ScanGrooveOptions {
-        data: dir.clone(),
-        ..Default::default()
-    })
-    .unwrap_err();
+    let err = fail(SessionOverrides::default(), None);
     assert!(err.to_string().contains("--board"), "{err}");
-    let err = scan_groove(&ScanGrooveOptions {
-        data: dir.clone(),
-        overrides: SessionOverrides {
+    let err = fail(
+        SessionOverrides {
             board: Some((10, 6)),
             square_mm: Some(20.0),
             robot_units: Some(weldscan::recording::LengthUnit::Millimetres),
             ..Default::default()
         },
-        calibration: Some(bundle.clone()),
-        ..Default::default()
-    })
-    .unwrap_err();
+        Some(bundle.clone()),
+    );
     assert!(
         matches!(&err, Error::Parse { path, .. } if path.ends_with("flange_poses.csv"))
             && err.to_string().contains("r11"),

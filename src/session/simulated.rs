@@ -111,12 +111,7 @@ type PoseRow = (usize, Isometry3<f64>, Option<[f64; 6]>);
 
 /// The rows of a robot file: the header and one line per pose (`n`,
 /// pose, and for the matrix layout optionally joint values).
-fn robot_file(
-    id: &str,
-    poses: &[PoseRow],
-    unit: LengthUnit,
-    layout: PoseLayout,
-) -> String {
+fn robot_file(id: &str, poses: &[PoseRow], unit: LengthUnit, layout: PoseLayout) -> String {
     let scale = 1.0 / unit.to_mm();
     let joints = poses.iter().all(|p| p.2.is_some());
     let mut s = match layout {
