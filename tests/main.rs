@@ -14,6 +14,7 @@ mod interop;
 mod interop_report;
 mod kr16_robot;
 mod laser_real;
+mod never_panics;
 mod passes;
 mod pipeline;
 mod profile_real;

@@ -26,6 +26,7 @@ pub fn run_cli<A>(
     parse: impl FnOnce() -> Result<Option<A>, String>,
     run: impl FnOnce(&A) -> Result<(), String>,
 ) -> ExitCode {
+    quiet_on_closed_stdout();
     match parse() {
         Ok(None) => {
             println!("{help}");
@@ -47,6 +48,30 @@ pub fn run_cli<A>(
             ExitCode::from(2)
         }
     }
+}
+
+/// Exit code of a run whose standard output was closed by the reader
+/// (`example … | head`): 128 + SIGPIPE, as a shell reports a process ended
+/// by that signal.
+pub const CLOSED_STDOUT_EXIT: i32 = 141;
+
+/// `println!` panics when the reader of standard output has gone (a pipe
+/// into `head`); such a run ends quietly with [`CLOSED_STDOUT_EXIT`]
+/// instead of a panic message. Every other panic keeps the default report.
+fn quiet_on_closed_stdout() {
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let message = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if message.starts_with("failed printing to stdout") && message.contains("Broken pipe") {
+            std::process::exit(CLOSED_STDOUT_EXIT);
+        }
+        default_hook(info);
+    }));
 }
 
 /// Whether a [`progress`] line is open on standard error.
@@ -338,6 +363,15 @@ pub fn board(text: &str) -> Result<(usize, usize), String> {
     let cols = count_in("--board columns", c, 2, MAX_BOARD_CORNERS)?;
     let rows = count_in("--board rows", r, 2, MAX_BOARD_CORNERS)?;
     Ok((cols, rows))
+}
+
+/// Largest `--row-offset` accepted (pixels).
+pub const MAX_ROW_OFFSET_PX: f64 = 10_000.0;
+
+/// Parses `--row-offset PX`: a finite number of pixels within
+/// ±[`MAX_ROW_OFFSET_PX`].
+pub fn row_offset(text: &str) -> Result<f64, String> {
+    number_in("--row-offset", text, -MAX_ROW_OFFSET_PX, MAX_ROW_OFFSET_PX)
 }
 
 /// The largest board square accepted (mm).
