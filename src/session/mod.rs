@@ -1,15 +1,10 @@
 //! A session: a folder of calibration views and a scan, described by an
 //! optional manifest `session.json`, and the whole chain on it.
 //!
-//! ```no_run
-//! use weldscan::session::{CalibrateParams, Session, SessionOverrides, calibrate_session};
-//! use weldscan::pipeline::Scanner;
-//! let session = Session::open("my_session".as_ref(), &SessionOverrides::default())?;
-//! let calibrated = calibrate_session(&session, &CalibrateParams::default())?;
-//! let scan = Scanner::new(calibrated.calibration).scan_session(&session)?;
-//! println!("{} of {} profiles measured", scan.measured(), scan.report.profiles.len());
-//! # Ok::<(), weldscan::Error>(())
-//! ```
+//! The whole chain in a few lines (`Session::open`, `calibrate_session`,
+//! `Scanner::scan_session`) runs as the doc example of
+//! `write_simulated_session` (feature `sim`) on a small simulated session
+//! written to a temporary folder.
 //!
 //! The manifest (every field optional except `format` and `version`; paths
 //! relative to the session folder; without a manifest every default
@@ -63,7 +58,10 @@ pub use calibrate::{
 };
 pub use report::{GrooveRun, Reference, ScanGrooveOptions, SessionScan, scan_groove};
 #[cfg(feature = "sim")]
-pub use simulated::{SimulatedSession, run_builtin_simulation, scene_joint, scene_name, write_simulated_session};
+pub use simulated::{
+    SNAP_STEP_MM, SimulatedScene, SimulatedSession, iso_scene, run_builtin_simulation, scene_joint, scene_name,
+    write_simulated_session,
+};
 
 /// The `format` field of a session manifest.
 pub const SESSION_FORMAT: &str = "weldscan-session";
@@ -797,6 +795,14 @@ impl Session {
             }
             ScanSource::Points => {
                 let made_by = self.points_camera()?;
+                if made_by.image_size != camera.image_size {
+                    return Err(Error::PointsCameraMismatch {
+                        points_camera: self.path(&self.manifest.scan.points.camera.file),
+                        size: made_by.image_size,
+                        calibration: camera_file.to_path_buf(),
+                        calibrated: camera.image_size,
+                    });
+                }
                 snaps.iter().map(|s| read_profile_pixels(&s.file, &made_by)).collect()
             }
         }
