@@ -31,9 +31,10 @@ fn expected_class(class: IsoClass) -> Option<JointClass> {
     match class {
         IsoClass::V | IsoClass::Y | IsoClass::DoubleV => Some(JointClass::SingleV),
         IsoClass::SingleBevel | IsoClass::DoubleBevel => Some(JointClass::SingleBevel),
-        IsoClass::U | IsoClass::J => Some(JointClass::U),
+        IsoClass::U => Some(JointClass::U),
+        IsoClass::J => Some(JointClass::J),
         IsoClass::Fillet | IsoClass::Lap => Some(JointClass::Fillet),
-        IsoClass::I => None,
+        IsoClass::I => Some(JointClass::SquareButt),
     }
 }
 
@@ -47,8 +48,35 @@ fn joint_class(j: &Joint) -> JointClass {
 /// One measured profile against its truth.
 struct Outcome {
     class: IsoClass,
+    seed: u64,
+    snap: usize,
     truth: SectionTruth,
     measured: Option<Joint>,
+    /// Why it was not measured (the error's message).
+    error: Option<String>,
+}
+
+/// With `GROOVE_SWEEP_DUMP=DIR` set, writes each profile's laser-plane
+/// points `(s, h)` with its truth to `DIR/CLASS_SEED_SNAP.txt` (for looking
+/// at failures; not used by the assertions).
+fn dump_profiles(class: IsoClass, seed: u64, cloud: &weldscan::groove::PointCloud, plane: &weldscan::geometry::Plane, truth: &[SectionTruth]) {
+    let Ok(dir) = std::env::var("GROOVE_SWEEP_DUMP") else {
+        return;
+    };
+    let frame = weldscan::groove::ProfileFrame::new(plane);
+    for (snap, idx) in cloud.indices_by_snap().iter().enumerate() {
+        let mut text = String::new();
+        if let Some(t) = truth.get(snap) {
+            for (k, v) in t.entries() {
+                text.push_str(&format!("# {k} {v}\n"));
+            }
+        }
+        for &i in idx {
+            let q = frame.to_2d(&cloud.points[i].camera);
+            text.push_str(&format!("{} {}\n", q.x, q.y));
+        }
+        let _ = std::fs::write(format!("{dir}/{class}_{seed}_{snap}.txt"), text);
+    }
 }
 
 /// Renders and measures the scene of `seed` (class `IsoClass::ALL[seed %
@@ -61,21 +89,38 @@ fn measure_scene(rig: &Rig, seed: u64, class: Option<IsoClass>, snaps: usize) ->
     let profiles = sim_profiles(&scan.snaps);
     let poses: Vec<Isometry3<f64>> = scan.snaps.iter().map(|s| s.base_from_flange).collect();
     let cams: Vec<_> = poses.iter().map(|p| p * rig.flange_from_camera).collect();
-    let report = assemble(
+    let cloud = assemble(
         &LaserSensor::new(rig.camera, rig.laser_plane),
         &rig.flange_from_camera,
         &poses,
         &profiles,
-    )
-    .ok()
-    .and_then(|cloud| measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).ok());
+    );
+    if let Ok(cloud) = &cloud {
+        dump_profiles(class, seed, cloud, &rig.laser_plane, &scan.truth);
+    }
+    let report = cloud
+        .map_err(|e| e.to_string())
+        .and_then(|cloud| measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).map_err(|e| e.to_string()));
     scan.truth
         .into_iter()
         .enumerate()
-        .map(|(k, truth)| Outcome {
-            class,
-            measured: report.as_ref().and_then(|r| r.profiles.get(k)?.as_ref().ok().cloned()),
-            truth,
+        .map(|(k, truth)| {
+            let got = match &report {
+                Ok(r) => match r.profiles.get(k) {
+                    Some(Ok(j)) => Ok(j.clone()),
+                    Some(Err(e)) => Err(e.to_string()),
+                    None => Err("no profile".to_string()),
+                },
+                Err(e) => Err(e.clone()),
+            };
+            Outcome {
+                class,
+                seed,
+                snap: k,
+                measured: got.as_ref().ok().cloned(),
+                error: got.err(),
+                truth,
+            }
         })
         .collect()
 }
@@ -90,6 +135,9 @@ struct Tally {
     /// Per class: profiles, measured at all, class right.
     per_class: Vec<(IsoClass, usize, usize, usize)>,
     errors: Vec<(GrooveParameter, Vec<f64>)>,
+    /// One line per profile whose class is wrong: seed, snap, class, what
+    /// was measured (or why not).
+    failures: Vec<String>,
 }
 
 fn visible_when_filled(p: GrooveParameter) -> bool {
@@ -126,6 +174,14 @@ impl Tally {
         c.1 += 1;
         c.2 += usize::from(o.measured.is_some());
         c.3 += usize::from(right);
+        if !right {
+            let got = match (&o.measured, &o.error) {
+                (Some(m), _) => format!("{:?}", joint_class(m)),
+                (None, Some(e)) => e.clone(),
+                (None, None) => "nothing".to_string(),
+            };
+            self.failures.push(format!("seed {} snap {} {}: {got}", o.seed, o.snap, o.class));
+        }
         let Some(m) = o.measured.as_ref().filter(|_| right) else {
             return;
         };
@@ -181,6 +237,11 @@ impl Tally {
             if let Some((n, med, p95)) = self.stats(p) {
                 let unit = if p == GrooveParameter::Area { "%" } else { "" };
                 eprintln!("| {} | {n} | {med:.3}{unit} | {p95:.3}{unit} |", p.key());
+            }
+        }
+        if std::env::var_os("GROOVE_SWEEP_FAILURES").is_some() {
+            for f in &self.failures {
+                eprintln!("class wrong: {f}");
             }
         }
     }

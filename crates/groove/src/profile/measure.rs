@@ -6,7 +6,8 @@ use weldscan_geometry::Line2;
 use super::derive::{Lines, derive};
 use super::errors::propagated_errors;
 use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upward};
-use super::pairing::{Pair, flank_end, flank_pair};
+use super::pairing::{Pair, flank_end, flank_pair, tops};
+use super::rounded::{rounded_groove, square_butt};
 use super::root::{narrow_gap_floor, u_bottom};
 use super::thickness::support_beside;
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, segment_profile};
@@ -22,7 +23,25 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     params.validate()?;
     let segments = segment_profile(points, params)?;
     let no = GrooveError::no;
-    let pair = flank_pair(&segments, params)?;
+    // A rounded root (U, J) or a square butt (I) between neighbouring tops.
+    let (flat, top_list, _) = tops(&segments, params)?;
+    for w in top_list.windows(2) {
+        if let Some(m) = rounded_groove(points, &segments, &flat, w[0], w[1], params) {
+            return Ok(m);
+        }
+    }
+    let pair = match flank_pair(&segments, params) {
+        Err(GrooveError::NoGroove {
+            reason: NoGrooveReason::NoFlankBetweenTops,
+        }) => {
+            let butt = top_list
+                .windows(2)
+                .filter_map(|w| square_butt(points, &segments, &flat, w[0], w[1], params))
+                .max_by(|a, b| a.root_gap.total_cmp(&b.root_gap));
+            return butt.ok_or_else(|| no(NoGrooveReason::NoFlankBetweenTops));
+        }
+        other => other?,
+    };
     let Pair { l, fl, fr, r, .. } = pair;
     let up = upward(&segments[l].line);
     // A square face (single bevel): the line normal to the plate top
@@ -198,6 +217,7 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         thickness: d.thickness,
         centre: nalgebra::center(&d.left_edge, &d.right_edge),
         standard_errors: se,
+        depth_seen: true,
         segments,
     })
 }

@@ -15,9 +15,15 @@ pub enum JointClass {
     /// A fillet (T or corner) joint: two straight legs meeting at a concave
     /// corner, scanned from the side ([`measure_fillet`](crate::measure_fillet)).
     Fillet,
-    /// Two flanks joined by a rounded bottom (a circular arc tangent to
-    /// both): U and J preparations.
+    /// Two walls joined by a rounded bottom (a circular arc on each side,
+    /// the walls tangent to them): the U preparation.
     U,
+    /// One rounded wall (an arc with its wall tangent) and one square face:
+    /// the J (HU) preparation.
+    J,
+    /// Square butt (I): two square faces with a gap between the plate
+    /// tops, no flanks.
+    SquareButt,
 }
 
 impl JointClass {
@@ -29,12 +35,14 @@ impl JointClass {
             JointClass::SingleBevel => "HVGroove",
             JointClass::U => "UGroove",
             JointClass::Fillet => "FFGroove",
+            JointClass::J => "HUGroove",
+            JointClass::SquareButt => "IGroove",
         }
     }
 
     /// The ISO 9692-1 reference numbers WelDX lists for the class's groove
     /// type (a single V is 1.3, or 1.5 with a root face; for the fillet the
-    /// T joint's 3.1.1 of WelDX's FF-groove).
+    /// T joint's 3.1.1 of WelDX's FF-groove; `"IGroove"` 1.2.1, `"HUGroove"` 1.11).
     ///
     /// ```
     /// use weldscan_groove::JointClass;
@@ -46,6 +54,8 @@ impl JointClass {
             JointClass::SingleBevel => &["1.9.1", "1.9.2", "2.8"],
             JointClass::U => &["1.8"],
             JointClass::Fillet => &["3.1.1"],
+            JointClass::J => &["1.11"],
+            JointClass::SquareButt => &["1.2.1"],
         }
     }
 }
@@ -66,7 +76,9 @@ pub struct GrooveMeasurement {
     /// Distance between the top edges.
     pub top_width: f64,
     /// Distance of the root (or of the midpoint of the flank ends, with a
-    /// root gap) below the left plate top.
+    /// root gap) below the left plate top; 0 for a square butt whose gap
+    /// shows no floor and whose support is not seen
+    /// ([`value`](Self::value) gives `None` for depth and area then).
     pub depth: f64,
     /// Left flank's angle from the normal of the left plate top.
     pub left_bevel: f64,
@@ -96,6 +108,8 @@ pub struct GrooveMeasurement {
     /// [`standard_error`](Self::standard_error). A single bevel's width and
     /// area also carry the square edge's sampling (a column spacing over √12).
     pub(crate) standard_errors: ParameterValues,
+    /// Whether the depth was seen (see [`depth`](Self::depth)).
+    pub(crate) depth_seen: bool,
     /// The straight pieces.
     pub segments: Vec<Segment>,
 }
@@ -139,13 +153,13 @@ impl GrooveMeasurement {
         let internal = match p {
             GrooveParameter::Thickness => self.thickness,
             GrooveParameter::TopWidth => Some(self.top_width),
-            GrooveParameter::Depth => Some(self.depth),
+            GrooveParameter::Depth => self.depth_seen.then_some(self.depth),
             GrooveParameter::LeftBevel => Some(self.left_bevel),
             GrooveParameter::RightBevel => Some(self.right_bevel),
             GrooveParameter::IncludedAngle => Some(self.included_angle),
             GrooveParameter::RootGap => Some(self.root_gap),
             GrooveParameter::RootFace => self.root_face,
-            GrooveParameter::Area => Some(self.area),
+            GrooveParameter::Area => self.depth_seen.then_some(self.area),
             GrooveParameter::Misalignment => Some(self.misalignment),
             GrooveParameter::BottomRadius => self.bottom_radius,
         };

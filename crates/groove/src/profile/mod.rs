@@ -18,6 +18,7 @@ mod measurement;
 mod pairing;
 mod params;
 mod root;
+mod rounded;
 mod segment;
 mod thickness;
 

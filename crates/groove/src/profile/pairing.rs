@@ -23,13 +23,15 @@ pub(super) struct Pair {
 /// Finds the plate tops (the flat pieces within `top_band_mm` of the
 /// highest flat level) with sloping flanks between them; the widest such
 /// opening.
-pub(super) fn flank_pair(segments: &[Segment], params: &GrooveParams) -> Result<Pair, GrooveError> {
-    let no = GrooveError::no;
+/// The pieces' flat flags (within `flat_angle` of the longest piece:
+/// tops, table, floor) and the plate tops among them (flat pieces within
+/// `top_band_mm` of the highest flat level), in `s` order.
+pub(super) fn tops(segments: &[Segment], params: &GrooveParams) -> Result<(Vec<bool>, Vec<usize>, f64), GrooveError> {
     // Reference direction: the longest piece.
     let longest = segments
         .iter()
         .max_by(|a, b| (a.s_range().1 - a.s_range().0).total_cmp(&(b.s_range().1 - b.s_range().0)))
-        .ok_or_else(|| no(NoGrooveReason::NoStraightPiece))?;
+        .ok_or_else(|| GrooveError::no(NoGrooveReason::NoStraightPiece))?;
     let reference = longest.slope();
     let flat: Vec<bool> = segments
         .iter()
@@ -42,7 +44,18 @@ pub(super) fn flank_pair(segments: &[Segment], params: &GrooveParams) -> Result<
         .map(|(s, _)| mean_height(s))
         .fold(f64::NEG_INFINITY, f64::max);
     let top_floor = top_level - params.top_band_mm;
-    let is_top = |i: usize| flat[i] && mean_height(&segments[i]) > top_floor;
+    let tops = (0..segments.len())
+        .filter(|&i| flat[i] && mean_height(&segments[i]) > top_floor)
+        .collect();
+    Ok((flat, tops, reference))
+}
+
+/// Finds the plate tops ([`tops`]) with sloping flanks between them; the
+/// widest such opening.
+pub(super) fn flank_pair(segments: &[Segment], params: &GrooveParams) -> Result<Pair, GrooveError> {
+    let no = GrooveError::no;
+    let (flat, top_list, reference) = tops(segments, params)?;
+    let is_top = |i: usize| top_list.contains(&i);
     // A falling piece followed (in s) by a rising one, between tops. A
     // single sloping piece is a single-bevel joint: its square face is
     // (nearly) parallel to the view and stands in as a virtual flank.

@@ -25,7 +25,7 @@ pub struct GrooveParams {
     pub corner_trim_mm: f64,
     /// A hole wider than this (mm) ends a flank at the root.
     pub end_hole_mm: f64,
-    /// Largest root gap (mm) of a single-bevel joint.
+    /// Largest root gap (mm) of a single-bevel or a square-butt (I) joint.
     pub max_bevel_root_gap_mm: f64,
     /// Flank ends farther apart than this (mm) make a root gap.
     pub min_root_gap_mm: f64,
@@ -56,6 +56,13 @@ pub struct GrooveParams {
     pub end_turn_angle: f64,
     /// Smallest and largest angle (rad) between a fillet's legs.
     pub fillet_angle_range: (f64, f64),
+    /// Smallest and largest radius (mm) of a U or J groove's rounded root
+    /// (ISO 9692-1 draws R of 4–8 mm; a circle smaller than the lower
+    /// bound through a sharp V corner is no rounded root).
+    pub bottom_radius_range_mm: (f64, f64),
+    /// A rounded root's points lie this far (mm) or farther from their
+    /// chord (a straight flank's do not).
+    pub min_arc_sagitta_mm: f64,
 }
 
 impl Default for GrooveParams {
@@ -63,7 +70,8 @@ impl Default for GrooveParams {
     /// RANSAC points, a 2 mm support band, ribs 0.3 mm high within 3 mm,
     /// roots within 0.5 mm of the seam line, smoothed over 25 mm, tops
     /// within 3 mm of the highest level, flank ends at a 20° turn, fillet
-    /// legs 45°–135° apart.
+    /// legs 45°–135° apart, rounded roots of radius 1–30 mm curving 0.3 mm
+    /// from their chord.
     fn default() -> Self {
         Self {
             line_threshold_mm: 0.2,
@@ -85,6 +93,8 @@ impl Default for GrooveParams {
             top_band_mm: 3.0,
             end_turn_angle: 20f64.to_radians(),
             fillet_angle_range: (45f64.to_radians(), 135f64.to_radians()),
+            bottom_radius_range_mm: (1.0, 30.0),
+            min_arc_sagitta_mm: 0.3,
         }
     }
 }
@@ -113,6 +123,7 @@ impl GrooveParams {
             ("seam_window_mm", self.seam_window_mm),
             ("top_band_mm", self.top_band_mm),
             ("support_band_mm", self.support_band_mm),
+            ("min_arc_sagitta_mm", self.min_arc_sagitta_mm),
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
@@ -139,6 +150,13 @@ impl GrooveParams {
         }
         if !(hi > lo && hi < std::f64::consts::PI) {
             return bad("fillet_angle_range.1", hi, "in (fillet_angle_range.0, π) rad");
+        }
+        let (rlo, rhi) = self.bottom_radius_range_mm;
+        if !(rlo.is_finite() && rlo > 0.0) {
+            return bad("bottom_radius_range_mm.0", rlo, "finite and > 0 (mm)");
+        }
+        if !(rhi.is_finite() && rhi > rlo) {
+            return bad("bottom_radius_range_mm.1", rhi, "finite and > bottom_radius_range_mm.0 (mm)");
         }
         for (name, v, min) in [
             ("min_segment_points", self.min_segment_points, 3),

@@ -1,0 +1,419 @@
+//! Grooves found by their root's shape rather than by a flank pair: a
+//! rounded root (U: an arc on each side; J: an arc on one side, a square
+//! face on the other) and a square butt (I: a gap between two plate tops,
+//! no flanks). Steep walls (5°–20° from the plate normal) are often not
+//! seen from above at all: a wall is then the tangent from the plate's top
+//! edge to its arc.
+
+use nalgebra::{Point2, Vector2};
+use weldscan_geometry::{Line2, fit_line2_tls};
+
+use super::circle::fit_circle;
+use super::lines::{Project, angle_between, half_step_beyond, mean_height, sample_spacing, upward};
+use super::measurement::ParameterValues;
+use super::pairing::Pair;
+use super::thickness::support_beside;
+use super::{GrooveMeasurement, GrooveParams, JointClass, Segment};
+
+/// One side's rounded root: the arc's centre and radius, the wall's
+/// tangent point on it and the arc's lowest point.
+#[derive(Debug, Clone, Copy)]
+struct Arc {
+    centre: Point2<f64>,
+    radius: f64,
+    tangent: Point2<f64>,
+    bottom: Point2<f64>,
+}
+
+/// The plate tops' facing ends: the last sample plus half a spacing (the
+/// edge lies between that sample and the next column's ray).
+fn edges(top_l: &Segment, top_r: &Segment) -> (Point2<f64>, Point2<f64>) {
+    let tail = |pts: &mut dyn Iterator<Item = &Point2<f64>>| -> Point2<f64> {
+        let near: Vec<Point2<f64>> = pts.take(11).copied().collect();
+        let dir = near.get(1).map_or(Vector2::zeros(), |p| near[0] - p);
+        half_step_beyond(near[0], dir, sample_spacing(&near))
+    };
+    let el = top_l.line.project(&tail(&mut top_l.points.iter().rev()));
+    let er = top_r.line.project(&tail(&mut top_r.points.iter()));
+    (el, er)
+}
+
+/// The circle through three points; `None` when they are (nearly) collinear.
+fn circumcircle(a: Point2<f64>, b: Point2<f64>, c: Point2<f64>) -> Option<(Point2<f64>, f64)> {
+    let (ab, ac) = (b - a, c - a);
+    let d = 2.0 * ab.perp(&ac);
+    if d.abs() < 1e-9 {
+        return None;
+    }
+    let (b2, c2) = (ab.norm_squared(), ac.norm_squared());
+    let o = Vector2::new(ac.y * b2 - ab.y * c2, ab.x * c2 - ac.x * b2) / d;
+    Some((a + o, o.norm()))
+}
+
+/// Most points a rounded root's circle search tries triples of (evenly
+/// spaced; every triple of them is tried).
+const CIRCLE_CANDIDATES: usize = 40;
+
+/// The circle of `points` that best explains them (MSAC: each point costs
+/// its squared distance, at most the line threshold's square; every triple
+/// of up to [`CIRCLE_CANDIDATES`] evenly spaced points is tried, radii
+/// outside `bottom_radius_range_mm` are skipped), refit on its inliers:
+/// centre, radius, RMS and the inliers. A straight wall tangent to the arc
+/// lies near a larger circle too, but costs more.
+fn msac_circle(points: &[Point2<f64>], params: &GrooveParams) -> Option<(Point2<f64>, f64, f64, Vec<Point2<f64>>)> {
+    let thr = params.line_threshold_mm;
+    let (rmin, rmax) = params.bottom_radius_range_mm;
+    let stride = points.len().div_ceil(CIRCLE_CANDIDATES).max(1);
+    let cand: Vec<Point2<f64>> = points.iter().step_by(stride).copied().collect();
+    let cost = |c: Point2<f64>, r: f64| {
+        points
+            .iter()
+            .map(|p| ((p - c).norm() - r).powi(2).min(thr * thr))
+            .sum::<f64>()
+    };
+    let mut best: Option<(f64, Point2<f64>, f64)> = None;
+    for i in 0..cand.len() {
+        for j in i + 1..cand.len() {
+            for k in j + 1..cand.len() {
+                let Some((c, r)) = circumcircle(cand[i], cand[j], cand[k]) else {
+                    continue;
+                };
+                if !(r >= rmin && r <= rmax) {
+                    continue;
+                }
+                let e = cost(c, r);
+                if best.is_none_or(|b| e < b.0) {
+                    best = Some((e, c, r));
+                }
+            }
+        }
+    }
+    let (_, mut c, mut r) = best?;
+    let mut kept = Vec::new();
+    for _ in 0..3 {
+        kept = points.iter().copied().filter(|p| ((p - c).norm() - r).abs() <= thr).collect();
+        if kept.len() < params.min_segment_points {
+            return None;
+        }
+        let (c2, r2, _) = fit_circle(&kept)?;
+        c = c2;
+        r = r2;
+    }
+    let rms = (kept.iter().map(|p| ((p - c).norm() - r).powi(2)).sum::<f64>() / kept.len() as f64).sqrt();
+    Some((c, r, rms, kept))
+}
+
+/// The arc of one side (`side` −1 left, +1 right) in `pts`, with the
+/// wall from `edge` tangent to it: a circle of radius in
+/// `bottom_radius_range_mm` that fits its points within the line
+/// threshold, curves clearly (its points lie farther than
+/// `min_arc_sagitta_mm` from their chord), lies below the edge and rises
+/// towards it.
+fn side_arc(pts: &[Point2<f64>], edge: Point2<f64>, side: f64, up: Vector2<f64>, params: &GrooveParams) -> Option<Arc> {
+    let fit = msac_circle(pts, params);
+    if std::env::var_os("DBG").is_some() {
+        eprintln!("side {side} pts {} fit {:?}", pts.len(), fit.as_ref().map(|f| (f.0, f.1, f.2, f.3.len())));
+    }
+    let (c, r, rms, kept) = fit?;
+    let (rmin, rmax) = params.bottom_radius_range_mm;
+    if !(rms <= params.line_threshold_mm && r >= rmin && r <= rmax) {
+        return None;
+    }
+    let chord = fit_line2_tls(&kept).ok()?;
+    let sagitta = kept.iter().map(|p| chord.signed_distance(p).abs()).fold(0.0, f64::max);
+    if sagitta < params.min_arc_sagitta_mm {
+        return None;
+    }
+    // The arc's points lie on the edge's side of its lowest point.
+    let bottom = c - up * r;
+    let across = Vector2::new(up.y, -up.x); // towards growing s
+    let toward_edge = kept.iter().filter(|p| (*p - bottom).dot(&across) * side > 0.0).count();
+    if toward_edge * 2 < kept.len() {
+        return None;
+    }
+    // The wall: the tangent from the edge, on the plate's side of the circle.
+    let d = edge - c;
+    let dist = d.norm();
+    if dist <= r || (edge - c).dot(&up) <= 0.0 {
+        return None;
+    }
+    let base = d.y.atan2(d.x);
+    let off = (r / dist).acos();
+    let candidates = [base + off, base - off].map(|a| c + Vector2::new(a.cos(), a.sin()) * r);
+    let tangent = if (candidates[0] - c).dot(&across) * side > (candidates[1] - c).dot(&across) * side {
+        candidates[0]
+    } else {
+        candidates[1]
+    };
+    Some(Arc {
+        centre: c,
+        radius: r,
+        tangent,
+        bottom,
+    })
+}
+
+/// The floor seen between `a` and `b` (along `s`), lower than both by more
+/// than the line threshold: a line within `flat_angle` of `top` through at
+/// least three points, RMS within the threshold.
+fn floor_between(
+    points: &[Point2<f64>],
+    a: Point2<f64>,
+    b: Point2<f64>,
+    top: &Line2,
+    params: &GrooveParams,
+) -> Option<Line2> {
+    let up = upward(top);
+    let (s0, s1) = (a.x.min(b.x), a.x.max(b.x));
+    let lowest = a.coords.dot(&up).min(b.coords.dot(&up));
+    let pts: Vec<Point2<f64>> = points
+        .iter()
+        .copied()
+        .filter(|p| p.x > s0 && p.x < s1 && p.coords.dot(&up) < lowest - params.line_threshold_mm)
+        .collect();
+    if pts.len() < 3 {
+        return None;
+    }
+    let line = fit_line2_tls(&pts).ok()?;
+    let rms = (pts.iter().map(|p| line.signed_distance(p).powi(2)).sum::<f64>() / pts.len() as f64).sqrt();
+    (rms <= params.line_threshold_mm && angle_between(&line, top) < params.flat_angle).then_some(line)
+}
+
+/// Area of a closed polygon.
+fn polygon_area(poly: &[Point2<f64>]) -> f64 {
+    0.5 * (0..poly.len())
+        .map(|i| poly[i].coords.perp(&poly[(i + 1) % poly.len()].coords))
+        .sum::<f64>()
+        .abs()
+}
+
+/// Points along an arc of `centre`, `radius` from `from` to `to` (both on
+/// the circle), the shorter way round.
+fn arc_points(centre: Point2<f64>, radius: f64, from: Point2<f64>, to: Point2<f64>) -> Vec<Point2<f64>> {
+    let angle = |p: Point2<f64>| (p - centre).y.atan2((p - centre).x);
+    let (a0, a1) = (angle(from), angle(to));
+    let mut da = a1 - a0;
+    while da > std::f64::consts::PI {
+        da -= std::f64::consts::TAU;
+    }
+    while da < -std::f64::consts::PI {
+        da += std::f64::consts::TAU;
+    }
+    (0..=64)
+        .map(|k| {
+            let a = a0 + da * k as f64 / 64.0;
+            centre + Vector2::new(a.cos(), a.sin()) * radius
+        })
+        .collect()
+}
+
+/// What the tops `l`, `r` and the profile around them give every class:
+/// edges, hi-lo, thickness to the support beside the plates.
+struct Around {
+    el: Point2<f64>,
+    er: Point2<f64>,
+    up: Vector2<f64>,
+    misalignment: f64,
+    thickness: Option<f64>,
+}
+
+fn around(points: &[Point2<f64>], segments: &[Segment], flat: &[bool], l: usize, r: usize, params: &GrooveParams) -> Around {
+    let (el, er) = edges(&segments[l], &segments[r]);
+    let (top_l, top_r) = (segments[l].line, segments[r].line);
+    let centre = nalgebra::center(&el, &er);
+    let misalignment = top_l.signed_distance(&top_r.project(&centre)) * top_l.normal.y.signum();
+    let pair = Pair {
+        l,
+        fl: None,
+        fr: None,
+        r,
+        flat: flat.to_vec(),
+    };
+    let (s_left, s_right) = (segments[l].s_range().0, segments[r].s_range().1);
+    let tops_h = 0.5 * (mean_height(&segments[l]) + mean_height(&segments[r]));
+    let left = support_beside(points, segments, &pair, 0..l, tops_h, &|x| x < s_left, params)
+        .map(|c| top_l.signed_distance(&c).abs());
+    let right = support_beside(points, segments, &pair, r + 1..segments.len(), tops_h, &|x| x > s_right, params)
+        .map(|c| top_r.signed_distance(&c).abs());
+    let thickness = match (left, right) {
+        (Some(a), Some(b)) => Some(0.5 * (a + b)),
+        (a, b) => a.or(b),
+    };
+    Around {
+        el,
+        er,
+        up: upward(&top_l),
+        misalignment,
+        thickness,
+    }
+}
+
+/// A U or J groove between the tops `l` and `r` (pieces between them may
+/// be anything: walls, parts of the arcs, a floor): `None` when the points
+/// between the edges do not show a rounded root.
+pub(super) fn rounded_groove(
+    points: &[Point2<f64>],
+    segments: &[Segment],
+    flat: &[bool],
+    l: usize,
+    r: usize,
+    params: &GrooveParams,
+) -> Option<GrooveMeasurement> {
+    let a = around(points, segments, flat, l, r, params);
+    let top_l = segments[l].line;
+    let level = |p: &Point2<f64>| top_l.signed_distance(p) * top_l.normal.y.signum();
+    let inner: Vec<Point2<f64>> = points
+        .iter()
+        .copied()
+        .filter(|p| p.x > a.el.x && p.x < a.er.x && level(p) < -2.0 * params.line_threshold_mm)
+        .collect();
+    if inner.len() < params.min_segment_points {
+        return None;
+    }
+    // Per side, the points between its edge and the lowest points (a
+    // floor seen through the gap, or the arcs' bottom).
+    let lowest = inner.iter().map(|p| p.coords.dot(&a.up)).fold(f64::INFINITY, f64::min);
+    let low: Vec<f64> = inner
+        .iter()
+        .filter(|p| p.coords.dot(&a.up) < lowest + params.line_threshold_mm)
+        .map(|p| p.x)
+        .collect();
+    let (low_s0, low_s1) = low.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    let left_pts: Vec<Point2<f64>> = inner.iter().copied().filter(|p| p.x < low_s0).collect();
+    let right_pts: Vec<Point2<f64>> = inner.iter().copied().filter(|p| p.x > low_s1).collect();
+    let arc_l = side_arc(&left_pts, a.el, -1.0, a.up, params);
+    let arc_r = side_arc(&right_pts, a.er, 1.0, a.up, params);
+    // One arc that rises on both sides is a U without root gap; an arc
+    // only one side sees, with nothing rising on the other side, a J.
+    let rises = |side: f64, from: Point2<f64>| {
+        inner
+            .iter()
+            .filter(|p| (p.x - from.x) * side > params.line_threshold_mm && (*p - from).dot(&a.up) > params.min_arc_sagitta_mm)
+            .count()
+            >= params.min_segment_points / 2
+    };
+    let (class, left, right) = match (arc_l, arc_r) {
+        (Some(x), Some(y)) => (JointClass::U, Some(x), Some(y)),
+        (Some(x), None) if !rises(1.0, x.bottom) => (JointClass::J, Some(x), None),
+        (None, Some(y)) if !rises(-1.0, y.bottom) => (JointClass::J, None, Some(y)),
+        _ => return None,
+    };
+    // A square face: normal to its plate top through its edge.
+    let square = |edge: Point2<f64>, other: &Arc| edge - a.up * (edge - other.bottom).dot(&a.up);
+    let (bl, br) = match (left, right) {
+        (Some(x), Some(y)) => (x.bottom, y.bottom),
+        (Some(x), None) => (x.bottom, square(a.er, &x)),
+        (None, Some(y)) => (square(a.el, &y), y.bottom),
+        _ => return None,
+    };
+    if (br - bl).dot(&Vector2::new(a.up.y, -a.up.x)) < -params.line_threshold_mm {
+        return None;
+    }
+    let root = nalgebra::center(&bl, &br);
+    let depth = top_l.signed_distance(&root).abs();
+    let root_gap = (br.x - bl.x).abs();
+    let floor = floor_between(points, bl, br, &top_l, params);
+    let root_face = floor.map(|f| f.signed_distance(&root).abs());
+    let bevel = |arc: Option<Arc>, edge: Point2<f64>| {
+        arc.map_or(0.0, |x| {
+            let w = (x.tangent - edge).normalize();
+            w.dot(&-a.up).clamp(-1.0, 1.0).acos()
+        })
+    };
+    let (left_bevel, right_bevel) = (bevel(left, a.el), bevel(right, a.er));
+    let mut poly = vec![a.el];
+    match left {
+        Some(x) => poly.extend(arc_points(x.centre, x.radius, x.tangent, x.bottom)),
+        None => poly.push(bl),
+    }
+    match right {
+        Some(y) => poly.extend(arc_points(y.centre, y.radius, y.bottom, y.tangent)),
+        None => poly.push(br),
+    }
+    poly.push(a.er);
+    let area = polygon_area(&poly) + root_gap * root_face.unwrap_or(0.0);
+    let radius = match (left, right) {
+        (Some(x), Some(y)) => 0.5 * (x.radius + y.radius),
+        (Some(x), None) | (None, Some(x)) => x.radius,
+        _ => return None,
+    };
+    Some(GrooveMeasurement {
+        class,
+        left_edge: a.el,
+        right_edge: a.er,
+        root,
+        top_width: (a.er - a.el).norm(),
+        depth,
+        left_bevel,
+        right_bevel,
+        included_angle: left_bevel + right_bevel,
+        root_gap,
+        root_face,
+        bottom_radius: Some(radius),
+        misalignment: a.misalignment,
+        area,
+        thickness: a.thickness,
+        centre: nalgebra::center(&a.el, &a.er),
+        standard_errors: ParameterValues::default(),
+        depth_seen: true,
+        segments: segments.to_vec(),
+    })
+}
+
+/// A square butt (I) between the tops `l` and `r` with only flat pieces
+/// (a floor) or nothing between them: the gap between their edges, wider
+/// than `min_root_gap_mm` and at most `max_bevel_root_gap_mm`. Its depth is the floor seen through the gap
+/// (the support under the plates) or the thickness to the support beside
+/// them; neither seen (the gap a hole, nothing beside): depth and area
+/// unknown.
+pub(super) fn square_butt(
+    points: &[Point2<f64>],
+    segments: &[Segment],
+    flat: &[bool],
+    l: usize,
+    r: usize,
+    params: &GrooveParams,
+) -> Option<GrooveMeasurement> {
+    if (l + 1..r).any(|k| !flat[k]) {
+        return None;
+    }
+    let a = around(points, segments, flat, l, r, params);
+    let top_l = segments[l].line;
+    let gap = (a.er - a.el).dot(&segments[l].line.direction());
+    if gap < params.min_root_gap_mm || gap > params.max_bevel_root_gap_mm {
+        return None;
+    }
+    // Nothing at the tops' level between the edges.
+    let level = |p: &Point2<f64>| top_l.signed_distance(p) * top_l.normal.y.signum();
+    if points
+        .iter()
+        .any(|p| p.x > a.el.x && p.x < a.er.x && level(p) > -params.top_band_mm)
+    {
+        return None;
+    }
+    let floor = floor_between(points, a.el, a.er, &top_l, params);
+    let centre = nalgebra::center(&a.el, &a.er);
+    let seen = floor.map(|f| f.signed_distance(&centre).abs()).or(a.thickness);
+    let depth = seen.unwrap_or(0.0);
+    Some(GrooveMeasurement {
+        class: JointClass::SquareButt,
+        left_edge: a.el,
+        right_edge: a.er,
+        root: centre - a.up * depth,
+        top_width: (a.er - a.el).norm(),
+        depth,
+        left_bevel: 0.0,
+        right_bevel: 0.0,
+        included_angle: 0.0,
+        root_gap: gap,
+        root_face: None,
+        bottom_radius: None,
+        misalignment: a.misalignment,
+        area: gap * depth,
+        thickness: a.thickness.or(seen),
+        centre,
+        standard_errors: ParameterValues::default(),
+        depth_seen: seen.is_some(),
+        segments: segments.to_vec(),
+    })
+}
