@@ -59,7 +59,13 @@ struct Outcome {
 /// With `GROOVE_SWEEP_DUMP=DIR` set, writes each profile's laser-plane
 /// points `(s, h)` with its truth to `DIR/CLASS_SEED_SNAP.txt` (for looking
 /// at failures; not used by the assertions).
-fn dump_profiles(class: IsoClass, seed: u64, cloud: &weldscan::groove::PointCloud, plane: &weldscan::geometry::Plane, truth: &[SectionTruth]) {
+fn dump_profiles(
+    class: IsoClass,
+    seed: u64,
+    cloud: &weldscan::groove::PointCloud,
+    plane: &weldscan::geometry::Plane,
+    truth: &[SectionTruth],
+) {
     let Ok(dir) = std::env::var("GROOVE_SWEEP_DUMP") else {
         return;
     };
@@ -98,9 +104,9 @@ fn measure_scene(rig: &Rig, seed: u64, class: Option<IsoClass>, snaps: usize) ->
     if let Ok(cloud) = &cloud {
         dump_profiles(class, seed, cloud, &rig.laser_plane, &scan.truth);
     }
-    let report = cloud
-        .map_err(|e| e.to_string())
-        .and_then(|cloud| measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).map_err(|e| e.to_string()));
+    let report = cloud.map_err(|e| e.to_string()).and_then(|cloud| {
+        measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).map_err(|e| e.to_string())
+    });
     scan.truth
         .into_iter()
         .enumerate()
@@ -180,7 +186,8 @@ impl Tally {
                 (None, Some(e)) => e.clone(),
                 (None, None) => "nothing".to_string(),
             };
-            self.failures.push(format!("seed {} snap {} {}: {got}", o.seed, o.snap, o.class));
+            self.failures
+                .push(format!("seed {} snap {} {}: {got}", o.seed, o.snap, o.class));
         }
         let Some(m) = o.measured.as_ref().filter(|_| right) else {
             return;

@@ -156,7 +156,11 @@ impl GrooveParams {
             return bad("bottom_radius_range_mm.0", rlo, "finite and > 0 (mm)");
         }
         if !(rhi.is_finite() && rhi > rlo) {
-            return bad("bottom_radius_range_mm.1", rhi, "finite and > bottom_radius_range_mm.0 (mm)");
+            return bad(
+                "bottom_radius_range_mm.1",
+                rhi,
+                "finite and > bottom_radius_range_mm.0 (mm)",
+            );
         }
         for (name, v, min) in [
             ("min_segment_points", self.min_segment_points, 3),

@@ -91,7 +91,11 @@ fn msac_circle(points: &[Point2<f64>], params: &GrooveParams) -> Option<(Point2<
     let (_, mut c, mut r) = best?;
     let mut kept = Vec::new();
     for _ in 0..3 {
-        kept = points.iter().copied().filter(|p| ((p - c).norm() - r).abs() <= thr).collect();
+        kept = points
+            .iter()
+            .copied()
+            .filter(|p| ((p - c).norm() - r).abs() <= thr)
+            .collect();
         if kept.len() < params.min_segment_points {
             return None;
         }
@@ -110,11 +114,7 @@ fn msac_circle(points: &[Point2<f64>], params: &GrooveParams) -> Option<(Point2<
 /// `min_arc_sagitta_mm` from their chord), lies below the edge and rises
 /// towards it.
 fn side_arc(pts: &[Point2<f64>], edge: Point2<f64>, side: f64, up: Vector2<f64>, params: &GrooveParams) -> Option<Arc> {
-    let fit = msac_circle(pts, params);
-    if std::env::var_os("DBG").is_some() {
-        eprintln!("side {side} pts {} fit {:?}", pts.len(), fit.as_ref().map(|f| (f.0, f.1, f.2, f.3.len())));
-    }
-    let (c, r, rms, kept) = fit?;
+    let (c, r, rms, kept) = msac_circle(pts, params)?;
     let (rmin, rmax) = params.bottom_radius_range_mm;
     if !(rms <= params.line_threshold_mm && r >= rmin && r <= rmax) {
         return None;
@@ -131,10 +131,17 @@ fn side_arc(pts: &[Point2<f64>], edge: Point2<f64>, side: f64, up: Vector2<f64>,
     if toward_edge * 2 < kept.len() {
         return None;
     }
-    // The wall: the tangent from the edge, on the plate's side of the circle.
+    arc_with_wall(c, r, edge, side, up)
+}
+
+/// The arc of circle `c`, `r` with the wall from `edge` tangent to it on
+/// the plate's side (`side` −1 left, +1 right); `None` when the edge is
+/// not above the centre and outside the circle.
+fn arc_with_wall(c: Point2<f64>, r: f64, edge: Point2<f64>, side: f64, up: Vector2<f64>) -> Option<Arc> {
+    let across = Vector2::new(up.y, -up.x);
     let d = edge - c;
     let dist = d.norm();
-    if dist <= r || (edge - c).dot(&up) <= 0.0 {
+    if dist <= r || d.dot(&up) <= 0.0 {
         return None;
     }
     let base = d.y.atan2(d.x);
@@ -149,7 +156,7 @@ fn side_arc(pts: &[Point2<f64>], edge: Point2<f64>, side: f64, up: Vector2<f64>,
         centre: c,
         radius: r,
         tangent,
-        bottom,
+        bottom: c - up * r,
     })
 }
 
@@ -217,7 +224,14 @@ struct Around {
     thickness: Option<f64>,
 }
 
-fn around(points: &[Point2<f64>], segments: &[Segment], flat: &[bool], l: usize, r: usize, params: &GrooveParams) -> Around {
+fn around(
+    points: &[Point2<f64>],
+    segments: &[Segment],
+    flat: &[bool],
+    l: usize,
+    r: usize,
+    params: &GrooveParams,
+) -> Around {
     let (el, er) = edges(&segments[l], &segments[r]);
     let (top_l, top_r) = (segments[l].line, segments[r].line);
     let centre = nalgebra::center(&el, &er);
@@ -233,8 +247,16 @@ fn around(points: &[Point2<f64>], segments: &[Segment], flat: &[bool], l: usize,
     let tops_h = 0.5 * (mean_height(&segments[l]) + mean_height(&segments[r]));
     let left = support_beside(points, segments, &pair, 0..l, tops_h, &|x| x < s_left, params)
         .map(|c| top_l.signed_distance(&c).abs());
-    let right = support_beside(points, segments, &pair, r + 1..segments.len(), tops_h, &|x| x > s_right, params)
-        .map(|c| top_r.signed_distance(&c).abs());
+    let right = support_beside(
+        points,
+        segments,
+        &pair,
+        r + 1..segments.len(),
+        tops_h,
+        &|x| x > s_right,
+        params,
+    )
+    .map(|c| top_r.signed_distance(&c).abs());
     let thickness = match (left, right) {
         (Some(a), Some(b)) => Some(0.5 * (a + b)),
         (a, b) => a.or(b),
@@ -278,7 +300,9 @@ pub(super) fn rounded_groove(
         .filter(|p| p.coords.dot(&a.up) < lowest + params.line_threshold_mm)
         .map(|p| p.x)
         .collect();
-    let (low_s0, low_s1) = low.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    let (low_s0, low_s1) = low
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
     let left_pts: Vec<Point2<f64>> = inner.iter().copied().filter(|p| p.x < low_s0).collect();
     let right_pts: Vec<Point2<f64>> = inner.iter().copied().filter(|p| p.x > low_s1).collect();
     let arc_l = side_arc(&left_pts, a.el, -1.0, a.up, params);
@@ -288,11 +312,28 @@ pub(super) fn rounded_groove(
     let rises = |side: f64, from: Point2<f64>| {
         inner
             .iter()
-            .filter(|p| (p.x - from.x) * side > params.line_threshold_mm && (*p - from).dot(&a.up) > params.min_arc_sagitta_mm)
+            .filter(|p| {
+                (p.x - from.x) * side > params.line_threshold_mm && (*p - from).dot(&a.up) > params.min_arc_sagitta_mm
+            })
             .count()
             >= params.min_segment_points / 2
     };
+    let across = Vector2::new(a.up.y, -a.up.x);
     let (class, left, right) = match (arc_l, arc_r) {
+        // Arcs whose bottoms cross (a gap smaller than their fits can
+        // tell): one circle through both sides.
+        (Some(x), Some(y)) if (y.bottom - x.bottom).dot(&across) < 0.0 => {
+            let both: Vec<Point2<f64>> = left_pts.iter().chain(&right_pts).copied().collect();
+            let (c, r, rms, _) = msac_circle(&both, params)?;
+            if rms > params.line_threshold_mm {
+                return None;
+            }
+            (
+                JointClass::U,
+                Some(arc_with_wall(c, r, a.el, -1.0, a.up)?),
+                Some(arc_with_wall(c, r, a.er, 1.0, a.up)?),
+            )
+        }
         (Some(x), Some(y)) => (JointClass::U, Some(x), Some(y)),
         (Some(x), None) if !rises(1.0, x.bottom) => (JointClass::J, Some(x), None),
         (None, Some(y)) if !rises(-1.0, y.bottom) => (JointClass::J, None, Some(y)),
@@ -306,7 +347,7 @@ pub(super) fn rounded_groove(
         (None, Some(y)) => (square(a.el, &y), y.bottom),
         _ => return None,
     };
-    if (br - bl).dot(&Vector2::new(a.up.y, -a.up.x)) < -params.line_threshold_mm {
+    if (br - bl).dot(&across) < -params.line_threshold_mm {
         return None;
     }
     let root = nalgebra::center(&bl, &br);
@@ -362,7 +403,8 @@ pub(super) fn rounded_groove(
 
 /// A square butt (I) between the tops `l` and `r` with only flat pieces
 /// (a floor) or nothing between them: the gap between their edges, wider
-/// than `min_root_gap_mm` and at most `max_bevel_root_gap_mm`. Its depth is the floor seen through the gap
+/// than `min_root_gap_mm` and at most `max_bevel_root_gap_mm`. Its depth
+/// is the floor seen through the gap
 /// (the support under the plates) or the thickness to the support beside
 /// them; neither seen (the gap a hole, nothing beside): depth and area
 /// unknown.
