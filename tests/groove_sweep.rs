@@ -141,6 +141,9 @@ struct Tally {
     /// Per class: profiles, measured at all, class right.
     per_class: Vec<(IsoClass, usize, usize, usize)>,
     errors: Vec<(GrooveParameter, Vec<f64>)>,
+    /// Per class and parameter, the same errors (printed with
+    /// `GROOVE_SWEEP_FAILURES` set).
+    class_errors: Vec<((IsoClass, GrooveParameter), Vec<f64>)>,
     /// One line per profile whose class is wrong: seed, snap, class, what
     /// was measured (or why not).
     failures: Vec<String>,
@@ -210,6 +213,10 @@ impl Tally {
                 Some((_, v)) => v.push(e),
                 None => self.errors.push((p, vec![e])),
             }
+            match self.class_errors.iter_mut().find(|(q, _)| *q == (o.class, p)) {
+                Some((_, v)) => v.push(e),
+                None => self.class_errors.push(((o.class, p), vec![e])),
+            }
         }
     }
 
@@ -249,6 +256,17 @@ impl Tally {
         if std::env::var_os("GROOVE_SWEEP_FAILURES").is_some() {
             for f in &self.failures {
                 eprintln!("class wrong: {f}");
+            }
+            for ((c, p), v) in &self.class_errors {
+                let mut v = v.clone();
+                v.sort_by(f64::total_cmp);
+                let n = v.len();
+                let p95 = v[((0.95 * n as f64).ceil() as usize).clamp(1, n) - 1];
+                eprintln!(
+                    "per class: {c} {p}: n {n} median {:.3} p95 {p95:.3} max {:.3}",
+                    v[n / 2],
+                    v[n - 1]
+                );
             }
         }
     }

@@ -118,7 +118,7 @@ pub(super) fn derive(l: &Lines) -> Option<Derived> {
         left_edge,
         right_edge,
         root,
-        top_width: (right_edge - left_edge).norm(),
+        top_width: (right_edge - left_edge).dot(&l.top_l.direction()).abs(),
         depth,
         left_bevel,
         right_bevel,

@@ -73,7 +73,8 @@ pub struct GrooveMeasurement {
     /// Root: the intersection of the flank lines; the lowest point of the
     /// bottom arc for a U.
     pub root: Point2<f64>,
-    /// Distance between the top edges.
+    /// Distance between the top edges along the left plate top (the
+    /// groove's width; hi-lo does not add to it).
     pub top_width: f64,
     /// Distance of the root (or of the midpoint of the flank ends, with a
     /// root gap) below the left plate top; 0 for a square butt whose gap
