@@ -93,6 +93,44 @@ impl fmt::Display for Side {
     }
 }
 
+/// The parts of a groove a profile does not show (see
+/// [`NoGrooveReason::OutsideView`]): the profile ends, or a dropout
+/// begins, where the groove goes on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct MissingParts {
+    /// The left plate top.
+    pub left_top: bool,
+    /// The left (falling) flank.
+    pub left_flank: bool,
+    /// The root: where the flanks meet or end (neither flank pair seen).
+    pub root: bool,
+    /// The right (rising) flank.
+    pub right_flank: bool,
+    /// The right plate top.
+    pub right_top: bool,
+}
+
+impl MissingParts {
+    /// No part is missing.
+    pub fn is_empty(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+impl fmt::Display for MissingParts {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let names = [
+            (self.left_top, "left plate top"),
+            (self.left_flank, "left flank"),
+            (self.root, "root"),
+            (self.right_flank, "right flank"),
+            (self.right_top, "right plate top"),
+        ];
+        let list: Vec<&str> = names.iter().filter(|(m, _)| *m).map(|(_, n)| *n).collect();
+        f.write_str(&list.join(", "))
+    }
+}
+
 /// Why no groove (or fillet, or plane-method groove, or CAD match) was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum NoGrooveReason {
@@ -105,6 +143,12 @@ pub enum NoGrooveReason {
     PlateTopMissing {
         /// The side missing.
         side: Side,
+    },
+    /// The groove runs out of the profile (off-centre or partly outside
+    /// the view): `missing` names the parts not seen.
+    OutsideView {
+        /// What the profile does not show.
+        missing: MissingParts,
     },
     /// The two flanks slope the same way.
     FlanksSlopeSameWay,
@@ -145,6 +189,9 @@ impl fmt::Display for NoGrooveReason {
                     f,
                     "the {side} plate top is not in the profile (groove partly outside the view)"
                 )
+            }
+            NoGrooveReason::OutsideView { missing } => {
+                write!(f, "the groove runs out of the view: no {missing} in the profile")
             }
             NoGrooveReason::FlanksSlopeSameWay => write!(f, "the flanks slope the same way"),
             NoGrooveReason::FlankMissesFace => write!(

@@ -51,12 +51,13 @@ mod seam;
 #[cfg(feature = "cad")]
 pub use cad::{CadComparison, CadParams, compare_with_mesh};
 pub use cloud::{PointCloud, ScanPoint, assemble};
-pub use error::{GrooveError, NoGrooveReason, Side};
+pub use error::{GrooveError, MissingParts, NoGrooveReason, Side};
 pub use fillet::{FilletMeasurement, Joint, classify_profile, measure_fillet};
 pub use parameter::{GrooveParameter, ParameterUnit};
 pub use pcd::{PcdEncoding, PcdPoint, parse_pcd, read_pcd};
 pub use planes::{PlaneMethodParams, PlaneMethodResult, measure_planes};
 pub use profile::{
-    GrooveMeasurement, GrooveParams, JointClass, ProfileFrame, Segment, measure_profile, segment_profile,
+    FillSurface, GrooveMeasurement, GrooveParams, JointClass, ProfileFrame, Segment, ThicknessUnseen, measure_profile,
+    segment_profile,
 };
 pub use seam::{ParameterStats, SeamPoint, SeamReport, measure_scan};

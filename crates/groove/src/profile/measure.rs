@@ -8,7 +8,9 @@ use super::errors::propagated_errors;
 use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upward};
 use super::pairing::{Pair, flank_end, flank_pair};
 use super::root::{narrow_gap_floor, u_bottom};
-use super::thickness::support_beside;
+use super::fill::fill_surface;
+use super::outside::missing_parts;
+use super::thickness::{support_beside, underside};
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, segment_profile};
 use crate::{GrooveError, GrooveParameter, NoGrooveReason};
 
@@ -22,7 +24,12 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     params.validate()?;
     let segments = segment_profile(points, params)?;
     let no = GrooveError::no;
-    let pair = flank_pair(&segments, params)?;
+    let pair = flank_pair(&segments, params).map_err(|e| match e {
+        GrooveError::NoGroove {
+            reason: NoGrooveReason::NoFlankBetweenTops,
+        } => missing_parts(&segments, params).map_or(e, no),
+        e => e,
+    })?;
     let Pair { l, fl, fr, r, .. } = pair;
     let up = upward(&segments[l].line);
     // A square face (single bevel): the line normal to the plate top
@@ -128,6 +135,8 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         meets_floor,
     };
     let d0 = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
+    let (support, thickness_unseen) = underside(&lines, &d0, params);
+    let lines = Lines { support, ..lines };
     // Points near a corner lie within the threshold of both lines and bias
     // the fits: refit the four key lines without them.
     let corners = [d0.left_edge, d0.right_edge, d0.root];
@@ -163,6 +172,7 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     };
     let d = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
     let mut se = propagated_errors(&lines, &key, &d);
+    let fill = fill_surface(points, &lines, &d, (end_l, end_r), up, params);
     // A square face's edge is known to a column: uniform over the spacing.
     if fl.is_none() || fr.is_none() {
         let top = if fl.is_none() { &segments[l] } else { &segments[r] };
@@ -196,6 +206,8 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         misalignment: d.misalignment,
         area: d.area,
         thickness: d.thickness,
+        thickness_unseen,
+        fill,
         centre: nalgebra::center(&d.left_edge, &d.right_edge),
         standard_errors: se,
         segments,

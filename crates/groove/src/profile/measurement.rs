@@ -2,7 +2,7 @@
 
 use nalgebra::Point2;
 
-use super::Segment;
+use super::{FillSurface, Segment, ThicknessUnseen};
 use crate::GrooveParameter;
 
 /// The joint seen in a profile.
@@ -87,8 +87,14 @@ pub struct GrooveMeasurement {
     /// Cross-section area between the edge chord and the flanks (mm²).
     pub area: f64,
     /// Plate thickness: plate top to the surface beside the plates, when the
-    /// profile reaches it.
+    /// plates rest on it (else to the floor seen under the groove); `None`
+    /// when their underside is not seen ([`Self::thickness_unseen`] says why).
     pub thickness: Option<f64>,
+    /// Why there is no thickness (`Some` exactly when `thickness` is `None`).
+    pub thickness_unseen: Option<ThicknessUnseen>,
+    /// The fill surface of a partly filled groove (earlier passes, tacks),
+    /// `None` for an empty one; see [`Self::fill_surface`].
+    pub fill: Option<FillSurface>,
     /// Midpoint of the edges.
     pub centre: Point2<f64>,
     /// First-order standard errors from the line fits, per parameter in

@@ -11,10 +11,12 @@
 mod circle;
 mod derive;
 mod errors;
+mod fill;
 mod frame;
 mod lines;
 mod measure;
 mod measurement;
+mod outside;
 mod pairing;
 mod params;
 mod root;
@@ -22,8 +24,10 @@ mod segment;
 mod thickness;
 
 pub(crate) use errors::line_error_propagation;
+pub use fill::FillSurface;
 pub use frame::ProfileFrame;
 pub use measure::measure_profile;
 pub use measurement::{GrooveMeasurement, JointClass};
 pub use params::GrooveParams;
 pub use segment::{Segment, segment_profile};
+pub use thickness::ThicknessUnseen;

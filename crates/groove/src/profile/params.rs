@@ -56,6 +56,15 @@ pub struct GrooveParams {
     pub end_turn_angle: f64,
     /// Smallest and largest angle (rad) between a fillet's legs.
     pub fillet_angle_range: (f64, f64),
+    /// The plates' underside lies at most this far (mm) below the groove's
+    /// lowest seen point (a root face, or a root the view does not reach).
+    /// A support beside the plates lying farther below is not what they
+    /// rest on (plates on bars, the table lower) and gives no thickness
+    /// ([`ThicknessUnseen`](crate::ThicknessUnseen)).
+    pub max_unseen_root_mm: f64,
+    /// Largest root gap (mm): flank ends farther apart with a surface
+    /// between them end on a fill (earlier passes, tacks), not at a gap.
+    pub max_root_gap_mm: f64,
 }
 
 impl Default for GrooveParams {
@@ -63,7 +72,8 @@ impl Default for GrooveParams {
     /// RANSAC points, a 2 mm support band, ribs 0.3 mm high within 3 mm,
     /// roots within 0.5 mm of the seam line, smoothed over 25 mm, tops
     /// within 3 mm of the highest level, flank ends at a 20° turn, fillet
-    /// legs 45°–135° apart.
+    /// legs 45°–135° apart, the underside at most 8 mm below the groove's
+    /// lowest seen point, root gaps up to 5 mm.
     fn default() -> Self {
         Self {
             line_threshold_mm: 0.2,
@@ -85,6 +95,8 @@ impl Default for GrooveParams {
             top_band_mm: 3.0,
             end_turn_angle: 20f64.to_radians(),
             fillet_angle_range: (45f64.to_radians(), 135f64.to_radians()),
+            max_unseen_root_mm: 8.0,
+            max_root_gap_mm: 5.0,
         }
     }
 }
@@ -113,6 +125,8 @@ impl GrooveParams {
             ("seam_window_mm", self.seam_window_mm),
             ("top_band_mm", self.top_band_mm),
             ("support_band_mm", self.support_band_mm),
+            ("max_unseen_root_mm", self.max_unseen_root_mm),
+            ("max_root_gap_mm", self.max_root_gap_mm),
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {

@@ -1,8 +1,11 @@
-//! Plate thickness: the support beside the plates, flat or ribbed.
+//! Plate thickness: the support beside the plates, flat or ribbed, when
+//! the plates rest on it; else the floor under the groove, or no thickness
+//! with the reason.
 
 use nalgebra::{Point2, Vector2};
 use weldscan_geometry::{fit_line2_tls, median};
 
+use super::derive::{Derived, Lines};
 use super::lines::{Project, mean_height};
 use super::pairing::Pair;
 use super::{GrooveParams, Segment};
@@ -55,4 +58,65 @@ pub(super) fn support_beside(
     let crest = median(&mut heights)?;
     let mean = found.iter().fold(Vector2::zeros(), |a, &(i, _)| a + band[i].0.coords) / found.len() as f64;
     Some(line.project(&Point2::from(mean)) + line.normal.into_inner() * (up * crest))
+}
+
+/// Why a profile gives no plate thickness
+/// ([`GrooveMeasurement::thickness_unseen`](crate::GrooveMeasurement::thickness_unseen)).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ThicknessUnseen {
+    /// No support beside the plates and no floor under the groove is in
+    /// the profile.
+    NoSupportInView,
+    /// The support beside the plates lies `below_mm` below the groove's
+    /// lowest seen point, more than `max_unseen_root_mm`: the plates do not
+    /// rest on it (bars under them, the table lower), and their underside
+    /// is not seen.
+    SupportBelowGroove {
+        /// Depth of the support below the groove's lowest seen point (mm).
+        below_mm: f64,
+    },
+}
+
+impl std::fmt::Display for ThicknessUnseen {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ThicknessUnseen::NoSupportInView => write!(f, "no support beside or under the plates in view"),
+            ThicknessUnseen::SupportBelowGroove { below_mm } => write!(
+                f,
+                "the support beside the plates lies {below_mm:.2} mm below the groove's lowest point: the plates' underside is not seen"
+            ),
+        }
+    }
+}
+
+/// The supports that are the plates' underside: a support beside the
+/// plates counts when it lies at most `max_unseen_root_mm` below the
+/// groove's lowest seen point (the root, or the floor seen through the
+/// gap); failing both sides, the floor seen directly under the groove when
+/// it lies within that distance of the flank ends (the support under the
+/// plates, seen through the gap). Otherwise no support, and why.
+pub(super) fn underside(
+    lines: &Lines,
+    d: &Derived,
+    params: &GrooveParams,
+) -> ((Option<Point2<f64>>, Option<Point2<f64>>), Option<ThicknessUnseen>) {
+    // A floor far below the flank ends is not the root face's foot (a
+    // table seen through the gap of plates on bars).
+    let face = d.root_face.filter(|f| *f <= params.max_unseen_root_mm);
+    let lowest = d.depth + face.unwrap_or(0.0);
+    // Both plates rest on one plane: depths below the left top.
+    let below = |c: &Point2<f64>| lines.top_l.signed_distance(c).abs() - lowest;
+    let rests_on = |c: Option<Point2<f64>>| c.filter(|c| below(c) <= params.max_unseen_root_mm);
+    let beside = (rests_on(lines.support.0), rests_on(lines.support.1));
+    if beside.0.is_some() || beside.1.is_some() {
+        return (beside, None);
+    }
+    if let (Some(floor), Some(_)) = (lines.floor, face) {
+        return ((Some(floor.project(&d.root)), None), None);
+    }
+    let reason = match lines.support.0.or(lines.support.1) {
+        Some(c) => ThicknessUnseen::SupportBelowGroove { below_mm: below(&c) },
+        None => ThicknessUnseen::NoSupportInView,
+    };
+    ((None, None), Some(reason))
 }

@@ -1,0 +1,149 @@
+//! A partly filled groove: the surface of earlier passes or tack welds
+//! between the flanks, and the area still open above it.
+
+use nalgebra::{Point2, Vector2};
+use weldscan_geometry::Line2;
+
+use super::{GrooveMeasurement, GrooveParams};
+use super::derive::{Derived, Lines};
+use super::lines::Project;
+
+/// The fill surface of a partly filled groove (earlier passes, a tack):
+/// what the weld-pass planner builds on. Points in the profile's frame:
+/// `(s, h)` from [`measure_profile`](crate::measure_profile), the
+/// cross-section's `(across, up)` in the reports of
+/// [`measure_scan`](crate::measure_scan).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FillSurface {
+    /// The surface left to right: where it meets the left flank, the
+    /// profile's samples on it, where it meets the right flank (a single
+    /// bevel's square face). Straight between the samples.
+    pub points: Vec<Point2<f64>>,
+    /// Area (mm²) still open: between the edge chord, the flanks and the
+    /// surface.
+    pub remaining_area: f64,
+    /// Depth of the surface below the left plate top at the groove's
+    /// centre line (mm; measured along the top's normal).
+    pub depth: f64,
+}
+
+impl GrooveMeasurement {
+    /// The fill surface of a partly filled groove; `None` when the groove
+    /// is empty.
+    ///
+    /// ```
+    /// use nalgebra::Point2;
+    /// use weldscan_groove::{measure_profile, GrooveParams};
+    /// // A 90° V 10 mm deep, filled flat 6 mm deep (4 mm above its root).
+    /// let profile: Vec<Point2<f64>> = (0..=400)
+    ///     .map(|i| -40.0 + 0.2 * i as f64)
+    ///     .map(|s: f64| Point2::new(s, if s.abs() < 10.0 { (-10.0 + s.abs()).max(-6.0) } else { 0.0 }))
+    ///     .collect();
+    /// let m = measure_profile(&profile, &GrooveParams::default())?;
+    /// let fill = m.fill_surface().unwrap();
+    /// assert!((fill.depth - 6.0).abs() < 1e-6);
+    /// // open: the trapezoid between the 20 mm chord and the 8 mm surface
+    /// assert!((m.remaining_area_mm2() - 84.0).abs() < 1e-6);
+    /// assert!((m.area - 100.0).abs() < 1e-6);
+    /// # Ok::<(), weldscan_groove::GrooveError>(())
+    /// ```
+    pub fn fill_surface(&self) -> Option<&FillSurface> {
+        self.fill.as_ref()
+    }
+
+    /// Area still open (mm²): above the fill surface when there is one,
+    /// else the groove's [`area`](Self::area).
+    pub fn remaining_area_mm2(&self) -> f64 {
+        self.fill.as_ref().map_or(self.area, |f| f.remaining_area)
+    }
+}
+
+/// The fill surface between the flanks, if any: the profile's points
+/// inside the opening (on the groove's side of both flank lines and below
+/// the edge chord, each by more than `line_threshold_mm`; off a U's bottom
+/// arc by more) that reach from within `end_hole_mm` of one flank line to
+/// within it of the other, at least `min_segment_points` of them. The
+/// floor seen through a root gap (flank ends at most `max_root_gap_mm`
+/// apart, the floor at or below them) is the groove's bottom, not a fill.
+/// `ends` are the flanks' lower ends as walked (a square face's end is the
+/// other flank's end projected onto it).
+pub(super) fn fill_surface(
+    points: &[Point2<f64>],
+    lines: &Lines,
+    d: &Derived,
+    ends: (Option<Point2<f64>>, Option<Point2<f64>>),
+    up: Vector2<f64>,
+    params: &GrooveParams,
+) -> Option<FillSurface> {
+    let thr = params.line_threshold_mm;
+    let chord = Line2::through(&d.left_edge, &d.right_edge).ok()?;
+    let inside = Point2::from((d.left_edge.coords + d.right_edge.coords + d.root.coords) / 3.0);
+    let within = |l: &Line2, p: &Point2<f64>| {
+        let (a, b) = (l.signed_distance(p), l.signed_distance(&inside));
+        a * b > 0.0 && a.abs() > thr
+    };
+    let ends = match ends {
+        (Some(a), Some(b)) => Some((a, b)),
+        (Some(a), None) => Some((a, lines.flank_r.project(&a))),
+        (None, Some(b)) => Some((lines.flank_l.project(&b), b)),
+        (None, None) => None,
+    };
+    let gap_floor = ends
+        .filter(|(a, b)| (b - a).dot(&lines.top_l.direction()).abs() <= params.max_root_gap_mm)
+        .map(|(a, b)| a.coords.dot(&up).max(b.coords.dot(&up)) + thr);
+    let mut fill: Vec<Point2<f64>> = points
+        .iter()
+        .copied()
+        .filter(|p| {
+            within(&lines.flank_l, p)
+                && within(&lines.flank_r, p)
+                && within(&chord, p)
+                && gap_floor.is_none_or(|h| p.coords.dot(&up) > h)
+                && lines.bottom.is_none_or(|(c, r)| ((p - c).norm() - r).abs() > thr)
+        })
+        .collect();
+    if fill.len() < params.min_segment_points {
+        return None;
+    }
+    fill.sort_by(|a, b| a.x.total_cmp(&b.x));
+    let (first, last) = (fill[0], fill[fill.len() - 1]);
+    if lines.flank_l.signed_distance(&first).abs() > params.end_hole_mm
+        || lines.flank_r.signed_distance(&last).abs() > params.end_hole_mm
+    {
+        return None;
+    }
+    // Where the surface meets each flank: along the plate top from the
+    // outermost sample.
+    let across = |p: &Point2<f64>| Line2 {
+        normal: lines.top_l.normal,
+        distance: lines.top_l.normal.dot(&p.coords),
+    };
+    let meet_l = lines.flank_l.intersection(&across(&first))?;
+    let meet_r = lines.flank_r.intersection(&across(&last))?;
+    let mut surface = vec![meet_l];
+    surface.extend(fill);
+    surface.push(meet_r);
+    let mut poly = vec![d.left_edge];
+    poly.extend(surface.iter().copied());
+    poly.push(d.right_edge);
+    let n = poly.len();
+    let remaining_area = 0.5 * (0..n).map(|i| poly[i].coords.perp(&poly[(i + 1) % n].coords)).sum::<f64>().abs();
+    let centre = nalgebra::center(&d.left_edge, &d.right_edge);
+    let depth = lines.top_l.signed_distance(&at_centre(&surface, &lines.top_l, centre)?).abs();
+    Some(FillSurface {
+        points: surface,
+        remaining_area,
+        depth,
+    })
+}
+
+/// The polyline's point on the normal of `top` through `centre` (the
+/// polyline crosses it once: it runs from one flank to the other).
+fn at_centre(poly: &[Point2<f64>], top: &Line2, centre: Point2<f64>) -> Option<Point2<f64>> {
+    let dir = top.direction();
+    let t = |p: &Point2<f64>| (p - centre).dot(&dir);
+    poly.windows(2).find_map(|w| {
+        let (a, b) = (t(&w[0]), t(&w[1]));
+        (a * b <= 0.0 && a != b).then(|| w[0] + (w[1] - w[0]) * (a / (a - b)))
+    })
+}
