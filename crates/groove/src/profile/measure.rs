@@ -5,11 +5,13 @@ use weldscan_geometry::Line2;
 
 use super::derive::{Lines, derive};
 use super::errors::propagated_errors;
+use super::fill::fill_surface;
 use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upward};
+use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops};
 use super::root::{narrow_gap_floor, u_bottom};
 use super::rounded::{rounded_groove, square_butt};
-use super::thickness::support_beside;
+use super::thickness::{support_beside, underside};
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, segment_profile};
 use crate::{GrooveError, GrooveParameter, NoGrooveReason};
 
@@ -31,14 +33,16 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         }
     }
     let pair = match flank_pair(&segments, params) {
-        Err(GrooveError::NoGroove {
-            reason: NoGrooveReason::NoFlankBetweenTops,
-        }) => {
+        Err(
+            e @ GrooveError::NoGroove {
+                reason: NoGrooveReason::NoFlankBetweenTops,
+            },
+        ) => {
             let butt = top_list
                 .windows(2)
                 .filter_map(|w| square_butt(points, &segments, &flat, w[0], w[1], params))
                 .max_by(|a, b| a.root_gap.total_cmp(&b.root_gap));
-            return butt.ok_or_else(|| no(NoGrooveReason::NoFlankBetweenTops));
+            return butt.ok_or_else(|| missing_parts(&segments, params).map_or(e, no));
         }
         other => other?,
     };
@@ -169,6 +173,8 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         meets_floor,
     };
     let d0 = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
+    let (support, thickness_unseen) = underside(&lines, &d0, params);
+    let lines = Lines { support, ..lines };
     // Points near a corner lie within the threshold of both lines and bias
     // the fits: refit the four key lines without them.
     let corners = [d0.left_edge, d0.right_edge, d0.root];
@@ -204,6 +210,7 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     };
     let d = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
     let mut se = propagated_errors(&lines, &key, &d);
+    let fill = fill_surface(points, &lines, &d, (end_l, end_r), up, params);
     // A square face's edge is known to a column: uniform over the spacing.
     if fl.is_none() || fr.is_none() {
         let top = if fl.is_none() { &segments[l] } else { &segments[r] };
@@ -237,6 +244,8 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         misalignment: d.misalignment,
         area: d.area,
         thickness: d.thickness,
+        thickness_unseen,
+        fill,
         centre: nalgebra::center(&d.left_edge, &d.right_edge),
         standard_errors: se,
         depth_seen: true,

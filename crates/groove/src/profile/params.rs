@@ -25,7 +25,7 @@ pub struct GrooveParams {
     pub corner_trim_mm: f64,
     /// A hole wider than this (mm) ends a flank at the root.
     pub end_hole_mm: f64,
-    /// Largest root gap (mm) of a single-bevel or a square-butt (I) joint.
+    /// Largest root gap (mm) of a single-bevel joint.
     pub max_bevel_root_gap_mm: f64,
     /// Flank ends farther apart than this (mm) make a root gap.
     pub min_root_gap_mm: f64,
@@ -63,6 +63,16 @@ pub struct GrooveParams {
     /// A rounded root's points lie this far (mm) or farther from their
     /// chord (a straight flank's do not).
     pub min_arc_sagitta_mm: f64,
+    /// The plates' underside lies at most this far (mm) below the groove's
+    /// lowest seen point (a root face, or a root the view does not reach).
+    /// A support beside the plates lying farther below is not what they
+    /// rest on (plates on bars, the table lower) and gives no thickness
+    /// ([`ThicknessUnseen`](crate::ThicknessUnseen)).
+    pub max_unseen_root_mm: f64,
+    /// Largest root gap (mm): flank ends farther apart with a surface
+    /// between them end on a fill (earlier passes, tacks), not at a gap;
+    /// the largest gap of a square butt (I).
+    pub max_root_gap_mm: f64,
 }
 
 impl Default for GrooveParams {
@@ -71,7 +81,8 @@ impl Default for GrooveParams {
     /// roots within 0.5 mm of the seam line, smoothed over 25 mm, tops
     /// within 3 mm of the highest level, flank ends at a 20° turn, fillet
     /// legs 45°–135° apart, rounded roots of radius 1–30 mm curving 0.3 mm
-    /// from their chord.
+    /// from their chord, the underside at most 8 mm below the groove's
+    /// lowest seen point, root gaps up to 5 mm.
     fn default() -> Self {
         Self {
             line_threshold_mm: 0.2,
@@ -95,6 +106,8 @@ impl Default for GrooveParams {
             fillet_angle_range: (45f64.to_radians(), 135f64.to_radians()),
             bottom_radius_range_mm: (1.0, 30.0),
             min_arc_sagitta_mm: 0.3,
+            max_unseen_root_mm: 8.0,
+            max_root_gap_mm: 5.0,
         }
     }
 }
@@ -124,6 +137,8 @@ impl GrooveParams {
             ("top_band_mm", self.top_band_mm),
             ("support_band_mm", self.support_band_mm),
             ("min_arc_sagitta_mm", self.min_arc_sagitta_mm),
+            ("max_unseen_root_mm", self.max_unseen_root_mm),
+            ("max_root_gap_mm", self.max_root_gap_mm),
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {

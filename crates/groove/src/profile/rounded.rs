@@ -13,7 +13,7 @@ use super::lines::{Project, angle_between, half_step_beyond, mean_height, sample
 use super::measurement::ParameterValues;
 use super::pairing::Pair;
 use super::thickness::support_beside;
-use super::{GrooveMeasurement, GrooveParams, JointClass, Segment};
+use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, ThicknessUnseen};
 
 /// One side's rounded root: the arc's centre and radius, the wall's
 /// tangent point on it and the arc's lowest point.
@@ -215,13 +215,40 @@ fn arc_points(centre: Point2<f64>, radius: f64, from: Point2<f64>, to: Point2<f6
 }
 
 /// What the tops `l`, `r` and the profile around them give every class:
-/// edges, hi-lo, thickness to the support beside the plates.
+/// edges, hi-lo, depths of the support beside the plates below the left
+/// top.
 struct Around {
     el: Point2<f64>,
     er: Point2<f64>,
     up: Vector2<f64>,
     misalignment: f64,
-    thickness: Option<f64>,
+    support: (Option<f64>, Option<f64>),
+}
+
+impl Around {
+    /// The thickness to the support beside the plates where they rest on
+    /// it (at most `max_unseen_root_mm` below `lowest`, the groove's lowest
+    /// seen depth), else to `floor` (a floor depth seen under the groove
+    /// within that distance), else none and why (the rule of the groove
+    /// measurement's thickness).
+    fn thickness(
+        &self,
+        lowest: f64,
+        floor: Option<f64>,
+        params: &GrooveParams,
+    ) -> (Option<f64>, Option<ThicknessUnseen>) {
+        let rests = |d: Option<f64>| d.filter(|d| d - lowest <= params.max_unseen_root_mm);
+        let t = match (rests(self.support.0), rests(self.support.1)) {
+            (Some(a), Some(b)) => Some(0.5 * (a + b)),
+            (a, b) => a.or(b),
+        };
+        let floor = floor.filter(|f| f - lowest <= params.max_unseen_root_mm);
+        match (t.or(floor), self.support.0.or(self.support.1)) {
+            (Some(t), _) => (Some(t), None),
+            (None, Some(d)) => (None, Some(ThicknessUnseen::SupportBelowGroove { below_mm: d - lowest })),
+            (None, None) => (None, Some(ThicknessUnseen::NoSupportInView)),
+        }
+    }
 }
 
 fn around(
@@ -257,16 +284,12 @@ fn around(
         params,
     )
     .map(|c| top_r.signed_distance(&c).abs());
-    let thickness = match (left, right) {
-        (Some(a), Some(b)) => Some(0.5 * (a + b)),
-        (a, b) => a.or(b),
-    };
     Around {
         el,
         er,
         up: upward(&top_l),
         misalignment,
-        thickness,
+        support: (left, right),
     }
 }
 
@@ -373,6 +396,7 @@ pub(super) fn rounded_groove(
     }
     poly.push(a.er);
     let area = polygon_area(&poly) + root_gap * root_face.unwrap_or(0.0);
+    let (thickness, thickness_unseen) = a.thickness(depth, root_face.map(|f| depth + f), params);
     let radius = match (left, right) {
         (Some(x), Some(y)) => 0.5 * (x.radius + y.radius),
         (Some(x), None) | (None, Some(x)) => x.radius,
@@ -393,7 +417,9 @@ pub(super) fn rounded_groove(
         bottom_radius: Some(radius),
         misalignment: a.misalignment,
         area,
-        thickness: a.thickness,
+        thickness,
+        thickness_unseen,
+        fill: None,
         centre: nalgebra::center(&a.el, &a.er),
         standard_errors: ParameterValues::default(),
         depth_seen: true,
@@ -403,7 +429,7 @@ pub(super) fn rounded_groove(
 
 /// A square butt (I) between the tops `l` and `r` with only flat pieces
 /// (a floor) or nothing between them: the gap between their edges, wider
-/// than `min_root_gap_mm` and at most `max_bevel_root_gap_mm`. Its depth
+/// than `min_root_gap_mm` and at most `max_root_gap_mm`. Its depth
 /// is the floor seen through the gap
 /// (the support under the plates) or the thickness to the support beside
 /// them; neither seen (the gap a hole, nothing beside): depth and area
@@ -422,7 +448,7 @@ pub(super) fn square_butt(
     let a = around(points, segments, flat, l, r, params);
     let top_l = segments[l].line;
     let gap = (a.er - a.el).dot(&segments[l].line.direction());
-    if gap < params.min_root_gap_mm || gap > params.max_bevel_root_gap_mm {
+    if gap < params.min_root_gap_mm || gap > params.max_root_gap_mm {
         return None;
     }
     // Nothing at the tops' level between the edges.
@@ -435,7 +461,15 @@ pub(super) fn square_butt(
     }
     let floor = floor_between(points, a.el, a.er, &top_l, params);
     let centre = nalgebra::center(&a.el, &a.er);
-    let seen = floor.map(|f| f.signed_distance(&centre).abs()).or(a.thickness);
+    // The floor seen through the gap is the plates' underside; else the
+    // support beside them, where they rest on it (their faces are not
+    // seen: nothing lower than the edges is known).
+    let floor_depth = floor.map(|f| f.signed_distance(&centre).abs());
+    let (thickness, thickness_unseen) = match floor_depth {
+        Some(f) => (a.thickness(f, None, params).0.or(Some(f)), None),
+        None => a.thickness(0.0, None, params),
+    };
+    let seen = floor_depth.or(thickness);
     let depth = seen.unwrap_or(0.0);
     Some(GrooveMeasurement {
         class: JointClass::SquareButt,
@@ -452,7 +486,9 @@ pub(super) fn square_butt(
         bottom_radius: None,
         misalignment: a.misalignment,
         area: gap * depth,
-        thickness: a.thickness.or(seen),
+        thickness,
+        thickness_unseen,
+        fill: None,
         centre,
         standard_errors: ParameterValues::default(),
         depth_seen: seen.is_some(),
