@@ -82,10 +82,13 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     };
     let on = |f: &Line2, (e, step): (Point2<f64>, f64)| f.signed_distance(&e).abs() <= params.line_threshold_mm + step;
     let meets_floor = narrow_floor.is_some_and(|f| end_l.or(end_r).is_some_and(|e| on(&f, e)));
+    // Flank ends apart by a root gap's size (farther apart with a surface
+    // between, they end on a fill).
+    let gap_size = |g: f64| g > params.min_root_gap_mm && g <= params.max_root_gap_mm;
     // A V without root face on a table: both flanks end, apart, on the
     // floor seen between them at their own level.
     let level_floor = match (end_l, end_r) {
-        (Some(a), Some(b)) if (b.0 - a.0).dot(&segments[l].line.direction()) > params.min_root_gap_mm => {
+        (Some(a), Some(b)) if gap_size((b.0 - a.0).dot(&segments[l].line.direction())) => {
             narrow_gap_floor(points, &flank_l, a.0, &flank_r, &segments[l].line, params)
                 .filter(|f| on(f, a) && on(f, b))
         }
@@ -97,7 +100,7 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     let level_ends = match (end_l, end_r) {
         (Some((a, sa)), Some((b, sb))) => {
             let between = points.iter().any(|p| p.x > a.x && p.x < b.x);
-            (b - a).dot(&segments[l].line.direction()) > params.min_root_gap_mm
+            gap_size((b - a).dot(&segments[l].line.direction()))
                 && (b - a).dot(&up).abs() <= params.line_threshold_mm + sa.max(sb)
                 && !between
         }

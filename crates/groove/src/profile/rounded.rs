@@ -107,16 +107,87 @@ fn msac_circle(points: &[Point2<f64>], params: &GrooveParams) -> Option<(Point2<
     Some((c, r, rms, kept))
 }
 
-/// The arc of one side (`side` −1 left, +1 right) in `pts`, with the
-/// wall from `edge` tangent to it: a circle of radius in
+/// One side's wall: the plate's top edge and, when seen, the wall's
+/// straight piece (`side` −1 left, +1 right).
+#[derive(Debug, Clone, Copy)]
+struct Wall {
+    edge: Point2<f64>,
+    line: Option<Line2>,
+    side: f64,
+}
+
+impl Wall {
+    /// The arc of circle `c`, `r` under this wall: the seen wall's foot of
+    /// the centre when the wall is tangent to the circle (within a tenth
+    /// of the radius, at least twice the line threshold), else the tangent
+    /// from the edge.
+    fn arc(&self, c: Point2<f64>, r: f64, up: Vector2<f64>, params: &GrooveParams) -> Option<Arc> {
+        if let Some(w) = self.line
+            && (w.signed_distance(&c).abs() - r).abs() <= (0.1 * r).max(2.0 * params.line_threshold_mm)
+        {
+            return Some(Arc {
+                centre: c,
+                radius: r,
+                tangent: w.project(&c),
+                bottom: c - up * r,
+            });
+        }
+        arc_with_wall(c, r, self.edge, self.side, up)
+    }
+}
+
+/// The circle of `pts` under `walls` (one, or both for a single arc across
+/// the groove): the best circle's inliers beyond each wall's tangent point
+/// (a wall's points near its tangent lie within the threshold of the
+/// circle too), refit until they stop changing: centre, radius, RMS, the
+/// points kept and the arc under each wall.
+fn arc_under(
+    pts: &[Point2<f64>],
+    walls: &[Wall],
+    up: Vector2<f64>,
+    params: &GrooveParams,
+) -> Option<(f64, Vec<Point2<f64>>, Vec<Arc>)> {
+    let (mut c, mut r, _, mut kept) = msac_circle(pts, params)?;
+    for _ in 0..6 {
+        let arcs: Option<Vec<Arc>> = walls.iter().map(|w| w.arc(c, r, up, params)).collect();
+        let arcs = arcs?;
+        let next: Vec<Point2<f64>> = pts
+            .iter()
+            .copied()
+            .filter(|p| {
+                ((p - c).norm() - r).abs() <= params.line_threshold_mm
+                    && walls
+                        .iter()
+                        .zip(&arcs)
+                        .all(|(w, a)| (p - a.tangent).dot(&(a.tangent - w.edge)) >= 0.0)
+            })
+            .collect();
+        if next.len() < params.min_segment_points {
+            return None;
+        }
+        let same = next == kept;
+        kept = next;
+        let (c2, r2, _) = fit_circle(&kept)?;
+        (c, r) = (c2, r2);
+        if same {
+            break;
+        }
+    }
+    let rms = (kept.iter().map(|p| ((p - c).norm() - r).powi(2)).sum::<f64>() / kept.len() as f64).sqrt();
+    let arcs: Option<Vec<Arc>> = walls.iter().map(|w| w.arc(c, r, up, params)).collect();
+    Some((rms, kept, arcs?))
+}
+
+/// The arc of one side in `pts` under its wall: a circle of radius in
 /// `bottom_radius_range_mm` that fits its points within the line
 /// threshold, curves clearly (its points lie farther than
 /// `min_arc_sagitta_mm` from their chord), lies below the edge and rises
 /// towards it.
-fn side_arc(pts: &[Point2<f64>], edge: Point2<f64>, side: f64, up: Vector2<f64>, params: &GrooveParams) -> Option<Arc> {
-    let (c, r, rms, kept) = msac_circle(pts, params)?;
+fn side_arc(pts: &[Point2<f64>], wall: Wall, up: Vector2<f64>, params: &GrooveParams) -> Option<Arc> {
+    let (rms, kept, arcs) = arc_under(pts, &[wall], up, params)?;
+    let arc = arcs[0];
     let (rmin, rmax) = params.bottom_radius_range_mm;
-    if !(rms <= params.line_threshold_mm && r >= rmin && r <= rmax) {
+    if !(rms <= params.line_threshold_mm && arc.radius >= rmin && arc.radius <= rmax) {
         return None;
     }
     let chord = fit_line2_tls(&kept).ok()?;
@@ -125,13 +196,12 @@ fn side_arc(pts: &[Point2<f64>], edge: Point2<f64>, side: f64, up: Vector2<f64>,
         return None;
     }
     // The arc's points lie on the edge's side of its lowest point.
-    let bottom = c - up * r;
     let across = Vector2::new(up.y, -up.x); // towards growing s
-    let toward_edge = kept.iter().filter(|p| (*p - bottom).dot(&across) * side > 0.0).count();
-    if toward_edge * 2 < kept.len() {
-        return None;
-    }
-    arc_with_wall(c, r, edge, side, up)
+    let toward_edge = kept
+        .iter()
+        .filter(|p| (*p - arc.bottom).dot(&across) * wall.side > 0.0)
+        .count();
+    (toward_edge * 2 >= kept.len()).then_some(arc)
 }
 
 /// The arc of circle `c`, `r` with the wall from `edge` tangent to it on
@@ -218,6 +288,9 @@ fn arc_points(centre: Point2<f64>, radius: f64, from: Point2<f64>, to: Point2<f6
 /// edges, hi-lo, depths of the support beside the plates below the left
 /// top.
 struct Around {
+    /// The plate tops refit without their points near the edges.
+    top_l: Line2,
+    top_r: Line2,
     el: Point2<f64>,
     er: Point2<f64>,
     up: Vector2<f64>,
@@ -260,7 +333,14 @@ fn around(
     params: &GrooveParams,
 ) -> Around {
     let (el, er) = edges(&segments[l], &segments[r]);
-    let (top_l, top_r) = (segments[l].line, segments[r].line);
+    let trimmed = |k: usize, e: Point2<f64>| {
+        let trim = segments[k].corner_trim(params);
+        segments[k]
+            .refit_keeping(|p| (p - e).norm() > trim, params.min_segment_points)
+            .line
+    };
+    let (top_l, top_r) = (trimmed(l, el), trimmed(r, er));
+    let (el, er) = (top_l.project(&el), top_r.project(&er));
     let centre = nalgebra::center(&el, &er);
     let misalignment = top_l.signed_distance(&top_r.project(&centre)) * top_l.normal.y.signum();
     let pair = Pair {
@@ -285,6 +365,8 @@ fn around(
     )
     .map(|c| top_r.signed_distance(&c).abs());
     Around {
+        top_l,
+        top_r,
         el,
         er,
         up: upward(&top_l),
@@ -305,7 +387,7 @@ pub(super) fn rounded_groove(
     params: &GrooveParams,
 ) -> Option<GrooveMeasurement> {
     let a = around(points, segments, flat, l, r, params);
-    let top_l = segments[l].line;
+    let top_l = a.top_l;
     let level = |p: &Point2<f64>| top_l.signed_distance(p) * top_l.normal.y.signum();
     let inner: Vec<Point2<f64>> = points
         .iter()
@@ -328,8 +410,56 @@ pub(super) fn rounded_groove(
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
     let left_pts: Vec<Point2<f64>> = inner.iter().copied().filter(|p| p.x < low_s0).collect();
     let right_pts: Vec<Point2<f64>> = inner.iter().copied().filter(|p| p.x > low_s1).collect();
-    let arc_l = side_arc(&left_pts, a.el, -1.0, a.up, params);
-    let arc_r = side_arc(&right_pts, a.er, 1.0, a.up, params);
+    // A wall seen as a straight piece next to its top: the edge is where
+    // their lines cross (within `max_gap_mm` of the top's end).
+    let wall = |k: usize, top: &Line2, near: f64, fallback: Point2<f64>, side: f64, line: Option<Line2>| {
+        let sg = &segments[k];
+        let (s0, s1) = sg.s_range();
+        let line = line.or_else(|| {
+            (k > l && k < r && !flat[k] && (s0 - near).abs().min((s1 - near).abs()) <= params.max_gap_mm)
+                .then_some(sg.line)
+        });
+        let edge = line
+            .and_then(|w| w.intersection(top))
+            .filter(|e| (e.x - near).abs() <= params.max_gap_mm);
+        Wall {
+            edge: edge.unwrap_or(fallback),
+            line: edge.and(line),
+            side,
+        }
+    };
+    let (near_l, near_r) = (segments[l].s_range().1, segments[r].s_range().0);
+    let mut wall_l = wall(l + 1, &a.top_l, near_l, a.el, -1.0, None);
+    let mut wall_r = wall(r - 1, &a.top_r, near_r, a.er, 1.0, None);
+    let mut arc_l = side_arc(&left_pts, wall_l, a.up, params);
+    let mut arc_r = side_arc(&right_pts, wall_r, a.up, params);
+    // A seen wall's piece holds arc points near the tangent point and top
+    // points near the edge: refit it without them, then the arcs again.
+    let refit = |k: usize, w: Wall, arc: Option<Arc>| -> Option<Line2> {
+        let (x, _) = (arc?, w.line?);
+        let trim = segments[k].corner_trim(params);
+        let sg = segments[k].refit_keeping(
+            |p| (p - x.tangent).dot(&a.up) > trim && (p - w.edge).norm() > trim,
+            params.min_segment_points,
+        );
+        Some(sg.line)
+    };
+    if wall_l.line.is_some() || wall_r.line.is_some() {
+        let (line_l, line_r) = (refit(l + 1, wall_l, arc_l), refit(r - 1, wall_r, arc_r));
+        if line_l.is_some() {
+            wall_l = wall(l + 1, &a.top_l, near_l, a.el, -1.0, line_l);
+            arc_l = side_arc(&left_pts, wall_l, a.up, params);
+        }
+        if line_r.is_some() {
+            wall_r = wall(r - 1, &a.top_r, near_r, a.er, 1.0, line_r);
+            arc_r = side_arc(&right_pts, wall_r, a.up, params);
+        }
+    }
+    let a = Around {
+        el: wall_l.edge,
+        er: wall_r.edge,
+        ..a
+    };
     // One arc that rises on both sides is a U without root gap; an arc
     // only one side sees, with nothing rising on the other side, a J.
     let rises = |side: f64, from: Point2<f64>| {
@@ -346,16 +476,12 @@ pub(super) fn rounded_groove(
         // Arcs whose bottoms cross (a gap smaller than their fits can
         // tell): one circle through both sides.
         (Some(x), Some(y)) if (y.bottom - x.bottom).dot(&across) < 0.0 => {
-            let both: Vec<Point2<f64>> = left_pts.iter().chain(&right_pts).copied().collect();
-            let (c, r, rms, _) = msac_circle(&both, params)?;
+            let both: Vec<Point2<f64>> = inner.clone();
+            let (rms, _, arcs) = arc_under(&both, &[wall_l, wall_r], a.up, params)?;
             if rms > params.line_threshold_mm {
                 return None;
             }
-            (
-                JointClass::U,
-                Some(arc_with_wall(c, r, a.el, -1.0, a.up)?),
-                Some(arc_with_wall(c, r, a.er, 1.0, a.up)?),
-            )
+            (JointClass::U, Some(arcs[0]), Some(arcs[1]))
         }
         (Some(x), Some(y)) => (JointClass::U, Some(x), Some(y)),
         (Some(x), None) if !rises(1.0, x.bottom) => (JointClass::J, Some(x), None),
@@ -446,8 +572,8 @@ pub(super) fn square_butt(
         return None;
     }
     let a = around(points, segments, flat, l, r, params);
-    let top_l = segments[l].line;
-    let gap = (a.er - a.el).dot(&segments[l].line.direction());
+    let top_l = a.top_l;
+    let gap = (a.er - a.el).dot(&top_l.direction());
     if gap < params.min_root_gap_mm || gap > params.max_root_gap_mm {
         return None;
     }
