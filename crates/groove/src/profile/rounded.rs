@@ -117,22 +117,22 @@ struct Wall {
 }
 
 impl Wall {
-    /// The arc of circle `c`, `r` under this wall: the seen wall's foot of
-    /// the centre when the wall is tangent to the circle (within a tenth
-    /// of the radius, at least twice the line threshold), else the tangent
-    /// from the edge.
+    /// The arc of circle `c`, `r` under this wall: a seen wall must be
+    /// tangent to the circle (within a tenth of the radius, at least twice
+    /// the line threshold; else `None`: a flank above a bead in a partly
+    /// filled groove is no wall of its arc), the arc then starting at the
+    /// wall's foot of the centre; an unseen wall is the tangent from the
+    /// edge.
     fn arc(&self, c: Point2<f64>, r: f64, up: Vector2<f64>, params: &GrooveParams) -> Option<Arc> {
-        if let Some(w) = self.line
-            && (w.signed_distance(&c).abs() - r).abs() <= (0.1 * r).max(2.0 * params.line_threshold_mm)
-        {
-            return Some(Arc {
+        match self.line {
+            Some(w) => ((w.signed_distance(&c).abs() - r).abs() <= 2.0 * params.line_threshold_mm).then(|| Arc {
                 centre: c,
                 radius: r,
                 tangent: w.project(&c),
                 bottom: c - up * r,
-            });
+            }),
+            None => arc_with_wall(c, r, self.edge, self.side, up),
         }
-        arc_with_wall(c, r, self.edge, self.side, up)
     }
 }
 
@@ -181,8 +181,8 @@ fn arc_under(
 /// The arc of one side in `pts` under its wall: a circle of radius in
 /// `bottom_radius_range_mm` that fits its points within the line
 /// threshold, curves clearly (its points lie farther than
-/// `min_arc_sagitta_mm` from their chord), lies below the edge and rises
-/// towards it.
+/// `min_arc_sagitta_mm` from their chord), is concave (its points below
+/// the centre), lies below the edge and rises towards it.
 fn side_arc(pts: &[Point2<f64>], wall: Wall, up: Vector2<f64>, params: &GrooveParams) -> Option<Arc> {
     let (rms, kept, arcs) = arc_under(pts, &[wall], up, params)?;
     let arc = arcs[0];
@@ -193,6 +193,12 @@ fn side_arc(pts: &[Point2<f64>], wall: Wall, up: Vector2<f64>, params: &GroovePa
     let chord = fit_line2_tls(&kept).ok()?;
     let sagitta = kept.iter().map(|p| chord.signed_distance(p).abs()).fold(0.0, f64::max);
     if sagitta < params.min_arc_sagitta_mm {
+        return None;
+    }
+    // A root is concave: its points lie below the centre (a bead's crown
+    // in a partly filled groove bulges up, its centre below).
+    let mean = kept.iter().fold(Vector2::zeros(), |m, p| m + p.coords) / kept.len() as f64;
+    if (mean - arc.centre.coords).dot(&up) >= 0.0 {
         return None;
     }
     // The arc's points lie on the edge's side of its lowest point.
