@@ -627,3 +627,74 @@ pub(super) fn square_butt(
         segments: segments.to_vec(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::{GrooveParameter, GrooveParams, JointClass, measure_profile};
+    use nalgebra::Point2;
+
+    /// Samples of `h(s)` every 0.05 mm over ±40 mm, offset by half a
+    /// spacing from the integers (an edge at an integer lies midway).
+    fn sampled(h: impl Fn(f64) -> Option<f64>) -> Vec<Point2<f64>> {
+        (0..1600)
+            .map(|k| -40.025 + 0.05 * k as f64)
+            .filter_map(|s| h(s).map(|v| Point2::new(s, v)))
+            .collect()
+    }
+
+    #[test]
+    fn a_square_butt_gap_over_a_floor_is_measured() {
+        // Tops at h = 0 apart by 3 mm, the support seen 8 mm below in the gap.
+        let pts = sampled(|s| Some(if s.abs() < 1.5 { -8.0 } else { 0.0 }));
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::SquareButt);
+        assert!((m.root_gap - 3.0).abs() < 1e-9, "gap {}", m.root_gap);
+        assert!((m.depth - 8.0).abs() < 1e-9 && (m.thickness.unwrap() - 8.0).abs() < 1e-9);
+        assert!((m.area - 24.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_square_butt_over_a_hole_has_no_depth() {
+        let pts = sampled(|s| (s.abs() >= 1.0).then_some(0.0));
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::SquareButt);
+        assert!((m.root_gap - 2.0).abs() < 1e-9);
+        assert_eq!(m.value(GrooveParameter::Depth), None);
+        assert_eq!(m.value(GrooveParameter::Area), None);
+        assert_eq!(m.thickness, None);
+    }
+
+    #[test]
+    fn a_j_groove_is_measured_from_its_arc_and_square_face() {
+        // t 20, root face 1.5, R 5, wall 10°, gap 2 (the J's face at −1,
+        // the square face at +1), the support seen through the gap.
+        let (t, c, r, beta, xf) = (20.0, 1.5, 5.0, 10f64.to_radians(), -1.0);
+        let end = std::f64::consts::FRAC_PI_2 - beta;
+        let (ax, ay) = (xf - r * end.sin(), c + r - r * end.cos());
+        let edge = ax - (t - ay) * beta.tan();
+        let pts = sampled(|s| {
+            let up = if s <= edge || s >= 1.0 {
+                t
+            } else if s <= ax {
+                ay + (ax - s) / beta.tan()
+            } else if s <= xf {
+                c + r - (r * r - (s - xf).powi(2)).sqrt()
+            } else {
+                0.0
+            };
+            Some(up - t)
+        });
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::J);
+        assert!((m.bottom_radius.unwrap() - r).abs() < 1e-3, "R {:?}", m.bottom_radius);
+        assert!(
+            (m.left_bevel - beta).abs().to_degrees() < 0.01,
+            "β {}",
+            m.left_bevel.to_degrees()
+        );
+        assert!((m.depth - (t - c)).abs() < 1e-3, "depth {}", m.depth);
+        assert!((m.root_gap - 2.0).abs() < 1e-3, "gap {}", m.root_gap);
+        assert!((m.root_face.unwrap() - c).abs() < 1e-3, "face {:?}", m.root_face);
+        assert!((m.top_width - (1.0 - edge)).abs() < 1e-3, "width {}", m.top_width);
+    }
+}
