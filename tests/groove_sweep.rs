@@ -11,7 +11,7 @@
 //! "Groove measurement" section:
 //!
 //! ```text
-//! cargo test --release --test main groove_sweep -- --ignored --nocapture
+//! cargo test --release --test main groove_sweep_200 -- --ignored --nocapture
 //! ```
 
 use nalgebra::Isometry3;
@@ -285,7 +285,7 @@ fn sweep(seeds: impl Iterator<Item = u64>, snaps: usize) -> Tally {
 
 /// The full sweep: 200 scenes (20 per class), 3 profiles each.
 #[test]
-#[ignore = "slow (a few minutes in release): cargo test --release --test main groove_sweep -- --ignored --nocapture"]
+#[ignore = "slow (a few minutes in release): cargo test --release --test main groove_sweep_200 -- --ignored --nocapture"]
 fn groove_sweep_200_random_scenes() {
     let t = sweep(0..200, 3);
     t.print("groove sweep, seeds 0..200");
@@ -329,14 +329,13 @@ fn groove_sweep_fast_subset() {
     );
 }
 
-// What the fast subset measured on 2026-12-16 (top width 0.042 mm,
-// hi-lo 0.056 mm, included angle 0.026° medians, class right in 10 of 16
-// profiles of supported classes), with a small margin. The groove crate's
-// later changes (segment ends at runs off the line, corner trim cap, flank
-// refit above its lower end, local seam tangents) moved the top-width
-// median to 0.0500 mm and the angle to 0.009°: the width bound follows that
-// measurement (a recorded regression on this subset, not noise).
-const FAST_MEDIAN_WIDTH_MM: f64 = 0.055;
-const FAST_MEDIAN_HILO_MM: f64 = 0.07;
-const FAST_MEDIAN_ANGLE_DEG: f64 = 0.035;
-const FAST_CLASS_RIGHT_PERCENT: usize = 60;
+// What the fast subset measured on 2026-12-16 after U, J and I were
+// recognised (top width 0.046 mm, hi-lo 0.033 mm, included angle 0.004°
+// medians; class right in 12 of 18 profiles: the single bevels of seed 3
+// are partly filled and read as J, the J of seed 5 and the X of seed 6 are
+// filled and not measured), with a small margin. The top-width bound is
+// back at 0.05 mm (0.055 after an earlier regression).
+const FAST_MEDIAN_WIDTH_MM: f64 = 0.05;
+const FAST_MEDIAN_HILO_MM: f64 = 0.04;
+const FAST_MEDIAN_ANGLE_DEG: f64 = 0.01;
+const FAST_CLASS_RIGHT_PERCENT: usize = 65;
