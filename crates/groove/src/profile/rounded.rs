@@ -58,9 +58,9 @@ const CIRCLE_CANDIDATES: usize = 40;
 /// its squared distance, at most the line threshold's square; every triple
 /// of up to [`CIRCLE_CANDIDATES`] evenly spaced points is tried, radii
 /// outside `bottom_radius_range_mm` are skipped), refit on its inliers:
-/// centre, radius, RMS and the inliers. A straight wall tangent to the arc
-/// lies near a larger circle too, but costs more.
-fn msac_circle(points: &[Point2<f64>], params: &GrooveParams) -> Option<(Point2<f64>, f64, f64, Vec<Point2<f64>>)> {
+/// centre and radius. A straight wall tangent to the arc lies near a
+/// larger circle too, but costs more.
+fn msac_circle(points: &[Point2<f64>], params: &GrooveParams) -> Option<(Point2<f64>, f64)> {
     let thr = params.line_threshold_mm;
     let (rmin, rmax) = params.bottom_radius_range_mm;
     let stride = points.len().div_ceil(CIRCLE_CANDIDATES).max(1);
@@ -89,9 +89,8 @@ fn msac_circle(points: &[Point2<f64>], params: &GrooveParams) -> Option<(Point2<
         }
     }
     let (_, mut c, mut r) = best?;
-    let mut kept = Vec::new();
     for _ in 0..3 {
-        kept = points
+        let kept: Vec<Point2<f64>> = points
             .iter()
             .copied()
             .filter(|p| ((p - c).norm() - r).abs() <= thr)
@@ -103,8 +102,7 @@ fn msac_circle(points: &[Point2<f64>], params: &GrooveParams) -> Option<(Point2<
         c = c2;
         r = r2;
     }
-    let rms = (kept.iter().map(|p| ((p - c).norm() - r).powi(2)).sum::<f64>() / kept.len() as f64).sqrt();
-    Some((c, r, rms, kept))
+    Some((c, r))
 }
 
 /// One side's wall: the plate's top edge and, when seen, the wall's
@@ -147,7 +145,8 @@ fn arc_under(
     up: Vector2<f64>,
     params: &GrooveParams,
 ) -> Option<(f64, Vec<Point2<f64>>, Vec<Arc>)> {
-    let (mut c, mut r, _, mut kept) = msac_circle(pts, params)?;
+    let (mut c, mut r) = msac_circle(pts, params)?;
+    let mut kept = Vec::new();
     for _ in 0..6 {
         let arcs: Option<Vec<Arc>> = walls.iter().map(|w| w.arc(c, r, up, params)).collect();
         let arcs = arcs?;
