@@ -6,6 +6,7 @@ mod camera_real;
 mod cli_bad_input;
 mod common;
 mod groove_real;
+mod groove_scene;
 mod groove_sim;
 mod groove_sweep;
 mod handeye_real;

@@ -164,18 +164,28 @@ pub fn measure_scan(
     // roots (refit without those off it) bows less than
     // `seam_threshold_mm` from its chord over the roots' span.
     let straight = straight_seam(&roots, chord, params);
-    let tangents: Vec<Vector3<f64>> = (0..by_snap.len())
-        .map(|snap| {
-            straight.unwrap_or_else(|| {
-                root_snaps
-                    .iter()
-                    .zip(&fits)
-                    .filter_map(|(&s, f)| Some((s, f.as_ref()?.tangent)))
-                    .min_by_key(|(s, _)| s.abs_diff(snap))
-                    .map_or(chord, |(_, t)| t)
-            })
+    // On a bent seam each snap's points are turned into its section about
+    // the bend's axis (the nearest local fit's centre of curvature).
+    let locals: Vec<(Vector3<f64>, Option<Bend>)> = (0..by_snap.len())
+        .map(|snap| match straight {
+            Some(t) => (t, None),
+            None => root_snaps
+                .iter()
+                .zip(&fits)
+                .filter_map(|(&s, f)| Some((s, f.as_ref()?)))
+                .min_by_key(|(s, _)| s.abs_diff(snap))
+                .map_or((chord, None), |(_, f)| {
+                    let k = f.curvature.norm();
+                    let bend = (k > 1e-9).then(|| Bend {
+                        point: f.point,
+                        tangent: f.tangent,
+                        centre: f.point + f.curvature / (k * k),
+                    });
+                    (f.tangent, bend)
+                }),
         })
         .collect();
+    let tangents: Vec<Vector3<f64>> = locals.iter().map(|l| l.0).collect();
     // Pass 2, in the true cross-section: points projected along the seam
     // onto the plane normal to it (an oblique laser plane stretches heights
     // and angles). Per snap its axes: across (the laser line's direction
@@ -194,10 +204,14 @@ pub fn measure_scan(
     let profiles: Vec<Result<Joint, GrooveError>> = by_snap
         .iter()
         .zip(&axes)
-        .map(|(snap, (across, up))| {
+        .zip(&locals)
+        .map(|((snap, (across, up)), (_, bend))| {
             let pts: Vec<Point2<f64>> = snap
                 .iter()
-                .map(|p| Point2::new(p.base.coords.dot(across), p.base.coords.dot(up)))
+                .map(|p| {
+                    let q = bend.map_or(p.base, |b| b.into_section(&p.base));
+                    Point2::new(q.coords.dot(across), q.coords.dot(up))
+                })
                 .collect();
             if pts.is_empty() {
                 return Err(GrooveError::Empty { what: "snap profile" });
@@ -214,7 +228,10 @@ pub fn measure_scan(
             let tangent = tangents[snap];
             // The section point nearest the snap's own laser line.
             let pts = &by_snap[snap];
-            let along = pts.iter().map(|p| p.base.coords.dot(&tangent)).sum::<f64>() / pts.len().max(1) as f64;
+            let along = match locals[snap].1 {
+                Some(b) => b.point.coords.dot(&tangent),
+                None => pts.iter().map(|p| p.base.coords.dot(&tangent)).sum::<f64>() / pts.len().max(1) as f64,
+            };
             let to3 = |q: &Point2<f64>| Point3::from(across * q.x + up * q.y + tangent * along);
             let (root, centre) = (to3(&m.root()), to3(&m.centre()));
             let b2 = m.bisector();
@@ -301,20 +318,56 @@ struct LocalSeam {
     tangent: Vector3<f64>,
     /// The root lies farther than `seam_threshold_mm` from the fit.
     off_seam: bool,
+    /// The curvature vector there (1/mm, towards the bend's centre; zero
+    /// for a line fit).
+    curvature: Vector3<f64>,
+}
+
+/// A bend of the seam at a snap: the seam point, its unit tangent, and
+/// the centre of curvature.
+#[derive(Clone, Copy)]
+struct Bend {
+    point: Point3<f64>,
+    tangent: Vector3<f64>,
+    centre: Point3<f64>,
+}
+
+impl Bend {
+    /// `p` turned about the bend's axis (through its centre, normal to
+    /// the seam's plane) into the plane normal to the seam at `point`: a
+    /// laser line crosses a bent seam obliquely, and its points off the
+    /// section lie on the bend's circles, not on lines along the tangent.
+    fn into_section(&self, p: &Point3<f64>) -> Point3<f64> {
+        let inward = self.centre - self.point;
+        let r = inward.norm();
+        let n = inward / r;
+        let axis = self.tangent.cross(&n);
+        let v = p - self.centre;
+        let radial = v - axis * v.dot(&axis);
+        let rho = radial.norm();
+        self.centre + axis * v.dot(&axis) - n * rho
+    }
 }
 
 /// Per root, the seam fitted through the roots within half
-/// `seam_window_mm` of it: a quadratic in the distance along their line
-/// (a line for fewer than five roots; curved seams keep their shape),
+/// `seam_window_mm` of it (the three nearest when fewer lie there): a
+/// quadratic in the distance along their line (a line for three or four
+/// roots around it; curved seams keep their shape),
 /// refit without the roots farther than `seam_threshold_mm` from the first
 /// fit (plate ends, tacks, stray pieces). Tangents are oriented along
-/// `chord`; `None` with fewer than three roots near.
+/// `chord`; `None` with fewer than three roots.
 fn local_seam_fits(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GrooveParams) -> Vec<Option<LocalSeam>> {
     let half = 0.5 * params.seam_window_mm;
     roots
         .iter()
         .map(|r0| {
-            let near: Vec<Point3<f64>> = roots.iter().filter(|r| (*r - r0).norm() <= half).copied().collect();
+            let mut near: Vec<Point3<f64>> = roots.iter().filter(|r| (*r - r0).norm() <= half).copied().collect();
+            if near.len() < 3 {
+                // Sparse snaps: the three roots nearest.
+                near = roots.to_vec();
+                near.sort_by(|a, b| (a - r0).norm().total_cmp(&(b - r0).norm()));
+                near.truncate(3);
+            }
             if near.len() < 3 {
                 return None;
             }
@@ -322,8 +375,11 @@ fn local_seam_fits(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GroovePa
             if dir.dot(&chord) < 0.0 {
                 dir = -dir;
             }
-            let degree = if near.len() >= 5 { 2 } else { 1 };
             let t: Vec<f64> = near.iter().map(|r| (r - r0).dot(&dir) / half).collect();
+            // At a seam's end the roots lie on one side: a line through
+            // them leans by the curvature, so a quadratic from three on.
+            let one_sided = t.iter().all(|&x| x >= -1e-9) || t.iter().all(|&x| x <= 1e-9);
+            let degree = if near.len() >= 5 || one_sided { 2 } else { 1 };
             let all = vec![true; near.len()];
             let mut coef = polynomial_fit(&near, &t, &all, degree)?;
             let on: Vec<bool> = near
@@ -335,14 +391,18 @@ fn local_seam_fits(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GroovePa
                 coef = polynomial_fit(&near, &t, &on, degree)?;
             }
             let point = polynomial_at(&coef, 0.0);
-            let mut tangent = coef.get(1).copied()?.try_normalize(1e-12)?;
+            let d1 = coef.get(1).copied()?;
+            let mut tangent = d1.try_normalize(1e-12)?;
             if tangent.dot(&chord) < 0.0 {
                 tangent = -tangent;
             }
+            let d2 = coef.get(2).map_or(Vector3::zeros(), |c| 2.0 * c);
+            let curvature = (d2 - tangent * d2.dot(&tangent)) / d1.norm_squared();
             Some(LocalSeam {
                 point,
                 tangent,
                 off_seam: (r0 - point).norm() > params.seam_threshold_mm,
+                curvature,
             })
         })
         .collect()

@@ -205,8 +205,16 @@ pub struct SectionTruth {
     pub radius: Option<f64>,
     /// Hi-lo (right top above left top).
     pub misalignment: f64,
-    /// Area of the empty opening (mm²; see [`JointSection::opening`]).
+    /// Area of the empty opening (mm²; see [`JointSection::opening`]):
+    /// for one-sided preparations down to the plates' underside, the gap
+    /// between the root faces included.
     pub area: Option<f64>,
+    /// Area of the empty opening above the root faces' tops (mm²): `area`
+    /// less the gap between the root faces (b × c of one-sided
+    /// preparations with a root face; equal to `area` otherwise). What a
+    /// sensor above the groove sees of it when the gap is a hole: the
+    /// groove crate's area counts the gap only down to a floor it sees.
+    pub area_above_root: Option<f64>,
     /// Area of the opening still unfilled at this section (mm²).
     pub remaining_area: Option<f64>,
     /// Left plate top to the fill surface at the groove's centre line, when
@@ -228,7 +236,8 @@ impl SectionTruth {
     /// in degrees (`thickness_mm`, `top_width_mm`, `depth_mm`,
     /// `left_bevel_deg`, `right_bevel_deg`, `included_angle_deg`,
     /// `root_gap_mm`, `root_face_mm`, `bottom_radius_mm`, `misalignment_mm`,
-    /// `area_mm2`, `remaining_area_mm2`, `fill_depth_mm`).
+    /// `area_mm2`, `area_above_root_mm2`, `remaining_area_mm2`,
+    /// `fill_depth_mm`).
     pub fn entries(&self) -> Vec<(&'static str, f64)> {
         let deg = |v: Option<f64>| v.map(f64::to_degrees);
         [
@@ -243,6 +252,7 @@ impl SectionTruth {
             ("bottom_radius_mm", self.radius),
             ("misalignment_mm", Some(self.misalignment)),
             ("area_mm2", self.area),
+            ("area_above_root_mm2", self.area_above_root),
             ("remaining_area_mm2", self.remaining_area),
             ("fill_depth_mm", self.fill_depth),
         ]
@@ -582,6 +592,13 @@ impl Workpiece {
             radius: matches!(j.class, IsoClass::U | IsoClass::J).then_some(j.radius),
             misalignment: j.misalignment,
             area,
+            area_above_root: area.map(|a| {
+                if j.class.is_double_sided() {
+                    a
+                } else {
+                    a - j.root_gap * sec.root_face_top
+                }
+            }),
             remaining_area: remaining,
             fill_depth,
             bead_end_distance,

@@ -107,9 +107,11 @@ pub(super) fn derive(l: &Lines) -> Option<Derived> {
     let right_bevel = std::f64::consts::FRAC_PI_2 - angle_between(&l.top_r, &l.flank_r);
     let centre = nalgebra::center(&left_edge, &right_edge);
     let misalignment = l.top_l.signed_distance(&l.top_r.project(&centre)) * l.top_l.normal.y.signum();
-    // Plate top to the support beside it, per side, averaged.
+    // The left plate's thickness (t of ISO 9692-1): its top to the support
+    // beside it; beside the right plate, that plate's top to the support
+    // less the hi-lo (both plates rest on the support). Averaged.
     let left = l.support.0.map(|c| l.top_l.signed_distance(&c).abs());
-    let right = l.support.1.map(|c| l.top_r.signed_distance(&c).abs());
+    let right = l.support.1.map(|c| l.top_r.signed_distance(&c).abs() - misalignment);
     let thickness = match (left, right) {
         (Some(a), Some(b)) => Some(0.5 * (a + b)),
         (a, b) => a.or(b),

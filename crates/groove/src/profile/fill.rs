@@ -4,9 +4,9 @@
 use nalgebra::{Point2, Vector2};
 use weldscan_geometry::Line2;
 
-use super::{GrooveMeasurement, GrooveParams};
 use super::derive::{Derived, Lines};
 use super::lines::Project;
+use super::{GrooveMeasurement, GrooveParams};
 
 /// The fill surface of a partly filled groove (earlier passes, a tack):
 /// what the weld-pass planner builds on. Points in the profile's frame:
@@ -127,9 +127,16 @@ pub(super) fn fill_surface(
     poly.extend(surface.iter().copied());
     poly.push(d.right_edge);
     let n = poly.len();
-    let remaining_area = 0.5 * (0..n).map(|i| poly[i].coords.perp(&poly[(i + 1) % n].coords)).sum::<f64>().abs();
+    let remaining_area = 0.5
+        * (0..n)
+            .map(|i| poly[i].coords.perp(&poly[(i + 1) % n].coords))
+            .sum::<f64>()
+            .abs();
     let centre = nalgebra::center(&d.left_edge, &d.right_edge);
-    let depth = lines.top_l.signed_distance(&at_centre(&surface, &lines.top_l, centre)?).abs();
+    let depth = lines
+        .top_l
+        .signed_distance(&at_centre(&surface, &lines.top_l, centre)?)
+        .abs();
     Some(FillSurface {
         points: surface,
         remaining_area,

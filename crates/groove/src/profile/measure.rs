@@ -5,11 +5,11 @@ use weldscan_geometry::Line2;
 
 use super::derive::{Lines, derive};
 use super::errors::propagated_errors;
+use super::fill::fill_surface;
 use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upward};
+use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair};
 use super::root::{narrow_gap_floor, u_bottom};
-use super::fill::fill_surface;
-use super::outside::missing_parts;
 use super::thickness::{support_beside, underside};
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, segment_profile};
 use crate::{GrooveError, GrooveParameter, NoGrooveReason};

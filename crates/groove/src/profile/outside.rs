@@ -39,10 +39,7 @@ pub(super) fn missing_parts(segments: &[Segment], params: &GrooveParams) -> Opti
             .filter(|&k| !flat[k])
             .map(|k| segments[k].slope() - reference)
             .collect();
-        (
-            inclined.iter().any(|&a| a < 0.0),
-            inclined.iter().any(|&a| a > 0.0),
-        )
+        (inclined.iter().any(|&a| a < 0.0), inclined.iter().any(|&a| a > 0.0))
     };
     // The longest piece is flat by definition, so some piece is a top.
     let first = top.iter().position(|t| *t)?;

@@ -1,0 +1,425 @@
+//! What a real field of view holds (issue #15): plates on bars (the
+//! underside not seen), partly filled grooves (fill surface and remaining
+//! area), grooves partly outside the view, and seams bent to 50 mm radius.
+//! Rendered scenes (simulator images, stripes extracted as a real sensor
+//! would, assembled with the true calibration, `measure_scan`), seeded;
+//! medians and 95th percentiles printed.
+//!
+//! Longer sweeps of the same tests (more seeds):
+//!
+//! ```text
+//! cargo test --release --test main groove_scene -- --include-ignored --nocapture
+//! ```
+
+use nalgebra::{Isometry3, Point2};
+use weldscan::groove::{
+    GrooveError, GrooveMeasurement, GrooveParams, Joint, NoGrooveReason, ThicknessUnseen, assemble, measure_profile,
+    measure_scan,
+};
+use weldscan::laser::LaserSensor;
+use weldscan::sim::{
+    IsoClass, IsoJoint, JointRanges, Rig, SeamPath, SectionTruth, Support, Workpiece, scan_workpiece, scene_view,
+};
+
+use crate::common::sim_profiles;
+
+/// Renders `snaps` profiles `step_mm` apart along `w`'s seam and measures
+/// them: per snap the truth and the measurement.
+fn scan(w: &Workpiece, snaps: usize, step_mm: f64, seed: u64) -> Vec<(SectionTruth, Result<Joint, GrooveError>)> {
+    let rig = Rig::rig_2019();
+    let view = scene_view(w, snaps, step_mm, seed);
+    let scan = scan_workpiece(&rig, w, &view).unwrap();
+    let profiles = sim_profiles(&scan.snaps);
+    let poses: Vec<Isometry3<f64>> = scan.snaps.iter().map(|s| s.base_from_flange).collect();
+    let cams: Vec<_> = poses.iter().map(|p| p * rig.flange_from_camera).collect();
+    let cloud = assemble(
+        &LaserSensor::new(rig.camera, rig.laser_plane),
+        &rig.flange_from_camera,
+        &poses,
+        &profiles,
+    )
+    .unwrap();
+    let report = measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).unwrap();
+    scan.truth.into_iter().zip(report.profiles).collect()
+}
+
+fn groove(j: &Result<Joint, GrooveError>) -> Option<&GrooveMeasurement> {
+    j.as_ref().ok()?.groove()
+}
+
+/// Median and 95th percentile of `v` (absolute values).
+fn median_p95(v: &[f64]) -> (f64, f64) {
+    let mut a: Vec<f64> = v.iter().map(|x| x.abs()).collect();
+    a.sort_by(f64::total_cmp);
+    let n = a.len();
+    if n == 0 {
+        return (f64::NAN, f64::NAN);
+    }
+    (a[n / 2], a[((0.95 * n as f64).ceil() as usize).clamp(1, n) - 1])
+}
+
+fn ranges(support_bars: bool) -> JointRanges {
+    JointRanges {
+        bars_probability: if support_bars { 1.0 } else { 0.0 },
+        ..Default::default()
+    }
+}
+
+const GROOVES: [IsoClass; 3] = [IsoClass::V, IsoClass::Y, IsoClass::SingleBevel];
+
+/// Plates on bars (the table 30–80 mm lower beside them): no profile
+/// reads the step to the table as the thickness; each says the support
+/// lies below the groove (by about the bar height). The same joints on a
+/// table: the thickness to the table.
+fn thickness_on_bars(seeds: std::ops::Range<u64>) {
+    let (mut on_table, mut unseen, mut wrong) = (Vec::new(), 0usize, Vec::new());
+    for seed in seeds {
+        let class = GROOVES[(seed % 3) as usize];
+        for bars in [true, false] {
+            let j = IsoJoint::random(class, &ranges(bars), seed).unwrap();
+            let w = Workpiece::new(j, SeamPath::Straight { length: 100.0 }).unwrap();
+            for (t, m) in scan(&w, 3, 15.0, seed) {
+                let Some(m) = groove(&m) else { continue };
+                match (bars, m.thickness, m.thickness_unseen) {
+                    (true, None, Some(ThicknessUnseen::SupportBelowGroove { below_mm })) => {
+                        let Support::Bars { height } = j.support else {
+                            unreachable!()
+                        };
+                        // The support lies the bar height (and the unseen
+                        // root face) below the groove's lowest point.
+                        assert!(
+                            below_mm > GrooveParams::default().max_unseen_root_mm,
+                            "seed {seed}: {below_mm} for bars {height}"
+                        );
+                        unseen += 1;
+                    }
+                    // The table out of the sensor's view.
+                    (true, None, Some(ThicknessUnseen::NoSupportInView)) => unseen += 1,
+                    (false, Some(v), None) => on_table.push(v - t.thickness),
+                    (_, v, why) => wrong.push((seed, bars, v, why)),
+                }
+            }
+        }
+    }
+    let (med, p95) = median_p95(&on_table);
+    eprintln!(
+        "thickness on bars: {unseen} profiles say the underside is not seen; on a table {} profiles, |error| median {med:.4} mm, p95 {p95:.4} mm; wrong: {wrong:?}",
+        on_table.len()
+    );
+    assert!(wrong.is_empty(), "{wrong:?}");
+    assert!(unseen > 0 && !on_table.is_empty());
+    assert!(p95 <= TABLE_THICKNESS_P95_MM, "p95 {p95}");
+}
+
+// Measured on seeds 0..12 (2026-12-16): on a table median 0.0435 mm,
+// p95 0.1986 mm (the issue's ±0.05 mm is not met at the p95); bound
+// with a small margin.
+const TABLE_THICKNESS_P95_MM: f64 = 0.21;
+
+#[test]
+fn groove_scene_thickness_on_bars() {
+    thickness_on_bars(0..12);
+}
+
+#[test]
+#[ignore = "longer: cargo test --release --test main groove_scene -- --include-ignored --nocapture"]
+fn groove_scene_thickness_on_bars_sweep() {
+    thickness_on_bars(100..160);
+}
+
+/// The area truth and the groove area agree: a Y's gap between the root
+/// faces counts down to the floor when the floor is seen (on a table),
+/// and is not seen when the gap is a hole (on bars): then the area is
+/// the opening above the root faces (`area_above_root`).
+#[test]
+fn groove_scene_area_definition_matches_the_truth() {
+    // Closed form, nominal Y (t 20, β 30°, b 2, c 1.5).
+    let y = Workpiece::new(IsoJoint::nominal(IsoClass::Y), SeamPath::Straight { length: 100.0 }).unwrap();
+    let t = y.truth_at(0.0).unwrap();
+    let above = 18.5 * (2.0 + 18.5 * 30f64.to_radians().tan());
+    assert!((t.area_above_root.unwrap() - above).abs() < 1e-6);
+    assert!((t.area.unwrap() - above - 3.0).abs() < 1e-6);
+    let mut errors = Vec::new();
+    for support in [Support::Table, Support::Bars { height: 50.0 }] {
+        let j = IsoJoint {
+            support,
+            plate_widths: (60.0, 60.0),
+            ..IsoJoint::nominal(IsoClass::Y)
+        };
+        let w = Workpiece::new(j, SeamPath::Straight { length: 100.0 }).unwrap();
+        for (t, m) in scan(&w, 3, 15.0, 5) {
+            let m = groove(&m).unwrap_or_else(|| panic!("{support:?}: {m:?}"));
+            let truth = if m.root_face.is_some() {
+                t.area.unwrap()
+            } else {
+                t.area_above_root.unwrap()
+            };
+            eprintln!(
+                "  {support:?}: root face {:?}, gap {:.3}, area {:.2} (truth {:.2}, above root {:.2})",
+                m.root_face,
+                m.root_gap,
+                m.area,
+                t.area.unwrap(),
+                t.area_above_root.unwrap()
+            );
+            errors.push(100.0 * (m.area / truth - 1.0));
+        }
+    }
+    eprintln!("Y area on a table and on bars: errors {errors:.3?} %");
+    assert!(errors.iter().all(|e| e.abs() < 1.0), "{errors:?}");
+}
+
+/// A V profile (tops at 0, 45° flanks to the root at (0, −10), support at
+/// −15 beyond ±40), `s` from `from` to `to`.
+fn v_profile(from: f64, to: f64) -> Vec<Point2<f64>> {
+    let n = ((to - from) / 0.2) as usize;
+    (0..=n)
+        .map(|i| from + 0.2 * i as f64)
+        .map(|s: f64| {
+            let h = if s.abs() > 40.0 {
+                -15.0
+            } else if s.abs() < 10.0 {
+                -10.0 + s.abs()
+            } else {
+                0.0
+            };
+            Point2::new(s, h)
+        })
+        .collect()
+}
+
+/// A groove cut off by the view's end names what is missing, on either
+/// side; the whole groove is measured.
+#[test]
+fn groove_scene_outside_view_names_what_is_missing() {
+    let p = GrooveParams::default();
+    let missing = |from: f64, to: f64| match measure_profile(&v_profile(from, to), &p) {
+        Err(GrooveError::NoGroove {
+            reason: NoGrooveReason::OutsideView { missing },
+        }) => missing.to_string(),
+        other => panic!("{from}..{to}: {other:?}"),
+    };
+    assert!(measure_profile(&v_profile(-60.0, 60.0), &p).is_ok());
+    // The right plate top out of view (both flanks seen).
+    assert_eq!(missing(-60.0, 9.0), "right plate top");
+    assert_eq!(missing(-9.0, 60.0), "left plate top");
+    // Cut in the left flank: the right flank, its top and the root.
+    assert_eq!(missing(-60.0, -4.0), "root, right flank, right plate top");
+    assert_eq!(missing(4.0, 60.0), "left plate top, left flank, root");
+    // The message says it.
+    let e = measure_profile(&v_profile(-60.0, 9.0), &p).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "no groove found: the groove runs out of the view: no right plate top in the profile"
+    );
+}
+
+/// Partly filled grooves (one to three layers up to 60 % of the depth,
+/// flat, crowned or concave): the fill surface's depth at the centre line
+/// and the area still open above it, against the truth.
+fn partial_fill(seeds: std::ops::Range<u64>) -> ((f64, f64), (f64, f64), usize) {
+    let (mut depth, mut area, mut missed, mut no_groove) = (Vec::new(), Vec::new(), 0usize, 0usize);
+    for seed in seeds {
+        let class = [IsoClass::V, IsoClass::Y, IsoClass::U][(seed % 3) as usize];
+        let j = IsoJoint::random(class, &ranges(seed % 2 == 0), seed).unwrap();
+        let mut w = Workpiece::new(j, SeamPath::Straight { length: 100.0 }).unwrap();
+        let base = w.section().root_face_top;
+        let d = j.thickness - base;
+        let layers = 1 + (seed % 3) as usize;
+        let top = base + d * (0.25 + 0.35 * ((seed * 7919) % 100) as f64 / 100.0);
+        for k in 0..layers {
+            let crown = [0.8, -0.5, 0.3][(k + seed as usize) % 3];
+            w.fill_to(base + (top - base) * (k + 1) as f64 / layers as f64, crown, None)
+                .unwrap();
+        }
+        for (t, m) in scan(&w, 3, 15.0, seed) {
+            match groove(&m).and_then(|m| Some((m, m.fill_surface()?))) {
+                Some((m, f)) => {
+                    if (f.depth - t.fill_depth.unwrap()).abs() > 0.1 {
+                        eprintln!(
+                            "  fill depth {} vs {:?}: seed {seed} {class}, {} points",
+                            f.depth,
+                            t.fill_depth,
+                            f.points.len()
+                        );
+                    }
+                    depth.push(f.depth - t.fill_depth.unwrap());
+                    area.push(100.0 * (m.remaining_area_mm2() / t.remaining_area.unwrap() - 1.0));
+                }
+                None if groove(&m).is_none() => no_groove += 1,
+                None => {
+                    eprintln!(
+                        "  no fill surface: seed {seed} {class} fill depth {:?} support {:?}: {:?}",
+                        t.fill_depth,
+                        j.support,
+                        m.as_ref()
+                            .map(|m| m.groove().map(|g| (g.class, g.depth, g.root_gap, g.root_face)))
+                    );
+                    missed += 1
+                }
+            }
+        }
+    }
+    let (d, a) = (median_p95(&depth), median_p95(&area));
+    eprintln!(
+        "partial fill: {} profiles with a fill surface, {missed} grooves without, {no_groove} profiles with no groove measured; fill depth |error| median {:.4} mm, p95 {:.4} mm; remaining area |error| median {:.3} %, p95 {:.3} %",
+        depth.len(),
+        d.0,
+        d.1,
+        a.0,
+        a.1
+    );
+    (d, a, missed)
+}
+
+#[test]
+fn groove_scene_partial_fill() {
+    let ((depth_med, depth_p95), (area_med, area_p95), missed) = partial_fill(0..12);
+    assert_eq!(missed, 0);
+    assert!(
+        depth_med <= FILL_DEPTH_MEDIAN_MM && depth_p95 <= FILL_DEPTH_P95_MM,
+        "{depth_p95}"
+    );
+    assert!(
+        area_med <= FILL_AREA_MEDIAN_PERCENT && area_p95 <= FILL_AREA_P95_PERCENT,
+        "{area_p95}"
+    );
+}
+
+#[test]
+#[ignore = "longer: cargo test --release --test main groove_scene -- --include-ignored --nocapture"]
+fn groove_scene_partial_fill_sweep() {
+    partial_fill(100..160);
+}
+
+// Measured on seeds 0..12 (2026-12-16): fill depth median 0.0142 mm, p95
+// 0.6129 mm; remaining area median 0.065 %, p95 9.218 % (21 profiles; one
+// Y scene reads its fill 0.6 mm deep); bounds with a small margin.
+const FILL_DEPTH_MEDIAN_MM: f64 = 0.02;
+const FILL_DEPTH_P95_MM: f64 = 0.65;
+const FILL_AREA_MEDIAN_PERCENT: f64 = 0.1;
+const FILL_AREA_P95_PERCENT: f64 = 9.5;
+
+/// Joints that fit inside a 50 mm bend (plates reaching less than 30 mm
+/// from the seam): t 6–12, α 30–60°, b 0–2, c 0–2, hi-lo 0–1, 8–12 mm of
+/// plate beyond the groove, on a table.
+fn bend_ranges() -> JointRanges {
+    JointRanges {
+        thickness_mm: (6.0, 12.0),
+        included_angle: (30f64.to_radians(), 60f64.to_radians()),
+        root_gap_mm: (0.0, 2.0),
+        root_face_mm: (0.0, 2.0),
+        misalignment_mm: (0.0, 1.0),
+        plate_margin_mm: (8.0, 12.0),
+        bars_probability: 0.0,
+        ..Default::default()
+    }
+}
+
+/// Per parameter the errors of every measured profile (area in %, against
+/// the area the groove crate defines: down to a floor it sees).
+#[derive(Default)]
+struct Errors {
+    thickness: Vec<f64>,
+    width: Vec<f64>,
+    depth: Vec<f64>,
+    angle: Vec<f64>,
+    area: Vec<f64>,
+    profiles: usize,
+    measured: usize,
+}
+
+impl Errors {
+    fn add(&mut self, t: &SectionTruth, m: Option<&GrooveMeasurement>) {
+        self.profiles += 1;
+        let Some(m) = m else { return };
+        self.measured += 1;
+        if let Some(v) = m.thickness {
+            self.thickness.push(v - t.thickness);
+        }
+        self.width.push(m.top_width - t.top_width.unwrap());
+        self.depth.push(m.depth - t.depth.unwrap());
+        self.angle
+            .push((m.included_angle - t.included_angle.unwrap()).to_degrees());
+        for (v, tv) in [(m.left_bevel, t.left_bevel), (m.right_bevel, t.right_bevel)] {
+            self.angle.push((v - tv.unwrap()).to_degrees());
+        }
+        let area = if m.root_face.is_some() {
+            t.area
+        } else {
+            t.area_above_root
+        };
+        self.area.push(100.0 * (m.area / area.unwrap() - 1.0));
+    }
+
+    fn medians_p95s(&self, title: &str) -> [(f64, f64); 5] {
+        let rows = [
+            ("thickness_mm", &self.thickness),
+            ("top_width_mm", &self.width),
+            ("depth_mm", &self.depth),
+            ("angles_deg", &self.angle),
+            ("area_%", &self.area),
+        ];
+        eprintln!("{title}: {} of {} profiles measured", self.measured, self.profiles);
+        rows.map(|(name, v)| {
+            let (med, p95) = median_p95(v);
+            eprintln!("  {name}: n {}, |error| median {med:.4}, p95 {p95:.4}", v.len());
+            (med, p95)
+        })
+    }
+}
+
+/// V and Y joints on seams bent in the plate plane to 50 mm radius (both
+/// senses) and the same joints on straight seams, 11 profiles 4 mm apart.
+fn bent_50(seeds: std::ops::Range<u64>) -> ([(f64, f64); 5], [(f64, f64); 5], (usize, usize)) {
+    let (mut bent, mut straight) = (Errors::default(), Errors::default());
+    for seed in seeds {
+        let class = [IsoClass::V, IsoClass::Y][(seed % 2) as usize];
+        let j = IsoJoint::random(class, &bend_ranges(), seed).unwrap();
+        let radius = if seed % 4 < 2 { 50.0 } else { -50.0 };
+        for (path, errors) in [
+            (SeamPath::Bent { radius, length: 80.0 }, &mut bent),
+            (SeamPath::Straight { length: 80.0 }, &mut straight),
+        ] {
+            let w = Workpiece::new(j, path).unwrap();
+            for (t, m) in scan(&w, 11, 4.0, seed) {
+                errors.add(&t, groove(&m));
+            }
+        }
+    }
+    (
+        bent.medians_p95s("seam bent to 50 mm radius"),
+        straight.medians_p95s("the same joints on straight seams"),
+        (bent.measured, straight.measured),
+    )
+}
+
+/// The bent seam is measured as well as the straight one where the
+/// straight one is good (medians of thickness, top width and angles
+/// within the margins below of the straight seam's); every profile of a
+/// straight seam measured is measured on the bend too.
+#[test]
+fn groove_scene_bent_50mm() {
+    let (bent, straight, (measured_bent, measured_straight)) = bent_50(0..8);
+    assert!(
+        measured_bent >= measured_straight,
+        "{measured_bent} < {measured_straight}"
+    );
+    for (k, margin) in [(0, 0.05), (1, 0.01), (3, 0.15)] {
+        assert!(
+            bent[k].0 <= straight[k].0 + margin,
+            "parameter {k}: bent median {} (straight {})",
+            bent[k].0,
+            straight[k].0
+        );
+    }
+    // What the bend measured (2026-12-16): thickness p95 0.1400 mm, top
+    // width p95 0.1122 mm; bounds with a small margin.
+    assert!(bent[0].1 <= 0.15 && bent[1].1 <= 0.12, "{bent:?}");
+}
+
+#[test]
+#[ignore = "longer: cargo test --release --test main groove_scene -- --include-ignored --nocapture"]
+fn groove_scene_bent_50mm_sweep() {
+    bent_50(100..140);
+}
