@@ -316,6 +316,9 @@ fn bend_ranges() -> JointRanges {
     }
 }
 
+/// Median and p95 of thickness, top width, depth, angles, area.
+type MedianP95s = [(f64, f64); 5];
+
 /// Per parameter the errors of every measured profile (area in %, against
 /// the area the groove crate defines: down to a floor it sees).
 #[derive(Default)]
@@ -352,7 +355,7 @@ impl Errors {
         self.area.push(100.0 * (m.area / area.unwrap() - 1.0));
     }
 
-    fn medians_p95s(&self, title: &str) -> [(f64, f64); 5] {
+    fn medians_p95s(&self, title: &str) -> MedianP95s {
         let rows = [
             ("thickness_mm", &self.thickness),
             ("top_width_mm", &self.width),
@@ -371,7 +374,7 @@ impl Errors {
 
 /// V and Y joints on seams bent in the plate plane to 50 mm radius (both
 /// senses) and the same joints on straight seams, 11 profiles 4 mm apart.
-fn bent_50(seeds: std::ops::Range<u64>) -> ([(f64, f64); 5], [(f64, f64); 5], (usize, usize)) {
+fn bent_50(seeds: std::ops::Range<u64>) -> (MedianP95s, MedianP95s, (usize, usize)) {
     let (mut bent, mut straight) = (Errors::default(), Errors::default());
     for seed in seeds {
         let class = [IsoClass::V, IsoClass::Y][(seed % 2) as usize];

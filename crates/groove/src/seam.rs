@@ -209,7 +209,7 @@ pub fn measure_scan(
             let pts: Vec<Point2<f64>> = snap
                 .iter()
                 .map(|p| {
-                    let q = bend.map_or(p.base, |b| b.into_section(&p.base));
+                    let q = bend.map_or(p.base, |b| b.section_point(&p.base));
                     Point2::new(q.coords.dot(across), q.coords.dot(up))
                 })
                 .collect();
@@ -337,7 +337,7 @@ impl Bend {
     /// the seam's plane) into the plane normal to the seam at `point`: a
     /// laser line crosses a bent seam obliquely, and its points off the
     /// section lie on the bend's circles, not on lines along the tangent.
-    fn into_section(&self, p: &Point3<f64>) -> Point3<f64> {
+    fn section_point(&self, p: &Point3<f64>) -> Point3<f64> {
         let inward = self.centre - self.point;
         let r = inward.norm();
         let n = inward / r;

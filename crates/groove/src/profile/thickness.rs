@@ -89,17 +89,16 @@ impl std::fmt::Display for ThicknessUnseen {
     }
 }
 
+/// The support points beside the left and the right plate.
+pub(super) type Supports = (Option<Point2<f64>>, Option<Point2<f64>>);
+
 /// The supports that are the plates' underside: a support beside the
 /// plates counts when it lies at most `max_unseen_root_mm` below the
 /// groove's lowest seen point (the root, or the floor seen through the
 /// gap); failing both sides, the floor seen directly under the groove when
 /// it lies within that distance of the flank ends (the support under the
 /// plates, seen through the gap). Otherwise no support, and why.
-pub(super) fn underside(
-    lines: &Lines,
-    d: &Derived,
-    params: &GrooveParams,
-) -> ((Option<Point2<f64>>, Option<Point2<f64>>), Option<ThicknessUnseen>) {
+pub(super) fn underside(lines: &Lines, d: &Derived, params: &GrooveParams) -> (Supports, Option<ThicknessUnseen>) {
     // A floor far below the flank ends is not the root face's foot (a
     // table seen through the gap of plates on bars).
     let face = d.root_face.filter(|f| *f <= params.max_unseen_root_mm);
