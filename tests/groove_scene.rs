@@ -292,13 +292,13 @@ fn groove_scene_partial_fill_sweep() {
     partial_fill(100..160);
 }
 
-// Measured on seeds 0..12 (2026-12-16): fill depth median 0.0142 mm, p95
-// 0.6129 mm; remaining area median 0.065 %, p95 9.218 % (21 profiles; one
-// Y scene reads its fill 0.6 mm deep); bounds with a small margin.
-const FILL_DEPTH_MEDIAN_MM: f64 = 0.02;
-const FILL_DEPTH_P95_MM: f64 = 0.65;
-const FILL_AREA_MEDIAN_PERCENT: f64 = 0.1;
-const FILL_AREA_P95_PERCENT: f64 = 9.5;
+// Measured on seeds 0..12 (2026-12-16): fill depth median 0.0116 mm, p95
+// 0.0585 mm; remaining area median 0.066 %, p95 0.171 % (21 profiles);
+// bounds with a small margin.
+const FILL_DEPTH_MEDIAN_MM: f64 = 0.015;
+const FILL_DEPTH_P95_MM: f64 = 0.065;
+const FILL_AREA_MEDIAN_PERCENT: f64 = 0.08;
+const FILL_AREA_P95_PERCENT: f64 = 0.2;
 
 /// Joints that fit inside a 50 mm bend (plates reaching less than 30 mm
 /// from the seam): t 6–12, α 30–60°, b 0–2, c 0–2, hi-lo 0–1, 8–12 mm of
@@ -416,7 +416,7 @@ fn groove_scene_bent_50mm() {
             straight[k].0
         );
     }
-    // What the bend measured (2026-12-16): thickness p95 0.1400 mm, top
+    // What the bend measured (2026-12-16): thickness p95 0.1370 mm, top
     // width p95 0.1122 mm; bounds with a small margin.
     assert!(bent[0].1 <= 0.15 && bent[1].1 <= 0.12, "{bent:?}");
 }

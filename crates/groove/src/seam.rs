@@ -69,9 +69,10 @@ pub struct SeamPoint {
     /// The groove centre between the top edges (mm).
     pub centre: Point3<f64>,
     /// Unit tangent along the seam at this snap (the cross-section is
-    /// normal to it): the line through the on-seam roots when they all lie
-    /// within `seam_threshold_mm` of it, else the local fit of the roots
-    /// within `seam_window_mm`.
+    /// normal to it): the line through the on-seam roots (the groove
+    /// centres when a fill covers the root in some snap) when they all lie
+    /// within `seam_threshold_mm` of it, else their local fit within
+    /// `seam_window_mm`.
     pub tangent: Vector3<f64>,
     /// Unit normal of the groove (out of the part, orthogonal to the tangent).
     pub normal: Vector3<f64>,
@@ -121,8 +122,11 @@ pub fn measure_scan(
         .into_iter()
         .map(|idx| idx.into_iter().map(|i| &cloud.points[i]).collect())
         .collect();
-    // Pass 1, in the laser plane: the roots lie on the seam line whatever
-    // the plane's tilt, so they give the seam direction.
+    // Pass 1, in the laser plane: the roots lie along the seam whatever the
+    // plane's tilt, so they give the seam direction. When a fill or a tack
+    // covers the root in some snap, the groove centres (midpoints of the top
+    // edges, on the plate surface) give it instead: a root guessed under a
+    // fill would tilt the sections out of the plates' normal.
     let first: Vec<Result<Joint, GrooveError>> = by_snap
         .iter()
         .map(|snap| {
@@ -133,12 +137,21 @@ pub fn measure_scan(
             classify_profile(&pts, params)
         })
         .collect();
-    let roots: Vec<Point3<f64>> = first
+    let filled = first.iter().any(|m| {
+        m.as_ref()
+            .ok()
+            .and_then(Joint::groove)
+            .is_some_and(|g| g.fill.is_some())
+    });
+    let guides: Vec<Point3<f64>> = first
         .iter()
         .enumerate()
-        .filter_map(|(s, m)| m.as_ref().ok().map(|m| base_from_camera[s] * frame.to_3d(&m.root())))
+        .filter_map(|(s, m)| {
+            let m = m.as_ref().ok()?;
+            Some(base_from_camera[s] * frame.to_3d(&if filled { m.centre() } else { m.root() }))
+        })
         .collect();
-    if roots.len() < 2 {
+    if guides.len() < 2 {
         // Without a seam direction the laser-plane section is all there is.
         return Ok(SeamReport {
             stats: statistics(&first),
@@ -146,24 +159,24 @@ pub fn measure_scan(
             seam: Vec::new(),
         });
     }
-    // The seam direction per snap from a local fit of the roots around it
-    // (a curved seam has no one direction); the chord through all roots
+    // The seam direction per snap from a local fit of the guides around it
+    // (a curved seam has no one direction); the chord through all guides
     // where no local fit exists.
     let root_snaps: Vec<usize> = first
         .iter()
         .enumerate()
         .filter_map(|(s, m)| m.is_ok().then_some(s))
         .collect();
-    let mut chord = fit_line3_tls(&roots).map_or(Vector3::x(), |l| l.direction.into_inner());
-    if (roots[roots.len() - 1] - roots[0]).dot(&chord) < 0.0 {
+    let mut chord = fit_line3_tls(&guides).map_or(Vector3::x(), |l| l.direction.into_inner());
+    if (guides[guides.len() - 1] - guides[0]).dot(&chord) < 0.0 {
         chord = -chord;
     }
-    let fits = local_seam_fits(&roots, chord, params);
+    let fits = local_seam_fits(&guides, chord, params);
     // A straight seam keeps one direction for every snap (a local fit only
-    // adds the roots' noise to it): straight when the quadratic through all
-    // roots (refit without those off it) bows less than
-    // `seam_threshold_mm` from its chord over the roots' span.
-    let straight = straight_seam(&roots, chord, params);
+    // adds the guides' noise to it): straight when the quadratic through all
+    // guides (refit without those off it) bows less than
+    // `seam_threshold_mm` from its chord over the guides' span.
+    let straight = straight_seam(&guides, chord, params);
     // On a bent seam each snap's points are turned into its section about
     // the bend's axis (the nearest local fit's centre of curvature).
     let locals: Vec<(Vector3<f64>, Option<Bend>)> = (0..by_snap.len())
