@@ -373,15 +373,27 @@ impl Errors {
 }
 
 /// V and Y joints on seams bent in the plate plane to 50 mm radius (both
-/// senses) and the same joints on straight seams, 11 profiles 4 mm apart.
-fn bent_50(seeds: std::ops::Range<u64>) -> (MedianP95s, MedianP95s, (usize, usize)) {
+/// senses; with `rise` > 0 a saddle rising that much out of the plane)
+/// and the same joints on straight seams, 11 profiles 4 mm apart.
+fn bent_50(seeds: std::ops::Range<u64>, rise: f64) -> (MedianP95s, MedianP95s, (usize, usize)) {
     let (mut bent, mut straight) = (Errors::default(), Errors::default());
     for seed in seeds {
         let class = [IsoClass::V, IsoClass::Y][(seed % 2) as usize];
         let j = IsoJoint::random(class, &bend_ranges(), seed).unwrap();
         let radius = if seed % 4 < 2 { 50.0 } else { -50.0 };
         for (path, errors) in [
-            (SeamPath::Bent { radius, length: 80.0 }, &mut bent),
+            (
+                if rise > 0.0 {
+                    SeamPath::Saddle {
+                        radius,
+                        rise,
+                        length: 80.0,
+                    }
+                } else {
+                    SeamPath::Bent { radius, length: 80.0 }
+                },
+                &mut bent,
+            ),
             (SeamPath::Straight { length: 80.0 }, &mut straight),
         ] {
             let w = Workpiece::new(j, path).unwrap();
@@ -391,7 +403,7 @@ fn bent_50(seeds: std::ops::Range<u64>) -> (MedianP95s, MedianP95s, (usize, usiz
         }
     }
     (
-        bent.medians_p95s("seam bent to 50 mm radius"),
+        bent.medians_p95s(&format!("seam bent to 50 mm radius, rising {rise} mm")),
         straight.medians_p95s("the same joints on straight seams"),
         (bent.measured, straight.measured),
     )
@@ -403,7 +415,7 @@ fn bent_50(seeds: std::ops::Range<u64>) -> (MedianP95s, MedianP95s, (usize, usiz
 /// straight seam measured is measured on the bend too.
 #[test]
 fn groove_scene_bent_50mm() {
-    let (bent, straight, (measured_bent, measured_straight)) = bent_50(0..8);
+    let (bent, straight, (measured_bent, measured_straight)) = bent_50(0..8, 0.0);
     assert!(
         measured_bent >= measured_straight,
         "{measured_bent} < {measured_straight}"
@@ -424,5 +436,27 @@ fn groove_scene_bent_50mm() {
 #[test]
 #[ignore = "longer: cargo test --release --test main groove_scene -- --include-ignored --nocapture"]
 fn groove_scene_bent_50mm_sweep() {
-    bent_50(100..140);
+    bent_50(100..140, 0.0);
+    bent_50(100..140, 10.0);
+}
+
+/// A saddle (a branch pipe's seam on a main pipe): 50 mm plan radius,
+/// rising 10 mm out of the plate plane per quarter turn: medians within
+/// the margins below of the straight seam's (the thickness is the weak
+/// one).
+#[test]
+fn groove_scene_saddle_50mm() {
+    let (saddle, straight, (measured, measured_straight)) = bent_50(0..8, 10.0);
+    eprintln!("saddle: {measured} profiles measured (straight {measured_straight})");
+    assert!(measured >= measured_straight);
+    // Measured (2026-12-16): thickness median 0.149 mm (straight 0.067),
+    // top width 0.051 (0.048), angles 0.29° (0.19°).
+    for (k, margin) in [(0, 0.1), (1, 0.01), (3, 0.15)] {
+        assert!(
+            saddle[k].0 <= straight[k].0 + margin,
+            "parameter {k}: saddle median {} (straight {})",
+            saddle[k].0,
+            straight[k].0
+        );
+    }
 }

@@ -33,21 +33,40 @@ pub enum SeamPath {
         /// Arc length (mm).
         length: f64,
     },
+    /// A saddle, as where a branch pipe meets a main pipe: in plan the arc
+    /// of [`SeamPath::Bent`], and the seam rising out of the plate plane
+    /// by `rise · (1 − cos 2θ) / 2` at plan angle `θ = s / radius` (two
+    /// highs and two lows per turn). Arc length `s` is measured in plan;
+    /// `across` stays horizontal, `up` tilts with the seam's slope.
+    Saddle {
+        /// Signed plan radius (mm, |radius| ≥ 1), as for `Bent`.
+        radius: f64,
+        /// Height (mm, ≥ 0) of the saddle's highs above its lows.
+        rise: f64,
+        /// Plan arc length (mm).
+        length: f64,
+    },
 }
 
 impl SeamPath {
     /// The seam's length (mm).
     pub fn length(&self) -> f64 {
         match *self {
-            SeamPath::Straight { length } | SeamPath::Bent { length, .. } => length,
+            SeamPath::Straight { length } | SeamPath::Bent { length, .. } | SeamPath::Saddle { length, .. } => length,
         }
     }
 
-    /// Curvature (1/mm, signed like the radius; 0 when straight).
+    /// Curvature (1/mm, signed like the radius; 0 when straight; in plan
+    /// for a saddle).
     pub fn curvature(&self) -> f64 {
+        self.plan_radius().map_or(0.0, |r| 1.0 / r)
+    }
+
+    /// The signed plan radius of a bent or saddle seam.
+    fn plan_radius(&self) -> Option<f64> {
         match *self {
-            SeamPath::Straight { .. } => 0.0,
-            SeamPath::Bent { radius, .. } => 1.0 / radius,
+            SeamPath::Straight { .. } => None,
+            SeamPath::Bent { radius, .. } | SeamPath::Saddle { radius, .. } => Some(radius),
         }
     }
 
@@ -60,8 +79,17 @@ impl SeamPath {
                 reason: "must be finite and > 0",
             });
         }
-        if let SeamPath::Bent { radius, length } = *self
-            && !(radius.is_finite() && radius.abs() >= 1.0 && length < 1.8 * std::f64::consts::PI * radius.abs())
+        if let SeamPath::Saddle { rise, .. } = *self
+            && !(rise.is_finite() && rise >= 0.0)
+        {
+            return Err(SimError::InvalidParameter {
+                name: "saddle rise",
+                value: rise,
+                reason: "must be finite and ≥ 0",
+            });
+        }
+        if let Some(radius) = self.plan_radius()
+            && !(radius.is_finite() && radius.abs() >= 1.0 && l < 1.8 * std::f64::consts::PI * radius.abs())
         {
             return Err(SimError::InvalidParameter {
                 name: "seam radius",
@@ -97,6 +125,18 @@ impl SeamPath {
                 let rot = weldscan_kinematics::quaternion_from_rotation(&nalgebra::Rotation3::from_matrix_unchecked(r));
                 Isometry3::from_parts(Translation3::new(radius * (1.0 - cs), radius * sn, 0.0), rot)
             }
+            SeamPath::Saddle { radius, rise, .. } => {
+                let th = s / radius;
+                let (sn, cs) = th.sin_cos();
+                let across = Vector3::new(cs, -sn, 0.0);
+                // d/ds of (R(1 − cos θ), R sin θ, rise (1 − cos 2θ)/2).
+                let tangent = Vector3::new(sn, cs, rise * (2.0 * th).sin() / radius).normalize();
+                let up = across.cross(&tangent);
+                let r = Matrix3::from_columns(&[across, tangent, up]);
+                let rot = weldscan_kinematics::quaternion_from_rotation(&nalgebra::Rotation3::from_matrix_unchecked(r));
+                let z = 0.5 * rise * (1.0 - (2.0 * th).cos());
+                Isometry3::from_parts(Translation3::new(radius * (1.0 - cs), radius * sn, z), rot)
+            }
         }
     }
 
@@ -104,9 +144,9 @@ impl SeamPath {
     /// on a bend enough between them that chords over a section reaching
     /// `reach` mm across stay within `chord_mm` of the arcs.
     fn stations(&self, s0: f64, s1: f64, reach: f64, chord_mm: f64) -> Vec<f64> {
-        let n = match *self {
-            SeamPath::Straight { .. } => 1,
-            SeamPath::Bent { radius, .. } => {
+        let n = match self.plan_radius() {
+            None => 1,
+            Some(radius) => {
                 let r = radius.abs() + reach;
                 let dth = 2.0 * (1.0 - chord_mm / r).clamp(-1.0, 1.0).acos();
                 (((s1 - s0) / radius.abs() / dth.max(1e-4)).ceil() as usize).clamp(1, 5000)
@@ -283,7 +323,7 @@ impl Workpiece {
         seam.validate()?;
         let chord_mm = crate::iso::DEFAULT_CHORD_MM;
         let section = joint.section(chord_mm)?;
-        if let SeamPath::Bent { radius, .. } = seam {
+        if let Some(radius) = seam.plan_radius() {
             let inner = section
                 .plates
                 .iter()
@@ -615,9 +655,9 @@ impl Workpiece {
         let xs = sec.plates.iter().flatten().map(|p| p.x);
         let (xlo, xhi) = xs.fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)));
         // Table beyond the plates: up to 150 mm, less on the inside of a bend.
-        let room = match self.seam {
-            SeamPath::Straight { .. } => (150.0, 150.0),
-            SeamPath::Bent { radius, .. } => {
+        let room = match self.seam.plan_radius() {
+            None => (150.0, 150.0),
+            Some(radius) => {
                 let inner = radius.abs() - 10.0;
                 if radius > 0.0 {
                     (150.0, (inner - xhi).clamp(0.0, 150.0))
