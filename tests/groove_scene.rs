@@ -420,14 +420,7 @@ fn groove_scene_bent_50mm() {
         measured_bent >= measured_straight,
         "{measured_bent} < {measured_straight}"
     );
-    for (k, margin) in [(0, 0.05), (1, 0.01), (3, 0.15)] {
-        assert!(
-            bent[k].0 <= straight[k].0 + margin,
-            "parameter {k}: bent median {} (straight {})",
-            bent[k].0,
-            straight[k].0
-        );
-    }
+    medians_near(&bent, &straight, 0.05);
     // What the bend measured (2026-12-16): thickness p95 0.1370 mm, top
     // width p95 0.1122 mm; bounds with a small margin.
     assert!(bent[0].1 <= 0.15 && bent[1].1 <= 0.12, "{bent:?}");
@@ -451,11 +444,17 @@ fn groove_scene_saddle_50mm() {
     assert!(measured >= measured_straight);
     // Measured (2026-12-16): thickness median 0.149 mm (straight 0.067),
     // top width 0.051 (0.048), angles 0.29° (0.19°).
-    for (k, margin) in [(0, 0.1), (1, 0.01), (3, 0.15)] {
+    medians_near(&saddle, &straight, 0.1);
+}
+
+/// The curved seam's medians of thickness (within `thickness_mm`), top
+/// width (0.01 mm) and angles (0.15°) of the straight seam's, or better.
+fn medians_near(curved: &MedianP95s, straight: &MedianP95s, thickness_mm: f64) {
+    for (k, margin) in [(0, thickness_mm), (1, 0.01), (3, 0.15)] {
         assert!(
-            saddle[k].0 <= straight[k].0 + margin,
-            "parameter {k}: saddle median {} (straight {})",
-            saddle[k].0,
+            curved[k].0 <= straight[k].0 + margin,
+            "parameter {k}: curved median {} (straight {})",
+            curved[k].0,
             straight[k].0
         );
     }
