@@ -214,6 +214,49 @@ fn groove_scene_outside_view_names_what_is_missing() {
     );
 }
 
+/// Rendered: the sensor aimed so far to one side that the groove lies at
+/// the image's left edge (the left plate top out of view, the right flank
+/// in shadow); every profile names what is missing. (Aimed to the other
+/// side, the cut-off groove is taken by `classify_profile`'s fillet
+/// fallback as a fillet corner: not handled yet.)
+#[test]
+fn groove_scene_groove_at_the_image_edge() {
+    let rig = Rig::rig_2019();
+    let w = Workpiece::new(IsoJoint::nominal(IsoClass::V), SeamPath::Straight { length: 100.0 }).unwrap();
+    let t = w.joint.thickness;
+    let mut seen = Vec::new();
+    for (offset, expected) in [(OFFSET_MM, "left plate top, root, right flank")] {
+        let view = weldscan::sim::SessionParams {
+            aim: (offset, t),
+            ..scene_view(&w, 2, 15.0, 3)
+        };
+        let scan = scan_workpiece(&rig, &w, &view).unwrap();
+        let profiles = sim_profiles(&scan.snaps);
+        let poses: Vec<Isometry3<f64>> = scan.snaps.iter().map(|s| s.base_from_flange).collect();
+        let cams: Vec<_> = poses.iter().map(|p| p * rig.flange_from_camera).collect();
+        let sensor = LaserSensor::new(rig.camera, rig.laser_plane);
+        let cloud = assemble(&sensor, &rig.flange_from_camera, &poses, &profiles).unwrap();
+        let report = measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).unwrap();
+        for p in &report.profiles {
+            match p {
+                Err(GrooveError::NoGroove {
+                    reason: NoGrooveReason::OutsideView { missing },
+                }) => seen.push((offset, missing.to_string(), expected)),
+                other => panic!("aim {offset}: {other:?}"),
+            }
+        }
+    }
+    eprintln!("groove at the image edge: {seen:?}");
+    assert!(
+        !seen.is_empty() && seen.iter().all(|(_, got, want)| got == want),
+        "{seen:?}"
+    );
+}
+
+/// How far across (mm) the sensor is aimed from the groove: the half
+/// field of view at 560 mm is about 190 mm.
+const OFFSET_MM: f64 = 185.0;
+
 /// Partly filled grooves (one to three layers up to 60 % of the depth,
 /// flat, crowned or concave): the fill surface's depth at the centre line
 /// and the area still open above it, against the truth.

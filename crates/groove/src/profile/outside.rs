@@ -8,9 +8,10 @@ use crate::{MissingParts, NoGrooveReason};
 /// What is missing when no flank pair lies between two plate tops
 /// ([`NoGrooveReason::NoFlankBetweenTops`]): sloping pieces beyond the
 /// outermost plate top with no top after them mean the groove goes on
-/// past the profile's end (or a dropout) on that side. Left of the first
-/// top: the left top is missing, and the left flank and the root too when
-/// no falling piece is among them; right of the last top likewise.
+/// past the profile's end (or a dropout, or a flank in shadow) on that
+/// side. Left of the first top: the left top is missing, each flank not
+/// among those pieces (falling: left, rising: right) and the root unless
+/// both are; right of the last top likewise.
 /// `None` when the pieces show no such groove (a flat or unrelated
 /// profile).
 pub(super) fn missing_parts(segments: &[Segment], params: &GrooveParams) -> Option<NoGrooveReason> {
@@ -46,17 +47,20 @@ pub(super) fn missing_parts(segments: &[Segment], params: &GrooveParams) -> Opti
     let last = top.iter().rposition(|t| *t)?;
     let mut missing = MissingParts::default();
     let (fall_l, rise_l) = slopes(0..first);
-    if rise_l {
-        // The right half of a groove left of the first top.
+    if fall_l || rise_l {
+        // Part of a groove left of the first top: the left top is out of
+        // view, and whichever flank is not among the pieces.
         missing.left_top = true;
         missing.left_flank = !fall_l;
-        missing.root = !fall_l;
+        missing.right_flank = !rise_l;
+        missing.root = !(fall_l && rise_l);
     }
     let (fall_r, rise_r) = slopes(last + 1..segments.len());
-    if fall_r {
+    if fall_r || rise_r {
         missing.right_top = true;
-        missing.right_flank = !rise_r;
-        missing.root |= !rise_r;
+        missing.left_flank |= !fall_r;
+        missing.right_flank |= !rise_r;
+        missing.root |= !(fall_r && rise_r);
     }
     (!missing.is_empty()).then_some(NoGrooveReason::OutsideView { missing })
 }
