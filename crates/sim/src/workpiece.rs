@@ -33,21 +33,40 @@ pub enum SeamPath {
         /// Arc length (mm).
         length: f64,
     },
+    /// A saddle, as where a branch pipe meets a main pipe: in plan the arc
+    /// of [`SeamPath::Bent`], and the seam rising out of the plate plane
+    /// by `rise · (1 − cos 2θ) / 2` at plan angle `θ = s / radius` (two
+    /// highs and two lows per turn). Arc length `s` is measured in plan;
+    /// `across` stays horizontal, `up` tilts with the seam's slope.
+    Saddle {
+        /// Signed plan radius (mm, |radius| ≥ 1), as for `Bent`.
+        radius: f64,
+        /// Height (mm, ≥ 0) of the saddle's highs above its lows.
+        rise: f64,
+        /// Plan arc length (mm).
+        length: f64,
+    },
 }
 
 impl SeamPath {
     /// The seam's length (mm).
     pub fn length(&self) -> f64 {
         match *self {
-            SeamPath::Straight { length } | SeamPath::Bent { length, .. } => length,
+            SeamPath::Straight { length } | SeamPath::Bent { length, .. } | SeamPath::Saddle { length, .. } => length,
         }
     }
 
-    /// Curvature (1/mm, signed like the radius; 0 when straight).
+    /// Curvature (1/mm, signed like the radius; 0 when straight; in plan
+    /// for a saddle).
     pub fn curvature(&self) -> f64 {
+        self.plan_radius().map_or(0.0, |r| 1.0 / r)
+    }
+
+    /// The signed plan radius of a bent or saddle seam.
+    fn plan_radius(&self) -> Option<f64> {
         match *self {
-            SeamPath::Straight { .. } => 0.0,
-            SeamPath::Bent { radius, .. } => 1.0 / radius,
+            SeamPath::Straight { .. } => None,
+            SeamPath::Bent { radius, .. } | SeamPath::Saddle { radius, .. } => Some(radius),
         }
     }
 
@@ -60,8 +79,17 @@ impl SeamPath {
                 reason: "must be finite and > 0",
             });
         }
-        if let SeamPath::Bent { radius, length } = *self
-            && !(radius.is_finite() && radius.abs() >= 1.0 && length < 1.8 * std::f64::consts::PI * radius.abs())
+        if let SeamPath::Saddle { rise, .. } = *self
+            && !(rise.is_finite() && rise >= 0.0)
+        {
+            return Err(SimError::InvalidParameter {
+                name: "saddle rise",
+                value: rise,
+                reason: "must be finite and ≥ 0",
+            });
+        }
+        if let Some(radius) = self.plan_radius()
+            && !(radius.is_finite() && radius.abs() >= 1.0 && l < 1.8 * std::f64::consts::PI * radius.abs())
         {
             return Err(SimError::InvalidParameter {
                 name: "seam radius",
@@ -97,6 +125,18 @@ impl SeamPath {
                 let rot = weldscan_kinematics::quaternion_from_rotation(&nalgebra::Rotation3::from_matrix_unchecked(r));
                 Isometry3::from_parts(Translation3::new(radius * (1.0 - cs), radius * sn, 0.0), rot)
             }
+            SeamPath::Saddle { radius, rise, .. } => {
+                let th = s / radius;
+                let (sn, cs) = th.sin_cos();
+                let across = Vector3::new(cs, -sn, 0.0);
+                // d/ds of (R(1 − cos θ), R sin θ, rise (1 − cos 2θ)/2).
+                let tangent = Vector3::new(sn, cs, rise * (2.0 * th).sin() / radius).normalize();
+                let up = across.cross(&tangent);
+                let r = Matrix3::from_columns(&[across, tangent, up]);
+                let rot = weldscan_kinematics::quaternion_from_rotation(&nalgebra::Rotation3::from_matrix_unchecked(r));
+                let z = 0.5 * rise * (1.0 - (2.0 * th).cos());
+                Isometry3::from_parts(Translation3::new(radius * (1.0 - cs), radius * sn, z), rot)
+            }
         }
     }
 
@@ -104,9 +144,9 @@ impl SeamPath {
     /// on a bend enough between them that chords over a section reaching
     /// `reach` mm across stay within `chord_mm` of the arcs.
     fn stations(&self, s0: f64, s1: f64, reach: f64, chord_mm: f64) -> Vec<f64> {
-        let n = match *self {
-            SeamPath::Straight { .. } => 1,
-            SeamPath::Bent { radius, .. } => {
+        let n = match self.plan_radius() {
+            None => 1,
+            Some(radius) => {
                 let r = radius.abs() + reach;
                 let dth = 2.0 * (1.0 - chord_mm / r).clamp(-1.0, 1.0).acos();
                 (((s1 - s0) / radius.abs() / dth.max(1e-4)).ceil() as usize).clamp(1, 5000)
@@ -205,8 +245,16 @@ pub struct SectionTruth {
     pub radius: Option<f64>,
     /// Hi-lo (right top above left top).
     pub misalignment: f64,
-    /// Area of the empty opening (mm²; see [`JointSection::opening`]).
+    /// Area of the empty opening (mm²; see [`JointSection::opening`]):
+    /// for one-sided preparations down to the plates' underside, the gap
+    /// between the root faces included.
     pub area: Option<f64>,
+    /// Area of the empty opening above the root faces' tops (mm²): `area`
+    /// less the gap between the root faces (b × c of one-sided
+    /// preparations with a root face; equal to `area` otherwise). What a
+    /// sensor above the groove sees of it when the gap is a hole: the
+    /// groove crate's area counts the gap only down to a floor it sees.
+    pub area_above_root: Option<f64>,
     /// Area of the opening still unfilled at this section (mm²).
     pub remaining_area: Option<f64>,
     /// Left plate top to the fill surface at the groove's centre line, when
@@ -228,7 +276,8 @@ impl SectionTruth {
     /// in degrees (`thickness_mm`, `top_width_mm`, `depth_mm`,
     /// `left_bevel_deg`, `right_bevel_deg`, `included_angle_deg`,
     /// `root_gap_mm`, `root_face_mm`, `bottom_radius_mm`, `misalignment_mm`,
-    /// `area_mm2`, `remaining_area_mm2`, `fill_depth_mm`).
+    /// `area_mm2`, `area_above_root_mm2`, `remaining_area_mm2`,
+    /// `fill_depth_mm`).
     pub fn entries(&self) -> Vec<(&'static str, f64)> {
         let deg = |v: Option<f64>| v.map(f64::to_degrees);
         [
@@ -243,6 +292,7 @@ impl SectionTruth {
             ("bottom_radius_mm", self.radius),
             ("misalignment_mm", Some(self.misalignment)),
             ("area_mm2", self.area),
+            ("area_above_root_mm2", self.area_above_root),
             ("remaining_area_mm2", self.remaining_area),
             ("fill_depth_mm", self.fill_depth),
         ]
@@ -273,7 +323,7 @@ impl Workpiece {
         seam.validate()?;
         let chord_mm = crate::iso::DEFAULT_CHORD_MM;
         let section = joint.section(chord_mm)?;
-        if let SeamPath::Bent { radius, .. } = seam {
+        if let Some(radius) = seam.plan_radius() {
             let inner = section
                 .plates
                 .iter()
@@ -582,6 +632,13 @@ impl Workpiece {
             radius: matches!(j.class, IsoClass::U | IsoClass::J).then_some(j.radius),
             misalignment: j.misalignment,
             area,
+            area_above_root: area.map(|a| {
+                if j.class.is_double_sided() {
+                    a
+                } else {
+                    a - j.root_gap * sec.root_face_top
+                }
+            }),
             remaining_area: remaining,
             fill_depth,
             bead_end_distance,
@@ -598,9 +655,9 @@ impl Workpiece {
         let xs = sec.plates.iter().flatten().map(|p| p.x);
         let (xlo, xhi) = xs.fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)));
         // Table beyond the plates: up to 150 mm, less on the inside of a bend.
-        let room = match self.seam {
-            SeamPath::Straight { .. } => (150.0, 150.0),
-            SeamPath::Bent { radius, .. } => {
+        let room = match self.seam.plan_radius() {
+            None => (150.0, 150.0),
+            Some(radius) => {
                 let inner = radius.abs() - 10.0;
                 if radius > 0.0 {
                     (150.0, (inner - xhi).clamp(0.0, 150.0))

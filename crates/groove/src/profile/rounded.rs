@@ -291,7 +291,7 @@ fn arc_points(centre: Point2<f64>, radius: f64, from: Point2<f64>, to: Point2<f6
 
 /// What the tops `l`, `r` and the profile around them give every class:
 /// edges, hi-lo, depths of the support beside the plates below the left
-/// top.
+/// top (beside the right plate: below its top, less the hi-lo).
 struct Around {
     /// The plate tops refit without their points near the edges.
     top_l: Line2,
@@ -368,7 +368,7 @@ fn around(
         &|x| x > s_right,
         params,
     )
-    .map(|c| top_r.signed_distance(&c).abs());
+    .map(|c| top_r.signed_distance(&c).abs() - misalignment);
     Around {
         top_l,
         top_r,
