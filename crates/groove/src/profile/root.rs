@@ -33,10 +33,16 @@ pub(super) fn narrow_gap_floor(
                 && (p - end).dot(&up).abs() <= params.end_hole_mm
         })
         .collect();
+    flat_floor(&pts, top, params)
+}
+
+/// The line through floor points: at least three, RMS within the line
+/// threshold, within `flat_angle` of the plate top `top`.
+pub(super) fn flat_floor(pts: &[Point2<f64>], top: &Line2, params: &GrooveParams) -> Option<Line2> {
     if pts.len() < 3 {
         return None;
     }
-    let line = fit_line2_tls(&pts).ok()?;
+    let line = fit_line2_tls(pts).ok()?;
     let rms = (pts.iter().map(|p| line.signed_distance(p).powi(2)).sum::<f64>() / pts.len() as f64).sqrt();
     (rms <= params.line_threshold_mm && angle_between(&line, top) < params.flat_angle).then_some(line)
 }

@@ -9,9 +9,10 @@ use nalgebra::{Point2, Vector2};
 use weldscan_geometry::{Line2, fit_line2_tls};
 
 use super::circle::fit_circle;
-use super::lines::{Project, angle_between, half_step_beyond, mean_height, sample_spacing, upward};
+use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upward};
 use super::measurement::ParameterValues;
 use super::pairing::Pair;
+use super::root::flat_floor;
 use super::thickness::support_beside;
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, ThicknessUnseen};
 
@@ -236,8 +237,7 @@ fn arc_with_wall(c: Point2<f64>, r: f64, edge: Point2<f64>, side: f64, up: Vecto
 }
 
 /// The floor seen between `a` and `b` (along `s`), lower than both by more
-/// than the line threshold: a line within `flat_angle` of `top` through at
-/// least three points, RMS within the threshold.
+/// than the line threshold ([`flat_floor`]).
 fn floor_between(
     points: &[Point2<f64>],
     a: Point2<f64>,
@@ -253,12 +253,7 @@ fn floor_between(
         .copied()
         .filter(|p| p.x > s0 && p.x < s1 && p.coords.dot(&up) < lowest - params.line_threshold_mm)
         .collect();
-    if pts.len() < 3 {
-        return None;
-    }
-    let line = fit_line2_tls(&pts).ok()?;
-    let rms = (pts.iter().map(|p| line.signed_distance(p).powi(2)).sum::<f64>() / pts.len() as f64).sqrt();
-    (rms <= params.line_threshold_mm && angle_between(&line, top) < params.flat_angle).then_some(line)
+    flat_floor(&pts, top, params)
 }
 
 /// Area of a closed polygon.
