@@ -80,21 +80,14 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         (None, Some((b, _))) => narrow_gap_floor(points, &flank_r, b, &flank_l, &segments[l].line, params),
         _ => None,
     };
-    let on = |f: &Line2, (e, step): (Point2<f64>, f64)| f.signed_distance(&e).abs() <= params.line_threshold_mm + step;
-    let meets_floor = narrow_floor.is_some_and(|f| end_l.or(end_r).is_some_and(|e| on(&f, e)));
+    let meets_floor = narrow_floor.is_some_and(|f| {
+        end_l
+            .or(end_r)
+            .is_some_and(|(e, step)| f.signed_distance(&e).abs() <= params.line_threshold_mm + step)
+    });
     // Flank ends apart by a root gap's size (farther apart with a surface
     // between, they end on a fill).
     let gap_size = |g: f64| g > params.min_root_gap_mm && g <= params.max_root_gap_mm;
-    // A V without root face on a table: both flanks end, apart, on the
-    // floor seen between them at their own level.
-    let level_floor = match (end_l, end_r) {
-        (Some(a), Some(b)) if gap_size((b.0 - a.0).dot(&segments[l].line.direction())) => {
-            narrow_gap_floor(points, &flank_l, a.0, &flank_r, &segments[l].line, params)
-                .filter(|f| on(f, a) && on(f, b))
-        }
-        _ => None,
-    };
-    let meets_floor = meets_floor || level_floor.is_some();
     // Flank ends apart at one level with nothing seen between them: a root
     // gap over a hole (plates on bars) or over root faces not seen.
     let level_ends = match (end_l, end_r) {
@@ -141,15 +134,12 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         {
             Some((a, b))
         }
-        (Some(a), Some(b)) if level_floor.is_some() || level_ends => Some((a, b)),
+        (Some(a), Some(b)) if level_ends => Some((a, b)),
         (Some(a), None) => Some((a, flank_r.project(&a))),
         (None, Some(b)) => Some((flank_l.project(&b), b)),
         _ => None,
     };
-    let floor = ends
-        .and_then(|(a, b)| floor_below(a, b))
-        .or(narrow_floor)
-        .or(level_floor);
+    let floor = ends.and_then(|(a, b)| floor_below(a, b)).or(narrow_floor);
     let (s_left, s_right) = (segments[l].s_range().0, segments[r].s_range().1);
     let tops_h = 0.5 * (mean_height(&segments[l]) + mean_height(&segments[r]));
     let support = (
