@@ -330,7 +330,7 @@ fn groove_sweep_fast_subset() {
 }
 
 // What the fast subset measured on 2026-12-16 after U, J and I were
-// recognised (top width 0.046 mm, hi-lo 0.033 mm, included angle 0.004°
+// recognised (top width 0.046 mm, hi-lo 0.033 mm, included angle 0.009°
 // medians; class right in 12 of 18 profiles: the single bevels of seed 3
 // are partly filled and read as J, the J of seed 5 and the X of seed 6 are
 // filled and not measured), with a small margin. The top-width bound is
