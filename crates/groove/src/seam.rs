@@ -127,16 +127,14 @@ pub fn measure_scan(
     // covers the root in some snap, the groove centres (midpoints of the top
     // edges, on the plate surface) give it instead: a root guessed under a
     // fill would tilt the sections out of the plates' normal.
-    let first: Vec<Result<Joint, GrooveError>> = by_snap
-        .iter()
-        .map(|snap| {
-            let pts: Vec<_> = snap.iter().map(|p| frame.to_2d(&p.camera)).collect();
-            if pts.is_empty() {
-                return Err(GrooveError::Empty { what: "snap profile" });
-            }
-            classify_profile(&pts, params)
-        })
-        .collect();
+    // (Snaps on all cores with the `parallel` feature, the same results.)
+    let first: Vec<Result<Joint, GrooveError>> = weldscan_numeric::par::map(&by_snap, |snap| {
+        let pts: Vec<_> = snap.iter().map(|p| frame.to_2d(&p.camera)).collect();
+        if pts.is_empty() {
+            return Err(GrooveError::Empty { what: "snap profile" });
+        }
+        classify_profile(&pts, params)
+    });
     let filled = first.iter().any(|m| {
         m.as_ref()
             .ok()
@@ -214,24 +212,22 @@ pub fn measure_scan(
             (across, if up.dot(&(r * frame.e_h)) < 0.0 { -up } else { up })
         })
         .collect();
-    let profiles: Vec<Result<Joint, GrooveError>> = by_snap
-        .iter()
-        .zip(&axes)
-        .zip(&locals)
-        .map(|((snap, (across, up)), (_, bend))| {
-            let pts: Vec<Point2<f64>> = snap
-                .iter()
-                .map(|p| {
-                    let q = bend.map_or(p.base, |b| b.section_point(&p.base));
-                    Point2::new(q.coords.dot(across), q.coords.dot(up))
-                })
-                .collect();
-            if pts.is_empty() {
-                return Err(GrooveError::Empty { what: "snap profile" });
-            }
-            classify_profile(&pts, params)
-        })
-        .collect();
+    let snaps: Vec<usize> = (0..by_snap.len()).collect();
+    let profiles: Vec<Result<Joint, GrooveError>> = weldscan_numeric::par::map(&snaps, |&s| {
+        let (across, up) = &axes[s];
+        let (_, bend) = &locals[s];
+        let pts: Vec<Point2<f64>> = by_snap[s]
+            .iter()
+            .map(|p| {
+                let q = bend.map_or(p.base, |b| b.section_point(&p.base));
+                Point2::new(q.coords.dot(across), q.coords.dot(up))
+            })
+            .collect();
+        if pts.is_empty() {
+            return Err(GrooveError::Empty { what: "snap profile" });
+        }
+        classify_profile(&pts, params)
+    });
     let mut seam: Vec<SeamPoint> = profiles
         .iter()
         .enumerate()
@@ -430,6 +426,10 @@ fn polynomial_fit(points: &[Point3<f64>], t: &[f64], keep: &[bool], degree: usiz
     }
     let a = DMatrix::from_fn(rows.len(), degree + 1, |i, k| t[rows[i]].powi(k as i32));
     let b = DMatrix::from_fn(rows.len(), 3, |i, c| points[rows[i]][c]);
+    // The SVD of a matrix with a NaN or infinite entry does not converge.
+    if !a.iter().chain(b.iter()).all(|v| v.is_finite()) {
+        return None;
+    }
     let x = a.svd(true, true).solve(&b, 1e-12).ok()?;
     Some(
         (0..=degree)

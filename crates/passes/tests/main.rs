@@ -2,6 +2,8 @@
 //! order, beads inside the groove; random dimensions never panic; rescans of bad or random clouds
 //! are errors or sections, never panics.
 
+mod never_panics;
+
 use proptest::prelude::*;
 use weldscan_passes::{IdealJoint, JointPlan, PassParams, PassPlan, Region, Side};
 

@@ -92,7 +92,12 @@ const VERTEX_REACH_PX: f64 = 2.0;
 /// Settings of [`render_board`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BoardParams {
-    /// Samples per pixel along each axis (anti-aliasing).
+    /// Samples per pixel along each axis (anti-aliasing) of the pixels near
+    /// a vertex of the pattern (where square edges or the sheet's edges
+    /// meet) and of any other pixel whose corners differ in a way one
+    /// straight boundary cannot explain; a pixel crossed by one boundary is
+    /// integrated exactly (area on each side of the straight segment
+    /// between its crossings of the pixel's sides).
     pub supersample: usize,
     /// Brightness of white paper (DN).
     pub white: f64,
@@ -109,13 +114,13 @@ pub struct BoardParams {
 }
 
 impl Default for BoardParams {
-    /// 4 × 4 supersampling, white 220 DN, background 40 DN, 15 % vignetting,
+    /// 8 × 8 supersampling near vertices, white 220 DN, background 40 DN, 15 % vignetting,
     /// 1.6 px optical blur (the σ of the edges in the kr16-vgroove-2019 board
     /// images: their 10–90 % rise is 4.3 px, median over 905 edges), 2 DN
     /// noise.
     fn default() -> Self {
         Self {
-            supersample: 4,
+            supersample: 8,
             white: 220.0,
             background: 40.0,
             vignetting: 0.15,
@@ -123,6 +128,40 @@ impl Default for BoardParams {
             noise: 2.0,
             seed: 0,
         }
+    }
+}
+
+/// Largest blur σ (px) of [`BoardParams::blur_px`] and
+/// [`Decoy::BlurredNoise`]: the kernel spans ±3σ.
+pub const MAX_BLUR_PX: f64 = 1000.0;
+
+/// Largest [`BoardParams::supersample`].
+pub const MAX_SUPERSAMPLE: usize = 16;
+
+impl BoardParams {
+    /// Checks the ranges of the fields: supersample 1 to
+    /// [`MAX_SUPERSAMPLE`]; white and background levels finite; vignetting
+    /// in [0, 1]; blur σ from 0 to [`MAX_BLUR_PX`]; noise finite and ≥ 0.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let bad = |name, value, reason| Err(SimError::InvalidParameter { name, value, reason });
+        if !(1..=MAX_SUPERSAMPLE).contains(&self.supersample) {
+            return bad("supersample", self.supersample as f64, "must be 1 to 16");
+        }
+        for (name, v) in [("white", self.white), ("background", self.background)] {
+            if !v.is_finite() {
+                return bad(name, v, "must be finite");
+            }
+        }
+        if !(0.0..=1.0).contains(&self.vignetting) {
+            return bad("vignetting", self.vignetting, "must be in [0, 1]");
+        }
+        if !(0.0..=MAX_BLUR_PX).contains(&self.blur_px) {
+            return bad("blur_px", self.blur_px, "must be 0 to 1000 px");
+        }
+        if !(self.noise.is_finite() && self.noise >= 0.0) {
+            return bad("noise", self.noise, "must be finite and ≥ 0");
+        }
+        Ok(())
     }
 }
 
@@ -141,9 +180,10 @@ pub struct BoardImage {
 
 /// Undistorted normalised coordinates for every pixel centre of a camera,
 /// row-major: the expensive part of rendering, computed once per camera.
+/// Errors for an image side of 0 or beyond `weldscan_camera::MAX_IMAGE_SIDE`.
 pub fn ray_table(camera: &Camera) -> Result<Vec<[f64; 2]>, SimError> {
     let (w, h) = camera.image_size;
-    let mut out = Vec::with_capacity(w * h);
+    let mut out = Vec::with_capacity(camera.pixel_count()?);
     for v in 0..h {
         for u in 0..w {
             let xy = camera.undistort_normalized(&Point2::new(u as f64, v as f64))?;
@@ -159,7 +199,8 @@ pub fn ray_table(camera: &Camera) -> Result<Vec<[f64; 2]>, SimError> {
 /// # Errors
 ///
 /// [`SimError::InvalidParameter`] for a camera image side below 2 pixels,
-/// a `rays` table of another camera, or `supersample = 0`.
+/// a `rays` table of another camera, or settings out of range (see
+/// [`BoardParams::validate`]).
 pub fn render_board(
     camera: &Camera,
     rays: &[[f64; 2]],
@@ -182,13 +223,7 @@ pub fn render_board(
             reason: "must be ray_table(camera)",
         });
     }
-    if params.supersample == 0 {
-        return Err(SimError::InvalidParameter {
-            name: "supersample",
-            value: 0.0,
-            reason: "must be ≥ 1",
-        });
-    }
+    params.validate()?;
     let n = camera_from_board.rotation * Vector3::z();
     let d = n.dot(&camera_from_board.translation.vector);
     let board_from_camera = camera_from_board.inverse();
@@ -252,8 +287,23 @@ pub fn render_board(
                 && at_corner[v * (w + 1) + u + 1] == c
                 && at_corner[(v + 1) * (w + 1) + u] == c
                 && at_corner[(v + 1) * (w + 1) + u + 1] == c;
+            let corners = [
+                at_corner[v * (w + 1) + u],
+                at_corner[v * (w + 1) + u + 1],
+                at_corner[(v + 1) * (w + 1) + u + 1],
+                at_corner[(v + 1) * (w + 1) + u],
+            ];
+            let exact = if uniform || near_vertex[v * w + u] {
+                None
+            } else {
+                one_edge_mean(u as f64 - 0.5, v as f64 - 0.5, corners.map(level), &|x, y| {
+                    level(albedo_at(x, y))
+                })
+            };
             let mean = if uniform {
                 level(c)
+            } else if let Some(m) = exact {
+                m
             } else {
                 let mut acc = 0.0;
                 for sy in 0..ss {
@@ -285,6 +335,61 @@ pub fn render_board(
         data,
         corners,
     })
+}
+
+/// The exact mean level over the unit pixel with top-left corner `(x0, y0)`
+/// when one straight boundary crosses it: `levels` are the values at its
+/// corners (top-left, top-right, bottom-right, bottom-left), `level_at`
+/// the value anywhere. The boundary's crossings of the two sides whose
+/// ends differ are found by bisection and the pixel is split along the
+/// straight segment between them. `None` when the corners hold more than
+/// two values or the boundary does not cross exactly two sides (near a
+/// vertex: the caller supersamples).
+fn one_edge_mean(x0: f64, y0: f64, levels: [f64; 4], level_at: &dyn Fn(f64, f64) -> f64) -> Option<f64> {
+    let pos = [(x0, y0), (x0 + 1.0, y0), (x0 + 1.0, y0 + 1.0), (x0, y0 + 1.0)];
+    let a = levels[0];
+    let b = *levels.iter().find(|&&l| l != a)?;
+    if levels.iter().any(|&l| l != a && l != b) {
+        return None;
+    }
+    let changing: Vec<usize> = (0..4).filter(|&k| levels[k] != levels[(k + 1) % 4]).collect();
+    if changing.len() != 2 {
+        return None;
+    }
+    let crossing = |k: usize| -> (f64, f64) {
+        let (p, q) = (pos[k], pos[(k + 1) % 4]);
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..30 {
+            let t = 0.5 * (lo + hi);
+            if level_at(p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1)) == levels[k] {
+                lo = t;
+            } else {
+                hi = t;
+            }
+        }
+        let t = 0.5 * (lo + hi);
+        (p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1))
+    };
+    // The polygon of the part holding value `a`: walk the pixel's boundary.
+    let mut poly = Vec::with_capacity(6);
+    for k in 0..4 {
+        if levels[k] == a {
+            poly.push(pos[k]);
+        }
+        if changing.contains(&k) {
+            poly.push(crossing(k));
+        }
+    }
+    let area = 0.5
+        * (0..poly.len())
+            .map(|i| {
+                let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
+                p.0 * q.1 - q.0 * p.1
+            })
+            .sum::<f64>()
+            .abs();
+    let area = area.clamp(0.0, 1.0);
+    Some(area * a + (1.0 - area) * b)
 }
 
 /// Separable Gaussian blur with clamped borders.
@@ -323,7 +428,7 @@ pub enum Decoy {
     /// σ (px): blobs the size of a few σ, the texture that corner detectors
     /// take for corners.
     BlurredNoise {
-        /// Blur σ (px) of the random field, > 0.
+        /// Blur σ (px) of the random field, above 0 and at most [`MAX_BLUR_PX`].
         blob_px: f64,
     },
 }
@@ -331,6 +436,7 @@ pub enum Decoy {
 /// Renders a [`Decoy`] of `width × height` with the sensor effects of
 /// `params` (vignetting, blur, noise; seed `params.seed`).
 pub fn render_decoy(width: usize, height: usize, decoy: Decoy, params: &BoardParams) -> Result<Vec<u8>, SimError> {
+    params.validate()?;
     if width < 2 || height < 2 {
         return Err(SimError::InvalidParameter {
             name: "width/height",
@@ -342,11 +448,11 @@ pub fn render_decoy(width: usize, height: usize, decoy: Decoy, params: &BoardPar
     let mut img = match decoy {
         Decoy::Blank => vec![params.white; width * height],
         Decoy::BlurredNoise { blob_px } => {
-            if !(blob_px.is_finite() && blob_px > 0.0) {
+            if !(blob_px > 0.0 && blob_px <= MAX_BLUR_PX) {
                 return Err(SimError::InvalidParameter {
                     name: "blob_px",
                     value: blob_px,
-                    reason: "must be finite and > 0",
+                    reason: "must be above 0 and at most 1000 px",
                 });
             }
             let field: Vec<f64> = (0..width * height).map(|_| rng.random::<f64>()).collect();
