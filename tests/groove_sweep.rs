@@ -11,7 +11,7 @@
 //! "Groove measurement" section:
 //!
 //! ```text
-//! cargo test --release --test main groove_sweep -- --ignored --nocapture
+//! cargo test --release --test main groove_sweep_200 -- --ignored --nocapture
 //! ```
 
 use nalgebra::Isometry3;
@@ -31,9 +31,10 @@ fn expected_class(class: IsoClass) -> Option<JointClass> {
     match class {
         IsoClass::V | IsoClass::Y | IsoClass::DoubleV => Some(JointClass::SingleV),
         IsoClass::SingleBevel | IsoClass::DoubleBevel => Some(JointClass::SingleBevel),
-        IsoClass::U | IsoClass::J => Some(JointClass::U),
+        IsoClass::U => Some(JointClass::U),
+        IsoClass::J => Some(JointClass::J),
         IsoClass::Fillet | IsoClass::Lap => Some(JointClass::Fillet),
-        IsoClass::I => None,
+        IsoClass::I => Some(JointClass::SquareButt),
     }
 }
 
@@ -47,8 +48,41 @@ fn joint_class(j: &Joint) -> JointClass {
 /// One measured profile against its truth.
 struct Outcome {
     class: IsoClass,
+    seed: u64,
+    snap: usize,
     truth: SectionTruth,
     measured: Option<Joint>,
+    /// Why it was not measured (the error's message).
+    error: Option<String>,
+}
+
+/// With `GROOVE_SWEEP_DUMP=DIR` set, writes each profile's laser-plane
+/// points `(s, h)` with its truth to `DIR/CLASS_SEED_SNAP.txt` (for looking
+/// at failures; not used by the assertions).
+fn dump_profiles(
+    class: IsoClass,
+    seed: u64,
+    cloud: &weldscan::groove::PointCloud,
+    plane: &weldscan::geometry::Plane,
+    truth: &[SectionTruth],
+) {
+    let Ok(dir) = std::env::var("GROOVE_SWEEP_DUMP") else {
+        return;
+    };
+    let frame = weldscan::groove::ProfileFrame::new(plane);
+    for (snap, idx) in cloud.indices_by_snap().iter().enumerate() {
+        let mut text = String::new();
+        if let Some(t) = truth.get(snap) {
+            for (k, v) in t.entries() {
+                text.push_str(&format!("# {k} {v}\n"));
+            }
+        }
+        for &i in idx {
+            let q = frame.to_2d(&cloud.points[i].camera);
+            text.push_str(&format!("{} {}\n", q.x, q.y));
+        }
+        let _ = std::fs::write(format!("{dir}/{class}_{seed}_{snap}.txt"), text);
+    }
 }
 
 /// Renders and measures the scene of `seed` (class `IsoClass::ALL[seed %
@@ -61,21 +95,38 @@ fn measure_scene(rig: &Rig, seed: u64, class: Option<IsoClass>, snaps: usize) ->
     let profiles = sim_profiles(&scan.snaps);
     let poses: Vec<Isometry3<f64>> = scan.snaps.iter().map(|s| s.base_from_flange).collect();
     let cams: Vec<_> = poses.iter().map(|p| p * rig.flange_from_camera).collect();
-    let report = assemble(
+    let cloud = assemble(
         &LaserSensor::new(rig.camera, rig.laser_plane),
         &rig.flange_from_camera,
         &poses,
         &profiles,
-    )
-    .ok()
-    .and_then(|cloud| measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).ok());
+    );
+    if let Ok(cloud) = &cloud {
+        dump_profiles(class, seed, cloud, &rig.laser_plane, &scan.truth);
+    }
+    let report = cloud.map_err(|e| e.to_string()).and_then(|cloud| {
+        measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).map_err(|e| e.to_string())
+    });
     scan.truth
         .into_iter()
         .enumerate()
-        .map(|(k, truth)| Outcome {
-            class,
-            measured: report.as_ref().and_then(|r| r.profiles.get(k)?.as_ref().ok().cloned()),
-            truth,
+        .map(|(k, truth)| {
+            let got = match &report {
+                Ok(r) => match r.profiles.get(k) {
+                    Some(Ok(j)) => Ok(j.clone()),
+                    Some(Err(e)) => Err(e.to_string()),
+                    None => Err("no profile".to_string()),
+                },
+                Err(e) => Err(e.clone()),
+            };
+            Outcome {
+                class,
+                seed,
+                snap: k,
+                measured: got.as_ref().ok().cloned(),
+                error: got.err(),
+                truth,
+            }
         })
         .collect()
 }
@@ -90,6 +141,12 @@ struct Tally {
     /// Per class: profiles, measured at all, class right.
     per_class: Vec<(IsoClass, usize, usize, usize)>,
     errors: Vec<(GrooveParameter, Vec<f64>)>,
+    /// Per class and parameter, the same errors (printed with
+    /// `GROOVE_SWEEP_FAILURES` set).
+    class_errors: Vec<((IsoClass, GrooveParameter), Vec<f64>)>,
+    /// One line per profile whose class is wrong: seed, snap, class, what
+    /// was measured (or why not).
+    failures: Vec<String>,
 }
 
 fn visible_when_filled(p: GrooveParameter) -> bool {
@@ -126,6 +183,15 @@ impl Tally {
         c.1 += 1;
         c.2 += usize::from(o.measured.is_some());
         c.3 += usize::from(right);
+        if !right {
+            let got = match (&o.measured, &o.error) {
+                (Some(m), _) => format!("{:?}", joint_class(m)),
+                (None, Some(e)) => e.clone(),
+                (None, None) => "nothing".to_string(),
+            };
+            self.failures
+                .push(format!("seed {} snap {} {}: {got}", o.seed, o.snap, o.class));
+        }
         let Some(m) = o.measured.as_ref().filter(|_| right) else {
             return;
         };
@@ -146,6 +212,10 @@ impl Tally {
             match self.errors.iter_mut().find(|(q, _)| *q == p) {
                 Some((_, v)) => v.push(e),
                 None => self.errors.push((p, vec![e])),
+            }
+            match self.class_errors.iter_mut().find(|(q, _)| *q == (o.class, p)) {
+                Some((_, v)) => v.push(e),
+                None => self.class_errors.push(((o.class, p), vec![e])),
             }
         }
     }
@@ -183,6 +253,22 @@ impl Tally {
                 eprintln!("| {} | {n} | {med:.3}{unit} | {p95:.3}{unit} |", p.key());
             }
         }
+        if std::env::var_os("GROOVE_SWEEP_FAILURES").is_some() {
+            for f in &self.failures {
+                eprintln!("class wrong: {f}");
+            }
+            for ((c, p), v) in &self.class_errors {
+                let mut v = v.clone();
+                v.sort_by(f64::total_cmp);
+                let n = v.len();
+                let p95 = v[((0.95 * n as f64).ceil() as usize).clamp(1, n) - 1];
+                eprintln!(
+                    "per class: {c} {p}: n {n} median {:.3} p95 {p95:.3} max {:.3}",
+                    v[n / 2],
+                    v[n - 1]
+                );
+            }
+        }
     }
 }
 
@@ -199,7 +285,7 @@ fn sweep(seeds: impl Iterator<Item = u64>, snaps: usize) -> Tally {
 
 /// The full sweep: 200 scenes (20 per class), 3 profiles each.
 #[test]
-#[ignore = "slow (a few minutes in release): cargo test --release --test main groove_sweep -- --ignored --nocapture"]
+#[ignore = "slow (a few minutes in release): cargo test --release --test main groove_sweep_200 -- --ignored --nocapture"]
 fn groove_sweep_200_random_scenes() {
     let t = sweep(0..200, 3);
     t.print("groove sweep, seeds 0..200");
@@ -243,14 +329,13 @@ fn groove_sweep_fast_subset() {
     );
 }
 
-// What the fast subset measured on 2026-12-16 (top width 0.042 mm,
-// hi-lo 0.056 mm, included angle 0.026° medians, class right in 10 of 16
-// profiles of supported classes), with a small margin. The groove crate's
-// later changes (segment ends at runs off the line, corner trim cap, flank
-// refit above its lower end, local seam tangents) moved the top-width
-// median to 0.0500 mm and the angle to 0.009°: the width bound follows that
-// measurement (a recorded regression on this subset, not noise).
-const FAST_MEDIAN_WIDTH_MM: f64 = 0.055;
-const FAST_MEDIAN_HILO_MM: f64 = 0.07;
-const FAST_MEDIAN_ANGLE_DEG: f64 = 0.035;
-const FAST_CLASS_RIGHT_PERCENT: usize = 60;
+// What the fast subset measured on 2026-12-16 after U, J and I were
+// recognised (top width 0.046 mm, hi-lo 0.033 mm, included angle 0.009°
+// medians; class right in 12 of 18 profiles: the single bevels of seed 3
+// are partly filled and read as J, the J of seed 5 and the X of seed 6 are
+// filled and not measured), with a small margin. The top-width bound is
+// back at 0.05 mm (0.055 after an earlier regression).
+const FAST_MEDIAN_WIDTH_MM: f64 = 0.05;
+const FAST_MEDIAN_HILO_MM: f64 = 0.04;
+const FAST_MEDIAN_ANGLE_DEG: f64 = 0.01;
+const FAST_CLASS_RIGHT_PERCENT: usize = 65;

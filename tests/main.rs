@@ -7,6 +7,7 @@ mod cli_bad_input;
 mod closed_loop_rendered;
 mod common;
 mod groove_real;
+mod groove_scene;
 mod groove_sim;
 mod groove_sweep;
 mod handeye_real;

@@ -5,10 +5,13 @@ use weldscan_geometry::Line2;
 
 use super::derive::{Lines, derive};
 use super::errors::propagated_errors;
+use super::fill::fill_surface;
 use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upward};
-use super::pairing::{Pair, flank_end, flank_pair};
+use super::outside::missing_parts;
+use super::pairing::{Pair, flank_end, flank_pair, tops};
 use super::root::{narrow_gap_floor, u_bottom};
-use super::thickness::support_beside;
+use super::rounded::{rounded_groove, square_butt};
+use super::thickness::{support_beside, underside};
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, segment_profile};
 use crate::{GrooveError, GrooveParameter, NoGrooveReason};
 
@@ -22,7 +25,27 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     params.validate()?;
     let segments = segment_profile(points, params)?;
     let no = GrooveError::no;
-    let pair = flank_pair(&segments, params)?;
+    // A rounded root (U, J) or a square butt (I) between neighbouring tops.
+    let (flat, top_list, _) = tops(&segments, params)?;
+    for w in top_list.windows(2) {
+        if let Some(m) = rounded_groove(points, &segments, &flat, w[0], w[1], params) {
+            return Ok(m);
+        }
+    }
+    let pair = match flank_pair(&segments, params) {
+        Err(
+            e @ GrooveError::NoGroove {
+                reason: NoGrooveReason::NoFlankBetweenTops,
+            },
+        ) => {
+            let butt = top_list
+                .windows(2)
+                .filter_map(|w| square_butt(points, &segments, &flat, w[0], w[1], params))
+                .max_by(|a, b| a.root_gap.total_cmp(&b.root_gap));
+            return butt.ok_or_else(|| missing_parts(&segments, params).map_or(e, no));
+        }
+        other => other?,
+    };
     let Pair { l, fl, fr, r, .. } = pair;
     let up = upward(&segments[l].line);
     // A square face (single bevel): the line normal to the plate top
@@ -62,6 +85,20 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
             .or(end_r)
             .is_some_and(|(e, step)| f.signed_distance(&e).abs() <= params.line_threshold_mm + step)
     });
+    // Flank ends apart by a root gap's size (farther apart with a surface
+    // between, they end on a fill).
+    let gap_size = |g: f64| g > params.min_root_gap_mm && g <= params.max_root_gap_mm;
+    // Flank ends apart at one level with nothing seen between them: a root
+    // gap over a hole (plates on bars) or over root faces not seen.
+    let level_ends = match (end_l, end_r) {
+        (Some((a, sa)), Some((b, sb))) => {
+            let between = points.iter().any(|p| p.x > a.x && p.x < b.x);
+            gap_size((b - a).dot(&segments[l].line.direction()))
+                && (b - a).dot(&up).abs() <= params.line_threshold_mm + sa.max(sb)
+                && !between
+        }
+        _ => false,
+    };
     let (end_l, end_r) = (end_l.map(|e| e.0), end_r.map(|e| e.0));
     // A single bevel's flank must reach down to the square face; a V whose
     // other flank was not seen is not a bevel.
@@ -97,6 +134,7 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         {
             Some((a, b))
         }
+        (Some(a), Some(b)) if level_ends => Some((a, b)),
         (Some(a), None) => Some((a, flank_r.project(&a))),
         (None, Some(b)) => Some((flank_l.project(&b), b)),
         _ => None,
@@ -128,6 +166,8 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         meets_floor,
     };
     let d0 = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
+    let (support, thickness_unseen) = underside(&lines, &d0, params);
+    let lines = Lines { support, ..lines };
     // Points near a corner lie within the threshold of both lines and bias
     // the fits: refit the four key lines without them.
     let corners = [d0.left_edge, d0.right_edge, d0.root];
@@ -163,6 +203,7 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     };
     let d = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
     let mut se = propagated_errors(&lines, &key, &d);
+    let fill = fill_surface(points, &lines, &d, (end_l, end_r), up, params);
     // A square face's edge is known to a column: uniform over the spacing.
     if fl.is_none() || fr.is_none() {
         let top = if fl.is_none() { &segments[l] } else { &segments[r] };
@@ -196,8 +237,11 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         misalignment: d.misalignment,
         area: d.area,
         thickness: d.thickness,
+        thickness_unseen,
+        fill,
         centre: nalgebra::center(&d.left_edge, &d.right_edge),
         standard_errors: se,
+        depth_seen: true,
         segments,
     })
 }

@@ -11,19 +11,24 @@
 mod circle;
 mod derive;
 mod errors;
+mod fill;
 mod frame;
 mod lines;
 mod measure;
 mod measurement;
+mod outside;
 mod pairing;
 mod params;
 mod root;
+mod rounded;
 mod segment;
 mod thickness;
 
 pub(crate) use errors::line_error_propagation;
+pub use fill::FillSurface;
 pub use frame::ProfileFrame;
 pub use measure::measure_profile;
 pub use measurement::{GrooveMeasurement, JointClass};
 pub use params::GrooveParams;
 pub use segment::{Segment, segment_profile};
+pub use thickness::ThicknessUnseen;

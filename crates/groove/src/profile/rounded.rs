@@ -1,0 +1,694 @@
+//! Grooves found by their root's shape rather than by a flank pair: a
+//! rounded root (U: an arc on each side; J: an arc on one side, a square
+//! face on the other) and a square butt (I: a gap between two plate tops,
+//! no flanks). Steep walls (5°–20° from the plate normal) are often not
+//! seen from above at all: a wall is then the tangent from the plate's top
+//! edge to its arc.
+
+use nalgebra::{Point2, Vector2};
+use weldscan_geometry::{Line2, fit_line2_tls};
+
+use super::circle::fit_circle;
+use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upward};
+use super::measurement::ParameterValues;
+use super::pairing::Pair;
+use super::root::flat_floor;
+use super::thickness::support_beside;
+use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, ThicknessUnseen};
+
+/// One side's rounded root: the arc's centre and radius, the wall's
+/// tangent point on it and the arc's lowest point.
+#[derive(Debug, Clone, Copy)]
+struct Arc {
+    centre: Point2<f64>,
+    radius: f64,
+    tangent: Point2<f64>,
+    bottom: Point2<f64>,
+}
+
+/// The plate tops' facing ends: the last sample plus half a spacing (the
+/// edge lies between that sample and the next column's ray).
+fn edges(top_l: &Segment, top_r: &Segment) -> (Point2<f64>, Point2<f64>) {
+    let tail = |pts: &mut dyn Iterator<Item = &Point2<f64>>| -> Point2<f64> {
+        let near: Vec<Point2<f64>> = pts.take(11).copied().collect();
+        let dir = near.get(1).map_or(Vector2::zeros(), |p| near[0] - p);
+        half_step_beyond(near[0], dir, sample_spacing(&near))
+    };
+    let el = top_l.line.project(&tail(&mut top_l.points.iter().rev()));
+    let er = top_r.line.project(&tail(&mut top_r.points.iter()));
+    (el, er)
+}
+
+/// The circle through three points; `None` when they are (nearly) collinear.
+fn circumcircle(a: Point2<f64>, b: Point2<f64>, c: Point2<f64>) -> Option<(Point2<f64>, f64)> {
+    let (ab, ac) = (b - a, c - a);
+    let d = 2.0 * ab.perp(&ac);
+    if d.abs() < 1e-9 {
+        return None;
+    }
+    let (b2, c2) = (ab.norm_squared(), ac.norm_squared());
+    let o = Vector2::new(ac.y * b2 - ab.y * c2, ab.x * c2 - ac.x * b2) / d;
+    Some((a + o, o.norm()))
+}
+
+/// Most points a rounded root's circle search tries triples of (evenly
+/// spaced; every triple of them is tried).
+const CIRCLE_CANDIDATES: usize = 40;
+
+/// The circle of `points` that best explains them (MSAC: each point costs
+/// its squared distance, at most the line threshold's square; every triple
+/// of up to [`CIRCLE_CANDIDATES`] evenly spaced points is tried, radii
+/// outside `bottom_radius_range_mm` are skipped), refit on its inliers:
+/// centre and radius. A straight wall tangent to the arc lies near a
+/// larger circle too, but costs more.
+fn msac_circle(points: &[Point2<f64>], params: &GrooveParams) -> Option<(Point2<f64>, f64)> {
+    let thr = params.line_threshold_mm;
+    let (rmin, rmax) = params.bottom_radius_range_mm;
+    let stride = points.len().div_ceil(CIRCLE_CANDIDATES).max(1);
+    let cand: Vec<Point2<f64>> = points.iter().step_by(stride).copied().collect();
+    let cost = |c: Point2<f64>, r: f64| {
+        points
+            .iter()
+            .map(|p| ((p - c).norm() - r).powi(2).min(thr * thr))
+            .sum::<f64>()
+    };
+    let mut best: Option<(f64, Point2<f64>, f64)> = None;
+    for i in 0..cand.len() {
+        for j in i + 1..cand.len() {
+            for k in j + 1..cand.len() {
+                let Some((c, r)) = circumcircle(cand[i], cand[j], cand[k]) else {
+                    continue;
+                };
+                if !(r >= rmin && r <= rmax) {
+                    continue;
+                }
+                let e = cost(c, r);
+                if best.is_none_or(|b| e < b.0) {
+                    best = Some((e, c, r));
+                }
+            }
+        }
+    }
+    let (_, mut c, mut r) = best?;
+    for _ in 0..3 {
+        let kept: Vec<Point2<f64>> = points
+            .iter()
+            .copied()
+            .filter(|p| ((p - c).norm() - r).abs() <= thr)
+            .collect();
+        if kept.len() < params.min_segment_points {
+            return None;
+        }
+        let (c2, r2, _) = fit_circle(&kept)?;
+        c = c2;
+        r = r2;
+    }
+    Some((c, r))
+}
+
+/// One side's wall: the plate's top edge and, when seen, the wall's
+/// straight piece (`side` −1 left, +1 right).
+#[derive(Debug, Clone, Copy)]
+struct Wall {
+    edge: Point2<f64>,
+    line: Option<Line2>,
+    side: f64,
+}
+
+impl Wall {
+    /// The arc of circle `c`, `r` under this wall: a seen wall must be
+    /// tangent to the circle (within a tenth of the radius, at least twice
+    /// the line threshold; else `None`: a flank above a bead in a partly
+    /// filled groove is no wall of its arc), the arc then starting at the
+    /// wall's foot of the centre; an unseen wall is the tangent from the
+    /// edge.
+    fn arc(&self, c: Point2<f64>, r: f64, up: Vector2<f64>, params: &GrooveParams) -> Option<Arc> {
+        match self.line {
+            Some(w) => ((w.signed_distance(&c).abs() - r).abs() <= 2.0 * params.line_threshold_mm).then(|| Arc {
+                centre: c,
+                radius: r,
+                tangent: w.project(&c),
+                bottom: c - up * r,
+            }),
+            None => arc_with_wall(c, r, self.edge, self.side, up),
+        }
+    }
+}
+
+/// The circle of `pts` under `walls` (one, or both for a single arc across
+/// the groove): the best circle's inliers beyond each wall's tangent point
+/// (a wall's points near its tangent lie within the threshold of the
+/// circle too), refit until they stop changing: centre, radius, RMS, the
+/// points kept and the arc under each wall.
+fn arc_under(
+    pts: &[Point2<f64>],
+    walls: &[Wall],
+    up: Vector2<f64>,
+    params: &GrooveParams,
+) -> Option<(f64, Vec<Point2<f64>>, Vec<Arc>)> {
+    let (mut c, mut r) = msac_circle(pts, params)?;
+    let mut kept = Vec::new();
+    for _ in 0..6 {
+        let arcs: Option<Vec<Arc>> = walls.iter().map(|w| w.arc(c, r, up, params)).collect();
+        let arcs = arcs?;
+        let next: Vec<Point2<f64>> = pts
+            .iter()
+            .copied()
+            .filter(|p| {
+                ((p - c).norm() - r).abs() <= params.line_threshold_mm
+                    && walls
+                        .iter()
+                        .zip(&arcs)
+                        .all(|(w, a)| (p - a.tangent).dot(&(a.tangent - w.edge)) >= 0.0)
+            })
+            .collect();
+        if next.len() < params.min_segment_points {
+            return None;
+        }
+        let same = next == kept;
+        kept = next;
+        let (c2, r2, _) = fit_circle(&kept)?;
+        (c, r) = (c2, r2);
+        if same {
+            break;
+        }
+    }
+    let rms = (kept.iter().map(|p| ((p - c).norm() - r).powi(2)).sum::<f64>() / kept.len() as f64).sqrt();
+    let arcs: Option<Vec<Arc>> = walls.iter().map(|w| w.arc(c, r, up, params)).collect();
+    Some((rms, kept, arcs?))
+}
+
+/// The arc of one side in `pts` under its wall: a circle of radius in
+/// `bottom_radius_range_mm` that fits its points within the line
+/// threshold, curves clearly (its points lie farther than
+/// `min_arc_sagitta_mm` from their chord), is concave (its points below
+/// the centre), lies below the edge and rises towards it.
+fn side_arc(pts: &[Point2<f64>], wall: Wall, up: Vector2<f64>, params: &GrooveParams) -> Option<Arc> {
+    let (rms, kept, arcs) = arc_under(pts, &[wall], up, params)?;
+    let arc = arcs[0];
+    let (rmin, rmax) = params.bottom_radius_range_mm;
+    if !(rms <= params.line_threshold_mm && arc.radius >= rmin && arc.radius <= rmax) {
+        return None;
+    }
+    let chord = fit_line2_tls(&kept).ok()?;
+    let sagitta = kept.iter().map(|p| chord.signed_distance(p).abs()).fold(0.0, f64::max);
+    if sagitta < params.min_arc_sagitta_mm {
+        return None;
+    }
+    // A root is concave: its points lie below the centre (a bead's crown
+    // in a partly filled groove bulges up, its centre below).
+    let mean = kept.iter().fold(Vector2::zeros(), |m, p| m + p.coords) / kept.len() as f64;
+    if (mean - arc.centre.coords).dot(&up) >= 0.0 {
+        return None;
+    }
+    // The arc's points lie on the edge's side of its lowest point.
+    let across = Vector2::new(up.y, -up.x); // towards growing s
+    let toward_edge = kept
+        .iter()
+        .filter(|p| (*p - arc.bottom).dot(&across) * wall.side > 0.0)
+        .count();
+    (toward_edge * 2 >= kept.len()).then_some(arc)
+}
+
+/// The arc of circle `c`, `r` with the wall from `edge` tangent to it on
+/// the plate's side (`side` −1 left, +1 right); `None` when the edge is
+/// not above the centre and outside the circle.
+fn arc_with_wall(c: Point2<f64>, r: f64, edge: Point2<f64>, side: f64, up: Vector2<f64>) -> Option<Arc> {
+    let across = Vector2::new(up.y, -up.x);
+    let d = edge - c;
+    let dist = d.norm();
+    if dist <= r || d.dot(&up) <= 0.0 {
+        return None;
+    }
+    let base = d.y.atan2(d.x);
+    let off = (r / dist).acos();
+    let candidates = [base + off, base - off].map(|a| c + Vector2::new(a.cos(), a.sin()) * r);
+    let tangent = if (candidates[0] - c).dot(&across) * side > (candidates[1] - c).dot(&across) * side {
+        candidates[0]
+    } else {
+        candidates[1]
+    };
+    Some(Arc {
+        centre: c,
+        radius: r,
+        tangent,
+        bottom: c - up * r,
+    })
+}
+
+/// The floor seen between `a` and `b` (along `s`), lower than both by more
+/// than the line threshold ([`flat_floor`]).
+fn floor_between(
+    points: &[Point2<f64>],
+    a: Point2<f64>,
+    b: Point2<f64>,
+    top: &Line2,
+    params: &GrooveParams,
+) -> Option<Line2> {
+    let up = upward(top);
+    let (s0, s1) = (a.x.min(b.x), a.x.max(b.x));
+    let lowest = a.coords.dot(&up).min(b.coords.dot(&up));
+    let pts: Vec<Point2<f64>> = points
+        .iter()
+        .copied()
+        .filter(|p| p.x > s0 && p.x < s1 && p.coords.dot(&up) < lowest - params.line_threshold_mm)
+        .collect();
+    flat_floor(&pts, top, params)
+}
+
+/// Area of a closed polygon.
+fn polygon_area(poly: &[Point2<f64>]) -> f64 {
+    0.5 * (0..poly.len())
+        .map(|i| poly[i].coords.perp(&poly[(i + 1) % poly.len()].coords))
+        .sum::<f64>()
+        .abs()
+}
+
+/// Points along an arc of `centre`, `radius` from `from` to `to` (both on
+/// the circle), the shorter way round.
+fn arc_points(centre: Point2<f64>, radius: f64, from: Point2<f64>, to: Point2<f64>) -> Vec<Point2<f64>> {
+    let angle = |p: Point2<f64>| (p - centre).y.atan2((p - centre).x);
+    let (a0, a1) = (angle(from), angle(to));
+    let mut da = a1 - a0;
+    while da > std::f64::consts::PI {
+        da -= std::f64::consts::TAU;
+    }
+    while da < -std::f64::consts::PI {
+        da += std::f64::consts::TAU;
+    }
+    (0..=64)
+        .map(|k| {
+            let a = a0 + da * k as f64 / 64.0;
+            centre + Vector2::new(a.cos(), a.sin()) * radius
+        })
+        .collect()
+}
+
+/// What the tops `l`, `r` and the profile around them give every class:
+/// edges, hi-lo, depths of the support beside the plates below the left
+/// top (beside the right plate: below its top, less the hi-lo).
+struct Around {
+    /// The plate tops refit without their points near the edges.
+    top_l: Line2,
+    top_r: Line2,
+    el: Point2<f64>,
+    er: Point2<f64>,
+    up: Vector2<f64>,
+    misalignment: f64,
+    support: (Option<f64>, Option<f64>),
+}
+
+impl Around {
+    /// The thickness to the support beside the plates where they rest on
+    /// it (at most `max_unseen_root_mm` below `lowest`, the groove's lowest
+    /// seen depth), else to `floor` (a floor depth seen under the groove
+    /// within that distance), else none and why (the rule of the groove
+    /// measurement's thickness).
+    fn thickness(
+        &self,
+        lowest: f64,
+        floor: Option<f64>,
+        params: &GrooveParams,
+    ) -> (Option<f64>, Option<ThicknessUnseen>) {
+        let rests = |d: Option<f64>| d.filter(|d| d - lowest <= params.max_unseen_root_mm);
+        let t = match (rests(self.support.0), rests(self.support.1)) {
+            (Some(a), Some(b)) => Some(0.5 * (a + b)),
+            (a, b) => a.or(b),
+        };
+        let floor = floor.filter(|f| f - lowest <= params.max_unseen_root_mm);
+        match (t.or(floor), self.support.0.or(self.support.1)) {
+            (Some(t), _) => (Some(t), None),
+            (None, Some(d)) => (None, Some(ThicknessUnseen::SupportBelowGroove { below_mm: d - lowest })),
+            (None, None) => (None, Some(ThicknessUnseen::NoSupportInView)),
+        }
+    }
+}
+
+fn around(
+    points: &[Point2<f64>],
+    segments: &[Segment],
+    flat: &[bool],
+    l: usize,
+    r: usize,
+    params: &GrooveParams,
+) -> Around {
+    let (el, er) = edges(&segments[l], &segments[r]);
+    let trimmed = |k: usize, e: Point2<f64>| {
+        let trim = segments[k].corner_trim(params);
+        segments[k]
+            .refit_keeping(|p| (p - e).norm() > trim, params.min_segment_points)
+            .line
+    };
+    let (top_l, top_r) = (trimmed(l, el), trimmed(r, er));
+    let (el, er) = (top_l.project(&el), top_r.project(&er));
+    let centre = nalgebra::center(&el, &er);
+    let misalignment = top_l.signed_distance(&top_r.project(&centre)) * top_l.normal.y.signum();
+    let pair = Pair {
+        l,
+        fl: None,
+        fr: None,
+        r,
+        flat: flat.to_vec(),
+    };
+    let (s_left, s_right) = (segments[l].s_range().0, segments[r].s_range().1);
+    let tops_h = 0.5 * (mean_height(&segments[l]) + mean_height(&segments[r]));
+    let left = support_beside(points, segments, &pair, 0..l, tops_h, &|x| x < s_left, params)
+        .map(|c| top_l.signed_distance(&c).abs());
+    let right = support_beside(
+        points,
+        segments,
+        &pair,
+        r + 1..segments.len(),
+        tops_h,
+        &|x| x > s_right,
+        params,
+    )
+    .map(|c| top_r.signed_distance(&c).abs() - misalignment);
+    Around {
+        top_l,
+        top_r,
+        el,
+        er,
+        up: upward(&top_l),
+        misalignment,
+        support: (left, right),
+    }
+}
+
+/// A U or J groove between the tops `l` and `r` (pieces between them may
+/// be anything: walls, parts of the arcs, a floor): `None` when the points
+/// between the edges do not show a rounded root.
+pub(super) fn rounded_groove(
+    points: &[Point2<f64>],
+    segments: &[Segment],
+    flat: &[bool],
+    l: usize,
+    r: usize,
+    params: &GrooveParams,
+) -> Option<GrooveMeasurement> {
+    let a = around(points, segments, flat, l, r, params);
+    let top_l = a.top_l;
+    let level = |p: &Point2<f64>| top_l.signed_distance(p) * top_l.normal.y.signum();
+    let inner: Vec<Point2<f64>> = points
+        .iter()
+        .copied()
+        .filter(|p| p.x > a.el.x && p.x < a.er.x && level(p) < -2.0 * params.line_threshold_mm)
+        .collect();
+    if inner.len() < params.min_segment_points {
+        return None;
+    }
+    // Per side, the points between its edge and the lowest points (a
+    // floor seen through the gap, or the arcs' bottom).
+    let lowest = inner.iter().map(|p| p.coords.dot(&a.up)).fold(f64::INFINITY, f64::min);
+    let low: Vec<f64> = inner
+        .iter()
+        .filter(|p| p.coords.dot(&a.up) < lowest + params.line_threshold_mm)
+        .map(|p| p.x)
+        .collect();
+    let (low_s0, low_s1) = low
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    let left_pts: Vec<Point2<f64>> = inner.iter().copied().filter(|p| p.x < low_s0).collect();
+    let right_pts: Vec<Point2<f64>> = inner.iter().copied().filter(|p| p.x > low_s1).collect();
+    // A wall seen as a straight piece next to its top: the edge is where
+    // their lines cross (within `max_gap_mm` of the top's end).
+    let wall = |k: usize, top: &Line2, near: f64, fallback: Point2<f64>, side: f64, line: Option<Line2>| {
+        let sg = &segments[k];
+        let (s0, s1) = sg.s_range();
+        let line = line.or_else(|| {
+            (k > l && k < r && !flat[k] && (s0 - near).abs().min((s1 - near).abs()) <= params.max_gap_mm)
+                .then_some(sg.line)
+        });
+        let edge = line
+            .and_then(|w| w.intersection(top))
+            .filter(|e| (e.x - near).abs() <= params.max_gap_mm);
+        Wall {
+            edge: edge.unwrap_or(fallback),
+            line: edge.and(line),
+            side,
+        }
+    };
+    let (near_l, near_r) = (segments[l].s_range().1, segments[r].s_range().0);
+    let mut wall_l = wall(l + 1, &a.top_l, near_l, a.el, -1.0, None);
+    let mut wall_r = wall(r - 1, &a.top_r, near_r, a.er, 1.0, None);
+    let mut arc_l = side_arc(&left_pts, wall_l, a.up, params);
+    let mut arc_r = side_arc(&right_pts, wall_r, a.up, params);
+    // A seen wall's piece holds arc points near the tangent point and top
+    // points near the edge: refit it without them, then the arcs again.
+    let refit = |k: usize, w: Wall, arc: Option<Arc>| -> Option<Line2> {
+        let (x, _) = (arc?, w.line?);
+        let trim = segments[k].corner_trim(params);
+        let sg = segments[k].refit_keeping(
+            |p| (p - x.tangent).dot(&a.up) > trim && (p - w.edge).norm() > trim,
+            params.min_segment_points,
+        );
+        Some(sg.line)
+    };
+    if wall_l.line.is_some() || wall_r.line.is_some() {
+        let (line_l, line_r) = (refit(l + 1, wall_l, arc_l), refit(r - 1, wall_r, arc_r));
+        if line_l.is_some() {
+            wall_l = wall(l + 1, &a.top_l, near_l, a.el, -1.0, line_l);
+            arc_l = side_arc(&left_pts, wall_l, a.up, params);
+        }
+        if line_r.is_some() {
+            wall_r = wall(r - 1, &a.top_r, near_r, a.er, 1.0, line_r);
+            arc_r = side_arc(&right_pts, wall_r, a.up, params);
+        }
+    }
+    let a = Around {
+        el: wall_l.edge,
+        er: wall_r.edge,
+        ..a
+    };
+    // One arc that rises on both sides is a U without root gap; an arc
+    // only one side sees, with nothing rising on the other side, a J.
+    let rises = |side: f64, from: Point2<f64>| {
+        inner
+            .iter()
+            .filter(|p| {
+                (p.x - from.x) * side > params.line_threshold_mm && (*p - from).dot(&a.up) > params.min_arc_sagitta_mm
+            })
+            .count()
+            >= params.min_segment_points / 2
+    };
+    let across = Vector2::new(a.up.y, -a.up.x);
+    let (class, left, right) = match (arc_l, arc_r) {
+        // Arcs whose bottoms cross (a gap smaller than their fits can
+        // tell): one circle through both sides.
+        (Some(x), Some(y)) if (y.bottom - x.bottom).dot(&across) < 0.0 => {
+            let both: Vec<Point2<f64>> = inner.clone();
+            let (rms, _, arcs) = arc_under(&both, &[wall_l, wall_r], a.up, params)?;
+            if rms > params.line_threshold_mm {
+                return None;
+            }
+            (JointClass::U, Some(arcs[0]), Some(arcs[1]))
+        }
+        (Some(x), Some(y)) => (JointClass::U, Some(x), Some(y)),
+        (Some(x), None) if !rises(1.0, x.bottom) => (JointClass::J, Some(x), None),
+        (None, Some(y)) if !rises(-1.0, y.bottom) => (JointClass::J, None, Some(y)),
+        _ => return None,
+    };
+    // A square face: normal to its plate top through its edge.
+    let square = |edge: Point2<f64>, other: &Arc| edge - a.up * (edge - other.bottom).dot(&a.up);
+    let (bl, br) = match (left, right) {
+        (Some(x), Some(y)) => (x.bottom, y.bottom),
+        (Some(x), None) => (x.bottom, square(a.er, &x)),
+        (None, Some(y)) => (square(a.el, &y), y.bottom),
+        _ => return None,
+    };
+    if (br - bl).dot(&across) < -params.line_threshold_mm {
+        return None;
+    }
+    let root = nalgebra::center(&bl, &br);
+    let depth = top_l.signed_distance(&root).abs();
+    let root_gap = (br.x - bl.x).abs();
+    let floor = floor_between(points, bl, br, &top_l, params);
+    let root_face = floor.map(|f| f.signed_distance(&root).abs());
+    let bevel = |arc: Option<Arc>, edge: Point2<f64>| {
+        arc.map_or(0.0, |x| {
+            let w = (x.tangent - edge).normalize();
+            w.dot(&-a.up).clamp(-1.0, 1.0).acos()
+        })
+    };
+    let (left_bevel, right_bevel) = (bevel(left, a.el), bevel(right, a.er));
+    let mut poly = vec![a.el];
+    match left {
+        Some(x) => poly.extend(arc_points(x.centre, x.radius, x.tangent, x.bottom)),
+        None => poly.push(bl),
+    }
+    match right {
+        Some(y) => poly.extend(arc_points(y.centre, y.radius, y.bottom, y.tangent)),
+        None => poly.push(br),
+    }
+    poly.push(a.er);
+    let area = polygon_area(&poly) + root_gap * root_face.unwrap_or(0.0);
+    let (thickness, thickness_unseen) = a.thickness(depth, root_face.map(|f| depth + f), params);
+    let radius = match (left, right) {
+        (Some(x), Some(y)) => 0.5 * (x.radius + y.radius),
+        (Some(x), None) | (None, Some(x)) => x.radius,
+        _ => return None,
+    };
+    Some(GrooveMeasurement {
+        class,
+        left_edge: a.el,
+        right_edge: a.er,
+        root,
+        top_width: (a.er - a.el).dot(&top_l.direction()).abs(),
+        depth,
+        left_bevel,
+        right_bevel,
+        included_angle: left_bevel + right_bevel,
+        root_gap,
+        root_face,
+        bottom_radius: Some(radius),
+        misalignment: a.misalignment,
+        area,
+        thickness,
+        thickness_unseen,
+        fill: None,
+        centre: nalgebra::center(&a.el, &a.er),
+        standard_errors: ParameterValues::default(),
+        depth_seen: true,
+        segments: segments.to_vec(),
+    })
+}
+
+/// A square butt (I) between the tops `l` and `r` with only flat pieces
+/// (a floor) or nothing between them: the gap between their edges, wider
+/// than `min_root_gap_mm` and at most `max_root_gap_mm`. Its depth
+/// is the floor seen through the gap
+/// (the support under the plates) or the thickness to the support beside
+/// them; neither seen (the gap a hole, nothing beside): depth and area
+/// unknown.
+pub(super) fn square_butt(
+    points: &[Point2<f64>],
+    segments: &[Segment],
+    flat: &[bool],
+    l: usize,
+    r: usize,
+    params: &GrooveParams,
+) -> Option<GrooveMeasurement> {
+    if (l + 1..r).any(|k| !flat[k]) {
+        return None;
+    }
+    let a = around(points, segments, flat, l, r, params);
+    let top_l = a.top_l;
+    let gap = (a.er - a.el).dot(&top_l.direction());
+    if gap < params.min_root_gap_mm || gap > params.max_root_gap_mm {
+        return None;
+    }
+    // Nothing at the tops' level between the edges.
+    let level = |p: &Point2<f64>| top_l.signed_distance(p) * top_l.normal.y.signum();
+    if points
+        .iter()
+        .any(|p| p.x > a.el.x && p.x < a.er.x && level(p) > -params.top_band_mm)
+    {
+        return None;
+    }
+    let floor = floor_between(points, a.el, a.er, &top_l, params);
+    let centre = nalgebra::center(&a.el, &a.er);
+    // The floor seen through the gap is the plates' underside; else the
+    // support beside them, where they rest on it (their faces are not
+    // seen: nothing lower than the edges is known).
+    let floor_depth = floor.map(|f| f.signed_distance(&centre).abs());
+    let (thickness, thickness_unseen) = match floor_depth {
+        Some(f) => (a.thickness(f, None, params).0.or(Some(f)), None),
+        None => a.thickness(0.0, None, params),
+    };
+    let seen = floor_depth.or(thickness);
+    let depth = seen.unwrap_or(0.0);
+    Some(GrooveMeasurement {
+        class: JointClass::SquareButt,
+        left_edge: a.el,
+        right_edge: a.er,
+        root: centre - a.up * depth,
+        top_width: (a.er - a.el).dot(&top_l.direction()).abs(),
+        depth,
+        left_bevel: 0.0,
+        right_bevel: 0.0,
+        included_angle: 0.0,
+        root_gap: gap,
+        root_face: None,
+        bottom_radius: None,
+        misalignment: a.misalignment,
+        area: gap * depth,
+        thickness,
+        thickness_unseen,
+        fill: None,
+        centre,
+        standard_errors: ParameterValues::default(),
+        depth_seen: seen.is_some(),
+        segments: segments.to_vec(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{GrooveParameter, GrooveParams, JointClass, measure_profile};
+    use nalgebra::Point2;
+
+    /// Samples of `h(s)` every 0.05 mm over ±40 mm, offset by half a
+    /// spacing from the integers (an edge at an integer lies midway).
+    fn sampled(h: impl Fn(f64) -> Option<f64>) -> Vec<Point2<f64>> {
+        (0..1600)
+            .map(|k| -40.025 + 0.05 * k as f64)
+            .filter_map(|s| h(s).map(|v| Point2::new(s, v)))
+            .collect()
+    }
+
+    #[test]
+    fn a_square_butt_gap_over_a_floor_is_measured() {
+        // Tops at h = 0 apart by 3 mm, the support seen 8 mm below in the gap.
+        let pts = sampled(|s| Some(if s.abs() < 1.5 { -8.0 } else { 0.0 }));
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::SquareButt);
+        assert!((m.root_gap - 3.0).abs() < 1e-9, "gap {}", m.root_gap);
+        assert!((m.depth - 8.0).abs() < 1e-9 && (m.thickness.unwrap() - 8.0).abs() < 1e-9);
+        assert!((m.area - 24.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_square_butt_over_a_hole_has_no_depth() {
+        let pts = sampled(|s| (s.abs() >= 1.0).then_some(0.0));
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::SquareButt);
+        assert!((m.root_gap - 2.0).abs() < 1e-9);
+        assert_eq!(m.value(GrooveParameter::Depth), None);
+        assert_eq!(m.value(GrooveParameter::Area), None);
+        assert_eq!(m.thickness, None);
+    }
+
+    #[test]
+    fn a_j_groove_is_measured_from_its_arc_and_square_face() {
+        // t 20, root face 1.5, R 5, wall 10°, gap 2 (the J's face at −1,
+        // the square face at +1), the support seen through the gap.
+        let (t, c, r, beta, xf) = (20.0, 1.5, 5.0, 10f64.to_radians(), -1.0);
+        let end = std::f64::consts::FRAC_PI_2 - beta;
+        let (ax, ay) = (xf - r * end.sin(), c + r - r * end.cos());
+        let edge = ax - (t - ay) * beta.tan();
+        let pts = sampled(|s| {
+            let up = if s <= edge || s >= 1.0 {
+                t
+            } else if s <= ax {
+                ay + (ax - s) / beta.tan()
+            } else if s <= xf {
+                c + r - (r * r - (s - xf).powi(2)).sqrt()
+            } else {
+                0.0
+            };
+            Some(up - t)
+        });
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::J);
+        assert!((m.bottom_radius.unwrap() - r).abs() < 1e-3, "R {:?}", m.bottom_radius);
+        assert!(
+            (m.left_bevel - beta).abs().to_degrees() < 0.01,
+            "β {}",
+            m.left_bevel.to_degrees()
+        );
+        assert!((m.depth - (t - c)).abs() < 1e-3, "depth {}", m.depth);
+        assert!((m.root_gap - 2.0).abs() < 1e-3, "gap {}", m.root_gap);
+        assert!((m.root_face.unwrap() - c).abs() < 1e-3, "face {:?}", m.root_face);
+        assert!((m.top_width - (1.0 - edge)).abs() < 1e-3, "width {}", m.top_width);
+    }
+}
