@@ -13,8 +13,8 @@
 
 use nalgebra::{Isometry3, Point2};
 use weldscan::groove::{
-    GrooveError, GrooveMeasurement, GrooveParams, Joint, NoGrooveReason, ThicknessUnseen, assemble, measure_profile,
-    measure_scan,
+    GrooveError, GrooveMeasurement, GrooveParams, Joint, JointClass, NoGrooveReason, ThicknessUnseen, assemble,
+    measure_profile, measure_scan,
 };
 use weldscan::laser::LaserSensor;
 use weldscan::sim::{
@@ -378,7 +378,11 @@ struct Errors {
 impl Errors {
     fn add(&mut self, t: &SectionTruth, m: Option<&GrooveMeasurement>) {
         self.profiles += 1;
-        let Some(m) = m else { return };
+        // A V or Y read as another class (a narrow groove without seen
+        // flanks is an I from above) is not a measurement of it.
+        let Some(m) = m.filter(|m| m.class == JointClass::SingleV) else {
+            return;
+        };
         self.measured += 1;
         if let Some(v) = m.thickness {
             self.thickness.push(v - t.thickness);

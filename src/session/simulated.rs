@@ -242,6 +242,9 @@ fn iso_joint_json(w: &Workpiece) -> serde_json::Value {
     let seam = match w.seam {
         SeamPath::Straight { length } => json!({"kind": "straight", "length_mm": length}),
         SeamPath::Bent { radius, length } => json!({"kind": "bent", "radius_mm": radius, "length_mm": length}),
+        SeamPath::Saddle { radius, rise, length } => {
+            json!({"kind": "saddle", "radius_mm": radius, "rise_mm": rise, "length_mm": length})
+        }
     };
     json!({"kind": format!("iso:{}", j.class.key()), "iso_9692_1": j.class.iso_reference(),
            "thickness_mm": j.thickness, "left_bevel_deg": j.bevels.0.to_degrees(), "right_bevel_deg": j.bevels.1.to_degrees(),
