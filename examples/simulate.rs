@@ -121,7 +121,9 @@ fn parse() -> Result<Option<(PathBuf, SimulatedSession, bool)>, String> {
             .into_iter()
             .find(|c| c.key() == class)
             .ok_or_else(|| format!("unknown --scene {scene:?}: iso classes are i, v, y, single_bevel, u, j, double_v, double_bevel, fillet, lap"))?;
-        SimulatedScene::Workpiece(iso_scene(class, spec.snaps, spec.seed, plain).map_err(|e| e.to_string())?)
+        SimulatedScene::Workpiece(Box::new(
+            iso_scene(class, spec.snaps, spec.seed, plain).map_err(|e| e.to_string())?,
+        ))
     } else {
         if plain {
             return Err("--plain applies to iso:CLASS scenes only".into());

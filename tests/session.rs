@@ -712,7 +712,7 @@ fn render_user(name: &str, root_gap: f64) -> PathBuf {
     write_simulated_session(
         &dir,
         &SimulatedSession {
-            scene: SimulatedScene::Workpiece(workpiece),
+            scene: SimulatedScene::Workpiece(Box::new(workpiece)),
             board: BoardSpec {
                 cols: 10,
                 rows: 6,

@@ -25,8 +25,9 @@ pub enum SimulatedScene {
     /// An ISO 9692-1 workpiece (see [`iso_scene`]): finite plates whose
     /// edges and the support beside them are in view, a straight or bent
     /// seam, earlier passes or tacks; scanned as
-    /// [`weldscan_sim::scene_view`] says, with the truth of every section.
-    Workpiece(Workpiece),
+    /// [`weldscan_sim::scene_view`] says, with the truth of every section
+    /// (boxed: a workpiece is large beside a joint spec).
+    Workpiece(Box<Workpiece>),
 }
 
 impl From<JointSpec> for SimulatedScene {
