@@ -6,11 +6,11 @@
 //! cargo run --release --example simulate -- --scene iso:y --seed 7 --out DIR
 //! ```
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use weldscan::recording::PoseLayout;
-use weldscan::session::{SimulatedScene, SimulatedSession, iso_scene, scene_joint, write_simulated_session};
+use weldscan::session::{Manifest, SimulatedScene, SimulatedSession, iso_scene, scene_joint, write_simulated_session};
 use weldscan::sim::{IsoClass, JointKind};
 
 mod cli;
@@ -53,7 +53,9 @@ OPTIONS:
     --pose-layout L matrix (default: q1..q6 and the top three matrix rows, as the
                     recording) or quaternion (x,y,z,qx,qy,qz,qw); declared
     --plain         iso scenes: a straight seam, no passes, no tack
-    --force         write into a folder that is not empty
+    --force         replace the earlier simulated session in a folder that is not
+                    empty (it must hold a weldscan session.json): the new session
+                    is written beside it and swapped in, no old file stays
     -h, --help      this text
 
 WRITES (layout of kr16-vgroove-2019; translations in --robot-units):
@@ -143,11 +145,19 @@ fn parse() -> Result<Option<(PathBuf, SimulatedSession, bool)>, String> {
 
 fn run((out, spec, force): &(PathBuf, SimulatedSession, bool)) -> Result<(), String> {
     cli::check_output_folder(out, &[], *force)?;
+    let occupied = std::fs::read_dir(out).is_ok_and(|mut d| d.next().is_some());
+    if occupied {
+        check_replaceable(out)?;
+    }
     eprintln!(
         "rendering {} calibration views and {} scan snaps …",
         spec.views, spec.snaps
     );
-    write_simulated_session(out, spec).map_err(|e| e.to_string())?;
+    if occupied {
+        replace_session(out, spec)?;
+    } else {
+        write_simulated_session(out, spec).map_err(|e| e.to_string())?;
+    }
     println!(
         "wrote {} calibration views and {} scan snaps to {}",
         spec.views,
@@ -155,6 +165,50 @@ fn run((out, spec, force): &(PathBuf, SimulatedSession, bool)) -> Result<(), Str
         out.display()
     );
     Ok(())
+}
+
+/// `--force` on a folder that is not empty: it must hold an earlier
+/// weldscan session (a `session.json` this build reads).
+fn check_replaceable(out: &Path) -> Result<(), String> {
+    let manifest = out.join("session.json");
+    let text = std::fs::read_to_string(&manifest).map_err(|_| {
+        format!(
+            "output folder {} is not empty and holds no session.json: --force replaces only an earlier \
+             simulated session; name a new or empty folder",
+            out.display()
+        )
+    })?;
+    Manifest::parse(&text, &manifest)
+        .map_err(|e| format!("{e}; --force replaces only an earlier weldscan session: name a new or empty folder"))?;
+    Ok(())
+}
+
+/// Replaces the earlier session in `out` (see [`check_replaceable`]) as a
+/// whole: the new session is written beside it first and swapped in, so no
+/// file of the old run stays beside the new one and a failed run leaves
+/// the old session as it was.
+fn replace_session(out: &Path, spec: &SimulatedSession) -> Result<(), String> {
+    let sibling = |tag: &str| {
+        let mut name = out.file_name().unwrap_or_default().to_os_string();
+        name.push(format!(".{tag}-{}", std::process::id()));
+        out.with_file_name(name)
+    };
+    let (new, old) = (sibling("new"), sibling("old"));
+    if let Err(e) = write_simulated_session(&new, spec) {
+        std::fs::remove_dir_all(&new).ok();
+        return Err(e.to_string());
+    }
+    std::fs::rename(out, &old).map_err(|e| format!("cannot move the old session {} aside: {e}", out.display()))?;
+    if let Err(e) = std::fs::rename(&new, out) {
+        std::fs::rename(&old, out).ok();
+        return Err(format!("cannot put the new session in place of {}: {e}", out.display()));
+    }
+    std::fs::remove_dir_all(&old).map_err(|e| {
+        format!(
+            "new session written; cannot remove the old one at {}: {e}",
+            old.display()
+        )
+    })
 }
 
 fn main() -> ExitCode {

@@ -424,3 +424,53 @@ fn scan_groove_bad_session_files_name_file_and_line() {
     // No board in the blank calibration images: the views are named.
     expect(&run_unchanged(&d, "scan_groove", &base), 1, &["views"]);
 }
+
+/// `simulate --force` replaces an earlier session as a whole (no file of
+/// the old run stays beside the new one) and refuses a folder that holds
+/// no weldscan session, leaving it as it was.
+#[test]
+fn simulate_force_replaces_only_an_earlier_session() {
+    let d = Scratch::new("sim_force");
+    std::fs::create_dir_all(d.path("mine")).unwrap();
+    std::fs::write(d.path("mine/notes.txt"), "precious").unwrap();
+    let r = run_unchanged(
+        &d,
+        "simulate",
+        &["--scene", "v-groove", "--out", &d.s("mine"), "--force"],
+    );
+    expect(&r, 1, &["session.json", "new or empty folder"]);
+    assert!(!r.stderr.contains("rendering"), "{}", r.stderr);
+
+    std::fs::create_dir_all(d.path("old/calibration/images")).unwrap();
+    std::fs::write(d.path("old/calibration/images/18.png"), "stale").unwrap();
+    std::fs::write(
+        d.path("old/session.json"),
+        r#"{"format":"weldscan-session","version":1,"board":{"cols":9,"rows":6,"square_mm":20}}"#,
+    )
+    .unwrap();
+    let r = run(
+        "simulate",
+        &[
+            "--scene",
+            "v-groove",
+            "--views",
+            "3",
+            "--snaps",
+            "1",
+            "--out",
+            &d.s("old"),
+            "--force",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        !d.path("old/calibration/images/18.png").exists(),
+        "a stale file of the old run stayed"
+    );
+    assert!(d.path("old/session.json").is_file());
+    let left: Vec<_> = std::fs::read_dir(&d.0)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left.len(), 2, "only `mine` and `old` remain: {left:?}");
+}
