@@ -17,8 +17,7 @@
 //! ```
 
 use nalgebra::{Isometry3, Point2};
-use weldscan::groove::{GrooveParams, PointCloud, assemble, measure_scan};
-use weldscan::laser::LaserSensor;
+use weldscan::groove::{GrooveParams, PointCloud, measure_scan};
 use weldscan::passes::{
     Bead, FillStatus, PassParams, Region, ReplanParams, SeamSection, SectionParams, plan_seam, replan, rescan_sections,
     seam_sections,
@@ -27,19 +26,11 @@ use weldscan::sim::{
     DepositionParams, IsoClass, IsoJoint, Rig, SeamPath, SessionParams, Workpiece, WorkpieceScan, scan_workpiece,
 };
 
-use crate::common::sim_profiles;
+use crate::common::sim_cloud;
 
 /// The base-frame cloud of a rendered scan (true calibration).
 fn cloud_of(rig: &Rig, scan: &WorkpieceScan) -> PointCloud {
-    let profiles = sim_profiles(&scan.snaps);
-    let poses: Vec<Isometry3<f64>> = scan.snaps.iter().map(|s| s.base_from_flange).collect();
-    assemble(
-        &LaserSensor::new(rig.camera, rig.laser_plane),
-        &rig.flange_from_camera,
-        &poses,
-        &profiles,
-    )
-    .unwrap()
+    sim_cloud(rig, &scan.snaps).0.unwrap()
 }
 
 /// The planned bead's outline (planned in the measured section `at`) in the

@@ -120,3 +120,25 @@ pub fn sim_profiles(snaps: &[weldscan::sim::ScanSnap]) -> Vec<Vec<nalgebra::Poin
         .map(|(out, _)| stripe_pixels(out))
         .collect()
 }
+
+/// The stripes of rendered `snaps` (by [`sim_profiles`]) assembled into the
+/// base-frame cloud with `rig`'s exact calibration, and each snap's
+/// `base_from_camera`.
+pub fn sim_cloud(
+    rig: &weldscan::sim::Rig,
+    snaps: &[weldscan::sim::ScanSnap],
+) -> (
+    Result<weldscan::groove::PointCloud, weldscan::groove::GrooveError>,
+    Vec<nalgebra::Isometry3<f64>>,
+) {
+    let profiles = sim_profiles(snaps);
+    let poses: Vec<nalgebra::Isometry3<f64>> = snaps.iter().map(|s| s.base_from_flange).collect();
+    let cloud = weldscan::groove::assemble(
+        &weldscan::laser::LaserSensor::new(rig.camera, rig.laser_plane),
+        &rig.flange_from_camera,
+        &poses,
+        &profiles,
+    );
+    let base_from_camera = poses.iter().map(|p| p * rig.flange_from_camera).collect();
+    (cloud, base_from_camera)
+}

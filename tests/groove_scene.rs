@@ -21,7 +21,7 @@ use weldscan::sim::{
     IsoClass, IsoJoint, JointRanges, Rig, SeamPath, SectionTruth, Support, Workpiece, scan_workpiece, scene_view,
 };
 
-use crate::common::sim_profiles;
+use crate::common::{sim_cloud, sim_profiles};
 
 /// Renders `snaps` profiles `step_mm` apart along `w`'s seam and measures
 /// them: per snap the truth and the measurement.
@@ -29,16 +29,8 @@ fn scan(w: &Workpiece, snaps: usize, step_mm: f64, seed: u64) -> Vec<(SectionTru
     let rig = Rig::rig_2019();
     let view = scene_view(w, snaps, step_mm, seed);
     let scan = scan_workpiece(&rig, w, &view).unwrap();
-    let profiles = sim_profiles(&scan.snaps);
-    let poses: Vec<Isometry3<f64>> = scan.snaps.iter().map(|s| s.base_from_flange).collect();
-    let cams: Vec<_> = poses.iter().map(|p| p * rig.flange_from_camera).collect();
-    let cloud = assemble(
-        &LaserSensor::new(rig.camera, rig.laser_plane),
-        &rig.flange_from_camera,
-        &poses,
-        &profiles,
-    )
-    .unwrap();
+    let (cloud, cams) = sim_cloud(&rig, &scan.snaps);
+    let cloud = cloud.unwrap();
     let report = measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).unwrap();
     scan.truth.into_iter().zip(report.profiles).collect()
 }

@@ -2,11 +2,10 @@
 //! fillet) against their exact geometry.
 
 use nalgebra::Isometry3;
-use weldscan::groove::{GrooveParameter, GrooveParams, JointClass, PointCloud, SeamReport, assemble, measure_scan};
-use weldscan::laser::LaserSensor;
+use weldscan::groove::{GrooveParameter, GrooveParams, JointClass, PointCloud, SeamReport, measure_scan};
 use weldscan::sim::{JointSpec, Rig, ScanSession, SessionParams, scan_session};
 
-use crate::common::sim_profiles;
+use crate::common::sim_cloud;
 
 /// A simulated scan measured with the true calibration: stripe images
 /// rendered, profiles extracted as a real sensor would, assembled into the
@@ -20,16 +19,8 @@ struct SimScan {
 
 fn simulated_scan(rig: &Rig, spec: &JointSpec, params: &SessionParams) -> SimScan {
     let session = scan_session(rig, spec, params).unwrap();
-    let profiles = sim_profiles(&session.snaps);
-    let poses: Vec<_> = session.snaps.iter().map(|x| x.base_from_flange).collect();
-    let cloud = assemble(
-        &LaserSensor::new(rig.camera, rig.laser_plane),
-        &rig.flange_from_camera,
-        &poses,
-        &profiles,
-    )
-    .unwrap();
-    let cams: Vec<_> = poses.iter().map(|p| p * rig.flange_from_camera).collect();
+    let (cloud, cams) = sim_cloud(rig, &session.snaps);
+    let cloud = cloud.unwrap();
     let report = measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).unwrap();
     SimScan {
         session,

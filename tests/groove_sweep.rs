@@ -14,12 +14,10 @@
 //! cargo test --release --test main groove_sweep_200 -- --ignored --nocapture
 //! ```
 
-use nalgebra::Isometry3;
-use weldscan::groove::{GrooveParameter, GrooveParams, Joint, JointClass, assemble, measure_scan};
-use weldscan::laser::LaserSensor;
+use weldscan::groove::{GrooveParameter, GrooveParams, Joint, JointClass, measure_scan};
 use weldscan::sim::{IsoClass, Rig, SceneParams, SectionTruth, random_workpiece, scan_workpiece, scene_view};
 
-use crate::common::sim_profiles;
+use crate::common::sim_cloud;
 
 /// Sections this close (mm) to a tack's end are ambiguous (the laser line
 /// crosses a range of arc lengths) and left out.
@@ -92,15 +90,7 @@ fn measure_scene(rig: &Rig, seed: u64, class: Option<IsoClass>, snaps: usize) ->
     let w = random_workpiece(class, &SceneParams::default(), seed).unwrap();
     let view = scene_view(&w, snaps, 15.0, seed);
     let scan = scan_workpiece(rig, &w, &view).unwrap();
-    let profiles = sim_profiles(&scan.snaps);
-    let poses: Vec<Isometry3<f64>> = scan.snaps.iter().map(|s| s.base_from_flange).collect();
-    let cams: Vec<_> = poses.iter().map(|p| p * rig.flange_from_camera).collect();
-    let cloud = assemble(
-        &LaserSensor::new(rig.camera, rig.laser_plane),
-        &rig.flange_from_camera,
-        &poses,
-        &profiles,
-    );
+    let (cloud, cams) = sim_cloud(rig, &scan.snaps);
     if let Ok(cloud) = &cloud {
         dump_profiles(class, seed, cloud, &rig.laser_plane, &scan.truth);
     }
