@@ -116,8 +116,11 @@ fn parse_args() -> Result<Option<Args>, String> {
                 let text = cli::value(&mut it, "--aoi", "x0,y0,w,h")?;
                 let v: Vec<usize> = text
                     .split(',')
-                    .map(|s| cli::parse("--aoi", s))
-                    .collect::<Result<_, _>>()?;
+                    .map(|s| s.trim().parse::<usize>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|_| {
+                        format!("--aoi {text}: needs four whole numbers x0,y0,w,h, each 0 or more (pixels)")
+                    })?;
                 let [x, y, width, height] = v[..] else {
                     return Err(format!("--aoi {text}: needs four whole numbers x0,y0,w,h"));
                 };

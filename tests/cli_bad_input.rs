@@ -323,6 +323,8 @@ fn extract_profile_flags_are_checked_with_their_range() {
         (vec!["--policy", "best"], vec!["unknown --policy", "strongest"]),
         (vec!["--aoi", "1,2,3"], vec!["--aoi", "four"]),
         (vec!["--aoi", "0,0,0,10"], vec!["--aoi", "at least 1"]),
+        (vec!["--aoi", "-1,0,10,10"], vec!["--aoi", "0 or more"]),
+        (vec!["--aoi", "a,b,c,d"], vec!["--aoi", "whole numbers"]),
         (vec!["--bogus"], vec!["unknown argument"]),
     ] {
         let mut all = vec!["--image", img.as_str()];
