@@ -12,7 +12,7 @@ use std::process::ExitCode;
 use weldscan::formats::report::{ReportParams, groove_section, write_report};
 use weldscan::groove::PcdEncoding;
 use weldscan::session::{
-    GrooveRun, LensModel, ScanGrooveOptions, SessionOverrides, run_builtin_simulation, scan_groove,
+    ExtractionSpec, GrooveRun, LensModel, ScanGrooveOptions, SessionOverrides, run_builtin_simulation, scan_groove,
 };
 
 mod cli;
@@ -49,6 +49,10 @@ OPTIONS:
     --profiles-camera FILE  the camera that made the scan points (camera file, bundle or
                             MATLAB calibration in the layout of matlab_reference.json)
     --model M               lens model: k1k2 | full | auto (default auto)
+    --method NAME           stripe extraction of the images: max | max-plateau | trsh | cog |
+                            cog-bg | gauss3 | gauss (default: the manifest's, else cog)
+    --threshold DN          stripe extraction threshold in the images' grey levels, 1 to 65535
+                            (default: the manifest's, else 120)
     --json                  one JSON object: thickness_mm, top_width_mm, depth_mm,
                             included_angle_deg, left_bevel_deg, right_bevel_deg, root_gap_mm,
                             area_mm2, misalignment_mm (medians over the profiles; null when
@@ -126,6 +130,22 @@ fn parse() -> Result<Option<Args>, String> {
                 o.model = Some(m);
                 a.model = Some(m);
             }
+            "--method" => {
+                let m = val("--method")?;
+                ExtractionSpec {
+                    method: m.clone(),
+                    ..ExtractionSpec::default()
+                }
+                .params()
+                .map_err(|_| {
+                    format!("--method {m}: unknown; one of max, max-plateau, trsh, cog, cog-bg, gauss3, gauss")
+                })?;
+                o.extraction_method = Some(m);
+            }
+            "--threshold" => {
+                o.extraction_threshold =
+                    Some(cli::count_in("--threshold", &val("--threshold")?, 1, u16::MAX as usize)? as u32)
+            }
             "--calibration" => a.options.calibration = Some(PathBuf::from(val("--calibration")?)),
             "--json" => a.json = true,
             "--ply" => a.ply = Some(PathBuf::from(val("--ply")?)),
@@ -144,7 +164,7 @@ fn parse() -> Result<Option<Args>, String> {
     } != SessionOverrides::default()
         || a.options.calibration.is_some();
     if !a.data && data_flags {
-        return Err("--board, --square, --row-offset, --robot-units, --scan-source, --profiles-camera and --calibration need --data DIR".into());
+        return Err("--board, --square, --row-offset, --robot-units, --scan-source, --profiles-camera, --method, --threshold and --calibration need --data DIR".into());
     }
     Ok(Some(a))
 }

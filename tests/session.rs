@@ -205,6 +205,25 @@ fn scene_with_board_views(
         // extraction's hi-lo error now enters t. The manifest's extraction
         // above holds 0.05 mm.
         check_groove_within(&format!("{name} images, no manifest"), &plain, &t, 0.065);
+        // The same with the extraction the simulator declares, given by
+        // flags (`--method cog-bg --threshold 40`): the targets hold.
+        let flagged = run(
+            &dir,
+            SessionOverrides {
+                board: Some((cols.parse().unwrap(), rows.parse().unwrap())),
+                square_mm: Some(20.0),
+                row_offset: Some(1.0),
+                extraction_method: Some("cog-bg".into()),
+                extraction_threshold: Some(40),
+                ..Default::default()
+            },
+            None,
+        );
+        check_groove(
+            &format!("{name} images, no manifest, extraction by flags"),
+            &flagged,
+            &t,
+        );
     }
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -464,6 +464,12 @@ pub struct SessionOverrides {
     pub profiles_camera: Option<PathBuf>,
     /// `--model k1k2|full|auto`.
     pub model: Option<LensModel>,
+    /// `--method NAME`: the stripe extraction method of the images (an
+    /// [`ExtractionSpec::method`] name).
+    pub extraction_method: Option<String>,
+    /// `--threshold DN`: the stripe extraction threshold of the images, in
+    /// the images' own grey levels.
+    pub extraction_threshold: Option<u32>,
 }
 
 /// A session folder with its settings resolved (manifest, flags, defaults).
@@ -581,6 +587,13 @@ impl Session {
         if let Some(m) = overrides.model {
             manifest.model = Some(m);
         }
+        if let Some(m) = &overrides.extraction_method {
+            manifest.extraction.method = m.clone();
+        }
+        if let Some(t) = overrides.extraction_threshold {
+            manifest.extraction.threshold = t;
+        }
+        manifest.extraction.params()?;
         if let Some(k) = manifest
             .expected
             .iter()

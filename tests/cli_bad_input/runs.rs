@@ -354,6 +354,9 @@ fn scan_groove_flags_are_checked_with_their_range() {
         (vec!["--robot-units", "km"], vec!["--robot-units", "km"]),
         (vec!["--scan-source", "video"], vec!["--scan-source", "video"]),
         (vec!["--model", "xyz"], vec!["xyz"]),
+        (vec!["--method", "xyz"], vec!["--method", "xyz", "cog-bg"]),
+        (vec!["--threshold", "0"], vec!["--threshold", "1 to 65535"]),
+        (vec!["--threshold", "NaN"], vec!["--threshold"]),
         (vec!["--bogus"], vec!["unknown argument"]),
     ] {
         let mut args = vec!["--data", data.as_str()];
