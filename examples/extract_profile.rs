@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use weldscan::profile::{
-    Aoi, Background, ColumnResult, ColumnStatus, ImageView, Method, PeakPolicy, ProfileExtractor, ProfileParams,
+    Aoi, ColumnResult, ColumnStatus, ImageView, Method, PeakPolicy, ProfileExtractor, ProfileParams,
 };
 
 mod cli;
@@ -85,24 +85,9 @@ fn parse_args() -> Result<Option<Args>, String> {
                 params.max_width = cli::count_in("--max-width", &t, 1, MAX_WIDTH_LIMIT)?;
             }
             "--method" => {
-                params.method = match cli::value(&mut it, "--method", "a name")?.as_str() {
-                    "max" => Method::Max { plateau_centre: false },
-                    "max-plateau" => Method::Max { plateau_centre: true },
-                    "trsh" => Method::Threshold,
-                    "cog" => Method::Cog {
-                        background: Background::None,
-                    },
-                    "cog-bg" => Method::Cog {
-                        background: Background::Threshold,
-                    },
-                    "gauss3" => Method::GaussianThreePoint,
-                    "gauss" => Method::GaussianFit { margin: 2 },
-                    other => {
-                        return Err(format!(
-                            "unknown --method \"{other}\": use max, max-plateau, trsh, cog, cog-bg, gauss3 or gauss"
-                        ));
-                    }
-                }
+                let name = cli::value(&mut it, "--method", "a name")?;
+                params.method = Method::from_name(&name)
+                    .ok_or_else(|| format!("unknown --method \"{name}\": use {}", Method::NAMES))?;
             }
             "--policy" => {
                 params.peak_policy = match cli::value(&mut it, "--policy", "a name")?.as_str() {

@@ -11,8 +11,9 @@ use std::process::ExitCode;
 
 use weldscan::formats::report::{ReportParams, groove_section, write_report};
 use weldscan::groove::PcdEncoding;
+use weldscan::profile::Method;
 use weldscan::session::{
-    ExtractionSpec, GrooveRun, LensModel, ScanGrooveOptions, SessionOverrides, run_builtin_simulation, scan_groove,
+    GrooveRun, LensModel, ScanGrooveOptions, SessionOverrides, run_builtin_simulation, scan_groove,
 };
 
 mod cli;
@@ -132,14 +133,9 @@ fn parse() -> Result<Option<Args>, String> {
             }
             "--method" => {
                 let m = val("--method")?;
-                ExtractionSpec {
-                    method: m.clone(),
-                    ..ExtractionSpec::default()
+                if Method::from_name(&m).is_none() {
+                    return Err(format!("--method {m}: unknown; one of {}", Method::NAMES));
                 }
-                .params()
-                .map_err(|_| {
-                    format!("--method {m}: unknown; one of max, max-plateau, trsh, cog, cog-bg, gauss3, gauss")
-                })?;
                 o.extraction_method = Some(m);
             }
             "--threshold" => {

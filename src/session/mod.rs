@@ -44,7 +44,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Isometry3, Point2};
 use serde::{Deserialize, Serialize};
 use weldscan_camera::Camera;
-use weldscan_profile::{Aoi, Background, ColumnResult, ImageView, Method, ProfileExtractor, ProfileParams};
+use weldscan_profile::{Aoi, ColumnResult, ImageView, Method, ProfileExtractor, ProfileParams};
 
 use crate::Error;
 use crate::recording::{
@@ -250,26 +250,11 @@ impl Default for ExtractionSpec {
 impl ExtractionSpec {
     /// The extractor settings.
     pub fn params(&self) -> Result<ProfileParams, Error> {
-        let method = match self.method.as_str() {
-            "max" => Method::Max { plateau_centre: false },
-            "max-plateau" => Method::Max { plateau_centre: true },
-            "trsh" => Method::Threshold,
-            "cog" => Method::Cog {
-                background: Background::None,
-            },
-            "cog-bg" => Method::Cog {
-                background: Background::Threshold,
-            },
-            "gauss3" => Method::GaussianThreePoint,
-            "gauss" => Method::GaussianFit { margin: 2 },
-            _ => {
-                return Err(Error::InvalidSetting {
-                    name: "extraction.method",
-                    value: self.method.clone(),
-                    reason: "max, max-plateau, trsh, cog, cog-bg, gauss3 or gauss",
-                });
-            }
-        };
+        let method = Method::from_name(&self.method).ok_or_else(|| Error::InvalidSetting {
+            name: "extraction.method",
+            value: self.method.clone(),
+            reason: Method::NAMES,
+        })?;
         Ok(ProfileParams {
             method,
             threshold: self.threshold,

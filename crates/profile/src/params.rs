@@ -34,6 +34,39 @@ pub enum Method {
     },
 }
 
+impl Method {
+    /// The names of [`Method::from_name`], as the examples' `--method` and
+    /// a session manifest's `extraction.method` spell them.
+    pub const NAMES: &'static str = "max, max-plateau, trsh, cog, cog-bg, gauss3 or gauss";
+
+    /// The method of a command-line name: `max` (first maximum),
+    /// `max-plateau`, `trsh`, `cog` (no background), `cog-bg` (threshold
+    /// background), `gauss3`, `gauss` (fit with a 2-pixel margin); `None`
+    /// for any other name.
+    ///
+    /// ```
+    /// use weldscan_profile::Method;
+    /// assert_eq!(Method::from_name("gauss3"), Some(Method::GaussianThreePoint));
+    /// assert_eq!(Method::from_name("xyz"), None);
+    /// ```
+    pub fn from_name(name: &str) -> Option<Self> {
+        Some(match name {
+            "max" => Self::Max { plateau_centre: false },
+            "max-plateau" => Self::Max { plateau_centre: true },
+            "trsh" => Self::Threshold,
+            "cog" => Self::Cog {
+                background: Background::None,
+            },
+            "cog-bg" => Self::Cog {
+                background: Background::Threshold,
+            },
+            "gauss3" => Self::GaussianThreePoint,
+            "gauss" => Self::GaussianFit { margin: 2 },
+            _ => return None,
+        })
+    }
+}
+
 /// Background subtracted in [`Method::Cog`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Background {
