@@ -28,6 +28,7 @@ impl Model for Plane {
         fit_plane_tls_of(indices.iter().map(|&i| &data[i]), indices.len()).ok()
     }
 
+    #[inline]
     fn residual(&self, p: &Point3<f64>) -> f64 {
         self.signed_distance(p).abs()
     }
@@ -51,6 +52,7 @@ impl Model for Line3 {
         fit_line3_tls(data).ok()
     }
 
+    #[inline]
     fn residual(&self, p: &Point3<f64>) -> f64 {
         self.distance(p)
     }
@@ -74,6 +76,7 @@ impl Model for Line2 {
         fit_line2_tls(data).ok()
     }
 
+    #[inline]
     fn residual(&self, p: &Point2<f64>) -> f64 {
         self.signed_distance(p).abs()
     }

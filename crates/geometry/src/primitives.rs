@@ -116,11 +116,13 @@ impl Plane {
     }
 
     /// Signed distance of `p` from the plane, positive on the normal's side.
+    #[inline]
     pub fn signed_distance(&self, p: &Point3<f64>) -> f64 {
         self.normal.dot(&p.coords) - self.distance
     }
 
     /// The orthogonal projection of `p` onto the plane.
+    #[inline]
     pub fn project(&self, p: &Point3<f64>) -> Point3<f64> {
         p - self.normal.into_inner() * self.signed_distance(p)
     }
@@ -181,6 +183,7 @@ impl Line3 {
     }
 
     /// Distance of `p` from the line.
+    #[inline]
     pub fn distance(&self, p: &Point3<f64>) -> f64 {
         let v = p - self.point;
         (v - self.direction.into_inner() * self.direction.dot(&v)).norm()
@@ -272,11 +275,13 @@ impl Line2 {
     }
 
     /// Unit direction (the normal turned by −90°).
+    #[inline]
     pub fn direction(&self) -> Vector2<f64> {
         Vector2::new(self.normal.y, -self.normal.x)
     }
 
     /// Signed distance of `p`, positive on the normal's side.
+    #[inline]
     pub fn signed_distance(&self, p: &Point2<f64>) -> f64 {
         self.normal.dot(&p.coords) - self.distance
     }
@@ -298,6 +303,7 @@ impl Line2 {
     /// assert!((p - Point2::new(1.0, 1.0)).norm() < 1e-12);
     /// # Ok::<(), weldscan_geometry::GeometryError>(())
     /// ```
+    #[inline]
     pub fn intersection(&self, other: &Line2) -> Option<Point2<f64>> {
         let det = self.normal.x * other.normal.y - self.normal.y * other.normal.x;
         if det.abs() < 1e-12 {

@@ -179,21 +179,35 @@ impl Scorer {
         (inlier, if inlier { r * r } else { self.outlier_cost })
     }
 
+    /// The cost at or above which a hypothesis cannot beat `best` (MSAC
+    /// compares costs alone; RANSAC counts inliers first, so no cost bounds
+    /// it).
+    fn bound(best: &Score, scoring: Scoring) -> f64 {
+        match scoring {
+            Scoring::Msac => best.cost,
+            Scoring::Ransac => f64::INFINITY,
+        }
+    }
+
     /// Score of `model` on `data`: per chunk of [`CHUNK`] data, the chunks'
     /// scores added in order, so the serial and the parallel path give the
-    /// same bits.
-    fn score<M: Model>(&self, model: &M, data: &[M::Datum]) -> Score {
+    /// same bits. `None` once the cost reaches `bound` (see
+    /// [`Scorer::collect_chunk`]).
+    fn score<M: Model>(&self, model: &M, data: &[M::Datum], bound: f64) -> Option<Score> {
         #[cfg(feature = "parallel")]
         if data.len() >= PARALLEL_MIN {
             use rayon::prelude::*;
             let parts: Vec<Score> = data.par_chunks(CHUNK).map(|c| self.score_chunk(model, c)).collect();
-            return parts.into_iter().fold(Score::ZERO, Score::add);
+            return Some(parts.into_iter().fold(Score::ZERO, Score::add));
         }
-        data.chunks(CHUNK)
-            .map(|c| self.score_chunk(model, c))
-            .fold(Score::ZERO, Score::add)
+        let mut total = Score::ZERO;
+        for c in data.chunks(CHUNK) {
+            total = total.add(self.score_chunk_bounded(model, c, total.cost, bound)?);
+        }
+        Some(total)
     }
 
+    #[cfg(feature = "parallel")]
     fn score_chunk<M: Model>(&self, model: &M, data: &[M::Datum]) -> Score {
         let (mut inliers, mut cost) = (0usize, 0.0);
         for d in data {
@@ -204,36 +218,43 @@ impl Scorer {
         Score { inliers, cost }
     }
 
-    /// [`Scorer::score`] that also writes the inlier indices to `out`.
-    fn score_collect<M: Model>(&self, model: &M, data: &[M::Datum], out: &mut Inliers) -> Score {
+    /// [`Scorer::score_chunk`] that gives up (`None`) once `before` (the
+    /// cost of the chunks before this one) plus the cost so far reaches
+    /// `bound`, checked every [`BOUND_STRIDE`] data.
+    fn score_chunk_bounded<M: Model>(&self, model: &M, data: &[M::Datum], before: f64, bound: f64) -> Option<Score> {
+        let (mut inliers, mut cost) = (0usize, 0.0);
+        for block in data.chunks(BOUND_STRIDE) {
+            for d in block {
+                let (inlier, c) = self.judge(model.residual(d));
+                inliers += usize::from(inlier);
+                cost += c;
+            }
+            if before + cost >= bound {
+                return None;
+            }
+        }
+        Some(Score { inliers, cost })
+    }
+
+    /// [`Scorer::score`] that also writes the inlier indices to `out`
+    /// (left unspecified when it gives up).
+    fn score_collect<M: Model>(&self, model: &M, data: &[M::Datum], out: &mut Inliers, bound: f64) -> Option<Score> {
         out.reset(data.len());
         let slots = &mut out.slots[..data.len()];
         // Each chunk writes its inliers at the start of its own slots.
-        let collect = |(k, (chunk, slots)): (usize, (&[M::Datum], &mut [usize]))| {
-            self.collect_chunk(model, chunk, k * CHUNK, slots)
-        };
         #[cfg(feature = "parallel")]
         let parts: Vec<Score> = if data.len() >= PARALLEL_MIN {
             use rayon::prelude::*;
             data.par_chunks(CHUNK)
                 .zip(slots.par_chunks_mut(CHUNK))
                 .enumerate()
-                .map(collect)
-                .collect()
+                .map(|(k, (chunk, slots))| self.collect_chunk(model, chunk, k * CHUNK, slots, 0.0, f64::INFINITY))
+                .collect::<Option<Vec<Score>>>()?
         } else {
-            data.chunks(CHUNK)
-                .zip(slots.chunks_mut(CHUNK))
-                .enumerate()
-                .map(collect)
-                .collect()
+            self.collect_serial(model, data, slots, bound)?
         };
         #[cfg(not(feature = "parallel"))]
-        let parts: Vec<Score> = data
-            .chunks(CHUNK)
-            .zip(slots.chunks_mut(CHUNK))
-            .enumerate()
-            .map(collect)
-            .collect();
+        let parts: Vec<Score> = self.collect_serial(model, data, slots, bound)?;
         // Close the gaps between the chunks' inliers.
         let mut len = 0;
         for (k, part) in parts.iter().enumerate() {
@@ -241,21 +262,63 @@ impl Scorer {
             len += part.inliers;
         }
         out.len = len;
-        parts.into_iter().fold(Score::ZERO, Score::add)
+        Some(parts.into_iter().fold(Score::ZERO, Score::add))
     }
 
-    fn collect_chunk<M: Model>(&self, model: &M, data: &[M::Datum], first: usize, slots: &mut [usize]) -> Score {
-        let (mut k, mut cost) = (0usize, 0.0);
-        for (i, d) in data.iter().enumerate() {
-            let (inlier, c) = self.judge(model.residual(d));
-            // Branch-free compaction: always write, advance on inliers.
-            slots[k] = first + i;
-            k += usize::from(inlier);
-            cost += c;
+    /// The chunks of [`Scorer::score_collect`] one after the other, giving
+    /// up once the cost reaches `bound`.
+    fn collect_serial<M: Model>(
+        &self,
+        model: &M,
+        data: &[M::Datum],
+        slots: &mut [usize],
+        bound: f64,
+    ) -> Option<Vec<Score>> {
+        let mut parts = Vec::with_capacity(data.len().div_ceil(CHUNK));
+        let mut total = Score::ZERO;
+        for (k, (chunk, slots)) in data.chunks(CHUNK).zip(slots.chunks_mut(CHUNK)).enumerate() {
+            let part = self.collect_chunk(model, chunk, k * CHUNK, slots, total.cost, bound)?;
+            total = total.add(part);
+            parts.push(part);
         }
-        Score { inliers: k, cost }
+        Some(parts)
+    }
+
+    /// One chunk's score and inliers (written from the start of `slots`).
+    /// Gives up (`None`) once `before` plus the cost so far reaches `bound`,
+    /// checked every [`BOUND_STRIDE`] data: costs are non-negative and
+    /// rounding never makes a sum of them smaller, so the full cost would
+    /// reach it too and the hypothesis could not win.
+    fn collect_chunk<M: Model>(
+        &self,
+        model: &M,
+        data: &[M::Datum],
+        first: usize,
+        slots: &mut [usize],
+        before: f64,
+        bound: f64,
+    ) -> Option<Score> {
+        let (mut k, mut cost) = (0usize, 0.0);
+        for (b, block) in data.chunks(BOUND_STRIDE).enumerate() {
+            let start = first + b * BOUND_STRIDE;
+            for (i, d) in block.iter().enumerate() {
+                let (inlier, c) = self.judge(model.residual(d));
+                // Branch-free compaction: always write, advance on inliers.
+                slots[k] = start + i;
+                k += usize::from(inlier);
+                cost += c;
+            }
+            if before + cost >= bound {
+                return None;
+            }
+        }
+        Some(Score { inliers: k, cost })
     }
 }
+
+/// Data between two checks of a scoring pass against the bound of the
+/// best score.
+const BOUND_STRIDE: usize = 64;
 
 /// Data per chunk of a scoring pass: the unit of work of the parallel path
 /// and of the summation order of both paths.
@@ -411,13 +474,24 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
         let Some(model) = M::from_sample(&sample) else {
             continue;
         };
+        // Scoring gives up once the cost shows the hypothesis cannot win.
+        let bound = |b: &Score| Scorer::bound(b, params.scoring);
         if let Some((_, _, best_subset)) = &best
             && !subset.is_empty()
-            && !better(&scorer.score(&model, &subset), best_subset)
+            && !scorer
+                .score(&model, &subset, bound(best_subset))
+                .is_some_and(|sc| better(&sc, best_subset))
         {
             continue;
         }
-        let sc = scorer.score_collect(&model, data, &mut current);
+        let Some(sc) = scorer.score_collect(
+            &model,
+            data,
+            &mut current,
+            best.as_ref().map_or(f64::INFINITY, |b| bound(&b.1)),
+        ) else {
+            continue;
+        };
         if best.as_ref().is_some_and(|(_, b, _)| !better(&sc, b)) {
             continue;
         }
@@ -437,7 +511,9 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
                 M::fit_indices(data, current.as_slice())
             };
             let Some(refit) = refit else { break };
-            let rs = scorer.score_collect(&refit, data, &mut trial);
+            let Some(rs) = scorer.score_collect(&refit, data, &mut trial, bound(&sc)) else {
+                break;
+            };
             if !better(&rs, &sc) {
                 break;
             }
@@ -446,7 +522,7 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
         }
         let w = sc.inliers as f64 / data.len() as f64;
         needed = needed_iterations(params.confidence, w, s);
-        let subset_score = scorer.score(&model, &subset);
+        let subset_score = scorer.score(&model, &subset, f64::INFINITY).unwrap_or(Score::ZERO);
         std::mem::swap(&mut best_inliers, &mut current);
         best = Some((model, sc, subset_score));
     }
@@ -468,7 +544,9 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
         let Some(refit) = M::fit_indices(data, best_inliers.as_slice()) else {
             break;
         };
-        let rs = scorer.score_collect(&refit, data, &mut trial);
+        let Some(rs) = scorer.score_collect(&refit, data, &mut trial, f64::INFINITY) else {
+            break;
+        };
         // Keep the refit unless it lost a noticeable share of the inliers.
         if (rs.inliers as f64) < 0.99 * sc.inliers as f64 {
             break;
