@@ -66,24 +66,58 @@ fn msac_circle(points: &[Point2<f64>], params: &GrooveParams) -> Option<(Point2<
     let (rmin, rmax) = params.bottom_radius_range_mm;
     let stride = points.len().div_ceil(CIRCLE_CANDIDATES).max(1);
     let cand: Vec<Point2<f64>> = points.iter().step_by(stride).copied().collect();
-    let cost = |c: Point2<f64>, r: f64| {
-        points
-            .iter()
-            .map(|p| ((p - c).norm() - r).powi(2).min(thr * thr))
-            .sum::<f64>()
+    // The cost, or `None` once it reaches `bound` (checked every 16
+    // points; the terms are non-negative, so the full sum would too).
+    let cost = |c: Point2<f64>, r: f64, bound: f64| {
+        let mut sum = 0.0;
+        for block in points.chunks(16) {
+            for p in block {
+                sum += ((p - c).norm() - r).powi(2).min(thr * thr);
+            }
+            if sum >= bound {
+                return None;
+            }
+        }
+        Some(sum)
     };
     let mut best: Option<(f64, Point2<f64>, f64)> = None;
-    for i in 0..cand.len() {
-        for j in i + 1..cand.len() {
-            for k in j + 1..cand.len() {
+    // Most triples' circles are far outside the radius range: they are
+    // screened first without a division or a root (the squared radius
+    // times d², against the range's squares times d², with a relative
+    // margin far above rounding), and only the others take
+    // `circumcircle`: the same circles, in the same order.
+    let (lo2, hi2) = (rmin * rmin * (1.0 - 1e-9), rmax * rmax * (1.0 + 1e-9));
+    let n = cand.len();
+    let (mut acx, mut acy, mut ac2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut maybe = vec![false; n];
+    for i in 0..n {
+        for k in i + 1..n {
+            let ac = cand[k] - cand[i];
+            (acx[k], acy[k], ac2[k]) = (ac.x, ac.y, ac.x * ac.x + ac.y * ac.y);
+        }
+        for j in i + 1..n {
+            let (bx, by, b2) = (acx[j], acy[j], ac2[j]);
+            let rest = j + 1..n;
+            for (((flag, &cx), &cy), &c2) in maybe[rest.clone()]
+                .iter_mut()
+                .zip(&acx[rest.clone()])
+                .zip(&acy[rest.clone()])
+                .zip(&ac2[rest.clone()])
+            {
+                let d = 2.0 * (bx * cy - by * cx);
+                let nx = cy * b2 - by * c2;
+                let ny = bx * c2 - cx * b2;
+                let (m, dd) = (nx * nx + ny * ny, d * d);
+                *flag = !(m < lo2 * dd || m > hi2 * dd);
+            }
+            for k in rest.filter(|&k| maybe[k]) {
                 let Some((c, r)) = circumcircle(cand[i], cand[j], cand[k]) else {
                     continue;
                 };
                 if !(r >= rmin && r <= rmax) {
                     continue;
                 }
-                let e = cost(c, r);
-                if best.is_none_or(|b| e < b.0) {
+                if let Some(e) = cost(c, r, best.map_or(f64::INFINITY, |b| b.0)) {
                     best = Some((e, c, r));
                 }
             }
