@@ -22,9 +22,10 @@ fn scanner_gives_the_same_scan_on_one_and_three_threads() {
     )
     .unwrap();
     let stripes = crate::common::sim_profiles(&session.snaps);
-    // 24 snaps: the 4 rendered ones repeated along the straight seam.
+    // 100 snaps: the 4 rendered ones repeated along the straight seam (more
+    // than pass 1 measures one by one: it goes coarse to fine).
     let seam = session.base_from_workpiece.rotation * Vector3::y();
-    let (poses, profiles): (Vec<Isometry3<f64>>, Vec<_>) = (0..24)
+    let (poses, profiles): (Vec<Isometry3<f64>>, Vec<_>) = (0..100)
         .map(|k| {
             let shift = Translation3::from(seam * (20.0 * (k / 4) as f64));
             (shift * session.snaps[k % 4].base_from_flange, stripes[k % 4].clone())
@@ -40,6 +41,6 @@ fn scanner_gives_the_same_scan_on_one_and_three_threads() {
     };
     let (one, three) = (run(1), run(3));
     assert!(one.1.profiles.iter().all(|p| p.is_ok()));
-    assert_eq!(one.0.dropouts.len(), 24);
+    assert_eq!(one.0.dropouts.len(), 100);
     assert_eq!(one, three);
 }

@@ -109,6 +109,18 @@ pub fn measure_scan(
     base_from_camera: &[Isometry3<f64>],
     params: &GrooveParams,
 ) -> Result<SeamReport, GrooveError> {
+    measure_scan_with(cloud, plane, base_from_camera, params, FIRST_PASS_SNAPS)
+}
+
+/// [`measure_scan`] with pass 1 starting on about `first_snaps` snaps (see
+/// [`first_pass`]).
+fn measure_scan_with(
+    cloud: &PointCloud,
+    plane: &Plane,
+    base_from_camera: &[Isometry3<f64>],
+    params: &GrooveParams,
+    first_snaps: usize,
+) -> Result<SeamReport, GrooveError> {
     params.validate()?;
     if cloud.snaps() != base_from_camera.len() {
         return Err(GrooveError::CountMismatch {
@@ -128,29 +140,18 @@ pub fn measure_scan(
     // edges, on the plate surface) give it instead: a root guessed under a
     // fill would tilt the sections out of the plates' normal.
     // (Snaps on all cores with the `parallel` feature, the same results.)
-    let first: Vec<Result<Joint, GrooveError>> = weldscan_numeric::par::map(&by_snap, |snap| {
-        let pts: Vec<_> = snap.iter().map(|p| frame.to_2d(&p.camera)).collect();
-        if pts.is_empty() {
-            return Err(GrooveError::Empty { what: "snap profile" });
-        }
-        classify_profile(&pts, params)
-    });
-    let filled = first.iter().any(|m| {
-        m.as_ref()
-            .ok()
-            .and_then(Joint::groove)
-            .is_some_and(|g| g.fill.is_some())
-    });
-    let guides: Vec<Point3<f64>> = first
-        .iter()
-        .enumerate()
-        .filter_map(|(s, m)| {
-            let m = m.as_ref().ok()?;
-            Some(base_from_camera[s] * frame.to_3d(&if filled { m.centre() } else { m.root() }))
-        })
-        .collect();
+    let first = first_pass(&by_snap, &frame, base_from_camera, params, first_snaps);
+    let Guides {
+        points: guides,
+        snaps: root_snaps,
+    } = guides(&first, &frame, base_from_camera);
     if guides.len() < 2 {
-        // Without a seam direction the laser-plane section is all there is.
+        // Without a seam direction the laser-plane section is all there is
+        // (`first_pass` measured every snap).
+        let first: Vec<Result<Joint, GrooveError>> = first
+            .into_iter()
+            .map(|m| m.unwrap_or(Err(GrooveError::Empty { what: "snap profile" })))
+            .collect();
         return Ok(SeamReport {
             stats: statistics(&first),
             profiles: first,
@@ -160,15 +161,7 @@ pub fn measure_scan(
     // The seam direction per snap from a local fit of the guides around it
     // (a curved seam has no one direction); the chord through all guides
     // where no local fit exists.
-    let root_snaps: Vec<usize> = first
-        .iter()
-        .enumerate()
-        .filter_map(|(s, m)| m.is_ok().then_some(s))
-        .collect();
-    let mut chord = fit_line3_tls(&guides).map_or(Vector3::x(), |l| l.direction.into_inner());
-    if (guides[guides.len() - 1] - guides[0]).dot(&chord) < 0.0 {
-        chord = -chord;
-    }
+    let chord = chord_of(&guides);
     let fits = local_seam_fits(&guides, chord, params);
     // A straight seam keeps one direction for every snap (a local fit only
     // adds the guides' noise to it): straight when the quadratic through all
@@ -264,6 +257,113 @@ pub fn measure_scan(
         profiles,
         seam,
     })
+}
+
+/// Pass 1 measures every snap of a scan of at most twice this many snaps;
+/// a longer scan starts with about this many, evenly spaced (see
+/// [`first_pass`]).
+const FIRST_PASS_SNAPS: usize = 32;
+
+/// A straight seam's direction has settled when it turns by less than this
+/// (rad) as pass 1 doubles its snaps: re-projecting a profile whose points
+/// spread 10 mm along the seam moves them by less than 1e-4 mm.
+const DIRECTION_SETTLED_RAD: f64 = 1e-5;
+
+/// Pass 1 of [`measure_scan`]: each snap's joint in the laser plane, `None`
+/// for the snaps it did not need. A scan of more than `2 · first_snaps`
+/// snaps ([`FIRST_PASS_SNAPS`]) is measured coarse to fine (every `2^k`-th
+/// snap, starting with about `first_snaps` of them, `k` falling by one per
+/// round): once two rounds in a row show a straight seam whose
+/// direction turned by at most [`DIRECTION_SETTLED_RAD`], more roots would
+/// not move the sections, and the other snaps are left to pass 2. A bent
+/// seam, or one whose direction does not settle, has every snap measured,
+/// as a short scan has.
+fn first_pass(
+    by_snap: &[Vec<&ScanPoint>],
+    frame: &ProfileFrame,
+    base_from_camera: &[Isometry3<f64>],
+    params: &GrooveParams,
+    first_snaps: usize,
+) -> Vec<Option<Result<Joint, GrooveError>>> {
+    let n = by_snap.len();
+    let mut first: Vec<Option<Result<Joint, GrooveError>>> = vec![None; n];
+    let mut stride = 1;
+    if n > first_snaps.saturating_mul(2) {
+        while n.div_ceil(2 * stride) >= first_snaps.max(2) {
+            stride *= 2;
+        }
+    }
+    let mut previous: Option<Vector3<f64>> = None;
+    loop {
+        let todo: Vec<usize> = (0..n).step_by(stride).filter(|&s| first[s].is_none()).collect();
+        let done = weldscan_numeric::par::map(&todo, |&s| {
+            let pts: Vec<_> = by_snap[s].iter().map(|p| frame.to_2d(&p.camera)).collect();
+            if pts.is_empty() {
+                return Err(GrooveError::Empty { what: "snap profile" });
+            }
+            classify_profile(&pts, params)
+        });
+        for (s, m) in todo.into_iter().zip(done) {
+            first[s] = Some(m);
+        }
+        if stride == 1 {
+            return first;
+        }
+        let g = guides(&first, frame, base_from_camera);
+        let direction = (g.points.len() >= 2)
+            .then(|| straight_seam(&g.points, chord_of(&g.points), params))
+            .flatten();
+        if let (Some(a), Some(b)) = (previous, direction)
+            && a.dot(&b) > 0.0
+            && a.cross(&b).norm() <= DIRECTION_SETTLED_RAD
+        {
+            return first;
+        }
+        previous = direction;
+        stride /= 2;
+    }
+}
+
+/// What pass 1 gives the seam fit.
+struct Guides {
+    /// Per snap measured, its root (its groove centre when some snap's
+    /// groove holds a fill), base frame.
+    points: Vec<Point3<f64>>,
+    /// Those snaps.
+    snaps: Vec<usize>,
+}
+
+/// The guides of the snaps pass 1 measured (see [`measure_scan`]).
+fn guides(
+    first: &[Option<Result<Joint, GrooveError>>],
+    frame: &ProfileFrame,
+    base_from_camera: &[Isometry3<f64>],
+) -> Guides {
+    let measured = || {
+        first
+            .iter()
+            .enumerate()
+            .filter_map(|(s, m)| Some((s, m.as_ref()?.as_ref().ok()?)))
+    };
+    let filled = measured().any(|(_, m)| m.groove().is_some_and(|g| g.fill.is_some()));
+    let (points, snaps) = measured()
+        .map(|(s, m)| {
+            let g = base_from_camera[s] * frame.to_3d(&if filled { m.centre() } else { m.root() });
+            (g, s)
+        })
+        .unzip();
+    Guides { points, snaps }
+}
+
+/// The unit direction of the line through `guides` (at least two),
+/// oriented from the first towards the last.
+fn chord_of(guides: &[Point3<f64>]) -> Vector3<f64> {
+    let chord = fit_line3_tls(guides).map_or(Vector3::x(), |l| l.direction.into_inner());
+    if (guides[guides.len() - 1] - guides[0]).dot(&chord) < 0.0 {
+        -chord
+    } else {
+        chord
+    }
 }
 
 /// Flags the roots off the seam and smooths the others (see
@@ -455,4 +555,117 @@ fn statistics(profiles: &[Result<Joint, GrooveError>]) -> BTreeMap<GrooveParamet
             Some((p, ParameterStats::from_values(&values)?))
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix3, Rotation3, UnitQuaternion};
+
+    /// A 90° V (20 mm wide, 10 mm deep, tops at z = 0) along the base y
+    /// axis, `snaps` snaps `spacing` mm apart, the laser line turned `yaw`
+    /// from across the seam; heights with ±0.01 mm of noise and the seam
+    /// wandering ±0.02 mm across from snap to snap (a fixed sequence).
+    fn straight_v_scan(snaps: usize, spacing: f64, yaw: f64) -> (PointCloud, Plane, Vec<Isometry3<f64>>) {
+        // A fixed pseudo-random sequence in [-1, 1).
+        let noise = |i: u64| {
+            let x = i
+                .wrapping_mul(0x9E37_79B9_7F4A_7C15)
+                .rotate_left(29)
+                .wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            (x >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        };
+        let d = Vector3::new(yaw.cos(), yaw.sin(), 0.0);
+        let z_cam = -Vector3::z();
+        let rot = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[d, z_cam.cross(&d), z_cam]));
+        let mut cloud = PointCloud::default();
+        let mut poses = Vec::new();
+        for k in 0..snaps {
+            let seam = Point3::new(0.02 * noise(k as u64), k as f64 * spacing, 0.0);
+            let pose = Isometry3::from_parts(
+                (seam.coords + Vector3::z() * 300.0).into(),
+                UnitQuaternion::from_rotation_matrix(&rot),
+            );
+            for i in 0..=600 {
+                let q = seam + d * (-30.0 + 0.1 * i as f64);
+                let u = (q.x - seam.x).abs();
+                let z = if u < 10.0 { -10.0 + u } else { 0.0 } + 0.01 * noise(1_000_003 * k as u64 + i);
+                let base = Point3::new(q.x, q.y, z);
+                cloud.points.push(ScanPoint {
+                    base,
+                    camera: pose.inverse_transform_point(&base),
+                    snap: k,
+                    column: i as f64,
+                });
+            }
+            poses.push(pose);
+        }
+        cloud.dropouts = vec![0; snaps];
+        // The laser plane is the camera's y = 0 (the points lie in it up to their noise).
+        let plane = Plane::from_point_normal(&Point3::new(0.0, 0.0, 300.0), &Vector3::y()).unwrap();
+        (cloud, plane, poses)
+    }
+
+    #[test]
+    fn a_long_straight_scan_needs_few_first_pass_snaps_and_keeps_its_answers() {
+        let (cloud, plane, poses) = straight_v_scan(300, 2.0, 20f64.to_radians());
+        let params = GrooveParams::default();
+        let frame = ProfileFrame::new(&plane);
+        let by_snap: Vec<Vec<&ScanPoint>> = cloud
+            .indices_by_snap()
+            .into_iter()
+            .map(|idx| idx.into_iter().map(|i| &cloud.points[i]).collect())
+            .collect();
+        let measured = first_pass(&by_snap, &frame, &poses, &params, FIRST_PASS_SNAPS)
+            .iter()
+            .filter(|m| m.is_some())
+            .count();
+        // Every 8th snap (38), then every 4th: the direction settled.
+        assert_eq!(measured, 75, "pass 1 measured {measured} of 300 snaps");
+        let sparse = measure_scan(&cloud, &plane, &poses, &params).unwrap();
+        let full = measure_scan_with(&cloud, &plane, &poses, &params, usize::MAX).unwrap();
+        assert_eq!(sparse.seam.len(), 300);
+        assert_eq!(full.seam.len(), 300);
+        let (mut worst_value, mut worst_point, mut worst_turn) = (0.0f64, 0.0f64, 0.0f64);
+        for ((a, b), (pa, pb)) in sparse
+            .seam
+            .iter()
+            .zip(&full.seam)
+            .zip(sparse.profiles.iter().zip(&full.profiles))
+        {
+            let (ja, jb) = (pa.as_ref().unwrap(), pb.as_ref().unwrap());
+            assert_eq!(ja.class(), jb.class());
+            for p in GrooveParameter::ALL {
+                if let (Some(x), Some(y)) = (ja.value(p), jb.value(p)) {
+                    worst_value = worst_value.max((x - y).abs());
+                }
+            }
+            worst_point = worst_point
+                .max((a.root - b.root).norm())
+                .max((a.smoothed_root - b.smoothed_root).norm());
+            worst_turn = worst_turn.max(a.tangent.cross(&b.tangent).norm());
+        }
+        eprintln!(
+            "300 snaps, pass 1 on {measured}: values within {worst_value:.2e} (mm, mm², °), roots within \
+             {worst_point:.2e} mm, tangents within {worst_turn:.2e} rad of pass 1 on every snap"
+        );
+        assert!(worst_turn <= DIRECTION_SETTLED_RAD, "tangents {worst_turn}");
+        assert!(
+            worst_value <= 1e-3 && worst_point <= 1e-3,
+            "{worst_value} {worst_point}"
+        );
+    }
+
+    #[test]
+    fn a_short_scan_measures_every_snap_in_pass_1() {
+        let (cloud, plane, poses) = straight_v_scan(2 * FIRST_PASS_SNAPS, 2.0, 20f64.to_radians());
+        let frame = ProfileFrame::new(&plane);
+        let by_snap: Vec<Vec<&ScanPoint>> = cloud
+            .indices_by_snap()
+            .into_iter()
+            .map(|idx| idx.into_iter().map(|i| &cloud.points[i]).collect())
+            .collect();
+        let first = first_pass(&by_snap, &frame, &poses, &GrooveParams::default(), FIRST_PASS_SNAPS);
+        assert!(first.iter().all(|m| m.as_ref().is_some_and(|m| m.is_ok())));
+    }
 }
