@@ -2,7 +2,7 @@
 //! pixels and flange poses in, cloud and groove report out, on the table
 //! fast path, snaps on all cores.
 //!
-//! The stripes are extracted (centre of gravity above 40 DN) from 10
+//! The stripes are extracted (the simulator's `stripe_extraction`) from 10
 //! rendered snaps of the simulator's V-groove, 5 mm apart; snap `k` repeats
 //! the stripe of snap `k mod 10` with the sensor moved on by
 //! `50 mm · ⌊k / 10⌋` along the straight seam, so the scan covers a 5 m
@@ -13,8 +13,8 @@ use nalgebra::{Isometry3, Point2, Vector3};
 use std::hint::black_box;
 use weldscan::laser::LaserSensor;
 use weldscan::pipeline::{Calibration, Scanner};
-use weldscan::profile::{Background, ImageView, Method, ProfileExtractor, ProfileParams, stripe_pixels};
-use weldscan::sim::{JointSpec, Rig, SessionParams, scan_session};
+use weldscan::profile::{ImageView, ProfileExtractor, stripe_pixels};
+use weldscan::sim::{JointSpec, Rig, SessionParams, scan_session, stripe_extraction};
 
 const RENDERED: usize = 10;
 const SNAPS: usize = 1000;
@@ -40,15 +40,7 @@ fn scan() -> Scan {
         },
     )
     .unwrap();
-    let extractor = ProfileExtractor::new(ProfileParams {
-        method: Method::Cog {
-            background: Background::Threshold,
-        },
-        threshold: 40,
-        min_width: 2,
-        ..Default::default()
-    })
-    .unwrap();
+    let extractor = ProfileExtractor::new(stripe_extraction()).unwrap();
     let images: Vec<Vec<u8>> = session.snaps.iter().map(|s| s.image.to_u8()).collect();
     let views: Vec<ImageView<'_, u8>> = session
         .snaps

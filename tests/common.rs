@@ -88,20 +88,10 @@ pub fn recording_laser_views(dir: &std::path::Path) -> Vec<weldscan::laser::Lase
         .collect()
 }
 
-/// The stripe extractor the simulator tests use on rendered frames: centre
-/// of gravity above a fixed threshold of 40 grey levels, stripes at least
-/// 2 px wide.
+/// The stripe extractor the simulator tests use on rendered frames
+/// (`weldscan::sim::stripe_extraction`).
 pub fn sim_extractor() -> weldscan::profile::ProfileExtractor {
-    use weldscan::profile::{Background, Method, ProfileExtractor, ProfileParams};
-    ProfileExtractor::new(ProfileParams {
-        method: Method::Cog {
-            background: Background::Threshold,
-        },
-        threshold: 40,
-        min_width: 2,
-        ..Default::default()
-    })
-    .unwrap()
+    weldscan::profile::ProfileExtractor::new(weldscan::sim::stripe_extraction()).unwrap()
 }
 
 /// Stripe pixels of each rendered scan frame, by [`sim_extractor`].

@@ -6,8 +6,8 @@ use nalgebra::Point2;
 use std::hint::black_box;
 use weldscan_groove::{GrooveParams, ProfileFrame, measure_profile};
 use weldscan_laser::{LaserSensor, ProfileTriangulator};
-use weldscan_profile::{Background, ColumnResult, ImageView, Method, ProfileExtractor, ProfileParams, stripe_rows};
-use weldscan_sim::{JointSpec, Rig, SessionParams, scan_session};
+use weldscan_profile::{ColumnResult, ImageView, ProfileExtractor, stripe_rows};
+use weldscan_sim::{JointSpec, Rig, SessionParams, scan_session, stripe_extraction};
 
 fn bench(c: &mut Criterion) {
     let rig = Rig::rig_2019();
@@ -26,15 +26,7 @@ fn bench(c: &mut Criterion) {
     let sensor = LaserSensor::new(rig.camera, rig.laser_plane);
     let fast = ProfileTriangulator::new(sensor).unwrap();
     let frame = ProfileFrame::new(&rig.laser_plane);
-    let mut extractor = ProfileExtractor::new(ProfileParams {
-        method: Method::Cog {
-            background: Background::Threshold,
-        },
-        threshold: 40,
-        min_width: 2,
-        ..Default::default()
-    })
-    .unwrap();
+    let mut extractor = ProfileExtractor::new(stripe_extraction()).unwrap();
     let params = GrooveParams::default();
     let mut out = vec![ColumnResult::default(); w];
     let mut rows = vec![f64::NAN; w];

@@ -151,6 +151,27 @@ fn erf(x: f64) -> f64 {
     s * y
 }
 
+/// The stripe extraction matched to [`render_stripe`]'s frames: centre of
+/// gravity above a fixed threshold of 40 grey levels, stripes at least
+/// 2 px wide (what the simulator's tests and benches extract with).
+///
+/// ```
+/// let params = weldscan_sim::stripe_extraction();
+/// assert_eq!(params.threshold, 40);
+/// assert!(weldscan_profile::ProfileExtractor::new(params).is_ok());
+/// ```
+pub fn stripe_extraction() -> weldscan_profile::ProfileParams {
+    use weldscan_profile::{Background, Method, ProfileParams};
+    ProfileParams {
+        method: Method::Cog {
+            background: Background::Threshold,
+        },
+        threshold: 40,
+        min_width: 2,
+        ..Default::default()
+    }
+}
+
 /// Renders the stripe image the camera at `world_from_camera` sees of the
 /// scene. Columns where the laser curve is hidden from the camera or the
 /// emitter have no stripe.
