@@ -6,7 +6,7 @@
 use nalgebra::{Point2, Vector2};
 use weldscan_geometry::Line2;
 
-use crate::profile::line_error_propagation;
+use crate::profile::{inside_opening, line_error_propagation};
 use crate::{
     GrooveError, GrooveMeasurement, GrooveParameter, GrooveParams, JointClass, NoGrooveReason, Segment,
     measure_profile, segment_profile,
@@ -224,10 +224,24 @@ pub fn classify_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result
     match measure_profile(points, params) {
         Ok(m) => Ok(Joint::Groove(m)),
         Err(GrooveError::NoGroove { reason }) => match measure_fillet(points, params) {
+            // A corner inside a groove's opening (a fill meeting a flank,
+            // a root between two plate tops) or of a groove running out of
+            // the view is no fillet: the groove's error says what it
+            // missed.
+            Ok(f) if inside_opening(&f.segments, &f.corner, params) || cut_off_groove(&reason) => {
+                Err(GrooveError::NoGroove { reason })
+            }
             Ok(f) => Ok(Joint::Fillet(f)),
             Err(GrooveError::NoGroove { .. }) => Err(GrooveError::NoGroove { reason }),
             Err(e) => Err(e),
         },
         Err(e) => Err(e),
     }
+}
+
+/// A groove running out of the view with both its flanks in the profile
+/// (the root seen, a plate top missing): their corner is the groove's
+/// root, not a fillet's.
+fn cut_off_groove(reason: &NoGrooveReason) -> bool {
+    matches!(reason, NoGrooveReason::OutsideView { missing } if !missing.root && !missing.left_flank && !missing.right_flank)
 }

@@ -8,7 +8,7 @@ use super::errors::propagated_errors;
 use super::fill::fill_surface;
 use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upward};
 use super::outside::missing_parts;
-use super::pairing::{Pair, flank_end, flank_pair, tops};
+use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
 use super::root::{narrow_gap_floor, u_bottom};
 use super::rounded::{rounded_groove, square_butt};
 use super::thickness::{support_beside, underside};
@@ -24,15 +24,38 @@ use crate::{GrooveError, GrooveParameter, NoGrooveReason};
 pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<GrooveMeasurement, GrooveError> {
     params.validate()?;
     let segments = segment_profile(points, params)?;
+    match measure_pieces(points, &segments, params) {
+        // Walls too steep or short to be pieces: with them added.
+        Err(
+            e @ GrooveError::NoGroove {
+                reason:
+                    NoGrooveReason::NoFlankBetweenTops
+                    | NoGrooveReason::FlankMissesFace
+                    | NoGrooveReason::OutsideView { .. },
+            },
+        ) => match with_short_walls(points, &segments, params) {
+            Some(more) => measure_pieces(points, &more, params).map_err(|_| e),
+            None => Err(e),
+        },
+        other => other,
+    }
+}
+
+/// [`measure_profile`] on the profile's pieces.
+fn measure_pieces(
+    points: &[Point2<f64>],
+    segments: &[Segment],
+    params: &GrooveParams,
+) -> Result<GrooveMeasurement, GrooveError> {
     let no = GrooveError::no;
     // A rounded root (U, J) or a square butt (I) between neighbouring tops.
-    let (flat, top_list, _) = tops(&segments, params)?;
+    let (flat, top_list, _) = tops(segments, params)?;
     for w in top_list.windows(2) {
-        if let Some(m) = rounded_groove(points, &segments, &flat, w[0], w[1], params) {
+        if let Some(m) = rounded_groove(points, segments, &flat, w[0], w[1], params) {
             return Ok(m);
         }
     }
-    let pair = match flank_pair(&segments, params) {
+    let pair = match flank_pair(segments, params) {
         Err(
             e @ GrooveError::NoGroove {
                 reason: NoGrooveReason::NoFlankBetweenTops,
@@ -40,9 +63,9 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         ) => {
             let butt = top_list
                 .windows(2)
-                .filter_map(|w| square_butt(points, &segments, &flat, w[0], w[1], params))
+                .filter_map(|w| square_butt(points, segments, &flat, w[0], w[1], params))
                 .max_by(|a, b| a.root_gap.total_cmp(&b.root_gap));
-            return butt.ok_or_else(|| missing_parts(&segments, params).map_or(e, no));
+            return butt.ok_or_else(|| missing_parts(segments, params).map_or(e, no));
         }
         other => other?,
     };
@@ -143,10 +166,10 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     let (s_left, s_right) = (segments[l].s_range().0, segments[r].s_range().1);
     let tops_h = 0.5 * (mean_height(&segments[l]) + mean_height(&segments[r]));
     let support = (
-        support_beside(points, &segments, &pair, 0..l, tops_h, &|x| x < s_left, params),
+        support_beside(points, segments, &pair, 0..l, tops_h, &|x| x < s_left, params),
         support_beside(
             points,
-            &segments,
+            segments,
             &pair,
             r + 1..segments.len(),
             tops_h,
@@ -242,6 +265,6 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         centre: nalgebra::center(&d.left_edge, &d.right_edge),
         standard_errors: se,
         depth_seen: true,
-        segments,
+        segments: segments.to_vec(),
     })
 }

@@ -118,3 +118,116 @@ pub(super) fn flank_end(
     let step = median(&mut steps);
     Some((half_step_beyond(last, dir, step), step.unwrap_or(0.0)))
 }
+
+/// The pieces with the steep or short walls between neighbouring plate
+/// tops added, or `None` when there are none. A wall seen from above at a
+/// steep angle, or a short flank (a small groove, a double-V's upper V),
+/// holds fewer samples than a piece needs (`min_segment_points`), so the
+/// line search leaves it out. From each top's facing end the samples not
+/// in any piece are followed down while they stay within
+/// `line_threshold_mm` of their own line; `min_wall_points` or more of
+/// them that slope more than `flat_angle` from the tops make a wall. The
+/// groove is then found by the same pairing as with long flanks.
+pub(super) fn with_short_walls(
+    points: &[Point2<f64>],
+    segments: &[Segment],
+    params: &GrooveParams,
+) -> Option<Vec<Segment>> {
+    let (_, top_list, reference) = tops(segments, params).ok()?;
+    let mut sorted: Vec<Point2<f64>> = points.to_vec();
+    sorted.sort_by(|a, b| a.x.total_cmp(&b.x));
+    let mut added = Vec::new();
+    for w in top_list.windows(2) {
+        let (l, r) = (w[0], w[1]);
+        // Unassigned samples next to each top: up to the next piece.
+        let after_l = segments[l].s_range().1;
+        let before_next = segments.get(l + 1).map_or(f64::INFINITY, |s| s.s_range().0);
+        let before_r = segments[r].s_range().0;
+        let after_prev = segments[r - 1].s_range().1;
+        let left: Vec<Point2<f64>> = sorted
+            .iter()
+            .copied()
+            .filter(|p| p.x > after_l && p.x < before_next)
+            .collect();
+        let right: Vec<Point2<f64>> = sorted
+            .iter()
+            .rev()
+            .copied()
+            .filter(|p| p.x < before_r && p.x > after_prev)
+            .collect();
+        for run in [left, right] {
+            let Some(wall) = grow_wall(&run, params) else {
+                continue;
+            };
+            let sg = match Segment::from_points({
+                let mut p = wall;
+                p.sort_by(|a, b| a.x.total_cmp(&b.x));
+                p
+            }) {
+                Ok(sg) => sg,
+                Err(_) => continue,
+            };
+            if (sg.slope() - reference).abs() >= params.flat_angle && !added_overlaps(&added, &sg) {
+                added.push(sg);
+            }
+        }
+    }
+    if added.is_empty() {
+        return None;
+    }
+    let mut all: Vec<Segment> = segments.to_vec();
+    all.extend(added);
+    all.sort_by(|a, b| a.s_range().0.total_cmp(&b.s_range().0));
+    Some(all)
+}
+
+/// Whether `sg` shares samples with one of `added` (the left and the
+/// right wall grown towards each other over the same samples).
+fn added_overlaps(added: &[Segment], sg: &Segment) -> bool {
+    let (a0, a1) = sg.s_range();
+    added.iter().any(|o| {
+        let (b0, b1) = o.s_range();
+        a0 <= b1 && b0 <= a1
+    })
+}
+
+/// The samples of `run` (ordered away from a top's end) from its start
+/// while they lie within `line_threshold_mm` of the line through them and
+/// no hole wider than `max_gap_mm` along `s` parts them (a steep wall's
+/// samples lie far apart in height, close in `s`); `None` with fewer than
+/// `min_wall_points`.
+fn grow_wall(run: &[Point2<f64>], params: &GrooveParams) -> Option<Vec<Point2<f64>>> {
+    let k = params.min_wall_points;
+    if run.len() < k {
+        return None;
+    }
+    let fits = |pts: &[Point2<f64>]| {
+        weldscan_geometry::fit_line2_tls(pts)
+            .ok()
+            .is_some_and(|l| pts.iter().all(|p| l.signed_distance(p).abs() <= params.line_threshold_mm))
+    };
+    let joined = |pts: &[Point2<f64>]| pts.windows(2).all(|w| (w[1].x - w[0].x).abs() <= params.max_gap_mm);
+    if !(fits(&run[..k]) && joined(&run[..k])) {
+        return None;
+    }
+    let mut n = k;
+    while n < run.len() && (run[n].x - run[n - 1].x).abs() <= params.max_gap_mm && fits(&run[..=n]) {
+        n += 1;
+    }
+    Some(run[..n].to_vec())
+}
+
+/// Whether `p` lies inside a groove opening: between the facing ends of
+/// two neighbouring plate tops ([`tops`]) and lower than both by more than
+/// `top_band_mm`. A concave corner there is where a fill meets a flank,
+/// or a groove's root, not a fillet joint's corner.
+pub(crate) fn inside_opening(segments: &[Segment], p: &Point2<f64>, params: &GrooveParams) -> bool {
+    let Ok((_, top_list, _)) = tops(segments, params) else {
+        return false;
+    };
+    top_list.windows(2).any(|w| {
+        let (a, b) = (&segments[w[0]], &segments[w[1]]);
+        let below = |sg: &Segment| sg.line.signed_distance(p) * sg.line.normal.y.signum() < -params.top_band_mm;
+        p.x > a.s_range().1 && p.x < b.s_range().0 && below(a) && below(b)
+    })
+}

@@ -73,6 +73,11 @@ pub struct GrooveParams {
     /// between them end on a fill (earlier passes, tacks), not at a gap;
     /// the largest gap of a square butt (I).
     pub max_root_gap_mm: f64,
+    /// Fewest samples of a wall too steep or too short to be a piece of
+    /// its own (a steep wall seen from above, a double-V's shallow upper
+    /// V): followed down from a plate top's end when no flank pair is
+    /// found (3 to `min_segment_points`).
+    pub min_wall_points: usize,
 }
 
 impl Default for GrooveParams {
@@ -82,7 +87,7 @@ impl Default for GrooveParams {
     /// within 3 mm of the highest level, flank ends at a 20° turn, fillet
     /// legs 45°–135° apart, rounded roots of radius 1–30 mm curving 0.3 mm
     /// from their chord, the underside at most 8 mm below the groove's
-    /// lowest seen point, root gaps up to 5 mm.
+    /// lowest seen point, root gaps up to 5 mm, walls of 4 samples or more.
     fn default() -> Self {
         Self {
             line_threshold_mm: 0.2,
@@ -108,6 +113,7 @@ impl Default for GrooveParams {
             min_arc_sagitta_mm: 0.3,
             max_unseen_root_mm: 8.0,
             max_root_gap_mm: 5.0,
+            min_wall_points: 4,
         }
     }
 }
@@ -192,6 +198,13 @@ impl GrooveParams {
                     },
                 );
             }
+        }
+        if !(self.min_wall_points >= 3 && self.min_wall_points <= self.min_segment_points) {
+            return bad(
+                "min_wall_points",
+                self.min_wall_points as f64,
+                ">= 3 and <= min_segment_points",
+            );
         }
         Ok(())
     }
