@@ -154,3 +154,42 @@ fn at_centre(poly: &[Point2<f64>], top: &Line2, centre: Point2<f64>) -> Option<P
         (a * b <= 0.0 && a != b).then(|| w[0] + (w[1] - w[0]) * (a / (a - b)))
     })
 }
+
+/// Whether a fill surface joins a single bevel's flank to its square face:
+/// the samples from the flank's lower end `end` to the face `face` (in
+/// `s`) leave no hole wider than `end_hole_mm`, stay below the plate top
+/// `top` by more than `top_band_mm`, and the last of them lies within
+/// `end_hole_mm` of the face. A partly filled bevel's flank ends on the
+/// fill, not at the root.
+pub(super) fn fill_reaches_face(
+    points: &[Point2<f64>],
+    end: Point2<f64>,
+    face: &Line2,
+    top: &Line2,
+    params: &GrooveParams,
+) -> bool {
+    let toward = face.signed_distance(&end);
+    let mut between: Vec<Point2<f64>> = points
+        .iter()
+        .copied()
+        .filter(|p| {
+            let d = face.signed_distance(p);
+            d * toward > 0.0 && d.abs() < toward.abs()
+        })
+        .collect();
+    if between.len() < params.min_wall_points {
+        return false;
+    }
+    between.sort_by(|a, b| (face.signed_distance(b).abs()).total_cmp(&face.signed_distance(a).abs()));
+    let below = |p: &Point2<f64>| top.signed_distance(p) * top.normal.y.signum() < -params.top_band_mm;
+    let joined = std::iter::once(end)
+        .chain(between.iter().copied())
+        .collect::<Vec<_>>()
+        .windows(2)
+        .all(|w| (w[1].x - w[0].x).abs() <= params.end_hole_mm);
+    joined
+        && between.iter().all(below)
+        && between
+            .last()
+            .is_some_and(|p| face.signed_distance(p).abs() <= params.end_hole_mm)
+}

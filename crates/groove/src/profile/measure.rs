@@ -5,7 +5,7 @@ use weldscan_geometry::Line2;
 
 use super::derive::{Lines, derive};
 use super::errors::propagated_errors;
-use super::fill::fill_surface;
+use super::fill::{fill_reaches_face, fill_surface};
 use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upward};
 use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
@@ -125,8 +125,9 @@ fn measure_pieces(
     let (end_l, end_r) = (end_l.map(|e| e.0), end_r.map(|e| e.0));
     // A single bevel's flank must reach down to the square face; a V whose
     // other flank was not seen is not a bevel.
+    let at_face = |e: Point2<f64>, square: &Line2| square.signed_distance(&e).abs() <= params.max_bevel_root_gap_mm;
     let bevel_ok = |end: Option<Point2<f64>>, square: &Line2| {
-        end.is_some_and(|e| square.signed_distance(&e).abs() <= params.max_bevel_root_gap_mm)
+        end.is_some_and(|e| at_face(e, square) || fill_reaches_face(points, e, square, &segments[l].line, params))
     };
     if (fl.is_none() && !bevel_ok(end_r, &flank_l)) || (fr.is_none() && !bevel_ok(end_l, &flank_r)) {
         return Err(no(NoGrooveReason::FlankMissesFace));
@@ -153,13 +154,15 @@ fn measure_pieces(
     let ends = match (end_l, end_r) {
         _ if bottom.is_some() => None,
         (Some(a), Some(b))
-            if (b - a).dot(&segments[l].line.direction()) > params.min_root_gap_mm && floor_below(a, b).is_some() =>
+            if gap_size((b - a).dot(&segments[l].line.direction())) && floor_below(a, b).is_some() =>
         {
             Some((a, b))
         }
         (Some(a), Some(b)) if level_ends => Some((a, b)),
-        (Some(a), None) => Some((a, flank_r.project(&a))),
-        (None, Some(b)) => Some((flank_l.project(&b), b)),
+        // A bevel's flank ending farther from its face than a root gap
+        // ends on a fill.
+        (Some(a), None) if at_face(a, &flank_r) => Some((a, flank_r.project(&a))),
+        (None, Some(b)) if at_face(b, &flank_l) => Some((flank_l.project(&b), b)),
         _ => None,
     };
     let floor = ends.and_then(|(a, b)| floor_below(a, b)).or(narrow_floor);
