@@ -32,4 +32,4 @@ pub use measure::measure_profile;
 pub use measurement::{GrooveMeasurement, JointClass};
 pub use params::GrooveParams;
 pub use segment::{Segment, segment_profile};
-pub use thickness::ThicknessUnseen;
+pub use thickness::{BackSide, ThicknessUnseen};

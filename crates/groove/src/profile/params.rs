@@ -78,6 +78,11 @@ pub struct GrooveParams {
     /// V): followed down from a plate top's end when no flank pair is
     /// found (3 to `min_segment_points`).
     pub min_wall_points: usize,
+    /// Largest root face (mm) of a single-sided preparation: more plate
+    /// below a groove's root means the other side is prepared too (X, K;
+    /// [`BackSide`](crate::BackSide)). ISO 9692-1 draws root faces of Y
+    /// and single-bevel joints up to 4 mm.
+    pub max_root_face_mm: f64,
 }
 
 impl Default for GrooveParams {
@@ -87,7 +92,7 @@ impl Default for GrooveParams {
     /// within 3 mm of the highest level, flank ends at a 20° turn, fillet
     /// legs 45°–135° apart, rounded roots of radius 1–30 mm curving 0.3 mm
     /// from their chord, the underside at most 8 mm below the groove's
-    /// lowest seen point, root gaps up to 5 mm, walls of 4 samples or more.
+    /// lowest seen point, root gaps up to 5 mm, walls of 4 samples or more, root faces up to 4 mm.
     fn default() -> Self {
         Self {
             line_threshold_mm: 0.2,
@@ -114,6 +119,7 @@ impl Default for GrooveParams {
             max_unseen_root_mm: 8.0,
             max_root_gap_mm: 5.0,
             min_wall_points: 4,
+            max_root_face_mm: 4.0,
         }
     }
 }
@@ -145,6 +151,7 @@ impl GrooveParams {
             ("min_arc_sagitta_mm", self.min_arc_sagitta_mm),
             ("max_unseen_root_mm", self.max_unseen_root_mm),
             ("max_root_gap_mm", self.max_root_gap_mm),
+            ("max_root_face_mm", self.max_root_face_mm),
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {

@@ -8,7 +8,7 @@ use weldscan_geometry::{fit_line2_tls, median};
 use super::derive::{Derived, Lines};
 use super::lines::{Project, mean_height};
 use super::pairing::Pair;
-use super::{GrooveParams, Segment};
+use super::{GrooveMeasurement, GrooveParams, Segment};
 use crate::ribs::{RibParams, crests};
 
 /// The support beside a plate (pieces `range`, points on the `outside` of
@@ -118,4 +118,81 @@ pub(super) fn underside(lines: &Lines, d: &Derived, params: &GrooveParams) -> (S
         None => ThicknessUnseen::NoSupportInView,
     };
     ((None, None), Some(reason))
+}
+
+/// What lies under a groove's root, seen from the side scanned
+/// ([`GrooveMeasurement::back_side`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BackSide {
+    /// The plate below the root is no thicker than a root face
+    /// (`max_root_face_mm`): a single-sided preparation (V, Y, single
+    /// bevel, U, J, I).
+    SingleSided {
+        /// Plate thickness below the root (mm): the root face, or 0.
+        below_root_mm: f64,
+    },
+    /// More plate below the root than a root face: the other side is
+    /// prepared too (a double V, X, or double bevel, K, seen from one
+    /// side; their root lies near mid-thickness).
+    DoubleSided {
+        /// Plate thickness below the root (mm): the root face and the
+        /// other side's groove.
+        below_root_mm: f64,
+    },
+    /// Not known from this profile: no thickness (`Some`: why), or a fill
+    /// hides the root (`None`).
+    Unknown {
+        /// Why there is no thickness; `None` when the fill hides the root.
+        thickness_unseen: Option<ThicknessUnseen>,
+    },
+}
+
+impl GrooveMeasurement {
+    /// The back side under the root: from the plate thickness (when the
+    /// support is seen) less the depth of the root, against
+    /// `max_root_face_mm`. A double V (X) or double bevel (K) scanned from
+    /// one side looks like a V or a single bevel with a root at
+    /// mid-thickness; without the thickness the back side is unknown (not
+    /// guessed).
+    ///
+    /// ```
+    /// use nalgebra::Point2;
+    /// use weldscan_groove::{measure_profile, BackSide, GrooveParams};
+    /// // A 90° V 10 mm deep, the table beside the plates (beyond ±40 mm)
+    /// // `t` below their tops.
+    /// let v = |t: f64| -> Vec<Point2<f64>> {
+    ///     (0..=600)
+    ///         .map(|i| -60.0 + 0.2 * i as f64)
+    ///         .map(|s: f64| Point2::new(s, if s.abs() > 40.0 { -t } else if s.abs() < 10.0 { -10.0 + s.abs() } else { 0.0 }))
+    ///         .collect()
+    /// };
+    /// let p = GrooveParams::default();
+    /// let x = measure_profile(&v(16.0), &p)?.back_side(&p);
+    /// assert!(matches!(x, BackSide::DoubleSided { below_root_mm } if (below_root_mm - 6.0).abs() < 1e-9));
+    /// // The table farther below than `max_unseen_root_mm`: bars under the
+    /// // plates, or the other side's groove: not known.
+    /// let far = measure_profile(&v(40.0), &p)?.back_side(&p);
+    /// assert!(matches!(far, BackSide::Unknown { thickness_unseen: Some(_) }));
+    /// let y = measure_profile(&v(12.0), &p)?.back_side(&p);
+    /// assert!(matches!(y, BackSide::SingleSided { below_root_mm } if (below_root_mm - 2.0).abs() < 1e-9));
+    /// # Ok::<(), weldscan_groove::GrooveError>(())
+    /// ```
+    pub fn back_side(&self, params: &GrooveParams) -> BackSide {
+        if self.fill.is_some() {
+            return BackSide::Unknown { thickness_unseen: None };
+        }
+        match (self.thickness, self.depth_seen) {
+            (Some(t), true) => {
+                let below_root_mm = (t - self.depth).max(0.0);
+                if below_root_mm > params.max_root_face_mm {
+                    BackSide::DoubleSided { below_root_mm }
+                } else {
+                    BackSide::SingleSided { below_root_mm }
+                }
+            }
+            _ => BackSide::Unknown {
+                thickness_unseen: self.thickness_unseen,
+            },
+        }
+    }
 }
