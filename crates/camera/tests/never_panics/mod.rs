@@ -6,14 +6,7 @@
 use nalgebra::{Isometry3, Matrix3, Point2, Point3, Vector3};
 use proptest::prelude::*;
 use weldscan_camera::*;
-
-/// Any number, ordinary or not.
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        3 => -1e3..1e3f64,
-        1 => prop::sample::select(vec![0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300, 1e-300, f64::MAX]),
-    ]
-}
+use weldscan_testkit::{wild, wild_point2 as p2};
 
 /// A camera straight from its fields (not validated) and its size.
 fn wild_camera() -> impl Strategy<Value = Camera> {
@@ -54,10 +47,6 @@ fn small_camera() -> impl Strategy<Value = Camera> {
             )
             .unwrap()
         })
-}
-
-fn p2() -> impl Strategy<Value = Point2<f64>> {
-    (wild(), wild()).prop_map(|(x, y)| Point2::new(x, y))
 }
 
 /// Point lists: arbitrary, collinear, or one point repeated.

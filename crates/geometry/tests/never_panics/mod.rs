@@ -5,18 +5,7 @@
 use nalgebra::{Point2, Point3, Vector2};
 use proptest::prelude::*;
 use weldscan_geometry::*;
-
-/// Any number, ordinary or not.
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        3 => -1e3..1e3f64,
-        1 => prop::sample::select(vec![0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300, 1e-300, f64::MAX]),
-    ]
-}
-
-fn p3() -> impl Strategy<Value = Point3<f64>> {
-    (wild(), wild(), wild()).prop_map(|(x, y, z)| Point3::new(x, y, z))
-}
+use weldscan_testkit::{wild, wild_point3 as p3};
 
 /// Point sets: arbitrary, all on one line, or one point repeated.
 fn points3() -> impl Strategy<Value = Vec<Point3<f64>>> {

@@ -5,17 +5,10 @@
 
 use std::path::Path;
 
-use nalgebra::{Isometry3, Point2, Point3, Vector3};
+use nalgebra::{Isometry3, Point2, Vector3};
 use proptest::prelude::*;
 use weldscan_groove::*;
-
-/// Any number, ordinary or not.
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        3 => -1e3..1e3f64,
-        1 => prop::sample::select(vec![0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300, 1e-300, f64::MAX]),
-    ]
-}
+use weldscan_testkit::{wild, wild_point2 as p2, wild_pose_axis_angle};
 
 /// The defaults with up to three fields set to odd values.
 fn params() -> impl Strategy<Value = GrooveParams> {
@@ -71,10 +64,6 @@ fn v_groove(step: f64, shift: f64, tilt: f64) -> Vec<Point2<f64>> {
         .collect()
 }
 
-fn p2() -> impl Strategy<Value = Point2<f64>> {
-    (wild(), wild()).prop_map(|(x, y)| Point2::new(x, y))
-}
-
 /// Profiles: odd point lists, or a groove with a few samples replaced.
 fn profile() -> impl Strategy<Value = Vec<Point2<f64>>> {
     prop_oneof![
@@ -101,7 +90,7 @@ fn profile() -> impl Strategy<Value = Vec<Point2<f64>>> {
 fn pose() -> impl Strategy<Value = Isometry3<f64>> {
     prop_oneof![
         3 => (-100.0..100.0f64).prop_map(|x| Isometry3::translation(x, 0.0, 0.0)),
-        1 => prop::collection::vec(wild(), 6).prop_map(|v| Isometry3::new(Vector3::new(v[0], v[1], v[2]), Vector3::new(v[3], v[4], v[5]))),
+        1 => wild_pose_axis_angle(),
     ]
 }
 
@@ -201,7 +190,7 @@ proptest! {
         pose in pose(),
         (iterations, trim_mm) in (0usize..5, wild()),
     ) {
-        let p = |v: &[(f64, f64, f64)]| v.iter().map(|&(x, y, z)| Point3::new(x, y, z)).collect::<Vec<_>>();
+        let p = |v: &[(f64, f64, f64)]| v.iter().map(|&(x, y, z)| nalgebra::Point3::new(x, y, z)).collect::<Vec<_>>();
         let t: Vec<[u32; 3]> = triangles.iter().map(|&(a, b, c)| [a, b, c]).collect();
         let _ = compare_with_mesh(&p(&points), &p(&vertices), &t, &pose, &CadParams { iterations, trim_mm });
     }

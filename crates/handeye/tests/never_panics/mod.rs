@@ -2,18 +2,11 @@
 //! with NaN, infinite or huge entries and unnormalised quaternions; lists
 //! of different lengths; view indices past the lists; any settings.
 
-use nalgebra::{Isometry3, Point2, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point2, Rotation3, Vector3};
 use proptest::prelude::*;
 use weldscan_camera::{Camera, Distortion, Intrinsics, PlanarView};
 use weldscan_handeye::*;
-
-/// Any number, ordinary or not.
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        3 => -1e3..1e3f64,
-        1 => prop::sample::select(vec![0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300, 1e-300, f64::MAX]),
-    ]
-}
+use weldscan_testkit::{wild, wild_pose_quaternion};
 
 /// A pose: an ordinary one, or one with any entries (quaternion not
 /// normalised).
@@ -21,10 +14,7 @@ fn pose() -> impl Strategy<Value = Isometry3<f64>> {
     prop_oneof![
         3 => (prop::collection::vec(-500.0..500.0f64, 3), prop::collection::vec(-3.0..3.0f64, 3))
             .prop_map(|(t, r)| Isometry3::new(Vector3::new(t[0], t[1], t[2]), Vector3::new(r[0], r[1], r[2]))),
-        1 => prop::collection::vec(wild(), 7).prop_map(|v| Isometry3::from_parts(
-            Translation3::new(v[0], v[1], v[2]),
-            UnitQuaternion::new_unchecked(Quaternion::new(v[3], v[4], v[5], v[6])),
-        )),
+        1 => wild_pose_quaternion(),
     ]
 }
 

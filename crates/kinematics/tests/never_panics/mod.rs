@@ -2,17 +2,10 @@
 //! infinite, zero and huge angles, lengths and matrix entries; wrong joint
 //! counts; any DH chain and IK settings.
 
-use nalgebra::{Isometry3, Matrix3, Matrix4, Quaternion, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Matrix4, Vector3};
 use proptest::prelude::*;
 use weldscan_kinematics::*;
-
-/// Any number, ordinary or not.
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        3 => -1e3..1e3f64,
-        1 => prop::sample::select(vec![0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300, 1e-300, f64::MAX]),
-    ]
-}
+use weldscan_testkit::{wild, wild_pose_quaternion as wild_pose};
 
 fn matrix3() -> impl Strategy<Value = Matrix3<f64>> {
     prop_oneof![
@@ -21,17 +14,6 @@ fn matrix3() -> impl Strategy<Value = Matrix3<f64>> {
         ((-3.0..3.0f64, -3.0..3.0f64, -3.0..3.0f64), -1e-5..1e-5f64)
             .prop_map(|((a, b, c), e)| rot_z(a).matrix() * rot_y(b).matrix() * rot_x(c).matrix() + Matrix3::repeat(e)),
     ]
-}
-
-/// An isometry whose quaternion and translation may hold anything (the
-/// quaternion is not normalised).
-fn wild_pose() -> impl Strategy<Value = Isometry3<f64>> {
-    prop::collection::vec(wild(), 7).prop_map(|v| {
-        Isometry3::from_parts(
-            Translation3::new(v[0], v[1], v[2]),
-            UnitQuaternion::new_unchecked(Quaternion::new(v[3], v[4], v[5], v[6])),
-        )
-    })
 }
 
 fn joint() -> impl Strategy<Value = DhJoint> {

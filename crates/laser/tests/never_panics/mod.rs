@@ -8,14 +8,7 @@ use weldscan_camera::{Camera, Distortion, Intrinsics, PlanarView};
 use weldscan_geometry::{Plane, RansacParams, Threshold};
 use weldscan_laser::design::*;
 use weldscan_laser::*;
-
-/// Any number, ordinary or not.
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        3 => -1e3..1e3f64,
-        1 => prop::sample::select(vec![0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300, 1e-300, f64::MAX]),
-    ]
-}
+use weldscan_testkit::{wild, wild_pose_axis_angle};
 
 /// A small camera (validated) or one with any field values.
 fn camera() -> impl Strategy<Value = Camera> {
@@ -73,8 +66,7 @@ fn pose() -> impl Strategy<Value = Isometry3<f64>> {
     prop_oneof![
         ((-0.5..0.5f64, -0.5..0.5f64), 100.0..600.0f64)
             .prop_map(|((a, b), z)| Isometry3::new(Vector3::new(-50.0, -30.0, z), Vector3::new(a, b, 0.0))),
-        prop::collection::vec(wild(), 6)
-            .prop_map(|v| Isometry3::new(Vector3::new(v[0], v[1], v[2]), Vector3::new(v[3], v[4], v[5]))),
+        wild_pose_axis_angle(),
     ]
 }
 

@@ -5,21 +5,10 @@
 
 use std::io::Cursor;
 
-use nalgebra::{Isometry3, Point2, Point3, Vector3};
+use nalgebra::Point2;
 use proptest::prelude::*;
 use weldscan_mesh::{Mesh, QueryMesh};
-
-/// Any number, ordinary or not.
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        3 => -1e3..1e3f64,
-        1 => prop::sample::select(vec![0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300, 1e-300, f64::MAX]),
-    ]
-}
-
-fn p3() -> impl Strategy<Value = Point3<f64>> {
-    (wild(), wild(), wild()).prop_map(|(x, y, z)| Point3::new(x, y, z))
-}
+use weldscan_testkit::{wild, wild_point3 as p3, wild_pose_axis_angle as pose};
 
 fn mesh() -> impl Strategy<Value = Mesh> {
     (
@@ -30,11 +19,6 @@ fn mesh() -> impl Strategy<Value = Mesh> {
             vertices,
             triangles: t.into_iter().map(|(a, b, c)| [a, b, c]).collect(),
         })
-}
-
-fn pose() -> impl Strategy<Value = Isometry3<f64>> {
-    prop::collection::vec(wild(), 6)
-        .prop_map(|v| Isometry3::new(Vector3::new(v[0], v[1], v[2]), Vector3::new(v[3], v[4], v[5])))
 }
 
 proptest! {

@@ -4,14 +4,7 @@
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 use weldscan_numeric::*;
-
-/// Any number, ordinary or not.
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        3 => -1e3..1e3f64,
-        1 => prop::sample::select(vec![0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300, 1e-300, f64::MAX]),
-    ]
-}
+use weldscan_testkit::wild;
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(128))]

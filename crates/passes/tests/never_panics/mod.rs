@@ -6,18 +6,7 @@
 use nalgebra::{Point2, Point3, Vector3};
 use proptest::prelude::*;
 use weldscan_passes::*;
-
-/// Any number, ordinary or not.
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        3 => -1e3..1e3f64,
-        1 => prop::sample::select(vec![0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300, 1e-300, f64::MAX]),
-    ]
-}
-
-fn p2() -> impl Strategy<Value = Point2<f64>> {
-    (wild(), wild()).prop_map(|(x, y)| Point2::new(x, y))
-}
+use weldscan_testkit::{wild, wild_point2 as p2};
 
 /// A V groove surface (top at 0, root `depth` down), maybe with odd points.
 fn surface() -> impl Strategy<Value = Vec<Point2<f64>>> {

@@ -4,14 +4,7 @@
 
 use proptest::prelude::*;
 use weldscan_report::*;
-
-/// Any number, ordinary or not.
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        3 => -1e3..1e3f64,
-        1 => prop::sample::select(vec![0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300, 1e-300, f64::MAX]),
-    ]
-}
+use weldscan_testkit::wild;
 
 fn xy() -> impl Strategy<Value = [f64; 2]> {
     prop_oneof![(wild(), wild()).prop_map(|(x, y)| [x, y]), Just([1.0, 1.0])]

@@ -7,14 +7,7 @@ use nalgebra::{Isometry3, Point2, Point3, Vector3};
 use proptest::prelude::*;
 use weldscan_camera::{Camera, Distortion, Intrinsics};
 use weldscan_sim::*;
-
-/// Any number, ordinary or not.
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        3 => -1e3..1e3f64,
-        1 => prop::sample::select(vec![0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300, 1e-300, f64::MAX]),
-    ]
-}
+use weldscan_testkit::{wild, wild_pose_axis_angle};
 
 /// A camera of at most 24 × 24 pixels (fields not validated).
 fn camera() -> impl Strategy<Value = Camera> {
@@ -159,7 +152,7 @@ fn session_params() -> impl Strategy<Value = SessionParams> {
 fn pose() -> impl Strategy<Value = Isometry3<f64>> {
     prop_oneof![
         3 => ((-0.3..0.3f64), 200.0..800.0f64).prop_map(|(a, z)| Isometry3::new(Vector3::new(-80.0, -50.0, z), Vector3::new(a, 0.0, 0.0))),
-        1 => prop::collection::vec(wild(), 6).prop_map(|v| Isometry3::new(Vector3::new(v[0], v[1], v[2]), Vector3::new(v[3], v[4], v[5]))),
+        1 => wild_pose_axis_angle(),
     ]
 }
 
