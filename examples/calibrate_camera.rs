@@ -12,8 +12,8 @@ use serde_json::json;
 use weldscan::board_stripe::{BoardStripeParams, find_board_stripe};
 use weldscan::calibration_file::CameraFile;
 use weldscan::camera::{
-    CAMERA_PARAM_NAMES, CalibrationParams, CornerFlaw, DetectParams, DistortionModel, Exclusion, GrayImage, PlanarView,
-    calibrate, detect_checkerboard_excluding,
+    CAMERA_PARAM_NAMES, CalibrationParams, Checkerboard, CornerFlaw, DetectError, DetectParams, DistortionModel,
+    Exclusion, GrayImage, PlanarView, calibrate, detect_checkerboard_excluding,
 };
 use weldscan::formats::report::{ReportParams, camera_section, write_report};
 use weldscan::formats::{CameraFormat, camera_to_string, output_format};
@@ -62,7 +62,9 @@ OPTIONS:
                    distortion [k1,k2,p1,p2,k3], mean_reprojection_error_px,
                    rms_reprojection_error_px, standard_errors {name: value},
                    outlier_views, corners_left_out (disturbed corners, e.g. under
-                   the laser line), detect_seconds, calibrate_seconds, model
+                   the laser line), detect_seconds (the detection's seconds
+                   summed over the images, which run on all cores),
+                   calibrate_seconds, model
                    (the model fitted), model_choice (auto only: {reason,
                    candidates: [{model, mean_reprojection_error_px,
                    rms_reprojection_error_px, held_out_rms_px}]}),
@@ -156,6 +158,51 @@ fn parse_args() -> Result<Option<Args>, String> {
     }))
 }
 
+/// What one calibration image gave: its size, the stripe left out of the
+/// detection, the board (or why not) and the detection's own seconds.
+struct Examined {
+    size: (usize, usize),
+    exclusion_columns: usize,
+    half_width_px: Option<f64>,
+    found: Result<Checkerboard, DetectError>,
+    seconds: f64,
+}
+
+/// Decodes one image, finds or reads its laser stripe and detects the board.
+fn examine(path: &Path, args: &Args, detect_params: &DetectParams) -> Result<Examined, String> {
+    let img = image::open(path)
+        .map_err(|e| format!("{}: {e}", path.display()))?
+        .into_luma8();
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    let gray = GrayImage::new(img.as_raw(), w, h, w).map_err(|e| e.to_string())?;
+    let exclusion = match &args.laser {
+        Some(dir) => {
+            let stem = path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let stripe = dir.join(format!("{stem}.csv"));
+            Some(Exclusion {
+                points: read_stripe_csv(&stripe).map_err(|e| e.to_string())?,
+                half_width_px: args.stripe_half_width,
+            })
+        }
+        None if args.stripe_search => {
+            Some(find_board_stripe(img.as_raw(), w, h, &BoardStripeParams::default()).map_err(|e| e.to_string())?)
+        }
+        None => None,
+    };
+    let t = Instant::now();
+    let found = detect_checkerboard_excluding(&gray, detect_params, exclusion.as_ref());
+    Ok(Examined {
+        size: (w, h),
+        exclusion_columns: exclusion.as_ref().map_or(0, |e| e.points.len()),
+        half_width_px: exclusion.as_ref().map(|e| e.half_width_px),
+        found,
+        seconds: t.elapsed().as_secs_f64(),
+    })
+}
+
 fn run(args: &Args) -> Result<(), String> {
     let files = list_images(&args.images).map_err(|e| e.to_string())?;
     // Nothing read may be overwritten, and an unwritable --out must fail now.
@@ -173,17 +220,23 @@ fn run(args: &Args) -> Result<(), String> {
         (None, true) => "found",
         (None, false) => "none",
     };
+    // Every image on all cores (decoding, the stripe, the board); the results
+    // keep the files' order, so the answer does not depend on the threads.
+    cli::progress(&format!("detecting the board in {} images", files.len()));
+    let examined = weldscan_numeric::par::map(&files, |path| examine(path, args, &detect_params));
     let mut views = Vec::new();
     let mut records = Vec::new();
     let mut size = None;
     let mut detect_seconds = 0.0;
     let mut suspects = 0usize;
-    for (k, path) in files.iter().enumerate() {
-        cli::progress(&format!("detecting {}/{}: {}", k + 1, files.len(), path.display()));
-        let img = image::open(path)
-            .map_err(|e| format!("{}: {e}", path.display()))?
-            .into_luma8();
-        let (w, h) = (img.width() as usize, img.height() as usize);
+    for (path, examined) in files.iter().zip(examined) {
+        let Examined {
+            size: (w, h),
+            exclusion_columns,
+            half_width_px,
+            found,
+            seconds,
+        } = examined?;
         if *size.get_or_insert((w, h)) != (w, h) {
             let (w0, h0) = size.unwrap_or((w, h));
             return Err(format!(
@@ -191,32 +244,12 @@ fn run(args: &Args) -> Result<(), String> {
                 path.display()
             ));
         }
-        let gray = GrayImage::new(img.as_raw(), w, h, w).map_err(|e| e.to_string())?;
-        let exclusion = match &args.laser {
-            Some(dir) => {
-                let stem = path
-                    .file_stem()
-                    .map(|s| s.to_string_lossy().into_owned())
-                    .unwrap_or_default();
-                let stripe = dir.join(format!("{stem}.csv"));
-                Some(Exclusion {
-                    points: read_stripe_csv(&stripe).map_err(|e| e.to_string())?,
-                    half_width_px: args.stripe_half_width,
-                })
-            }
-            None if args.stripe_search => {
-                Some(find_board_stripe(img.as_raw(), w, h, &BoardStripeParams::default()).map_err(|e| e.to_string())?)
-            }
-            None => None,
-        };
         let stripe_json = json!({
             "source": stripe_source,
-            "columns": exclusion.as_ref().map_or(0, |e| e.points.len()),
-            "half_width_px": exclusion.as_ref().map(|e| e.half_width_px),
+            "columns": exclusion_columns,
+            "half_width_px": half_width_px,
         });
-        let t = Instant::now();
-        let found = detect_checkerboard_excluding(&gray, &detect_params, exclusion.as_ref());
-        detect_seconds += t.elapsed().as_secs_f64();
+        detect_seconds += seconds;
         let name = path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())

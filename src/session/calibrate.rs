@@ -291,19 +291,25 @@ pub fn calibrate_views(
     };
     let size = (first.width, first.height);
     let detect = DetectParams::new(board.cols, board.rows);
+    if let Some(v) = views.iter().find(|v| (v.width, v.height) != size) {
+        return Err(Error::InvalidSetting {
+            name: "image size",
+            value: format!("{}x{} (view {})", v.width, v.height, v.id),
+            reason: "all calibration images of a session have one size",
+        });
+    }
+    // Detection view by view on all cores (`weldscan_numeric::par`); the
+    // results keep the views' order, so the answer does not depend on the
+    // number of threads.
+    let found = weldscan_numeric::par::map(views, |v| {
+        GrayImage::new(&v.image, v.width, v.height, v.width)
+            .map(|gray| weldscan_camera::detect_checkerboard(&gray, &detect))
+    });
     let mut planar = Vec::new();
     let mut outcomes = Vec::new();
     let mut used = Vec::new();
-    for v in views {
-        if (v.width, v.height) != size {
-            return Err(Error::InvalidSetting {
-                name: "image size",
-                value: format!("{}x{} (view {})", v.width, v.height, v.id),
-                reason: "all calibration images of a session have one size",
-            });
-        }
-        let gray = GrayImage::new(&v.image, v.width, v.height, v.width)?;
-        match weldscan_camera::detect_checkerboard(&gray, &detect) {
+    for (v, found) in views.iter().zip(found) {
+        match found? {
             Ok(b) => {
                 let (object, image) = b.usable(board.square_mm);
                 outcomes.push(ViewOutcome {
