@@ -182,19 +182,8 @@ fn run(args: &Args) -> Result<(), String> {
     let (mut a, mut b, mut views, mut ids) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut skipped = Vec::new();
     for (path, rec) in files.iter().zip(&robot) {
-        let img = image::open(path)
-            .map_err(|e| format!("{}: {e}", path.display()))?
-            .into_luma8();
+        let img = cli::open_gray_for(path, &camera, &args.camera)?;
         let (w, h) = (img.width() as usize, img.height() as usize);
-        if (w, h) != camera.image_size {
-            return Err(format!(
-                "{} is {w} × {h} pixels, the camera of {} is {} × {}; use the camera calibrated for these images",
-                path.display(),
-                args.camera.display(),
-                camera.image_size.0,
-                camera.image_size.1
-            ));
-        }
         let gray = GrayImage::new(img.as_raw(), w, h, w).map_err(|e| e.to_string())?;
         match detect_checkerboard(&gray, &DetectParams::new(cols, rows)) {
             Ok(board) => {

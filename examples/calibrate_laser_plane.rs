@@ -172,19 +172,8 @@ fn run(a: &Args) -> Result<(), String> {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let img = image::open(path)
-            .map_err(|e| format!("{}: {e}", path.display()))?
-            .into_luma8();
+        let img = cli::open_gray_for(path, &camera, &a.camera)?;
         let (w, h) = (img.width() as usize, img.height() as usize);
-        if (w, h) != camera.image_size {
-            return Err(format!(
-                "{} is {w} × {h} pixels, the camera of {} is {} × {}; use the camera calibrated for these images",
-                path.display(),
-                a.camera.display(),
-                camera.image_size.0,
-                camera.image_size.1
-            ));
-        }
         let gray = GrayImage::new(img.as_raw(), w, h, w).map_err(|e| e.to_string())?;
         let board = match detect_checkerboard(&gray, &DetectParams::new(a.cols, a.rows)) {
             Ok(b) => b,

@@ -401,6 +401,30 @@ pub const MAX_DISTORTION_SCALE_CHANGE: f64 = 0.5;
 /// monotonically (a larger radius stays larger). Coefficients such as
 /// k1 = 5, k2 = 50 fail this (the corner radius of a 2048 × 1088, 16 mm
 /// camera would almost triple) and would give planes tens of mm off.
+/// Decodes `path` to 8-bit gray and checks it has the image size of the
+/// camera read from `camera_file`: an image of another camera is an error
+/// that names both files and what to do.
+pub fn open_gray_for(
+    path: &Path,
+    camera: &weldscan::camera::Camera,
+    camera_file: &Path,
+) -> Result<image::GrayImage, String> {
+    let img = image::open(path)
+        .map_err(|e| format!("{}: {e}", path.display()))?
+        .into_luma8();
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    if (w, h) != camera.image_size {
+        return Err(format!(
+            "{} is {w} × {h} pixels, the camera of {} is {} × {}; use the camera calibrated for these images",
+            path.display(),
+            camera_file.display(),
+            camera.image_size.0,
+            camera.image_size.1
+        ));
+    }
+    Ok(img)
+}
+
 pub fn check_camera(camera: &weldscan::camera::Camera, file: &Path) -> Result<(), String> {
     let i = &camera.intrinsics;
     let (w, h) = (camera.image_size.0 as f64, camera.image_size.1 as f64);
