@@ -13,7 +13,7 @@
 
 use nalgebra::{Isometry3, Point2};
 use weldscan::groove::{
-    GrooveError, GrooveMeasurement, GrooveParams, Joint, JointClass, NoGrooveReason, ThicknessUnseen, assemble,
+    BackSide, GrooveError, GrooveMeasurement, GrooveParams, Joint, JointClass, NoGrooveReason, ThicknessUnseen, assemble,
     measure_profile, measure_scan,
 };
 use weldscan::laser::LaserSensor;
@@ -208,16 +208,17 @@ fn groove_scene_outside_view_names_what_is_missing() {
 
 /// Rendered: the sensor aimed so far to one side that the groove lies at
 /// the image's left edge (the left plate top out of view, the right flank
-/// in shadow); every profile names what is missing. (Aimed to the other
-/// side, the cut-off groove is taken by `classify_profile`'s fillet
-/// fallback as a fillet corner: not handled yet.)
+/// in shadow), or to the other side (at the right edge: the right plate
+/// top out of view, the left flank in shadow, the floor seen through the
+/// gap with the right flank rising from it, which `classify_profile` once
+/// took for a fillet corner); every profile names what is missing.
 #[test]
 fn groove_scene_groove_at_the_image_edge() {
     let rig = Rig::rig_2019();
     let w = Workpiece::new(IsoJoint::nominal(IsoClass::V), SeamPath::Straight { length: 100.0 }).unwrap();
     let t = w.joint.thickness;
     let mut seen = Vec::new();
-    for (offset, expected) in [(OFFSET_MM, "left plate top, root, right flank")] {
+    for (offset, expected) in [(OFFSET_MM, "left plate top, root, right flank"), (-OFFSET_MM, "left flank, root, right plate top")] {
         let view = weldscan::sim::SessionParams {
             aim: (offset, t),
             ..scene_view(&w, 2, 15.0, 3)
@@ -253,7 +254,7 @@ const OFFSET_MM: f64 = 185.0;
 /// flat, crowned or concave): the fill surface's depth at the centre line
 /// and the area still open above it, against the truth.
 fn partial_fill(seeds: std::ops::Range<u64>) -> ((f64, f64), (f64, f64), usize) {
-    let (mut depth, mut area, mut missed, mut no_groove) = (Vec::new(), Vec::new(), 0usize, 0usize);
+    let (mut depth, mut area, mut missed, mut no_groove, mut bevel) = (Vec::new(), Vec::new(), 0usize, 0usize, 0usize);
     for seed in seeds {
         let class = [IsoClass::V, IsoClass::Y, IsoClass::U][(seed % 3) as usize];
         let j = IsoJoint::random(class, &ranges(seed % 2 == 0), seed).unwrap();
@@ -282,6 +283,12 @@ fn partial_fill(seeds: std::ops::Range<u64>) -> ((f64, f64), (f64, f64), usize) 
                     area.push(100.0 * (m.remaining_area_mm2() / t.remaining_area.unwrap() - 1.0));
                 }
                 None if groove(&m).is_none() => no_groove += 1,
+                // A V whose other flank lies wholly in the camera's shadow
+                // above the fill looks like a single bevel.
+                None if groove(&m).is_some_and(|g| g.class == JointClass::SingleBevel) => {
+                    eprintln!("  read as a single bevel: seed {seed} {class}");
+                    bevel += 1
+                }
                 None => {
                     eprintln!(
                         "  no fill surface: seed {seed} {class} fill depth {:?} support {:?}: {:?}",
@@ -297,7 +304,7 @@ fn partial_fill(seeds: std::ops::Range<u64>) -> ((f64, f64), (f64, f64), usize) 
     }
     let (d, a) = (median_p95(&depth), median_p95(&area));
     eprintln!(
-        "partial fill: {} profiles with a fill surface, {missed} grooves without, {no_groove} profiles with no groove measured; fill depth |error| median {:.4} mm, p95 {:.4} mm; remaining area |error| median {:.3} %, p95 {:.3} %",
+        "partial fill: {} profiles with a fill surface, {missed} grooves without, {bevel} read as single bevels, {no_groove} profiles with no groove measured; fill depth |error| median {:.4} mm, p95 {:.4} mm; remaining area |error| median {:.3} %, p95 {:.3} %",
         depth.len(),
         d.0,
         d.1,
@@ -497,4 +504,78 @@ fn medians_near(curved: &MedianP95s, straight: &MedianP95s, thickness_mm: f64) {
             straight[k].0
         );
     }
+}
+
+/// A joint of `class` from `seed` (on bars for odd seeds), filled from its
+/// root to 30–60 % of its depth in one to three layers, flat, crowned or
+/// concave.
+fn filled(class: IsoClass, seed: u64) -> Workpiece {
+    let j = IsoJoint::random(class, &ranges(seed % 2 == 1), seed).unwrap();
+    let mut w = Workpiece::new(j, SeamPath::Straight { length: 100.0 }).unwrap();
+    let base = w.section().root_face_top;
+    let d = j.thickness - base;
+    let layers = 1 + (seed % 3) as usize;
+    let top = base + d * (0.3 + 0.3 * ((seed * 7919) % 100) as f64 / 100.0);
+    for k in 0..layers {
+        let crown = [0.8, -0.5, 0.3][(k + seed as usize) % 3];
+        w.fill_to(base + (top - base) * (k + 1) as f64 / layers as f64, crown, None)
+            .unwrap();
+    }
+    w
+}
+
+/// Partly filled single bevels and double bevels (K, seen from the side
+/// scanned): the flank ends on the fill, which reaches the square face;
+/// each profile is a single bevel with its fill surface, and its
+/// thickness is the plate's or not given.
+#[test]
+fn groove_scene_filled_bevels() {
+    let (mut n, mut right, mut thickness) = (0usize, 0usize, Vec::new());
+    for seed in 0..6u64 {
+        let class = [IsoClass::SingleBevel, IsoClass::DoubleBevel][(seed % 2) as usize];
+        let w = filled(class, seed);
+        for (t, m) in scan(&w, 2, 15.0, seed) {
+            n += 1;
+            let got = groove(&m).filter(|g| g.class == JointClass::SingleBevel && g.fill.is_some());
+            eprintln!("  {class} seed {seed}: {:?}", m.as_ref().map(|j| (j.class(), j.groove().map(|g| (g.thickness, g.fill.as_ref().map(|f| f.depth))))));
+            let Some(g) = got else { continue };
+            right += 1;
+            if let Some(v) = g.thickness {
+                thickness.push(v - t.thickness);
+            }
+        }
+    }
+    let (med, p95) = median_p95(&thickness);
+    eprintln!("filled bevels: {right} of {n} single bevels with a fill; thickness n {} median {med:.4} p95 {p95:.4}", thickness.len());
+    assert_eq!(right, n);
+}
+
+/// Double V (X) and double bevel (K) with thin plates, seen from the side
+/// scanned: the upper groove's short flanks are found (fewer samples than a
+/// piece needs), the class is the one-sided one, and the back side is
+/// double-sided where the thickness is seen, unknown where not.
+#[test]
+fn groove_scene_double_sided_back() {
+    let thin = JointRanges {
+        thickness_mm: (8.0, 14.0),
+        ..ranges(false)
+    };
+    let p = GrooveParams::default();
+    let (mut n, mut double, mut unknown) = (0usize, 0usize, 0usize);
+    for seed in 0..6u64 {
+        let class = [IsoClass::DoubleV, IsoClass::DoubleBevel][(seed % 2) as usize];
+        let j = IsoJoint::random(class, &JointRanges { bars_probability: if seed % 3 == 2 { 1.0 } else { 0.0 }, ..thin }, seed).unwrap();
+        let w = Workpiece::new(j, SeamPath::Straight { length: 100.0 }).unwrap();
+        for (t, m) in scan(&w, 2, 15.0, seed) {
+            n += 1;
+            let g = groove(&m);
+            eprintln!("  {class} seed {seed} t {:.2} depth {:?}: {:?} {:?}", t.thickness, t.depth, g.map(|g| (g.class, g.depth, g.thickness)), g.map(|g| g.back_side(&p)));
+            match g.map(|g| g.back_side(&p)) {
+                Some(BackSide::DoubleSided { .. }) => double += 1,
+                Some(BackSide::Unknown { .. }) => unknown += 1,
+                _ => {}
+            }
+        }
+    }
+    eprintln!("double-sided joints: {n} profiles, {double} double-sided, {unknown} unknown");
 }

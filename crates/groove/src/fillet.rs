@@ -6,7 +6,7 @@
 use nalgebra::{Point2, Vector2};
 use weldscan_geometry::Line2;
 
-use crate::profile::{inside_opening, line_error_propagation};
+use crate::profile::{floor_then_flank, inside_opening, line_error_propagation};
 use crate::{
     GrooveError, GrooveMeasurement, GrooveParameter, GrooveParams, JointClass, NoGrooveReason, Segment,
     measure_profile, segment_profile,
@@ -228,7 +228,7 @@ pub fn classify_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result
             // a root between two plate tops) or of a groove running out of
             // the view is no fillet: the groove's error says what it
             // missed.
-            Ok(f) if inside_opening(&f.segments, &f.corner, params) || cut_off_groove(&reason) => {
+            Ok(f) if inside_opening(&f.segments, &f.corner, params) || cut_off_groove(&reason, &f, params) => {
                 Err(GrooveError::NoGroove { reason })
             }
             Ok(f) => Ok(Joint::Fillet(f)),
@@ -239,9 +239,21 @@ pub fn classify_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result
     }
 }
 
-/// A groove running out of the view with both its flanks in the profile
-/// (the root seen, a plate top missing): their corner is the groove's
-/// root, not a fillet's.
-fn cut_off_groove(reason: &NoGrooveReason) -> bool {
-    matches!(reason, NoGrooveReason::OutsideView { missing } if !missing.root && !missing.left_flank && !missing.right_flank)
+/// Whether the fillet `f` is the corner of a groove running out of the
+/// view ([`NoGrooveReason::OutsideView`]): both flanks in the profile (the
+/// root seen, a plate top missing: their corner is the root), or a floor
+/// seen through the gap next to the plate top with a flank rising beyond
+/// it (the other flank in shadow).
+fn cut_off_groove(reason: &NoGrooveReason, f: &FilletMeasurement, params: &GrooveParams) -> bool {
+    let NoGrooveReason::OutsideView { missing } = reason else {
+        return false;
+    };
+    if !missing.root && !missing.left_flank && !missing.right_flank {
+        return true;
+    }
+    let holding = |p: Point2<f64>| f.segments.iter().position(|s| s.points.contains(&p));
+    match (holding(f.leg_ends.0), holding(f.leg_ends.1)) {
+        (Some(a), Some(b)) if a < b => floor_then_flank(&f.segments, a, b, params),
+        _ => false,
+    }
 }

@@ -25,7 +25,7 @@ mod segment;
 mod thickness;
 
 pub(crate) use errors::line_error_propagation;
-pub(crate) use pairing::inside_opening;
+pub(crate) use pairing::{floor_then_flank, inside_opening};
 pub use fill::FillSurface;
 pub use frame::ProfileFrame;
 pub use measure::measure_profile;

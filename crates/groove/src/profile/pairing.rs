@@ -126,7 +126,8 @@ pub(super) fn flank_end(
 /// line search leaves it out. From each top's facing end the samples not
 /// in any piece are followed down while they stay within
 /// `line_threshold_mm` of their own line; `min_wall_points` or more of
-/// them that slope more than `flat_angle` from the tops make a wall. The
+/// them that slope more than `flat_angle` from the tops make a wall (when
+/// a side's samples make none, that opening is left as it is). The
 /// groove is then found by the same pairing as with long flanks.
 pub(super) fn with_short_walls(
     points: &[Point2<f64>],
@@ -155,8 +156,18 @@ pub(super) fn with_short_walls(
             .copied()
             .filter(|p| p.x < before_r && p.x > after_prev)
             .collect();
-        for run in [left, right] {
-            let Some(wall) = grow_wall(&run, params) else {
+        // A side whose samples make no wall has some other shape: no walls
+        // are added between these tops.
+        let walls = [&left, &right].map(|run| grow_wall(run, params));
+        if [&left, &right]
+            .iter()
+            .zip(&walls)
+            .any(|(run, w)| w.is_none() && run.len() >= params.min_wall_points)
+        {
+            continue;
+        }
+        for wall in walls {
+            let Some(wall) = wall else {
                 continue;
             };
             let sg = match Segment::from_points({
@@ -230,4 +241,26 @@ pub(crate) fn inside_opening(segments: &[Segment], p: &Point2<f64>, params: &Gro
         let below = |sg: &Segment| sg.line.signed_distance(p) * sg.line.normal.y.signum() < -params.top_band_mm;
         p.x > a.s_range().1 && p.x < b.s_range().0 && below(a) && below(b)
     })
+}
+
+/// Whether the neighbouring pieces `a` < `b` (a corner between them) are a
+/// floor and a flank of a groove running out of the view rather than a
+/// fillet's legs: both lie beyond the outermost plate top on one side, the
+/// one nearer the tops is flat, lower than them by more than `top_band_mm`
+/// and no wider than a root gap (`max_root_gap_mm`: the floor seen through
+/// the gap), the farther one slopes (the flank rising out of the view). A
+/// fillet's legs are longer (a T's web end is as wide as the web).
+pub(crate) fn floor_then_flank(segments: &[Segment], a: usize, b: usize, params: &GrooveParams) -> bool {
+    let Ok((flat, top_list, _)) = tops(segments, params) else {
+        return false;
+    };
+    let (Some(&first), Some(&last)) = (top_list.first(), top_list.last()) else {
+        return false;
+    };
+    let level = top_list.iter().map(|&k| mean_height(&segments[k])).fold(f64::INFINITY, f64::min);
+    let low = |k: usize| {
+        let (s0, s1) = segments[k].s_range();
+        flat[k] && mean_height(&segments[k]) < level - params.top_band_mm && s1 - s0 <= params.max_root_gap_mm
+    };
+    (a > last && low(a) && !flat[b]) || (b < first && low(b) && !flat[a])
 }
