@@ -153,9 +153,7 @@ fn measure_pieces(
     // so ends alone are no proof).
     let ends = match (end_l, end_r) {
         _ if bottom.is_some() => None,
-        (Some(a), Some(b))
-            if gap_size((b - a).dot(&segments[l].line.direction())) && floor_below(a, b).is_some() =>
-        {
+        (Some(a), Some(b)) if gap_size((b - a).dot(&segments[l].line.direction())) && floor_below(a, b).is_some() => {
             Some((a, b))
         }
         (Some(a), Some(b)) if level_ends => Some((a, b)),

@@ -25,11 +25,11 @@ mod segment;
 mod thickness;
 
 pub(crate) use errors::line_error_propagation;
-pub(crate) use pairing::{floor_then_flank, inside_opening};
 pub use fill::FillSurface;
 pub use frame::ProfileFrame;
 pub use measure::measure_profile;
 pub use measurement::{GrooveMeasurement, JointClass};
+pub(crate) use pairing::{floor_then_flank, inside_opening};
 pub use params::GrooveParams;
 pub use segment::{Segment, segment_profile};
 pub use thickness::{BackSide, ThicknessUnseen};

@@ -213,9 +213,10 @@ fn grow_wall(run: &[Point2<f64>], params: &GrooveParams) -> Option<Vec<Point2<f6
         return None;
     }
     let fits = |pts: &[Point2<f64>]| {
-        weldscan_geometry::fit_line2_tls(pts)
-            .ok()
-            .is_some_and(|l| pts.iter().all(|p| l.signed_distance(p).abs() <= params.line_threshold_mm))
+        weldscan_geometry::fit_line2_tls(pts).ok().is_some_and(|l| {
+            pts.iter()
+                .all(|p| l.signed_distance(p).abs() <= params.line_threshold_mm)
+        })
     };
     let joined = |pts: &[Point2<f64>]| pts.windows(2).all(|w| (w[1].x - w[0].x).abs() <= params.max_gap_mm);
     if !(fits(&run[..k]) && joined(&run[..k])) {
@@ -257,7 +258,10 @@ pub(crate) fn floor_then_flank(segments: &[Segment], a: usize, b: usize, params:
     let (Some(&first), Some(&last)) = (top_list.first(), top_list.last()) else {
         return false;
     };
-    let level = top_list.iter().map(|&k| mean_height(&segments[k])).fold(f64::INFINITY, f64::min);
+    let level = top_list
+        .iter()
+        .map(|&k| mean_height(&segments[k]))
+        .fold(f64::INFINITY, f64::min);
     let low = |k: usize| {
         let (s0, s1) = segments[k].s_range();
         flat[k] && mean_height(&segments[k]) < level - params.top_band_mm && s1 - s0 <= params.max_root_gap_mm

@@ -110,7 +110,10 @@ pub(super) fn underside(lines: &Lines, d: &Derived, params: &GrooveParams) -> (S
     if beside.0.is_some() || beside.1.is_some() {
         return (beside, None);
     }
-    if let (Some(floor), Some(_)) = (lines.floor, face) {
+    // The floor under the groove stands in only when it lies below the
+    // flank ends (a root face): one at their level may be a fill the flank
+    // ends on.
+    if let (Some(floor), Some(_)) = (lines.floor, face.filter(|f| *f > params.line_threshold_mm)) {
         return ((Some(floor.project(&d.root)), None), None);
     }
     let reason = match lines.support.0.or(lines.support.1) {
