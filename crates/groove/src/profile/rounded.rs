@@ -181,10 +181,16 @@ fn arc_under(
 /// The arc of one side in `pts` under its wall: a circle of radius in
 /// `bottom_radius_range_mm` that fits its points within the line
 /// threshold, curves clearly (its points lie farther than
-/// `min_arc_sagitta_mm` from their chord), is concave (its points below
-/// the centre), lies below the edge and rises towards it.
+/// `min_arc_sagitta_mm` from their chord), fits them better than a corner
+/// of two lines does, is concave (its points below the centre), lies below
+/// the edge and rises towards it.
 fn side_arc(pts: &[Point2<f64>], wall: Wall, up: Vector2<f64>, params: &GrooveParams) -> Option<Arc> {
     let (rms, kept, arcs) = arc_under(pts, &[wall], up, params)?;
+    // A corner between two straight pieces (a flank and a floor or fill)
+    // lies near a circle too: an arc is the better model of its points.
+    if corner_rms(&kept, params).is_some_and(|c| c <= rms) {
+        return None;
+    }
     let arc = arcs[0];
     let (rmin, rmax) = params.bottom_radius_range_mm;
     if !(rms <= params.line_threshold_mm && arc.radius >= rmin && arc.radius <= rmax) {
@@ -208,6 +214,23 @@ fn side_arc(pts: &[Point2<f64>], wall: Wall, up: Vector2<f64>, params: &GroovePa
         .filter(|p| (*p - arc.bottom).dot(&across) * wall.side > 0.0)
         .count();
     (toward_edge * 2 >= kept.len()).then_some(arc)
+}
+
+/// RMS distance of `points` from the best pair of lines through them, split
+/// once along `s` (each side at least `min_wall_points` samples): how well
+/// a corner explains them; `None` when too few.
+fn corner_rms(points: &[Point2<f64>], params: &GrooveParams) -> Option<f64> {
+    let mut sorted = points.to_vec();
+    sorted.sort_by(|a, b| a.x.total_cmp(&b.x));
+    let k = params.min_wall_points;
+    let sse = |pts: &[Point2<f64>]| -> Option<f64> {
+        let l = fit_line2_tls(pts).ok()?;
+        Some(pts.iter().map(|p| l.signed_distance(p).powi(2)).sum())
+    };
+    (k..=sorted.len().checked_sub(k)?)
+        .filter_map(|i| Some(sse(&sorted[..i])? + sse(&sorted[i..])?))
+        .min_by(f64::total_cmp)
+        .map(|e| (e / sorted.len() as f64).sqrt())
 }
 
 /// The arc of circle `c`, `r` with the wall from `edge` tangent to it on
