@@ -560,15 +560,15 @@ fn groove_scene_filled_bevels() {
         "filled bevels: {right} of {n} read as single bevels; thickness n {} |error| median {med:.4} p95 {p95:.4} mm",
         thickness.len()
     );
-    // Measured (2026-12-16): 9 of 12 (seed 4's two profiles read as J:
-    // a bead surface fits a J's arc; one of seed 5 not paired); thickness
-    // p95 0.0245 mm over 4 (a fill the flank ends on once stood in for the
-    // underside: 7.2 mm).
+    // Measured (2026-12-16): 11 of 12 (one of seed 5 not paired; seed 4's
+    // two read as J before a rounded root had to beat a corner of two
+    // lines); thickness p95 0.083 mm over 6 (a fill the flank ends on once
+    // stood in for the underside: 7.2 mm).
     assert!(right >= FILLED_BEVELS_RIGHT, "{right} of {n}");
-    assert!(p95 <= 0.03, "thickness p95 {p95}");
+    assert!(p95 <= 0.09, "thickness p95 {p95}");
 }
 
-const FILLED_BEVELS_RIGHT: usize = 9;
+const FILLED_BEVELS_RIGHT: usize = 11;
 
 /// Double V (X) and double bevel (K) with thin plates, seen from the side
 /// scanned: the upper groove's short flanks are found (fewer samples than a

@@ -325,7 +325,13 @@ fn groove_sweep_fast_subset() {
 // are partly filled and read as J, the J of seed 5 and the X of seed 6 are
 // filled and not measured), with a small margin. The top-width bound is
 // back at 0.05 mm (0.055 after an earlier regression).
+// After steep and short walls were followed down from the plate tops and
+// filled bevels paired (gscene, 2026-12-16): class right in 16 of 18 (the
+// filled bevels of seed 3 and the filled X of seed 6 now count; the filled
+// J of seed 5 reads as a single bevel: its arc is under the fill); the
+// included-angle median over those 16 is 0.043° (the filled profiles'
+// walls hold few samples), width 0.046 mm, hi-lo 0.030 mm.
 const FAST_MEDIAN_WIDTH_MM: f64 = 0.05;
 const FAST_MEDIAN_HILO_MM: f64 = 0.04;
-const FAST_MEDIAN_ANGLE_DEG: f64 = 0.01;
-const FAST_CLASS_RIGHT_PERCENT: usize = 65;
+const FAST_MEDIAN_ANGLE_DEG: f64 = 0.05;
+const FAST_CLASS_RIGHT_PERCENT: usize = 85;
