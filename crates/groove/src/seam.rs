@@ -606,16 +606,20 @@ mod tests {
         (cloud, plane, poses)
     }
 
+    fn points_by_snap(cloud: &PointCloud) -> Vec<Vec<&ScanPoint>> {
+        cloud
+            .indices_by_snap()
+            .into_iter()
+            .map(|idx| idx.into_iter().map(|i| &cloud.points[i]).collect())
+            .collect()
+    }
+
     #[test]
     fn a_long_straight_scan_needs_few_first_pass_snaps_and_keeps_its_answers() {
         let (cloud, plane, poses) = straight_v_scan(300, 2.0, 20f64.to_radians());
         let params = GrooveParams::default();
         let frame = ProfileFrame::new(&plane);
-        let by_snap: Vec<Vec<&ScanPoint>> = cloud
-            .indices_by_snap()
-            .into_iter()
-            .map(|idx| idx.into_iter().map(|i| &cloud.points[i]).collect())
-            .collect();
+        let by_snap = points_by_snap(&cloud);
         let measured = first_pass(&by_snap, &frame, &poses, &params, FIRST_PASS_SNAPS)
             .iter()
             .filter(|m| m.is_some())
@@ -660,11 +664,7 @@ mod tests {
     fn a_short_scan_measures_every_snap_in_pass_1() {
         let (cloud, plane, poses) = straight_v_scan(2 * FIRST_PASS_SNAPS, 2.0, 20f64.to_radians());
         let frame = ProfileFrame::new(&plane);
-        let by_snap: Vec<Vec<&ScanPoint>> = cloud
-            .indices_by_snap()
-            .into_iter()
-            .map(|idx| idx.into_iter().map(|i| &cloud.points[i]).collect())
-            .collect();
+        let by_snap = points_by_snap(&cloud);
         let first = first_pass(&by_snap, &frame, &poses, &GrooveParams::default(), FIRST_PASS_SNAPS);
         assert!(first.iter().all(|m| m.as_ref().is_some_and(|m| m.is_ok())));
     }
