@@ -72,7 +72,9 @@ pub struct SeamPoint {
     /// normal to it): the line through the on-seam roots (the groove
     /// centres when a fill covers the root in some snap) when they all lie
     /// within `seam_threshold_mm` of it, else their local fit within
-    /// `seam_window_mm`.
+    /// `seam_window_mm`; the roots of the snaps [`measure_scan`]'s first
+    /// pass measured (every snap, but on a long straight scan those it
+    /// needed for the direction to settle).
     pub tangent: Vector3<f64>,
     /// Unit normal of the groove (out of the part, orthogonal to the tangent).
     pub normal: Vector3<f64>,
@@ -103,6 +105,13 @@ pub struct SeamReport {
 /// Measures every snap of a scan. `plane` is the laser plane (camera
 /// frame) the cloud was triangulated with; `base_from_camera[i]` the camera
 /// pose of snap `i`.
+///
+/// Two passes: the roots measured in the laser plane give the seam's
+/// direction, then each snap is measured in its cross-section normal to
+/// it. On a scan of more than 64 snaps the first pass goes coarse to fine
+/// and stops once a straight seam's direction has settled (to 1e-5 rad):
+/// a long straight scan's direction then comes from a few dozen evenly
+/// spaced snaps, at a fraction of the cost.
 pub fn measure_scan(
     cloud: &PointCloud,
     plane: &Plane,
