@@ -43,8 +43,8 @@ pub use board::{
     BoardImage, BoardParams, BoardTarget, Decoy, MAX_BLUR_PX, MAX_SUPERSAMPLE, ray_table, render_board, render_decoy,
 };
 pub use dataset::{
-    CalibrationSession, CalibrationView, REFERENCE_JOINTS, ScanSession, ScanSnap, SessionParams, WorkpieceScan,
-    calibration_session, scan_session, scan_workpiece,
+    CalibrationPoses, CalibrationSession, CalibrationView, REFERENCE_JOINTS, ScanSession, ScanSnap, SessionParams,
+    ViewSpread, WorkpieceScan, calibration_poses, calibration_session, scan_session, scan_workpiece,
 };
 pub use error::SimError;
 pub use iso::{IsoClass, IsoJoint, JointRanges, JointSection, Support};

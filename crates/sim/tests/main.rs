@@ -265,3 +265,168 @@ fn background_noise_has_the_requested_sigma() {
         "mean {mean}, sd {sd}"
     );
 }
+
+#[test]
+fn calibration_views_spread_over_the_image_for_any_board_and_distance() {
+    // Boards of the session sweep (both parities, 15–30 mm squares) and the
+    // 2019 board nearer and farther: every view has its corners inside the
+    // image, and the corners of all views together reach the image's
+    // corners and sides.
+    let rig = Rig::rig_2019();
+    let (w, h) = (2048.0, 1088.0);
+    for (cols, rows, square, distance) in [
+        (9, 6, 20.0, 600.0),
+        (8, 5, 15.0, 560.0),
+        (10, 6, 30.0, 900.0),
+        (9, 6, 25.0, 750.0),
+        (10, 6, 20.0, 650.0),
+    ] {
+        let target = BoardTarget {
+            cols,
+            rows,
+            square_mm: square,
+            margin_mm: square,
+        };
+        let params = SessionParams {
+            count: 9,
+            seed: 3,
+            distance_mm: distance,
+            ..Default::default()
+        };
+        let poses = calibration_poses(&rig, &target, &params).unwrap();
+        let (mut lo, mut hi) = (Point2::new(w, h), Point2::new(0.0, 0.0));
+        let mut far = 0.0f64;
+        for (_, _, camera_from_board) in &poses.views {
+            for j in 0..rows {
+                for i in 0..cols {
+                    let p = Point3::new(i as f64 * square, j as f64 * square, 0.0);
+                    let c = rig.camera.project(&(camera_from_board * p)).unwrap();
+                    assert!(c.x > 0.0 && c.y > 0.0 && c.x < w - 1.0 && c.y < h - 1.0, "{c}");
+                    lo = lo.inf(&c);
+                    hi = hi.sup(&c);
+                    far = far.max(((c.x - 1023.5) / 1024.0).hypot((c.y - 543.5) / 544.0));
+                }
+            }
+        }
+        let tilts: Vec<f64> = poses.views.iter().map(|v| v.2.rotation.angle().to_degrees()).collect();
+        eprintln!(
+            "{cols}x{rows} {square} mm at {distance} mm: corners over u {:.0}..{:.0}, v {:.0}..{:.0}, farthest at {far:.2} of the half-diagonal; tilts {tilts:.1?}",
+            lo.x, hi.x, lo.y, hi.y
+        );
+        assert!(lo.x < 0.15 * w && hi.x > 0.85 * w, "u {}..{}", lo.x, hi.x);
+        assert!(far > 0.8, "{far}");
+    }
+    // Rendered: the laser line lies on the board in every view.
+    let target = BoardTarget {
+        cols: 8,
+        rows: 5,
+        square_mm: 15.0,
+        margin_mm: 15.0,
+    };
+    let params = SessionParams {
+        count: 9,
+        seed: 3,
+        distance_mm: 560.0,
+        board: BoardParams {
+            supersample: 1,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let s = calibration_session(&rig, &target, &params).unwrap();
+    for v in &s.views {
+        let on = v.stripe.iter().flatten().count();
+        assert!(on > 100, "stripe on {on} columns");
+    }
+}
+
+#[test]
+fn view_spread_params_out_of_range_are_named() {
+    let rig = Rig::rig_2019();
+    for (spread, name) in [
+        (
+            ViewSpread {
+                max_tilt: 0.0,
+                ..Default::default()
+            },
+            "max_tilt",
+        ),
+        (
+            ViewSpread {
+                coverage: f64::NAN,
+                ..Default::default()
+            },
+            "coverage",
+        ),
+        (
+            ViewSpread {
+                margin: 0.3,
+                ..Default::default()
+            },
+            "margin",
+        ),
+        (
+            ViewSpread {
+                stripe_inset: Some(0.5),
+                ..Default::default()
+            },
+            "stripe_inset",
+        ),
+    ] {
+        let params = SessionParams {
+            count: 3,
+            spread,
+            ..Default::default()
+        };
+        match calibration_session(&rig, &BoardTarget::board_2019(), &params) {
+            Err(SimError::InvalidParameter { name: n, .. }) => assert_eq!(n, name),
+            other => panic!("{name}: {other:?}"),
+        }
+    }
+    // The 2019 laser line leaves the image below 490 mm: with the line
+    // required on the board that is an error, without it views are made.
+    let near = SessionParams {
+        count: 3,
+        distance_mm: 420.0,
+        ..Default::default()
+    };
+    assert!(matches!(
+        calibration_session(&rig, &BoardTarget::board_2019(), &near),
+        Err(SimError::InvalidParameter {
+            name: "distance_mm",
+            ..
+        })
+    ));
+    let camera_only = SessionParams {
+        spread: ViewSpread {
+            stripe_inset: None,
+            ..Default::default()
+        },
+        ..near
+    };
+    assert_eq!(
+        calibration_session(&rig, &BoardTarget::board_2019(), &camera_only)
+            .unwrap()
+            .views
+            .len(),
+        3
+    );
+    // A board larger than the image at that distance is an error, not a hang.
+    let big = BoardTarget {
+        cols: 10,
+        rows: 6,
+        square_mm: 60.0,
+        margin_mm: 20.0,
+    };
+    let params = SessionParams {
+        count: 3,
+        ..Default::default()
+    };
+    assert!(matches!(
+        calibration_session(&rig, &big, &params),
+        Err(SimError::InvalidParameter {
+            name: "distance_mm",
+            ..
+        })
+    ));
+}

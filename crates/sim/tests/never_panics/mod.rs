@@ -143,7 +143,7 @@ fn session_params() -> impl Strategy<Value = SessionParams> {
             };
             for (field, v) in changes {
                 match field {
-                    0 => p.max_tilt = v,
+                    0 => p.spread.max_tilt = v,
                     1 => p.distance_mm = v,
                     2 => p.step_mm = v,
                     3 => p.aim.0 = v,
