@@ -53,7 +53,9 @@ fn session(
         square_mm,
         margin_mm: square_mm,
     };
-    // Keep the board about as large in the image as the recording's.
+    // Keep the board about as large in the image as the recording's, but
+    // no nearer than 520 mm: the rig's laser line leaves the image below
+    // about 490 mm, and every view has the line on the board.
     let extent = (cols.max(rows) + 1) as f64 * square_mm;
     let params = SessionParams {
         count,
@@ -66,7 +68,7 @@ fn session(
                 .unwrap_or(BoardParams::default().supersample),
             ..Default::default()
         },
-        distance_mm: (600.0 * extent / 220.0).clamp(400.0, 900.0),
+        distance_mm: (600.0 * extent / 220.0).clamp(520.0, 900.0),
         ..Default::default()
     };
     calibration_session(rig, &target, &params).unwrap()

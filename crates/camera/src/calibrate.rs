@@ -191,6 +191,12 @@ pub struct CalibrationParams {
     /// final one (their poses and errors are still reported, from the final
     /// camera).
     pub exclude_outlier_views: bool,
+    /// Absolute floor of the outlier-view rule (px, finite, in `[0, 10]`;
+    /// default 0.15): a view whose mean reprojection error is at most this
+    /// never stands out, however small the others' (rendered views of
+    /// 0.02–0.03 px would otherwise lose a good view at 0.06 px; the
+    /// recording's views lie near 0.18 px).
+    pub outlier_floor_px: f64,
     /// [`DistortionModel::Auto`]: standard errors (> 0) by which a richer
     /// model's held-out gain must exceed 0 (see [`ModelChoice`]).
     pub auto_z: f64,
@@ -198,8 +204,8 @@ pub struct CalibrationParams {
 
 impl Default for CalibrationParams {
     /// k1, k2; no skew; free aspect ratio and principal point; least
-    /// squares; 100 iterations; at least 3 views; outlier views left out;
-    /// `auto_z` 2.
+    /// squares; 100 iterations; at least 3 views; outlier views left out,
+    /// none under 0.15 px; `auto_z` 2.
     fn default() -> Self {
         Self {
             distortion: DistortionModel::K1K2,
@@ -210,6 +216,7 @@ impl Default for CalibrationParams {
             max_iterations: 100,
             min_views: 3,
             exclude_outlier_views: true,
+            outlier_floor_px: 0.15,
             auto_z: 2.0,
         }
     }
@@ -225,6 +232,13 @@ impl CalibrationParams {
                 name: "huber_px",
                 value: d,
                 reason: "must be finite and > 0",
+            });
+        }
+        if !(0.0..=10.0).contains(&self.outlier_floor_px) {
+            return Err(CameraError::InvalidParameter {
+                name: "outlier_floor_px",
+                value: self.outlier_floor_px,
+                reason: "must be in [0, 10] px",
             });
         }
         if !(self.auto_z.is_finite() && self.auto_z > 0.0) {
@@ -272,7 +286,8 @@ pub struct Calibration {
     /// solution with `σ² = Σ r² / (2N − p)`.
     pub standard_errors: [f64; N_CAMERA_PARAMS],
     /// Views whose mean error stands out in a first fit to all views (above
-    /// both twice the median view error and median + 3 robust σ), 0-based.
+    /// twice the median view error, median + 3 robust σ and
+    /// [`CalibrationParams::outlier_floor_px`]), 0-based.
     pub outlier_views: Vec<usize>,
     /// Whether the outlier views were left out of the final fit
     /// ([`CalibrationParams::exclude_outlier_views`]).
@@ -834,7 +849,12 @@ fn fit(
             break;
         }
     }
-    report(views, camera, poses, &normal, &m, iterations, model)
+    let mut cal = report(views, camera, poses, &normal, &m, iterations, model)?;
+    cal.outlier_views = outliers(
+        &cal.views.iter().map(|v| v.mean_error_px).collect::<Vec<_>>(),
+        params.outlier_floor_px,
+    );
+    Ok(cal)
 }
 
 fn report(
@@ -896,7 +916,6 @@ fn report(
             rep.pose_standard_errors[i] = (cov[(i, i)] * sigma2).max(0.0).sqrt();
         }
     }
-    let outlier_views = outliers(&per_view.iter().map(|v| v.mean_error_px).collect::<Vec<_>>());
     Ok(Calibration {
         camera,
         camera_from_board: poses,
@@ -904,7 +923,7 @@ fn report(
         rms_error_px: (sum2 / n as f64).sqrt(),
         views: per_view,
         standard_errors,
-        outlier_views,
+        outlier_views: Vec::new(),
         outliers_excluded: false,
         model,
         model_choice: None,
@@ -912,14 +931,14 @@ fn report(
     })
 }
 
-fn outliers(errors: &[f64]) -> Vec<usize> {
+fn outliers(errors: &[f64], floor_px: f64) -> Vec<usize> {
     let (Some(med), Some(sigma)) = (median(&mut errors.to_vec()), robust_sigma(&mut errors.to_vec())) else {
         return Vec::new();
     };
     errors
         .iter()
         .enumerate()
-        .filter(|(_, x)| **x > 2.0 * med && **x > med + 3.0 * sigma)
+        .filter(|(_, x)| **x > 2.0 * med && **x > med + 3.0 * sigma && **x > floor_px)
         .map(|(i, _)| i)
         .collect()
 }

@@ -572,6 +572,53 @@ fn a_view_that_stands_out_is_left_out() {
     );
 }
 
+/// A view with three times the others' error but far below any real flaw
+/// (corner noise 0.09 px against 0.03 px) stays in under the rule's
+/// absolute floor, and stands out without it.
+#[test]
+fn a_view_only_relatively_worse_is_kept_under_the_floor() {
+    let truth = radial_rig_camera();
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(10);
+    let mut views: Vec<PlanarView> = poses(8, &mut rng)
+        .iter()
+        .map(|pose| noisy_view(&truth, pose, 0.03, &mut rng))
+        .collect();
+    for p in views[2].image.iter_mut() {
+        p.x += 0.09 * gauss(&mut rng);
+        p.y += 0.09 * gauss(&mut rng);
+    }
+    let cal = calibrate(&views, (2048, 1088), &CalibrationParams::default()).unwrap();
+    eprintln!(
+        "view errors {:?} px",
+        cal.views
+            .iter()
+            .map(|v| (v.mean_error_px * 1e3).round() / 1e3)
+            .collect::<Vec<_>>()
+    );
+    assert!(cal.outlier_views.is_empty() && !cal.outliers_excluded);
+    let no_floor = CalibrationParams {
+        outlier_floor_px: 0.0,
+        ..Default::default()
+    };
+    assert_eq!(
+        calibrate(&views, (2048, 1088), &no_floor).unwrap().outlier_views,
+        vec![2]
+    );
+    for bad in [-0.1, 11.0, f64::NAN] {
+        let params = CalibrationParams {
+            outlier_floor_px: bad,
+            ..Default::default()
+        };
+        assert!(matches!(
+            calibrate(&views, (2048, 1088), &params),
+            Err(CameraError::InvalidParameter {
+                name: "outlier_floor_px",
+                ..
+            })
+        ));
+    }
+}
+
 /// A synthetic board of `sq_cols × sq_rows` squares of 40 px (square (0, 0)
 /// dark) on white, turned by 180° when `turned`.
 fn synthetic_board(sq_cols: i64, sq_rows: i64, turned: bool) -> (Vec<u8>, usize, usize) {

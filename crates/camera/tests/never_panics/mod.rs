@@ -124,6 +124,7 @@ fn calibration_params() -> impl Strategy<Value = CalibrationParams> {
                     max_iterations,
                     min_views,
                     exclude_outlier_views: exclude,
+                    outlier_floor_px: 0.15,
                     auto_z,
                 }
             },
