@@ -12,10 +12,11 @@ use serde_json::json;
 use weldscan::calibration_file::CameraFile;
 use weldscan::camera::{DetectParams, GrayImage, PlanarView, detect_checkerboard, planar_target_pose};
 use weldscan::formats::report::{hand_eye_section, write_report};
-use weldscan::formats::{CameraFormat, RobotFormat, hand_eye_to_yaml, read_robot_poses_as};
+use weldscan::formats::{CameraFormat, hand_eye_to_yaml, read_robot_poses_as};
 use weldscan::handeye::{
     HandEyeParams, Method, Refinement, board_half_turn, calibrate_hand_eye, chain_reprojection_error, turn_view,
 };
+use weldscan::recording::PoseLayout;
 use weldscan::recording::list_images;
 
 mod cli;
@@ -80,7 +81,7 @@ struct Args {
     rows: usize,
     square: f64,
     to_mm: f64,
-    robot_format: RobotFormat,
+    robot_format: PoseLayout,
     report: Option<PathBuf>,
     method_name: String,
     method: Method,
@@ -92,7 +93,7 @@ fn parse_args() -> Result<Option<Args>, String> {
     let (mut camera, mut robot, mut images, mut out, mut force) = (None, None, None, None, false);
     let (mut cols, mut rows, mut square, mut to_mm) = (10usize, 6usize, 20.0f64, 1000.0f64);
     let (mut method_name, mut json) = ("refined".to_string(), false);
-    let (mut robot_format, mut report) = (RobotFormat::Matrix, None);
+    let (mut robot_format, mut report) = (PoseLayout::Matrix, None);
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -113,7 +114,7 @@ fn parse_args() -> Result<Option<Args>, String> {
             }
             "--robot-format" => {
                 robot_format = cli::value(&mut it, "--robot-format", "matrix or quaternion")?
-                    .parse::<RobotFormat>()
+                    .parse::<PoseLayout>()
                     .map_err(|e| format!("--robot-format: {e}"))?
             }
             "--report" => report = Some(PathBuf::from(cli::value(&mut it, "--report", "a folder")?)),

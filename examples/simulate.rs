@@ -106,11 +106,10 @@ fn parse() -> Result<Option<(PathBuf, SimulatedSession, bool)>, String> {
             }
             "--robot-units" => spec.robot_units = cli::parse("--robot-units", &val("--robot-units")?)?,
             "--pose-layout" => {
-                spec.pose_layout = match val("--pose-layout")?.as_str() {
-                    "matrix" => PoseLayout::Matrix,
-                    "quaternion" => PoseLayout::Quaternion,
-                    other => return Err(format!("--pose-layout {other:?}: matrix or quaternion")),
-                }
+                let v = val("--pose-layout")?;
+                spec.pose_layout = v
+                    .parse::<PoseLayout>()
+                    .map_err(|_| format!("--pose-layout {v:?}: matrix or quaternion"))?
             }
             "--plain" => plain = true,
             "--force" => force = true,

@@ -82,8 +82,10 @@ impl std::str::FromStr for LengthUnit {
 }
 
 /// The columns of a pose file (after the identifier column; columns are
-/// found by their header names, any order).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+/// found by their header names, any order): the session manifest's
+/// `layout` (`"matrix"`, `"x,y,z,qx,qy,qz,qw"`) and the examples'
+/// `--pose-layout` / `--robot-format` (`matrix`, `quaternion`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 pub enum PoseLayout {
     /// `r11,r12,r13,tx,r21,…,tz` (the recording's: the top three rows of
     /// the 4 × 4 matrix), optionally `q1…q6`.
@@ -93,6 +95,34 @@ pub enum PoseLayout {
     /// `x,y,z,qx,qy,qz,qw`: translation and unit quaternion.
     #[serde(rename = "x,y,z,qx,qy,qz,qw")]
     Quaternion,
+}
+
+impl PoseLayout {
+    /// The flag name: `matrix` or `quaternion`.
+    pub fn key(self) -> &'static str {
+        match self {
+            Self::Matrix => "matrix",
+            Self::Quaternion => "quaternion",
+        }
+    }
+}
+
+impl std::fmt::Display for PoseLayout {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.key())
+    }
+}
+
+impl std::str::FromStr for PoseLayout {
+    type Err = String;
+    /// The flag names `matrix` or `quaternion`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "matrix" => Ok(Self::Matrix),
+            "quaternion" => Ok(Self::Quaternion),
+            other => Err(format!("unknown pose layout {other:?}: matrix or quaternion")),
+        }
+    }
 }
 
 /// Reads a pose file of either [`PoseLayout`] with translations in `unit`.

@@ -9,11 +9,11 @@ use rand::rngs::Xoshiro256PlusPlus as StdRng;
 use rand::{RngExt, SeedableRng};
 use weldscan::calibration_file::CameraFile;
 use weldscan::formats::{
-    CameraFormat, RobotFormat, camera_to_string, hand_eye_from_yaml, hand_eye_to_yaml, parse_camera,
-    parse_quaternion_poses, to_opencv_yaml, to_ros_yaml,
+    CameraFormat, camera_to_string, hand_eye_from_yaml, hand_eye_to_yaml, parse_camera, parse_quaternion_poses,
+    to_opencv_yaml, to_ros_yaml,
 };
 use weldscan::groove::{PcdEncoding, PointCloud, ScanPoint, parse_pcd};
-use weldscan::recording::parse_robot_poses_scaled;
+use weldscan::recording::{PoseLayout, parse_robot_poses_scaled};
 
 fn golden(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -306,8 +306,8 @@ fn quaternion_pose_files_match_the_matrix_layout() {
             .max()
             < 1e-12
     );
-    assert_eq!("quaternion".parse::<RobotFormat>(), Ok(RobotFormat::Quaternion));
-    assert!("euler".parse::<RobotFormat>().is_err());
+    assert_eq!("quaternion".parse::<PoseLayout>(), Ok(PoseLayout::Quaternion));
+    assert!("euler".parse::<PoseLayout>().is_err());
     for bad in [
         "",
         "x,y,z,qx,qy,qz\n0,0,0,0,0,0\n",

@@ -32,9 +32,7 @@ use std::str::FromStr;
 
 pub use camera_yaml::{ROS_CAMERA_NAME, to_opencv_yaml, to_ros_yaml};
 pub use hand_eye::{HandEyeYaml, hand_eye_from_yaml, hand_eye_to_yaml, load_hand_eye_yaml};
-pub use poses::{
-    QUATERNION_NORM_TOLERANCE, RobotFormat, parse_quaternion_poses, read_quaternion_poses, read_robot_poses_as,
-};
+pub use poses::{QUATERNION_NORM_TOLERANCE, parse_quaternion_poses, read_quaternion_poses, read_robot_poses_as};
 
 use crate::Error;
 use crate::calibration_file::{CameraFile, parse_versioned};

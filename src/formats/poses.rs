@@ -2,14 +2,12 @@
 //! tools: one pose per row, `x,y,z,qx,qy,qz,qw` (translation, unit
 //! quaternion), optionally after an identifier column.
 
-use std::fmt;
 use std::path::Path;
-use std::str::FromStr;
 
 use nalgebra::{Isometry3, Vector3};
 
 use crate::Error;
-use crate::recording::{RobotPoseRecord, read_robot_poses_scaled};
+use crate::recording::{PoseLayout, RobotPoseRecord, read_robot_poses_scaled};
 
 use super::hand_eye::checked_quaternion_within;
 use super::yaml::parse_error;
@@ -18,43 +16,6 @@ use super::yaml::parse_error;
 /// (a quaternion in `w, x, y, z` order or in degrees fails this); accepted
 /// ones are renormalised. Dimensionless.
 pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-3;
-
-/// The layout of a robot pose file (`--robot-format`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum RobotFormat {
-    /// Rotation-matrix columns `r11 … r33, tx, ty, tz`
-    /// ([`crate::recording::read_robot_poses`]).
-    Matrix,
-    /// Quaternion columns `x,y,z,qx,qy,qz,qw` ([`parse_quaternion_poses`]).
-    Quaternion,
-}
-
-impl RobotFormat {
-    /// The `--robot-format` name: `matrix` or `quaternion`.
-    pub fn key(self) -> &'static str {
-        match self {
-            RobotFormat::Matrix => "matrix",
-            RobotFormat::Quaternion => "quaternion",
-        }
-    }
-}
-
-impl fmt::Display for RobotFormat {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.key())
-    }
-}
-
-impl FromStr for RobotFormat {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "matrix" => Ok(RobotFormat::Matrix),
-            "quaternion" => Ok(RobotFormat::Quaternion),
-            other => Err(format!("unknown robot format {other:?}: matrix or quaternion")),
-        }
-    }
-}
 
 const QUATERNION_COLUMNS: [&str; 7] = ["x", "y", "z", "qx", "qy", "qz", "qw"];
 
@@ -192,9 +153,9 @@ pub fn read_quaternion_poses(path: &Path, unit_to_mm: f64) -> Result<Vec<RobotPo
 
 /// Reads a robot pose file in `format`, translations in a unit of
 /// `unit_to_mm` mm.
-pub fn read_robot_poses_as(path: &Path, format: RobotFormat, unit_to_mm: f64) -> Result<Vec<RobotPoseRecord>, Error> {
+pub fn read_robot_poses_as(path: &Path, format: PoseLayout, unit_to_mm: f64) -> Result<Vec<RobotPoseRecord>, Error> {
     match format {
-        RobotFormat::Matrix => read_robot_poses_scaled(path, unit_to_mm),
-        RobotFormat::Quaternion => read_quaternion_poses(path, unit_to_mm),
+        PoseLayout::Matrix => read_robot_poses_scaled(path, unit_to_mm),
+        PoseLayout::Quaternion => read_quaternion_poses(path, unit_to_mm),
     }
 }

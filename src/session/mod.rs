@@ -400,35 +400,20 @@ impl Manifest {
     /// # Ok::<(), weldscan::Error>(())
     /// ```
     pub fn parse(text: &str, path: &Path) -> Result<Self, Error> {
-        let err = |line: usize, message: String| Error::Parse {
-            path: path.to_path_buf(),
-            line,
-            message,
-        };
-        let m: Manifest = serde_json::from_str(text).map_err(|e| err(e.line(), e.to_string()))?;
-        if m.format != SESSION_FORMAT || m.version != SESSION_VERSION {
-            return Err(err(
-                1,
-                format!(
-                    "{} version {}, this build reads {SESSION_FORMAT} version {SESSION_VERSION}",
-                    m.format, m.version
-                ),
-            ));
-        }
-        Ok(m)
+        crate::calibration_file::parse_versioned(text, path)
     }
 
     /// Writes the manifest as pretty JSON.
     pub fn save(&self, path: &Path) -> Result<(), Error> {
-        let text = serde_json::to_string_pretty(self).map_err(|e| Error::Parse {
-            path: path.to_path_buf(),
-            line: 0,
-            message: e.to_string(),
-        })?;
-        std::fs::write(path, text).map_err(|source| Error::Write {
-            path: path.to_path_buf(),
-            source,
-        })
+        crate::calibration_file::save_json(self, path)
+    }
+}
+
+impl crate::calibration_file::Versioned for Manifest {
+    const FORMAT: &'static str = SESSION_FORMAT;
+    const VERSION: u32 = SESSION_VERSION;
+    fn format_version(&self) -> (&str, u32) {
+        (&self.format, self.version)
     }
 }
 
