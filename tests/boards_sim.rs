@@ -387,7 +387,7 @@ fn images_without_the_board_are_rejected_with_a_reason() {
 }
 
 /// Median and 95th percentile (nearest rank).
-fn median_p95(mut v: Vec<f64>) -> (f64, f64) {
+pub(crate) fn median_p95(mut v: Vec<f64>) -> (f64, f64) {
     v.sort_by(f64::total_cmp);
     let n = v.len();
     let p95 = v[((0.95 * n as f64).ceil() as usize).clamp(1, n) - 1];

@@ -23,5 +23,6 @@ mod profile_real;
 mod recording;
 mod reference_2019;
 mod session;
+mod session_sweep;
 mod sim_chain;
 mod sim_real;

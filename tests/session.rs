@@ -270,7 +270,7 @@ fn session_fillet_board_9x6() {
 /// The example binary (built by `cargo test` beside the test binary), with
 /// the flags scripts use: `--data DIR --board CxR --square MM --json` and
 /// `--calibration FILE`; and `--data` without a value.
-fn binary_json(args: &[&str]) -> Option<(Option<i32>, String, String)> {
+pub(crate) fn binary_json(args: &[&str]) -> Option<(Option<i32>, String, String)> {
     example("scan_groove", args)
 }
 

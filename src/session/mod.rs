@@ -59,8 +59,8 @@ pub use calibrate::{
 pub use report::{GrooveRun, Reference, ScanGrooveOptions, SessionScan, scan_groove};
 #[cfg(feature = "sim")]
 pub use simulated::{
-    SNAP_STEP_MM, SimulatedScene, SimulatedSession, iso_scene, run_builtin_simulation, scene_joint, scene_name,
-    write_simulated_session,
+    BOARD_IMAGE_FILL, SNAP_STEP_MM, SimulatedScene, SimulatedSession, calibration_distance_mm, iso_scene,
+    run_builtin_simulation, scene_joint, scene_name, write_simulated_session,
 };
 
 /// The `format` field of a session manifest.

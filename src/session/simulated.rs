@@ -43,7 +43,10 @@ pub struct SimulatedSession {
     pub scene: SimulatedScene,
     /// The board.
     pub board: BoardSpec,
-    /// Calibration views (≥ 3).
+    /// Calibration views (≥ 3; 0 writes no calibration part: a folder to
+    /// scan with a saved calibration). The board is held at the scans'
+    /// working distance, or farther where it would not fit the image
+    /// ([`calibration_distance_mm`]).
     pub views: usize,
     /// Scan snaps, 5 mm apart (≥ 1).
     pub snaps: usize,
@@ -293,6 +296,24 @@ fn to_json_text(path: &Path, v: &serde_json::Value) -> Result<String, Error> {
     })
 }
 
+/// Largest part of the image side a calibration board's outline (the outer
+/// edges of its squares) may span at the calibration distance: room for
+/// the views to move and tilt ([`weldscan_sim::ViewSpread`]).
+pub const BOARD_IMAGE_FILL: f64 = 0.7;
+
+/// The distance a simulated session holds `target` at: the scans' working
+/// distance ([`SessionParams::default`]), or farther where the board's
+/// outline would span more than [`BOARD_IMAGE_FILL`] of an image side.
+pub fn calibration_distance_mm(rig: &Rig, target: &BoardTarget) -> f64 {
+    let i = rig.camera.intrinsics;
+    let (w, h) = (rig.camera.image_size.0 as f64, rig.camera.image_size.1 as f64);
+    let s = target.square_mm;
+    // At distance z the image spans w·z/fx by h·z/fy mm.
+    let fit_x = (target.cols as f64 + 1.0) * s * i.fx / (BOARD_IMAGE_FILL * w);
+    let fit_y = (target.rows as f64 + 1.0) * s * i.fy / (BOARD_IMAGE_FILL * h);
+    SessionParams::default().distance_mm.max(fit_x).max(fit_y)
+}
+
 /// Renders a session with the 2019 rig and writes it to `out` (created):
 /// board images, stripe files (rows counting from `stripe_row_origin`),
 /// robot poses (in `robot_units`, `pose_layout`), scan images,
@@ -342,18 +363,20 @@ pub fn write_simulated_session(out: &Path, spec: &SimulatedSession) -> Result<()
         square_mm: spec.board.square_mm,
         ..BoardTarget::board_2019()
     };
-    let cal = calibration_session(
-        &rig,
-        &target,
-        &SessionParams {
+    let (w, h) = rig.camera.image_size;
+    let cal = if spec.views == 0 {
+        None
+    } else {
+        let params = SessionParams {
             count: spec.views,
             seed: spec.seed,
+            distance_mm: calibration_distance_mm(&rig, &target),
             ..Default::default()
-        },
-    )?;
-    let (w, h) = rig.camera.image_size;
-    let mut robot = Vec::with_capacity(cal.views.len());
-    for (k, v) in cal.views.iter().enumerate() {
+        };
+        Some(calibration_session(&rig, &target, &params)?)
+    };
+    let mut robot = Vec::new();
+    for (k, v) in cal.iter().flat_map(|c| &c.views).enumerate() {
         let n = k + 1;
         png(&out.join(format!("calibration/images/{n:02}.png")), &v.image, w, h)?;
         let mut laser = String::from("u,v\n");
@@ -363,10 +386,12 @@ pub fn write_simulated_session(out: &Path, spec: &SimulatedSession) -> Result<()
         write(&out.join(format!("calibration/laser/{n:02}.csv")), &laser)?;
         robot.push((n, v.base_from_flange, Some(v.joints)));
     }
-    write(
-        &out.join("calibration/robot_poses.csv"),
-        &robot_file("view", &robot, spec.robot_units, spec.pose_layout),
-    )?;
+    if cal.is_some() {
+        write(
+            &out.join("calibration/robot_poses.csv"),
+            &robot_file("view", &robot, spec.robot_units, spec.pose_layout),
+        )?;
+    }
     // The scan, the truth per snap, the joint's description.
     // Per snap: the groove values, and what else is known of the section.
     let mut extras: Vec<serde_json::Map<String, serde_json::Value>> = Vec::new();
@@ -463,7 +488,7 @@ pub fn write_simulated_session(out: &Path, spec: &SimulatedSession) -> Result<()
         "laser_plane": {"normal": [rig.laser_plane.normal.x, rig.laser_plane.normal.y, rig.laser_plane.normal.z],
                         "distance_mm": rig.laser_plane.distance},
         "flange_from_camera": matrix_json(&rig.flange_from_camera),
-        "base_from_board": matrix_json(&cal.base_from_board),
+        "base_from_board": cal.as_ref().map(|c| matrix_json(&c.base_from_board)),
         "board": {"cols": target.cols, "rows": target.rows, "square_mm": target.square_mm},
         "base_from_workpiece": matrix_json(&base_from_workpiece),
         "joint": joint_json,
