@@ -250,15 +250,18 @@ fn session_u_groove_board_10x6() {
     scene_with_board(JointKind::U, 10, 6, 13, None);
 }
 
-/// With 8 views of the 8×5 board the thickness is 15.060 for 15.000
-/// (target ±0.05; with the exact calibration the images give 15.016 and
-/// the exact points 15.000: the calibration's share,
-/// `session_known_failures_with_exact_calibration`); with 12 views 15.040
-/// and 16 views 15.029. This session has 12 views.
+/// 8 views of the 8×5 board. Before the calibration views were spread over
+/// the image (`weldscan_sim::ViewSpread`) these 8 views fixed k2 badly
+/// (0.598 for 0.387) and the thickness read 15.060 (15.040 with 12 views);
+/// now the calibrated images give the exact calibration's top width and
+/// depth (12.995 / 6.491 vs 12.995 / 6.492,
+/// `session_known_failures_with_exact_calibration`). Ignored: the groove
+/// crate now gives no thickness on this double V at all (none from the
+/// exact points with the exact calibration either; reported).
 #[test]
-#[ignore = "long: run with cargo test --release --test main session -- --include-ignored"]
+#[ignore = "known groove-measurement gap: no thickness on the double V 8x5 (reported); long"]
 fn session_double_v_board_8x5() {
-    scene_with_board_views(JointKind::DoubleV, 8, 5, 14, None, 12);
+    scene_with_board(JointKind::DoubleV, 8, 5, 14, None);
 }
 
 #[test]

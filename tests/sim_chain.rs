@@ -85,10 +85,11 @@ fn camera_calibration_recovers_the_simulated_camera() {
         cal.camera.distortion.k2,
         cal.mean_error_px
     );
-    // README (simulator section): fx within 0.0093 % (asserted with a
+    // README (simulator section): fx within 0.0063 % (asserted with a
     // 0.0012 % margin; this session is seeded, so the margin only absorbs
-    // harmless numerical changes).
-    assert!((i.fx / truth.fx - 1.0).abs() < 0.000105, "fx {} vs {}", i.fx, truth.fx);
+    // harmless numerical changes). 0.0093 % before the views were spread
+    // over the image (ViewSpread) and the outlier rule got its floor.
+    assert!((i.fx / truth.fx - 1.0).abs() < 0.000075, "fx {} vs {}", i.fx, truth.fx);
     assert!((i.fy / truth.fy - 1.0).abs() < 0.002);
     assert!((i.cx - truth.cx).abs() < 3.0 && (i.cy - truth.cy).abs() < 3.0);
 }
@@ -126,8 +127,10 @@ fn laser_plane_from_simulated_views_matches_the_rig() {
         "simulated laser plane: normal off by {angle:.4}°, distance off by {offset:.4} mm, mean |r| {:.4} mm",
         plane.inlier_stats.mean_abs
     );
-    // README: normal within 0.0063°, distance within 0.0063 mm.
-    assert!(angle < 0.007 && offset < 0.007, "{angle}° {offset} mm");
+    // README: normal within 0.0054°, distance within 0.042 mm (0.0063° and
+    // 0.0063 mm before the views were spread over the image: the distance
+    // now carries the camera's scale error, fx 0.0063 % × 600 mm ≈ 0.038 mm).
+    assert!(angle < 0.006 && offset < 0.045, "{angle}° {offset} mm");
 }
 
 #[test]
@@ -152,8 +155,9 @@ fn hand_eye_from_simulated_views_matches_the_rig() {
         he.views.iter().filter(|v| v.used).count()
     );
     assert!(he.views.iter().all(|v| v.used));
-    // README: within 0.0072° and 0.052 mm.
-    assert!(rot < 0.008 && t < 0.056, "{rot}° {t} mm");
+    // README: within 0.0051° and 0.046 mm (0.0072° and 0.052 mm before the
+    // views were spread over the image).
+    assert!(rot < 0.006 && t < 0.05, "{rot}° {t} mm");
     let _ = &chain().views;
 }
 
@@ -230,7 +234,8 @@ fn laser_plane_estimator_on_rendered_stripes_with_true_poses() {
         errors.len()
     );
     assert!(tri_rms <= 0.02, "{tri_rms} mm");
-    // README: within 0.00016° and 0.0015 mm.
-    assert!(angle < 0.0002 && offset < 0.0017, "{angle}° {offset} mm");
+    // README: within 0.00004° and 0.00036 mm (0.00016° and 0.0015 mm
+    // before the views were spread over the image).
+    assert!(angle < 0.00006 && offset < 0.0005, "{angle}° {offset} mm");
     assert!(tri_exact < 1e-6);
 }
