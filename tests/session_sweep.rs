@@ -10,8 +10,10 @@
 //! median and 95th percentile of |error|, and how often a value the truth
 //! has was not measured.
 //!
-//! Long sweep (about 20 s per session in release on 2 busy cores):
-//! `cargo test --release --test main session_sweep_long -- --ignored --nocapture`.
+//! Long sweep (about 10 s per session in release on 2 busy cores; the
+//! binary is built first: `cargo test --test main` does not rebuild
+//! examples, and a stale binary gives other figures):
+//! `cargo build --release --example scan_groove && cargo test --release --test main session_sweep_long -- --ignored --nocapture`.
 //! The fast subset in the default suite (`session_sweep_fast`) calibrates
 //! two sessions from their board views and scans more joints with those
 //! calibrations (`--calibration`).
@@ -45,6 +47,18 @@ const KEYS: [(&str, bool); 8] = [
     ("right_bevel_deg", false),
     ("included_angle_deg", false),
     ("area_mm2", true),
+];
+
+/// The fast subset's bounds: key, |error| median and p95 (mm, °, area %).
+const BOUNDS: [(&str, f64, f64); 8] = [
+    ("thickness_mm", 0.037, 0.061),
+    ("top_width_mm", 0.015, 0.093),
+    ("depth_mm", 0.067, 3.39),
+    ("root_gap_mm", 0.046, 3.03),
+    ("left_bevel_deg", 0.008, 0.127),
+    ("right_bevel_deg", 0.007, 0.114),
+    ("included_angle_deg", 0.011, 0.124),
+    ("area_mm2", 0.64, 39.5),
 ];
 
 /// One random session.
@@ -161,9 +175,18 @@ fn scan(dir: &Path, d: &Draw, calibration: Option<&Path>) -> Result<GrooveRun, w
     })
 }
 
-/// The `scan_groove` binary on `dir` with `bundle` gives the library's
-/// medians to 1e-9.
+/// The library with the saved `bundle`, and the `scan_groove` binary on
+/// `dir` with it, give `run`'s medians to 1e-9.
 fn check_binary(dir: &Path, d: &Draw, bundle: &Path, run: &GrooveRun) {
+    let again = scan(dir, d, Some(bundle)).unwrap_or_else(|e| panic!("{d}: {e}"));
+    for (k, _) in KEYS {
+        let (a, b) = (run.median(k), again.median(k));
+        assert!(
+            a.zip(b)
+                .map_or(a.is_none() && b.is_none(), |(a, b)| (a - b).abs() <= 1e-9),
+            "saved calibration {d} {k}: {a:?} vs {b:?}"
+        );
+    }
     let source = match d.source {
         ScanSource::Images => "images",
         ScanSource::Stripes => "stripes",
@@ -194,7 +217,7 @@ fn check_binary(dir: &Path, d: &Draw, bundle: &Path, run: &GrooveRun) {
         assert!(
             a.zip(b)
                 .map_or(a.is_none() && b.is_none(), |(a, b)| (a - b).abs() <= 1e-9),
-            "binary {d} {k}: {a:?} vs {b:?}"
+            "binary {d} {k}: {a:?} vs {b:?} (is the binary current? cargo build --example scan_groove)"
         );
     }
     eprintln!("{d}: the scan_groove binary gives the same medians");
@@ -223,8 +246,9 @@ impl Table {
         }
     }
 
-    /// Prints the table; returns the p95 over all classes per key.
-    fn print(&self, label: &str) -> BTreeMap<&'static str, f64> {
+    /// Prints the table; returns the median, p95 and count over all
+    /// classes per key.
+    fn print(&self, label: &str) -> BTreeMap<&'static str, (f64, f64, usize)> {
         eprintln!("{label}: |error| median / p95 (n, not measured); area in %");
         let classes: Vec<&str> = IsoClass::ALL.iter().map(|c| c.key()).collect();
         for class in &classes {
@@ -253,7 +277,7 @@ impl Table {
             if !v.is_empty() {
                 let (m, p) = median_p95(v.clone());
                 eprintln!("  all {k}: median {m:.3} p95 {p:.3} (n {})", v.len());
-                all.insert(k, p);
+                all.insert(k, (m, p, v.len()));
             }
         }
         for f in &self.failed {
@@ -288,18 +312,31 @@ fn sweep(seeds: std::ops::Range<u64>, views: usize, snaps: usize, binary_every: 
 }
 
 #[test]
-#[ignore = "long sweep: cargo test --release --test main session_sweep_long -- --ignored --nocapture"]
+#[ignore = "long sweep: cargo build --release --example scan_groove && cargo test --release --test main session_sweep_long -- --ignored --nocapture"]
 fn session_sweep_long() {
+    // `WELDSCAN_SWEEP_SEEDS=A..B`: those seeds only, each through the binary.
+    if let Ok(r) = std::env::var("WELDSCAN_SWEEP_SEEDS") {
+        let (a, b) = r.split_once("..").expect("A..B");
+        sweep(
+            a.parse().unwrap()..b.parse().unwrap(),
+            8,
+            3,
+            1,
+            "session sweep seeds {r}",
+        );
+        return;
+    }
     sweep(0..40, 8, 3, 10, "session sweep seeds 0..40");
     // Seeds never looked at while developing, run last.
     sweep(9100..9110, 8, 3, 5, "session sweep unseen 9100..9110");
 }
 
 /// The fast subset: two sessions calibrated from their own 8 board views
-/// (one through the binary as well), then ten more joints scanned with
+/// (one through the binary as well), then eight more joints scanned with
 /// those two calibrations (their folders hold no board views).
 #[test]
 fn session_sweep_fast() {
+    let start = std::time::Instant::now();
     let mut table = Table::default();
     let mut bundles = Vec::new();
     let keep = std::env::temp_dir().join(format!("weldscan-sweep-bundles-{}", std::process::id()));
@@ -317,7 +354,8 @@ fn session_sweep_fast() {
         bundles.push(bundle);
         std::fs::remove_dir_all(&dir).ok();
     }
-    for seed in 502..512 {
+    eprintln!("two calibrated sessions: {:.1} s", start.elapsed().as_secs_f64());
+    for seed in 502..510 {
         let d = draw(seed);
         let dir = render(&d, 0, 3);
         let bundle = &bundles[(seed % 2) as usize];
@@ -328,10 +366,22 @@ fn session_sweep_fast() {
         std::fs::remove_dir_all(&dir).ok();
     }
     std::fs::remove_dir_all(&keep).ok();
-    let p95 = table.print("session sweep fast subset seeds 500..512");
+    eprintln!("with eight scans: {:.1} s", start.elapsed().as_secs_f64());
+    let all = table.print("session sweep fast subset seeds 500..510");
     assert!(table.failed.is_empty(), "{:?}", table.failed);
-    // What this subset measures (seeded: the margins only absorb harmless
-    // numerical change); the targets of issue 13 are not all met by the
-    // groove measurement on every ISO class (see the README).
-    let _ = p95;
+    // What this subset measures, all classes together (README, session
+    // sweep): |error| median and p95 bounds, each the measured figure with
+    // a margin of 10 % (at least 0.002; seeded: the margin only absorbs harmless numerical
+    // change; a better groove measurement passes). Several p95 are far
+    // beyond issue 13's targets: the groove measurement's, per class in the
+    // README (V and double V root gaps not found, single-bevel, Y and
+    // double-bevel areas).
+    for (k, median_max, p95_max) in BOUNDS {
+        let (m, p, n) = all[k];
+        assert!(n >= 3, "{k}: measured on {n} sessions");
+        assert!(
+            m <= median_max && p <= p95_max,
+            "{k}: median {m} > {median_max} or p95 {p} > {p95_max}"
+        );
+    }
 }
