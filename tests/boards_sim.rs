@@ -24,8 +24,8 @@ use weldscan::camera::{
 };
 use weldscan::handeye::{HandEyeParams, board_half_turn, calibrate_hand_eye};
 use weldscan::sim::{
-    BoardParams, BoardTarget, CalibrationSession, CalibrationView, Decoy, Rig, SessionParams, calibration_session,
-    render_decoy,
+    BoardParams, BoardTarget, CalibrationSession, CalibrationView, Decoy, Rig, SessionParams, ViewSpread,
+    calibration_session, render_decoy,
 };
 
 /// Boards of the issue: inner corners (cols, rows).
@@ -53,10 +53,11 @@ fn session(
         square_mm,
         margin_mm: square_mm,
     };
-    // Keep the board about as large in the image as the recording's, but
-    // no nearer than 520 mm: the rig's laser line leaves the image below
-    // about 490 mm, and every view has the line on the board.
+    // Keep the board about as large in the image as the recording's. The
+    // rig's laser line leaves the image nearer than about 490 mm: from
+    // 520 mm on every view has the line on the board, nearer none needs it.
     let extent = (cols.max(rows) + 1) as f64 * square_mm;
+    let distance_mm = (600.0 * extent / 220.0).clamp(400.0, 900.0);
     let params = SessionParams {
         count,
         seed,
@@ -68,7 +69,11 @@ fn session(
                 .unwrap_or(BoardParams::default().supersample),
             ..Default::default()
         },
-        distance_mm: (600.0 * extent / 220.0).clamp(520.0, 900.0),
+        distance_mm,
+        spread: ViewSpread {
+            stripe_inset: ViewSpread::default().stripe_inset.filter(|_| distance_mm >= 520.0),
+            ..Default::default()
+        },
         ..Default::default()
     };
     calibration_session(rig, &target, &params).unwrap()
