@@ -27,7 +27,10 @@ pub(super) struct Lines {
 }
 
 /// The key points and parameters derived from [`Lines`].
+#[derive(Clone)]
 pub(super) struct Derived {
+    /// The flanks' lower ends (on the flank lines), with a root gap.
+    pub(super) ends: Option<(Point2<f64>, Point2<f64>)>,
     pub(super) root_gap: f64,
     pub(super) root_face: Option<f64>,
     pub(super) left_edge: Point2<f64>,
@@ -48,7 +51,7 @@ pub(super) struct Derived {
 pub(super) fn derive(l: &Lines) -> Option<Derived> {
     let left_edge = l.top_l.intersection(&l.flank_l)?;
     let right_edge = l.top_r.intersection(&l.flank_r)?;
-    let (root, depth, area, root_gap, root_face) = match l.ends {
+    let (root, depth, area, root_gap, root_face, ends) = match l.ends {
         Some((a, b)) => {
             // Flanks ending apart: the root is between their lower ends.
             let on_floor = |flank: &Line2, p: Point2<f64>| match l.floor {
@@ -66,7 +69,7 @@ pub(super) fn derive(l: &Lines) -> Option<Derived> {
                     .sum::<f64>()
                     .abs()
                 + gap * face.unwrap_or(0.0);
-            (root, l.top_l.signed_distance(&root).abs(), area, gap, face)
+            (root, l.top_l.signed_distance(&root).abs(), area, gap, face, Some((a, b)))
         }
         None => match l.bottom {
             Some((c, r)) => {
@@ -94,12 +97,12 @@ pub(super) fn derive(l: &Lines) -> Option<Derived> {
                         .map(|i| poly[i].coords.perp(&poly[(i + 1) % poly.len()].coords))
                         .sum::<f64>()
                         .abs();
-                (root, l.top_l.signed_distance(&root).abs(), area, 0.0, None)
+                (root, l.top_l.signed_distance(&root).abs(), area, 0.0, None, None)
             }
             None => {
                 let root = l.flank_l.intersection(&l.flank_r)?;
                 let area = 0.5 * ((right_edge - left_edge).perp(&(root - left_edge))).abs();
-                (root, l.top_l.signed_distance(&root).abs(), area, 0.0, None)
+                (root, l.top_l.signed_distance(&root).abs(), area, 0.0, None, None)
             }
         },
     };
@@ -117,6 +120,7 @@ pub(super) fn derive(l: &Lines) -> Option<Derived> {
         (a, b) => a.or(b),
     };
     Some(Derived {
+        ends,
         left_edge,
         right_edge,
         root,

@@ -11,7 +11,7 @@ use crate::GrooveParameter;
 
 /// The parameters whose errors propagate from the key lines (all but a
 /// U's radius, which comes from the circle fit).
-const PROPAGATED: [GrooveParameter; 10] = [
+pub(super) const PROPAGATED: [GrooveParameter; 10] = [
     GrooveParameter::Thickness,
     GrooveParameter::TopWidth,
     GrooveParameter::Depth,
@@ -25,7 +25,7 @@ const PROPAGATED: [GrooveParameter; 10] = [
 ];
 
 /// The [`PROPAGATED`] parameters of `d` (internal units; absent ones 0).
-fn propagated_values(d: &Derived) -> [f64; PROPAGATED.len()] {
+pub(super) fn propagated_values(d: &Derived) -> [f64; PROPAGATED.len()] {
     PROPAGATED.map(|p| match p {
         GrooveParameter::Thickness => d.thickness.unwrap_or(0.0),
         GrooveParameter::TopWidth => d.top_width,

@@ -7,6 +7,7 @@ use super::derive::{Lines, derive};
 use super::errors::propagated_errors;
 use super::fill::fill_surface;
 use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upward};
+use super::model::{Start, fit_models};
 use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops};
 use super::root::{narrow_gap_floor, u_bottom};
@@ -203,7 +204,31 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     };
     let d = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
     let mut se = propagated_errors(&lines, &key, &d);
-    let fill = fill_surface(points, &lines, &d, (end_l, end_r), up, params);
+    // A "fill" at the level of the support the plates rest on is that
+    // support seen through a root gap (flanks ending on it, no root face).
+    let fill = fill_surface(points, &lines, &d, (end_l, end_r), up, params)
+        .filter(|f| d.thickness.is_none_or(|t| (f.depth - t).abs() > 2.0 * params.line_threshold_mm));
+    // An empty V, Y or single bevel: the values of the class's model fitted
+    // to the points (started from the lines), its standard errors from the
+    // fit's covariance.
+    let fitted = (fill.is_none() && bottom.is_none())
+        .then(|| {
+            let start = Start {
+                lines: &lines,
+                derived: &d,
+                tops: (&segments[l], &segments[r]),
+                flanks: (fl.map(|k| &segments[k]), fr.map(|k| &segments[k])),
+            };
+            fit_models(points, &start, params)
+        })
+        .flatten();
+    let d = match fitted {
+        Some(m) => {
+            se = m.standard_errors;
+            m.derived
+        }
+        None => d,
+    };
     // A square face's edge is known to a column: uniform over the spacing.
     if fl.is_none() || fr.is_none() {
         let top = if fl.is_none() { &segments[l] } else { &segments[r] };

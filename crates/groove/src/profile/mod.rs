@@ -16,12 +16,14 @@ mod frame;
 mod lines;
 mod measure;
 mod measurement;
+mod model;
 mod outside;
 mod pairing;
 mod params;
 mod root;
 mod rounded;
 mod segment;
+mod template;
 mod thickness;
 
 pub(crate) use errors::line_error_propagation;

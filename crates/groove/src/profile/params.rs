@@ -73,6 +73,20 @@ pub struct GrooveParams {
     /// between them end on a fill (earlier passes, tacks), not at a gap;
     /// the largest gap of a square butt (I).
     pub max_root_gap_mm: f64,
+    /// Scale (mm) of the Cauchy loss of the groove model fits: a point this
+    /// far from the model weighs half (spatter and reflections farther out
+    /// lose their pull). Range: finite, > 0.
+    pub fit_cauchy_mm: f64,
+    /// Most points a groove model is fitted to (three quarters from the
+    /// groove, the rest from the plate tops; evenly thinned). Range: ≥ 16.
+    pub fit_max_points: usize,
+    /// Most Levenberg–Marquardt iterations of a model fit. Range: ≥ 1.
+    pub fit_max_iterations: usize,
+    /// Weight of the parameter count in the choice among groove models:
+    /// the model with the lowest `n ln(2Σρ/n) + model_penalty · k ln n`
+    /// (`k` parameters, `n` points; 1 is the Bayesian information
+    /// criterion). Range: finite, ≥ 0.
+    pub model_penalty: f64,
 }
 
 impl Default for GrooveParams {
@@ -82,7 +96,9 @@ impl Default for GrooveParams {
     /// within 3 mm of the highest level, flank ends at a 20° turn, fillet
     /// legs 45°–135° apart, rounded roots of radius 1–30 mm curving 0.3 mm
     /// from their chord, the underside at most 8 mm below the groove's
-    /// lowest seen point, root gaps up to 5 mm.
+    /// lowest seen point, root gaps up to 5 mm; model fits with a 0.1 mm
+    /// Cauchy scale on at most 256 points in at most 30 iterations, chosen by
+    /// the Bayesian information criterion.
     fn default() -> Self {
         Self {
             line_threshold_mm: 0.2,
@@ -108,6 +124,10 @@ impl Default for GrooveParams {
             min_arc_sagitta_mm: 0.3,
             max_unseen_root_mm: 8.0,
             max_root_gap_mm: 5.0,
+            fit_cauchy_mm: 0.1,
+            fit_max_points: 256,
+            fit_max_iterations: 30,
+            model_penalty: 1.0,
         }
     }
 }
@@ -139,6 +159,7 @@ impl GrooveParams {
             ("min_arc_sagitta_mm", self.min_arc_sagitta_mm),
             ("max_unseen_root_mm", self.max_unseen_root_mm),
             ("max_root_gap_mm", self.max_root_gap_mm),
+            ("fit_cauchy_mm", self.fit_cauchy_mm),
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
@@ -152,6 +173,12 @@ impl GrooveParams {
             if !(v.is_finite() && v >= 0.0) {
                 return bad(name, v, "finite and >= 0 (mm)");
             }
+        }
+        if !(self.model_penalty.is_finite() && self.model_penalty >= 0.0) {
+            return bad("model_penalty", self.model_penalty, "finite and >= 0");
+        }
+        if self.fit_max_points < 16 {
+            return bad("fit_max_points", self.fit_max_points as f64, ">= 16");
         }
         let half_pi = std::f64::consts::FRAC_PI_2;
         for (name, v) in [("flat_angle", self.flat_angle), ("end_turn_angle", self.end_turn_angle)] {
@@ -181,6 +208,7 @@ impl GrooveParams {
             ("min_segment_points", self.min_segment_points, 3),
             ("max_segments", self.max_segments, 1),
             ("ransac_points", self.ransac_points, 3),
+            ("fit_max_iterations", self.fit_max_iterations, 1),
         ] {
             if v < min {
                 return bad(

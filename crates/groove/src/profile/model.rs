@@ -1,0 +1,518 @@
+//! Per-class groove models of ISO 9692-1, fitted to the profile points
+//! ([`template`](super::template)), and the choice among them.
+//!
+//! The models, in the profile frame (`up` the left plate top's normal):
+//!
+//! - **V** (1.3): plate top rays from the edges, flanks from the edges to
+//!   one root point. Parameters: the two edges, the root, the two tops'
+//!   angles.
+//! - **Gap** (Y, 1.5; a V with a root gap): flanks from the edges down to
+//!   their lower ends (the root faces' tops), root faces dropping from the
+//!   ends to the floor seen through the gap when it is seen (a floor
+//!   parallel to the left top); parameters as V with two ends for the root,
+//!   plus the floor's level.
+//! - **Bevel** (1.9): one flank from its edge to its end, the other plate's
+//!   square face normal to its top through its edge, the floor when seen.
+//!   The square edge's position along its top is not seen from above (the
+//!   top stops at it): it stays where the segmentation put it (half a
+//!   sample beyond the last top sample) and only its height is fitted.
+//!
+//! Derived values (width, depth, bevels, gap, root face, area) come from
+//! the fitted model's lines through [`derive`], their standard errors from
+//! the fit's covariance. Among candidate models the one with the lowest
+//! penalised cost ([`TemplateFit::criterion`]) is taken.
+
+use nalgebra::{Point2, Unit, Vector2};
+use weldscan_geometry::Line2;
+
+use super::derive::{Derived, Lines, derive};
+use super::errors::{PROPAGATED, propagated_values};
+use super::lines::{Project, upward};
+use super::measurement::ParameterValues;
+use super::template::{Chains, FitSettings, Template, TemplateFit, fit_template};
+use super::{GrooveParams, Segment};
+
+/// Length (mm) of the plate top rays: longer than any profile.
+const RAY_MM: f64 = 1.0e3;
+
+/// Which side's plate has the square face of a single bevel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum SquareSide {
+    Left,
+    Right,
+}
+
+/// A groove model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum Shape {
+    /// Flanks meeting at a root point.
+    V,
+    /// Flanks ending apart (root gap), root faces, the floor when seen.
+    Gap { floor: bool },
+    /// One flank, one square face (its edge's position along the top fixed
+    /// at `edge`, its height moved along `normal`), the floor when seen.
+    Bevel {
+        square: SquareSide,
+        edge: Point2<f64>,
+        normal: Vector2<f64>,
+        floor: bool,
+    },
+}
+
+/// A shape with the sign of "up" in the frame (`h` grows upwards for
+/// `sign > 0`).
+struct Model {
+    shape: Shape,
+    sign: f64,
+}
+
+fn dir(phi: f64) -> Vector2<f64> {
+    Vector2::new(phi.cos(), phi.sin())
+}
+
+/// Geometry of a shape's parameters.
+struct Geometry {
+    el: Point2<f64>,
+    er: Point2<f64>,
+    /// Lower ends of the left and right flank (the root twice for a V; the
+    /// square face's point at the flank end's level for a bevel).
+    al: Point2<f64>,
+    ar: Point2<f64>,
+    phi_l: f64,
+    phi_r: f64,
+    floor: Option<f64>,
+}
+
+impl Model {
+    fn up(&self, phi: f64) -> Vector2<f64> {
+        Vector2::new(-phi.sin(), phi.cos()) * self.sign
+    }
+
+    fn geometry(&self, p: &[f64]) -> Option<Geometry> {
+        if p.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let pt = |i: usize| Point2::new(p[i], p[i + 1]);
+        let g = match self.shape {
+            Shape::V => Geometry {
+                el: pt(0),
+                al: pt(2),
+                ar: pt(2),
+                er: pt(4),
+                phi_l: p[6],
+                phi_r: p[7],
+                floor: None,
+            },
+            Shape::Gap { floor } => Geometry {
+                el: pt(0),
+                al: pt(2),
+                ar: pt(4),
+                er: pt(6),
+                phi_l: p[8],
+                phi_r: p[9],
+                floor: floor.then(|| p[10]),
+            },
+            Shape::Bevel {
+                square,
+                edge,
+                normal,
+                floor,
+            } => {
+                let (phi_l, phi_r) = (p[4], p[5]);
+                let floor = floor.then(|| p[6]);
+                match square {
+                    SquareSide::Right => {
+                        let (el, al, er) = (pt(0), pt(2), edge + normal * p[3]);
+                        let up_r = self.up(phi_r);
+                        let ar = er - up_r * (up_r.dot(&(er - al)));
+                        Geometry {
+                            el,
+                            al,
+                            ar,
+                            er,
+                            phi_l,
+                            phi_r,
+                            floor,
+                        }
+                    }
+                    SquareSide::Left => {
+                        let (el, ar, er) = (edge + normal * p[0], pt(1), pt(3));
+                        let up_l = self.up(phi_l);
+                        let al = el - up_l * (up_l.dot(&(el - ar)));
+                        Geometry {
+                            el,
+                            al,
+                            ar,
+                            er,
+                            phi_l,
+                            phi_r,
+                            floor,
+                        }
+                    }
+                }
+            }
+        };
+        Some(g)
+    }
+
+    fn len(&self) -> usize {
+        match self.shape {
+            Shape::V => 8,
+            Shape::Gap { floor } => 10 + usize::from(floor),
+            Shape::Bevel { floor, .. } => 6 + usize::from(floor),
+        }
+    }
+
+    /// The model's lines (tops, flanks or square faces), with its ends and
+    /// floor, the support and the rest taken from `base`.
+    fn lines(&self, p: &[f64], base: &Lines) -> Option<Lines> {
+        let g = self.geometry(p)?;
+        let top = |at: Point2<f64>, phi: f64| Line2::from_point_direction(&at, &dir(phi)).ok();
+        let top_l = top(g.el, g.phi_l)?;
+        let top_r = top(g.er, g.phi_r)?;
+        let (flank_l, flank_r) = match self.shape {
+            Shape::Bevel {
+                square: SquareSide::Left,
+                ..
+            } => (
+                Line2::from_point_direction(&g.el, &self.up(g.phi_l)).ok()?,
+                Line2::through(&g.ar, &g.er).ok()?,
+            ),
+            Shape::Bevel {
+                square: SquareSide::Right,
+                ..
+            } => (
+                Line2::through(&g.el, &g.al).ok()?,
+                Line2::from_point_direction(&g.er, &self.up(g.phi_r)).ok()?,
+            ),
+            _ => (Line2::through(&g.el, &g.al).ok()?, Line2::through(&g.ar, &g.er).ok()?),
+        };
+        let up = self.up(g.phi_l);
+        let floor = g.floor.map(|f| Line2 {
+            normal: Unit::new_unchecked(up),
+            distance: f,
+        });
+        Some(Lines {
+            top_l,
+            flank_l,
+            flank_r,
+            top_r,
+            ends: (!matches!(self.shape, Shape::V)).then_some((g.al, g.ar)),
+            floor,
+            bottom: None,
+            meets_floor: false,
+            ..*base
+        })
+    }
+}
+
+impl Template for Model {
+    fn len(&self) -> usize {
+        Model::len(self)
+    }
+
+    fn chains(&self, p: &[f64]) -> Option<Chains> {
+        let g = self.geometry(p)?;
+        let far_l = g.el - dir(g.phi_l) * RAY_MM;
+        let far_r = g.er + dir(g.phi_r) * RAY_MM;
+        let up = self.up(g.phi_l);
+        let drop = |a: Point2<f64>, f: f64| a - up * (up.dot(&a.coords) - f);
+        Some(match (self.shape, g.floor) {
+            (Shape::V, _) => vec![vec![far_l, g.el, g.al, g.er, far_r]],
+            (_, Some(f)) => vec![vec![far_l, g.el, g.al, drop(g.al, f), drop(g.ar, f), g.ar, g.er, far_r]],
+            (_, None) => vec![vec![far_l, g.el, g.al], vec![g.ar, g.er, far_r]],
+        })
+    }
+}
+
+/// A fitted model with what it gives.
+pub(super) struct ModelFit {
+    /// The derived values.
+    pub(super) derived: Derived,
+    /// Standard errors of the derived values (internal units).
+    pub(super) standard_errors: ParameterValues,
+    /// The penalised cost it was chosen by.
+    pub(super) criterion: f64,
+}
+
+/// The points the models are fitted to: those between the outer ends of
+/// the two plate tops, the groove's (within `margin` of the edges) thinned
+/// to three quarters of `max_points`, the tops' to the rest.
+fn fit_points(
+    points: &[Point2<f64>],
+    tops: (&Segment, &Segment),
+    edges: (Point2<f64>, Point2<f64>),
+    margin: f64,
+    max_points: usize,
+) -> Vec<Point2<f64>> {
+    let (s0, s1) = (tops.0.s_range().0, tops.1.s_range().1);
+    let (g0, g1) = (edges.0.x.min(edges.1.x) - margin, edges.0.x.max(edges.1.x) + margin);
+    let inside = |p: &&Point2<f64>| p.x >= g0 && p.x <= g1;
+    let groove: Vec<Point2<f64>> = points.iter().filter(inside).copied().collect();
+    let outer: Vec<Point2<f64>> = points
+        .iter()
+        .filter(|p| p.x >= s0 && p.x <= s1 && !inside(p))
+        .copied()
+        .collect();
+    let thin = |v: Vec<Point2<f64>>, cap: usize| -> Vec<Point2<f64>> {
+        let stride = v.len().div_ceil(cap.max(1)).max(1);
+        v.into_iter().step_by(stride).collect()
+    };
+    let cap_groove = (3 * max_points) / 4;
+    let mut out = thin(groove, cap_groove);
+    out.extend(thin(outer, max_points - cap_groove));
+    out
+}
+
+/// The starting parameters of `shape` from the lines' key points.
+fn start(shape: &Shape, d: &Derived, lines: &Lines, floor: Option<f64>) -> Vec<f64> {
+    let phi = |l: &Line2| {
+        let v = l.direction();
+        let v = if v.x < 0.0 { -v } else { v };
+        v.y.atan2(v.x)
+    };
+    let (phi_l, phi_r) = (phi(&lines.top_l), phi(&lines.top_r));
+    let (al, ar) = d.ends.unwrap_or((d.root, d.root));
+    let f = floor.unwrap_or(0.0);
+    let mut p = match shape {
+        Shape::V => vec![d.left_edge.x, d.left_edge.y, d.root.x, d.root.y, d.right_edge.x, d.right_edge.y],
+        Shape::Gap { .. } => vec![
+            d.left_edge.x,
+            d.left_edge.y,
+            al.x,
+            al.y,
+            ar.x,
+            ar.y,
+            d.right_edge.x,
+            d.right_edge.y,
+        ],
+        Shape::Bevel {
+            square: SquareSide::Right,
+            ..
+        } => vec![d.left_edge.x, d.left_edge.y, al.x, al.y, 0.0],
+        Shape::Bevel {
+            square: SquareSide::Left,
+            ..
+        } => vec![0.0, ar.x, ar.y, d.right_edge.x, d.right_edge.y],
+    };
+    p.extend([phi_l, phi_r]);
+    let with_floor = match shape {
+        Shape::V => false,
+        Shape::Gap { floor } | Shape::Bevel { floor, .. } => *floor,
+    };
+    if with_floor {
+        p.push(f);
+    }
+    p
+}
+
+/// The floor's level (along the left top's upward normal) seen between
+/// the flank ends: the median of the points between them (along `s`) off
+/// both flank lines by more than `off` and not above the higher end by
+/// more, when at least three.
+fn floor_level(
+    points: &[Point2<f64>],
+    lines: &Lines,
+    ends: (Point2<f64>, Point2<f64>),
+    up: Vector2<f64>,
+    off: f64,
+) -> Option<f64> {
+    let (a, b) = ends;
+    let (s0, s1) = (a.x.min(b.x), a.x.max(b.x));
+    let highest = up.dot(&a.coords).max(up.dot(&b.coords));
+    let mut levels: Vec<f64> = points
+        .iter()
+        .filter(|p| {
+            p.x > s0 && p.x < s1 && lines.flank_l.signed_distance(p).abs() > off && lines.flank_r.signed_distance(p).abs() > off
+        })
+        .map(|p| up.dot(&p.coords))
+        .filter(|h| *h < highest + off)
+        .collect();
+    if levels.len() < 3 {
+        return None;
+    }
+    weldscan_geometry::median(&mut levels)
+}
+
+/// What [`fit_models`] starts from: the lines measurement's lines, values,
+/// the segments of the tops and flanks, and its choice of class.
+pub(super) struct Start<'a> {
+    pub(super) lines: &'a Lines,
+    pub(super) derived: &'a Derived,
+    pub(super) tops: (&'a Segment, &'a Segment),
+    /// Left and right flank pieces (`None`: a square face).
+    pub(super) flanks: (Option<&'a Segment>, Option<&'a Segment>),
+}
+
+/// Fits the candidate models of the joint the lines show and returns the
+/// one with the lowest penalised cost; `None` when no model could be fitted.
+///
+/// Candidates: a single bevel's bevel model, with and without a floor when
+/// one may be seen; for two flanks whose ends the segmentation found apart,
+/// the gap model (with the floor when seen); for two flanks meeting, the
+/// V model and the gap model started from the flank pieces' lowest points
+/// (a Y whose root faces the segmentation did not separate); the V only
+/// when a point is seen near its root.
+pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParams) -> Option<ModelFit> {
+    let (lines, d) = (s.lines, s.derived);
+    let sign = upward(&lines.top_l).y.signum();
+    let up = upward(&lines.top_l);
+    let pts = fit_points(
+        points,
+        s.tops,
+        (d.left_edge, d.right_edge),
+        params.corner_trim_mm,
+        params.fit_max_points,
+    );
+    let settings = FitSettings {
+        cauchy_mm: params.fit_cauchy_mm,
+        max_iterations: params.fit_max_iterations,
+    };
+    let below = params.line_threshold_mm;
+    let floor_of = |ends: (Point2<f64>, Point2<f64>)| {
+        lines
+            .floor
+            .map(|f| f.distance * f.normal.dot(&up).signum())
+            .or_else(|| floor_level(&pts, lines, ends, up, below))
+    };
+    let mut candidates: Vec<(Shape, Vec<f64>)> = Vec::new();
+    let mut add = |shape: Shape, derived: &Derived, floor: Option<f64>| {
+        candidates.push((shape, start(&shape, derived, lines, floor)));
+    };
+    match s.flanks {
+        (Some(_), Some(_)) if d.ends.is_some() => {
+            let f = floor_of(d.ends?);
+            add(Shape::Gap { floor: f.is_some() }, d, f);
+        }
+        (Some(fl), Some(fr)) => {
+            add(Shape::V, d, None);
+            let ends = (
+                lines.flank_l.project(fl.points.last()?),
+                lines.flank_r.project(fr.points.first()?),
+            );
+            let g = Derived {
+                ends: Some(ends),
+                ..d.clone()
+            };
+            let f = floor_of(ends);
+            add(Shape::Gap { floor: f.is_some() }, &g, f);
+        }
+        (fl, _) => {
+            let square = if fl.is_none() { SquareSide::Left } else { SquareSide::Right };
+            let (edge, top) = match square {
+                SquareSide::Left => (d.left_edge, &lines.top_l),
+                SquareSide::Right => (d.right_edge, &lines.top_r),
+            };
+            let normal = upward(top);
+            let ends = d.ends.unwrap_or((d.root, d.root));
+            let f = floor_of(ends);
+            for floor in [false, true] {
+                if floor && f.is_none() {
+                    continue;
+                }
+                add(
+                    Shape::Bevel {
+                        square,
+                        edge,
+                        normal,
+                        floor,
+                    },
+                    d,
+                    f,
+                );
+            }
+        }
+    }
+    candidates
+        .into_iter()
+        .filter_map(|(shape, p0)| {
+            let model = Model { shape, sign };
+            let fit = fit_template(&model, &p0, &pts, &settings)?;
+            let lines = model.lines(&fit.p, lines)?;
+            let derived = derive(&lines)?;
+            // Flanks meet only where that is seen: a V whose root has no
+            // point within `end_hole_mm` (the hole that ends a flank) has
+            // its flanks ending apart over a hole, which the gap model
+            // explains as well with nothing predicted where nothing is seen.
+            if shape == Shape::V && !pts.iter().any(|q| (q - derived.root).norm() <= params.end_hole_mm) {
+                return None;
+            }
+            let criterion = fit.criterion(params.model_penalty);
+            let standard_errors = standard_errors(&model, &fit, s.lines);
+            Some(ModelFit {
+                derived,
+                standard_errors,
+                criterion,
+            })
+        })
+        .min_by(|a, b| a.criterion.total_cmp(&b.criterion))
+}
+
+/// The derived values' standard errors from the fit's covariance.
+fn standard_errors(model: &Model, fit: &TemplateFit, base: &Lines) -> ParameterValues {
+    let se = fit.propagate(|p| {
+        let l = model.lines(p, base)?;
+        derive(&l).map(|d| propagated_values(&d))
+    });
+    let mut out = ParameterValues::default();
+    if let Some(se) = se {
+        for (p, e) in PROPAGATED.into_iter().zip(se) {
+            out.set(p, Some(e));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model_profile(shape: Shape, p: &[f64], step: f64) -> Vec<Point2<f64>> {
+        // Sample the chains' visible surface by vertical rays every `step`.
+        let m = Model { shape, sign: 1.0 };
+        let chains = m.chains(p).unwrap();
+        let mut out = Vec::new();
+        let mut s = -30.0;
+        while s <= 30.0 {
+            let mut best: Option<f64> = None;
+            for ch in &chains {
+                for w in ch.windows(2) {
+                    let (a, b) = (w[0], w[1]);
+                    if (a.x - s) * (b.x - s) <= 0.0 && (b.x - a.x).abs() > 1e-9 {
+                        let h = a.y + (b.y - a.y) * (s - a.x) / (b.x - a.x);
+                        best = Some(best.map_or(h, |x: f64| x.max(h)));
+                    }
+                }
+            }
+            if let Some(h) = best {
+                out.push(Point2::new(s, h));
+            }
+            s += step;
+        }
+        out
+    }
+
+    #[test]
+    fn a_v_model_is_recovered_exactly_from_its_own_samples() {
+        let truth = [-10.0, 0.0, 0.3, -12.0, 10.0, 0.5, 0.01, 0.02];
+        let pts = model_profile(Shape::V, &truth, 0.05);
+        let m = Model {
+            shape: Shape::V,
+            sign: 1.0,
+        };
+        let start: Vec<f64> = truth.iter().enumerate().map(|(i, v)| v + 0.05 * (i % 3) as f64).collect();
+        let f = fit_template(
+            &m,
+            &start,
+            &pts,
+            &FitSettings {
+                cauchy_mm: 0.1,
+                max_iterations: 50,
+            },
+        )
+        .unwrap();
+        for (a, b) in f.p.iter().zip(&truth) {
+            assert!((a - b).abs() < 1e-6, "{:?}", f.p);
+        }
+    }
+}
