@@ -118,11 +118,11 @@ impl Model {
                 normal,
                 floor,
             } => {
-                let (phi_l, phi_r) = (p[4], p[5]);
-                let floor = floor.then(|| p[6]);
+                let (phi_l, phi_r) = (p[5], p[6]);
+                let floor = floor.then(|| p[7]);
                 match square {
                     SquareSide::Right => {
-                        let (el, al, er) = (pt(0), pt(2), edge + normal * p[3]);
+                        let (el, al, er) = (pt(0), pt(2), edge + normal * p[4]);
                         let up_r = self.up(phi_r);
                         let ar = er - up_r * (up_r.dot(&(er - al)));
                         Geometry {
@@ -159,7 +159,7 @@ impl Model {
         match self.shape {
             Shape::V => 8,
             Shape::Gap { floor } => 10 + usize::from(floor),
-            Shape::Bevel { floor, .. } => 6 + usize::from(floor),
+            Shape::Bevel { floor, .. } => 7 + usize::from(floor),
         }
     }
 
@@ -490,6 +490,99 @@ mod tests {
             s += step;
         }
         out
+    }
+
+    /// A seeded standard normal draw (xorshift64* and Box–Muller).
+    fn normal(state: &mut u64) -> f64 {
+        let mut uniform = || {
+            *state ^= *state >> 12;
+            *state ^= *state << 25;
+            *state ^= *state >> 27;
+            ((state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        };
+        let (a, b) = (uniform(), uniform());
+        (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
+    }
+
+    fn settings() -> FitSettings {
+        FitSettings {
+            cauchy_mm: 0.1,
+            max_iterations: 50,
+        }
+    }
+
+    /// Exact recovery from noise-free samples every 0.05 mm: every
+    /// parameter to 1e-6, but a flank end where the flank meets a root face
+    /// or square face seen edge-on (`ends`: its coordinates' indices), which
+    /// is known to a sample along its flank (its flank's direction to 1e-6).
+    fn recovers(shape: Shape, truth: &[f64], ends: &[usize]) {
+        let pts = model_profile(shape, truth, 0.05);
+        let m = Model { shape, sign: 1.0 };
+        let start: Vec<f64> = truth.iter().enumerate().map(|(i, v)| v + 0.03 * (i % 3) as f64).collect();
+        let f = fit_template(&m, &start, &pts, &settings()).unwrap();
+        for (i, (a, b)) in f.p.iter().zip(truth).enumerate() {
+            let tol = if ends.contains(&i) { 0.1 } else { 1e-6 };
+            assert!((a - b).abs() < tol, "{shape:?}: {:?} vs {truth:?}", f.p);
+        }
+        let (g, t) = (m.geometry(&f.p).unwrap(), m.geometry(truth).unwrap());
+        let slope = |a: Point2<f64>, b: Point2<f64>| (b - a).normalize();
+        assert!((slope(g.el, g.al) - slope(t.el, t.al)).norm() < 1e-6);
+        assert!((slope(g.ar, g.er) - slope(t.ar, t.er)).norm() < 1e-6);
+    }
+
+    #[test]
+    fn gap_and_bevel_models_are_recovered_exactly_from_their_own_samples() {
+        // A Y: ends 1.5 mm above a floor at −12, 3 mm apart.
+        recovers(
+            Shape::Gap { floor: true },
+            &[-10.0, 0.0, -1.5, -10.5, 1.5, -10.4, 10.0, 0.3, 0.01, 0.02, -12.0],
+            &[2, 3, 4, 5],
+        );
+        // A single bevel with its square face on the right at s = 2.
+        recovers(
+            Shape::Bevel {
+                square: SquareSide::Right,
+                edge: Point2::new(2.0, 0.2),
+                normal: Vector2::y(),
+                floor: true,
+            },
+            &[-10.0, 0.0, 0.5, -10.0, 0.1, 0.01, 0.0, -11.0],
+            &[2, 3],
+        );
+    }
+
+    #[test]
+    fn standard_errors_match_the_scatter_of_noisy_draws() {
+        // A V sampled every 0.1 mm with 0.02 mm noise, 60 seeded draws: the
+        // reported standard errors of width, depth and included angle are
+        // within a factor 1.5 of the draws' standard deviations.
+        let truth = [-10.0, 0.0, 0.0, -12.0, 10.0, 0.0, 0.0, 0.0];
+        let clean = model_profile(Shape::V, &truth, 0.1);
+        let m = Model {
+            shape: Shape::V,
+            sign: 1.0,
+        };
+        let value = |p: &[f64]| -> Option<[f64; 3]> {
+            let g = m.geometry(p)?;
+            let (a, b) = (g.el - g.al, g.er - g.al);
+            let angle = (a.dot(&b) / (a.norm() * b.norm())).acos();
+            Some([g.er.x - g.el.x, 0.5 * (g.el.y + g.er.y) - g.al.y, angle])
+        };
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let (mut values, mut errors) = (Vec::new(), Vec::new());
+        for _ in 0..60 {
+            let pts: Vec<Point2<f64>> = clean.iter().map(|p| Point2::new(p.x, p.y + 0.02 * normal(&mut state))).collect();
+            let f = fit_template(&m, &truth, &pts, &settings()).unwrap();
+            values.push(value(&f.p).unwrap());
+            errors.push(f.propagate(value).unwrap());
+        }
+        for k in 0..3 {
+            let n = values.len() as f64;
+            let mean = values.iter().map(|v| v[k]).sum::<f64>() / n;
+            let sd = (values.iter().map(|v| (v[k] - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+            let se = errors.iter().map(|e| e[k]).sum::<f64>() / n;
+            assert!(se / sd < 1.5 && sd / se < 1.5, "value {k}: reported {se}, scatter {sd}");
+        }
     }
 
     #[test]
