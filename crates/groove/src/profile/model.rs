@@ -231,8 +231,6 @@ pub(super) struct ModelFit {
     pub(super) derived: Derived,
     /// Standard errors of the derived values (internal units).
     pub(super) standard_errors: ParameterValues,
-    /// The penalised cost it was chosen by.
-    pub(super) criterion: f64,
 }
 
 /// The points the models are fitted to: those between the outer ends of
@@ -385,7 +383,14 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
             add(Shape::Gap { floor: f.is_some() }, d, f);
         }
         (Some(fl), Some(fr)) => {
-            add(Shape::V, d, None);
+            // Flanks meet only where that is seen: a V whose root has no
+            // point within `end_hole_mm` (the hole that ends a flank) has
+            // its flanks ending apart over a hole, which the gap model
+            // explains as well with nothing predicted where nothing is seen
+            // (checked again on the fitted root).
+            if seen_near(&pts, d.root, params.end_hole_mm) {
+                add(Shape::V, d, None);
+            }
             let ends = (
                 lines.flank_l.project(fl.points.last()?),
                 lines.flank_r.project(fr.points.first()?),
@@ -423,29 +428,52 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
             }
         }
     }
-    candidates
-        .into_iter()
-        .filter_map(|(shape, p0)| {
-            let model = Model { shape, sign };
-            let fit = fit_template(&model, &p0, &pts, &settings)?;
-            let lines = model.lines(&fit.p, lines)?;
-            let derived = derive(&lines)?;
-            // Flanks meet only where that is seen: a V whose root has no
-            // point within `end_hole_mm` (the hole that ends a flank) has
-            // its flanks ending apart over a hole, which the gap model
-            // explains as well with nothing predicted where nothing is seen.
-            if shape == Shape::V && !pts.iter().any(|q| (q - derived.root).norm() <= params.end_hole_mm) {
-                return None;
+    // Simplest first; a model every fitted point lies within the line
+    // threshold of leaves a richer one nothing to explain.
+    let mut best: Option<(Model, TemplateFit, Derived, f64)> = None;
+    for (shape, p0) in candidates {
+        if best.as_ref().is_some_and(|b| b.1.max_residual <= params.line_threshold_mm) {
+            break;
+        }
+        let model = Model { shape, sign };
+        let Some(fit) = fit_template(&model, &p0, &pts, &settings) else {
+            continue;
+        };
+        let Some(derived) = model.lines(&fit.p, lines).and_then(|l| derive(&l)) else {
+            continue;
+        };
+        if shape == Shape::V && !seen_near(&pts, derived.root, params.end_hole_mm) {
+            continue;
+        }
+        // A floor must keep the points it was started from (robust
+        // losses let a floor they left drift away).
+        let floor = model.lines(&fit.p, lines).and_then(|l| l.floor);
+        if let (Some(f), Some((a, b))) = (floor, derived.ends) {
+            let (s0, s1) = (a.x.min(b.x), a.x.max(b.x));
+            let on = pts
+                .iter()
+                .filter(|q| q.x >= s0 && q.x <= s1 && f.signed_distance(q).abs() <= params.line_threshold_mm)
+                .count();
+            if on < 3 {
+                continue;
             }
-            let criterion = fit.criterion(params.model_penalty);
-            let standard_errors = standard_errors(&model, &fit, s.lines);
-            Some(ModelFit {
-                derived,
-                standard_errors,
-                criterion,
-            })
-        })
-        .min_by(|a, b| a.criterion.total_cmp(&b.criterion))
+        }
+        let criterion = fit.criterion(params.model_penalty);
+        if best.as_ref().is_none_or(|b| criterion < b.3) {
+            best = Some((model, fit, derived, criterion));
+        }
+    }
+    let (model, fit, derived, _) = best?;
+    let standard_errors = standard_errors(&model, &fit, s.lines);
+    Some(ModelFit {
+        derived,
+        standard_errors,
+    })
+}
+
+/// Whether a point lies within `radius` of `at`.
+fn seen_near(points: &[Point2<f64>], at: Point2<f64>, radius: f64) -> bool {
+    points.iter().any(|q| (q - at).norm() <= radius)
 }
 
 /// The derived values' standard errors from the fit's covariance.

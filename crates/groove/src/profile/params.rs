@@ -97,7 +97,7 @@ impl Default for GrooveParams {
     /// legs 45°–135° apart, rounded roots of radius 1–30 mm curving 0.3 mm
     /// from their chord, the underside at most 8 mm below the groove's
     /// lowest seen point, root gaps up to 5 mm; model fits with a 0.1 mm
-    /// Cauchy scale on at most 256 points in at most 30 iterations, chosen by
+    /// Cauchy scale on at most 128 points in at most 30 iterations, chosen by
     /// the Bayesian information criterion.
     fn default() -> Self {
         Self {
@@ -125,7 +125,7 @@ impl Default for GrooveParams {
             max_unseen_root_mm: 8.0,
             max_root_gap_mm: 5.0,
             fit_cauchy_mm: 0.1,
-            fit_max_points: 256,
+            fit_max_points: 128,
             fit_max_iterations: 30,
             model_penalty: 1.0,
         }

@@ -50,52 +50,56 @@ pub(super) struct TemplateFit {
     pub(super) cost: f64,
     /// Number of points fitted.
     pub(super) n: usize,
+    /// Largest absolute residual at `p` (mm).
+    pub(super) max_residual: f64,
 }
 
-/// Nearest segment of `chains` to `q`: (chain, index of the segment's first
-/// vertex, foot parameter `u` in [0, 1], signed or unsigned distance,
-/// gradient of the distance by `q`).
-fn nearest(chains: &Chains, q: &Point2<f64>) -> Option<(usize, usize, f64, f64, Vector2<f64>)> {
-    let mut best: Option<(usize, usize, f64, f64)> = None;
-    for (c, chain) in chains.iter().enumerate() {
-        for i in 0..chain.len().saturating_sub(1) {
-            let (a, b) = (chain[i], chain[i + 1]);
-            let ab = b - a;
-            let l2 = ab.norm_squared();
-            let u = if l2 > 1e-24 {
-                ((q - a).dot(&ab) / l2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let d2 = (q - (a + ab * u)).norm_squared();
-            if best.is_none_or(|b| d2 < b.3) {
-                best = Some((c, i, u, d2));
+/// The segments of chains, ready for nearest-point queries: (chain, index
+/// of the first vertex, first vertex, direction, 1 / squared length or 0).
+struct Segments(Vec<(usize, usize, Point2<f64>, Vector2<f64>, f64)>);
+
+impl Segments {
+    fn new(chains: &Chains) -> Self {
+        let mut v = Vec::with_capacity(chains.iter().map(Vec::len).sum());
+        for (c, chain) in chains.iter().enumerate() {
+            if chain.len() == 1 {
+                v.push((c, 0, chain[0], Vector2::zeros(), 0.0));
+            }
+            for i in 0..chain.len().saturating_sub(1) {
+                let ab = chain[i + 1] - chain[i];
+                let l2 = ab.norm_squared();
+                v.push((c, i, chain[i], ab, if l2 > 1e-24 { 1.0 / l2 } else { 0.0 }));
             }
         }
-        if chain.len() == 1 {
-            let d2 = (q - chain[0]).norm_squared();
-            if best.is_none_or(|b| d2 < b.3) {
-                best = Some((c, 0, 0.0, d2));
-            }
-        }
+        Self(v)
     }
-    let (c, i, u, _) = best?;
-    let chain = &chains[c];
-    let a = chain[i];
-    let b = chain.get(i + 1).copied().unwrap_or(a);
-    let ab = b - a;
-    let l = ab.norm();
-    if u > 0.0 && u < 1.0 && l > 1e-12 {
-        // Interior foot: signed distance to the segment's line.
-        let n = Vector2::new(-ab.y, ab.x) / l;
-        Some((c, i, u, n.dot(&(q - a)), n))
-    } else {
-        // Nearest to an end point: the distance to it.
-        let v = if u >= 1.0 { b } else { a };
-        let d = q - v;
-        let r = d.norm();
-        let g = if r > 1e-12 { d / r } else { Vector2::zeros() };
-        Some((c, i, u, r, g))
+
+    /// Nearest segment to `q`: (chain, index of the segment's first vertex,
+    /// foot parameter `u` in [0, 1], signed distance to its line for an
+    /// interior foot or distance to the nearer end point, gradient of that
+    /// distance by `q`).
+    fn nearest(&self, q: &Point2<f64>) -> Option<(usize, usize, f64, f64, Vector2<f64>)> {
+        let mut best: Option<(usize, f64, f64)> = None;
+        for (k, &(_, _, a, ab, inv)) in self.0.iter().enumerate() {
+            let d = q - a;
+            let u = (d.dot(&ab) * inv).clamp(0.0, 1.0);
+            let d2 = (d - ab * u).norm_squared();
+            if best.is_none_or(|b| d2 < b.2) {
+                best = Some((k, u, d2));
+            }
+        }
+        let (k, u, _) = best?;
+        let (c, i, a, ab, inv) = self.0[k];
+        if u > 0.0 && u < 1.0 && inv > 0.0 {
+            let n = Vector2::new(-ab.y, ab.x) * inv.sqrt();
+            Some((c, i, u, n.dot(&(q - a)), n))
+        } else {
+            let v = if u >= 1.0 { a + ab } else { a };
+            let d = q - v;
+            let r = d.norm();
+            let g = if r > 1e-12 { d / r } else { Vector2::zeros() };
+            Some((c, i, u, r, g))
+        }
     }
 }
 
@@ -109,15 +113,16 @@ fn weight(r: f64, c: f64) -> f64 {
 
 /// Robust cost of `p`; `None` outside the domain.
 fn cost_of(t: &dyn Template, p: &[f64], points: &[Point2<f64>], c: f64) -> Option<f64> {
-    let chains = t.chains(p)?;
+    let segments = Segments::new(&t.chains(p)?);
     let mut s = 0.0;
     for q in points {
-        s += rho(nearest(&chains, q)?.3, c);
+        s += rho(segments.nearest(q)?.3, c);
     }
     Some(s)
 }
 
-/// The normal equations `JᵀWJ`, `JᵀWr` at `p`, with `Σ w r²` and `Σ ρ`.
+/// The normal equations `JᵀWJ`, `JᵀWr` at `p`, with `Σ w r²` and the
+/// largest `|r|`.
 fn normal_equations(
     t: &dyn Template,
     p: &[f64],
@@ -145,39 +150,40 @@ fn normal_equations(
             }
         }
     }
-    let mut jtj = DMatrix::zeros(k, k);
-    let mut jtr = DVector::zeros(k);
-    let mut row = vec![0.0; k];
-    let (mut wrr, mut cost) = (0.0, 0.0);
+    let segments = Segments::new(&chains);
+    // Accumulated in plain arrays over each row's non-zero entries (a
+    // point moves with the few parameters of its segment's two vertices).
+    let mut jtj = vec![0.0; k * k];
+    let mut jtr = vec![0.0; k];
+    let mut nz: Vec<(usize, f64)> = Vec::with_capacity(k);
+    let (mut wrr, mut max_residual) = (0.0, 0.0f64);
     for pt in points {
-        let (ci, i, u, r, g) = nearest(&chains, pt)?;
+        let (ci, i, u, r, g) = segments.nearest(pt)?;
+        max_residual = max_residual.max(r.abs());
         let w = weight(r, c);
         wrr += w * r * r;
-        cost += rho(r, c);
         let ch = &dv[ci];
         let last = ch.len() - 1;
         let (ia, ib) = (i, (i + 1).min(last));
         // ∂r/∂a = −(1 − u) g, ∂r/∂b = −u g (an end point: all on it).
         let (wa, wb) = if ia == ib { (1.0, 0.0) } else { (1.0 - u, u) };
-        for (j, rj) in row.iter_mut().enumerate() {
-            *rj = -(wa * g.dot(&ch[ia][j]) + wb * g.dot(&ch[ib][j]));
-        }
-        for a in 0..k {
-            if row[a] == 0.0 {
-                continue;
+        nz.clear();
+        for j in 0..k {
+            let v = -(wa * g.dot(&ch[ia][j]) + wb * g.dot(&ch[ib][j]));
+            if v != 0.0 {
+                nz.push((j, v));
             }
-            jtr[a] += w * row[a] * r;
-            for b in a..k {
-                jtj[(a, b)] += w * row[a] * row[b];
+        }
+        for (x, &(a, va)) in nz.iter().enumerate() {
+            jtr[a] += w * va * r;
+            for &(b, vb) in &nz[x..] {
+                jtj[a * k + b] += w * va * vb;
             }
         }
     }
-    for a in 0..k {
-        for b in 0..a {
-            jtj[(a, b)] = jtj[(b, a)];
-        }
-    }
-    Some((jtj, jtr, wrr, cost))
+    let jtj = DMatrix::from_fn(k, k, |a, b| if a <= b { jtj[a * k + b] } else { jtj[b * k + a] });
+    let jtr = DVector::from_vec(jtr);
+    Some((jtj, jtr, wrr, max_residual))
 }
 
 /// Fits template `t` to `points` from `start`; `None` when the start lies
@@ -197,7 +203,7 @@ pub(super) fn fit_template(
     let mut cost = cost_of(t, &p, points, c)?;
     let mut damping = Damping::new(1e-3, 1e-9, 8);
     for _ in 0..s.max_iterations {
-        let (jtj, jtr, _, _) = normal_equations(t, &p, points, c)?;
+        let (jtj, jtr, ..) = normal_equations(t, &p, points, c)?;
         let step = damping.step(|lambda| {
             let Some(delta) = marquardt_step(&jtj, &jtr, lambda) else {
                 return Trial::Singular;
@@ -215,11 +221,13 @@ pub(super) fn fit_template(
         let gain = cost - next_cost;
         p = next;
         cost = next_cost;
-        if gain <= 1e-12 * cost.max(1e-12) || size < 1e-10 {
+        // Converged: the cost falls by less than a millionth, or the step
+        // is below a nanometre (or a nanoradian).
+        if gain <= 1e-6 * cost || size < 1e-6 {
             break;
         }
     }
-    let (jtj, _, wrr, cost) = normal_equations(t, &p, points, c)?;
+    let (jtj, _, wrr, max_residual) = normal_equations(t, &p, points, c)?;
     let dof = (points.len() - k) as f64;
     let covariance = jtj.try_inverse().map(|inv| inv * (wrr / dof));
     Some(TemplateFit {
@@ -227,6 +235,7 @@ pub(super) fn fit_template(
         covariance,
         cost,
         n: points.len(),
+        max_residual,
     })
 }
 
