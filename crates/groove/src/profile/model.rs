@@ -431,6 +431,11 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
     // Simplest first; a model every fitted point lies within the line
     // threshold of leaves a richer one nothing to explain.
     let mut best: Option<(Model, TemplateFit, Derived, f64)> = None;
+    let first = *pts.first()?;
+    let (lo, hi) = pts.iter().fold((first, first), |(lo, hi), p| {
+        (Point2::new(lo.x.min(p.x), lo.y.min(p.y)), Point2::new(hi.x.max(p.x), hi.y.max(p.y)))
+    });
+    let margin = params.max_root_gap_mm;
     for (shape, p0) in candidates {
         if best.as_ref().is_some_and(|b| b.1.max_residual <= params.line_threshold_mm) {
             break;
@@ -442,6 +447,16 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
         let Some(derived) = model.lines(&fit.p, lines).and_then(|l| derive(&l)) else {
             continue;
         };
+        // A fit whose corners leave the points' extent (by more than the
+        // largest root gap) has diverged.
+        let corners = [derived.left_edge, derived.right_edge, derived.root];
+        if !corners
+            .iter()
+            .chain(derived.ends.iter().flat_map(|(a, b)| [a, b]))
+            .all(|c| c.x >= lo.x - margin && c.x <= hi.x + margin && c.y >= lo.y - margin && c.y <= hi.y + margin)
+        {
+            continue;
+        }
         if shape == Shape::V && !seen_near(&pts, derived.root, params.end_hole_mm) {
             continue;
         }
