@@ -69,7 +69,14 @@ pub(super) fn derive(l: &Lines) -> Option<Derived> {
                     .sum::<f64>()
                     .abs()
                 + gap * face.unwrap_or(0.0);
-            (root, l.top_l.signed_distance(&root).abs(), area, gap, face, Some((a, b)))
+            (
+                root,
+                l.top_l.signed_distance(&root).abs(),
+                area,
+                gap,
+                face,
+                Some((a, b)),
+            )
         }
         None => match l.bottom {
             Some((c, r)) => {

@@ -3,7 +3,7 @@
 use nalgebra::{Point2, Unit, Vector2};
 use weldscan_geometry::Line2;
 
-use super::derive::{Lines, derive};
+use super::derive::{Derived, Lines, derive};
 use super::errors::propagated_errors;
 use super::fill::fill_surface;
 use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upward};
@@ -206,8 +206,10 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     let mut se = propagated_errors(&lines, &key, &d);
     // A "fill" at the level of the support the plates rest on is that
     // support seen through a root gap (flanks ending on it, no root face).
-    let fill = fill_surface(points, &lines, &d, (end_l, end_r), up, params)
-        .filter(|f| d.thickness.is_none_or(|t| (f.depth - t).abs() > 2.0 * params.line_threshold_mm));
+    let fill = fill_surface(points, &lines, &d, (end_l, end_r), up, params).filter(|f| {
+        d.thickness
+            .is_none_or(|t| (f.depth - t).abs() > 2.0 * params.line_threshold_mm)
+    });
     // An empty V, Y or single bevel: the values of the class's model fitted
     // to the points (started from the lines), its standard errors from the
     // fit's covariance.
@@ -222,10 +224,20 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
             fit_models(points, &start, params)
         })
         .flatten();
+    // Hi-lo and thickness stay the lines' (the tops fitted to all their
+    // points; the model sees a thinned set of them).
     let d = match fitted {
         Some(m) => {
-            se = m.standard_errors;
-            m.derived
+            let mut fse = m.standard_errors;
+            for p in [GrooveParameter::Misalignment, GrooveParameter::Thickness] {
+                fse.set(p, se.get(p));
+            }
+            se = fse;
+            Derived {
+                misalignment: d.misalignment,
+                thickness: d.thickness,
+                ..m.derived
+            }
         }
         None => d,
     };

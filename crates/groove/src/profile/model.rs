@@ -93,6 +93,22 @@ impl Model {
             return None;
         }
         let pt = |i: usize| Point2::new(p[i], p[i + 1]);
+        // A flank end below the floor is where its flank meets the floor
+        // (no root face): the model cannot reach under what it stands on.
+        let on_floor = |edge: Point2<f64>, end: Point2<f64>, floor: Option<f64>, phi_l: f64| -> Point2<f64> {
+            let up = self.up(phi_l);
+            match floor {
+                Some(f) if up.dot(&end.coords) < f => {
+                    let along = up.dot(&(end - edge));
+                    if along.abs() < 1e-12 {
+                        end
+                    } else {
+                        edge + (end - edge) * ((f - up.dot(&edge.coords)) / along)
+                    }
+                }
+                _ => end,
+            }
+        };
         let g = match self.shape {
             Shape::V => Geometry {
                 el: pt(0),
@@ -103,15 +119,18 @@ impl Model {
                 phi_r: p[7],
                 floor: None,
             },
-            Shape::Gap { floor } => Geometry {
-                el: pt(0),
-                al: pt(2),
-                ar: pt(4),
-                er: pt(6),
-                phi_l: p[8],
-                phi_r: p[9],
-                floor: floor.then(|| p[10]),
-            },
+            Shape::Gap { floor } => {
+                let floor = floor.then(|| p[10]);
+                Geometry {
+                    el: pt(0),
+                    al: on_floor(pt(0), pt(2), floor, p[8]),
+                    ar: on_floor(pt(6), pt(4), floor, p[8]),
+                    er: pt(6),
+                    phi_l: p[8],
+                    phi_r: p[9],
+                    floor,
+                }
+            }
             Shape::Bevel {
                 square,
                 edge,
@@ -122,7 +141,8 @@ impl Model {
                 let floor = floor.then(|| p[7]);
                 match square {
                     SquareSide::Right => {
-                        let (el, al, er) = (pt(0), pt(2), edge + normal * p[4]);
+                        let (el, er) = (pt(0), edge + normal * p[4]);
+                        let al = on_floor(el, pt(2), floor, phi_l);
                         let up_r = self.up(phi_r);
                         let ar = er - up_r * (up_r.dot(&(er - al)));
                         Geometry {
@@ -136,7 +156,8 @@ impl Model {
                         }
                     }
                     SquareSide::Left => {
-                        let (el, ar, er) = (edge + normal * p[0], pt(1), pt(3));
+                        let (el, er) = (edge + normal * p[0], pt(3));
+                        let ar = on_floor(er, pt(1), floor, phi_l);
                         let up_l = self.up(phi_l);
                         let al = el - up_l * (up_l.dot(&(el - ar)));
                         Geometry {
@@ -220,6 +241,23 @@ impl Template for Model {
         Some(match (self.shape, g.floor) {
             (Shape::V, _) => vec![vec![far_l, g.el, g.al, g.er, far_r]],
             (_, Some(f)) => vec![vec![far_l, g.el, g.al, drop(g.al, f), drop(g.ar, f), g.ar, g.er, far_r]],
+            // Without a floor the flank ends are the last points seen; a
+            // single bevel's square face, not seen from above, is no part
+            // of the chains (it would take floor or fill points in).
+            (
+                Shape::Bevel {
+                    square: SquareSide::Right,
+                    ..
+                },
+                None,
+            ) => vec![vec![far_l, g.el, g.al], vec![g.er, far_r]],
+            (
+                Shape::Bevel {
+                    square: SquareSide::Left,
+                    ..
+                },
+                None,
+            ) => vec![vec![far_l, g.el], vec![g.ar, g.er, far_r]],
             (_, None) => vec![vec![far_l, g.el, g.al], vec![g.ar, g.er, far_r]],
         })
     }
@@ -234,19 +272,24 @@ pub(super) struct ModelFit {
 }
 
 /// The points the models are fitted to: those between the outer ends of
-/// the two plate tops, the groove's (within `margin` of the edges) thinned
-/// to three quarters of `max_points`, the tops' to the rest.
+/// the two plate tops; the root region's (within `root_radius` of `root`:
+/// root faces, a narrow gap's floor) all, up to half of `max_points`, the
+/// rest of the groove's (within `margin` of the edges) thinned to a
+/// quarter, the tops' to the rest.
 fn fit_points(
     points: &[Point2<f64>],
     tops: (&Segment, &Segment),
     edges: (Point2<f64>, Point2<f64>),
+    (root, root_radius): (Point2<f64>, f64),
     margin: f64,
     max_points: usize,
 ) -> Vec<Point2<f64>> {
     let (s0, s1) = (tops.0.s_range().0, tops.1.s_range().1);
     let (g0, g1) = (edges.0.x.min(edges.1.x) - margin, edges.0.x.max(edges.1.x) + margin);
     let inside = |p: &&Point2<f64>| p.x >= g0 && p.x <= g1;
-    let groove: Vec<Point2<f64>> = points.iter().filter(inside).copied().collect();
+    let near_root = |p: &&Point2<f64>| (*p - root).norm() <= root_radius;
+    let bottom: Vec<Point2<f64>> = points.iter().filter(|p| inside(p) && near_root(p)).copied().collect();
+    let groove: Vec<Point2<f64>> = points.iter().filter(|p| inside(p) && !near_root(p)).copied().collect();
     let outer: Vec<Point2<f64>> = points
         .iter()
         .filter(|p| p.x >= s0 && p.x <= s1 && !inside(p))
@@ -256,9 +299,9 @@ fn fit_points(
         let stride = v.len().div_ceil(cap.max(1)).max(1);
         v.into_iter().step_by(stride).collect()
     };
-    let cap_groove = (3 * max_points) / 4;
-    let mut out = thin(groove, cap_groove);
-    out.extend(thin(outer, max_points - cap_groove));
+    let mut out = thin(bottom, max_points / 2);
+    out.extend(thin(groove, max_points / 4));
+    out.extend(thin(outer, max_points - max_points / 2 - max_points / 4));
     out
 }
 
@@ -273,7 +316,14 @@ fn start(shape: &Shape, d: &Derived, lines: &Lines, floor: Option<f64>) -> Vec<f
     let (al, ar) = d.ends.unwrap_or((d.root, d.root));
     let f = floor.unwrap_or(0.0);
     let mut p = match shape {
-        Shape::V => vec![d.left_edge.x, d.left_edge.y, d.root.x, d.root.y, d.right_edge.x, d.right_edge.y],
+        Shape::V => vec![
+            d.left_edge.x,
+            d.left_edge.y,
+            d.root.x,
+            d.root.y,
+            d.right_edge.x,
+            d.right_edge.y,
+        ],
         Shape::Gap { .. } => vec![
             d.left_edge.x,
             d.left_edge.y,
@@ -321,7 +371,10 @@ fn floor_level(
     let mut levels: Vec<f64> = points
         .iter()
         .filter(|p| {
-            p.x > s0 && p.x < s1 && lines.flank_l.signed_distance(p).abs() > off && lines.flank_r.signed_distance(p).abs() > off
+            p.x > s0
+                && p.x < s1
+                && lines.flank_l.signed_distance(p).abs() > off
+                && lines.flank_r.signed_distance(p).abs() > off
         })
         .map(|p| up.dot(&p.coords))
         .filter(|h| *h < highest + off)
@@ -345,12 +398,13 @@ pub(super) struct Start<'a> {
 /// Fits the candidate models of the joint the lines show and returns the
 /// one with the lowest penalised cost; `None` when no model could be fitted.
 ///
-/// Candidates: a single bevel's bevel model, with and without a floor when
-/// one may be seen; for two flanks whose ends the segmentation found apart,
+/// Candidates: a single bevel's bevel model, with the floor when one is
+/// seen; for two flanks whose ends the segmentation found apart,
 /// the gap model (with the floor when seen); for two flanks meeting, the
 /// V model and the gap model started from the flank pieces' lowest points
-/// (a Y whose root faces the segmentation did not separate); the V only
-/// when a point is seen near its root.
+/// (a Y whose root faces the segmentation did not separate) when a floor
+/// shows between them or the V's root is not seen; the V only when a point
+/// is seen near its root.
 pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParams) -> Option<ModelFit> {
     let (lines, d) = (s.lines, s.derived);
     let sign = upward(&lines.top_l).y.signum();
@@ -359,6 +413,7 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
         points,
         s.tops,
         (d.left_edge, d.right_edge),
+        (d.root, params.max_root_gap_mm),
         params.corner_trim_mm,
         params.fit_max_points,
     );
@@ -388,7 +443,8 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
             // its flanks ending apart over a hole, which the gap model
             // explains as well with nothing predicted where nothing is seen
             // (checked again on the fitted root).
-            if seen_near(&pts, d.root, params.end_hole_mm) {
+            let root_seen = seen_near(&pts, d.root, params.end_hole_mm);
+            if root_seen {
                 add(Shape::V, d, None);
             }
             let ends = (
@@ -399,33 +455,38 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
                 ends: Some(ends),
                 ..d.clone()
             };
+            // The gap model where a gap shows: a floor between the flank
+            // pieces' ends, or no point at the V's root.
             let f = floor_of(ends);
-            add(Shape::Gap { floor: f.is_some() }, &g, f);
+            if f.is_some() || !root_seen {
+                add(Shape::Gap { floor: f.is_some() }, &g, f);
+            }
         }
         (fl, _) => {
-            let square = if fl.is_none() { SquareSide::Left } else { SquareSide::Right };
+            let square = if fl.is_none() {
+                SquareSide::Left
+            } else {
+                SquareSide::Right
+            };
             let (edge, top) = match square {
                 SquareSide::Left => (d.left_edge, &lines.top_l),
                 SquareSide::Right => (d.right_edge, &lines.top_r),
             };
             let normal = upward(top);
             let ends = d.ends.unwrap_or((d.root, d.root));
+            // With a floor seen in the gap, the model with the floor (the
+            // one without would stretch its flank over the floor's points).
             let f = floor_of(ends);
-            for floor in [false, true] {
-                if floor && f.is_none() {
-                    continue;
-                }
-                add(
-                    Shape::Bevel {
-                        square,
-                        edge,
-                        normal,
-                        floor,
-                    },
-                    d,
-                    f,
-                );
-            }
+            add(
+                Shape::Bevel {
+                    square,
+                    edge,
+                    normal,
+                    floor: f.is_some(),
+                },
+                d,
+                f,
+            );
         }
     }
     // Simplest first; a model every fitted point lies within the line
@@ -433,11 +494,17 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
     let mut best: Option<(Model, TemplateFit, Derived, f64)> = None;
     let first = *pts.first()?;
     let (lo, hi) = pts.iter().fold((first, first), |(lo, hi), p| {
-        (Point2::new(lo.x.min(p.x), lo.y.min(p.y)), Point2::new(hi.x.max(p.x), hi.y.max(p.y)))
+        (
+            Point2::new(lo.x.min(p.x), lo.y.min(p.y)),
+            Point2::new(hi.x.max(p.x), hi.y.max(p.y)),
+        )
     });
     let margin = params.max_root_gap_mm;
     for (shape, p0) in candidates {
-        if best.as_ref().is_some_and(|b| b.1.max_residual <= params.line_threshold_mm) {
+        if best
+            .as_ref()
+            .is_some_and(|b| b.1.max_residual <= params.line_threshold_mm)
+        {
             break;
         }
         let model = Model { shape, sign };
@@ -561,7 +628,11 @@ mod tests {
     fn recovers(shape: Shape, truth: &[f64], ends: &[usize]) {
         let pts = model_profile(shape, truth, 0.05);
         let m = Model { shape, sign: 1.0 };
-        let start: Vec<f64> = truth.iter().enumerate().map(|(i, v)| v + 0.03 * (i % 3) as f64).collect();
+        let start: Vec<f64> = truth
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v + 0.03 * (i % 3) as f64)
+            .collect();
         let f = fit_template(&m, &start, &pts, &settings()).unwrap();
         for (i, (a, b)) in f.p.iter().zip(truth).enumerate() {
             let tol = if ends.contains(&i) { 0.1 } else { 1e-6 };
@@ -614,7 +685,10 @@ mod tests {
         let mut state = 0x9E37_79B9_7F4A_7C15u64;
         let (mut values, mut errors) = (Vec::new(), Vec::new());
         for _ in 0..60 {
-            let pts: Vec<Point2<f64>> = clean.iter().map(|p| Point2::new(p.x, p.y + 0.02 * normal(&mut state))).collect();
+            let pts: Vec<Point2<f64>> = clean
+                .iter()
+                .map(|p| Point2::new(p.x, p.y + 0.02 * normal(&mut state)))
+                .collect();
             let f = fit_template(&m, &truth, &pts, &settings()).unwrap();
             values.push(value(&f.p).unwrap());
             errors.push(f.propagate(value).unwrap());
@@ -636,7 +710,11 @@ mod tests {
             shape: Shape::V,
             sign: 1.0,
         };
-        let start: Vec<f64> = truth.iter().enumerate().map(|(i, v)| v + 0.05 * (i % 3) as f64).collect();
+        let start: Vec<f64> = truth
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v + 0.05 * (i % 3) as f64)
+            .collect();
         let f = fit_template(
             &m,
             &start,

@@ -77,8 +77,10 @@ pub struct GrooveParams {
     /// far from the model weighs half (spatter and reflections farther out
     /// lose their pull). Range: finite, > 0.
     pub fit_cauchy_mm: f64,
-    /// Most points a groove model is fitted to (three quarters from the
-    /// groove, the rest from the plate tops; evenly thinned). Range: ≥ 16.
+    /// Most points a groove model is fitted to (half from within
+    /// `max_root_gap_mm` of the root, a quarter from the rest of the
+    /// groove, a quarter from the plate tops; each evenly thinned).
+    /// Range: ≥ 16.
     pub fit_max_points: usize,
     /// Most Levenberg–Marquardt iterations of a model fit. Range: ≥ 1.
     pub fit_max_iterations: usize,

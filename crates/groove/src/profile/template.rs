@@ -12,7 +12,8 @@
 //! the vertices' derivatives by the parameters (central differences of the
 //! template's few vertices: cheap, whatever the number of points).
 //!
-//! The covariance of the parameters is `σ² (JᵀWJ)⁻¹`, `σ²` the weighted
+//! The covariance of the parameters is `σ² (JᵀWJ)⁻¹` (a pseudo-inverse:
+//! directions the points leave free get no variance), `σ²` the weighted
 //! residual variance `Σ w r² / (n − k)`.
 
 use nalgebra::{DMatrix, DVector, Point2, Vector2};
@@ -44,7 +45,8 @@ pub(super) struct FitSettings {
 pub(super) struct TemplateFit {
     /// The parameters.
     pub(super) p: Vec<f64>,
-    /// Their covariance `σ² (JᵀWJ)⁻¹`; `None` when `JᵀWJ` is singular.
+    /// Their covariance `σ² (JᵀWJ)⁺` (pseudo-inverse); `None` when it
+    /// cannot be computed.
     pub(super) covariance: Option<DMatrix<f64>>,
     /// Robust cost `Σ ρ(r)` at `p` (mm²).
     pub(super) cost: f64,
@@ -229,7 +231,10 @@ pub(super) fn fit_template(
     }
     let (jtj, _, wrr, max_residual) = normal_equations(t, &p, points, c)?;
     let dof = (points.len() - k) as f64;
-    let covariance = jtj.try_inverse().map(|inv| inv * (wrr / dof));
+    // A pseudo-inverse: a direction the points do not constrain (a flank
+    // end held on the floor) moves nothing derived and gets no variance.
+    let scale = jtj.diagonal().max().max(1e-300);
+    let covariance = jtj.pseudo_inverse(1e-12 * scale).ok().map(|inv| inv * (wrr / dof));
     Some(TemplateFit {
         p,
         covariance,
