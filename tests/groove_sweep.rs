@@ -309,6 +309,8 @@ fn groove_sweep_fast_subset() {
         (GrooveParameter::TopWidth, FAST_MEDIAN_WIDTH_MM),
         (GrooveParameter::Misalignment, FAST_MEDIAN_HILO_MM),
         (GrooveParameter::IncludedAngle, FAST_MEDIAN_ANGLE_DEG),
+        (GrooveParameter::Depth, FAST_MEDIAN_DEPTH_MM),
+        (GrooveParameter::RootGap, FAST_MEDIAN_GAP_MM),
     ] {
         let (n, med, _) = t.stats(p).unwrap();
         assert!(n > 0 && med <= bound, "{p}: median {med} over {n}");
@@ -324,8 +326,14 @@ fn groove_sweep_fast_subset() {
 // medians; class right in 12 of 18 profiles: the single bevels of seed 3
 // are partly filled and read as J, the J of seed 5 and the X of seed 6 are
 // filled and not measured), with a small margin. The top-width bound is
-// back at 0.05 mm (0.055 after an earlier regression).
+// back at 0.05 mm (0.055 after an earlier regression). With the model fits
+// of V, Y and single bevel (2026-12-16, round 5): top width 0.048, hi-lo
+// 0.032, included angle 0.004°, depth 0.111 (4 profiles), root gap 0.078
+// (6), class right in 12 of 18; the depth and gap bounds are those with a
+// small margin.
 const FAST_MEDIAN_WIDTH_MM: f64 = 0.05;
 const FAST_MEDIAN_HILO_MM: f64 = 0.04;
 const FAST_MEDIAN_ANGLE_DEG: f64 = 0.01;
+const FAST_MEDIAN_DEPTH_MM: f64 = 0.12;
+const FAST_MEDIAN_GAP_MM: f64 = 0.09;
 const FAST_CLASS_RIGHT_PERCENT: usize = 65;
