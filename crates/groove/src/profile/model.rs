@@ -64,11 +64,6 @@ pub(super) enum Shape {
 struct Model {
     shape: Shape,
     sign: f64,
-    /// Without a floor, the heights `h` the left and right flank ends are
-    /// held at (the last points seen: nothing below them tells how far
-    /// the flank runs on, so a free end would slide down onto any point
-    /// near the flank's extension); only their positions along `s` are fitted.
-    hold: Option<(f64, f64)>,
 }
 
 fn dir(phi: f64) -> Vector2<f64> {
@@ -98,8 +93,6 @@ impl Model {
             return None;
         }
         let pt = |i: usize| Point2::new(p[i], p[i + 1]);
-        let (hl, hr) = self.hold.unzip();
-        let held = |q: Point2<f64>, h: Option<f64>| Point2::new(q.x, h.unwrap_or(q.y));
         // A flank end below the floor is where its flank meets the floor
         // (no root face): the model cannot reach under what it stands on.
         let on_floor = |edge: Point2<f64>, end: Point2<f64>, floor: Option<f64>, phi_l: f64| -> Point2<f64> {
@@ -130,8 +123,8 @@ impl Model {
                 let floor = floor.then(|| p[10]);
                 Geometry {
                     el: pt(0),
-                    al: on_floor(pt(0), held(pt(2), hl), floor, p[8]),
-                    ar: on_floor(pt(6), held(pt(4), hr), floor, p[8]),
+                    al: on_floor(pt(0), pt(2), floor, p[8]),
+                    ar: on_floor(pt(6), pt(4), floor, p[8]),
                     er: pt(6),
                     phi_l: p[8],
                     phi_r: p[9],
@@ -149,7 +142,7 @@ impl Model {
                 match square {
                     SquareSide::Right => {
                         let (el, er) = (pt(0), edge + normal * p[4]);
-                        let al = on_floor(el, held(pt(2), hl), floor, phi_l);
+                        let al = on_floor(el, pt(2), floor, phi_l);
                         let up_r = self.up(phi_r);
                         let ar = er - up_r * (up_r.dot(&(er - al)));
                         Geometry {
@@ -164,7 +157,7 @@ impl Model {
                     }
                     SquareSide::Left => {
                         let (el, er) = (edge + normal * p[0], pt(3));
-                        let ar = on_floor(er, held(pt(1), hr), floor, phi_l);
+                        let ar = on_floor(er, pt(1), floor, phi_l);
                         let up_l = self.up(phi_l);
                         let al = el - up_l * (up_l.dot(&(el - ar)));
                         Geometry {
@@ -433,7 +426,7 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
         lines
             .floor
             .map(|f| f.distance * f.normal.dot(&up).signum())
-            .or_else(|| floor_level(points, lines, ends, up, below))
+            .or_else(|| floor_level(&pts, lines, ends, up, below))
     };
     let mut candidates: Vec<(Shape, Vec<f64>)> = Vec::new();
     let mut add = |shape: Shape, derived: &Derived, floor: Option<f64>| {
@@ -514,21 +507,7 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
         {
             break;
         }
-        let hold = match shape {
-            Shape::Gap { floor: false } => Some((p0[3], p0[5])),
-            Shape::Bevel {
-                square: SquareSide::Right,
-                floor: false,
-                ..
-            } => Some((p0[3], p0[3])),
-            Shape::Bevel {
-                square: SquareSide::Left,
-                floor: false,
-                ..
-            } => Some((p0[2], p0[2])),
-            _ => None,
-        };
-        let model = Model { shape, sign, hold };
+        let model = Model { shape, sign };
         let Some(fit) = fit_template(&model, &p0, &pts, &settings) else {
             continue;
         };
@@ -600,11 +579,7 @@ mod tests {
 
     fn model_profile(shape: Shape, p: &[f64], step: f64) -> Vec<Point2<f64>> {
         // Sample the chains' visible surface by vertical rays every `step`.
-        let m = Model {
-            shape,
-            sign: 1.0,
-            hold: None,
-        };
+        let m = Model { shape, sign: 1.0 };
         let chains = m.chains(p).unwrap();
         let mut out = Vec::new();
         let mut s = -30.0;
@@ -652,11 +627,7 @@ mod tests {
     /// is known to a sample along its flank (its flank's direction to 1e-6).
     fn recovers(shape: Shape, truth: &[f64], ends: &[usize]) {
         let pts = model_profile(shape, truth, 0.05);
-        let m = Model {
-            shape,
-            sign: 1.0,
-            hold: None,
-        };
+        let m = Model { shape, sign: 1.0 };
         let start: Vec<f64> = truth
             .iter()
             .enumerate()
@@ -704,7 +675,6 @@ mod tests {
         let m = Model {
             shape: Shape::V,
             sign: 1.0,
-            hold: None,
         };
         let value = |p: &[f64]| -> Option<[f64; 3]> {
             let g = m.geometry(p)?;
@@ -739,7 +709,6 @@ mod tests {
         let m = Model {
             shape: Shape::V,
             sign: 1.0,
-            hold: None,
         };
         let start: Vec<f64> = truth
             .iter()
