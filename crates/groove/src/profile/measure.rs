@@ -5,11 +5,11 @@ use weldscan_geometry::Line2;
 
 use super::derive::{Derived, Lines, derive};
 use super::errors::propagated_errors;
-use super::fill::fill_surface;
+use super::fill::{fill_reaches_face, fill_surface};
 use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upward};
 use super::model::{Start, fit_models};
 use super::outside::missing_parts;
-use super::pairing::{Pair, flank_end, flank_pair, tops};
+use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
 use super::root::{narrow_gap_floor, u_bottom};
 use super::rounded::{rounded_groove, square_butt};
 use super::thickness::{support_beside, underside};
@@ -25,15 +25,38 @@ use crate::{GrooveError, GrooveParameter, NoGrooveReason};
 pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<GrooveMeasurement, GrooveError> {
     params.validate()?;
     let segments = segment_profile(points, params)?;
+    match measure_pieces(points, &segments, params) {
+        // Walls too steep or short to be pieces: with them added.
+        Err(
+            e @ GrooveError::NoGroove {
+                reason:
+                    NoGrooveReason::NoFlankBetweenTops
+                    | NoGrooveReason::FlankMissesFace
+                    | NoGrooveReason::OutsideView { .. },
+            },
+        ) => match with_short_walls(points, &segments, params) {
+            Some(more) => measure_pieces(points, &more, params).map_err(|_| e),
+            None => Err(e),
+        },
+        other => other,
+    }
+}
+
+/// [`measure_profile`] on the profile's pieces.
+fn measure_pieces(
+    points: &[Point2<f64>],
+    segments: &[Segment],
+    params: &GrooveParams,
+) -> Result<GrooveMeasurement, GrooveError> {
     let no = GrooveError::no;
     // A rounded root (U, J) or a square butt (I) between neighbouring tops.
-    let (flat, top_list, _) = tops(&segments, params)?;
+    let (flat, top_list, _) = tops(segments, params)?;
     for w in top_list.windows(2) {
-        if let Some(m) = rounded_groove(points, &segments, &flat, w[0], w[1], params) {
+        if let Some(m) = rounded_groove(points, segments, &flat, w[0], w[1], params) {
             return Ok(m);
         }
     }
-    let pair = match flank_pair(&segments, params) {
+    let pair = match flank_pair(segments, params) {
         Err(
             e @ GrooveError::NoGroove {
                 reason: NoGrooveReason::NoFlankBetweenTops,
@@ -41,9 +64,9 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         ) => {
             let butt = top_list
                 .windows(2)
-                .filter_map(|w| square_butt(points, &segments, &flat, w[0], w[1], params))
+                .filter_map(|w| square_butt(points, segments, &flat, w[0], w[1], params))
                 .max_by(|a, b| a.root_gap.total_cmp(&b.root_gap));
-            return butt.ok_or_else(|| missing_parts(&segments, params).map_or(e, no));
+            return butt.ok_or_else(|| missing_parts(segments, params).map_or(e, no));
         }
         other => other?,
     };
@@ -103,8 +126,9 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     let (end_l, end_r) = (end_l.map(|e| e.0), end_r.map(|e| e.0));
     // A single bevel's flank must reach down to the square face; a V whose
     // other flank was not seen is not a bevel.
+    let at_face = |e: Point2<f64>, square: &Line2| square.signed_distance(&e).abs() <= params.max_bevel_root_gap_mm;
     let bevel_ok = |end: Option<Point2<f64>>, square: &Line2| {
-        end.is_some_and(|e| square.signed_distance(&e).abs() <= params.max_bevel_root_gap_mm)
+        end.is_some_and(|e| at_face(e, square) || fill_reaches_face(points, e, square, &segments[l].line, params))
     };
     if (fl.is_none() && !bevel_ok(end_r, &flank_l)) || (fr.is_none() && !bevel_ok(end_l, &flank_r)) {
         return Err(no(NoGrooveReason::FlankMissesFace));
@@ -130,24 +154,24 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     // so ends alone are no proof).
     let ends = match (end_l, end_r) {
         _ if bottom.is_some() => None,
-        (Some(a), Some(b))
-            if (b - a).dot(&segments[l].line.direction()) > params.min_root_gap_mm && floor_below(a, b).is_some() =>
-        {
+        (Some(a), Some(b)) if gap_size((b - a).dot(&segments[l].line.direction())) && floor_below(a, b).is_some() => {
             Some((a, b))
         }
         (Some(a), Some(b)) if level_ends => Some((a, b)),
-        (Some(a), None) => Some((a, flank_r.project(&a))),
-        (None, Some(b)) => Some((flank_l.project(&b), b)),
+        // A bevel's flank ending farther from its face than a root gap
+        // ends on a fill.
+        (Some(a), None) if at_face(a, &flank_r) => Some((a, flank_r.project(&a))),
+        (None, Some(b)) if at_face(b, &flank_l) => Some((flank_l.project(&b), b)),
         _ => None,
     };
     let floor = ends.and_then(|(a, b)| floor_below(a, b)).or(narrow_floor);
     let (s_left, s_right) = (segments[l].s_range().0, segments[r].s_range().1);
     let tops_h = 0.5 * (mean_height(&segments[l]) + mean_height(&segments[r]));
     let support = (
-        support_beside(points, &segments, &pair, 0..l, tops_h, &|x| x < s_left, params),
+        support_beside(points, segments, &pair, 0..l, tops_h, &|x| x < s_left, params),
         support_beside(
             points,
-            &segments,
+            segments,
             &pair,
             r + 1..segments.len(),
             tops_h,
@@ -279,6 +303,6 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         centre: nalgebra::center(&d.left_edge, &d.right_edge),
         standard_errors: se,
         depth_seen: true,
-        segments,
+        segments: segments.to_vec(),
     })
 }

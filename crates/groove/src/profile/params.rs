@@ -73,6 +73,16 @@ pub struct GrooveParams {
     /// between them end on a fill (earlier passes, tacks), not at a gap;
     /// the largest gap of a square butt (I).
     pub max_root_gap_mm: f64,
+    /// Fewest samples of a wall too steep or too short to be a piece of
+    /// its own (a steep wall seen from above, a double-V's shallow upper
+    /// V): followed down from a plate top's end when no flank pair is
+    /// found (3 to `min_segment_points`).
+    pub min_wall_points: usize,
+    /// Largest root face (mm) of a single-sided preparation: more plate
+    /// below a groove's root means the other side is prepared too (X, K;
+    /// [`BackSide`](crate::BackSide)). ISO 9692-1 draws root faces of Y
+    /// and single-bevel joints up to 4 mm.
+    pub max_root_face_mm: f64,
     /// Scale (mm) of the Cauchy loss of the groove model fits: a point this
     /// far from the model weighs half (spatter and reflections farther out
     /// lose their pull). Range: finite, > 0.
@@ -98,9 +108,10 @@ impl Default for GrooveParams {
     /// within 3 mm of the highest level, flank ends at a 20° turn, fillet
     /// legs 45°–135° apart, rounded roots of radius 1–30 mm curving 0.3 mm
     /// from their chord, the underside at most 8 mm below the groove's
-    /// lowest seen point, root gaps up to 5 mm; model fits with a 0.1 mm
-    /// Cauchy scale on at most 128 points in at most 30 iterations, chosen by
-    /// the Bayesian information criterion.
+    /// lowest seen point, root gaps up to 5 mm, walls of 4 samples or more,
+    /// root faces up to 4 mm; model fits with a 0.1 mm Cauchy scale on at
+    /// most 128 points in at most 30 iterations, chosen by the Bayesian
+    /// information criterion.
     fn default() -> Self {
         Self {
             line_threshold_mm: 0.2,
@@ -126,6 +137,8 @@ impl Default for GrooveParams {
             min_arc_sagitta_mm: 0.3,
             max_unseen_root_mm: 8.0,
             max_root_gap_mm: 5.0,
+            min_wall_points: 4,
+            max_root_face_mm: 4.0,
             fit_cauchy_mm: 0.1,
             fit_max_points: 128,
             fit_max_iterations: 30,
@@ -161,6 +174,7 @@ impl GrooveParams {
             ("min_arc_sagitta_mm", self.min_arc_sagitta_mm),
             ("max_unseen_root_mm", self.max_unseen_root_mm),
             ("max_root_gap_mm", self.max_root_gap_mm),
+            ("max_root_face_mm", self.max_root_face_mm),
             ("fit_cauchy_mm", self.fit_cauchy_mm),
         ];
         for (name, v) in positive {
@@ -222,6 +236,13 @@ impl GrooveParams {
                     },
                 );
             }
+        }
+        if !(self.min_wall_points >= 3 && self.min_wall_points <= self.min_segment_points) {
+            return bad(
+                "min_wall_points",
+                self.min_wall_points as f64,
+                ">= 3 and <= min_segment_points",
+            );
         }
         Ok(())
     }
