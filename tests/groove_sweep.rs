@@ -333,9 +333,10 @@ fn groove_sweep_fast_subset() {
 // J of seed 5 reads as a single bevel: its arc is under the fill); the
 // included-angle median over those 16 is 0.043° (the filled profiles'
 // walls hold few samples), width 0.046 mm, hi-lo 0.030 mm.
-// With the model fits of V, Y and single bevel (gfit, round 5, before the
-// merge with gscene's change): depth 0.111 mm (4 profiles), root gap 0.078
-// (6); the depth and gap bounds are those with a small margin.
+// With the model fits of V, Y and single bevel (gfit, round 5, merged with
+// gscene's change): depth 0.111 mm (4 profiles), root gap 0.078 (6), width
+// 0.048, hi-lo 0.030, included angle 0.043°, class right 16 of 18; the
+// depth and gap bounds are those with a small margin.
 const FAST_MEDIAN_WIDTH_MM: f64 = 0.05;
 const FAST_MEDIAN_HILO_MM: f64 = 0.04;
 const FAST_MEDIAN_ANGLE_DEG: f64 = 0.05;
