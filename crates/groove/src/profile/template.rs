@@ -56,9 +56,12 @@ pub(super) struct TemplateFit {
     pub(super) max_residual: f64,
 }
 
-/// The segments of chains, ready for nearest-point queries: (chain, index
-/// of the first vertex, first vertex, direction, 1 / squared length or 0).
-struct Segments(Vec<(usize, usize, Point2<f64>, Vector2<f64>, f64)>);
+/// The segments of chains, ready for nearest-point queries.
+struct Segments(Vec<Prepared>);
+
+/// One prepared segment: chain, index of its first vertex, that vertex,
+/// the direction to the next, 1 / squared length (0 for a point).
+type Prepared = (usize, usize, Point2<f64>, Vector2<f64>, f64);
 
 impl Segments {
     fn new(chains: &Chains) -> Self {
@@ -170,8 +173,8 @@ fn normal_equations(
         // ∂r/∂a = −(1 − u) g, ∂r/∂b = −u g (an end point: all on it).
         let (wa, wb) = if ia == ib { (1.0, 0.0) } else { (1.0 - u, u) };
         nz.clear();
-        for j in 0..k {
-            let v = -(wa * g.dot(&ch[ia][j]) + wb * g.dot(&ch[ib][j]));
+        for (j, (da, db)) in ch[ia].iter().zip(&ch[ib]).enumerate() {
+            let v = -(wa * g.dot(da) + wb * g.dot(db));
             if v != 0.0 {
                 nz.push((j, v));
             }
