@@ -139,37 +139,29 @@ impl Model {
             } => {
                 let (phi_l, phi_r) = (p[5], p[6]);
                 let floor = floor.then(|| p[7]);
-                match square {
+                // The flank's end and its level on the square face.
+                let (el, al, ar, er) = match square {
                     SquareSide::Right => {
                         let (el, er) = (pt(0), edge + normal * p[4]);
                         let al = on_floor(el, pt(2), floor, phi_l);
                         let up_r = self.up(phi_r);
-                        let ar = er - up_r * (up_r.dot(&(er - al)));
-                        Geometry {
-                            el,
-                            al,
-                            ar,
-                            er,
-                            phi_l,
-                            phi_r,
-                            floor,
-                        }
+                        (el, al, er - up_r * (up_r.dot(&(er - al))), er)
                     }
                     SquareSide::Left => {
                         let (el, er) = (edge + normal * p[0], pt(3));
                         let ar = on_floor(er, pt(1), floor, phi_l);
                         let up_l = self.up(phi_l);
-                        let al = el - up_l * (up_l.dot(&(el - ar)));
-                        Geometry {
-                            el,
-                            al,
-                            ar,
-                            er,
-                            phi_l,
-                            phi_r,
-                            floor,
-                        }
+                        (el, el - up_l * (up_l.dot(&(el - ar))), ar, er)
                     }
+                };
+                Geometry {
+                    el,
+                    al,
+                    ar,
+                    er,
+                    phi_l,
+                    phi_r,
+                    floor,
                 }
             }
         };
