@@ -110,8 +110,10 @@ pub struct GrooveMeasurement {
     pub fill: Option<FillSurface>,
     /// Midpoint of the edges.
     pub centre: Point2<f64>,
-    /// First-order standard errors from the line fits, per parameter in
-    /// internal units (mm, mm², rad); read them with
+    /// First-order standard errors, per parameter in internal units (mm,
+    /// mm², rad): of an empty V, Y or single bevel from its model fit's
+    /// covariance (hi-lo and thickness from the line fits), of the other
+    /// joints from the line fits; read them with
     /// [`standard_error`](Self::standard_error). A single bevel's width and
     /// area also carry the square edge's sampling (a column spacing over √12).
     pub(crate) standard_errors: ParameterValues,
