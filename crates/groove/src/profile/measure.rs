@@ -248,18 +248,27 @@ fn measure_pieces(
             fit_models(points, &start, params)
         })
         .flatten();
-    // Hi-lo and thickness stay the lines' (the tops fitted to all their
-    // points; the model sees a thinned set of them).
+    // Hi-lo, thickness and the flank angles stay the lines' (tops and
+    // flanks fitted to all their points; the model sees a thinned set).
     let d = match fitted {
         Some(m) => {
             let mut fse = m.standard_errors;
-            for p in [GrooveParameter::Misalignment, GrooveParameter::Thickness] {
+            for p in [
+                GrooveParameter::Misalignment,
+                GrooveParameter::Thickness,
+                GrooveParameter::LeftBevel,
+                GrooveParameter::RightBevel,
+                GrooveParameter::IncludedAngle,
+            ] {
                 fse.set(p, se.get(p));
             }
             se = fse;
             Derived {
                 misalignment: d.misalignment,
                 thickness: d.thickness,
+                left_bevel: d.left_bevel,
+                right_bevel: d.right_bevel,
+                included: d.included,
                 ..m.derived
             }
         }
