@@ -3,10 +3,11 @@
 use nalgebra::{Point2, Unit, Vector2};
 use weldscan_geometry::Line2;
 
-use super::derive::{Lines, derive};
+use super::derive::{Derived, Lines, derive};
 use super::errors::propagated_errors;
 use super::fill::{fill_reaches_face, fill_surface};
 use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upward};
+use super::model::{Start, fit_models};
 use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
 use super::root::{narrow_gap_floor, u_bottom};
@@ -227,7 +228,52 @@ fn measure_pieces(
     };
     let d = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
     let mut se = propagated_errors(&lines, &key, &d);
-    let fill = fill_surface(points, &lines, &d, (end_l, end_r), up, params);
+    // A "fill" at the level of the support the plates rest on is that
+    // support seen through a root gap (flanks ending on it, no root face).
+    let fill = fill_surface(points, &lines, &d, (end_l, end_r), up, params).filter(|f| {
+        d.thickness
+            .is_none_or(|t| (f.depth - t).abs() > 2.0 * params.line_threshold_mm)
+    });
+    // An empty V, Y or single bevel: the values of the class's model fitted
+    // to the points (started from the lines), its standard errors from the
+    // fit's covariance.
+    let fitted = (fill.is_none() && bottom.is_none())
+        .then(|| {
+            let start = Start {
+                lines: &lines,
+                derived: &d,
+                tops: (&segments[l], &segments[r]),
+                flanks: (fl.map(|k| &segments[k]), fr.map(|k| &segments[k])),
+            };
+            fit_models(points, &start, params)
+        })
+        .flatten();
+    // Hi-lo, thickness and the flank angles stay the lines' (tops and
+    // flanks fitted to all their points; the model sees a thinned set).
+    let d = match fitted {
+        Some(m) => {
+            let mut fse = m.standard_errors;
+            for p in [
+                GrooveParameter::Misalignment,
+                GrooveParameter::Thickness,
+                GrooveParameter::LeftBevel,
+                GrooveParameter::RightBevel,
+                GrooveParameter::IncludedAngle,
+            ] {
+                fse.set(p, se.get(p));
+            }
+            se = fse;
+            Derived {
+                misalignment: d.misalignment,
+                thickness: d.thickness,
+                left_bevel: d.left_bevel,
+                right_bevel: d.right_bevel,
+                included: d.included,
+                ..m.derived
+            }
+        }
+        None => d,
+    };
     // A square face's edge is known to a column: uniform over the spacing.
     if fl.is_none() || fr.is_none() {
         let top = if fl.is_none() { &segments[l] } else { &segments[r] };
