@@ -173,6 +173,9 @@ impl Bead {
     }
 }
 
+/// Most spatter droplets [`Workpiece::add_spatter`] adds at once.
+const MAX_SPATTER: usize = 100_000;
+
 /// Pieces of a deposit smaller than this (mm²) are rounding slivers of the
 /// polygon overlay along shared edges, not material.
 pub const SLIVER_MM2: f64 = 1e-4;
@@ -311,6 +314,9 @@ pub struct Workpiece {
     pub seam: SeamPath,
     /// Earlier passes, tacks and deposited beads, in the order laid.
     pub beads: Vec<Bead>,
+    /// Spatter: droplets on the plate tops beside the groove (rendered,
+    /// not part of the groove's truth; [`Workpiece::add_spatter`]).
+    pub spatter: Vec<Bead>,
     /// Chord tolerance of arcs in sections and along bends (mm).
     pub chord_mm: f64,
     section: JointSection,
@@ -343,6 +349,7 @@ impl Workpiece {
             joint,
             seam,
             beads: Vec::new(),
+            spatter: Vec::new(),
             chord_mm,
             section,
         })
@@ -389,6 +396,75 @@ impl Workpiece {
             bead.section.reverse();
         }
         self.beads.push(bead);
+        Ok(())
+    }
+
+    /// Scatters `count` spatter droplets from `seed` on the plate tops
+    /// beside the groove (at least 1.5 mm from its top edges, 2 mm from the
+    /// plates' outer ends): flattened half-ellipses 0.6–2 mm across and
+    /// 0.15–0.8 mm high, each as long along the seam as it is wide. They
+    /// are rendered (stray bumps and reflections for the profile
+    /// segmentation) but are no part of the groove's truth. Fillet and lap
+    /// joints get none (their tops are legs).
+    ///
+    /// ```
+    /// use weldscan_sim::{IsoClass, IsoJoint, SeamPath, Workpiece};
+    /// let mut w = Workpiece::new(IsoJoint::nominal(IsoClass::V), SeamPath::Straight { length: 100.0 })?;
+    /// let before = w.truth_at(0.0)?;
+    /// w.add_spatter(50, 7)?;
+    /// assert_eq!(w.spatter.len(), 50);
+    /// assert_eq!(w.truth_at(0.0)?, before);
+    /// # Ok::<(), weldscan_sim::SimError>(())
+    /// ```
+    pub fn add_spatter(&mut self, count: usize, seed: u64) -> Result<(), SimError> {
+        if count > MAX_SPATTER {
+            return Err(SimError::InvalidParameter {
+                name: "spatter count",
+                value: count as f64,
+                reason: "at most 100000 droplets",
+            });
+        }
+        if !self.joint.class.is_groove() {
+            return Ok(());
+        }
+        let sec = &self.section;
+        let xs = sec.plates.iter().flatten().map(|p| p.x);
+        let (xlo, xhi) = xs.fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)));
+        let (le, re) = (sec.left_edge, sec.right_edge);
+        let sides = [(xlo + 2.0, le.x - 1.5, le.y), (re.x + 1.5, xhi - 2.0, re.y)];
+        let room: f64 = sides.iter().map(|(a, b, _)| (b - a).max(0.0)).sum();
+        if room <= 0.0 {
+            return Ok(());
+        }
+        let h = 0.5 * self.seam.length();
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        for _ in 0..count {
+            let width = rng.random_range(0.6..=2.0);
+            let height = width * rng.random_range(0.25..=0.4);
+            let mut at = rng.random_range(0.0..room);
+            let (x0, top) = {
+                let first = (sides[0].1 - sides[0].0).max(0.0);
+                if at < first {
+                    (sides[0].0, sides[0].2)
+                } else {
+                    at -= first;
+                    (sides[1].0, sides[1].2)
+                }
+            };
+            let xc = x0 + at;
+            let s0 = rng.random_range(-h..=(h - width));
+            // A half-ellipse sunk 0.05 mm into the plate (overlapping it).
+            let section: Polygon = (0..=8)
+                .map(|k| {
+                    let a = std::f64::consts::PI * k as f64 / 8.0;
+                    Point2::new(xc + 0.5 * width * a.cos(), top - 0.05 + (height + 0.05) * a.sin())
+                })
+                .collect();
+            self.spatter.push(Bead {
+                section,
+                span: Some((s0, s0 + width)),
+            });
+        }
         Ok(())
     }
 
@@ -685,7 +761,12 @@ impl Workpiece {
                 parts.push((rect(inner_r, -height - 20.0, xhi + room.1, -height), None));
             }
         }
-        parts.extend(self.beads.iter().map(|b| (b.section.clone(), b.span)));
+        parts.extend(
+            self.beads
+                .iter()
+                .chain(&self.spatter)
+                .map(|b| (b.section.clone(), b.span)),
+        );
         let reach = xlo.abs().max(xhi.abs()) + room.0.max(room.1);
         let h = 0.5 * self.seam.length();
         let mut mesh = Mesh {
