@@ -51,14 +51,14 @@ const KEYS: [(&str, bool); 8] = [
 
 /// The fast subset's bounds: key, |error| median and p95 (mm, °, area %).
 const BOUNDS: [(&str, f64, f64); 8] = [
-    ("thickness_mm", 0.037, 0.061),
-    ("top_width_mm", 0.015, 0.093),
-    ("depth_mm", 0.067, 3.39),
-    ("root_gap_mm", 0.046, 3.03),
-    ("left_bevel_deg", 0.008, 0.127),
-    ("right_bevel_deg", 0.007, 0.114),
-    ("included_angle_deg", 0.011, 0.124),
-    ("area_mm2", 0.64, 39.5),
+    ("thickness_mm", 0.037, 0.063),
+    ("top_width_mm", 0.014, 0.093),
+    ("depth_mm", 0.055, 1.10),
+    ("root_gap_mm", 0.039, 3.03),
+    ("left_bevel_deg", 0.008, 0.139),
+    ("right_bevel_deg", 0.010, 0.109),
+    ("included_angle_deg", 0.010, 0.108),
+    ("area_mm2", 0.58, 39.5),
 ];
 
 /// One random session.

@@ -471,8 +471,11 @@ impl Bend {
 /// `seam_window_mm` of it (the three nearest when fewer lie there): a
 /// quadratic in the distance along their line (a line for three or four
 /// roots around it; curved seams keep their shape),
-/// refit without the roots farther than `seam_threshold_mm` from the first
-/// fit (plate ends, tacks, stray pieces). Tangents are oriented along
+/// trimmed of the roots farther than `seam_threshold_mm` from it one at a
+/// time, worst first (plate ends, tacks, stray pieces); a root with fewer
+/// than two others within the window is also off the seam when it lies
+/// farther than `seam_threshold_mm` from the line through its three
+/// nearest others. Tangents are oriented along
 /// `chord`; `None` with fewer than three roots.
 fn local_seam_fits(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GrooveParams) -> Vec<Option<LocalSeam>> {
     let half = 0.5 * params.seam_window_mm;
@@ -480,10 +483,20 @@ fn local_seam_fits(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GroovePa
         .iter()
         .map(|r0| {
             let mut near: Vec<Point3<f64>> = roots.iter().filter(|r| (*r - r0).norm() <= half).copied().collect();
+            // Sparse snaps or a stray root far from the others: the three
+            // roots nearest, and the root is tested against the line
+            // through its nearest others (it cannot pull a fit it is left
+            // out of).
+            let mut stray = false;
             if near.len() < 3 {
-                // Sparse snaps: the three roots nearest.
                 near = roots.to_vec();
                 near.sort_by(|a, b| (a - r0).norm().total_cmp(&(b - r0).norm()));
+                let others: Vec<Point3<f64>> = near.iter().skip(1).take(3).copied().collect();
+                if others.len() >= 2
+                    && let Ok(line) = fit_line3_tls(&others)
+                {
+                    stray = line.distance(r0) > params.seam_threshold_mm;
+                }
                 near.truncate(3);
             }
             if near.len() < 3 {
@@ -499,14 +512,26 @@ fn local_seam_fits(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GroovePa
             let one_sided = t.iter().all(|&x| x >= -1e-9) || t.iter().all(|&x| x <= 1e-9);
             let degree = if near.len() >= 5 || one_sided { 2 } else { 1 };
             let all = vec![true; near.len()];
-            let mut coef = polynomial_fit(&near, &t, &all, degree)?;
-            let on: Vec<bool> = near
-                .iter()
-                .zip(&t)
-                .map(|(r, &tj)| (r - polynomial_at(&coef, tj)).norm() <= params.seam_threshold_mm)
-                .collect();
-            if on.iter().filter(|k| **k).count() > degree + 1 {
-                coef = polynomial_fit(&near, &t, &on, degree)?;
+            // Trimmed fit: the root farthest from the fit is left out while
+            // it lies beyond `seam_threshold_mm` and more than `degree + 2`
+            // roots remain (one stray root must not pull its neighbours'
+            // fits off them); clean roots keep the plain fit.
+            let mut keep = all;
+            let mut coef = polynomial_fit(&near, &t, &keep, degree)?;
+            loop {
+                let worst = near
+                    .iter()
+                    .zip(&t)
+                    .enumerate()
+                    .filter(|(j, _)| keep[*j])
+                    .map(|(j, (r, &tj))| (j, (r - polynomial_at(&coef, tj)).norm()))
+                    .max_by(|a, b| a.1.total_cmp(&b.1));
+                let Some((j, d)) = worst else { break };
+                if d <= params.seam_threshold_mm || keep.iter().filter(|k| **k).count() <= degree + 2 {
+                    break;
+                }
+                keep[j] = false;
+                coef = polynomial_fit(&near, &t, &keep, degree)?;
             }
             let point = polynomial_at(&coef, 0.0);
             let d1 = coef.get(1).copied()?;
@@ -519,7 +544,7 @@ fn local_seam_fits(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GroovePa
             Some(LocalSeam {
                 point,
                 tangent,
-                off_seam: (r0 - point).norm() > params.seam_threshold_mm,
+                off_seam: stray || (r0 - point).norm() > params.seam_threshold_mm,
                 curvature,
             })
         })
