@@ -891,13 +891,11 @@ fn session_user_iso_v_mm_quaternions_board_10x6() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// Known failure (reported): the V of the test above with a 1.5 mm root
-/// gap, the table seen through it: measured root gap 0 and depth 13.27 for
-/// 12.00 (the flanks' crossing below the floor), thickness 12.026, top
-/// width 15.373 for 15.356 — the gap is not recognised by the groove
-/// measurement.
+/// The V of the test above with a 1.5 mm root gap, the table seen through
+/// it, within the targets (a failure until session 5: root gap 0 and depth
+/// 13.27 for 12.00, the flanks' crossing below the floor; the groove
+/// crate's gap model mends it: gap 1.507, depth 11.992 measured).
 #[test]
-#[ignore = "known failure of the groove measurement: a V's root gap with the floor seen (reported)"]
 fn session_user_iso_v_root_gap() {
     let dir = render_user("user-gap", 1.5);
     let r = run(&dir, SessionOverrides::default(), None);
