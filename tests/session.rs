@@ -240,7 +240,7 @@ fn session_v_groove_board_9x6() {
 /// matter (the square face's edge between two columns, and the root below
 /// the floor seen in the gap in some column phases).
 #[test]
-#[ignore = "known groove-measurement failure: single bevel root gap 0.81 for 1.0 (reported)"]
+#[ignore = "known groove-measurement failure: single bevel depth 15.677 for 15 with no floor seen (reported, #15)"]
 fn session_single_bevel_board_8x5() {
     scene_with_board(JointKind::SingleBevel, 8, 5, 12, None);
 }
