@@ -12,7 +12,7 @@ use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
 use super::root::{narrow_gap_floor, u_bottom};
 use super::rounded::{rounded_groove, square_butt};
-use super::thickness::{support_beside, underside};
+use super::thickness::{supports_beside, underside};
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, segment_profile};
 use crate::{GrooveError, GrooveParameter, NoGrooveReason};
 
@@ -165,20 +165,7 @@ fn measure_pieces(
         _ => None,
     };
     let floor = ends.and_then(|(a, b)| floor_below(a, b)).or(narrow_floor);
-    let (s_left, s_right) = (segments[l].s_range().0, segments[r].s_range().1);
-    let tops_h = 0.5 * (mean_height(&segments[l]) + mean_height(&segments[r]));
-    let support = (
-        support_beside(points, segments, &pair, 0..l, tops_h, &|x| x < s_left, params),
-        support_beside(
-            points,
-            segments,
-            &pair,
-            r + 1..segments.len(),
-            tops_h,
-            &|x| x > s_right,
-            params,
-        ),
-    );
+    let support = supports_beside(points, segments, &pair, params);
     let lines = Lines {
         top_l: segments[l].line,
         flank_l,

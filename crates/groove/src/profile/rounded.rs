@@ -9,11 +9,11 @@ use nalgebra::{Point2, Vector2};
 use weldscan_geometry::{Line2, fit_line2_tls};
 
 use super::circle::fit_circle;
-use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upward};
+use super::lines::{Project, half_step_beyond, sample_spacing, upward};
 use super::measurement::ParameterValues;
 use super::pairing::Pair;
 use super::root::flat_floor;
-use super::thickness::support_beside;
+use super::thickness::supports_beside;
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, ThicknessUnseen};
 
 /// One side's rounded root: the arc's centre and radius, the wall's
@@ -407,20 +407,9 @@ fn around(
         r,
         flat: flat.to_vec(),
     };
-    let (s_left, s_right) = (segments[l].s_range().0, segments[r].s_range().1);
-    let tops_h = 0.5 * (mean_height(&segments[l]) + mean_height(&segments[r]));
-    let left = support_beside(points, segments, &pair, 0..l, tops_h, &|x| x < s_left, params)
-        .map(|c| top_l.signed_distance(&c).abs());
-    let right = support_beside(
-        points,
-        segments,
-        &pair,
-        r + 1..segments.len(),
-        tops_h,
-        &|x| x > s_right,
-        params,
-    )
-    .map(|c| top_r.signed_distance(&c).abs() - misalignment);
+    let (left, right) = supports_beside(points, segments, &pair, params);
+    let left = left.map(|c| top_l.signed_distance(&c).abs());
+    let right = right.map(|c| top_r.signed_distance(&c).abs() - misalignment);
     Around {
         top_l,
         top_r,

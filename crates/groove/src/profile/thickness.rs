@@ -17,7 +17,7 @@ use crate::ribs::{RibParams, crests};
 /// flat pieces lower than the tops by `top_band_mm` are searched for crests:
 /// the crests' centroid at the median crest height, or the pieces' centroid
 /// on a flat support (fewer than two crests).
-pub(super) fn support_beside(
+fn support_beside(
     points: &[Point2<f64>],
     segments: &[Segment],
     pair: &Pair,
@@ -58,6 +58,32 @@ pub(super) fn support_beside(
     let crest = median(&mut heights)?;
     let mean = found.iter().fold(Vector2::zeros(), |a, &(i, _)| a + band[i].0.coords) / found.len() as f64;
     Some(line.project(&Point2::from(mean)) + line.normal.into_inner() * (up * crest))
+}
+
+/// The supports beside both plates of `pair` ([`support_beside`]): left of
+/// the left top's first sample and right of the right top's last, below
+/// the tops' mean height.
+pub(super) fn supports_beside(
+    points: &[Point2<f64>],
+    segments: &[Segment],
+    pair: &Pair,
+    params: &GrooveParams,
+) -> (Option<Point2<f64>>, Option<Point2<f64>>) {
+    let (l, r) = (pair.l, pair.r);
+    let (s_left, s_right) = (segments[l].s_range().0, segments[r].s_range().1);
+    let tops_h = 0.5 * (mean_height(&segments[l]) + mean_height(&segments[r]));
+    (
+        support_beside(points, segments, pair, 0..l, tops_h, &|x| x < s_left, params),
+        support_beside(
+            points,
+            segments,
+            pair,
+            r + 1..segments.len(),
+            tops_h,
+            &|x| x > s_right,
+            params,
+        ),
+    )
 }
 
 /// Why a profile gives no plate thickness
