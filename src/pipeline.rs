@@ -197,16 +197,19 @@ impl Scanner {
                     self.assemble_snap(table, snap, &base_from_flange[snap], &profiles[snap], rows, out)
                 },
             );
-            let mut cloud = PointCloud::default();
-            let total = per_snap.iter().map(|s| s.as_ref().map_or(0, |(p, _)| p.len())).sum();
-            cloud.points.reserve_exact(total);
-            cloud.dropouts.reserve_exact(per_snap.len());
+            let mut parts = Vec::with_capacity(per_snap.len());
+            let mut dropouts = Vec::with_capacity(per_snap.len());
             for snap in per_snap {
                 let (points, dropped) = snap?;
-                cloud.points.extend(points);
-                cloud.dropouts.push(dropped);
+                parts.push(points);
+                dropouts.push(dropped);
             }
-            Ok(cloud)
+            // The join copied on all cores too (a serial copy of the whole
+            // cloud would leave the other cores idle).
+            Ok(PointCloud {
+                points: weldscan_numeric::par::concat(&parts),
+                dropouts,
+            })
         })?
     }
 

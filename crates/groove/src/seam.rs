@@ -1,5 +1,6 @@
 //! Groove parameters along the seam.
 
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 
 use nalgebra::{DMatrix, Isometry3, Point2, Point3, Vector3};
@@ -138,11 +139,7 @@ fn measure_scan_with(
         });
     }
     let frame = ProfileFrame::new(plane);
-    let by_snap: Vec<Vec<&ScanPoint>> = cloud
-        .indices_by_snap()
-        .into_iter()
-        .map(|idx| idx.into_iter().map(|i| &cloud.points[i]).collect())
-        .collect();
+    let by_snap = points_by_snap(cloud);
     // Pass 1, in the laser plane: the roots lie along the seam whatever the
     // plane's tilt, so they give the seam direction. When a fill or a tack
     // covers the root in some snap, the groove centres (midpoints of the top
@@ -268,6 +265,31 @@ fn measure_scan_with(
     })
 }
 
+/// Each snap's points in cloud order: slices of the cloud when its points
+/// come snap by snap (as [`assemble`](crate::assemble) and the facade's
+/// scanner write them), else copies gathered per snap (points of a snap
+/// past the cloud's count are left out either way).
+fn points_by_snap(cloud: &PointCloud) -> Vec<Cow<'_, [ScanPoint]>> {
+    let n = cloud.snaps();
+    let points = &cloud.points;
+    let grouped = points.windows(2).all(|w| w[0].snap <= w[1].snap) && points.last().is_none_or(|p| p.snap < n);
+    if !grouped {
+        return cloud
+            .indices_by_snap()
+            .into_iter()
+            .map(|idx| Cow::Owned(idx.into_iter().map(|i| points[i]).collect()))
+            .collect();
+    }
+    let mut start = 0;
+    (0..n)
+        .map(|snap| {
+            let len = points[start..].iter().take_while(|p| p.snap == snap).count();
+            start += len;
+            Cow::Borrowed(&points[start - len..start])
+        })
+        .collect()
+}
+
 /// Pass 1 measures every snap of a scan of at most twice this many snaps;
 /// a longer scan starts with about this many, evenly spaced (see
 /// [`first_pass`]).
@@ -288,7 +310,7 @@ const DIRECTION_SETTLED_RAD: f64 = 1e-5;
 /// seam, or one whose direction does not settle, has every snap measured,
 /// as a short scan has.
 fn first_pass(
-    by_snap: &[Vec<&ScanPoint>],
+    by_snap: &[Cow<'_, [ScanPoint]>],
     frame: &ProfileFrame,
     base_from_camera: &[Isometry3<f64>],
     params: &GrooveParams,
@@ -479,76 +501,75 @@ impl Bend {
 /// `chord`; `None` with fewer than three roots.
 fn local_seam_fits(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GrooveParams) -> Vec<Option<LocalSeam>> {
     let half = 0.5 * params.seam_window_mm;
-    roots
-        .iter()
-        .map(|r0| {
-            let mut near: Vec<Point3<f64>> = roots.iter().filter(|r| (*r - r0).norm() <= half).copied().collect();
-            // Sparse snaps or a stray root far from the others: the three
-            // roots nearest, and the root is tested against the line
-            // through its nearest others (it cannot pull a fit it is left
-            // out of).
-            let mut stray = false;
-            if near.len() < 3 {
-                near = roots.to_vec();
-                near.sort_by(|a, b| (a - r0).norm().total_cmp(&(b - r0).norm()));
-                let others: Vec<Point3<f64>> = near.iter().skip(1).take(3).copied().collect();
-                if others.len() >= 2
-                    && let Ok(line) = fit_line3_tls(&others)
-                {
-                    stray = line.distance(r0) > params.seam_threshold_mm;
-                }
-                near.truncate(3);
+    // Roots on all cores with the `parallel` feature (each fit depends on
+    // its root only: the same fits).
+    weldscan_numeric::par::map(roots, |r0| {
+        let mut near: Vec<Point3<f64>> = roots.iter().filter(|r| (*r - r0).norm() <= half).copied().collect();
+        // Sparse snaps or a stray root far from the others: the three
+        // roots nearest, and the root is tested against the line
+        // through its nearest others (it cannot pull a fit it is left
+        // out of).
+        let mut stray = false;
+        if near.len() < 3 {
+            near = roots.to_vec();
+            near.sort_by(|a, b| (a - r0).norm().total_cmp(&(b - r0).norm()));
+            let others: Vec<Point3<f64>> = near.iter().skip(1).take(3).copied().collect();
+            if others.len() >= 2
+                && let Ok(line) = fit_line3_tls(&others)
+            {
+                stray = line.distance(r0) > params.seam_threshold_mm;
             }
-            if near.len() < 3 {
-                return None;
+            near.truncate(3);
+        }
+        if near.len() < 3 {
+            return None;
+        }
+        let mut dir = fit_line3_tls(&near).ok()?.direction.into_inner();
+        if dir.dot(&chord) < 0.0 {
+            dir = -dir;
+        }
+        let t: Vec<f64> = near.iter().map(|r| (r - r0).dot(&dir) / half).collect();
+        // At a seam's end the roots lie on one side: a line through
+        // them leans by the curvature, so a quadratic from three on.
+        let one_sided = t.iter().all(|&x| x >= -1e-9) || t.iter().all(|&x| x <= 1e-9);
+        let degree = if near.len() >= 5 || one_sided { 2 } else { 1 };
+        let all = vec![true; near.len()];
+        // Trimmed fit: the root farthest from the fit is left out while
+        // it lies beyond `seam_threshold_mm` and more than `degree + 2`
+        // roots remain (one stray root must not pull its neighbours'
+        // fits off them); clean roots keep the plain fit.
+        let mut keep = all;
+        let mut coef = polynomial_fit(&near, &t, &keep, degree)?;
+        loop {
+            let worst = near
+                .iter()
+                .zip(&t)
+                .enumerate()
+                .filter(|(j, _)| keep[*j])
+                .map(|(j, (r, &tj))| (j, (r - polynomial_at(&coef, tj)).norm()))
+                .max_by(|a, b| a.1.total_cmp(&b.1));
+            let Some((j, d)) = worst else { break };
+            if d <= params.seam_threshold_mm || keep.iter().filter(|k| **k).count() <= degree + 2 {
+                break;
             }
-            let mut dir = fit_line3_tls(&near).ok()?.direction.into_inner();
-            if dir.dot(&chord) < 0.0 {
-                dir = -dir;
-            }
-            let t: Vec<f64> = near.iter().map(|r| (r - r0).dot(&dir) / half).collect();
-            // At a seam's end the roots lie on one side: a line through
-            // them leans by the curvature, so a quadratic from three on.
-            let one_sided = t.iter().all(|&x| x >= -1e-9) || t.iter().all(|&x| x <= 1e-9);
-            let degree = if near.len() >= 5 || one_sided { 2 } else { 1 };
-            let all = vec![true; near.len()];
-            // Trimmed fit: the root farthest from the fit is left out while
-            // it lies beyond `seam_threshold_mm` and more than `degree + 2`
-            // roots remain (one stray root must not pull its neighbours'
-            // fits off them); clean roots keep the plain fit.
-            let mut keep = all;
-            let mut coef = polynomial_fit(&near, &t, &keep, degree)?;
-            loop {
-                let worst = near
-                    .iter()
-                    .zip(&t)
-                    .enumerate()
-                    .filter(|(j, _)| keep[*j])
-                    .map(|(j, (r, &tj))| (j, (r - polynomial_at(&coef, tj)).norm()))
-                    .max_by(|a, b| a.1.total_cmp(&b.1));
-                let Some((j, d)) = worst else { break };
-                if d <= params.seam_threshold_mm || keep.iter().filter(|k| **k).count() <= degree + 2 {
-                    break;
-                }
-                keep[j] = false;
-                coef = polynomial_fit(&near, &t, &keep, degree)?;
-            }
-            let point = polynomial_at(&coef, 0.0);
-            let d1 = coef.get(1).copied()?;
-            let mut tangent = d1.try_normalize(1e-12)?;
-            if tangent.dot(&chord) < 0.0 {
-                tangent = -tangent;
-            }
-            let d2 = coef.get(2).map_or(Vector3::zeros(), |c| 2.0 * c);
-            let curvature = (d2 - tangent * d2.dot(&tangent)) / d1.norm_squared();
-            Some(LocalSeam {
-                point,
-                tangent,
-                off_seam: stray || (r0 - point).norm() > params.seam_threshold_mm,
-                curvature,
-            })
+            keep[j] = false;
+            coef = polynomial_fit(&near, &t, &keep, degree)?;
+        }
+        let point = polynomial_at(&coef, 0.0);
+        let d1 = coef.get(1).copied()?;
+        let mut tangent = d1.try_normalize(1e-12)?;
+        if tangent.dot(&chord) < 0.0 {
+            tangent = -tangent;
+        }
+        let d2 = coef.get(2).map_or(Vector3::zeros(), |c| 2.0 * c);
+        let curvature = (d2 - tangent * d2.dot(&tangent)) / d1.norm_squared();
+        Some(LocalSeam {
+            point,
+            tangent,
+            off_seam: stray || (r0 - point).norm() > params.seam_threshold_mm,
+            curvature,
         })
-        .collect()
+    })
 }
 
 /// Least-squares polynomial of `degree` through the points `keep` selects,
@@ -638,14 +659,6 @@ mod tests {
         // The laser plane is the camera's y = 0 (the points lie in it up to their noise).
         let plane = Plane::from_point_normal(&Point3::new(0.0, 0.0, 300.0), &Vector3::y()).unwrap();
         (cloud, plane, poses)
-    }
-
-    fn points_by_snap(cloud: &PointCloud) -> Vec<Vec<&ScanPoint>> {
-        cloud
-            .indices_by_snap()
-            .into_iter()
-            .map(|idx| idx.into_iter().map(|i| &cloud.points[i]).collect())
-            .collect()
     }
 
     #[test]

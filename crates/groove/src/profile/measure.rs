@@ -12,7 +12,7 @@ use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
 use super::root::{narrow_gap_floor, u_bottom};
 use super::rounded::{rounded_groove, square_butt};
-use super::thickness::{supports_beside, underside};
+use super::thickness::{Supports, supports_beside, underside};
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, segment_profile};
 use crate::{GrooveError, GrooveParameter, NoGrooveReason};
 
@@ -51,8 +51,21 @@ fn measure_pieces(
     let no = GrooveError::no;
     // A rounded root (U, J) or a square butt (I) between neighbouring tops.
     let (flat, top_list, _) = tops(segments, params)?;
+    // The supports beside each pair of neighbouring tops, found once: the
+    // rounded-root search, the square butt and the flank pair's
+    // measurement (its tops are neighbours) all need them.
+    let mut supports: Vec<Supports> = Vec::with_capacity(top_list.len().saturating_sub(1));
     for w in top_list.windows(2) {
-        if let Some(m) = rounded_groove(points, segments, &flat, w[0], w[1], params) {
+        let pair = Pair {
+            l: w[0],
+            fl: None,
+            fr: None,
+            r: w[1],
+            flat: flat.clone(),
+        };
+        let beside = supports_beside(points, segments, &pair, params);
+        supports.push(beside);
+        if let Some(m) = rounded_groove(points, segments, &flat, w[0], w[1], beside, params) {
             return Ok(m);
         }
     }
@@ -64,7 +77,8 @@ fn measure_pieces(
         ) => {
             let butt = top_list
                 .windows(2)
-                .filter_map(|w| square_butt(points, segments, &flat, w[0], w[1], params))
+                .zip(&supports)
+                .filter_map(|(w, &beside)| square_butt(points, segments, &flat, w[0], w[1], beside, params))
                 .max_by(|a, b| a.root_gap.total_cmp(&b.root_gap));
             return butt.ok_or_else(|| missing_parts(segments, params).map_or(e, no));
         }
@@ -165,7 +179,14 @@ fn measure_pieces(
         _ => None,
     };
     let floor = ends.and_then(|(a, b)| floor_below(a, b)).or(narrow_floor);
-    let support = supports_beside(points, segments, &pair, params);
+    let support = top_list
+        .windows(2)
+        .zip(&supports)
+        .find(|(w, _)| w[0] == l && w[1] == r)
+        .map_or_else(
+            || supports_beside(points, segments, &pair, params),
+            |(_, &beside)| beside,
+        );
     let lines = Lines {
         top_l: segments[l].line,
         flank_l,

@@ -11,9 +11,8 @@ use weldscan_geometry::{Line2, fit_line2_tls};
 use super::circle::fit_circle;
 use super::lines::{Project, half_step_beyond, sample_spacing, upward};
 use super::measurement::ParameterValues;
-use super::pairing::Pair;
 use super::root::flat_floor;
-use super::thickness::supports_beside;
+use super::thickness::Supports;
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, ThicknessUnseen};
 
 /// One side's rounded root: the arc's centre and radius, the wall's
@@ -381,14 +380,7 @@ impl Around {
     }
 }
 
-fn around(
-    points: &[Point2<f64>],
-    segments: &[Segment],
-    flat: &[bool],
-    l: usize,
-    r: usize,
-    params: &GrooveParams,
-) -> Around {
+fn around(segments: &[Segment], l: usize, r: usize, supports: Supports, params: &GrooveParams) -> Around {
     let (el, er) = edges(&segments[l], &segments[r]);
     let trimmed = |k: usize, e: Point2<f64>| {
         let trim = segments[k].corner_trim(params);
@@ -400,14 +392,7 @@ fn around(
     let (el, er) = (top_l.project(&el), top_r.project(&er));
     let centre = nalgebra::center(&el, &er);
     let misalignment = top_l.signed_distance(&top_r.project(&centre)) * top_l.normal.y.signum();
-    let pair = Pair {
-        l,
-        fl: None,
-        fr: None,
-        r,
-        flat: flat.to_vec(),
-    };
-    let (left, right) = supports_beside(points, segments, &pair, params);
+    let (left, right) = supports;
     let left = left.map(|c| top_l.signed_distance(&c).abs());
     let right = right.map(|c| top_r.signed_distance(&c).abs() - misalignment);
     Around {
@@ -423,16 +408,19 @@ fn around(
 
 /// A U or J groove between the tops `l` and `r` (pieces between them may
 /// be anything: walls, parts of the arcs, a floor): `None` when the points
-/// between the edges do not show a rounded root.
+/// between the edges do not show a rounded root. `supports` are the
+/// supports beside the two plates (`supports_beside`, computed once by the
+/// caller for this pair of tops).
 pub(super) fn rounded_groove(
     points: &[Point2<f64>],
     segments: &[Segment],
     flat: &[bool],
     l: usize,
     r: usize,
+    supports: Supports,
     params: &GrooveParams,
 ) -> Option<GrooveMeasurement> {
-    let a = around(points, segments, flat, l, r, params);
+    let a = around(segments, l, r, supports, params);
     let top_l = a.top_l;
     let level = |p: &Point2<f64>| top_l.signed_distance(p) * top_l.normal.y.signum();
     let inner: Vec<Point2<f64>> = points
@@ -605,19 +593,20 @@ pub(super) fn rounded_groove(
 /// is the floor seen through the gap
 /// (the support under the plates) or the thickness to the support beside
 /// them; neither seen (the gap a hole, nothing beside): depth and area
-/// unknown.
+/// unknown. `supports` as for [`rounded_groove`].
 pub(super) fn square_butt(
     points: &[Point2<f64>],
     segments: &[Segment],
     flat: &[bool],
     l: usize,
     r: usize,
+    supports: Supports,
     params: &GrooveParams,
 ) -> Option<GrooveMeasurement> {
     if (l + 1..r).any(|k| !flat[k]) {
         return None;
     }
-    let a = around(points, segments, flat, l, r, params);
+    let a = around(segments, l, r, supports, params);
     let top_l = a.top_l;
     let gap = (a.er - a.el).dot(&top_l.direction());
     if gap < params.min_root_gap_mm || gap > params.max_root_gap_mm {
