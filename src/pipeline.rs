@@ -241,7 +241,10 @@ impl Scanner {
         // Per pixel: Some(column) when it takes the table.
         let mut on_table = Vec::with_capacity(profile.len());
         for px in profile {
-            let u = px.x.round();
+            // The nearest column for a pixel within WHOLE_COLUMN_PX of a
+            // column 0 or above (`round` without its library call; any other
+            // pixel fails the test below either way).
+            let u = ((px.x + 0.5) as i64) as f64;
             let whole = (px.x - u).abs() <= WHOLE_COLUMN_PX && u >= 0.0 && (u as usize) < width;
             if whole && rows[u as usize].is_nan() && px.y.is_finite() {
                 rows[u as usize] = px.y;

@@ -140,7 +140,8 @@ impl ProfileTriangulator {
             if !(v >= 0.0 && v <= last) {
                 continue;
             }
-            let v0 = (v.floor() as usize).min(self.height - 2);
+            // `v` is in [0, last]: the cast truncates to its floor.
+            let v0 = (v as usize).min(self.height - 2);
             let t = (v - v0 as f64) as f32;
             let base = u * self.height + v0;
             let (a, b) = (self.table[base], self.table[base + 1]);

@@ -84,6 +84,9 @@ pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     let mut remaining: Vec<Point2<f64>> = points.to_vec();
     remaining.sort_by(|a, b| a.x.total_cmp(&b.x));
     let mut segments = Vec::new();
+    // Scratch reused by every round: the scored sample and the inlier flags.
+    let mut sample: Vec<Point2<f64>> = Vec::with_capacity(params.ransac_points.max(2) + 1);
+    let mut is_in: Vec<bool> = Vec::with_capacity(remaining.len());
     // Hypotheses whose longest run is too short for a piece (the crests of
     // a ribbed table line up, but their runs are short): their run is set
     // aside and the search goes on, at most `max_segments` times.
@@ -104,14 +107,17 @@ pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         // Hypotheses are scored on at most `ransac_points` evenly spaced
         // points (a line needs few); inliers are then taken from all points.
         let stride = remaining.len().div_ceil(params.ransac_points.max(2));
-        let sample: Vec<Point2<f64>> = remaining.iter().step_by(stride).copied().collect();
+        sample.clear();
+        sample.extend(remaining.iter().step_by(stride).copied());
         let Ok(fit) = ransac::<Line2>(&sample, &rp) else {
             break;
         };
-        let is_in: Vec<bool> = remaining
-            .iter()
-            .map(|p| fit.model.signed_distance(p).abs() <= params.line_threshold_mm)
-            .collect();
+        is_in.clear();
+        is_in.extend(
+            remaining
+                .iter()
+                .map(|p| fit.model.signed_distance(p).abs() <= params.line_threshold_mm),
+        );
         // Longest contiguous run of inliers, by inlier count, in one pass.
         // A run ends at a hole (no points) wider than max_gap_mm, or at
         // min_segment_points or more points in a row off the line: they are
@@ -139,23 +145,20 @@ pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
                 best_count = count;
             }
         }
-        let run: Vec<usize> = (best.0..=best.1).filter(|&k| is_in[k]).collect();
-        if run.len() < params.min_segment_points {
+        // The run: the inliers from its first to its last point.
+        let in_run = |k: usize| k >= best.0 && k <= best.1 && is_in[k];
+        let run_len = (best.0..=best.1).filter(|&k| is_in[k]).count();
+        if run_len < params.min_segment_points {
             misses += 1;
         } else {
-            let pts: Vec<Point2<f64>> = run.iter().map(|&k| remaining[k]).collect();
+            let pts: Vec<Point2<f64>> = (best.0..=best.1).filter(|&k| is_in[k]).map(|k| remaining[k]).collect();
             segments.push(Segment::from_points(pts)?);
         }
-        let mut keep = vec![true; remaining.len()];
-        for &k in &run {
-            keep[k] = false;
-        }
-        remaining = remaining
-            .iter()
-            .zip(&keep)
-            .filter(|(_, k)| **k)
-            .map(|(p, _)| *p)
-            .collect();
+        let mut k = 0;
+        remaining.retain(|_| {
+            k += 1;
+            !in_run(k - 1)
+        });
     }
     segments.sort_by(|a, b| a.s_range().0.total_cmp(&b.s_range().0));
     if segments.is_empty() {
