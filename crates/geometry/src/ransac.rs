@@ -317,8 +317,10 @@ impl Scorer {
 }
 
 /// Data between two checks of a scoring pass against the bound of the
-/// best score.
-const BOUND_STRIDE: usize = 64;
+/// best score (16: a line hypothesis on a few hundred points gives up
+/// sooner than with 64, for 8 % fewer scoring instructions in the scanner
+/// bench; the decisions are the same at any stride).
+const BOUND_STRIDE: usize = 16;
 
 /// Data per chunk of a scoring pass: the unit of work of the parallel path
 /// and of the summation order of both paths.
