@@ -212,7 +212,35 @@ fn measure_scan_with(
         })
         .collect();
     let snaps: Vec<usize> = (0..by_snap.len()).collect();
-    let profiles: Vec<Result<Joint, GrooveError>> = weldscan_numeric::par::map(&snaps, |&s| {
+    // The seam point of a snap measured in its section.
+    let seam_point = |snap: usize, m: &Joint| {
+        let (across, up) = axes[snap];
+        let tangent = tangents[snap];
+        // The section point nearest the snap's own laser line.
+        let pts = &by_snap[snap];
+        let along = match locals[snap].1 {
+            Some(b) => b.point.coords.dot(&tangent),
+            None => pts.iter().map(|p| p.base.coords.dot(&tangent)).sum::<f64>() / pts.len().max(1) as f64,
+        };
+        let to3 = |q: &Point2<f64>| Point3::from(across * q.x + up * q.y + tangent * along);
+        let (root, centre) = (to3(&m.root()), to3(&m.centre()));
+        let b2 = m.bisector();
+        let bis = across * b2.x + up * b2.y;
+        let bisector = (bis - tangent * bis.dot(&tangent)).normalize();
+        SeamPoint {
+            snap,
+            root,
+            centre,
+            tangent,
+            normal: up,
+            bisector,
+            smoothed_root: root,
+            off_seam: false,
+        }
+    };
+    // Per snap its joint and seam point, on all cores (the seam point reads
+    // all the snap's points too).
+    let measured: Vec<(Result<Joint, GrooveError>, Option<SeamPoint>)> = weldscan_numeric::par::map(&snaps, |&s| {
         let (across, up) = &axes[s];
         let (_, bend) = &locals[s];
         let pts: Vec<Point2<f64>> = by_snap[s]
@@ -223,40 +251,14 @@ fn measure_scan_with(
             })
             .collect();
         if pts.is_empty() {
-            return Err(GrooveError::Empty { what: "snap profile" });
+            return (Err(GrooveError::Empty { what: "snap profile" }), None);
         }
-        classify_profile(&pts, params)
+        let m = classify_profile(&pts, params);
+        let point = m.as_ref().ok().map(|j| seam_point(s, j));
+        (m, point)
     });
-    let mut seam: Vec<SeamPoint> = profiles
-        .iter()
-        .enumerate()
-        .filter_map(|(snap, m)| {
-            let m = m.as_ref().ok()?;
-            let (across, up) = axes[snap];
-            let tangent = tangents[snap];
-            // The section point nearest the snap's own laser line.
-            let pts = &by_snap[snap];
-            let along = match locals[snap].1 {
-                Some(b) => b.point.coords.dot(&tangent),
-                None => pts.iter().map(|p| p.base.coords.dot(&tangent)).sum::<f64>() / pts.len().max(1) as f64,
-            };
-            let to3 = |q: &Point2<f64>| Point3::from(across * q.x + up * q.y + tangent * along);
-            let (root, centre) = (to3(&m.root()), to3(&m.centre()));
-            let b2 = m.bisector();
-            let bis = across * b2.x + up * b2.y;
-            let bisector = (bis - tangent * bis.dot(&tangent)).normalize();
-            Some(SeamPoint {
-                snap,
-                root,
-                centre,
-                tangent,
-                normal: up,
-                bisector,
-                smoothed_root: root,
-                off_seam: false,
-            })
-        })
-        .collect();
+    let (profiles, points): (Vec<_>, Vec<_>) = measured.into_iter().unzip();
+    let mut seam: Vec<SeamPoint> = points.into_iter().flatten().collect();
     smooth_seam(&mut seam, params);
     Ok(SeamReport {
         stats: statistics(&profiles),
