@@ -101,13 +101,22 @@ impl ProfileTriangulator {
                 reason: "the profile table needs at least 2 rows",
             });
         }
-        let mut table = Vec::with_capacity(sensor.camera.pixel_count()?);
-        for u in 0..width {
-            for v in 0..height {
-                let xy = sensor.camera.undistort_normalized(&Point2::new(u as f64, v as f64))?;
-                table.push([xy.x as f32, xy.y as f32]);
-            }
-        }
+        sensor.camera.pixel_count()?;
+        // Columns on all cores with the `parallel` feature of
+        // `weldscan-numeric` (each pixel's entry depends on that pixel only:
+        // the same table, and the first failing pixel's error, as the loop
+        // over columns).
+        let columns: Vec<usize> = (0..width).collect();
+        let per_column = weldscan_numeric::par::map(&columns, |&u| {
+            (0..height)
+                .map(|v| {
+                    let xy = sensor.camera.undistort_normalized(&Point2::new(u as f64, v as f64))?;
+                    Ok([xy.x as f32, xy.y as f32])
+                })
+                .collect::<Result<Vec<[f32; 2]>, LaserError>>()
+        });
+        let per_column = per_column.into_iter().collect::<Result<Vec<_>, _>>()?;
+        let table = weldscan_numeric::par::concat(&per_column);
         Ok(Self {
             sensor,
             width,
