@@ -710,6 +710,30 @@ mod tests {
     }
 
     #[test]
+    fn a_cloud_in_any_order_gives_the_report_of_its_snap_ordered_cloud() {
+        let (cloud, plane, poses) = straight_v_scan(12, 2.0, 10f64.to_radians());
+        // The same points column by column (snaps interleaved), each
+        // snap's points still in their order.
+        let mut mixed = cloud.clone();
+        mixed
+            .points
+            .sort_by(|a, b| a.column.total_cmp(&b.column).then(a.snap.cmp(&b.snap)));
+        assert!(mixed.points.windows(2).any(|w| w[0].snap > w[1].snap));
+        let by_snap = points_by_snap(&mixed);
+        assert!(by_snap.iter().all(|p| matches!(p, Cow::Owned(_))));
+        assert!(points_by_snap(&cloud).iter().all(|p| matches!(p, Cow::Borrowed(_))));
+        for (snap, pts) in by_snap.iter().enumerate() {
+            let own: Vec<ScanPoint> = cloud.points.iter().filter(|p| p.snap == snap).copied().collect();
+            assert_eq!(pts.as_ref(), own.as_slice(), "snap {snap}");
+        }
+        let params = GrooveParams::default();
+        assert_eq!(
+            measure_scan(&mixed, &plane, &poses, &params).unwrap(),
+            measure_scan(&cloud, &plane, &poses, &params).unwrap()
+        );
+    }
+
+    #[test]
     fn a_short_scan_measures_every_snap_in_pass_1() {
         let (cloud, plane, poses) = straight_v_scan(2 * FIRST_PASS_SNAPS, 2.0, 20f64.to_radians());
         let frame = ProfileFrame::new(&plane);
