@@ -277,9 +277,14 @@ pub fn fit_plane_z(points: &[Point3<f64>]) -> Result<PlaneZFit, GeometryError> {
 /// ```
 pub fn fit_line2_tls(points: &[Point2<f64>]) -> Result<Line2, GeometryError> {
     check_count(points.len(), 2, "total-least-squares 2-D line")?;
-    check_finite(points, "point")?;
     let n = points.len() as f64;
-    let c = points.iter().fold(Vector2::zeros(), |acc, p| acc + p.coords) / n;
+    let sum = points.iter().fold(Vector2::zeros(), |acc, p| acc + p.coords);
+    // A non-finite coordinate makes the sum non-finite: the points are
+    // checked only then (one pass fewer on every clean fit).
+    if !(sum.x.is_finite() && sum.y.is_finite()) {
+        check_finite(points, "point")?;
+    }
+    let c = sum / n;
     let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
     for p in points {
         let (x, y) = (p.x - c.x, p.y - c.y);
