@@ -249,6 +249,25 @@ fn bad_input_is_a_typed_error() {
         fit_line2_tls(&[Point2::origin(); 4]),
         Err(GeometryError::Degenerate { .. })
     ));
+    // Non-finite points (found from their sum), and +inf and −inf that
+    // would cancel to NaN in it.
+    for bad in [
+        Point2::new(f64::NAN, 0.0),
+        Point2::new(0.0, f64::INFINITY),
+        Point2::new(f64::NEG_INFINITY, 1.0),
+    ] {
+        let pts = [Point2::new(0.0, 0.0), bad, Point2::new(2.0, 1.0)];
+        assert!(
+            matches!(fit_line2_tls(&pts), Err(GeometryError::NonFinite { .. })),
+            "{bad:?}"
+        );
+    }
+    let opposite = [
+        Point2::new(f64::INFINITY, 0.0),
+        Point2::new(f64::NEG_INFINITY, 1.0),
+        Point2::new(2.0, 1.0),
+    ];
+    assert!(matches!(fit_line2_tls(&opposite), Err(GeometryError::NonFinite { .. })));
     assert!(matches!(fit_line3_tls(&[p; 4]), Err(GeometryError::Degenerate { .. })));
     assert!(matches!(
         Plane::from_abcd([0.0, 0.0, 0.0, 1.0]),
