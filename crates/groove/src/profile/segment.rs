@@ -145,8 +145,6 @@ pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
                 best_count = count;
             }
         }
-        // The run: the inliers from its first to its last point.
-        let in_run = |k: usize| k >= best.0 && k <= best.1 && is_in[k];
         let run_len = (best.0..=best.1).filter(|&k| is_in[k]).count();
         if run_len < params.min_segment_points {
             misses += 1;
@@ -154,11 +152,17 @@ pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
             let pts: Vec<Point2<f64>> = (best.0..=best.1).filter(|&k| is_in[k]).map(|k| remaining[k]).collect();
             segments.push(Segment::from_points(pts)?);
         }
-        let mut k = 0;
-        remaining.retain(|_| {
-            k += 1;
-            !in_run(k - 1)
-        });
+        // The run (the inliers from its first to its last point) removed:
+        // the points off the line between them close up, then the rest
+        // moves down.
+        let mut kept = best.0;
+        for k in best.0..=best.1 {
+            if !is_in[k] {
+                remaining[kept] = remaining[k];
+                kept += 1;
+            }
+        }
+        remaining.drain(kept..=best.1);
     }
     segments.sort_by(|a, b| a.s_range().0.total_cmp(&b.s_range().0));
     if segments.is_empty() {
