@@ -6,7 +6,7 @@
 use nalgebra::{Point2, Vector2};
 use weldscan_geometry::Line2;
 
-use crate::profile::{floor_then_flank, inside_opening, line_error_propagation};
+use crate::profile::{angle_between, floor_then_flank, inside_opening, line_error_propagation};
 use crate::{
     GrooveError, GrooveMeasurement, GrooveParameter, GrooveParams, JointClass, NoGrooveReason, Segment,
     measure_profile, segment_profile,
@@ -54,7 +54,10 @@ fn corner_of(a: &Line2, b: &Line2, far_a: Point2<f64>, far_b: Point2<f64>) -> Op
 /// pieces whose lines meet near their facing ends at a concave corner
 /// (below the chord of their far ends, `h` growing towards the sensor)
 /// with an included angle in `fillet_angle_range` (45°–135° by default);
-/// the longest such pair.
+/// of several such pairs, the one whose shorter leg is longest, a leg
+/// counted over the straight run of pieces it belongs to (a plate's end
+/// standing on its support makes a concave corner too, with the plate's
+/// thickness as its short leg).
 ///
 /// A V groove's flanks form such a corner too: [`classify_profile`] tries
 /// the groove first.
@@ -87,7 +90,11 @@ pub fn measure_fillet(points: &[Point2<f64>], params: &GrooveParams) -> Result<F
             && (c - end_b).norm() <= near
             && c.y < chord_h
             && (params.fillet_angle_range.0..=params.fillet_angle_range.1).contains(&included);
-        let legs = (far_a - c).norm().min((far_b - c).norm());
+        // A leg's length over the straight run it belongs to: the
+        // segmentation can cut one face into collinear pieces, and a
+        // piece's length alone would let a short corner (a plate's end on
+        // its support) win over the joint's.
+        let legs = run_reach(&segments, i, -1, c, params).min(run_reach(&segments, i + 1, 1, c, params));
         if ok && best.is_none_or(|(_, l)| legs > l) {
             best = Some((i, legs));
         }
@@ -130,6 +137,30 @@ pub fn measure_fillet(points: &[Point2<f64>], params: &GrooveParams) -> Result<F
         included_angle_standard_error: se_angle,
         segments,
     })
+}
+
+/// How far from the corner `c` the straight run of `segments[i]` reaches,
+/// going towards its far end (`step` −1: lower `s`, +1: higher): over the
+/// neighbouring pieces in that direction that continue it (within
+/// `flat_angle` of its direction, starting within `max_gap_mm` of where
+/// the last one ended). A face seen in the laser plane across a bent seam
+/// is slightly curved and cut into such pieces.
+fn run_reach(segments: &[Segment], i: usize, step: isize, c: Point2<f64>, params: &GrooveParams) -> f64 {
+    let ends = |sg: &Segment| {
+        let (first, last) = (sg.points[0], sg.points[sg.points.len() - 1]);
+        if step < 0 { (last, first) } else { (first, last) }
+    };
+    let mut far = ends(&segments[i]).1;
+    let mut k = i;
+    while let Some(next) = k.checked_add_signed(step).and_then(|n| segments.get(n)) {
+        let (near, outer) = ends(next);
+        if angle_between(&segments[k].line, &next.line) > params.flat_angle || (near - far).norm() > params.max_gap_mm {
+            break;
+        }
+        far = outer;
+        k = k.wrapping_add_signed(step);
+    }
+    (far - c).norm()
 }
 
 /// What one profile shows.

@@ -2,7 +2,7 @@
 
 mod never_panics;
 
-use nalgebra::{Isometry3, Point2, Point3, Vector3};
+use nalgebra::{Isometry3, Point2, Point3, Vector2, Vector3};
 use weldscan_camera::{Camera, Distortion, Intrinsics};
 use weldscan_geometry::Plane;
 use weldscan_groove::*;
@@ -156,6 +156,41 @@ fn a_v_profile_classifies_as_a_groove_and_a_lone_corner_as_a_fillet() {
     );
     assert!(f.corner.coords.norm() < 1e-6);
     assert_eq!(j.root(), f.corner);
+}
+
+/// A T seen from the side with its plate's end standing on the support in
+/// view: two concave corners of about 90°. The joint's web face is one
+/// face cut into two pieces by a 2° kink (a face seen across a bent seam in
+/// the laser plane is slightly curved): its legs are the whole runs, so the
+/// joint's corner (legs 85 and 57 mm) wins over the plate end's (45 and 45
+/// mm), which the longer piece's length alone (39 mm) would have lost to.
+#[test]
+fn a_fillet_leg_cut_into_pieces_counts_whole() {
+    let d45 = Vector2::new(1.0, 1.0).normalize();
+    let kinked = Vector2::new(47f64.to_radians().cos(), 47f64.to_radians().sin());
+    let down = Vector2::new(1.0, -1.0).normalize();
+    // Flange (to the corner at the origin), web face in two pieces, web top
+    // down to the second corner, a support rising from it.
+    let knots = [
+        Point2::new(-60.0, 60.0),
+        Point2::origin(),
+        Point2::origin() + d45 * 28.0,
+        Point2::origin() + d45 * 28.0 + kinked * 28.0,
+    ];
+    let b = knots[3] + down * 45.0;
+    let knots = [knots[0], knots[1], knots[2], knots[3], b, b + d45 * 45.0];
+    let mut pts = Vec::new();
+    for w in knots.windows(2) {
+        let n = ((w[1] - w[0]).norm() / 0.1) as usize;
+        pts.extend((0..n).map(|i| w[0] + (w[1] - w[0]) * (i as f64 / n as f64)));
+    }
+    let f = measure_fillet(&pts, &GrooveParams::default()).unwrap();
+    assert!(f.corner.coords.norm() < 0.2, "corner {:?}", f.corner);
+    assert!(
+        (f.included_angle.to_degrees() - 90.0).abs() < 0.5,
+        "{}",
+        f.included_angle.to_degrees()
+    );
 }
 
 #[test]

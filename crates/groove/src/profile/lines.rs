@@ -6,7 +6,7 @@ use weldscan_geometry::{Line2, median};
 use super::Segment;
 
 /// The angle between two lines (rad, in [0, π/2]).
-pub(super) fn angle_between(a: &Line2, b: &Line2) -> f64 {
+pub(crate) fn angle_between(a: &Line2, b: &Line2) -> f64 {
     a.direction().dot(&b.direction()).abs().min(1.0).acos()
 }
 

@@ -29,6 +29,7 @@ mod thickness;
 pub(crate) use errors::line_error_propagation;
 pub use fill::FillSurface;
 pub use frame::ProfileFrame;
+pub(crate) use lines::angle_between;
 pub use measure::measure_profile;
 pub use measurement::{GrooveMeasurement, JointClass};
 pub(crate) use pairing::{floor_then_flank, inside_opening};
