@@ -6,6 +6,7 @@ mod camera_real;
 mod cli_bad_input;
 mod closed_loop_rendered;
 mod common;
+mod fillet_scene;
 mod groove_real;
 mod groove_scene;
 mod groove_sim;

@@ -165,6 +165,11 @@ pub enum NoGrooveReason {
     FlankMissesFace,
     /// A flank is parallel to its plate top, or the flanks to each other.
     ParallelLines,
+    /// The one sloping piece of a would-be single bevel lies within
+    /// `flat_angle` of the plate tops' normal: both faces are square to
+    /// the tops, and the pieces taken for tops are no plate tops (a T's
+    /// web and flange seen from the side read so).
+    SquareFaces,
     /// No two straight legs meeting at a concave corner (fillet).
     NoConcaveCorner,
     /// Fewer than two flank planes (plane method).
@@ -202,6 +207,10 @@ impl fmt::Display for NoGrooveReason {
                 write!(f, "the groove runs out of the view: no {missing} in the profile")
             }
             NoGrooveReason::FlanksSlopeSameWay => write!(f, "the flanks slope the same way"),
+            NoGrooveReason::SquareFaces => write!(
+                f,
+                "both faces square to the plate tops: no bevel (are the pieces taken for plate tops plate tops?)"
+            ),
             NoGrooveReason::FlankMissesFace => write!(
                 f,
                 "one sloping flank that does not reach the other plate's face (a flank not seen?)"

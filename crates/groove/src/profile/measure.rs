@@ -271,6 +271,11 @@ fn measure_pieces(
             }
         }
     }
+    // A bevel within `flat_angle` of the square face is a square face:
+    // no groove opens between the two.
+    if bottom.is_none() && (fl.is_none() || fr.is_none()) && d.left_bevel.max(d.right_bevel) < params.flat_angle {
+        return Err(GrooveError::no(NoGrooveReason::SquareFaces));
+    }
     let class = if bottom.is_some() {
         JointClass::U
     } else if fl.is_none() || fr.is_none() {
