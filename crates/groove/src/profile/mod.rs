@@ -17,6 +17,7 @@ mod lines;
 mod measure;
 mod measurement;
 mod model;
+mod model_rounded;
 mod outside;
 mod pairing;
 mod params;

@@ -268,7 +268,7 @@ pub(super) struct ModelFit {
 /// root faces, a narrow gap's floor) all, up to half of `max_points`, the
 /// rest of the groove's (within `margin` of the edges) thinned to a
 /// quarter, the tops' to the rest.
-fn fit_points(
+pub(super) fn fit_points(
     points: &[Point2<f64>],
     tops: (&Segment, &Segment),
     edges: (Point2<f64>, Point2<f64>),

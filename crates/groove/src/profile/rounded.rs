@@ -11,10 +11,13 @@ use weldscan_geometry::{Line2, fit_line2_tls};
 use super::circle::fit_circle;
 use super::lines::{Project, half_step_beyond, sample_spacing, upward};
 use super::measurement::ParameterValues;
+use super::model::SquareSide;
+use super::model_rounded::{FITTED, RoundedShape, RoundedStart, fit_rounded};
 use super::pairing::Pair;
 use super::root::flat_floor;
 use super::thickness::supports_beside;
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, ThicknessUnseen};
+use crate::GrooveParameter;
 
 /// One side's rounded root: the arc's centre and radius, the wall's
 /// tangent point on it and the arc's lowest point.
@@ -574,7 +577,7 @@ pub(super) fn rounded_groove(
         (Some(x), None) | (None, Some(x)) => x.radius,
         _ => return None,
     };
-    Some(GrooveMeasurement {
+    let mut m = GrooveMeasurement {
         class,
         left_edge: a.el,
         right_edge: a.er,
@@ -596,7 +599,71 @@ pub(super) fn rounded_groove(
         standard_errors: ParameterValues::default(),
         depth_seen: true,
         segments: segments.to_vec(),
-    })
+    };
+    // The class's model fitted to the points, started from these values.
+    let floor_level = floor.map(|f| f.distance * f.normal.dot(&a.up).signum());
+    let shape = match (left, right) {
+        (Some(_), Some(_)) => RoundedShape::U { floor: floor.is_some() },
+        (Some(_), None) => RoundedShape::J {
+            square: SquareSide::Right,
+            edge: a.er,
+            normal: upward(&a.top_r),
+            floor: floor.is_some(),
+        },
+        _ => RoundedShape::J {
+            square: SquareSide::Left,
+            edge: a.el,
+            normal: upward(&a.top_l),
+            floor: floor.is_some(),
+        },
+    };
+    let level = [left, right]
+        .iter()
+        .flatten()
+        .map(|x| x.bottom.coords.dot(&a.up))
+        .sum::<f64>()
+        / [left, right].iter().flatten().count() as f64;
+    let start = RoundedStart {
+        shape,
+        tops: (&segments[l], &segments[r]),
+        edges: (a.el, a.er),
+        phis: (top_angle(&a.top_l), top_angle(&a.top_r)),
+        bevels: (left_bevel, right_bevel),
+        radius,
+        level,
+        floor: floor_level,
+        root,
+        sign: a.up.y.signum(),
+    };
+    if let Some(f) = fit_rounded(points, &start, params) {
+        let v = |p: GrooveParameter| FITTED.iter().position(|q| *q == p).map(|i| f.values[i]);
+        m.left_edge = f.left_edge;
+        m.right_edge = f.right_edge;
+        m.root = f.root;
+        m.centre = nalgebra::center(&f.left_edge, &f.right_edge);
+        m.top_width = v(GrooveParameter::TopWidth)?;
+        m.depth = v(GrooveParameter::Depth)?;
+        m.left_bevel = v(GrooveParameter::LeftBevel)?;
+        m.right_bevel = v(GrooveParameter::RightBevel)?;
+        m.included_angle = v(GrooveParameter::IncludedAngle)?;
+        // Plates do not overlap: a gap the fit puts below zero is none.
+        m.root_gap = v(GrooveParameter::RootGap)?.max(0.0);
+        m.root_face = floor.and(v(GrooveParameter::RootFace));
+        m.area = v(GrooveParameter::Area)?;
+        m.bottom_radius = v(GrooveParameter::BottomRadius);
+        m.standard_errors = f.standard_errors;
+        if floor.is_none() {
+            m.standard_errors.set(GrooveParameter::RootFace, None);
+        }
+    }
+    Some(m)
+}
+
+/// The angle of a plate top's direction towards growing `s`.
+fn top_angle(top: &Line2) -> f64 {
+    let v = top.direction();
+    let v = if v.x < 0.0 { -v } else { v };
+    v.y.atan2(v.x)
 }
 
 /// A square butt (I) between the tops `l` and `r` with only flat pieces

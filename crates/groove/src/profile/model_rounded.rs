@@ -1,0 +1,668 @@
+//! Models of the rounded-root grooves of ISO 9692-1 (U, 1.8; J, 1.11),
+//! fitted to the profile points ([`template`](super::template)) like the
+//! V, gap and bevel models of [`model`](super::model).
+//!
+//! In the profile frame (`up` the left plate top's normal, `along` its
+//! direction towards growing `s`), a rounded side is the plate top ray to
+//! its edge, a straight wall from the edge at `β` from its top's normal,
+//! and an arc of radius `R` tangent to the wall whose lowest point (the
+//! root face's top) lies at the level `h_b` (along the left top's `up`);
+//! the arc's centre is `R` above that point, so the arc ends horizontal at
+//! the root face, which drops (unseen from above) to the floor. A square
+//! face (the J's other side) is normal to its top through its edge; its
+//! edge's position along the top is not seen from above (the top stops at
+//! it) and stays where the segmentation put it, only its height is fitted.
+//!
+//! - **U**: `[el.s, el.h, er.s, er.h, φ_l, φ_r, β_l, β_r, R, h_b]`, plus
+//!   the floor's level when a floor is seen through the gap.
+//! - **J**: the rounded side's edge `(s, h)`, the square edge's height
+//!   along its top's normal, `φ_l, φ_r, β, R, h_b`, plus the floor's level.
+//!
+//! An arc is a polyline of [`ARC_SEGMENTS`] chords whose inner vertices
+//! lie at `R θ/2 / sin(θ/2)` (`θ` a chord's angle) so that the chords
+//! straddle the circle (no mean offset from points on the true arc); the
+//! derived values (area included) use the exact circle. Derived values
+//! (width, depth, wall angles, gap, root face, R, area) have standard
+//! errors by first-order propagation of the fit's covariance.
+
+use nalgebra::{Point2, Vector2};
+
+use super::measurement::ParameterValues;
+use super::model::{SquareSide, fit_points};
+use super::template::{Chains, FitSettings, Template, TemplateFit, fit_template};
+use super::{GrooveParams, Segment};
+use crate::GrooveParameter;
+
+/// Length (mm) of the plate top rays: longer than any profile.
+const RAY_MM: f64 = 1.0e3;
+
+/// Chords per arc of the model's polyline.
+const ARC_SEGMENTS: usize = 24;
+
+/// A rounded-root groove model's shape.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum RoundedShape {
+    /// An arc on each side.
+    U {
+        /// Whether the floor seen through the gap is part of the model.
+        floor: bool,
+    },
+    /// An arc on one side, a square face on the other (`square`; its edge
+    /// at `edge`, moved along `normal` only).
+    J {
+        /// The square face's side.
+        square: SquareSide,
+        /// The square edge's starting position.
+        edge: Point2<f64>,
+        /// The square top's upward normal.
+        normal: Vector2<f64>,
+        /// Whether the floor seen through the gap is part of the model.
+        floor: bool,
+    },
+}
+
+/// One side of a rounded-root groove's geometry.
+#[derive(Debug, Clone, Copy)]
+enum Face {
+    /// A wall tangent to an arc: its tangent point, the arc's centre and
+    /// lowest point.
+    Arc {
+        tangent: Point2<f64>,
+        centre: Point2<f64>,
+        bottom: Point2<f64>,
+    },
+    /// A square face: its point at the bottoms' level.
+    Square { bottom: Point2<f64> },
+}
+
+impl Face {
+    fn bottom(&self) -> Point2<f64> {
+        match *self {
+            Face::Arc { bottom, .. } | Face::Square { bottom } => bottom,
+        }
+    }
+}
+
+/// The geometry of a rounded model's parameters.
+#[derive(Debug, Clone, Copy)]
+struct Geometry {
+    el: Point2<f64>,
+    er: Point2<f64>,
+    phi_l: f64,
+    phi_r: f64,
+    bevels: (f64, f64),
+    radius: f64,
+    /// The bottoms' level along `up`.
+    level: f64,
+    up: Vector2<f64>,
+    left: Face,
+    right: Face,
+    floor: Option<f64>,
+}
+
+/// A rounded shape with the sign of "up" in the frame.
+pub(super) struct RoundedModel {
+    shape: RoundedShape,
+    sign: f64,
+}
+
+fn dir(phi: f64) -> Vector2<f64> {
+    Vector2::new(phi.cos(), phi.sin())
+}
+
+/// The arc of one side (`side` −1 left, +1 right) under the wall from
+/// `edge` at `beta` from `up_s` (the side's top normal; `along` its top's
+/// direction towards growing `s`), radius `r`, its centre `r` above the
+/// level `level` along `up`; `None` when the tangent point is not below
+/// the edge.
+#[allow(clippy::too_many_arguments)]
+fn arc_face(
+    edge: Point2<f64>,
+    along: Vector2<f64>,
+    up_s: Vector2<f64>,
+    up: Vector2<f64>,
+    beta: f64,
+    r: f64,
+    level: f64,
+    side: f64,
+) -> Option<Face> {
+    let (sb, cb) = beta.sin_cos();
+    let wall = -up_s * cb - along * (side * sb);
+    let inward = -along * (side * cb) + up_s * sb;
+    let down = up.dot(&wall);
+    if down > -1e-6 {
+        return None;
+    }
+    let t = (level + r - up.dot(&edge.coords) - r * up.dot(&inward)) / down;
+    if !(t > 0.0) {
+        return None;
+    }
+    let tangent = edge + wall * t;
+    let centre = tangent + inward * r;
+    Some(Face::Arc {
+        tangent,
+        centre,
+        bottom: centre - up_s * r,
+    })
+}
+
+/// Points of the arc of `centre`, `r` from `from` to `to` (both on the
+/// circle) the shorter way round: `n` chords, the inner vertices at the
+/// radius `scale(θ) · r` (`θ` a chord's angle).
+fn arc_vertices(
+    centre: Point2<f64>,
+    r: f64,
+    from: Point2<f64>,
+    to: Point2<f64>,
+    n: usize,
+    scale: impl Fn(f64) -> f64,
+) -> impl Iterator<Item = Point2<f64>> {
+    let angle = |p: Point2<f64>| (p - centre).y.atan2((p - centre).x);
+    let a0 = angle(from);
+    let da = (angle(to) - a0 + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+    let rr = r * scale(da.abs() / n as f64);
+    (0..=n).map(move |k| {
+        if k == 0 {
+            from
+        } else if k == n {
+            to
+        } else {
+            let a = a0 + da * k as f64 / n as f64;
+            centre + dir(a) * rr
+        }
+    })
+}
+
+/// The radius factor that makes chords of angle `theta` straddle their
+/// circle: the mean distance of a chord from the centre equals the radius.
+fn straddle(theta: f64) -> f64 {
+    let h = 0.5 * theta;
+    if h < 1e-9 { 1.0 } else { h / h.sin() }
+}
+
+impl RoundedModel {
+    /// The model of `shape` in a frame whose `up` has the sign `sign`
+    /// along `h`.
+    pub(super) fn new(shape: RoundedShape, sign: f64) -> Self {
+        Self { shape, sign }
+    }
+
+    fn up(&self, phi: f64) -> Vector2<f64> {
+        Vector2::new(-phi.sin(), phi.cos()) * self.sign
+    }
+
+    fn geometry(&self, p: &[f64]) -> Option<Geometry> {
+        if p.len() != Template::len(self) || p.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let pt = |i: usize| Point2::new(p[i], p[i + 1]);
+        let (el, er, phi_l, phi_r, bevels, radius, level, floor) = match self.shape {
+            RoundedShape::U { floor } => (pt(0), pt(2), p[4], p[5], (p[6], p[7]), p[8], p[9], floor.then(|| p[10])),
+            RoundedShape::J {
+                square,
+                edge,
+                normal,
+                floor,
+            } => {
+                let moved = edge + normal * p[0];
+                let (el, er, bevels) = match square {
+                    SquareSide::Right => (pt(1), moved, (p[5], 0.0)),
+                    SquareSide::Left => (moved, pt(1), (0.0, p[5])),
+                };
+                (el, er, p[3], p[4], bevels, p[6], p[7], floor.then(|| p[8]))
+            }
+        };
+        let (rmin, rmax) = (1e-3, 1e4);
+        if !(radius > rmin && radius < rmax) || bevels.0.abs() >= 1.5 || bevels.1.abs() >= 1.5 {
+            return None;
+        }
+        let up = self.up(phi_l);
+        let (up_l, up_r) = (up, self.up(phi_r));
+        let square_at = |edge: Point2<f64>, up_s: Vector2<f64>| {
+            let along_up = up.dot(&up_s);
+            (along_up > 1e-6).then(|| Face::Square {
+                bottom: edge - up_s * ((up.dot(&edge.coords) - level) / along_up),
+            })
+        };
+        let rounded_left = !matches!(
+            self.shape,
+            RoundedShape::J {
+                square: SquareSide::Left,
+                ..
+            }
+        );
+        let rounded_right = !matches!(
+            self.shape,
+            RoundedShape::J {
+                square: SquareSide::Right,
+                ..
+            }
+        );
+        let left = if rounded_left {
+            arc_face(el, dir(phi_l), up_l, up, bevels.0, radius, level, -1.0)?
+        } else {
+            square_at(el, up_l)?
+        };
+        let right = if rounded_right {
+            arc_face(er, dir(phi_r), up_r, up, bevels.1, radius, level, 1.0)?
+        } else {
+            square_at(er, up_r)?
+        };
+        Some(Geometry {
+            el,
+            er,
+            phi_l,
+            phi_r,
+            bevels,
+            radius,
+            level,
+            up,
+            left,
+            right,
+            floor,
+        })
+    }
+
+    /// The derived values of parameters `p`, in the order of [`FITTED`].
+    fn values(&self, p: &[f64]) -> Option<[f64; FITTED.len()]> {
+        let g = self.geometry(p)?;
+        let along = dir(g.phi_l);
+        let (bl, br) = (g.left.bottom(), g.right.bottom());
+        let root = nalgebra::center(&bl, &br);
+        let gap = (br - bl).dot(&along);
+        let root_face = g.floor.map_or(0.0, |f| g.level - f);
+        let mut poly = vec![g.el];
+        let mut extra = 0.0;
+        let mut arc = |face: &Face, reverse: bool, poly: &mut Vec<Point2<f64>>| match *face {
+            Face::Arc {
+                tangent,
+                centre,
+                bottom,
+            } => {
+                let (from, to) = if reverse { (bottom, tangent) } else { (tangent, bottom) };
+                let n = 16;
+                poly.extend(arc_vertices(centre, g.radius, from, to, n, |_| 1.0));
+                // Each chord cuts off a circular segment: r²(θ − sin θ)/2.
+                let span = ((tangent - centre).angle(&(bottom - centre))) / n as f64;
+                extra += n as f64 * 0.5 * g.radius * g.radius * (span - span.sin());
+            }
+            Face::Square { bottom } => poly.push(bottom),
+        };
+        arc(&g.left, false, &mut poly);
+        arc(&g.right, true, &mut poly);
+        poly.push(g.er);
+        let area = polygon_area(&poly) + extra + gap.max(0.0) * root_face;
+        Some([
+            (g.er - g.el).dot(&along),
+            g.up.dot(&(g.el - root)),
+            g.bevels.0,
+            g.bevels.1,
+            g.bevels.0 + g.bevels.1,
+            gap,
+            root_face,
+            area,
+            g.radius,
+        ])
+    }
+}
+
+/// Area of a closed polygon.
+fn polygon_area(poly: &[Point2<f64>]) -> f64 {
+    0.5 * (0..poly.len())
+        .map(|i| poly[i].coords.perp(&poly[(i + 1) % poly.len()].coords))
+        .sum::<f64>()
+        .abs()
+}
+
+impl Template for RoundedModel {
+    fn len(&self) -> usize {
+        match self.shape {
+            RoundedShape::U { floor } => 10 + usize::from(floor),
+            RoundedShape::J { floor, .. } => 8 + usize::from(floor),
+        }
+    }
+
+    fn chains(&self, p: &[f64]) -> Option<Chains> {
+        let g = self.geometry(p)?;
+        let far_l = g.el - dir(g.phi_l) * RAY_MM;
+        let far_r = g.er + dir(g.phi_r) * RAY_MM;
+        let drop = |a: Point2<f64>, f: f64| a - g.up * (g.up.dot(&a.coords) - f);
+        let side = |face: &Face, edge: Point2<f64>, left: bool| -> Vec<Point2<f64>> {
+            match *face {
+                Face::Arc {
+                    tangent,
+                    centre,
+                    bottom,
+                } => {
+                    let (from, to) = if left { (tangent, bottom) } else { (bottom, tangent) };
+                    let arc = arc_vertices(centre, g.radius, from, to, ARC_SEGMENTS, straddle);
+                    if left {
+                        std::iter::once(edge).chain(arc).collect()
+                    } else {
+                        arc.chain(std::iter::once(edge)).collect()
+                    }
+                }
+                // A square face is seen edge-on: its line only matters down
+                // to a floor (it would take floor or fill points in).
+                Face::Square { .. } => vec![edge],
+            }
+        };
+        let mut left = vec![far_l];
+        left.extend(side(&g.left, g.el, true));
+        let mut right = side(&g.right, g.er, false);
+        right.push(far_r);
+        Some(match g.floor {
+            Some(f) => {
+                let (bl, br) = (g.left.bottom(), g.right.bottom());
+                // Root faces (or a square face from its foot) down to the
+                // floor, and across it.
+                left.extend([drop(bl, f), drop(br, f)]);
+                left.extend(right);
+                vec![left]
+            }
+            None => vec![left, right],
+        })
+    }
+}
+
+/// The derived values a rounded model gives, in this order.
+pub(super) const FITTED: [GrooveParameter; 9] = [
+    GrooveParameter::TopWidth,
+    GrooveParameter::Depth,
+    GrooveParameter::LeftBevel,
+    GrooveParameter::RightBevel,
+    GrooveParameter::IncludedAngle,
+    GrooveParameter::RootGap,
+    GrooveParameter::RootFace,
+    GrooveParameter::Area,
+    GrooveParameter::BottomRadius,
+];
+
+/// A fitted rounded model: its values (in the order of [`FITTED`]), their
+/// standard errors, the edges, the root and the robust fit.
+pub(super) struct RoundedFit {
+    pub(super) values: [f64; FITTED.len()],
+    pub(super) standard_errors: ParameterValues,
+    pub(super) left_edge: Point2<f64>,
+    pub(super) right_edge: Point2<f64>,
+    pub(super) root: Point2<f64>,
+}
+
+/// What [`fit_rounded`] starts from (the arc search's measurement).
+pub(super) struct RoundedStart<'a> {
+    pub(super) shape: RoundedShape,
+    pub(super) tops: (&'a Segment, &'a Segment),
+    pub(super) edges: (Point2<f64>, Point2<f64>),
+    /// The tops' angles (of their direction towards growing `s`).
+    pub(super) phis: (f64, f64),
+    pub(super) bevels: (f64, f64),
+    pub(super) radius: f64,
+    /// The bottoms' level along the left top's upward normal.
+    pub(super) level: f64,
+    pub(super) floor: Option<f64>,
+    pub(super) root: Point2<f64>,
+    pub(super) sign: f64,
+}
+
+/// Fits the model of `s.shape` to `points` from the arc search's values;
+/// `None` when the fit fails, leaves the points' extent, or its radius
+/// leaves `bottom_radius_range_mm`.
+pub(super) fn fit_rounded(points: &[Point2<f64>], s: &RoundedStart, params: &GrooveParams) -> Option<RoundedFit> {
+    let model = RoundedModel::new(s.shape, s.sign);
+    let (el, er) = s.edges;
+    let mut p0 = match s.shape {
+        RoundedShape::U { .. } => vec![el.x, el.y, er.x, er.y, s.phis.0, s.phis.1, s.bevels.0, s.bevels.1],
+        RoundedShape::J {
+            square: SquareSide::Right,
+            ..
+        } => vec![0.0, el.x, el.y, s.phis.0, s.phis.1, s.bevels.0],
+        RoundedShape::J {
+            square: SquareSide::Left,
+            ..
+        } => vec![0.0, er.x, er.y, s.phis.0, s.phis.1, s.bevels.1],
+    };
+    p0.extend([s.radius, s.level]);
+    let with_floor = match s.shape {
+        RoundedShape::U { floor } | RoundedShape::J { floor, .. } => floor,
+    };
+    if with_floor {
+        p0.push(s.floor?);
+    }
+    let pts = fit_points(
+        points,
+        s.tops,
+        s.edges,
+        (s.root, s.radius + params.max_root_gap_mm),
+        params.corner_trim_mm,
+        params.fit_max_points,
+    );
+    let settings = FitSettings {
+        cauchy_mm: params.fit_cauchy_mm,
+        max_iterations: params.fit_max_iterations,
+    };
+    let fit: TemplateFit = fit_template(&model, &p0, &pts, &settings)?;
+    let values = model.values(&fit.p)?;
+    let g = model.geometry(&fit.p)?;
+    let (rmin, rmax) = params.bottom_radius_range_mm;
+    if !(g.radius >= rmin && g.radius <= rmax) {
+        return None;
+    }
+    // A fit whose corners leave the points' extent (by more than the
+    // largest root gap) has diverged.
+    let first = *pts.first()?;
+    let (lo, hi) = pts.iter().fold((first, first), |(lo, hi), p| {
+        (
+            Point2::new(lo.x.min(p.x), lo.y.min(p.y)),
+            Point2::new(hi.x.max(p.x), hi.y.max(p.y)),
+        )
+    });
+    let margin = params.max_root_gap_mm;
+    let root = nalgebra::center(&g.left.bottom(), &g.right.bottom());
+    if ![g.el, g.er, root]
+        .iter()
+        .all(|c| c.x >= lo.x - margin && c.x <= hi.x + margin && c.y >= lo.y - margin && c.y <= hi.y + margin)
+    {
+        return None;
+    }
+    let mut standard_errors = ParameterValues::default();
+    if let Some(se) = fit.propagate(|p| model.values(p)) {
+        for (p, e) in FITTED.into_iter().zip(se) {
+            standard_errors.set(p, Some(e));
+        }
+    }
+    Some(RoundedFit {
+        values,
+        standard_errors,
+        left_edge: g.el,
+        right_edge: g.er,
+        root,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The model's surface seen from above: vertical rays every `step`
+    /// over ±30 mm, the highest chain crossing each.
+    fn model_profile(m: &RoundedModel, p: &[f64], step: f64) -> Vec<Point2<f64>> {
+        let chains = m.chains(p).unwrap();
+        let mut out = Vec::new();
+        let mut s = -30.0;
+        while s <= 30.0 {
+            let mut best: Option<f64> = None;
+            for ch in &chains {
+                for w in ch.windows(2) {
+                    let (a, b) = (w[0], w[1]);
+                    if (a.x - s) * (b.x - s) <= 0.0 && (b.x - a.x).abs() > 1e-9 {
+                        let h = a.y + (b.y - a.y) * (s - a.x) / (b.x - a.x);
+                        best = Some(best.map_or(h, |x: f64| x.max(h)));
+                    }
+                }
+            }
+            if let Some(h) = best {
+                out.push(Point2::new(s, h));
+            }
+            s += step;
+        }
+        out
+    }
+
+    /// A seeded standard normal draw (xorshift64* and Box–Muller).
+    fn normal(state: &mut u64) -> f64 {
+        let mut uniform = || {
+            *state ^= *state >> 12;
+            *state ^= *state << 25;
+            *state ^= *state >> 27;
+            ((state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        };
+        let (a, b) = (uniform(), uniform());
+        (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
+    }
+
+    fn settings() -> FitSettings {
+        FitSettings {
+            cauchy_mm: 0.1,
+            max_iterations: 100,
+        }
+    }
+
+    /// Exact recovery from the model's own noise-free samples every
+    /// 0.05 mm, started off the truth: every parameter to 1e-6.
+    fn recovers(shape: RoundedShape, truth: &[f64]) {
+        let m = RoundedModel::new(shape, 1.0);
+        let pts = model_profile(&m, truth, 0.05);
+        let start: Vec<f64> = truth
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v + 0.002 * (i % 3) as f64)
+            .collect();
+        let f = fit_template(&m, &start, &pts, &settings()).unwrap();
+        for (a, b) in f.p.iter().zip(truth) {
+            assert!((a - b).abs() < 1e-6, "{shape:?}: {:?} vs {truth:?}", f.p);
+        }
+    }
+
+    // A U: edges 18 mm apart at h 0 (right 0.4 higher), walls 10° and 12°,
+    // R 5, bottoms 18 mm below the left top, the floor 1.5 mm lower.
+    const U: [f64; 11] = [-9.0, 0.0, 9.0, 0.4, 0.0, 0.0, 0.1745, 0.2094, 5.0, -18.0, -19.5];
+
+    #[test]
+    fn u_and_j_models_are_recovered_exactly_from_their_own_samples() {
+        recovers(RoundedShape::U { floor: true }, &U);
+        recovers(RoundedShape::U { floor: false }, &U[..10]);
+        // A J whose square face is the right plate's at s = 1.5 (edge
+        // height 0.3), over a hole; its mirror over a floor.
+        let right = RoundedShape::J {
+            square: SquareSide::Right,
+            edge: Point2::new(1.5, 0.0),
+            normal: Vector2::y(),
+            floor: false,
+        };
+        recovers(right, &[0.3, -8.0, 0.0, 0.0, 0.0, 0.15, 6.0, -15.0]);
+        let left = RoundedShape::J {
+            square: SquareSide::Left,
+            edge: Point2::new(-1.0, 0.0),
+            normal: Vector2::y(),
+            floor: true,
+        };
+        recovers(left, &[-0.2, 9.0, 0.0, 0.0, 0.0, 0.3, 4.0, -12.0, -13.0]);
+    }
+
+    #[test]
+    fn derived_values_of_a_u_are_its_iso_dimensions() {
+        // Symmetric U: walls 10°, R 5, root face 1.5 below the bottoms.
+        let m = RoundedModel::new(RoundedShape::U { floor: true }, 1.0);
+        let beta = 10f64.to_radians();
+        let p = [-9.0, 0.0, 9.0, 0.0, 0.0, 0.0, beta, beta, 5.0, -18.0, -19.5];
+        let v = m.values(&p).unwrap();
+        let g = m.geometry(&p).unwrap();
+        // The bottom is R below the centre, the wall R from it.
+        let Face::Arc { centre, bottom, .. } = g.left else {
+            panic!("left arc");
+        };
+        assert!((centre.y - bottom.y - 5.0).abs() < 1e-12 && (bottom.y + 18.0).abs() < 1e-12);
+        // Tangency: the wall's horizontal run from the edge to the arc
+        // top, then the arc's: the bottom lies at 7 − (18 − R(1 − sin β))
+        // tan β − R cos β from the centre line.
+        let arc_top = 18.0 - 5.0 * (1.0 - beta.sin());
+        let expect = 9.0 - arc_top * beta.tan() - 5.0 * beta.cos();
+        assert!((bottom.x + expect).abs() < 1e-9, "{} vs {}", bottom.x, -expect);
+        assert!((v[0] - 18.0).abs() < 1e-12 && (v[1] - 18.0).abs() < 1e-12);
+        assert!((v[5] - 2.0 * expect).abs() < 1e-9 && (v[6] - 1.5).abs() < 1e-12);
+        assert!((v[8] - 5.0).abs() < 1e-12 && (v[4] - 2.0 * beta).abs() < 1e-12);
+        // Area: trapezoid of each wall, the arcs, the gap down to the floor.
+        let (tx, ty) = (9.0 - arc_top * beta.tan(), -arc_top);
+        let half_angle = std::f64::consts::FRAC_PI_2 - beta;
+        let side = {
+            // Between the top chord (h = 0) and the wall + arc, from the
+            // centre line out to the edge: the polygon edge, tangent point,
+            // bottom, its foot on the centre line, minus nothing else.
+            let poly = [
+                Point2::new(0.0, 0.0),
+                Point2::new(9.0, 0.0),
+                Point2::new(tx, ty),
+                Point2::new(centre.x.abs(), centre.y),
+                Point2::new(expect, -18.0),
+                Point2::new(0.0, -18.0),
+            ];
+            // The sector between the tangent point and the bottom.
+            polygon_area(&poly) + 0.5 * 25.0 * half_angle
+        };
+        let area = 2.0 * side + 2.0 * expect * 1.5;
+        assert!((v[7] - area).abs() < 1e-9 * area, "{} vs {area}", v[7]);
+    }
+
+    #[test]
+    fn standard_errors_match_the_scatter_of_noisy_draws() {
+        // The U sampled every 0.1 mm with isotropic 0.02 mm noise (the
+        // fit's one σ² holds for every point: noise along h alone would lie
+        // mostly along the steep walls, their residuals far below σ, and
+        // the reported errors of the walls' positions would be about four
+        // times the scatter), 60 seeded draws: the reported standard errors
+        // of width, depth, gap and R are within a factor 1.5 of the draws'
+        // standard deviations.
+        let m = RoundedModel::new(RoundedShape::U { floor: true }, 1.0);
+        let clean = model_profile(&m, &U, 0.1);
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let (mut values, mut errors) = (Vec::new(), Vec::new());
+        let pick = [0, 1, 5, 8];
+        for _ in 0..60 {
+            let pts: Vec<Point2<f64>> = clean
+                .iter()
+                .map(|p| Point2::new(p.x + 0.02 * normal(&mut state), p.y + 0.02 * normal(&mut state)))
+                .collect();
+            let f = fit_template(&m, &U, &pts, &settings()).unwrap();
+            let v = m.values(&f.p).unwrap();
+            values.push(pick.map(|k| v[k]));
+            let se = f.propagate(|p| m.values(p)).unwrap();
+            errors.push(pick.map(|k| se[k]));
+        }
+        for k in 0..pick.len() {
+            let n = values.len() as f64;
+            let mean = values.iter().map(|v| v[k]).sum::<f64>() / n;
+            let sd = (values.iter().map(|v| (v[k] - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+            let se = errors.iter().map(|e| e[k]).sum::<f64>() / n;
+            assert!(
+                se / sd < 1.5 && sd / se < 1.5,
+                "value {}: reported {se}, scatter {sd}",
+                pick[k]
+            );
+        }
+    }
+
+    #[test]
+    fn parameters_outside_the_domain_give_no_chains() {
+        let m = RoundedModel::new(RoundedShape::U { floor: false }, 1.0);
+        let mut p = U[..10].to_vec();
+        p[8] = -1.0;
+        assert!(m.chains(&p).is_none());
+        p[8] = f64::NAN;
+        assert!(m.chains(&p).is_none());
+        // Bottoms above the edges: no wall reaches down to the arc.
+        let mut p = U[..10].to_vec();
+        p[9] = 5.0;
+        assert!(m.chains(&p).is_none());
+        assert!(m.chains(&U[..9]).is_none());
+    }
+}
