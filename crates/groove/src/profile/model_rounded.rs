@@ -18,26 +18,20 @@
 //! - **J**: the rounded side's edge `(s, h)`, the square edge's height
 //!   along its top's normal, `φ_l, φ_r, β, R, h_b`, plus the floor's level.
 //!
-//! An arc is a polyline of [`ARC_SEGMENTS`] chords whose inner vertices
-//! lie at `R θ/2 / sin(θ/2)` (`θ` a chord's angle) so that the chords
-//! straddle the circle (no mean offset from points on the true arc); the
-//! derived values (area included) use the exact circle. Derived values
-//! (width, depth, wall angles, gap, root face, R, area) have standard
+//! The arcs are the template's arc primitives (exact distances); the
+//! derived values (width, depth, wall angles, gap, root face, R, area) have standard
 //! errors by first-order propagation of the fit's covariance.
 
 use nalgebra::{Point2, Vector2};
 
 use super::measurement::ParameterValues;
 use super::model::{SquareSide, fit_points};
-use super::template::{Chains, FitSettings, Template, TemplateFit, fit_template};
+use super::template::{Chains, FitSettings, Template, TemplateArc, TemplateFit, fit_template};
 use super::{GrooveParams, Segment};
 use crate::GrooveParameter;
 
 /// Length (mm) of the plate top rays: longer than any profile.
 const RAY_MM: f64 = 1.0e3;
-
-/// Chords per arc of the model's polyline.
-const ARC_SEGMENTS: usize = 24;
 
 /// A rounded-root groove model's shape.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -134,7 +128,7 @@ fn arc_face(
         return None;
     }
     let t = (level + r - up.dot(&edge.coords) - r * up.dot(&inward)) / down;
-    if !(t > 0.0) {
+    if t.is_nan() || t <= 0.0 {
         return None;
     }
     let tangent = edge + wall * t;
@@ -144,40 +138,6 @@ fn arc_face(
         centre,
         bottom: centre - up_s * r,
     })
-}
-
-/// Points of the arc of `centre`, `r` from `from` to `to` (both on the
-/// circle) the shorter way round: `n` chords, the inner vertices at the
-/// radius `scale(θ) · r` (`θ` a chord's angle).
-fn arc_vertices(
-    centre: Point2<f64>,
-    r: f64,
-    from: Point2<f64>,
-    to: Point2<f64>,
-    n: usize,
-    scale: impl Fn(f64) -> f64,
-) -> impl Iterator<Item = Point2<f64>> {
-    let angle = |p: Point2<f64>| (p - centre).y.atan2((p - centre).x);
-    let a0 = angle(from);
-    let da = (angle(to) - a0 + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
-    let rr = r * scale(da.abs() / n as f64);
-    (0..=n).map(move |k| {
-        if k == 0 {
-            from
-        } else if k == n {
-            to
-        } else {
-            let a = a0 + da * k as f64 / n as f64;
-            centre + dir(a) * rr
-        }
-    })
-}
-
-/// The radius factor that makes chords of angle `theta` straddle their
-/// circle: the mean distance of a chord from the centre equals the radius.
-fn straddle(theta: f64) -> f64 {
-    let h = 0.5 * theta;
-    if h < 1e-9 { 1.0 } else { h / h.sin() }
 }
 
 impl RoundedModel {
@@ -271,25 +231,28 @@ impl RoundedModel {
         let root = nalgebra::center(&bl, &br);
         let gap = (br - bl).dot(&along);
         let root_face = g.floor.map_or(0.0, |f| g.level - f);
+        // The polygon of the edges, tangent points and bottoms, plus the
+        // circular segment each arc bulges beyond its chord: r²(θ − sin θ)/2.
         let mut poly = vec![g.el];
         let mut extra = 0.0;
-        let mut arc = |face: &Face, reverse: bool, poly: &mut Vec<Point2<f64>>| match *face {
-            Face::Arc {
+        for face in [&g.left, &g.right] {
+            if let Face::Arc {
                 tangent,
                 centre,
                 bottom,
-            } => {
-                let (from, to) = if reverse { (bottom, tangent) } else { (tangent, bottom) };
-                let n = 16;
-                poly.extend(arc_vertices(centre, g.radius, from, to, n, |_| 1.0));
-                // Each chord cuts off a circular segment: r²(θ − sin θ)/2.
-                let span = ((tangent - centre).angle(&(bottom - centre))) / n as f64;
-                extra += n as f64 * 0.5 * g.radius * g.radius * (span - span.sin());
+            } = *face
+            {
+                let theta = (tangent - centre).angle(&(bottom - centre));
+                extra += 0.5 * g.radius * g.radius * (theta - theta.sin());
             }
+        }
+        let mut corners = |face: &Face, reverse: bool| match *face {
+            Face::Arc { tangent, bottom, .. } if reverse => poly.extend([bottom, tangent]),
+            Face::Arc { tangent, bottom, .. } => poly.extend([tangent, bottom]),
             Face::Square { bottom } => poly.push(bottom),
         };
-        arc(&g.left, false, &mut poly);
-        arc(&g.right, true, &mut poly);
+        corners(&g.left, false);
+        corners(&g.right, true);
         poly.push(g.er);
         let area = polygon_area(&poly) + extra + gap.max(0.0) * root_face;
         Some([
@@ -327,41 +290,60 @@ impl Template for RoundedModel {
         let far_l = g.el - dir(g.phi_l) * RAY_MM;
         let far_r = g.er + dir(g.phi_r) * RAY_MM;
         let drop = |a: Point2<f64>, f: f64| a - g.up * (g.up.dot(&a.coords) - f);
-        let side = |face: &Face, edge: Point2<f64>, left: bool| -> Vec<Point2<f64>> {
-            match *face {
-                Face::Arc {
-                    tangent,
-                    centre,
-                    bottom,
-                } => {
-                    let (from, to) = if left { (tangent, bottom) } else { (bottom, tangent) };
-                    let arc = arc_vertices(centre, g.radius, from, to, ARC_SEGMENTS, straddle);
-                    if left {
-                        std::iter::once(edge).chain(arc).collect()
-                    } else {
-                        arc.chain(std::iter::once(edge)).collect()
-                    }
+        // The polylines between the arcs (the arcs are [`Self::arcs`]): top
+        // and wall to the tangent point; from the bottom the root faces (or
+        // a square face from its foot) down to the floor and across it; a
+        // square face without a floor, seen edge-on, is not part of them
+        // (it would take floor or fill points in).
+        let mut chains = Vec::new();
+        let mut cur = vec![far_l, g.el];
+        if let Face::Arc { tangent, bottom, .. } = g.left {
+            cur.push(tangent);
+            chains.push(std::mem::replace(&mut cur, vec![bottom]));
+        }
+        match g.floor {
+            Some(f) => cur.extend([drop(g.left.bottom(), f), drop(g.right.bottom(), f)]),
+            None => {
+                if cur.len() >= 2 {
+                    chains.push(std::mem::take(&mut cur));
                 }
-                // A square face is seen edge-on: its line only matters down
-                // to a floor (it would take floor or fill points in).
-                Face::Square { .. } => vec![edge],
+                cur.clear();
             }
-        };
-        let mut left = vec![far_l];
-        left.extend(side(&g.left, g.el, true));
-        let mut right = side(&g.right, g.er, false);
-        right.push(far_r);
-        Some(match g.floor {
-            Some(f) => {
-                let (bl, br) = (g.left.bottom(), g.right.bottom());
-                // Root faces (or a square face from its foot) down to the
-                // floor, and across it.
-                left.extend([drop(bl, f), drop(br, f)]);
-                left.extend(right);
-                vec![left]
+        }
+        match g.right {
+            Face::Arc { tangent, bottom, .. } => {
+                cur.push(bottom);
+                if cur.len() >= 2 {
+                    chains.push(std::mem::take(&mut cur));
+                }
+                cur = vec![tangent, g.er, far_r];
             }
-            None => vec![left, right],
-        })
+            Face::Square { .. } => cur.extend([g.er, far_r]),
+        }
+        chains.push(cur);
+        Some(chains)
+    }
+
+    fn arcs(&self, p: &[f64]) -> Option<Vec<TemplateArc>> {
+        let g = self.geometry(p)?;
+        Some(
+            [g.left, g.right]
+                .iter()
+                .filter_map(|f| match *f {
+                    Face::Arc {
+                        tangent,
+                        centre,
+                        bottom,
+                    } => Some(TemplateArc {
+                        centre,
+                        radius: g.radius,
+                        from: (tangent - centre) / g.radius,
+                        to: (bottom - centre) / g.radius,
+                    }),
+                    Face::Square { .. } => None,
+                })
+                .collect(),
+        )
     }
 }
 
@@ -487,10 +469,22 @@ mod tests {
     /// over ±30 mm, the highest chain crossing each.
     fn model_profile(m: &RoundedModel, p: &[f64], step: f64) -> Vec<Point2<f64>> {
         let chains = m.chains(p).unwrap();
+        let arcs = m.arcs(p).unwrap();
         let mut out = Vec::new();
         let mut s = -30.0;
         while s <= 30.0 {
             let mut best: Option<f64> = None;
+            for a in &arcs {
+                let dx = s - a.centre.x;
+                if dx.abs() < a.radius {
+                    let h = a.centre.y - (a.radius * a.radius - dx * dx).sqrt();
+                    let d = Vector2::new(dx, h - a.centre.y);
+                    let s0 = a.from.perp(&a.to).signum();
+                    if a.from.perp(&d) * s0 >= 0.0 && d.perp(&a.to) * s0 >= 0.0 {
+                        best = Some(best.map_or(h, |x: f64| x.max(h)));
+                    }
+                }
+            }
             for ch in &chains {
                 for w in ch.windows(2) {
                     let (a, b) = (w[0], w[1]);

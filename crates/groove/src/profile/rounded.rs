@@ -173,17 +173,19 @@ impl Wall {
 }
 
 /// The circle of `pts` under `walls` (one, or both for a single arc across
-/// the groove): the best circle's inliers beyond each wall's tangent point
+/// the groove), from `circle` (the [`msac_circle`] of `pts`, which does not
+/// depend on the walls): its inliers beyond each wall's tangent point
 /// (a wall's points near its tangent lie within the threshold of the
 /// circle too), refit until they stop changing: centre, radius, RMS, the
 /// points kept and the arc under each wall.
 fn arc_under(
     pts: &[Point2<f64>],
+    circle: (Point2<f64>, f64),
     walls: &[Wall],
     up: Vector2<f64>,
     params: &GrooveParams,
 ) -> Option<(f64, Vec<Point2<f64>>, Vec<Arc>)> {
-    let (mut c, mut r) = msac_circle(pts, params)?;
+    let (mut c, mut r) = circle;
     let mut kept = Vec::new();
     for _ in 0..6 {
         let arcs: Option<Vec<Arc>> = walls.iter().map(|w| w.arc(c, r, up, params)).collect();
@@ -215,14 +217,21 @@ fn arc_under(
     Some((rms, kept, arcs?))
 }
 
-/// The arc of one side in `pts` under its wall: a circle of radius in
+/// The arc of one side in `pts` under its wall, from their
+/// [`msac_circle`] `circle`: a circle of radius in
 /// `bottom_radius_range_mm` that fits its points within the line
 /// threshold, curves clearly (its points lie farther than
 /// `min_arc_sagitta_mm` from their chord), fits them better than a corner
 /// of two lines does, is concave (its points below the centre), lies below
 /// the edge and rises towards it.
-fn side_arc(pts: &[Point2<f64>], wall: Wall, up: Vector2<f64>, params: &GrooveParams) -> Option<Arc> {
-    let (rms, kept, arcs) = arc_under(pts, &[wall], up, params)?;
+fn side_arc(
+    pts: &[Point2<f64>],
+    circle: Option<(Point2<f64>, f64)>,
+    wall: Wall,
+    up: Vector2<f64>,
+    params: &GrooveParams,
+) -> Option<Arc> {
+    let (rms, kept, arcs) = arc_under(pts, circle?, &[wall], up, params)?;
     // A corner between two straight pieces (a flank and a floor or fill)
     // lies near a circle too: an arc is the better model of its points.
     if corner_rms(&kept, params).is_some_and(|c| c <= rms) {
@@ -480,8 +489,10 @@ pub(super) fn rounded_groove(
     let (near_l, near_r) = (segments[l].s_range().1, segments[r].s_range().0);
     let mut wall_l = wall(l + 1, &a.top_l, near_l, a.el, -1.0, None);
     let mut wall_r = wall(r - 1, &a.top_r, near_r, a.er, 1.0, None);
-    let mut arc_l = side_arc(&left_pts, wall_l, a.up, params);
-    let mut arc_r = side_arc(&right_pts, wall_r, a.up, params);
+    // Each side's circle search, once (its walls only pick its points).
+    let (circle_l, circle_r) = (msac_circle(&left_pts, params), msac_circle(&right_pts, params));
+    let mut arc_l = side_arc(&left_pts, circle_l, wall_l, a.up, params);
+    let mut arc_r = side_arc(&right_pts, circle_r, wall_r, a.up, params);
     // A seen wall's piece holds arc points near the tangent point and top
     // points near the edge: refit it without them, then the arcs again.
     let refit = |k: usize, w: Wall, arc: Option<Arc>| -> Option<Line2> {
@@ -497,11 +508,11 @@ pub(super) fn rounded_groove(
         let (line_l, line_r) = (refit(l + 1, wall_l, arc_l), refit(r - 1, wall_r, arc_r));
         if line_l.is_some() {
             wall_l = wall(l + 1, &a.top_l, near_l, a.el, -1.0, line_l);
-            arc_l = side_arc(&left_pts, wall_l, a.up, params);
+            arc_l = side_arc(&left_pts, circle_l, wall_l, a.up, params);
         }
         if line_r.is_some() {
             wall_r = wall(r - 1, &a.top_r, near_r, a.er, 1.0, line_r);
-            arc_r = side_arc(&right_pts, wall_r, a.up, params);
+            arc_r = side_arc(&right_pts, circle_r, wall_r, a.up, params);
         }
     }
     let a = Around {
@@ -526,7 +537,7 @@ pub(super) fn rounded_groove(
         // tell): one circle through both sides.
         (Some(x), Some(y)) if (y.bottom - x.bottom).dot(&across) < 0.0 => {
             let both: Vec<Point2<f64>> = inner.clone();
-            let (rms, _, arcs) = arc_under(&both, &[wall_l, wall_r], a.up, params)?;
+            let (rms, _, arcs) = arc_under(&both, msac_circle(&both, params)?, &[wall_l, wall_r], a.up, params)?;
             if rms > params.line_threshold_mm {
                 return None;
             }
@@ -601,7 +612,9 @@ pub(super) fn rounded_groove(
         segments: segments.to_vec(),
     };
     // The class's model fitted to the points, started from these values.
-    let floor_level = floor.map(|f| f.distance * f.normal.dot(&a.up).signum());
+    // The floor's level at the root (the section frame's coordinates are
+    // far from its origin: a slightly tilted floor's offset is not it).
+    let floor_level = floor.map(|f| f.project(&root).coords.dot(&a.up));
     let shape = match (left, right) {
         (Some(_), Some(_)) => RoundedShape::U { floor: floor.is_some() },
         (Some(_), None) => RoundedShape::J {

@@ -12,6 +12,13 @@
 //! the vertices' derivatives by the parameters (central differences of the
 //! template's few vertices: cheap, whatever the number of points).
 //!
+//! A template may add circular arcs (the rounded root of a U or J): a
+//! point's residual to an arc is `|q − c| − R` where its direction from the
+//! centre lies within the arc's span (else the arc's end points, which the
+//! chains hold, are nearer), moving with the centre as `−(q − c)/|q − c|`
+//! and with the radius as `−1`; the arcs' centres and radii are
+//! differentiated by the parameters like the vertices.
+//!
 //! The covariance of the parameters is `σ² (JᵀWJ)⁻¹` (a pseudo-inverse:
 //! directions the points leave free get no variance), `σ²` the weighted
 //! residual variance `Σ w r² / (n − k)`.
@@ -23,12 +30,36 @@ use weldscan_numeric::{Damping, Trial, marquardt_step};
 /// joined by segments.
 pub(super) type Chains = Vec<Vec<Point2<f64>>>;
 
+/// A circular arc of a template: centre, radius and the unit directions
+/// from the centre to its ends (the shorter way round from `from` to
+/// `to`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct TemplateArc {
+    pub(super) centre: Point2<f64>,
+    pub(super) radius: f64,
+    pub(super) from: Vector2<f64>,
+    pub(super) to: Vector2<f64>,
+}
+
+impl TemplateArc {
+    /// Whether the direction `d` from the centre lies within the span.
+    fn spans(&self, d: &Vector2<f64>) -> bool {
+        let s = self.from.perp(&self.to).signum();
+        self.from.perp(d) * s >= 0.0 && d.perp(&self.to) * s >= 0.0
+    }
+}
+
 /// A parametric profile model.
 pub(super) trait Template {
     /// Number of parameters.
     fn len(&self) -> usize;
     /// The chains of parameters `p`; `None` outside the model's domain.
     fn chains(&self, p: &[f64]) -> Option<Chains>;
+    /// The arcs of parameters `p` (none by default); `None` outside the
+    /// model's domain.
+    fn arcs(&self, _p: &[f64]) -> Option<Vec<TemplateArc>> {
+        Some(Vec::new())
+    }
 }
 
 /// Settings of [`fit_template`].
@@ -56,15 +87,23 @@ pub(super) struct TemplateFit {
     pub(super) max_residual: f64,
 }
 
-/// The segments of chains, ready for nearest-point queries.
-struct Segments(Vec<Prepared>);
+/// The segments of chains and the arcs, ready for nearest-point queries.
+struct Segments(Vec<Prepared>, Vec<TemplateArc>);
+
+/// The feature of a template nearest a point.
+enum Nearest {
+    /// A segment: chain, index of its first vertex, foot parameter `u`.
+    Segment(usize, usize, f64),
+    /// An arc (its index).
+    Arc(usize),
+}
 
 /// One prepared segment: chain, index of its first vertex, that vertex,
 /// the direction to the next, 1 / squared length (0 for a point).
 type Prepared = (usize, usize, Point2<f64>, Vector2<f64>, f64);
 
 impl Segments {
-    fn new(chains: &Chains) -> Self {
+    fn new(chains: &Chains, arcs: Vec<TemplateArc>) -> Self {
         let mut v = Vec::with_capacity(chains.iter().map(Vec::len).sum());
         for (c, chain) in chains.iter().enumerate() {
             if chain.len() == 1 {
@@ -76,14 +115,13 @@ impl Segments {
                 v.push((c, i, chain[i], ab, if l2 > 1e-24 { 1.0 / l2 } else { 0.0 }));
             }
         }
-        Self(v)
+        Self(v, arcs)
     }
 
-    /// Nearest segment to `q`: (chain, index of the segment's first vertex,
-    /// foot parameter `u` in [0, 1], signed distance to its line for an
-    /// interior foot or distance to the nearer end point, gradient of that
-    /// distance by `q`).
-    fn nearest(&self, q: &Point2<f64>) -> Option<(usize, usize, f64, f64, Vector2<f64>)> {
+    /// Nearest feature to `q`, with the signed distance to a segment's line
+    /// for an interior foot, the distance to the nearer end point, or
+    /// `|q − c| − R` to an arc, and the gradient of that distance by `q`.
+    fn nearest(&self, q: &Point2<f64>) -> Option<(Nearest, f64, Vector2<f64>)> {
         let mut best: Option<(usize, f64, f64)> = None;
         for (k, &(_, _, a, ab, inv)) in self.0.iter().enumerate() {
             let d = q - a;
@@ -93,17 +131,33 @@ impl Segments {
                 best = Some((k, u, d2));
             }
         }
+        let mut arc: Option<(usize, f64, f64, Vector2<f64>)> = None;
+        for (k, a) in self.1.iter().enumerate() {
+            let d = q - a.centre;
+            let n = d.norm();
+            if n > 1e-12 && a.spans(&d) {
+                let r = n - a.radius;
+                if arc.is_none_or(|b| r * r < b.1 * b.1) {
+                    arc = Some((k, r, r * r, d / n));
+                }
+            }
+        }
+        if let Some((k, r, r2, g)) = arc
+            && best.is_none_or(|b| r2 < b.2)
+        {
+            return Some((Nearest::Arc(k), r, g));
+        }
         let (k, u, _) = best?;
         let (c, i, a, ab, inv) = self.0[k];
         if u > 0.0 && u < 1.0 && inv > 0.0 {
             let n = Vector2::new(-ab.y, ab.x) * inv.sqrt();
-            Some((c, i, u, n.dot(&(q - a)), n))
+            Some((Nearest::Segment(c, i, u), n.dot(&(q - a)), n))
         } else {
             let v = if u >= 1.0 { a + ab } else { a };
             let d = q - v;
             let r = d.norm();
             let g = if r > 1e-12 { d / r } else { Vector2::zeros() };
-            Some((c, i, u, r, g))
+            Some((Nearest::Segment(c, i, u), r, g))
         }
     }
 }
@@ -118,10 +172,10 @@ fn weight(r: f64, c: f64) -> f64 {
 
 /// Robust cost of `p`; `None` outside the domain.
 fn cost_of(t: &dyn Template, p: &[f64], points: &[Point2<f64>], c: f64) -> Option<f64> {
-    let segments = Segments::new(&t.chains(p)?);
+    let segments = Segments::new(&t.chains(p)?, t.arcs(p)?);
     let mut s = 0.0;
     for q in points {
-        s += rho(segments.nearest(q)?.3, c);
+        s += rho(segments.nearest(q)?.1, c);
     }
     Some(s)
 }
@@ -141,21 +195,30 @@ fn normal_equations(
         .iter()
         .map(|ch| vec![vec![Vector2::zeros(); k]; ch.len()])
         .collect();
+    let arcs = t.arcs(p)?;
+    // Derivatives of every arc's centre and radius by every parameter.
+    let mut da: Vec<Vec<(Vector2<f64>, f64)>> = vec![vec![(Vector2::zeros(), 0.0); k]; arcs.len()];
     let mut q = p.to_vec();
     for j in 0..k {
         let h = 1e-6 * (1.0 + p[j].abs());
         q[j] = p[j] + h;
         let plus = t.chains(&q)?;
+        let arcs_plus = t.arcs(&q)?;
         q[j] = p[j] - h;
         let minus = t.chains(&q)?;
+        let arcs_minus = t.arcs(&q)?;
         q[j] = p[j];
         for (ci, ch) in dv.iter_mut().enumerate() {
             for (vi, d) in ch.iter_mut().enumerate() {
                 d[j] = (plus.get(ci)?.get(vi)? - minus.get(ci)?.get(vi)?) / (2.0 * h);
             }
         }
+        for (ai, d) in da.iter_mut().enumerate() {
+            let (a, b) = (arcs_plus.get(ai)?, arcs_minus.get(ai)?);
+            d[j] = ((a.centre - b.centre) / (2.0 * h), (a.radius - b.radius) / (2.0 * h));
+        }
     }
-    let segments = Segments::new(&chains);
+    let segments = Segments::new(&chains, arcs);
     // Accumulated in plain arrays over each row's non-zero entries (a
     // point moves with the few parameters of its segment's two vertices).
     let mut jtj = vec![0.0; k * k];
@@ -163,20 +226,33 @@ fn normal_equations(
     let mut nz: Vec<(usize, f64)> = Vec::with_capacity(k);
     let (mut wrr, mut max_residual) = (0.0, 0.0f64);
     for pt in points {
-        let (ci, i, u, r, g) = segments.nearest(pt)?;
+        let (feature, r, g) = segments.nearest(pt)?;
         max_residual = max_residual.max(r.abs());
         let w = weight(r, c);
         wrr += w * r * r;
-        let ch = &dv[ci];
-        let last = ch.len() - 1;
-        let (ia, ib) = (i, (i + 1).min(last));
-        // ∂r/∂a = −(1 − u) g, ∂r/∂b = −u g (an end point: all on it).
-        let (wa, wb) = if ia == ib { (1.0, 0.0) } else { (1.0 - u, u) };
         nz.clear();
-        for (j, (da, db)) in ch[ia].iter().zip(&ch[ib]).enumerate() {
-            let v = -(wa * g.dot(da) + wb * g.dot(db));
-            if v != 0.0 {
-                nz.push((j, v));
+        match feature {
+            Nearest::Segment(ci, i, u) => {
+                let ch = &dv[ci];
+                let last = ch.len() - 1;
+                let (ia, ib) = (i, (i + 1).min(last));
+                // ∂r/∂a = −(1 − u) g, ∂r/∂b = −u g (an end point: all on it).
+                let (wa, wb) = if ia == ib { (1.0, 0.0) } else { (1.0 - u, u) };
+                for (j, (da, db)) in ch[ia].iter().zip(&ch[ib]).enumerate() {
+                    let v = -(wa * g.dot(da) + wb * g.dot(db));
+                    if v != 0.0 {
+                        nz.push((j, v));
+                    }
+                }
+            }
+            // ∂r/∂c = −g, ∂r/∂R = −1.
+            Nearest::Arc(ai) => {
+                for (j, (dc, dr)) in da[ai].iter().enumerate() {
+                    let v = -(g.dot(dc) + dr);
+                    if v != 0.0 {
+                        nz.push((j, v));
+                    }
+                }
             }
         }
         for (x, &(a, va)) in nz.iter().enumerate() {
