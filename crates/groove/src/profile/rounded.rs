@@ -455,8 +455,9 @@ pub(super) fn rounded_groove(
     if inner.len() < params.min_segment_points {
         return None;
     }
-    // Per side, the points between its edge and the lowest points (a
-    // floor seen through the gap, or the arcs' bottom).
+    // Per side, the points between its edge and the middle of the lowest
+    // points (a floor seen through the gap, the table through a hole, or
+    // the arcs' bottoms: a short arc seen only near its bottom keeps it).
     let lowest = inner.iter().map(|p| p.coords.dot(&a.up)).fold(f64::INFINITY, f64::min);
     let low: Vec<f64> = inner
         .iter()
@@ -466,8 +467,9 @@ pub(super) fn rounded_groove(
     let (low_s0, low_s1) = low
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
-    let left_pts: Vec<Point2<f64>> = inner.iter().copied().filter(|p| p.x < low_s0).collect();
-    let right_pts: Vec<Point2<f64>> = inner.iter().copied().filter(|p| p.x > low_s1).collect();
+    let mid = 0.5 * (low_s0 + low_s1);
+    let left_pts: Vec<Point2<f64>> = inner.iter().copied().filter(|p| p.x < mid).collect();
+    let right_pts: Vec<Point2<f64>> = inner.iter().copied().filter(|p| p.x > mid).collect();
     // A wall seen as a straight piece next to its top: the edge is where
     // their lines cross (within `max_gap_mm` of the top's end).
     let wall = |k: usize, top: &Line2, near: f64, fallback: Point2<f64>, side: f64, line: Option<Line2>| {
