@@ -681,6 +681,41 @@ fn top_angle(top: &Line2) -> f64 {
     v.y.atan2(v.x)
 }
 
+/// The end of a plate top's samples at `edge` (its piece's end, half a
+/// spacing beyond its last sample), towards `other` (the other top's
+/// edge): the samples beyond `edge` within the line threshold of `top`,
+/// each within `max_gap_mm` of the previous, the last one moved on by half
+/// their spacing; `edge` when there are none.
+fn top_end(
+    points: &[Point2<f64>],
+    top: &Line2,
+    edge: Point2<f64>,
+    other: Point2<f64>,
+    params: &GrooveParams,
+) -> Point2<f64> {
+    let side = (other.x - edge.x).signum();
+    let mut beyond: Vec<Point2<f64>> = points
+        .iter()
+        .copied()
+        .filter(|p| (p.x - edge.x) * side > 0.0 && (p.x - other.x) * side < 0.0)
+        .filter(|p| top.signed_distance(p).abs() <= params.line_threshold_mm)
+        .collect();
+    beyond.sort_by(|a, b| ((a.x - edge.x) * side).total_cmp(&((b.x - edge.x) * side)));
+    let mut run = vec![edge];
+    for p in beyond {
+        if (p.x - run[run.len() - 1].x).abs() > params.max_gap_mm {
+            break;
+        }
+        run.push(p);
+    }
+    if run.len() < 2 {
+        return edge;
+    }
+    let last = run[run.len() - 1];
+    let step = sample_spacing(&run[1..]);
+    top.project(&half_step_beyond(last, Vector2::new(side, 0.0), step))
+}
+
 /// A square butt (I) between the tops `l` and `r` with only flat pieces
 /// (a floor) or nothing between them: the gap between their edges, wider
 /// than `min_root_gap_mm` and at most `max_root_gap_mm`. Its depth
@@ -700,6 +735,13 @@ pub(super) fn square_butt(
         return None;
     }
     let a = around(points, segments, flat, l, r, params);
+    // The tops' own samples the pieces left out at the edges (a few points
+    // off a piece's fit) belong to them.
+    let a = Around {
+        el: top_end(points, &a.top_l, a.el, a.er, params),
+        er: top_end(points, &a.top_r, a.er, a.el, params),
+        ..a
+    };
     let top_l = a.top_l;
     let gap = (a.er - a.el).dot(&top_l.direction());
     if gap < params.min_root_gap_mm || gap > params.max_root_gap_mm {
