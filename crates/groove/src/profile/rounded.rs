@@ -760,7 +760,9 @@ pub(super) fn square_butt(
     // The floor seen through the gap is the plates' underside; else the
     // support beside them, where they rest on it (their faces are not
     // seen: nothing lower than the edges is known).
-    let floor_depth = floor.map(|f| f.signed_distance(&centre).abs());
+    // Depths below the left top (the edges' midpoint lies half the hi-lo
+    // off it).
+    let floor_depth = floor.map(|f| top_l.signed_distance(&f.project(&centre)).abs());
     let (thickness, thickness_unseen) = match floor_depth {
         Some(f) => (a.thickness(f, None, params).0.or(Some(f)), None),
         None => a.thickness(0.0, None, params),
@@ -771,7 +773,7 @@ pub(super) fn square_butt(
         class: JointClass::SquareButt,
         left_edge: a.el,
         right_edge: a.er,
-        root: centre - a.up * depth,
+        root: top_l.project(&centre) - a.up * depth,
         top_width: (a.er - a.el).dot(&top_l.direction()).abs(),
         depth,
         left_bevel: 0.0,
@@ -781,7 +783,9 @@ pub(super) fn square_butt(
         root_face: None,
         bottom_radius: None,
         misalignment: a.misalignment,
-        area: gap * depth,
+        // Between the square faces: the left one `depth` high, the right
+        // one higher by the hi-lo.
+        area: gap * (depth + 0.5 * a.misalignment),
         thickness,
         thickness_unseen,
         fill: None,
@@ -815,6 +819,27 @@ mod tests {
         assert!((m.root_gap - 3.0).abs() < 1e-9, "gap {}", m.root_gap);
         assert!((m.depth - 8.0).abs() < 1e-9 && (m.thickness.unwrap() - 8.0).abs() < 1e-9);
         assert!((m.area - 24.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_square_butt_with_hi_lo_has_its_depth_below_the_left_top() {
+        // The right top 1.2 mm above the left one, the floor 8 mm below the
+        // left top in the 3 mm gap: depth 8 (not from the edges' midpoint),
+        // area between the faces 3 × (8 + 1.2 / 2).
+        let pts = sampled(|s| {
+            Some(if s.abs() < 1.5 {
+                -8.0
+            } else if s > 0.0 {
+                1.2
+            } else {
+                0.0
+            })
+        });
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::SquareButt);
+        assert!((m.misalignment - 1.2).abs() < 1e-9, "hi-lo {}", m.misalignment);
+        assert!((m.depth - 8.0).abs() < 1e-9, "depth {}", m.depth);
+        assert!((m.area - 3.0 * 8.6).abs() < 1e-6, "area {}", m.area);
     }
 
     #[test]
