@@ -26,12 +26,20 @@ use nalgebra::{Point2, Vector2};
 
 use super::measurement::ParameterValues;
 use super::model::{SquareSide, fit_points};
-use super::template::{Chains, FitSettings, Template, TemplateArc, TemplateFit, fit_template};
+use super::template::{Chains, FitSettings, Stop, Template, TemplateArc, TemplateFit, fit_template_until};
 use super::{GrooveParams, Segment};
 use crate::GrooveParameter;
 
 /// Length (mm) of the plate top rays: longer than any profile.
 const RAY_MM: f64 = 1.0e3;
+
+/// A rounded model's fit stops once an iteration lowers the cost by less
+/// than this fraction of the residual variance ([`Stop::Variance`]): the
+/// iterations converge linearly (each lowers the cost by about a quarter
+/// of the previous), the rest of the descent then changes the cost by a
+/// few thousandths of σ², the parameters by about a tenth of their standard
+/// errors or less.
+const STOP_VARIANCE: f64 = 1e-2;
 
 /// A rounded-root groove model's shape.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -286,11 +294,27 @@ impl Template for RoundedModel {
     }
 
     fn chains(&self, p: &[f64]) -> Option<Chains> {
+        Some(self.geometry(p)?.chains())
+    }
+
+    fn arcs(&self, p: &[f64]) -> Option<Vec<TemplateArc>> {
+        Some(self.geometry(p)?.arcs())
+    }
+
+    fn shape(&self, p: &[f64]) -> Option<(Chains, Vec<TemplateArc>)> {
         let g = self.geometry(p)?;
+        Some((g.chains(), g.arcs()))
+    }
+}
+
+impl Geometry {
+    /// The polylines of the model (the arcs are [`Self::arcs`]).
+    fn chains(&self) -> Chains {
+        let g = self;
         let far_l = g.el - dir(g.phi_l) * RAY_MM;
         let far_r = g.er + dir(g.phi_r) * RAY_MM;
         let drop = |a: Point2<f64>, f: f64| a - g.up * (g.up.dot(&a.coords) - f);
-        // The polylines between the arcs (the arcs are [`Self::arcs`]): top
+        // The polylines between the arcs: top
         // and wall to the tangent point; from the bottom the root faces (or
         // a square face from its foot) down to the floor and across it; a
         // square face without a floor, seen edge-on, is not part of them
@@ -321,29 +345,28 @@ impl Template for RoundedModel {
             Face::Square { .. } => cur.extend([g.er, far_r]),
         }
         chains.push(cur);
-        Some(chains)
+        chains
     }
 
-    fn arcs(&self, p: &[f64]) -> Option<Vec<TemplateArc>> {
-        let g = self.geometry(p)?;
-        Some(
-            [g.left, g.right]
-                .iter()
-                .filter_map(|f| match *f {
-                    Face::Arc {
-                        tangent,
-                        centre,
-                        bottom,
-                    } => Some(TemplateArc {
-                        centre,
-                        radius: g.radius,
-                        from: (tangent - centre) / g.radius,
-                        to: (bottom - centre) / g.radius,
-                    }),
-                    Face::Square { .. } => None,
-                })
-                .collect(),
-        )
+    /// The arcs (the template's arc primitives).
+    fn arcs(&self) -> Vec<TemplateArc> {
+        let g = self;
+        [g.left, g.right]
+            .iter()
+            .filter_map(|f| match *f {
+                Face::Arc {
+                    tangent,
+                    centre,
+                    bottom,
+                } => Some(TemplateArc {
+                    centre,
+                    radius: g.radius,
+                    from: (tangent - centre) / g.radius,
+                    to: (bottom - centre) / g.radius,
+                }),
+                Face::Square { .. } => None,
+            })
+            .collect()
     }
 }
 
@@ -422,7 +445,7 @@ pub(super) fn fit_rounded(points: &[Point2<f64>], s: &RoundedStart, params: &Gro
         cauchy_mm: params.fit_cauchy_mm,
         max_iterations: params.fit_max_iterations,
     };
-    let fit: TemplateFit = fit_template(&model, &p0, &pts, &settings)?;
+    let fit: TemplateFit = fit_template_until(&model, &p0, &pts, &settings, Stop::Variance(STOP_VARIANCE))?;
     let values = model.values(&fit.p)?;
     let g = model.geometry(&fit.p)?;
     let (rmin, rmax) = params.bottom_radius_range_mm;
@@ -463,6 +486,7 @@ pub(super) fn fit_rounded(points: &[Point2<f64>], s: &RoundedStart, params: &Gro
 
 #[cfg(test)]
 mod tests {
+    use super::super::template::fit_template;
     use super::*;
 
     /// The model's surface seen from above: vertical rays every `step`

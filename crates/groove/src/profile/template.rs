@@ -60,6 +60,11 @@ pub(super) trait Template {
     fn arcs(&self, _p: &[f64]) -> Option<Vec<TemplateArc>> {
         Some(Vec::new())
     }
+    /// The chains and arcs of parameters `p` (a template with arcs may
+    /// compute their common geometry once).
+    fn shape(&self, p: &[f64]) -> Option<(Chains, Vec<TemplateArc>)> {
+        Some((self.chains(p)?, self.arcs(p)?))
+    }
 }
 
 /// Settings of [`fit_template`].
@@ -172,7 +177,8 @@ fn weight(r: f64, c: f64) -> f64 {
 
 /// Robust cost of `p`; `None` outside the domain.
 fn cost_of(t: &dyn Template, p: &[f64], points: &[Point2<f64>], c: f64) -> Option<f64> {
-    let segments = Segments::new(&t.chains(p)?, t.arcs(p)?);
+    let (chains, arcs) = t.shape(p)?;
+    let segments = Segments::new(&chains, arcs);
     let mut s = 0.0;
     for q in points {
         s += rho(segments.nearest(q)?.1, c);
@@ -189,24 +195,21 @@ fn normal_equations(
     c: f64,
 ) -> Option<(DMatrix<f64>, DVector<f64>, f64, f64)> {
     let k = t.len();
-    let chains = t.chains(p)?;
+    let (chains, arcs) = t.shape(p)?;
     // Derivatives of every vertex by every parameter (central differences).
     let mut dv: Vec<Vec<Vec<Vector2<f64>>>> = chains
         .iter()
         .map(|ch| vec![vec![Vector2::zeros(); k]; ch.len()])
         .collect();
-    let arcs = t.arcs(p)?;
     // Derivatives of every arc's centre and radius by every parameter.
     let mut da: Vec<Vec<(Vector2<f64>, f64)>> = vec![vec![(Vector2::zeros(), 0.0); k]; arcs.len()];
     let mut q = p.to_vec();
     for j in 0..k {
         let h = 1e-6 * (1.0 + p[j].abs());
         q[j] = p[j] + h;
-        let plus = t.chains(&q)?;
-        let arcs_plus = t.arcs(&q)?;
+        let (plus, arcs_plus) = t.shape(&q)?;
         q[j] = p[j] - h;
-        let minus = t.chains(&q)?;
-        let arcs_minus = t.arcs(&q)?;
+        let (minus, arcs_minus) = t.shape(&q)?;
         q[j] = p[j];
         for (ci, ch) in dv.iter_mut().enumerate() {
             for (vi, d) in ch.iter_mut().enumerate() {
@@ -267,13 +270,39 @@ fn normal_equations(
     Some((jtj, jtr, wrr, max_residual))
 }
 
-/// Fits template `t` to `points` from `start`; `None` when the start lies
-/// outside the model's domain or fewer points than parameters are given.
+/// When a fit has converged.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum Stop {
+    /// The cost falls by less than a millionth of itself, or the step is
+    /// below a nanometre (or a nanoradian).
+    Tight,
+    /// As [`Stop::Tight`], or the cost falls by less than this fraction of
+    /// the residual variance `σ² = 2Σρ / (n − k)`: the reweighted steps
+    /// converge linearly (points off the model keep their Cauchy weights'
+    /// curvature out of the normal equations), and what such a fall leaves
+    /// moves the parameters by a small fraction of their standard errors.
+    Variance(f64),
+}
+
+/// Fits template `t` to `points` from `start` until [`Stop::Tight`];
+/// `None` when the start lies outside the model's domain or fewer points
+/// than parameters are given.
 pub(super) fn fit_template(
     t: &dyn Template,
     start: &[f64],
     points: &[Point2<f64>],
     s: &FitSettings,
+) -> Option<TemplateFit> {
+    fit_template_until(t, start, points, s, Stop::Tight)
+}
+
+/// [`fit_template`] with the convergence test `stop`.
+pub(super) fn fit_template_until(
+    t: &dyn Template,
+    start: &[f64],
+    points: &[Point2<f64>],
+    s: &FitSettings,
+    stop: Stop,
 ) -> Option<TemplateFit> {
     let k = t.len();
     if start.len() != k || points.len() <= k {
@@ -304,7 +333,11 @@ pub(super) fn fit_template(
         cost = next_cost;
         // Converged: the cost falls by less than a millionth, or the step
         // is below a nanometre (or a nanoradian).
-        if gain <= 1e-6 * cost || size < 1e-6 {
+        let enough = match stop {
+            Stop::Tight => false,
+            Stop::Variance(f) => gain <= f * 2.0 * cost / (points.len() - k) as f64,
+        };
+        if gain <= 1e-6 * cost || size < 1e-6 || enough {
             break;
         }
     }
