@@ -58,13 +58,13 @@ fn circumcircle(a: Point2<f64>, b: Point2<f64>, c: Point2<f64>) -> Option<(Point
 /// spaced; every triple of them is tried).
 const CIRCLE_CANDIDATES: usize = 40;
 
-/// The circle of `points` that best explains them (MSAC: each point costs
-/// its squared distance, at most the line threshold's square; every triple
-/// of up to [`CIRCLE_CANDIDATES`] evenly spaced points is tried, radii
-/// outside `bottom_radius_range_mm` are skipped), refit on its inliers:
-/// centre and radius. A straight wall tangent to the arc lies near a
-/// larger circle too, but costs more.
-fn msac_circle(points: &[Point2<f64>], params: &GrooveParams) -> Option<(Point2<f64>, f64)> {
+/// The circle that best explains `points` (MSAC: each point costs its
+/// squared distance, at most the line threshold's square; every triple of
+/// up to [`CIRCLE_CANDIDATES`] evenly spaced points is tried, radii outside
+/// `bottom_radius_range_mm` are skipped), refit on its inliers among
+/// `refit` (`points` and more): centre and radius. A straight wall tangent
+/// to the arc lies near a larger circle too, but costs more.
+fn msac_circle(points: &[Point2<f64>], refit: &[Point2<f64>], params: &GrooveParams) -> Option<(Point2<f64>, f64)> {
     let thr = params.line_threshold_mm;
     let (rmin, rmax) = params.bottom_radius_range_mm;
     let stride = points.len().div_ceil(CIRCLE_CANDIDATES).max(1);
@@ -128,7 +128,7 @@ fn msac_circle(points: &[Point2<f64>], params: &GrooveParams) -> Option<(Point2<
     }
     let (_, mut c, mut r) = best?;
     for _ in 0..3 {
-        let kept: Vec<Point2<f64>> = points
+        let kept: Vec<Point2<f64>> = refit
             .iter()
             .copied()
             .filter(|p| ((p - c).norm() - r).abs() <= thr)
@@ -457,7 +457,9 @@ pub(super) fn rounded_groove(
     }
     // Per side, the points between its edge and the middle of the lowest
     // points (a floor seen through the gap, the table through a hole, or
-    // the arcs' bottoms: a short arc seen only near its bottom keeps it).
+    // the arcs' bottoms: a short arc seen only near its bottom keeps it);
+    // its circle is searched among those beyond the lowest points (the
+    // floor or table there only costs the search), refit on all.
     let lowest = inner.iter().map(|p| p.coords.dot(&a.up)).fold(f64::INFINITY, f64::min);
     let low: Vec<f64> = inner
         .iter()
@@ -492,7 +494,11 @@ pub(super) fn rounded_groove(
     let mut wall_l = wall(l + 1, &a.top_l, near_l, a.el, -1.0, None);
     let mut wall_r = wall(r - 1, &a.top_r, near_r, a.er, 1.0, None);
     // Each side's circle search, once (its walls only pick its points).
-    let (circle_l, circle_r) = (msac_circle(&left_pts, params), msac_circle(&right_pts, params));
+    let circle = |pts: &[Point2<f64>], beyond: &dyn Fn(f64) -> bool| {
+        let search: Vec<Point2<f64>> = pts.iter().copied().filter(|p| beyond(p.x)).collect();
+        msac_circle(if search.len() >= 3 { &search } else { pts }, pts, params)
+    };
+    let (circle_l, circle_r) = (circle(&left_pts, &|x| x < low_s0), circle(&right_pts, &|x| x > low_s1));
     let mut arc_l = side_arc(&left_pts, circle_l, wall_l, a.up, params);
     let mut arc_r = side_arc(&right_pts, circle_r, wall_r, a.up, params);
     // A seen wall's piece holds arc points near the tangent point and top
@@ -539,7 +545,13 @@ pub(super) fn rounded_groove(
         // tell): one circle through both sides.
         (Some(x), Some(y)) if (y.bottom - x.bottom).dot(&across) < 0.0 => {
             let both: Vec<Point2<f64>> = inner.clone();
-            let (rms, _, arcs) = arc_under(&both, msac_circle(&both, params)?, &[wall_l, wall_r], a.up, params)?;
+            let (rms, _, arcs) = arc_under(
+                &both,
+                msac_circle(&both, &both, params)?,
+                &[wall_l, wall_r],
+                a.up,
+                params,
+            )?;
             if rms > params.line_threshold_mm {
                 return None;
             }
