@@ -61,10 +61,10 @@ const CIRCLE_CANDIDATES: usize = 40;
 /// The circle that best explains `points` (MSAC: each point costs its
 /// squared distance, at most the line threshold's square; every triple of
 /// up to [`CIRCLE_CANDIDATES`] evenly spaced points is tried, radii outside
-/// `bottom_radius_range_mm` are skipped), refit on its inliers among
-/// `refit` (`points` and more): centre and radius. A straight wall tangent
-/// to the arc lies near a larger circle too, but costs more.
-fn msac_circle(points: &[Point2<f64>], refit: &[Point2<f64>], params: &GrooveParams) -> Option<(Point2<f64>, f64)> {
+/// `bottom_radius_range_mm` are skipped): centre and radius, to be refit
+/// on its inliers ([`refit_circle`]). A straight wall tangent to the arc
+/// lies near a larger circle too, but costs more.
+fn msac_circle(points: &[Point2<f64>], params: &GrooveParams) -> Option<(Point2<f64>, f64)> {
     let thr = params.line_threshold_mm;
     let (rmin, rmax) = params.bottom_radius_range_mm;
     let stride = points.len().div_ceil(CIRCLE_CANDIDATES).max(1);
@@ -126,9 +126,19 @@ fn msac_circle(points: &[Point2<f64>], refit: &[Point2<f64>], params: &GroovePar
             }
         }
     }
-    let (_, mut c, mut r) = best?;
+    best.map(|b| (b.1, b.2))
+}
+
+/// Circle `c`, `r` refit on its inliers among `points` (three rounds);
+/// `None` when fewer than `min_segment_points` are left.
+fn refit_circle(
+    (mut c, mut r): (Point2<f64>, f64),
+    points: &[Point2<f64>],
+    params: &GrooveParams,
+) -> Option<(Point2<f64>, f64)> {
+    let thr = params.line_threshold_mm;
     for _ in 0..3 {
-        let kept: Vec<Point2<f64>> = refit
+        let kept: Vec<Point2<f64>> = points
             .iter()
             .copied()
             .filter(|p| ((p - c).norm() - r).abs() <= thr)
@@ -455,11 +465,11 @@ pub(super) fn rounded_groove(
     if inner.len() < params.min_segment_points {
         return None;
     }
-    // Per side, the points between its edge and the middle of the lowest
-    // points (a floor seen through the gap, the table through a hole, or
-    // the arcs' bottoms: a short arc seen only near its bottom keeps it);
-    // its circle is searched among those beyond the lowest points (the
-    // floor or table there only costs the search), refit on all.
+    // Per side, the points between its edge and the lowest points (a
+    // floor seen through the gap, the table through a hole, or the arcs'
+    // bottoms); where they show no arc, those up to the lowest points'
+    // middle (a short arc seen only near its bottom, a U's bottoms over a
+    // hole keep their points). The circle is searched among the former.
     let lowest = inner.iter().map(|p| p.coords.dot(&a.up)).fold(f64::INFINITY, f64::min);
     let low: Vec<f64> = inner
         .iter()
@@ -470,8 +480,10 @@ pub(super) fn rounded_groove(
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
     let mid = 0.5 * (low_s0 + low_s1);
-    let left_pts: Vec<Point2<f64>> = inner.iter().copied().filter(|p| p.x < mid).collect();
-    let right_pts: Vec<Point2<f64>> = inner.iter().copied().filter(|p| p.x > mid).collect();
+    let pick =
+        |keep: &dyn Fn(f64) -> bool| -> Vec<Point2<f64>> { inner.iter().copied().filter(|p| keep(p.x)).collect() };
+    let (left_pts, right_pts) = (pick(&|x| x < low_s0), pick(&|x| x > low_s1));
+    let (left_ext, right_ext) = (pick(&|x| x < mid), pick(&|x| x > mid));
     // A wall seen as a straight piece next to its top: the edge is where
     // their lines cross (within `max_gap_mm` of the top's end).
     let wall = |k: usize, top: &Line2, near: f64, fallback: Point2<f64>, side: f64, line: Option<Line2>| {
@@ -494,13 +506,25 @@ pub(super) fn rounded_groove(
     let mut wall_l = wall(l + 1, &a.top_l, near_l, a.el, -1.0, None);
     let mut wall_r = wall(r - 1, &a.top_r, near_r, a.er, 1.0, None);
     // Each side's circle search, once (its walls only pick its points).
-    let circle = |pts: &[Point2<f64>], beyond: &dyn Fn(f64) -> bool| {
-        let search: Vec<Point2<f64>> = pts.iter().copied().filter(|p| beyond(p.x)).collect();
-        msac_circle(if search.len() >= 3 { &search } else { pts }, pts, params)
+    let search = |pts: &[Point2<f64>], ext: &[Point2<f64>]| msac_circle(if pts.len() >= 3 { pts } else { ext }, params);
+    let (found_l, found_r) = (search(&left_pts, &left_ext), search(&right_pts, &right_ext));
+    let sides = |found: Option<(Point2<f64>, f64)>, pts: &[Point2<f64>], ext: &[Point2<f64>]| {
+        (
+            found.and_then(|c| refit_circle(c, pts, params)),
+            found.and_then(|c| refit_circle(c, ext, params)),
+        )
     };
-    let (circle_l, circle_r) = (circle(&left_pts, &|x| x < low_s0), circle(&right_pts, &|x| x > low_s1));
-    let mut arc_l = side_arc(&left_pts, circle_l, wall_l, a.up, params);
-    let mut arc_r = side_arc(&right_pts, circle_r, wall_r, a.up, params);
+    let (circle_l, circle_r) = (
+        sides(found_l, &left_pts, &left_ext),
+        sides(found_r, &right_pts, &right_ext),
+    );
+    let find =
+        |(c, ce): (Option<(Point2<f64>, f64)>, Option<(Point2<f64>, f64)>),
+         pts: &[Point2<f64>],
+         ext: &[Point2<f64>],
+         w: Wall| { side_arc(pts, c, w, a.up, params).or_else(|| side_arc(ext, ce, w, a.up, params)) };
+    let mut arc_l = find(circle_l, &left_pts, &left_ext, wall_l);
+    let mut arc_r = find(circle_r, &right_pts, &right_ext, wall_r);
     // A seen wall's piece holds arc points near the tangent point and top
     // points near the edge: refit it without them, then the arcs again.
     let refit = |k: usize, w: Wall, arc: Option<Arc>| -> Option<Line2> {
@@ -516,11 +540,11 @@ pub(super) fn rounded_groove(
         let (line_l, line_r) = (refit(l + 1, wall_l, arc_l), refit(r - 1, wall_r, arc_r));
         if line_l.is_some() {
             wall_l = wall(l + 1, &a.top_l, near_l, a.el, -1.0, line_l);
-            arc_l = side_arc(&left_pts, circle_l, wall_l, a.up, params);
+            arc_l = find(circle_l, &left_pts, &left_ext, wall_l);
         }
         if line_r.is_some() {
             wall_r = wall(r - 1, &a.top_r, near_r, a.er, 1.0, line_r);
-            arc_r = side_arc(&right_pts, circle_r, wall_r, a.up, params);
+            arc_r = find(circle_r, &right_pts, &right_ext, wall_r);
         }
     }
     let a = Around {
@@ -547,7 +571,7 @@ pub(super) fn rounded_groove(
             let both: Vec<Point2<f64>> = inner.clone();
             let (rms, _, arcs) = arc_under(
                 &both,
-                msac_circle(&both, &both, params)?,
+                refit_circle(msac_circle(&both, params)?, &both, params)?,
                 &[wall_l, wall_r],
                 a.up,
                 params,
