@@ -54,6 +54,9 @@ fn circumcircle(a: Point2<f64>, b: Point2<f64>, c: Point2<f64>) -> Option<(Point
     Some((a + o, o.norm()))
 }
 
+/// A circle: centre and radius.
+type Circle = (Point2<f64>, f64);
+
 /// Most points a rounded root's circle search tries triples of (evenly
 /// spaced; every triple of them is tried).
 const CIRCLE_CANDIDATES: usize = 40;
@@ -518,11 +521,9 @@ pub(super) fn rounded_groove(
         sides(found_l, &left_pts, &left_ext),
         sides(found_r, &right_pts, &right_ext),
     );
-    let find =
-        |(c, ce): (Option<(Point2<f64>, f64)>, Option<(Point2<f64>, f64)>),
-         pts: &[Point2<f64>],
-         ext: &[Point2<f64>],
-         w: Wall| { side_arc(pts, c, w, a.up, params).or_else(|| side_arc(ext, ce, w, a.up, params)) };
+    let find = |(c, ce): (Option<Circle>, Option<Circle>), pts: &[Point2<f64>], ext: &[Point2<f64>], w: Wall| {
+        side_arc(pts, c, w, a.up, params).or_else(|| side_arc(ext, ce, w, a.up, params))
+    };
     let mut arc_l = find(circle_l, &left_pts, &left_ext, wall_l);
     let mut arc_r = find(circle_r, &right_pts, &right_ext, wall_r);
     // A seen wall's piece holds arc points near the tangent point and top
