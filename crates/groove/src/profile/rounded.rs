@@ -11,9 +11,12 @@ use weldscan_geometry::{Line2, fit_line2_tls};
 use super::circle::fit_circle;
 use super::lines::{Project, half_step_beyond, sample_spacing, upward};
 use super::measurement::ParameterValues;
+use super::model::SquareSide;
+use super::model_rounded::{FITTED, RoundedShape, RoundedStart, fit_rounded};
 use super::root::flat_floor;
 use super::thickness::Supports;
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, ThicknessUnseen};
+use crate::GrooveParameter;
 
 /// One side's rounded root: the arc's centre and radius, the wall's
 /// tangent point on it and the arc's lowest point.
@@ -50,16 +53,19 @@ fn circumcircle(a: Point2<f64>, b: Point2<f64>, c: Point2<f64>) -> Option<(Point
     Some((a + o, o.norm()))
 }
 
+/// A circle: centre and radius.
+type Circle = (Point2<f64>, f64);
+
 /// Most points a rounded root's circle search tries triples of (evenly
 /// spaced; every triple of them is tried).
 const CIRCLE_CANDIDATES: usize = 40;
 
-/// The circle of `points` that best explains them (MSAC: each point costs
-/// its squared distance, at most the line threshold's square; every triple
-/// of up to [`CIRCLE_CANDIDATES`] evenly spaced points is tried, radii
-/// outside `bottom_radius_range_mm` are skipped), refit on its inliers:
-/// centre and radius. A straight wall tangent to the arc lies near a
-/// larger circle too, but costs more.
+/// The circle that best explains `points` (MSAC: each point costs its
+/// squared distance, at most the line threshold's square; every triple of
+/// up to [`CIRCLE_CANDIDATES`] evenly spaced points is tried, radii outside
+/// `bottom_radius_range_mm` are skipped): centre and radius, to be refit
+/// on its inliers ([`refit_circle`]). A straight wall tangent to the arc
+/// lies near a larger circle too, but costs more.
 fn msac_circle(points: &[Point2<f64>], params: &GrooveParams) -> Option<(Point2<f64>, f64)> {
     let thr = params.line_threshold_mm;
     let (rmin, rmax) = params.bottom_radius_range_mm;
@@ -122,7 +128,17 @@ fn msac_circle(points: &[Point2<f64>], params: &GrooveParams) -> Option<(Point2<
             }
         }
     }
-    let (_, mut c, mut r) = best?;
+    best.map(|b| (b.1, b.2))
+}
+
+/// Circle `c`, `r` refit on its inliers among `points` (three rounds);
+/// `None` when fewer than `min_segment_points` are left.
+fn refit_circle(
+    (mut c, mut r): (Point2<f64>, f64),
+    points: &[Point2<f64>],
+    params: &GrooveParams,
+) -> Option<(Point2<f64>, f64)> {
+    let thr = params.line_threshold_mm;
     for _ in 0..3 {
         let kept: Vec<Point2<f64>> = points
             .iter()
@@ -169,17 +185,19 @@ impl Wall {
 }
 
 /// The circle of `pts` under `walls` (one, or both for a single arc across
-/// the groove): the best circle's inliers beyond each wall's tangent point
+/// the groove), from `circle` (the [`msac_circle`] of `pts`, which does not
+/// depend on the walls): its inliers beyond each wall's tangent point
 /// (a wall's points near its tangent lie within the threshold of the
 /// circle too), refit until they stop changing: centre, radius, RMS, the
 /// points kept and the arc under each wall.
 fn arc_under(
     pts: &[Point2<f64>],
+    circle: (Point2<f64>, f64),
     walls: &[Wall],
     up: Vector2<f64>,
     params: &GrooveParams,
 ) -> Option<(f64, Vec<Point2<f64>>, Vec<Arc>)> {
-    let (mut c, mut r) = msac_circle(pts, params)?;
+    let (mut c, mut r) = circle;
     let mut kept = Vec::new();
     for _ in 0..6 {
         let arcs: Option<Vec<Arc>> = walls.iter().map(|w| w.arc(c, r, up, params)).collect();
@@ -211,14 +229,21 @@ fn arc_under(
     Some((rms, kept, arcs?))
 }
 
-/// The arc of one side in `pts` under its wall: a circle of radius in
+/// The arc of one side in `pts` under its wall, from their
+/// [`msac_circle`] `circle`: a circle of radius in
 /// `bottom_radius_range_mm` that fits its points within the line
 /// threshold, curves clearly (its points lie farther than
 /// `min_arc_sagitta_mm` from their chord), fits them better than a corner
 /// of two lines does, is concave (its points below the centre), lies below
 /// the edge and rises towards it.
-fn side_arc(pts: &[Point2<f64>], wall: Wall, up: Vector2<f64>, params: &GrooveParams) -> Option<Arc> {
-    let (rms, kept, arcs) = arc_under(pts, &[wall], up, params)?;
+fn side_arc(
+    pts: &[Point2<f64>],
+    circle: Option<(Point2<f64>, f64)>,
+    wall: Wall,
+    up: Vector2<f64>,
+    params: &GrooveParams,
+) -> Option<Arc> {
+    let (rms, kept, arcs) = arc_under(pts, circle?, &[wall], up, params)?;
     // A corner between two straight pieces (a flank and a floor or fill)
     // lies near a circle too: an arc is the better model of its points.
     if corner_rms(&kept, params).is_some_and(|c| c <= rms) {
@@ -432,7 +457,10 @@ pub(super) fn rounded_groove(
         return None;
     }
     // Per side, the points between its edge and the lowest points (a
-    // floor seen through the gap, or the arcs' bottom).
+    // floor seen through the gap, the table through a hole, or the arcs'
+    // bottoms); where they show no arc, those up to the lowest points'
+    // middle (a short arc seen only near its bottom, a U's bottoms over a
+    // hole keep their points). The circle is searched among the former.
     let lowest = inner.iter().map(|p| p.coords.dot(&a.up)).fold(f64::INFINITY, f64::min);
     let low: Vec<f64> = inner
         .iter()
@@ -442,8 +470,11 @@ pub(super) fn rounded_groove(
     let (low_s0, low_s1) = low
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
-    let left_pts: Vec<Point2<f64>> = inner.iter().copied().filter(|p| p.x < low_s0).collect();
-    let right_pts: Vec<Point2<f64>> = inner.iter().copied().filter(|p| p.x > low_s1).collect();
+    let mid = 0.5 * (low_s0 + low_s1);
+    let pick =
+        |keep: &dyn Fn(f64) -> bool| -> Vec<Point2<f64>> { inner.iter().copied().filter(|p| keep(p.x)).collect() };
+    let (left_pts, right_pts) = (pick(&|x| x < low_s0), pick(&|x| x > low_s1));
+    let (left_ext, right_ext) = (pick(&|x| x < mid), pick(&|x| x > mid));
     // A wall seen as a straight piece next to its top: the edge is where
     // their lines cross (within `max_gap_mm` of the top's end).
     let wall = |k: usize, top: &Line2, near: f64, fallback: Point2<f64>, side: f64, line: Option<Line2>| {
@@ -465,8 +496,24 @@ pub(super) fn rounded_groove(
     let (near_l, near_r) = (segments[l].s_range().1, segments[r].s_range().0);
     let mut wall_l = wall(l + 1, &a.top_l, near_l, a.el, -1.0, None);
     let mut wall_r = wall(r - 1, &a.top_r, near_r, a.er, 1.0, None);
-    let mut arc_l = side_arc(&left_pts, wall_l, a.up, params);
-    let mut arc_r = side_arc(&right_pts, wall_r, a.up, params);
+    // Each side's circle search, once (its walls only pick its points).
+    let search = |pts: &[Point2<f64>], ext: &[Point2<f64>]| msac_circle(if pts.len() >= 3 { pts } else { ext }, params);
+    let (found_l, found_r) = (search(&left_pts, &left_ext), search(&right_pts, &right_ext));
+    let sides = |found: Option<(Point2<f64>, f64)>, pts: &[Point2<f64>], ext: &[Point2<f64>]| {
+        (
+            found.and_then(|c| refit_circle(c, pts, params)),
+            found.and_then(|c| refit_circle(c, ext, params)),
+        )
+    };
+    let (circle_l, circle_r) = (
+        sides(found_l, &left_pts, &left_ext),
+        sides(found_r, &right_pts, &right_ext),
+    );
+    let find = |(c, ce): (Option<Circle>, Option<Circle>), pts: &[Point2<f64>], ext: &[Point2<f64>], w: Wall| {
+        side_arc(pts, c, w, a.up, params).or_else(|| side_arc(ext, ce, w, a.up, params))
+    };
+    let mut arc_l = find(circle_l, &left_pts, &left_ext, wall_l);
+    let mut arc_r = find(circle_r, &right_pts, &right_ext, wall_r);
     // A seen wall's piece holds arc points near the tangent point and top
     // points near the edge: refit it without them, then the arcs again.
     let refit = |k: usize, w: Wall, arc: Option<Arc>| -> Option<Line2> {
@@ -482,11 +529,11 @@ pub(super) fn rounded_groove(
         let (line_l, line_r) = (refit(l + 1, wall_l, arc_l), refit(r - 1, wall_r, arc_r));
         if line_l.is_some() {
             wall_l = wall(l + 1, &a.top_l, near_l, a.el, -1.0, line_l);
-            arc_l = side_arc(&left_pts, wall_l, a.up, params);
+            arc_l = find(circle_l, &left_pts, &left_ext, wall_l);
         }
         if line_r.is_some() {
             wall_r = wall(r - 1, &a.top_r, near_r, a.er, 1.0, line_r);
-            arc_r = side_arc(&right_pts, wall_r, a.up, params);
+            arc_r = find(circle_r, &right_pts, &right_ext, wall_r);
         }
     }
     let a = Around {
@@ -511,7 +558,13 @@ pub(super) fn rounded_groove(
         // tell): one circle through both sides.
         (Some(x), Some(y)) if (y.bottom - x.bottom).dot(&across) < 0.0 => {
             let both: Vec<Point2<f64>> = inner.clone();
-            let (rms, _, arcs) = arc_under(&both, &[wall_l, wall_r], a.up, params)?;
+            let (rms, _, arcs) = arc_under(
+                &both,
+                refit_circle(msac_circle(&both, params)?, &both, params)?,
+                &[wall_l, wall_r],
+                a.up,
+                params,
+            )?;
             if rms > params.line_threshold_mm {
                 return None;
             }
@@ -562,7 +615,7 @@ pub(super) fn rounded_groove(
         (Some(x), None) | (None, Some(x)) => x.radius,
         _ => return None,
     };
-    Some(GrooveMeasurement {
+    let mut m = GrooveMeasurement {
         class,
         left_edge: a.el,
         right_edge: a.er,
@@ -584,7 +637,108 @@ pub(super) fn rounded_groove(
         standard_errors: ParameterValues::default(),
         depth_seen: true,
         segments: segments.to_vec(),
-    })
+    };
+    // The class's model fitted to the points, started from these values.
+    // The floor's level at the root (the section frame's coordinates are
+    // far from its origin: a slightly tilted floor's offset is not it).
+    let floor_level = floor.map(|f| f.project(&root).coords.dot(&a.up));
+    let shape = match (left, right) {
+        (Some(_), Some(_)) => RoundedShape::U { floor: floor.is_some() },
+        (Some(_), None) => RoundedShape::J {
+            square: SquareSide::Right,
+            edge: a.er,
+            normal: upward(&a.top_r),
+            floor: floor.is_some(),
+        },
+        _ => RoundedShape::J {
+            square: SquareSide::Left,
+            edge: a.el,
+            normal: upward(&a.top_l),
+            floor: floor.is_some(),
+        },
+    };
+    let level = [left, right]
+        .iter()
+        .flatten()
+        .map(|x| x.bottom.coords.dot(&a.up))
+        .sum::<f64>()
+        / [left, right].iter().flatten().count() as f64;
+    let start = RoundedStart {
+        shape,
+        tops: (&segments[l], &segments[r]),
+        edges: (a.el, a.er),
+        phis: (top_angle(&a.top_l), top_angle(&a.top_r)),
+        bevels: (left_bevel, right_bevel),
+        radius,
+        level,
+        floor: floor_level,
+        root,
+        sign: a.up.y.signum(),
+    };
+    if let Some(f) = fit_rounded(points, &start, params) {
+        let v = |p: GrooveParameter| FITTED.iter().position(|q| *q == p).map(|i| f.values[i]);
+        m.left_edge = f.left_edge;
+        m.right_edge = f.right_edge;
+        m.root = f.root;
+        m.centre = nalgebra::center(&f.left_edge, &f.right_edge);
+        m.top_width = v(GrooveParameter::TopWidth)?;
+        m.depth = v(GrooveParameter::Depth)?;
+        m.left_bevel = v(GrooveParameter::LeftBevel)?;
+        m.right_bevel = v(GrooveParameter::RightBevel)?;
+        m.included_angle = v(GrooveParameter::IncludedAngle)?;
+        // Plates do not overlap: a gap the fit puts below zero is none.
+        m.root_gap = v(GrooveParameter::RootGap)?.max(0.0);
+        m.root_face = floor.and(v(GrooveParameter::RootFace));
+        m.area = v(GrooveParameter::Area)?;
+        m.bottom_radius = v(GrooveParameter::BottomRadius);
+        m.standard_errors = f.standard_errors;
+        if floor.is_none() {
+            m.standard_errors.set(GrooveParameter::RootFace, None);
+        }
+    }
+    Some(m)
+}
+
+/// The angle of a plate top's direction towards growing `s`.
+fn top_angle(top: &Line2) -> f64 {
+    let v = top.direction();
+    let v = if v.x < 0.0 { -v } else { v };
+    v.y.atan2(v.x)
+}
+
+/// The end of a plate top's samples at `edge` (its piece's end, half a
+/// spacing beyond its last sample), towards `other` (the other top's
+/// edge): the samples beyond `edge` within the line threshold of `top`,
+/// each within `max_gap_mm` of the previous, the last one moved on by half
+/// their spacing; `edge` when there are none.
+fn top_end(
+    points: &[Point2<f64>],
+    top: &Line2,
+    edge: Point2<f64>,
+    other: Point2<f64>,
+    params: &GrooveParams,
+) -> Point2<f64> {
+    let side = (other.x - edge.x).signum();
+    let mut beyond: Vec<Point2<f64>> = points
+        .iter()
+        .copied()
+        .filter(|p| (p.x - edge.x) * side > 0.0 && (p.x - other.x) * side < 0.0)
+        .filter(|p| top.signed_distance(p).abs() <= params.line_threshold_mm)
+        .collect();
+    beyond.sort_by(|a, b| ((a.x - edge.x) * side).total_cmp(&((b.x - edge.x) * side)));
+    let mut run = vec![edge];
+    for p in beyond {
+        if (p.x - run[run.len() - 1].x).abs() > params.max_gap_mm {
+            break;
+        }
+        run.push(p);
+    }
+    if run.len() < 2 {
+        return edge;
+    }
+    let last = run[run.len() - 1];
+    let step = sample_spacing(&run[1..]);
+    top.project(&half_step_beyond(last, Vector2::new(side, 0.0), step))
 }
 
 /// A square butt (I) between the tops `l` and `r` with only flat pieces
@@ -607,6 +761,13 @@ pub(super) fn square_butt(
         return None;
     }
     let a = around(segments, l, r, supports, params);
+    // The tops' own samples the pieces left out at the edges (a few points
+    // off a piece's fit) belong to them.
+    let a = Around {
+        el: top_end(points, &a.top_l, a.el, a.er, params),
+        er: top_end(points, &a.top_r, a.er, a.el, params),
+        ..a
+    };
     let top_l = a.top_l;
     let gap = (a.er - a.el).dot(&top_l.direction());
     if gap < params.min_root_gap_mm || gap > params.max_root_gap_mm {
@@ -625,7 +786,9 @@ pub(super) fn square_butt(
     // The floor seen through the gap is the plates' underside; else the
     // support beside them, where they rest on it (their faces are not
     // seen: nothing lower than the edges is known).
-    let floor_depth = floor.map(|f| f.signed_distance(&centre).abs());
+    // Depths below the left top (the edges' midpoint lies half the hi-lo
+    // off it).
+    let floor_depth = floor.map(|f| top_l.signed_distance(&f.project(&centre)).abs());
     let (thickness, thickness_unseen) = match floor_depth {
         Some(f) => (a.thickness(f, None, params).0.or(Some(f)), None),
         None => a.thickness(0.0, None, params),
@@ -636,7 +799,7 @@ pub(super) fn square_butt(
         class: JointClass::SquareButt,
         left_edge: a.el,
         right_edge: a.er,
-        root: centre - a.up * depth,
+        root: top_l.project(&centre) - a.up * depth,
         top_width: (a.er - a.el).dot(&top_l.direction()).abs(),
         depth,
         left_bevel: 0.0,
@@ -646,7 +809,9 @@ pub(super) fn square_butt(
         root_face: None,
         bottom_radius: None,
         misalignment: a.misalignment,
-        area: gap * depth,
+        // Between the square faces: the left one `depth` high, the right
+        // one higher by the hi-lo.
+        area: gap * (depth + 0.5 * a.misalignment),
         thickness,
         thickness_unseen,
         fill: None,
@@ -680,6 +845,27 @@ mod tests {
         assert!((m.root_gap - 3.0).abs() < 1e-9, "gap {}", m.root_gap);
         assert!((m.depth - 8.0).abs() < 1e-9 && (m.thickness.unwrap() - 8.0).abs() < 1e-9);
         assert!((m.area - 24.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_square_butt_with_hi_lo_has_its_depth_below_the_left_top() {
+        // The right top 1.2 mm above the left one, the floor 8 mm below the
+        // left top in the 3 mm gap: depth 8 (not from the edges' midpoint),
+        // area between the faces 3 × (8 + 1.2 / 2).
+        let pts = sampled(|s| {
+            Some(if s.abs() < 1.5 {
+                -8.0
+            } else if s > 0.0 {
+                1.2
+            } else {
+                0.0
+            })
+        });
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::SquareButt);
+        assert!((m.misalignment - 1.2).abs() < 1e-9, "hi-lo {}", m.misalignment);
+        assert!((m.depth - 8.0).abs() < 1e-9, "depth {}", m.depth);
+        assert!((m.area - 3.0 * 8.6).abs() < 1e-6, "area {}", m.area);
     }
 
     #[test]
