@@ -349,13 +349,14 @@ fn start(shape: &Shape, d: &Derived, lines: &Lines, floor: Option<f64>) -> Vec<f
 /// The floor's level (along the left top's upward normal) seen between
 /// the flank ends: the median of the points between them (along `s`) off
 /// both flank lines by more than `off` and not above the higher end by
-/// more, when at least three.
+/// more, when at least `min_points`.
 fn floor_level(
     points: &[Point2<f64>],
     lines: &Lines,
     ends: (Point2<f64>, Point2<f64>),
     up: Vector2<f64>,
     off: f64,
+    min_points: usize,
 ) -> Option<f64> {
     let (a, b) = ends;
     let (s0, s1) = (a.x.min(b.x), a.x.max(b.x));
@@ -371,7 +372,7 @@ fn floor_level(
         .map(|p| up.dot(&p.coords))
         .filter(|h| *h < highest + off)
         .collect();
-    if levels.len() < 3 {
+    if levels.len() < min_points.max(1) {
         return None;
     }
     weldscan_geometry::median(&mut levels)
@@ -418,7 +419,7 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
         lines
             .floor
             .map(|f| f.distance * f.normal.dot(&up).signum())
-            .or_else(|| floor_level(&pts, lines, ends, up, below))
+            .or_else(|| floor_level(&pts, lines, ends, up, below, 3))
     };
     let mut candidates: Vec<(Shape, Vec<f64>)> = Vec::new();
     let mut add = |shape: Shape, derived: &Derived, floor: Option<f64>| {
@@ -469,16 +470,24 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
             // With a floor seen in the gap, the model with the floor (the
             // one without would stretch its flank over the floor's points).
             let f = floor_of(ends);
-            add(
-                Shape::Bevel {
-                    square,
-                    edge,
-                    normal,
-                    floor: f.is_some(),
-                },
-                d,
-                f,
-            );
+            let bevel = |floor: bool| Shape::Bevel {
+                square,
+                edge,
+                normal,
+                floor,
+            };
+            add(bevel(f.is_some()), d, f);
+            // A narrow gap shows its floor in few samples: the bands of the
+            // line threshold along the flank and the square face leave
+            // fewer than three between them (a 1 mm gap sampled every
+            // 0.2 mm under a 45° flank leaves two). The model with a floor
+            // started at their level is tried too; the criterion chooses,
+            // and the fitted floor must keep three points (below).
+            if f.is_none()
+                && let Some(f) = floor_level(&pts, lines, ends, up, below, 1)
+            {
+                add(bevel(true), d, Some(f));
+            }
         }
     }
     // Simplest first; a model every fitted point lies within the line
@@ -655,6 +664,36 @@ mod tests {
             &[-10.0, 0.0, 0.5, -10.0, 0.1, 0.01, 0.0, -11.0],
             &[2, 3],
         );
+    }
+
+    /// A single bevel (45°, 15 mm deep) with a 1 mm root gap whose floor
+    /// is seen in vertical rays every 0.2 mm, at several column phases:
+    /// the bands of the line threshold along the flank and the square face
+    /// leave two or three floor samples off both. The floor is fitted (depth
+    /// 15 within 0.02 mm: without the floor the flank end slid down the
+    /// flank's extension by 0.6 mm), the gap within a sample spacing.
+    #[test]
+    fn a_narrow_single_bevel_gap_keeps_its_floor() {
+        let h = |s: f64| {
+            if s < -15.5 {
+                0.0
+            } else if s < -0.5 {
+                -(s + 15.5)
+            } else if s < 0.5 {
+                -15.0
+            } else {
+                0.0
+            }
+        };
+        for phase in [0.0, 0.05, 0.1, 0.15] {
+            let pts: Vec<Point2<f64>> = (0..300)
+                .map(|i| -30.0 + phase + 0.2 * i as f64)
+                .map(|s| Point2::new(s, h(s)))
+                .collect();
+            let m = crate::measure_profile(&pts, &GrooveParams::default()).unwrap();
+            assert!((m.depth - 15.0).abs() < 0.02, "phase {phase}: depth {}", m.depth);
+            assert!((m.root_gap - 1.0).abs() < 0.2, "phase {phase}: gap {}", m.root_gap);
+        }
     }
 
     #[test]

@@ -89,8 +89,8 @@ pub(super) fn flank_pair(segments: &[Segment], params: &GrooveParams) -> Result<
     Ok(Pair { l, fl, fr, r, flat })
 }
 
-/// The lower end of a flank, walking down its points from the top edge,
-/// and the sample spacing there. It ends at a hole wider than
+/// The lower end of a flank, walking down its points from the top edge
+/// (from the first step along its line), and the sample spacing there. It ends at a hole wider than
 /// `end_hole_mm`, or where the samples turn more than `end_turn_angle`
 /// away from its line (floor points near the corner lie within the
 /// threshold of the flank line too). The flank goes on past its last
@@ -108,7 +108,14 @@ pub(super) fn flank_end(
     for p in pts {
         let step = p - last;
         let n = step.norm();
-        if n > params.end_hole_mm || (n > 0.0 && step.dot(&along).abs() < n * params.end_turn_angle.cos()) {
+        let turns = n > 0.0 && step.dot(&along).abs() < n * params.end_turn_angle.cos();
+        // Plate-top samples near the edge lie within the threshold of the
+        // flank line too: the walk starts where the steps follow the line.
+        if turns && steps.is_empty() && n <= params.end_hole_mm {
+            last = p;
+            continue;
+        }
+        if n > params.end_hole_mm || turns {
             break;
         }
         steps.push(n);

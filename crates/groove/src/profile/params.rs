@@ -66,7 +66,10 @@ pub struct GrooveParams {
     /// The plates' underside lies at most this far (mm) below the groove's
     /// lowest seen point (a root face, or a root the view does not reach).
     /// A support beside the plates lying farther below is not what they
-    /// rest on (plates on bars, the table lower) and gives no thickness
+    /// rest on (plates on bars, the table lower) and gives no thickness,
+    /// unless the plate it leaves below the groove is within
+    /// `max_root_face_mm` of the groove's depth (an X or K: the back side's
+    /// groove as deep as the front's) and the root shows no hole
     /// ([`ThicknessUnseen`](crate::ThicknessUnseen)).
     pub max_unseen_root_mm: f64,
     /// Largest root gap (mm): flank ends farther apart with a surface

@@ -94,9 +94,10 @@ pub enum ThicknessUnseen {
     /// the profile.
     NoSupportInView,
     /// The support beside the plates lies `below_mm` below the groove's
-    /// lowest seen point, more than `max_unseen_root_mm`: the plates do not
-    /// rest on it (bars under them, the table lower), and their underside
-    /// is not seen.
+    /// lowest seen point, more than `max_unseen_root_mm` and not the
+    /// groove's depth within `max_root_face_mm` (the back side of an X or
+    /// K): the plates do not rest on it (bars under them, the table lower),
+    /// and their underside is not seen.
     SupportBelowGroove {
         /// Depth of the support below the groove's lowest seen point (mm).
         below_mm: f64,
@@ -121,7 +122,11 @@ pub(super) type Supports = (Option<Point2<f64>>, Option<Point2<f64>>);
 /// The supports that are the plates' underside: a support beside the
 /// plates counts when it lies at most `max_unseen_root_mm` below the
 /// groove's lowest seen point (the root, or the floor seen through the
-/// gap); failing both sides, the floor seen directly under the groove when
+/// gap), or when the plate it leaves below that point is within
+/// `max_root_face_mm` of the groove's depth (a double-sided preparation, X
+/// or K, as ISO 9692-1 draws it: the other side's groove as deep as the one
+/// scanned, a root face between them) and the root shows no hole (no root
+/// gap wider than `min_root_gap_mm`, or the floor seen through it); failing both sides, the floor seen directly under the groove when
 /// it lies within that distance of the flank ends (the support under the
 /// plates, seen through the gap). Otherwise no support, and why.
 pub(super) fn underside(lines: &Lines, d: &Derived, params: &GrooveParams) -> (Supports, Option<ThicknessUnseen>) {
@@ -131,7 +136,13 @@ pub(super) fn underside(lines: &Lines, d: &Derived, params: &GrooveParams) -> (S
     let lowest = d.depth + face.unwrap_or(0.0);
     // Both plates rest on one plane: depths below the left top.
     let below = |c: &Point2<f64>| lines.top_l.signed_distance(c).abs() - lowest;
-    let rests_on = |c: Option<Point2<f64>>| c.filter(|c| below(c) <= params.max_unseen_root_mm);
+    // An X's or K's back side is taken only where the root shows no hole:
+    // flanks meeting (no root gap), or the floor seen through the gap. A
+    // gap with nothing seen through it is what plates on bars show (a Y
+    // on bars as high as its groove is deep looks like an X otherwise).
+    let no_hole = d.root_gap <= params.min_root_gap_mm || lines.floor.is_some();
+    let back_side = |c: &Point2<f64>| no_hole && (below(c) - d.depth).abs() <= params.max_root_face_mm;
+    let rests_on = |c: Option<Point2<f64>>| c.filter(|c| below(c) <= params.max_unseen_root_mm || back_side(c));
     let beside = (rests_on(lines.support.0), rests_on(lines.support.1));
     if beside.0.is_some() || beside.1.is_some() {
         return (beside, None);
@@ -198,8 +209,13 @@ impl GrooveMeasurement {
     /// let p = GrooveParams::default();
     /// let x = measure_profile(&v(16.0), &p)?.back_side(&p);
     /// assert!(matches!(x, BackSide::DoubleSided { below_root_mm } if (below_root_mm - 6.0).abs() < 1e-9));
-    /// // The table farther below than `max_unseen_root_mm`: bars under the
-    /// // plates, or the other side's groove: not known.
+    /// // An X: the table 13 mm below the 10 mm V's root, the groove's depth
+    /// // and a 3 mm root face (within `max_root_face_mm`).
+    /// let x = measure_profile(&v(23.0), &p)?;
+    /// assert!((x.thickness.unwrap() - 23.0).abs() < 1e-9);
+    /// assert!(matches!(x.back_side(&p), BackSide::DoubleSided { below_root_mm } if (below_root_mm - 13.0).abs() < 1e-9));
+    /// // The table farther below than `max_unseen_root_mm` and than an
+    /// // X's back side: bars under the plates: not known.
     /// let far = measure_profile(&v(40.0), &p)?.back_side(&p);
     /// assert!(matches!(far, BackSide::Unknown { thickness_unseen: Some(_) }));
     /// let y = measure_profile(&v(12.0), &p)?.back_side(&p);
