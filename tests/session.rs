@@ -234,13 +234,17 @@ fn session_v_groove_board_9x6() {
     scene_with_board(JointKind::SingleV, 9, 6, 11, Some("9x6"));
 }
 
-/// Known failure (reported): root gap 0.81 mm for 1.0, depth 15.10 for
-/// 15.0; the same from the exact points with the exact calibration
-/// (`session_known_failures_with_exact_calibration`): a groove-measurement
-/// matter (the square face's edge between two columns, and the root below
-/// the floor seen in the gap in some column phases).
+/// Was a known failure (depth 15.677 for 15, root gap 0.25 for 1.0, also
+/// from the exact points with the exact calibration): the 1 mm gap's floor
+/// shows in four samples, of which the line-threshold bands along the flank
+/// and the square face left two, too few for a floor, and the bevel model
+/// without a floor slid its flank end 0.65 mm below the floor. The groove
+/// crate now also tries the model with a floor started from those samples
+/// (measured: depth 15.000, root gap 0.936 / 0.924, top width 15.939 /
+/// 15.925 for 16, area -0.78 % / -0.89 % from images / points; the square
+/// face's edge is known to a column, 0.2 mm here).
 #[test]
-#[ignore = "known groove-measurement failure: single bevel depth 15.677 for 15 with no floor seen (reported, #15)"]
+#[ignore = "long: run with cargo test --release --test main session -- --include-ignored"]
 fn session_single_bevel_board_8x5() {
     scene_with_board(JointKind::SingleBevel, 8, 5, 12, None);
 }
@@ -253,14 +257,14 @@ fn session_u_groove_board_10x6() {
 
 /// 8 views of the 8×5 board. Before the calibration views were spread over
 /// the image (`weldscan_sim::ViewSpread`) these 8 views fixed k2 badly
-/// (0.598 for 0.387) and the thickness read 15.060 (15.040 with 12 views);
-/// now the calibrated images give the exact calibration's top width and
-/// depth (12.995 / 6.491 vs 12.995 / 6.492,
-/// `session_known_failures_with_exact_calibration`). Ignored: the groove
-/// crate now gives no thickness on this double V at all (none from the
-/// exact points with the exact calibration either; reported).
+/// (0.598 for 0.387) and the thickness read 15.060 (15.040 with 12 views).
+/// Then the groove crate gave this double V no thickness (the table lies
+/// 8.5 mm below the upper V's root, more than `max_unseen_root_mm`); it now
+/// takes an X's back side, the plate below the root within
+/// `max_root_face_mm` of the groove's depth with no hole at the root
+/// (measured: thickness 15.017 / 14.998 from images / points).
 #[test]
-#[ignore = "known groove-measurement gap: no thickness on the double V 8x5 (reported); long"]
+#[ignore = "long: run with cargo test --release --test main session -- --include-ignored"]
 fn session_double_v_board_8x5() {
     scene_with_board(JointKind::DoubleV, 8, 5, 14, None);
 }
@@ -660,15 +664,15 @@ fn truth_bundle(dir: &Path) -> PathBuf {
     path
 }
 
-/// Why the two known failures fail (run by hand): the groove with the
+/// The two former known failures (run by hand): the groove with the
 /// simulator's exact calibration, from images and from the exact points,
-/// beside the calibrated one. Measured: double V on 8×5 (seed 14) thickness
-/// 15.016 (images) / 15.000 (points) with the exact calibration, 15.060
-/// calibrated: the calibration's share; single bevel on 8×5 (seed 12) root
-/// gap 0.81 and depth 15.10 even from exact points with the exact
-/// calibration: the groove measurement's.
+/// beside the calibrated one. Measured before the groove crate's fixes:
+/// double V on 8×5 (seed 14) no thickness at all; single bevel on 8×5 (seed
+/// 12) depth 15.677 / 15.648, root gap 0.25 even from exact points with the
+/// exact calibration: the groove measurement's. After: double V thickness
+/// 15.017 calibrated, single bevel depth 15.000.
 #[test]
-#[ignore = "diagnosis of the two known failures, run with --ignored --nocapture"]
+#[ignore = "diagnosis of the two former known failures, run with --ignored --nocapture"]
 fn session_known_failures_with_exact_calibration() {
     for (kind, seed) in [(JointKind::DoubleV, 14), (JointKind::SingleBevel, 12)] {
         let name = format!("exact-{}-8x5", weldscan::session::scene_name(kind));
