@@ -103,8 +103,10 @@ pub(super) fn flank_end(
 ) -> Option<(Point2<f64>, f64)> {
     let along = line.direction();
     let mut last = pts.next()?;
-    let mut steps = Vec::new();
+    let mut steps: Vec<f64> = Vec::new();
     let mut dir = Vector2::zeros();
+    // The point and direction before the last step.
+    let mut before = (last, dir);
     for p in pts {
         let step = p - last;
         let n = step.norm();
@@ -116,9 +118,22 @@ pub(super) fn flank_end(
             continue;
         }
         if n > params.end_hole_mm || turns {
+            // A sample reached over missed ones (a step longer than one and
+            // a half of the usual) that the walk leaves by a turn is no
+            // flank sample: a floor sample in line with the flank below an
+            // unseen root face. The flank ends before it.
+            if turns && steps.len() >= 3 {
+                let jump = steps[steps.len() - 1];
+                let usual = median(&mut steps[..steps.len() - 1].to_vec()).unwrap_or(jump);
+                if jump > 1.5 * usual {
+                    steps.pop();
+                    (last, dir) = before;
+                }
+            }
             break;
         }
         steps.push(n);
+        before = (last, dir);
         dir = step;
         last = p;
     }
@@ -274,4 +289,32 @@ pub(crate) fn floor_then_flank(segments: &[Segment], a: usize, b: usize, params:
         flat[k] && mean_height(&segments[k]) < level - params.top_band_mm && s1 - s0 <= params.max_root_gap_mm
     };
     (a > last && low(a) && !flat[b]) || (b < first && low(b) && !flat[a])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A Y's left flank (45°, ending 1 mm above the floor at −15 over an
+    /// unseen root face at s = −1.5) sampled by vertical rays every 0.2 mm
+    /// at several column phases, with the floor samples that lie within the
+    /// line threshold of the flank's extension, as a piece holds them: the
+    /// walk reaches one over the root face and turns along the floor. The
+    /// end stays at the flank's last sample (h −14 within a sample), not
+    /// on the floor (h −15).
+    #[test]
+    fn a_flank_ends_before_a_floor_sample_reached_over_its_root_face() {
+        let params = GrooveParams::default();
+        let h = |s: f64| if s < -1.5 { -(15.5 + s) } else { -15.0 };
+        let line = Line2::from_point_direction(&Point2::new(-15.5, 0.0), &Vector2::new(1.0, -1.0)).unwrap();
+        for phase in [0.0, 0.05, 0.1, 0.15] {
+            let piece: Vec<Point2<f64>> = (0..80)
+                .map(|i| -15.5 + phase + 0.2 * i as f64)
+                .map(|s| Point2::new(s, h(s)))
+                .filter(|p| line.signed_distance(p).abs() <= params.line_threshold_mm)
+                .collect();
+            let (end, _) = flank_end(&line, &mut piece.iter().copied(), &params).unwrap();
+            assert!(end.y > -14.0 - 0.2, "phase {phase}: end {end:?}");
+        }
+    }
 }
