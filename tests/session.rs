@@ -203,8 +203,8 @@ fn scene_with_board_views(
         // crate took t as the left plate's (the right side's support depth
         // less the measured hi-lo, 2026-12-16) and 14.942 after: the biased
         // extraction's hi-lo error now enters t (14.948 with the calibration
-        // views spread over the image). The manifest's extraction above
-        // holds 0.05 mm.
+        // views spread over the image, 14.951 after round 6's flank-end
+        // changes). The manifest's extraction above holds 0.05 mm.
         check_groove_within(&format!("{name} images, no manifest"), &plain, &t, 0.065);
         // The same with the extraction the simulator declares, given by
         // flags (`--method cog-bg --threshold 40`): the targets hold.
