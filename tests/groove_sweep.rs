@@ -13,6 +13,12 @@
 //! ```text
 //! cargo test --release --test main groove_sweep_200 -- --ignored --nocapture
 //! ```
+//!
+//! and, scanned densely (9 profiles 5 mm apart instead of 3 15 mm apart):
+//!
+//! ```text
+//! GROOVE_SWEEP_SNAPS=9 GROOVE_SWEEP_SPACING_MM=5 cargo test --release --test main groove_sweep_200 -- --ignored --nocapture
+//! ```
 
 use weldscan::groove::{GrooveParameter, GrooveParams, Joint, JointClass, measure_scan};
 use weldscan::sim::{IsoClass, Rig, SceneParams, SectionTruth, random_workpiece, scan_workpiece, scene_view};
@@ -84,11 +90,14 @@ fn dump_profiles(
 }
 
 /// Renders and measures the scene of `seed` (class `IsoClass::ALL[seed %
-/// 10]` unless `class` is given), `snaps` profiles 15 mm apart.
-fn measure_scene(rig: &Rig, seed: u64, class: Option<IsoClass>, snaps: usize) -> Vec<Outcome> {
+/// 10]` unless `class` is given), `snaps` profiles `spacing` mm apart
+/// (the sweeps: 3 profiles 15 mm apart, or N profiles D mm apart with
+/// `GROOVE_SWEEP_SNAPS=N` and `GROOVE_SWEEP_SPACING_MM=D` set: a denser
+/// scan steadies the seam fit on bends).
+fn measure_scene(rig: &Rig, seed: u64, class: Option<IsoClass>, snaps: usize, spacing: f64) -> Vec<Outcome> {
     let class = class.unwrap_or(IsoClass::ALL[(seed % IsoClass::ALL.len() as u64) as usize]);
     let w = random_workpiece(class, &SceneParams::default(), seed).unwrap();
-    let view = scene_view(&w, snaps, 15.0, seed);
+    let view = scene_view(&w, snaps, spacing, seed);
     let scan = scan_workpiece(rig, &w, &view).unwrap();
     let (cloud, cams) = sim_cloud(rig, &scan.snaps);
     if let Ok(cloud) = &cloud {
@@ -265,8 +274,13 @@ impl Tally {
 fn sweep(seeds: impl Iterator<Item = u64>, snaps: usize) -> Tally {
     let rig = Rig::rig_2019();
     let mut tally = Tally::default();
+    let env = |name: &str| std::env::var(name).ok().map(|v| v.parse::<f64>().expect(name));
+    let (snaps, spacing) = match (env("GROOVE_SWEEP_SNAPS"), env("GROOVE_SWEEP_SPACING_MM")) {
+        (Some(n), Some(d)) => (n as usize, d),
+        _ => (snaps, 15.0),
+    };
     for seed in seeds {
-        for o in measure_scene(&rig, seed, None, snaps) {
+        for o in measure_scene(&rig, seed, None, snaps, spacing) {
             tally.add(&o);
         }
     }
