@@ -36,8 +36,11 @@ fn calibration_bundle_round_trips_and_checks_its_version() {
     let path = dir.join("calibration.json");
     cal.save(&path).unwrap();
     let back = Calibration::load(&path).unwrap();
+    // Bit for bit (serde_json's `float_roundtrip`: without it a parsed
+    // number may land one ulp off, and a groove scanned with the saved
+    // bundle differed from the calibrating run's by 2e-9°).
     assert_eq!(back.sensor.camera, cal.sensor.camera);
-    assert!((back.sensor.plane.normal.into_inner() - cal.sensor.plane.normal.into_inner()).norm() < 1e-15);
+    assert_eq!(back.sensor.plane, cal.sensor.plane);
     assert!((back.flange_from_camera.to_homogeneous() - cal.flange_from_camera.to_homogeneous()).norm() < 1e-12);
     let text = std::fs::read_to_string(&path)
         .unwrap()
