@@ -261,6 +261,14 @@ pub struct PoseJson {
     pub rotation: [[f64; 3]; 3],
     /// Translation (mm).
     pub translation_mm: [f64; 3],
+    /// The same rotation as a unit quaternion `[x, y, z, w]`, written so
+    /// that a pose read back is the one written bit for bit (the matrix
+    /// turned back into a quaternion differs in the last bits). Optional
+    /// on reading: files without it (and other writers') use the matrix;
+    /// with it, it must agree with the matrix within
+    /// [`weldscan_kinematics::ROTATION_TOLERANCE`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quaternion_xyzw: Option<[f64; 4]>,
 }
 
 impl PoseJson {
@@ -272,6 +280,7 @@ impl PoseJson {
         Self {
             rotation: std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)])),
             translation_mm: [t.x, t.y, t.z],
+            quaternion_xyzw: Some(pose.rotation.coords.into()),
         }
     }
 
@@ -279,12 +288,33 @@ impl PoseJson {
     pub fn pose(&self) -> Result<Isometry3<f64>, Error> {
         let r = nalgebra::Matrix3::from_fn(|i, j| self.rotation[i][j]);
         let [x, y, z] = self.translation_mm;
-        Ok(weldscan_kinematics::pose_from_parts(
+        let pose = weldscan_kinematics::pose_from_parts(
             &r,
             &nalgebra::Vector3::new(x, y, z),
             weldscan_kinematics::ROTATION_TOLERANCE,
-        )?)
+        )?;
+        with_written_rotation(pose, self.quaternion_xyzw)
     }
+}
+
+/// `pose` (read from a rotation matrix) with its rotation replaced by the
+/// unit quaternion `[x, y, z, w]` written beside the matrix, so that a
+/// pose read back is the pose written bit for bit (the matrix turned back
+/// into a quaternion differs in its last bits); the quaternion must agree
+/// with the matrix within [`weldscan_kinematics::ROTATION_TOLERANCE`]
+/// (unit-norm error plus angle). `None`: `pose` as it is.
+pub(crate) fn with_written_rotation(pose: Isometry3<f64>, q: Option<[f64; 4]>) -> Result<Isometry3<f64>, Error> {
+    let Some(q) = q else {
+        return Ok(pose);
+    };
+    let q = nalgebra::Quaternion::from(nalgebra::Vector4::from(q));
+    // Written unit by `from_pose` (renormalising would move its last bits).
+    let unit = nalgebra::UnitQuaternion::new_unchecked(q);
+    let off = (q.norm() - 1.0).abs() + unit.angle_to(&pose.rotation);
+    if !off.is_finite() || off > weldscan_kinematics::ROTATION_TOLERANCE {
+        return Err(Error::PoseQuaternionMismatch { off });
+    }
+    Ok(Isometry3::from_parts(pose.translation, unit))
 }
 
 /// The content of a hand-eye file:

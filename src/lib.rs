@@ -83,6 +83,13 @@ pub enum Error {
         /// The folder.
         dir: PathBuf,
     },
+    /// A pose's `quaternion_xyzw` (calibration files) disagrees with its
+    /// rotation matrix.
+    #[error("pose quaternion_xyzw disagrees with its rotation matrix by {off:.3e} (unit-norm error + angle, rad)")]
+    PoseQuaternionMismatch {
+        /// `| |q| − 1 |` plus the angle between the two rotations (rad).
+        off: f64,
+    },
     /// A file's content is malformed.
     #[error("{path}:{line}: {message}")]
     Parse {

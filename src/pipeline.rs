@@ -34,6 +34,10 @@ struct BundleFile {
     sensor: SensorFile,
     /// Row-major 4 × 4, mm.
     flange_from_camera: [[f64; 4]; 4],
+    /// Its rotation as the unit quaternion `[x, y, z, w]` (optional: read
+    /// back bit for bit; see `calibration_file::with_written_rotation`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    flange_from_camera_quaternion_xyzw: Option<[f64; 4]>,
 }
 
 impl Calibration {
@@ -44,6 +48,7 @@ impl Calibration {
             version: BUNDLE_VERSION,
             sensor: SensorFile::from_sensor(&self.sensor, None),
             flange_from_camera: std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)])),
+            flange_from_camera_quaternion_xyzw: Some(self.flange_from_camera.rotation.coords.into()),
         }
     }
 
@@ -73,7 +78,10 @@ impl Calibration {
 
     fn from_file(file: BundleFile) -> Result<Self, Error> {
         let m = nalgebra::Matrix4::from_fn(|i, j| file.flange_from_camera[i][j]);
-        let flange_from_camera = weldscan_kinematics::pose_from_matrix(&m, 1e-6)?;
+        let flange_from_camera = crate::calibration_file::with_written_rotation(
+            weldscan_kinematics::pose_from_matrix(&m, 1e-6)?,
+            file.flange_from_camera_quaternion_xyzw,
+        )?;
         Ok(Self {
             sensor: file.sensor.sensor()?,
             flange_from_camera,

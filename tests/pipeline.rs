@@ -41,7 +41,7 @@ fn calibration_bundle_round_trips_and_checks_its_version() {
     // bundle differed from the calibrating run's by 2e-9°).
     assert_eq!(back.sensor.camera, cal.sensor.camera);
     assert_eq!(back.sensor.plane, cal.sensor.plane);
-    assert!((back.flange_from_camera.to_homogeneous() - cal.flange_from_camera.to_homogeneous()).norm() < 1e-12);
+    assert_eq!(back.flange_from_camera, cal.flange_from_camera);
     let text = std::fs::read_to_string(&path)
         .unwrap()
         .replace("\"version\": 1", "\"version\": 9");

@@ -137,7 +137,17 @@ fn hand_eye_files_and_bundles_serve_where_a_calibration_is_needed() {
     let path = dir.join("handeye.json");
     HandEyeFile::from_pose(&x).save(&path).unwrap();
     let back = load_hand_eye(&path).unwrap();
-    assert!((back.to_homogeneous() - x.to_homogeneous()).norm() < 1e-12);
+    // Bit for bit, through the quaternion written beside the matrix.
+    assert_eq!(back, x);
+    // Without it (other writers' files) the matrix serves, to rounding.
+    let mut f = HandEyeFile::from_pose(&x);
+    f.flange_from_camera.quaternion_xyzw = None;
+    let from_matrix = f.flange_from_camera.pose().unwrap();
+    assert!((from_matrix.to_homogeneous() - x.to_homogeneous()).norm() < 1e-12);
+    // A quaternion that disagrees with the matrix is refused, by name.
+    f.flange_from_camera.quaternion_xyzw = Some([0.0, 0.0, 0.0, 1.0]);
+    let err = f.flange_from_camera.pose().unwrap_err();
+    assert!(err.to_string().contains("quaternion_xyzw"), "{err}");
     assert!(load_camera(&path, 0.0).is_err(), "a hand-eye file holds no camera");
     std::fs::write(
         dir.join("matlab.json"),
