@@ -96,3 +96,30 @@ fn fillet_scenes_40() {
     );
     assert_eq!(right, n);
 }
+
+/// A mildly bent seam (seed 1 of the default scene mix, curvature −0.00274
+/// /mm, R = 365 mm, a bow of 0.55 mm over the 40 mm scanned): every
+/// profile's included angle within 0.05° of the true 90° (measured max
+/// 0.026° for the T, 0.018° for the lap). Before the seam counted as
+/// curved once its bow stood out of the roots' scatter (it was taken for
+/// straight, its bow being under `seam_threshold_mm`), the sections took
+/// the chord's direction: 1.57° at one end falling to 0.33° at the other;
+/// before four roots got a quadratic, the second and last-but-one snaps
+/// (a line through roots uneven about theirs) were off by 0.73° and 0.50°.
+#[test]
+fn fillet_scene_mild_bend_angles() {
+    let scene = SceneParams::default();
+    for class in [IsoClass::Fillet, IsoClass::Lap] {
+        let profiles = fillet_scene(class, 1, &scene);
+        assert_eq!(profiles.len(), 9);
+        let worst = profiles
+            .iter()
+            .map(|(ok, e)| {
+                assert!(ok, "{class}: not a fillet");
+                e.expect("an included angle")
+            })
+            .fold(0.0f64, f64::max);
+        eprintln!("{class} seed 1 (R 365 mm): included angle |error| max {worst:.3} deg");
+        assert!(worst <= 0.05, "{class}: included angle off by {worst:.3} deg");
+    }
+}

@@ -413,11 +413,18 @@ fn straight_seam(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GroovePara
         .zip(&t)
         .map(|(r, &tj)| (r - polynomial_at(&coef, tj)).norm() <= params.seam_threshold_mm)
         .collect();
-    if on.iter().filter(|k| **k).count() > degree + 1 {
+    let refit = on.iter().filter(|k| **k).count() > degree + 1;
+    if refit {
         coef = polynomial_fit(roots, &t, &on, degree)?;
     }
-    // Over t in [−1, 1] the quadratic term bows |c₂| from its chord.
-    if coef.get(2).is_some_and(|c2| c2.norm() > params.seam_threshold_mm) {
+    // Over t in [−1, 1] the quadratic term bows |c₂| from its chord: a
+    // seam is curved when that bow exceeds `seam_threshold_mm`, or when it
+    // stands out of the roots' scatter (a mild bend still turns the
+    // tangent by 2 |c₂| / half-span at the ends, which tilts the sections
+    // there).
+    if coef.get(2).is_some_and(|c2| {
+        c2.norm() > params.seam_threshold_mm || bow_is_significant(roots, &t, if refit { &on } else { &all }, &coef)
+    }) {
         return None;
     }
     let kept: Vec<Point3<f64>> = roots.iter().zip(&on).filter(|(_, k)| **k).map(|(r, _)| *r).collect();
@@ -426,6 +433,45 @@ fn straight_seam(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GroovePara
         .direction
         .into_inner();
     Some(if d.dot(&chord) < 0.0 { -d } else { d })
+}
+
+/// Standard errors beyond which a quadratic's bow stands out of its
+/// points' scatter. Pass 1's roots are not independent normal samples
+/// (each carries a systematic error of its profile: the sampling phase, a
+/// face cut into pieces), so the bound is far above a normal law's 3:
+/// measured (`groove_scene_saddle_50mm`, `fillet_scene_mild_bend_angles`),
+/// a straight seam's roots bowed by 3.4 standard errors at most, a seam of
+/// 365 mm radius scanned over 40 mm by 660 and more.
+const BOW_SIGNIFICANCE_SIGMAS: f64 = 10.0;
+
+/// Whether the quadratic term of `coef` (the fit of [`polynomial_fit`]
+/// through the points `keep` selects, at `t`) exceeds
+/// [`BOW_SIGNIFICANCE_SIGMAS`] of its standard error: the scatter of
+/// the points about the fit across the seam (two coordinates; the third
+/// is the parameter), by the least-squares covariance of the
+/// coefficient. `false` with fewer than five points (no scatter left to
+/// judge it by).
+fn bow_is_significant(points: &[Point3<f64>], t: &[f64], keep: &[bool], coef: &[Vector3<f64>]) -> bool {
+    let Some(c2) = coef.get(2) else {
+        return false;
+    };
+    let rows: Vec<usize> = (0..points.len()).filter(|&j| keep[j]).collect();
+    if rows.len() < 5 {
+        return false;
+    }
+    let dof = 2.0 * (rows.len() - 3) as f64;
+    let variance = rows
+        .iter()
+        .map(|&j| (points[j] - polynomial_at(coef, t[j])).norm_squared())
+        .sum::<f64>()
+        / dof;
+    let a = DMatrix::from_fn(rows.len(), 3, |i, k| t[rows[i]].powi(k as i32));
+    let Some(inverse) = (a.transpose() * a).try_inverse() else {
+        return false;
+    };
+    let se = (variance * inverse[(2, 2)]).sqrt();
+
+    c2.norm() > BOW_SIGNIFICANCE_SIGMAS * se
 }
 
 /// The seam around one root, fitted through the roots near it.
@@ -469,8 +515,9 @@ impl Bend {
 
 /// Per root, the seam fitted through the roots within half
 /// `seam_window_mm` of it (the three nearest when fewer lie there): a
-/// quadratic in the distance along their line (a line for three or four
-/// roots around it; curved seams keep their shape),
+/// quadratic in the distance along their line (a line for three roots
+/// around it; curved seams keep their shape, and a line through roots
+/// spread unevenly about the root would lean by the curvature),
 /// trimmed of the roots farther than `seam_threshold_mm` from it one at a
 /// time, worst first (plate ends, tacks, stray pieces); a root with fewer
 /// than two others within the window is also off the seam when it lies
@@ -508,9 +555,12 @@ fn local_seam_fits(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GroovePa
             }
             let t: Vec<f64> = near.iter().map(|r| (r - r0).dot(&dir) / half).collect();
             // At a seam's end the roots lie on one side: a line through
-            // them leans by the curvature, so a quadratic from three on.
+            // them leans by the curvature, so a quadratic from three on;
+            // four roots lie unevenly about the root wherever they are
+            // (a line through them has the chord's direction, the tangent
+            // at their middle, not at the root), so a quadratic too.
             let one_sided = t.iter().all(|&x| x >= -1e-9) || t.iter().all(|&x| x <= 1e-9);
-            let degree = if near.len() >= 5 || one_sided { 2 } else { 1 };
+            let degree = if near.len() >= 4 || one_sided { 2 } else { 1 };
             let all = vec![true; near.len()];
             // Trimmed fit: the root farthest from the fit is left out while
             // it lies beyond `seam_threshold_mm` and more than `degree + 2`
