@@ -576,43 +576,11 @@ fn standard_errors(model: &Model, fit: &TemplateFit, base: &Lines) -> ParameterV
 
 #[cfg(test)]
 mod tests {
+    use super::super::template::testing::{normal, ray_profile};
     use super::*;
 
     fn model_profile(shape: Shape, p: &[f64], step: f64) -> Vec<Point2<f64>> {
-        // Sample the chains' visible surface by vertical rays every `step`.
-        let m = Model { shape, sign: 1.0 };
-        let chains = m.chains(p).unwrap();
-        let mut out = Vec::new();
-        let mut s = -30.0;
-        while s <= 30.0 {
-            let mut best: Option<f64> = None;
-            for ch in &chains {
-                for w in ch.windows(2) {
-                    let (a, b) = (w[0], w[1]);
-                    if (a.x - s) * (b.x - s) <= 0.0 && (b.x - a.x).abs() > 1e-9 {
-                        let h = a.y + (b.y - a.y) * (s - a.x) / (b.x - a.x);
-                        best = Some(best.map_or(h, |x: f64| x.max(h)));
-                    }
-                }
-            }
-            if let Some(h) = best {
-                out.push(Point2::new(s, h));
-            }
-            s += step;
-        }
-        out
-    }
-
-    /// A seeded standard normal draw (xorshift64* and Box–Muller).
-    fn normal(state: &mut u64) -> f64 {
-        let mut uniform = || {
-            *state ^= *state >> 12;
-            *state ^= *state << 25;
-            *state ^= *state >> 27;
-            ((state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-        };
-        let (a, b) = (uniform(), uniform());
-        (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
+        ray_profile(&Model { shape, sign: 1.0 }, p, step)
     }
 
     fn settings() -> FitSettings {

@@ -487,56 +487,8 @@ pub(super) fn fit_rounded(points: &[Point2<f64>], s: &RoundedStart, params: &Gro
 #[cfg(test)]
 mod tests {
     use super::super::template::fit_template;
+    use super::super::template::testing::{normal, ray_profile};
     use super::*;
-
-    /// The model's surface seen from above: vertical rays every `step`
-    /// over ±30 mm, the highest chain crossing each.
-    fn model_profile(m: &RoundedModel, p: &[f64], step: f64) -> Vec<Point2<f64>> {
-        let chains = m.chains(p).unwrap();
-        let arcs = m.arcs(p).unwrap();
-        let mut out = Vec::new();
-        let mut s = -30.0;
-        while s <= 30.0 {
-            let mut best: Option<f64> = None;
-            for a in &arcs {
-                let dx = s - a.centre.x;
-                if dx.abs() < a.radius {
-                    let h = a.centre.y - (a.radius * a.radius - dx * dx).sqrt();
-                    let d = Vector2::new(dx, h - a.centre.y);
-                    let s0 = a.from.perp(&a.to).signum();
-                    if a.from.perp(&d) * s0 >= 0.0 && d.perp(&a.to) * s0 >= 0.0 {
-                        best = Some(best.map_or(h, |x: f64| x.max(h)));
-                    }
-                }
-            }
-            for ch in &chains {
-                for w in ch.windows(2) {
-                    let (a, b) = (w[0], w[1]);
-                    if (a.x - s) * (b.x - s) <= 0.0 && (b.x - a.x).abs() > 1e-9 {
-                        let h = a.y + (b.y - a.y) * (s - a.x) / (b.x - a.x);
-                        best = Some(best.map_or(h, |x: f64| x.max(h)));
-                    }
-                }
-            }
-            if let Some(h) = best {
-                out.push(Point2::new(s, h));
-            }
-            s += step;
-        }
-        out
-    }
-
-    /// A seeded standard normal draw (xorshift64* and Box–Muller).
-    fn normal(state: &mut u64) -> f64 {
-        let mut uniform = || {
-            *state ^= *state >> 12;
-            *state ^= *state << 25;
-            *state ^= *state >> 27;
-            ((state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-        };
-        let (a, b) = (uniform(), uniform());
-        (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
-    }
 
     fn settings() -> FitSettings {
         FitSettings {
@@ -549,7 +501,7 @@ mod tests {
     /// 0.05 mm, started off the truth: every parameter to 1e-6.
     fn recovers(shape: RoundedShape, truth: &[f64]) {
         let m = RoundedModel::new(shape, 1.0);
-        let pts = model_profile(&m, truth, 0.05);
+        let pts = ray_profile(&m, truth, 0.05);
         let start: Vec<f64> = truth
             .iter()
             .enumerate()
@@ -641,7 +593,7 @@ mod tests {
         // of width, depth, gap and R are within a factor 1.5 of the draws'
         // standard deviations.
         let m = RoundedModel::new(RoundedShape::U { floor: true }, 1.0);
-        let clean = model_profile(&m, &U, 0.1);
+        let clean = ray_profile(&m, &U, 0.1);
         let mut state = 0x9E37_79B9_7F4A_7C15u64;
         let (mut values, mut errors) = (Vec::new(), Vec::new());
         let pick = [0, 1, 5, 8];

@@ -392,6 +392,60 @@ impl TemplateFit {
     }
 }
 
+/// Test helpers shared by the models' tests.
+#[cfg(test)]
+pub(super) mod testing {
+    use super::*;
+
+    /// The surface of template `t` at parameters `p` seen from above:
+    /// vertical rays every `step` over ±30 mm, the highest chain or arc
+    /// (its lower half, within its span) crossing each.
+    pub(in crate::profile) fn ray_profile(t: &dyn Template, p: &[f64], step: f64) -> Vec<Point2<f64>> {
+        let chains = t.chains(p).unwrap();
+        let arcs = t.arcs(p).unwrap();
+        let mut out = Vec::new();
+        let mut s = -30.0;
+        while s <= 30.0 {
+            let mut best: Option<f64> = None;
+            for a in &arcs {
+                let dx = s - a.centre.x;
+                if dx.abs() < a.radius {
+                    let h = a.centre.y - (a.radius * a.radius - dx * dx).sqrt();
+                    if a.spans(&Vector2::new(dx, h - a.centre.y)) {
+                        best = Some(best.map_or(h, |x: f64| x.max(h)));
+                    }
+                }
+            }
+            for ch in &chains {
+                for w in ch.windows(2) {
+                    let (a, b) = (w[0], w[1]);
+                    if (a.x - s) * (b.x - s) <= 0.0 && (b.x - a.x).abs() > 1e-9 {
+                        let h = a.y + (b.y - a.y) * (s - a.x) / (b.x - a.x);
+                        best = Some(best.map_or(h, |x: f64| x.max(h)));
+                    }
+                }
+            }
+            if let Some(h) = best {
+                out.push(Point2::new(s, h));
+            }
+            s += step;
+        }
+        out
+    }
+
+    /// A seeded standard normal draw (xorshift64* and Box–Muller).
+    pub(in crate::profile) fn normal(state: &mut u64) -> f64 {
+        let mut uniform = || {
+            *state ^= *state >> 12;
+            *state ^= *state << 25;
+            *state ^= *state >> 27;
+            ((state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        };
+        let (a, b) = (uniform(), uniform());
+        (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
