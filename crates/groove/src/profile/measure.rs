@@ -235,6 +235,13 @@ fn measure_pieces(
         ..lines
     };
     let d = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
+    // A bevel within `flat_angle` of the square face is a square face:
+    // no groove opens between the two (checked before the error
+    // propagation, the fill and the model fits: the bevels stay the
+    // lines').
+    if bottom.is_none() && (fl.is_none() || fr.is_none()) && d.left_bevel.max(d.right_bevel) < params.flat_angle {
+        return Err(GrooveError::no(NoGrooveReason::SquareFaces));
+    }
     let mut se = propagated_errors(&lines, &key, &d);
     // A "fill" at the level of the support the plates rest on is that
     // support seen through a root gap (flanks ending on it, no root face).
@@ -291,11 +298,6 @@ fn measure_pieces(
                 se.set(p, se.get(p).map(|e| e.hypot(extra)));
             }
         }
-    }
-    // A bevel within `flat_angle` of the square face is a square face:
-    // no groove opens between the two.
-    if bottom.is_none() && (fl.is_none() || fr.is_none()) && d.left_bevel.max(d.right_bevel) < params.flat_angle {
-        return Err(GrooveError::no(NoGrooveReason::SquareFaces));
     }
     let class = if bottom.is_some() {
         JointClass::U
