@@ -447,7 +447,8 @@ fn straight_seam(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GroovePara
     // tangent by 2 |c₂| / half-span at the ends, which tilts the sections
     // there).
     if coef.get(2).is_some_and(|c2| {
-        c2.norm() > params.seam_threshold_mm || bow_is_significant(roots, &t, if refit { &on } else { &all }, &coef)
+        c2.norm() > params.seam_threshold_mm
+            || bow_is_significant(roots, &t, if refit { &on } else { &all }, &coef, params.seam_bow_sigmas)
     }) {
         return None;
     }
@@ -459,23 +460,14 @@ fn straight_seam(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GroovePara
     Some(if d.dot(&chord) < 0.0 { -d } else { d })
 }
 
-/// Standard errors beyond which a quadratic's bow stands out of its
-/// points' scatter. Pass 1's roots are not independent normal samples
-/// (each carries a systematic error of its profile: the sampling phase, a
-/// face cut into pieces), so the bound is far above a normal law's 3:
-/// measured (`groove_scene_saddle_50mm`, `fillet_scene_mild_bend_angles`),
-/// a straight seam's roots bowed by 3.4 standard errors at most, a seam of
-/// 365 mm radius scanned over 40 mm by 660 and more.
-const BOW_SIGNIFICANCE_SIGMAS: f64 = 10.0;
-
 /// Whether the quadratic term of `coef` (the fit of [`polynomial_fit`]
 /// through the points `keep` selects, at `t`) exceeds
-/// [`BOW_SIGNIFICANCE_SIGMAS`] of its standard error: the scatter of
+/// `sigmas` standard errors: the scatter of
 /// the points about the fit across the seam (two coordinates; the third
 /// is the parameter), by the least-squares covariance of the
 /// coefficient. `false` with fewer than five points (no scatter left to
 /// judge it by).
-fn bow_is_significant(points: &[Point3<f64>], t: &[f64], keep: &[bool], coef: &[Vector3<f64>]) -> bool {
+fn bow_is_significant(points: &[Point3<f64>], t: &[f64], keep: &[bool], coef: &[Vector3<f64>], sigmas: f64) -> bool {
     let Some(c2) = coef.get(2) else {
         return false;
     };
@@ -495,7 +487,7 @@ fn bow_is_significant(points: &[Point3<f64>], t: &[f64], keep: &[bool], coef: &[
     };
     let se = (variance * inverse[(2, 2)]).sqrt();
 
-    c2.norm() > BOW_SIGNIFICANCE_SIGMAS * se
+    c2.norm() > sigmas * se
 }
 
 /// The seam around one root, fitted through the roots near it.

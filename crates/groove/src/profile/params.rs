@@ -48,6 +48,17 @@ pub struct GrooveParams {
     /// seam tangent and smoothed root (a quadratic: curved seams keep their
     /// shape).
     pub seam_window_mm: f64,
+    /// A seam of five or more pass-1 roots is curved when its quadratic's
+    /// bow exceeds this many standard errors of the roots' scatter (as well
+    /// as when it bows more than `seam_threshold_mm`). Pass 1's roots are
+    /// not independent normal samples (each carries a systematic error of
+    /// its profile: the sampling phase, a face cut into pieces), so the
+    /// bound lies far above a normal law's 3: measured
+    /// (`groove_scene_saddle_50mm`, `fillet_scene_mild_bend_angles`), a
+    /// straight seam's roots bowed by 3.4 standard errors at most, a seam
+    /// of 365 mm radius scanned over 40 mm by 660 and more. Default 10;
+    /// finite and > 0 (sensible 5–100).
+    pub seam_bow_sigmas: f64,
     /// Flat pieces within this height (mm) of the highest flat level are
     /// plate tops; a support lies lower than the tops by more.
     pub top_band_mm: f64,
@@ -133,6 +144,7 @@ impl Default for GrooveParams {
             rib_window_mm: 3.0,
             seam_threshold_mm: 0.5,
             seam_window_mm: 25.0,
+            seam_bow_sigmas: 10.0,
             top_band_mm: 3.0,
             end_turn_angle: 20f64.to_radians(),
             fillet_angle_range: (45f64.to_radians(), 135f64.to_radians()),
@@ -192,6 +204,9 @@ impl GrooveParams {
             if !(v.is_finite() && v >= 0.0) {
                 return bad(name, v, "finite and >= 0 (mm)");
             }
+        }
+        if !(self.seam_bow_sigmas.is_finite() && self.seam_bow_sigmas > 0.0) {
+            return bad("seam_bow_sigmas", self.seam_bow_sigmas, "finite and > 0");
         }
         if !(self.model_penalty.is_finite() && self.model_penalty >= 0.0) {
             return bad("model_penalty", self.model_penalty, "finite and >= 0");
