@@ -29,7 +29,7 @@ use super::derive::{Derived, Lines, derive};
 use super::errors::{PROPAGATED, propagated_values};
 use super::lines::{Project, upward};
 use super::measurement::ParameterValues;
-use super::template::{Chains, FitSettings, Template, TemplateFit, fit_template};
+use super::template::{Chains, Extent, FitSettings, Template, TemplateFit, fit_template};
 use super::{GrooveParams, Segment};
 
 /// Length (mm) of the plate top rays: longer than any profile.
@@ -493,14 +493,7 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
     // Simplest first; a model every fitted point lies within the line
     // threshold of leaves a richer one nothing to explain.
     let mut best: Option<(Model, TemplateFit, Derived, f64)> = None;
-    let first = *pts.first()?;
-    let (lo, hi) = pts.iter().fold((first, first), |(lo, hi), p| {
-        (
-            Point2::new(lo.x.min(p.x), lo.y.min(p.y)),
-            Point2::new(hi.x.max(p.x), hi.y.max(p.y)),
-        )
-    });
-    let margin = params.max_root_gap_mm;
+    let extent = Extent::of(&pts, params.max_root_gap_mm)?;
     for (shape, p0) in candidates {
         if best
             .as_ref()
@@ -521,7 +514,7 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
         if !corners
             .iter()
             .chain(derived.ends.iter().flat_map(|(a, b)| [a, b]))
-            .all(|c| c.x >= lo.x - margin && c.x <= hi.x + margin && c.y >= lo.y - margin && c.y <= hi.y + margin)
+            .all(|c| extent.holds(c))
         {
             continue;
         }

@@ -26,7 +26,7 @@ use nalgebra::{Point2, Vector2};
 
 use super::measurement::ParameterValues;
 use super::model::{SquareSide, fit_points};
-use super::template::{Chains, FitSettings, Stop, Template, TemplateArc, TemplateFit, fit_template_until};
+use super::template::{Chains, Extent, FitSettings, Stop, Template, TemplateArc, TemplateFit, fit_template_until};
 use super::{GrooveParams, Segment};
 use crate::GrooveParameter;
 
@@ -454,19 +454,9 @@ pub(super) fn fit_rounded(points: &[Point2<f64>], s: &RoundedStart, params: &Gro
     }
     // A fit whose corners leave the points' extent (by more than the
     // largest root gap) has diverged.
-    let first = *pts.first()?;
-    let (lo, hi) = pts.iter().fold((first, first), |(lo, hi), p| {
-        (
-            Point2::new(lo.x.min(p.x), lo.y.min(p.y)),
-            Point2::new(hi.x.max(p.x), hi.y.max(p.y)),
-        )
-    });
-    let margin = params.max_root_gap_mm;
+    let extent = Extent::of(&pts, params.max_root_gap_mm)?;
     let root = nalgebra::center(&g.left.bottom(), &g.right.bottom());
-    if ![g.el, g.er, root]
-        .iter()
-        .all(|c| c.x >= lo.x - margin && c.x <= hi.x + margin && c.y >= lo.y - margin && c.y <= hi.y + margin)
-    {
+    if ![g.el, g.er, root].iter().all(|c| extent.holds(c)) {
         return None;
     }
     let mut standard_errors = ParameterValues::default();

@@ -392,6 +392,33 @@ impl TemplateFit {
     }
 }
 
+/// The points' bounding box grown by a margin: where a fitted model's
+/// corners must stay (a fit whose corners leave it has diverged).
+pub(super) struct Extent {
+    lo: Point2<f64>,
+    hi: Point2<f64>,
+}
+
+impl Extent {
+    /// The box of `points` grown by `margin` (mm); `None` without points.
+    pub(super) fn of(points: &[Point2<f64>], margin: f64) -> Option<Self> {
+        let first = *points.first()?;
+        let (lo, hi) = points.iter().fold((first, first), |(lo, hi), p| {
+            (
+                Point2::new(lo.x.min(p.x), lo.y.min(p.y)),
+                Point2::new(hi.x.max(p.x), hi.y.max(p.y)),
+            )
+        });
+        let m = Vector2::new(margin, margin);
+        Some(Self { lo: lo - m, hi: hi + m })
+    }
+
+    /// Whether `c` lies within the box.
+    pub(super) fn holds(&self, c: &Point2<f64>) -> bool {
+        c.x >= self.lo.x && c.x <= self.hi.x && c.y >= self.lo.y && c.y <= self.hi.y
+    }
+}
+
 /// Test helpers shared by the models' tests.
 #[cfg(test)]
 pub(super) mod testing {
