@@ -291,9 +291,20 @@ fn sweep(seeds: impl Iterator<Item = u64>, snaps: usize) -> Tally {
 #[test]
 #[ignore = "slow (a few minutes in release): cargo test --release --test main groove_sweep_200 -- --ignored --nocapture"]
 fn groove_sweep_200_random_scenes() {
-    let t = sweep(0..200, 3);
-    t.print("groove sweep, seeds 0..200");
-    assert!(t.profiles >= 400);
+    // `GROOVE_SWEEP_SEEDS=A..B` sweeps other development seeds (e.g. 200..1000 to check that
+    // a change generalises beyond the 200 the README quotes); never the held-out range.
+    let (from, to) = match std::env::var("GROOVE_SWEEP_SEEDS") {
+        Ok(range) => {
+            let (a, b) = range.split_once("..").expect("GROOVE_SWEEP_SEEDS is A..B");
+            let (a, b) = (a.parse::<u64>().expect("A"), b.parse::<u64>().expect("B"));
+            assert!(a < b && b <= 1_000_000, "GROOVE_SWEEP_SEEDS below the held-out seeds");
+            (a, b)
+        }
+        Err(_) => (0, 200),
+    };
+    let t = sweep(from..to, 3);
+    t.print(&format!("groove sweep, seeds {from}..{to}"));
+    assert!(t.profiles as u64 >= 2 * (to - from));
 }
 
 /// Held-out seeds, not looked at during development: run last.
