@@ -276,13 +276,22 @@ pub fn fit_plane_z(points: &[Point3<f64>]) -> Result<PlaneZFit, GeometryError> {
 /// # Ok::<(), weldscan_geometry::GeometryError>(())
 /// ```
 pub fn fit_line2_tls(points: &[Point2<f64>]) -> Result<Line2, GeometryError> {
-    check_count(points.len(), 2, "total-least-squares 2-D line")?;
-    let n = points.len() as f64;
-    let sum = points.iter().fold(Vector2::zeros(), |acc, p| acc + p.coords);
+    fit_line2_tls_of(points.iter(), points.len())
+}
+
+/// [`fit_line2_tls`] of `count` points given by a re-walkable iterator
+/// (the inliers of a robust fit, read in place).
+pub(crate) fn fit_line2_tls_of<'a, I>(points: I, count: usize) -> Result<Line2, GeometryError>
+where
+    I: Iterator<Item = &'a Point2<f64>> + Clone,
+{
+    check_count(count, 2, "total-least-squares 2-D line")?;
+    let n = count as f64;
+    let sum = points.clone().fold(Vector2::zeros(), |acc, p| acc + p.coords);
     // A non-finite coordinate makes the sum non-finite: the points are
     // checked only then (one pass fewer on every clean fit).
-    if !(sum.x.is_finite() && sum.y.is_finite()) {
-        check_finite(points, "point")?;
+    if !(sum.x.is_finite() && sum.y.is_finite()) && points.clone().any(|p| !(p.x.is_finite() && p.y.is_finite())) {
+        return Err(GeometryError::NonFinite { what: "point" });
     }
     let c = sum / n;
     let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);

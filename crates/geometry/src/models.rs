@@ -2,7 +2,7 @@
 
 use nalgebra::{Point2, Point3};
 
-use crate::fit::fit_plane_tls_of;
+use crate::fit::{fit_line2_tls_of, fit_plane_tls_of};
 use crate::{Line2, Line3, Model, Plane, fit_line2_tls, fit_line3_tls, fit_plane_tls};
 
 /// A plane through 3-D points; residual `|signed distance|` (mm); refit by
@@ -74,6 +74,10 @@ impl Model for Line2 {
 
     fn fit(data: &[Point2<f64>]) -> Option<Self> {
         fit_line2_tls(data).ok()
+    }
+
+    fn fit_indices(data: &[Point2<f64>], indices: &[usize]) -> Option<Self> {
+        fit_line2_tls_of(indices.iter().map(|&i| &data[i]), indices.len()).ok()
     }
 
     #[inline]

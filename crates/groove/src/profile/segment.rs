@@ -112,44 +112,41 @@ pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         let Ok(fit) = ransac::<Line2>(&sample, &rp) else {
             break;
         };
-        is_in.clear();
-        is_in.extend(
-            remaining
-                .iter()
-                .map(|p| fit.model.signed_distance(p).abs() <= params.line_threshold_mm),
-        );
-        // Longest contiguous run of inliers, by inlier count, in one pass.
-        // A run ends at a hole (no points) wider than max_gap_mm, or at
-        // min_segment_points or more points in a row off the line: they are
-        // a feature of their own (a small groove between two collinear
-        // tops), not spatter.
+        // Longest contiguous run of inliers, by inlier count, in one pass
+        // that also flags every point's inlier state. A run ends at a hole
+        // (no points) wider than max_gap_mm, or at min_segment_points or
+        // more points in a row off the line: they are a feature of their
+        // own (a small groove between two collinear tops), not spatter.
         let (mut best, mut best_count) = ((0usize, 0usize), 0usize);
         let (mut start, mut count) = (0usize, 0usize);
-        let mut last_in: Option<usize> = None;
-        for i in (0..remaining.len()).filter(|&i| is_in[i]) {
+        let mut last_in: Option<(usize, f64)> = None;
+        is_in.clear();
+        for (i, p) in remaining.iter().enumerate() {
+            let inlier = fit.model.signed_distance(p).abs() <= params.line_threshold_mm;
+            is_in.push(inlier);
+            if !inlier {
+                continue;
+            }
             match last_in {
-                Some(l)
-                    if remaining[i].x - remaining[l].x <= params.max_gap_mm
-                        && i - l - 1 < params.min_segment_points =>
-                {
-                    count += 1
-                }
+                Some((l, x)) if p.x - x <= params.max_gap_mm && i - l - 1 < params.min_segment_points => count += 1,
                 _ => {
                     start = i;
                     count = 1;
                 }
             }
-            last_in = Some(i);
+            last_in = Some((i, p.x));
             if count > best_count {
                 best = (start, i);
                 best_count = count;
             }
         }
-        let run_len = (best.0..=best.1).filter(|&k| is_in[k]).count();
-        if run_len < params.min_segment_points {
+        // `best_count` is the number of inliers from the run's first to its
+        // last point.
+        if best_count < params.min_segment_points {
             misses += 1;
         } else {
-            let pts: Vec<Point2<f64>> = (best.0..=best.1).filter(|&k| is_in[k]).map(|k| remaining[k]).collect();
+            let mut pts: Vec<Point2<f64>> = Vec::with_capacity(best_count);
+            pts.extend((best.0..=best.1).filter(|&k| is_in[k]).map(|k| remaining[k]));
             segments.push(Segment::from_points(pts)?);
         }
         // The run (the inliers from its first to its last point) removed:

@@ -23,14 +23,14 @@ fn support_beside(
     pair: &Pair,
     range: std::ops::Range<usize>,
     tops_h: f64,
-    outside: &dyn Fn(f64) -> bool,
+    outside: impl Fn(f64) -> bool,
     params: &GrooveParams,
 ) -> Option<Point2<f64>> {
     let below = tops_h - params.top_band_mm;
-    let piece_points: Vec<Point2<f64>> = range
-        .filter(|&k| pair.flat[k] && mean_height(&segments[k]) < below)
-        .flat_map(|k| segments[k].points.iter().copied())
-        .collect();
+    let mut piece_points: Vec<Point2<f64>> = Vec::new();
+    for k in range.filter(|&k| pair.flat[k] && mean_height(&segments[k]) < below) {
+        piece_points.extend_from_slice(&segments[k].points);
+    }
     if piece_points.is_empty() {
         return None;
     }
@@ -73,14 +73,14 @@ pub(super) fn supports_beside(
     let (s_left, s_right) = (segments[l].s_range().0, segments[r].s_range().1);
     let tops_h = 0.5 * (mean_height(&segments[l]) + mean_height(&segments[r]));
     (
-        support_beside(points, segments, pair, 0..l, tops_h, &|x| x < s_left, params),
+        support_beside(points, segments, pair, 0..l, tops_h, |x| x < s_left, params),
         support_beside(
             points,
             segments,
             pair,
             r + 1..segments.len(),
             tops_h,
-            &|x| x > s_right,
+            |x| x > s_right,
             params,
         ),
     )
