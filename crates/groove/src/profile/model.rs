@@ -278,22 +278,42 @@ pub(super) fn fit_points(
 ) -> Vec<Point2<f64>> {
     let (s0, s1) = (tops.0.s_range().0, tops.1.s_range().1);
     let (g0, g1) = (edges.0.x.min(edges.1.x) - margin, edges.0.x.max(edges.1.x) + margin);
-    let inside = |p: &&Point2<f64>| p.x >= g0 && p.x <= g1;
-    let near_root = |p: &&Point2<f64>| (*p - root).norm() <= root_radius;
-    let bottom: Vec<Point2<f64>> = points.iter().filter(|p| inside(p) && near_root(p)).copied().collect();
-    let groove: Vec<Point2<f64>> = points.iter().filter(|p| inside(p) && !near_root(p)).copied().collect();
-    let outer: Vec<Point2<f64>> = points
-        .iter()
-        .filter(|p| p.x >= s0 && p.x <= s1 && !inside(p))
-        .copied()
-        .collect();
-    let thin = |v: Vec<Point2<f64>>, cap: usize| -> Vec<Point2<f64>> {
-        let stride = v.len().div_ceil(cap.max(1)).max(1);
-        v.into_iter().step_by(stride).collect()
+    // Which of the three sets a point belongs to (bottom, groove, tops),
+    // if any.
+    let set = |p: &Point2<f64>| {
+        if p.x >= g0 && p.x <= g1 {
+            Some(if (*p - root).norm() <= root_radius { 0 } else { 1 })
+        } else {
+            (p.x >= s0 && p.x <= s1).then_some(2)
+        }
     };
-    let mut out = thin(bottom, max_points / 2);
-    out.extend(thin(groove, max_points / 4));
-    out.extend(thin(outer, max_points - max_points / 2 - max_points / 4));
+    // Counted first, then every `stride[k]`-th point of set `k` taken, in
+    // one pass without growing three copies of the points.
+    let mut counts = [0usize; 3];
+    for k in points.iter().filter_map(set) {
+        counts[k] += 1;
+    }
+    let caps = [
+        max_points / 2,
+        max_points / 4,
+        max_points - max_points / 2 - max_points / 4,
+    ];
+    let stride: [usize; 3] = std::array::from_fn(|k| counts[k].div_ceil(caps[k].max(1)).max(1));
+    let mut parts: [Vec<Point2<f64>>; 3] = std::array::from_fn(|k| Vec::with_capacity(counts[k].div_ceil(stride[k])));
+    // Points of each set still to skip before the next one taken.
+    let mut skip = [0usize; 3];
+    for p in points {
+        if let Some(k) = set(p) {
+            if skip[k] == 0 {
+                parts[k].push(*p);
+                skip[k] = stride[k];
+            }
+            skip[k] -= 1;
+        }
+    }
+    let [mut out, groove, outer] = parts;
+    out.extend(groove);
+    out.extend(outer);
     out
 }
 

@@ -112,21 +112,27 @@ pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         let Ok(fit) = ransac::<Line2>(&sample, &rp) else {
             break;
         };
-        // Longest contiguous run of inliers, by inlier count, in one pass
-        // that also flags every point's inlier state. A run ends at a hole
-        // (no points) wider than max_gap_mm, or at min_segment_points or
-        // more points in a row off the line: they are a feature of their
-        // own (a small groove between two collinear tops), not spatter.
+        // Every point's inlier flag (a pass without branches), then the
+        // longest contiguous run of inliers, by inlier count, over the
+        // flags. A run ends at a hole (no points) wider than max_gap_mm, or
+        // at min_segment_points or more points in a row off the line: they
+        // are a feature of their own (a small groove between two collinear
+        // tops), not spatter.
+        is_in.clear();
+        is_in.extend(
+            remaining
+                .iter()
+                .map(|p| fit.model.signed_distance(p).abs() <= params.line_threshold_mm),
+        );
         let (mut best, mut best_count) = ((0usize, 0usize), 0usize);
         let (mut start, mut count) = (0usize, 0usize);
         let mut last_in: Option<(usize, f64)> = None;
-        is_in.clear();
-        for (i, p) in remaining.iter().enumerate() {
-            let inlier = fit.model.signed_distance(p).abs() <= params.line_threshold_mm;
-            is_in.push(inlier);
-            if !inlier {
-                continue;
-            }
+        for (i, (p, _)) in remaining
+            .iter()
+            .zip(&is_in)
+            .enumerate()
+            .filter(|(_, (_, inlier))| **inlier)
+        {
             match last_in {
                 Some((l, x)) if p.x - x <= params.max_gap_mm && i - l - 1 < params.min_segment_points => count += 1,
                 _ => {
@@ -140,20 +146,26 @@ pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
                 best_count = count;
             }
         }
+        let run = best.0..=best.1;
         // `best_count` is the number of inliers from the run's first to its
         // last point.
         if best_count < params.min_segment_points {
             misses += 1;
         } else {
             let mut pts: Vec<Point2<f64>> = Vec::with_capacity(best_count);
-            pts.extend((best.0..=best.1).filter(|&k| is_in[k]).map(|k| remaining[k]));
+            pts.extend(
+                remaining[run.clone()]
+                    .iter()
+                    .zip(&is_in[run.clone()])
+                    .filter_map(|(p, &inlier)| inlier.then_some(*p)),
+            );
             segments.push(Segment::from_points(pts)?);
         }
         // The run (the inliers from its first to its last point) removed:
         // the points off the line between them close up, then the rest
         // moves down.
         let mut kept = best.0;
-        for k in best.0..=best.1 {
+        for k in run {
             if !is_in[k] {
                 remaining[kept] = remaining[k];
                 kept += 1;
