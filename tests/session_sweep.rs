@@ -287,17 +287,95 @@ impl Table {
     }
 }
 
+/// The simulator rig's exact calibration saved in `dir` (for runs that
+/// separate the calibration's error from the measurement's).
+fn exact_bundle(dir: &Path) -> PathBuf {
+    let rig = weldscan::sim::Rig::rig_2019();
+    let exact = weldscan::pipeline::Calibration {
+        sensor: weldscan::laser::LaserSensor::new(rig.camera, rig.laser_plane),
+        flange_from_camera: rig.flange_from_camera,
+    };
+    let path = dir.join("exact_calibration.json");
+    exact.save(&path).unwrap();
+    path
+}
+
+/// With `WELDSCAN_SWEEP_DUMP=DIR` set, writes each snap's measured points
+/// in the laser plane of the calibration used (`s h` per line) to
+/// `DIR/CLASS_SEED_SNAP.txt`, headed by the snap's truth (`# key value`)
+/// and what was measured (`# measured key value`), and the ray-cast truth
+/// points of the snap (the session's `scan/profiles`, camera frame) in the
+/// same plane frame to `DIR/CLASS_SEED_SNAP_truth.txt` (for looking at
+/// failures; not used by the assertions). The session folders are kept.
+fn dump_profiles(d: &Draw, run: &GrooveRun, dir: &Path) {
+    let Ok(out) = std::env::var("WELDSCAN_SWEEP_DUMP") else {
+        return;
+    };
+    let frame = weldscan::groove::ProfileFrame::new(&run.calibration.sensor.plane);
+    let text = std::fs::read_to_string(dir.join("scan/profile_truth.json")).unwrap();
+    let truth: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let by_snap = run.scan.cloud.indices_by_snap();
+    for (k, id) in run.scan.snap_ids.iter().enumerate() {
+        let mut text = String::new();
+        if let Some(t) = truth["snaps"].as_array().and_then(|a| a.get(id - 1)).and_then(|t| t.as_object()) {
+            for (key, v) in t {
+                if let Some(v) = v.as_f64() {
+                    text.push_str(&format!("# {key} {v}\n"));
+                }
+            }
+        }
+        match run.scan.report.profiles.get(k) {
+            Some(Ok(weldscan::groove::Joint::Groove(m))) => {
+                text.push_str(&format!("# measured class {:?}\n", m.class));
+                for p in weldscan::groove::GrooveParameter::ALL {
+                    if let Some(v) = m.value(p) {
+                        text.push_str(&format!("# measured {} {v}\n", p.key()));
+                    }
+                }
+            }
+            Some(Ok(j)) => text.push_str(&format!("# measured class {:?}\n", j.class())),
+            Some(Err(e)) => text.push_str(&format!("# measured error {e}\n")),
+            None => {}
+        }
+        for &i in by_snap.get(k).map(Vec::as_slice).unwrap_or_default() {
+            let q = frame.to_2d(&run.scan.cloud.points[i].camera);
+            text.push_str(&format!("{} {}\n", q.x, q.y));
+        }
+        let name = format!("{out}/{}_{}_{}", d.class.key(), d.seed, k);
+        std::fs::write(format!("{name}.txt"), text).unwrap();
+        let points = std::fs::read_to_string(dir.join(format!("scan/profiles/{id:02}.csv"))).unwrap();
+        let mut text = String::new();
+        for line in points.lines().skip(1) {
+            let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+            let q = frame.to_2d(&nalgebra::Point3::new(v[0], v[1], v[2]));
+            text.push_str(&format!("{} {}\n", q.x, q.y));
+        }
+        std::fs::write(format!("{name}_truth.txt"), text).unwrap();
+    }
+}
+
 /// Whole sessions over `seeds`: each calibrated from its own views and
 /// scanned; every `binary_every`-th also through the binary.
+/// `WELDSCAN_SWEEP_EXACT=1`: scanned with the simulator rig's exact
+/// calibration instead (no board views rendered, no binary run);
+/// `WELDSCAN_SWEEP_SOURCE=images|points`: every session scanned from that
+/// source.
 fn sweep(seeds: std::ops::Range<u64>, views: usize, snaps: usize, binary_every: u64, label: &str) -> Table {
     let mut table = Table::default();
+    let exact = std::env::var("WELDSCAN_SWEEP_EXACT").is_ok_and(|v| v == "1");
+    let source: Option<ScanSource> = std::env::var("WELDSCAN_SWEEP_SOURCE").ok().map(|s| s.parse().unwrap());
     for seed in seeds {
-        let d = draw(seed);
-        let dir = render(&d, views, snaps);
-        match scan(&dir, &d, None) {
+        let mut d = draw(seed);
+        if let Some(s) = source {
+            d.source = s;
+        }
+        let dir = render(&d, if exact { 0 } else { views }, snaps);
+        let bundle = exact.then(|| exact_bundle(&dir));
+        match scan(&dir, &d, bundle.as_deref()) {
             Ok(run) => {
                 table.add(&d, &errors(&run, &dir));
-                if seed % binary_every == 0 {
+                dump_profiles(&d, &run, &dir);
+                if !exact && seed % binary_every == 0 {
                     let bundle = dir.join("calibration.json");
                     run.calibration.save(&bundle).unwrap();
                     check_binary(&dir, &d, &bundle, &run);
@@ -305,7 +383,11 @@ fn sweep(seeds: std::ops::Range<u64>, views: usize, snaps: usize, binary_every: 
             }
             Err(e) => table.failed.push(format!("{d}: {e}")),
         }
-        std::fs::remove_dir_all(&dir).ok();
+        if std::env::var("WELDSCAN_SWEEP_DUMP").is_ok() {
+            eprintln!("{d}: session kept in {}", dir.display());
+        } else {
+            std::fs::remove_dir_all(&dir).ok();
+        }
     }
     table.print(label);
     table
@@ -322,7 +404,7 @@ fn session_sweep_long() {
             8,
             3,
             1,
-            "session sweep seeds {r}",
+            &format!("session sweep seeds {r}"),
         );
         return;
     }
