@@ -207,7 +207,9 @@ fn scene_with_board_views(
         // changes). The manifest's extraction above holds 0.05 mm.
         check_groove_within(&format!("{name} images, no manifest"), &plain, &t, 0.065);
         // The same with the extraction the simulator declares, given by
-        // flags (`--method cog-bg --threshold 40`): the targets hold.
+        // flags (`--method cog-bg --threshold 20`: its frames' ambient level
+        // plus 6 noise σ, `weldscan::sim::stripe_extraction_for`): the
+        // targets hold.
         let flagged = run(
             &dir,
             SessionOverrides {
@@ -215,7 +217,7 @@ fn scene_with_board_views(
                 square_mm: Some(20.0),
                 row_offset: Some(1.0),
                 extraction_method: Some("cog-bg".into()),
-                extraction_threshold: Some(40),
+                extraction_threshold: Some(weldscan::sim::stripe_extraction_for(&Default::default()).threshold),
                 ..Default::default()
             },
             None,

@@ -503,12 +503,15 @@ pub fn write_simulated_session(out: &Path, spec: &SimulatedSession) -> Result<()
         units: spec.robot_units,
         layout: spec.pose_layout,
     };
+    // The extraction matched to the scan's frames (centre of gravity
+    // above the threshold no background pixel reaches).
+    let extraction = weldscan_sim::stripe_extraction_for(&view.stripe);
     let mut manifest = Manifest {
         board: Some(spec.board),
         extraction: ExtractionSpec {
             method: "cog-bg".into(),
-            threshold: 40,
-            min_width: 2,
+            threshold: extraction.threshold,
+            min_width: extraction.min_width,
             ..ExtractionSpec::default()
         },
         ..Manifest::default()

@@ -53,7 +53,9 @@ pub use mesh::{Hit, Scene};
 pub use polygon::Polygon;
 pub use rig::Rig;
 pub use scene::{SceneParams, random_workpiece, scene_view};
-pub use stripe::{ColumnTruth, StripeImage, StripeParams, render_stripe, stripe_extraction};
+pub use stripe::{
+    ColumnTruth, DETECTION_SIGMAS, StripeImage, StripeParams, render_stripe, stripe_extraction, stripe_extraction_for,
+};
 pub use weldscan_mesh::Mesh;
 pub use workpiece::{Bead, Deposit, DepositionParams, SLIVER_MM2, SeamPath, SectionTruth, Workpiece};
 

@@ -151,9 +151,58 @@ fn erf(x: f64) -> f64 {
     s * y
 }
 
-/// The stripe extraction matched to [`render_stripe`]'s frames: centre of
-/// gravity above a fixed threshold of 40 grey levels, stripes at least
-/// 2 px wide (what the simulator's tests and benches extract with).
+/// Noise standard deviations above the ambient level at which
+/// [`StripeParams::detection_threshold`] sets a frame's stripe threshold.
+/// The frames' noise is bounded (a sum of four uniforms: at most
+/// 2√3 σ ≈ 3.46 σ from the ambient level), so no background pixel reaches
+/// 6 σ, whatever the ambient level and noise.
+pub const DETECTION_SIGMAS: f64 = 6.0;
+
+impl StripeParams {
+    /// The lowest sample value (DN, in the frame's `bits`) no background
+    /// pixel reaches: the ambient level plus [`DETECTION_SIGMAS`] times the
+    /// noise, rounded up, at least 1. A stripe on a surface the laser grazes
+    /// still exceeds it over its width: a 72° flank lit from above peaks at
+    /// 60–70 DN (of 200 head-on) over about 3 rows whose outer two are
+    /// 25–39 DN, so a threshold of 40 kept one row of every other column
+    /// (narrower than 2 px: left out) and lost half the flank.
+    ///
+    /// ```
+    /// let p = weldscan_sim::StripeParams::default(); // 8 DN ambient, 2 DN noise
+    /// assert_eq!(p.detection_threshold(), 20);
+    /// ```
+    pub fn detection_threshold(&self) -> u32 {
+        (self.ambient + DETECTION_SIGMAS * self.noise).ceil().max(1.0) as u32
+    }
+}
+
+/// The stripe extraction matched to frames rendered with `params`, read
+/// as 8-bit samples ([`StripeImage::to_u8`]): centre of gravity above the
+/// threshold [`StripeParams::detection_threshold`] (scaled to 8 bits),
+/// stripes at least 2 px wide. What the sessions `weldscan::session`
+/// writes declare in their manifests.
+///
+/// ```
+/// let params = weldscan_sim::stripe_extraction_for(&weldscan_sim::StripeParams::default());
+/// assert_eq!(params.threshold, 20);
+/// assert!(weldscan_profile::ProfileExtractor::new(params).is_ok());
+/// ```
+pub fn stripe_extraction_for(params: &StripeParams) -> weldscan_profile::ProfileParams {
+    use weldscan_profile::{Background, Method, ProfileParams};
+    ProfileParams {
+        method: Method::Cog {
+            background: Background::Threshold,
+        },
+        threshold: (params.detection_threshold() >> params.bits.saturating_sub(8)).max(1),
+        min_width: 2,
+        ..Default::default()
+    }
+}
+
+/// [`stripe_extraction_for`] the default frames with the fixed threshold
+/// of 40 grey levels the simulator's tests, benches and the groove sweep
+/// extract with (their figures were measured with it; it loses columns of
+/// steep flanks, see [`StripeParams::detection_threshold`]).
 ///
 /// ```
 /// let params = weldscan_sim::stripe_extraction();
@@ -161,14 +210,9 @@ fn erf(x: f64) -> f64 {
 /// assert!(weldscan_profile::ProfileExtractor::new(params).is_ok());
 /// ```
 pub fn stripe_extraction() -> weldscan_profile::ProfileParams {
-    use weldscan_profile::{Background, Method, ProfileParams};
-    ProfileParams {
-        method: Method::Cog {
-            background: Background::Threshold,
-        },
+    weldscan_profile::ProfileParams {
         threshold: 40,
-        min_width: 2,
-        ..Default::default()
+        ..stripe_extraction_for(&StripeParams::default())
     }
 }
 
