@@ -317,7 +317,11 @@ fn dump_profiles(d: &Draw, run: &GrooveRun, dir: &Path) {
     let by_snap = run.scan.cloud.indices_by_snap();
     for (k, id) in run.scan.snap_ids.iter().enumerate() {
         let mut text = String::new();
-        if let Some(t) = truth["snaps"].as_array().and_then(|a| a.get(id - 1)).and_then(|t| t.as_object()) {
+        if let Some(t) = truth["snaps"]
+            .as_array()
+            .and_then(|a| a.get(id - 1))
+            .and_then(|t| t.as_object())
+        {
             for (key, v) in t {
                 if let Some(v) = v.as_f64() {
                     text.push_str(&format!("# {key} {v}\n"));
