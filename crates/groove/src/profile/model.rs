@@ -432,14 +432,11 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
         }
         (Some(fl), Some(fr)) => {
             // Flanks meet only where that is seen: a V whose root has no
-            // point within `min_root_gap_mm` (flank ends that far apart make
-            // a root gap) has its flanks ending apart over a hole, which the
-            // gap model explains as well with nothing predicted where
-            // nothing is seen (checked again on the fitted root). With
-            // `end_hole_mm` (1.5) a double V's flanks ending 1.3 mm above
-            // their extensions' meeting over a 1.7 mm gap counted as a
-            // seen root (session sweep seed 9: gap 0 for 1.72 mm).
-            let root_seen = seen_near(&pts, d.root, params.min_root_gap_mm);
+            // point within `end_hole_mm` (the hole that ends a flank) has
+            // its flanks ending apart over a hole, which the gap model
+            // explains as well with nothing predicted where nothing is seen
+            // (checked again on the fitted root).
+            let root_seen = seen_near(&pts, d.root, params.end_hole_mm);
             if root_seen {
                 add(Shape::V, d, None);
             }
@@ -454,21 +451,14 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
             // The gap model where a gap shows: a floor between the flank
             // pieces' ends, or no point at the V's root.
             let f = floor_of(ends);
-            if f.is_some() {
-                add(Shape::Gap { floor: true }, &g, f);
-            } else {
+            if f.is_some() || !root_seen {
+                add(Shape::Gap { floor: f.is_some() }, &g, f);
+            } else if let Some(f) = floor_level(&pts, lines, ends, up, below, 1) {
                 // A narrow gap's floor in fewer than three samples off the
                 // flank lines' bands (as for the single bevel below): the
-                // gap model with a floor at their level is tried before
-                // the one without (which would stretch its flanks over the
-                // floor's points) and beside the V (which would put its
-                // root below the floor seen).
-                if let Some(f) = floor_level(&pts, lines, ends, up, below, 1) {
-                    add(Shape::Gap { floor: true }, &g, Some(f));
-                }
-                if !root_seen {
-                    add(Shape::Gap { floor: false }, &g, None);
-                }
+                // gap model with a floor at their level is tried beside
+                // the V, which would put its root below the floor seen.
+                add(Shape::Gap { floor: true }, &g, Some(f));
             }
         }
         (fl, _) => {
@@ -534,7 +524,7 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
         {
             continue;
         }
-        if shape == Shape::V && !seen_near(&pts, derived.root, params.min_root_gap_mm) {
+        if shape == Shape::V && !seen_near(&pts, derived.root, params.end_hole_mm) {
             continue;
         }
         // A floor must keep the points it was started from (robust
