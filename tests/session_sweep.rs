@@ -51,13 +51,13 @@ const KEYS: [(&str, bool); 8] = [
 
 /// The fast subset's bounds: key, |error| median and p95 (mm, °, area %).
 const BOUNDS: [(&str, f64, f64); 8] = [
-    ("thickness_mm", 0.037, 0.063),
+    ("thickness_mm", 0.003, 0.011),
     ("top_width_mm", 0.014, 0.093),
     ("depth_mm", 0.055, 1.10),
-    ("root_gap_mm", 0.039, 3.03),
-    ("left_bevel_deg", 0.008, 0.139),
-    ("right_bevel_deg", 0.010, 0.109),
-    ("included_angle_deg", 0.010, 0.108),
+    ("root_gap_mm", 0.022, 3.03),
+    ("left_bevel_deg", 0.005, 0.048),
+    ("right_bevel_deg", 0.004, 0.032),
+    ("included_angle_deg", 0.008, 0.049),
     ("area_mm2", 0.58, 39.5),
 ];
 
@@ -458,7 +458,9 @@ fn session_sweep_fast() {
     // What this subset measures, all classes together (README, session
     // sweep): |error| median and p95 bounds, each the measured figure with
     // a margin of 10 % (at least 0.002; seeded: the margin only absorbs harmless numerical
-    // change; a better groove measurement passes). Several p95 are far
+    // change; a better groove measurement passes; thickness and angles
+    // tightened in round 7 to the figures with the manifest's stripe
+    // threshold of 20 DN, top width and area left where they were). Several p95 are far
     // beyond issue 13's targets: the groove measurement's, per class in the
     // README (V and double V root gaps not found, single-bevel, Y and
     // double-bevel areas).
