@@ -104,24 +104,22 @@ fn scatter<'a>(points: impl Iterator<Item = &'a Point3<f64>>, c: &Vector3<f64>) 
 /// # Ok::<(), weldscan_geometry::GeometryError>(())
 /// ```
 pub fn principal_axes(points: &[Point3<f64>]) -> Result<PrincipalAxes, GeometryError> {
-    principal_axes_of(points.iter(), points.len())
-}
-
-/// [`principal_axes`] of `count` points given by an iterator that can be
-/// walked twice (e.g. indexed inliers, without gathering them).
-pub(crate) fn principal_axes_of<'a, I>(points: I, count: usize) -> Result<PrincipalAxes, GeometryError>
-where
-    I: Iterator<Item = &'a Point3<f64>> + Clone,
-{
-    check_count(count, 1, "principal axes")?;
-    let sum = coordinate_sum(points.clone());
+    check_count(points.len(), 1, "principal axes")?;
+    let sum = coordinate_sum(points.iter());
     // A NaN or infinite coordinate makes the sum non-finite; finite points
     // whose sum overflows are rejected by the same test.
     if !sum.iter().all(|v| v.is_finite()) {
         return Err(GeometryError::NonFinite { what: "point" });
     }
-    let centroid = sum / count as f64;
-    let [xx, xy, xz, yy, yz, zz] = scatter(points, &centroid);
+    let centroid = sum / points.len() as f64;
+    axes_of_scatter(centroid, scatter(points.iter(), &centroid))
+}
+
+/// Principal axes from the centroid and the upper triangle
+/// `[xx, xy, xz, yy, yz, zz]` of the centred scatter matrix: its
+/// eigen-decomposition, by decreasing eigenvalue, `σᵢ = √λᵢ`.
+fn axes_of_scatter(centroid: Vector3<f64>, scatter: [f64; 6]) -> Result<PrincipalAxes, GeometryError> {
+    let [xx, xy, xz, yy, yz, zz] = scatter;
     let s = Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
     if !s.iter().all(|v| v.is_finite()) {
         return Err(GeometryError::NonFinite { what: "point scatter" });
@@ -139,6 +137,138 @@ where
     })
 }
 
+/// Sums of 3-D points from which their centroid, scatter matrix, principal
+/// axes and total-least-squares plane follow without the points: what a
+/// RANSAC scoring pass accumulates over a plane hypothesis's inliers, so
+/// that the refit on them needs no pass of its own (the plane's
+/// [`Model::Sums`](crate::Model::Sums)).
+///
+/// The sums are taken about an anchor ([`PointMoments::about`], a point of
+/// the set) so they cancel only down to the points' own spread, not their
+/// distance from the origin: the plane agrees with the two-pass
+/// [`fit_plane_tls`] of the same points to rounding. [`PointMoments::add`]
+/// takes or skips a point without a branch; the sums of consecutive runs of
+/// points merge ([`PointMoments::merge`]).
+///
+/// ```
+/// use nalgebra::Point3;
+/// use weldscan_geometry::PointMoments;
+/// let pts = [Point3::new(0.0, 0.0, 1.0), Point3::new(1.0, 0.0, 1.0), Point3::new(0.0, 1.0, 1.0), Point3::new(9.0, 9.0, 9.0)];
+/// let (mut first, mut second) = (PointMoments::about(&pts[0]), PointMoments::about(&pts[1]));
+/// first.add_masked(&pts[0], !0);
+/// first.add_masked(&pts[3], 0); // skipped
+/// second.add_masked(&pts[1], !0);
+/// second.add_masked(&pts[2], !0);
+/// first.merge(&second);
+/// assert_eq!(first.count(), 3);
+/// let plane = first.plane()?;
+/// assert!((plane.normal.z - 1.0).abs() < 1e-12 && (plane.distance - 1.0).abs() < 1e-12);
+/// # Ok::<(), weldscan_geometry::GeometryError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PointMoments {
+    /// Points added.
+    count: usize,
+    /// The point the sums are taken about (the origin by default).
+    anchor: Vector3<f64>,
+    /// `Σ (p − anchor)`.
+    sum: Vector3<f64>,
+    /// Upper triangle `[xx, xy, xz, yy, yz, zz]` of `Σ (p − anchor)(p − anchor)ᵀ`.
+    scatter: [f64; 6],
+}
+
+impl PointMoments {
+    /// No points yet, sums to be taken about `anchor` (best one of the
+    /// points, or near them).
+    pub fn about(anchor: &Point3<f64>) -> Self {
+        Self {
+            anchor: anchor.coords,
+            ..Self::default()
+        }
+    }
+
+    /// Adds `p` if `mask` has all bits set; leaves the sums unchanged if it
+    /// has none, even for a non-finite `p` (its offsets are masked to zero,
+    /// not multiplied by zero). A mask rather than a flag so that a scoring
+    /// loop has no branch: points taken and skipped alternate at random in
+    /// a cloud.
+    #[inline(always)]
+    pub fn add_masked(&mut self, p: &Point3<f64>, mask: u64) {
+        let keep = |v: f64| f64::from_bits(v.to_bits() & mask);
+        let (x, y, z) = (
+            keep(p.x - self.anchor.x),
+            keep(p.y - self.anchor.y),
+            keep(p.z - self.anchor.z),
+        );
+        self.count += (mask & 1) as usize;
+        self.sum += Vector3::new(x, y, z);
+        let s = &mut self.scatter;
+        s[0] += x * x;
+        s[1] += x * y;
+        s[2] += x * z;
+        s[3] += y * y;
+        s[4] += y * z;
+        s[5] += z * z;
+    }
+
+    /// Adds the sums of other points (`later`), as if they had been added
+    /// one by one; `later`'s sums are moved to this anchor (their offset is
+    /// the distance between two of the points, so no precision is lost).
+    pub fn merge(&mut self, later: &PointMoments) {
+        if later.count == 0 {
+            return;
+        }
+        if self.count == 0 {
+            *self = *later;
+            return;
+        }
+        // Σ (q + d)(q + d)ᵀ = Σ q qᵀ + d (Σ q)ᵀ + (Σ q) dᵀ + n d dᵀ.
+        let d = later.anchor - self.anchor;
+        let (n, q) = (later.count as f64, later.sum);
+        let (o, s) = (&later.scatter, &mut self.scatter);
+        s[0] += o[0] + 2.0 * d.x * q.x + n * d.x * d.x;
+        s[1] += o[1] + d.x * q.y + q.x * d.y + n * d.x * d.y;
+        s[2] += o[2] + d.x * q.z + q.x * d.z + n * d.x * d.z;
+        s[3] += o[3] + 2.0 * d.y * q.y + n * d.y * d.y;
+        s[4] += o[4] + d.y * q.z + q.y * d.z + n * d.y * d.z;
+        s[5] += o[5] + 2.0 * d.z * q.z + n * d.z * d.z;
+        self.sum += q + d * n;
+        self.count += later.count;
+    }
+
+    /// Points added.
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// [`principal_axes`] of the points added (at least one, all finite).
+    pub fn principal_axes(&self) -> Result<PrincipalAxes, GeometryError> {
+        check_count(self.count, 1, "principal axes")?;
+        let n = self.count as f64;
+        let mean = self.sum / n;
+        if !(mean.iter().chain(self.anchor.iter()).all(|v| v.is_finite())) {
+            return Err(GeometryError::NonFinite { what: "point" });
+        }
+        let (q, s) = (&self.sum, &self.scatter);
+        // Centred: Σ (p − c)(p − c)ᵀ = Σ q qᵀ − (Σ q)(Σ q)ᵀ / n.
+        let centred = [
+            s[0] - q.x * mean.x,
+            s[1] - q.x * mean.y,
+            s[2] - q.x * mean.z,
+            s[3] - q.y * mean.y,
+            s[4] - q.y * mean.z,
+            s[5] - q.z * mean.z,
+        ];
+        axes_of_scatter(self.anchor + mean, centred)
+    }
+
+    /// [`fit_plane_tls`] of the points added (at least three, not collinear).
+    pub fn plane(&self) -> Result<Plane, GeometryError> {
+        check_count(self.count, 3, "total-least-squares plane")?;
+        plane_of_axes(&self.principal_axes()?)
+    }
+}
+
 /// Total-least-squares plane through at least three non-collinear points:
 /// the plane through the centroid normal to the direction of least spread.
 /// The normal is oriented towards +z (or +y, +x when it lies in a
@@ -152,16 +282,13 @@ where
 /// # Ok::<(), weldscan_geometry::GeometryError>(())
 /// ```
 pub fn fit_plane_tls(points: &[Point3<f64>]) -> Result<Plane, GeometryError> {
-    fit_plane_tls_of(points.iter(), points.len())
+    check_count(points.len(), 3, "total-least-squares plane")?;
+    plane_of_axes(&principal_axes(points)?)
 }
 
-/// [`fit_plane_tls`] of `count` points given by a re-walkable iterator.
-pub(crate) fn fit_plane_tls_of<'a, I>(points: I, count: usize) -> Result<Plane, GeometryError>
-where
-    I: Iterator<Item = &'a Point3<f64>> + Clone,
-{
-    check_count(count, 3, "total-least-squares plane")?;
-    let pa = principal_axes_of(points, count)?;
+/// The plane through the centroid normal to the axis of least spread,
+/// unless the points are collinear ([`DEGENERACY_RATIO`]).
+fn plane_of_axes(pa: &PrincipalAxes) -> Result<Plane, GeometryError> {
     let measure = if pa.singular_values[0] > 0.0 {
         pa.singular_values[1] / pa.singular_values[0]
     } else {

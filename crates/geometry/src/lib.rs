@@ -45,7 +45,7 @@ mod stats;
 
 pub use error::GeometryError;
 pub use fit::{
-    DEGENERACY_RATIO, PlaneZFit, PrincipalAxes, fit_line2_tls, fit_line3_tls, fit_plane_tls, fit_plane_z,
+    DEGENERACY_RATIO, PlaneZFit, PointMoments, PrincipalAxes, fit_line2_tls, fit_line3_tls, fit_plane_tls, fit_plane_z,
     principal_axes,
 };
 pub use intersect::{
@@ -54,7 +54,7 @@ pub use intersect::{
 };
 pub use models::{Line2Model, Line3Model, PlaneModel};
 pub use primitives::{Line2, Line3, MIN_LENGTH, Plane, Ray3};
-pub use ransac::{Model, RansacParams, RansacResult, Scoring, Threshold, ransac};
+pub use ransac::{FitSums, Model, NoSums, RansacParams, RansacResult, Scoring, Threshold, ransac};
 pub use segment::{PlaneSegment, SegmentParams, Segmentation, segment_planes};
 pub use stats::ResidualStats;
 /// The workspace's one median (averaging the two middle values for an even

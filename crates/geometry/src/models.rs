@@ -2,15 +2,16 @@
 
 use nalgebra::{Point2, Point3};
 
-use crate::fit::fit_plane_tls_of;
-use crate::{Line2, Line3, Model, Plane, fit_line2_tls, fit_line3_tls, fit_plane_tls};
+use crate::{Line2, Line3, Model, NoSums, Plane, PointMoments, fit_line2_tls, fit_line3_tls, fit_plane_tls};
 
 /// A plane through 3-D points; residual `|signed distance|` (mm); refit by
-/// total least squares.
+/// total least squares, from the inliers' [`PointMoments`] that the
+/// scoring passes accumulate.
 pub type PlaneModel = Plane;
 
 impl Model for Plane {
     type Datum = Point3<f64>;
+    type Sums = PointMoments;
     const SAMPLE_SIZE: usize = 3;
 
     fn from_sample(sample: &[Point3<f64>]) -> Option<Self> {
@@ -24,8 +25,8 @@ impl Model for Plane {
         fit_plane_tls(data).ok()
     }
 
-    fn fit_indices(data: &[Point3<f64>], indices: &[usize]) -> Option<Self> {
-        fit_plane_tls_of(indices.iter().map(|&i| &data[i]), indices.len()).ok()
+    fn fit_sums(sums: &PointMoments) -> Option<Self> {
+        sums.plane().ok()
     }
 
     #[inline]
@@ -39,6 +40,7 @@ pub type Line3Model = Line3;
 
 impl Model for Line3 {
     type Datum = Point3<f64>;
+    type Sums = NoSums;
     const SAMPLE_SIZE: usize = 2;
 
     fn from_sample(sample: &[Point3<f64>]) -> Option<Self> {
@@ -63,6 +65,7 @@ pub type Line2Model = Line2;
 
 impl Model for Line2 {
     type Datum = Point2<f64>;
+    type Sums = NoSums;
     const SAMPLE_SIZE: usize = 2;
 
     fn from_sample(sample: &[Point2<f64>]) -> Option<Self> {

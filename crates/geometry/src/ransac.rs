@@ -6,15 +6,23 @@
 //! A model implements [`Model`]: a minimal-sample constructor, a
 //! least-squares fit to many data and a residual. [`ransac`] does the rest.
 
+use nalgebra::Point3;
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
 
-use crate::{GeometryError, ResidualStats};
+use crate::{GeometryError, PointMoments, ResidualStats};
 
 /// A model that can be estimated robustly.
 pub trait Model: Sized + Sync {
     /// One datum (a point, a correspondence, …).
     type Datum: Clone + Sync;
+    /// Sums over data from which [`Model::fit_sums`] fits the model without
+    /// the data (a plane's [`PointMoments`](crate::PointMoments)): the
+    /// scoring passes accumulate them over each hypothesis's inliers, so a
+    /// refit costs no pass of its own. [`NoSums`] for a model without such
+    /// sums: [`ransac`] then collects the inliers' indices and refits with
+    /// [`Model::fit`] / [`Model::fit_indices`].
+    type Sums: FitSums<Self::Datum>;
     /// Size of a minimal sample.
     const SAMPLE_SIZE: usize;
     /// The model through a minimal sample (`SAMPLE_SIZE` data); `None` when
@@ -31,6 +39,59 @@ pub trait Model: Sized + Sync {
     fn fit_indices(data: &[Self::Datum], indices: &[usize]) -> Option<Self> {
         let gathered: Vec<Self::Datum> = indices.iter().map(|&i| data[i].clone()).collect();
         Self::fit(&gathered)
+    }
+    /// The least-squares fit ([`Model::fit`]) of the data whose sums are
+    /// `sums`; `None` when degenerate or too few, and always for a model
+    /// whose sums are [`NoSums`] (the default).
+    fn fit_sums(sums: &Self::Sums) -> Option<Self> {
+        let _ = sums;
+        None
+    }
+}
+
+/// Sums over data that a model's least-squares fit follows from (see
+/// [`Model::Sums`]), accumulated one datum at a time and merged in data
+/// order (so the result does not depend on how a pass is split into
+/// chunks or threads).
+pub trait FitSums<D>: Default + Send + Sync {
+    /// Whether the sums are kept: `false` only for [`NoSums`].
+    const KEPT: bool = true;
+    /// Empty sums of data that will include `datum` (sums about a datum of
+    /// the set lose less precision than sums about the origin); the
+    /// default is empty sums about nothing in particular.
+    fn about(datum: &D) -> Self;
+    /// Adds `datum` if `mask` has all bits set, leaves the sums unchanged
+    /// (even for a non-finite datum) if it has none: a datum masked, not
+    /// skipped, so that a scoring loop needs no branch.
+    fn add_masked(&mut self, datum: &D, mask: u64);
+    /// Adds the sums of data that come after the data of `self`.
+    fn merge(&mut self, later: &Self);
+}
+
+/// The [`Model::Sums`] of a model that keeps none.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct NoSums;
+
+impl<D> FitSums<D> for NoSums {
+    const KEPT: bool = false;
+    fn about(_datum: &D) -> Self {
+        NoSums
+    }
+    #[inline(always)]
+    fn add_masked(&mut self, _datum: &D, _mask: u64) {}
+    fn merge(&mut self, _later: &Self) {}
+}
+
+impl FitSums<Point3<f64>> for PointMoments {
+    fn about(datum: &Point3<f64>) -> Self {
+        PointMoments::about(datum)
+    }
+    #[inline(always)]
+    fn add_masked(&mut self, datum: &Point3<f64>, mask: u64) {
+        PointMoments::add_masked(self, datum, mask);
+    }
+    fn merge(&mut self, later: &Self) {
+        PointMoments::merge(self, later);
     }
 }
 
@@ -158,7 +219,8 @@ impl Score {
 /// The inlier threshold and what an outlier costs under a scoring.
 #[derive(Debug, Clone, Copy)]
 struct Scorer {
-    t: f64,
+    /// The bits of the threshold, plus one.
+    t_bits_next: i64,
     outlier_cost: f64,
 }
 
@@ -168,15 +230,25 @@ impl Scorer {
             Scoring::Msac => t * t,
             Scoring::Ransac => 0.0,
         };
-        Self { t, outlier_cost }
+        Self {
+            // t is finite and > 0 (or MIN_POSITIVE): no overflow.
+            t_bits_next: t.to_bits() as i64 + 1,
+            outlier_cost,
+        }
     }
 
-    /// Cost of one residual and whether it is an inlier, without branches
-    /// (a NaN residual is an outlier).
+    /// Whether a residual is an inlier (`r ≤ t`; a NaN residual is not), as
+    /// a mask (all bits set for an inlier, none for an outlier), and its
+    /// cost, both without a comparison: inliers and outliers alternate at
+    /// random in a cloud, and from a comparison the compiler makes branches
+    /// (to select the cost and the data to sum). Non-negative floats, and a
+    /// NaN with its sign cleared, are in the order of their bits.
     #[inline(always)]
-    fn judge(&self, r: f64) -> (bool, f64) {
-        let inlier = r <= self.t;
-        (inlier, if inlier { r * r } else { self.outlier_cost })
+    fn judge(&self, r: f64) -> (u64, f64) {
+        let r = r.abs();
+        let mask = ((r.to_bits() as i64).wrapping_sub(self.t_bits_next) >> 63) as u64;
+        let cost = ((r * r).to_bits() & mask) | (self.outlier_cost.to_bits() & !mask);
+        (mask, f64::from_bits(cost))
     }
 
     /// The cost at or above which a hypothesis cannot beat `best` (MSAC
@@ -189,107 +261,100 @@ impl Scorer {
         }
     }
 
-    /// Score of `model` on `data`: per chunk of [`CHUNK`] data, the chunks'
-    /// scores added in order, so the serial and the parallel path give the
-    /// same bits. `None` once the cost reaches `bound` (see
-    /// [`Scorer::collect_chunk`]).
-    fn score<M: Model>(&self, model: &M, data: &[M::Datum], bound: f64) -> Option<Score> {
-        #[cfg(feature = "parallel")]
-        if data.len() >= PARALLEL_MIN {
-            use rayon::prelude::*;
-            let parts: Vec<Score> = data.par_chunks(CHUNK).map(|c| self.score_chunk(model, c)).collect();
-            return Some(parts.into_iter().fold(Score::ZERO, Score::add));
-        }
-        let mut total = Score::ZERO;
-        for c in data.chunks(CHUNK) {
-            total = total.add(self.score_chunk_bounded(model, c, total.cost, bound)?);
-        }
-        Some(total)
-    }
-
-    #[cfg(feature = "parallel")]
-    fn score_chunk<M: Model>(&self, model: &M, data: &[M::Datum]) -> Score {
-        let (mut inliers, mut cost) = (0usize, 0.0);
-        for d in data {
-            let (inlier, c) = self.judge(model.residual(d));
-            inliers += usize::from(inlier);
-            cost += c;
-        }
-        Score { inliers, cost }
-    }
-
-    /// [`Scorer::score_chunk`] that gives up (`None`) once `before` (the
-    /// cost of the chunks before this one) plus the cost so far reaches
-    /// `bound`, checked every [`BOUND_STRIDE`] data.
-    fn score_chunk_bounded<M: Model>(&self, model: &M, data: &[M::Datum], before: f64, bound: f64) -> Option<Score> {
-        let (mut inliers, mut cost) = (0usize, 0.0);
-        for block in data.chunks(BOUND_STRIDE) {
-            for d in block {
-                let (inlier, c) = self.judge(model.residual(d));
-                inliers += usize::from(inlier);
-                cost += c;
-            }
-            if before + cost >= bound {
-                return None;
-            }
-        }
-        Some(Score { inliers, cost })
-    }
-
-    /// [`Scorer::score`] that also writes the inlier indices to `out`
-    /// (left unspecified when it gives up).
-    fn score_collect<M: Model>(&self, model: &M, data: &[M::Datum], out: &mut Inliers, bound: f64) -> Option<Score> {
-        out.reset(data.len());
-        let slots = &mut out.slots[..data.len()];
+    /// One pass of `model` over all `data`: its score, if `SUMS` the
+    /// [`FitSums`] of its inliers and, if `COLLECT`, their indices in `out`
+    /// (left unspecified when it gives up). Chunks of [`CHUNK`] data are scored
+    /// on all cores and their scores and sums added in chunk order, so the
+    /// serial and the parallel path give the same bits. The serial path
+    /// gives up (`None`) once the cost reaches `bound` (see
+    /// [`Scorer::pass_chunk`]).
+    fn pass<M: Model, const COLLECT: bool, const SUMS: bool>(
+        &self,
+        model: &M,
+        data: &[M::Datum],
+        out: &mut Inliers,
+        bound: f64,
+    ) -> Option<(Score, M::Sums)> {
+        let slots: &mut [usize] = if COLLECT {
+            out.reset(data.len());
+            &mut out.slots[..data.len()]
+        } else {
+            &mut []
+        };
         // Each chunk writes its inliers at the start of its own slots.
         #[cfg(feature = "parallel")]
-        let parts: Vec<Score> = if data.len() >= PARALLEL_MIN {
+        let parts: Vec<(Score, M::Sums)> = if data.len() >= PARALLEL_MIN {
             use rayon::prelude::*;
-            data.par_chunks(CHUNK)
-                .zip(slots.par_chunks_mut(CHUNK))
-                .enumerate()
-                .map(|(k, (chunk, slots))| self.collect_chunk(model, chunk, k * CHUNK, slots, 0.0, f64::INFINITY))
-                .collect::<Option<Vec<Score>>>()?
+            let chunk = |k: usize, c: &[M::Datum], s: &mut [usize]| {
+                self.pass_chunk::<M, COLLECT, SUMS>(model, c, k * CHUNK, s, 0.0, f64::INFINITY)
+            };
+            let parts: Vec<Option<(Score, M::Sums)>> = if COLLECT {
+                data.par_chunks(CHUNK)
+                    .zip(slots.par_chunks_mut(CHUNK))
+                    .enumerate()
+                    .map(|(k, (c, s))| chunk(k, c, s))
+                    .collect()
+            } else {
+                data.par_chunks(CHUNK)
+                    .enumerate()
+                    .map(|(k, c)| chunk(k, c, &mut []))
+                    .collect()
+            };
+            parts.into_iter().collect::<Option<_>>()?
         } else {
-            self.collect_serial(model, data, slots, bound)?
+            self.pass_serial::<M, COLLECT, SUMS>(model, data, slots, bound)?
         };
         #[cfg(not(feature = "parallel"))]
-        let parts: Vec<Score> = self.collect_serial(model, data, slots, bound)?;
-        // Close the gaps between the chunks' inliers.
-        let mut len = 0;
-        for (k, part) in parts.iter().enumerate() {
-            out.slots.copy_within(k * CHUNK..k * CHUNK + part.inliers, len);
-            len += part.inliers;
+        let parts: Vec<(Score, M::Sums)> = self.pass_serial::<M, COLLECT, SUMS>(model, data, slots, bound)?;
+        if COLLECT {
+            // Close the gaps between the chunks' inliers.
+            let mut len = 0;
+            for (k, (part, _)) in parts.iter().enumerate() {
+                out.slots.copy_within(k * CHUNK..k * CHUNK + part.inliers, len);
+                len += part.inliers;
+            }
+            out.len = len;
         }
-        out.len = len;
-        Some(parts.into_iter().fold(Score::ZERO, Score::add))
+        let (mut score, mut sums) = (Score::ZERO, M::Sums::default());
+        for (part, part_sums) in parts {
+            score = score.add(part);
+            sums.merge(&part_sums);
+        }
+        Some((score, sums))
     }
 
-    /// The chunks of [`Scorer::score_collect`] one after the other, giving
-    /// up once the cost reaches `bound`.
-    fn collect_serial<M: Model>(
+    /// The chunks of [`Scorer::pass`] one after the other, giving up once
+    /// the cost reaches `bound`.
+    fn pass_serial<M: Model, const COLLECT: bool, const SUMS: bool>(
         &self,
         model: &M,
         data: &[M::Datum],
         slots: &mut [usize],
         bound: f64,
-    ) -> Option<Vec<Score>> {
+    ) -> Option<Vec<(Score, M::Sums)>> {
         let mut parts = Vec::with_capacity(data.len().div_ceil(CHUNK));
         let mut total = Score::ZERO;
-        for (k, (chunk, slots)) in data.chunks(CHUNK).zip(slots.chunks_mut(CHUNK)).enumerate() {
-            let part = self.collect_chunk(model, chunk, k * CHUNK, slots, total.cost, bound)?;
-            total = total.add(part);
+        for (k, chunk) in data.chunks(CHUNK).enumerate() {
+            let first = k * CHUNK;
+            let s = if COLLECT {
+                &mut slots[first..first + chunk.len()]
+            } else {
+                &mut []
+            };
+            let part = self.pass_chunk::<M, COLLECT, SUMS>(model, chunk, first, s, total.cost, bound)?;
+            total = total.add(part.0);
             parts.push(part);
         }
         Some(parts)
     }
 
-    /// One chunk's score and inliers (written from the start of `slots`).
-    /// Gives up (`None`) once `before` plus the cost so far reaches `bound`,
-    /// checked every [`BOUND_STRIDE`] data: costs are non-negative and
-    /// rounding never makes a sum of them smaller, so the full cost would
-    /// reach it too and the hypothesis could not win.
-    fn collect_chunk<M: Model>(
+    /// One chunk's score, if `SUMS` the sums of its inliers and, if `COLLECT`, its
+    /// inliers' indices (the data's from `first`, written from the start of
+    /// `slots`). Gives up (`None`) once `before` plus the cost so far
+    /// reaches `bound`, checked every [`BOUND_STRIDE`] data: costs are
+    /// non-negative and rounding never makes a sum of them smaller, so the
+    /// full cost would reach it too and the hypothesis could not win.
+    fn pass_chunk<M: Model, const COLLECT: bool, const SUMS: bool>(
         &self,
         model: &M,
         data: &[M::Datum],
@@ -297,22 +362,32 @@ impl Scorer {
         slots: &mut [usize],
         before: f64,
         bound: f64,
-    ) -> Option<Score> {
+    ) -> Option<(Score, M::Sums)> {
         let (mut k, mut cost) = (0usize, 0.0);
+        // The sums are taken about the chunk's first inlier (see FitSums::about).
+        let mut sums = match data.iter().find(|d| SUMS && self.judge(model.residual(d)).0 != 0) {
+            Some(d) => M::Sums::about(d),
+            None => M::Sums::default(),
+        };
         for (b, block) in data.chunks(BOUND_STRIDE).enumerate() {
             let start = first + b * BOUND_STRIDE;
             for (i, d) in block.iter().enumerate() {
                 let (inlier, c) = self.judge(model.residual(d));
-                // Branch-free compaction: always write, advance on inliers.
-                slots[k] = start + i;
-                k += usize::from(inlier);
+                if COLLECT {
+                    // Branch-free compaction: always write, advance on inliers.
+                    slots[k] = start + i;
+                }
+                k += (inlier & 1) as usize;
                 cost += c;
+                if SUMS {
+                    sums.add_masked(d, inlier);
+                }
             }
             if before + cost >= bound {
                 return None;
             }
         }
-        Some(Score { inliers: k, cost })
+        Some((Score { inliers: k, cost }, sums))
     }
 }
 
@@ -457,8 +532,22 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
     let mut indices: Vec<usize> = Vec::with_capacity(s);
     let mut gathered: Vec<M::Datum> = Vec::new();
     let (mut current, mut trial, mut best_inliers) = (Inliers::default(), Inliers::default(), Inliers::default());
-    // The best model, its score on all data and on the subset.
+    // The (untouched) scratch of the passes that collect no indices.
+    let mut no_indices = Inliers::default();
+    // A hypothesis's pass over all data: a model with sums refits from its
+    // inliers' sums (indices are collected by the final passes only), one
+    // without from its collected inliers.
+    let full_pass = |model: &M, out: &mut Inliers, bound: f64| {
+        if M::Sums::KEPT {
+            scorer.pass::<M, false, true>(model, data, out, bound)
+        } else {
+            scorer.pass::<M, true, false>(model, data, out, bound)
+        }
+    };
+    // The best model, its score on all data and on the subset, and the
+    // sums of its inliers.
     let mut best: Option<(M, Score, Score)> = None;
+    let mut best_sums = M::Sums::default();
     let mut needed = params.max_iterations;
     let mut iterations = 0;
 
@@ -481,14 +570,13 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
         if let Some((_, _, best_subset)) = &best
             && !subset.is_empty()
             && !scorer
-                .score(&model, &subset, bound(best_subset))
-                .is_some_and(|sc| better(&sc, best_subset))
+                .pass::<M, false, false>(&model, &subset, &mut no_indices, bound(best_subset))
+                .is_some_and(|(sc, _)| better(&sc, best_subset))
         {
             continue;
         }
-        let Some(sc) = scorer.score_collect(
+        let Some((sc, sums)) = full_pass(
             &model,
-            data,
             &mut current,
             best.as_ref().map_or(f64::INFINITY, |b| bound(&b.1)),
         ) else {
@@ -497,13 +585,15 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
         if best.as_ref().is_some_and(|(_, b, _)| !better(&sc, b)) {
             continue;
         }
-        let (mut model, mut sc) = (model, sc);
+        let (mut model, mut sc, mut sums) = (model, sc, sums);
         // Local optimisation: refit on the inliers while that improves the score.
         for _ in 0..params.local_optimization {
-            if current.len < s {
+            if sc.inliers < s {
                 break;
             }
-            let refit = if current.len > params.lo_max_points.max(s) {
+            let refit = if M::Sums::KEPT {
+                M::fit_sums(&sums)
+            } else if current.len > params.lo_max_points.max(s) {
                 let k = params.lo_max_points.max(s);
                 let inl = current.as_slice();
                 gathered.clear();
@@ -513,19 +603,22 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
                 M::fit_indices(data, current.as_slice())
             };
             let Some(refit) = refit else { break };
-            let Some(rs) = scorer.score_collect(&refit, data, &mut trial, bound(&sc)) else {
+            let Some((rs, refit_sums)) = full_pass(&refit, &mut trial, bound(&sc)) else {
                 break;
             };
             if !better(&rs, &sc) {
                 break;
             }
-            (model, sc) = (refit, rs);
+            (model, sc, sums) = (refit, rs, refit_sums);
             std::mem::swap(&mut current, &mut trial);
         }
         let w = sc.inliers as f64 / data.len() as f64;
         needed = needed_iterations(params.confidence, w, s);
-        let subset_score = scorer.score(&model, &subset, f64::INFINITY).unwrap_or(Score::ZERO);
+        let subset_score = scorer
+            .pass::<M, false, false>(&model, &subset, &mut no_indices, f64::INFINITY)
+            .map_or(Score::ZERO, |(sc, _)| sc);
         std::mem::swap(&mut best_inliers, &mut current);
+        best_sums = sums;
         best = Some((model, sc, subset_score));
     }
 
@@ -538,27 +631,46 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
     // Final least-squares refit on all inliers, repeated until the inlier
     // set settles. It is not judged by the truncated score: a model tilted
     // within the threshold band can score marginally better while fitting
-    // the inliers worse.
+    // the inliers worse. These passes collect the inliers' indices.
+    let mut collected = !M::Sums::KEPT;
     for _ in 0..params.final_refits {
-        if best_inliers.len < s {
+        if sc.inliers < s {
             break;
         }
-        let Some(refit) = M::fit_indices(data, best_inliers.as_slice()) else {
+        let refit = if M::Sums::KEPT {
+            M::fit_sums(&best_sums)
+        } else {
+            M::fit_indices(data, best_inliers.as_slice())
+        };
+        let Some(refit) = refit else {
             break;
         };
-        let Some(rs) = scorer.score_collect(&refit, data, &mut trial, f64::INFINITY) else {
+        let Some((rs, refit_sums)) = scorer.pass::<M, true, true>(&refit, data, &mut trial, f64::INFINITY) else {
             break;
         };
         // Keep the refit unless it lost a noticeable share of the inliers.
         if (rs.inliers as f64) < 0.99 * sc.inliers as f64 {
             break;
         }
-        let before = best_inliers.len;
-        (model, sc) = (refit, rs);
+        let before = sc.inliers;
+        (model, sc, best_sums) = (refit, rs, refit_sums);
         std::mem::swap(&mut best_inliers, &mut trial);
-        if best_inliers.len == before {
+        collected = true;
+        if sc.inliers == before {
             break;
         }
+    }
+    // The model kept its sums only: one more pass for its inliers' indices
+    // (the same inliers as its score's, so it cannot give up).
+    if !collected
+        && scorer
+            .pass::<M, true, false>(&model, data, &mut best_inliers, f64::INFINITY)
+            .is_none()
+    {
+        return Err(GeometryError::NoConsensus {
+            best_inliers: 0,
+            need: min_inliers,
+        });
     }
     if sc.inliers < min_inliers {
         return Err(GeometryError::NoConsensus {
@@ -566,7 +678,9 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
             need: min_inliers,
         });
     }
-    let inlier_idx = best_inliers.as_slice().to_vec();
+    let mut inlier_idx = best_inliers.slots;
+    inlier_idx.truncate(best_inliers.len);
+    inlier_idx.shrink_to_fit();
     let inlier_stats = ResidualStats::from_values(inlier_idx.iter().map(|&i| model.residual(&data[i])))?;
     Ok(RansacResult {
         model,
