@@ -261,6 +261,22 @@ impl Scorer {
         }
     }
 
+    /// The pass a refit needs: the sums of the inliers of a model that
+    /// keeps them, the inliers' indices (in `out`) for one that does not.
+    fn refit_pass<M: Model>(
+        &self,
+        model: &M,
+        data: &[M::Datum],
+        out: &mut Inliers,
+        bound: f64,
+    ) -> Option<(Score, M::Sums)> {
+        if M::Sums::KEPT {
+            self.pass::<M, false, true>(model, data, out, bound)
+        } else {
+            self.pass::<M, true, false>(model, data, out, bound)
+        }
+    }
+
     /// One pass of `model` over all `data`: its score, if `SUMS` the
     /// [`FitSums`] of its inliers and, if `COLLECT`, their indices in `out`
     /// (left unspecified when it gives up). Chunks of [`CHUNK`] data are scored
@@ -417,7 +433,9 @@ struct Inliers {
 impl Inliers {
     fn reset(&mut self, n: usize) {
         if self.slots.len() < n {
-            self.slots.resize(n, 0);
+            // A fresh zeroed buffer (its pages come zeroed from the system)
+            // rather than `resize`, which would write the zeros.
+            self.slots = vec![0; n];
         }
         self.len = 0;
     }
@@ -482,6 +500,94 @@ fn derived_threshold<M: Model>(data: &[M::Datum], sigmas: f64) -> Result<f64, Ge
     }
 }
 
+/// Scratch buffers of [`ransac`]: the inliers of the current hypothesis
+/// and of a trial refit (when collected), and gathered data.
+struct Scratch<D> {
+    current: Inliers,
+    trial: Inliers,
+    gathered: Vec<D>,
+}
+
+impl<D> Default for Scratch<D> {
+    fn default() -> Self {
+        Self {
+            current: Inliers::default(),
+            trial: Inliers::default(),
+            gathered: Vec::new(),
+        }
+    }
+}
+
+/// Local optimisation (LO-RANSAC) of `fit` (a model, its score on `set`
+/// and the sums of its inliers there, or their indices in
+/// `scratch.current`): refits on the inliers while that improves the score
+/// on `set`, at most `params.local_optimization` times.
+fn local_optimization<M: Model>(
+    scorer: &Scorer,
+    params: &RansacParams,
+    set: &[M::Datum],
+    fit: (M, Score, M::Sums),
+    scratch: &mut Scratch<M::Datum>,
+    rng: &mut Xoshiro256PlusPlus,
+) -> (M, Score, M::Sums) {
+    let s = M::SAMPLE_SIZE;
+    let better = |a: &Score, b: &Score| a.better_than(b, params.scoring);
+    let (mut model, mut sc, mut sums) = fit;
+    for _ in 0..params.local_optimization {
+        if sc.inliers < s {
+            break;
+        }
+        let refit = if M::Sums::KEPT {
+            M::fit_sums(&sums)
+        } else if scratch.current.len > params.lo_max_points.max(s) {
+            let k = params.lo_max_points.max(s);
+            let inl = scratch.current.as_slice();
+            scratch.gathered.clear();
+            scratch
+                .gathered
+                .extend((0..k).map(|_| set[inl[rng.random_range(0..inl.len())]].clone()));
+            M::fit(&scratch.gathered)
+        } else {
+            M::fit_indices(set, scratch.current.as_slice())
+        };
+        let Some(refit) = refit else { break };
+        let Some((rs, refit_sums)) =
+            scorer.refit_pass(&refit, set, &mut scratch.trial, Scorer::bound(&sc, params.scoring))
+        else {
+            break;
+        };
+        if !better(&rs, &sc) {
+            break;
+        }
+        (model, sc, sums) = (refit, rs, refit_sums);
+        std::mem::swap(&mut scratch.current, &mut scratch.trial);
+    }
+    (model, sc, sums)
+}
+
+/// Statistics of the residuals of `model` at `inliers`: per chunk of
+/// [`CHUNK`] inliers (on all cores), merged in order, so the serial and the
+/// parallel path give the same bits.
+fn inlier_stats<M: Model>(model: &M, data: &[M::Datum], inliers: &[usize]) -> Result<ResidualStats, GeometryError> {
+    let chunk = |c: &[usize]| ResidualStats::from_values(c.iter().map(|&i| model.residual(&data[i])));
+    #[cfg(feature = "parallel")]
+    let parts: Vec<ResidualStats> = if inliers.len() >= PARALLEL_MIN {
+        use rayon::prelude::*;
+        inliers.par_chunks(CHUNK).map(chunk).collect::<Result<_, _>>()?
+    } else {
+        inliers.chunks(CHUNK).map(chunk).collect::<Result<_, _>>()?
+    };
+    #[cfg(not(feature = "parallel"))]
+    let parts: Vec<ResidualStats> = inliers.chunks(CHUNK).map(chunk).collect::<Result<_, _>>()?;
+    let mut parts = parts.into_iter();
+    let first = parts.next().ok_or(GeometryError::TooFewPoints {
+        what: "residual statistics",
+        got: 0,
+        need: 1,
+    })?;
+    Ok(parts.fold(first, |all, part| all.merge(&part)))
+}
+
 /// Robust estimation of a [`Model`] from `data`.
 ///
 /// Errors: fewer data than `max(SAMPLE_SIZE, min_inliers)`, invalid
@@ -530,22 +636,15 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
     };
     let mut sample: Vec<M::Datum> = Vec::with_capacity(s);
     let mut indices: Vec<usize> = Vec::with_capacity(s);
-    let mut gathered: Vec<M::Datum> = Vec::new();
-    let (mut current, mut trial, mut best_inliers) = (Inliers::default(), Inliers::default(), Inliers::default());
-    // The (untouched) scratch of the passes that collect no indices.
-    let mut no_indices = Inliers::default();
-    // A hypothesis's pass over all data: a model with sums refits from its
-    // inliers' sums (indices are collected by the final passes only), one
-    // without from its collected inliers.
-    let full_pass = |model: &M, out: &mut Inliers, bound: f64| {
-        if M::Sums::KEPT {
-            scorer.pass::<M, false, true>(model, data, out, bound)
-        } else {
-            scorer.pass::<M, true, false>(model, data, out, bound)
-        }
-    };
-    // The best model, its score on all data and on the subset, and the
-    // sums of its inliers.
+    let mut scratch = Scratch::default();
+    let mut best_inliers = Inliers::default();
+    // A hypothesis is scored and locally optimised on the subset when there
+    // is one (and then scored on all data only if it still beats the best
+    // model there), otherwise on all data.
+    let on_subset = !subset.is_empty();
+    let set: &[M::Datum] = if on_subset { &subset } else { data };
+    // The best model, its score on all data and on the subset (zero without
+    // one), and the sums of its inliers.
     let mut best: Option<(M, Score, Score)> = None;
     let mut best_sums = M::Sums::default();
     let mut needed = params.max_iterations;
@@ -566,60 +665,32 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
             continue;
         };
         // Scoring gives up once the cost shows the hypothesis cannot win.
-        let bound = |b: &Score| Scorer::bound(b, params.scoring);
-        if let Some((_, _, best_subset)) = &best
-            && !subset.is_empty()
-            && !scorer
-                .pass::<M, false, false>(&model, &subset, &mut no_indices, bound(best_subset))
-                .is_some_and(|(sc, _)| better(&sc, best_subset))
-        {
-            continue;
-        }
-        let Some((sc, sums)) = full_pass(
-            &model,
-            &mut current,
-            best.as_ref().map_or(f64::INFINITY, |b| bound(&b.1)),
-        ) else {
+        let bound = |b: Option<&Score>| b.map_or(f64::INFINITY, |b| Scorer::bound(b, params.scoring));
+        let bar = best.as_ref().map(|(_, full, sub)| if on_subset { sub } else { full });
+        let Some((sc, sums)) = scorer.refit_pass(&model, set, &mut scratch.current, bound(bar)) else {
             continue;
         };
-        if best.as_ref().is_some_and(|(_, b, _)| !better(&sc, b)) {
+        if bar.is_some_and(|b| !better(&sc, b)) {
             continue;
         }
-        let (mut model, mut sc, mut sums) = (model, sc, sums);
-        // Local optimisation: refit on the inliers while that improves the score.
-        for _ in 0..params.local_optimization {
-            if sc.inliers < s {
-                break;
-            }
-            let refit = if M::Sums::KEPT {
-                M::fit_sums(&sums)
-            } else if current.len > params.lo_max_points.max(s) {
-                let k = params.lo_max_points.max(s);
-                let inl = current.as_slice();
-                gathered.clear();
-                gathered.extend((0..k).map(|_| data[inl[rng.random_range(0..inl.len())]].clone()));
-                M::fit(&gathered)
-            } else {
-                M::fit_indices(data, current.as_slice())
+        let (model, sc, sums) = local_optimization(&scorer, params, set, (model, sc, sums), &mut scratch, &mut rng);
+        let (full, sums, subset_score) = if on_subset {
+            let best_full = best.as_ref().map(|b| &b.1);
+            let Some((full, sums)) = scorer.refit_pass(&model, data, &mut scratch.current, bound(best_full)) else {
+                continue;
             };
-            let Some(refit) = refit else { break };
-            let Some((rs, refit_sums)) = full_pass(&refit, &mut trial, bound(&sc)) else {
-                break;
-            };
-            if !better(&rs, &sc) {
-                break;
+            if best_full.is_some_and(|b| !better(&full, b)) {
+                continue;
             }
-            (model, sc, sums) = (refit, rs, refit_sums);
-            std::mem::swap(&mut current, &mut trial);
-        }
-        let w = sc.inliers as f64 / data.len() as f64;
+            (full, sums, sc)
+        } else {
+            (sc, sums, Score::ZERO)
+        };
+        let w = full.inliers as f64 / data.len() as f64;
         needed = needed_iterations(params.confidence, w, s);
-        let subset_score = scorer
-            .pass::<M, false, false>(&model, &subset, &mut no_indices, f64::INFINITY)
-            .map_or(Score::ZERO, |(sc, _)| sc);
-        std::mem::swap(&mut best_inliers, &mut current);
+        std::mem::swap(&mut best_inliers, &mut scratch.current);
         best_sums = sums;
-        best = Some((model, sc, subset_score));
+        best = Some((model, full, subset_score));
     }
 
     let Some((mut model, mut sc, _)) = best else {
@@ -632,6 +703,9 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
     // set settles. It is not judged by the truncated score: a model tilted
     // within the threshold band can score marginally better while fitting
     // the inliers worse. These passes collect the inliers' indices.
+    // A model with sums writes a refit's inliers over the best model's (if
+    // the refit is not kept, the best model's are collected again below);
+    // one without needs them for its refit and keeps them until then.
     let mut collected = !M::Sums::KEPT;
     for _ in 0..params.final_refits {
         if sc.inliers < s {
@@ -645,7 +719,13 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
         let Some(refit) = refit else {
             break;
         };
-        let Some((rs, refit_sums)) = scorer.pass::<M, true, true>(&refit, data, &mut trial, f64::INFINITY) else {
+        let out = if M::Sums::KEPT {
+            collected = false;
+            &mut best_inliers
+        } else {
+            &mut scratch.trial
+        };
+        let Some((rs, refit_sums)) = scorer.pass::<M, true, true>(&refit, data, out, f64::INFINITY) else {
             break;
         };
         // Keep the refit unless it lost a noticeable share of the inliers.
@@ -654,7 +734,9 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
         }
         let before = sc.inliers;
         (model, sc, best_sums) = (refit, rs, refit_sums);
-        std::mem::swap(&mut best_inliers, &mut trial);
+        if !M::Sums::KEPT {
+            std::mem::swap(&mut best_inliers, &mut scratch.trial);
+        }
         collected = true;
         if sc.inliers == before {
             break;
@@ -681,7 +763,7 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
     let mut inlier_idx = best_inliers.slots;
     inlier_idx.truncate(best_inliers.len);
     inlier_idx.shrink_to_fit();
-    let inlier_stats = ResidualStats::from_values(inlier_idx.iter().map(|&i| model.residual(&data[i])))?;
+    let inlier_stats = inlier_stats(&model, data, &inlier_idx)?;
     Ok(RansacResult {
         model,
         inliers: inlier_idx,

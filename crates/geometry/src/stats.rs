@@ -69,4 +69,50 @@ impl ResidualStats {
             std_dev: var.sqrt(),
         })
     }
+
+    /// The statistics of two sets of residuals together (Chan, Golub &
+    /// LeVeque's update of the variance: no cancellation however large the
+    /// means), e.g. of the chunks of a large set computed in parallel.
+    ///
+    /// ```
+    /// use weldscan_geometry::ResidualStats;
+    /// let all = ResidualStats::from_residuals(&[1.0, -1.0, 2.0, -2.0, 7.0])?;
+    /// let a = ResidualStats::from_residuals(&[1.0, -1.0])?;
+    /// let b = ResidualStats::from_residuals(&[2.0, -2.0, 7.0])?;
+    /// let merged = a.merge(&b);
+    /// assert_eq!(merged.count, 5);
+    /// assert_eq!(merged.max_abs, 7.0);
+    /// assert!((merged.mean - all.mean).abs() < 1e-15 && (merged.std_dev - all.std_dev).abs() < 1e-14);
+    /// assert!((merged.rms - all.rms).abs() < 1e-14 && (merged.mean_abs - all.mean_abs).abs() < 1e-15);
+    /// # Ok::<(), weldscan_geometry::GeometryError>(())
+    /// ```
+    pub fn merge(&self, other: &ResidualStats) -> ResidualStats {
+        if other.count == 0 {
+            return *self;
+        }
+        if self.count == 0 {
+            return *other;
+        }
+        let (na, nb) = (self.count as f64, other.count as f64);
+        let n = na + nb;
+        // Σ (r − mean)² of each set, from its sample standard deviation.
+        let m2 = |s: &ResidualStats, k: f64| {
+            if s.count > 1 {
+                s.std_dev * s.std_dev * (k - 1.0)
+            } else {
+                0.0
+            }
+        };
+        let delta = other.mean - self.mean;
+        let m2 = m2(self, na) + m2(other, nb) + delta * delta * na * nb / n;
+        let count = self.count + other.count;
+        ResidualStats {
+            count,
+            mean: self.mean + delta * nb / n,
+            mean_abs: (self.mean_abs * na + other.mean_abs * nb) / n,
+            rms: ((self.rms * self.rms * na + other.rms * other.rms * nb) / n).sqrt(),
+            max_abs: self.max_abs.max(other.max_abs),
+            std_dev: if count > 1 { (m2 / (n - 1.0)).sqrt() } else { 0.0 },
+        }
+    }
 }
