@@ -5,6 +5,15 @@
 //!
 //! A model implements [`Model`]: a minimal-sample constructor, a
 //! least-squares fit to many data and a residual. [`ransac`] does the rest.
+//!
+//! On large data sets a pass over the data is what costs (a million points
+//! are 24 MB): hypotheses are scored and optimised on a random subset
+//! ([`RansacParams::preemptive_subset`]) and only the winners on all the
+//! data; scoring is branch-free, in chunks on all cores (`parallel`
+//! feature) summed in a fixed order; and a model with [`Model::Sums`] (a
+//! plane) refits from sums its inliers' pass accumulates, so a refit costs
+//! no pass of its own and inlier indices are collected only by the final
+//! passes.
 
 use nalgebra::Point3;
 use rand::rngs::Xoshiro256PlusPlus;
@@ -135,20 +144,25 @@ pub struct RansacParams {
     /// Refits on the inliers after each new best model (0 disables local
     /// optimisation; the final model is still refitted once).
     pub local_optimization: usize,
-    /// Largest number of inliers each local-optimisation refit uses (a
-    /// random subset when there are more; Lebeda, Matas & Chum 2012). The
-    /// final refit always uses every inlier.
+    /// Largest number of inliers each local-optimisation refit of a model
+    /// without [`Model::Sums`] uses (a random subset when there are more;
+    /// Lebeda, Matas & Chum 2012). A model with sums (a plane) refits on
+    /// all its inliers from their sums, at no extra cost. The final refit
+    /// always uses every inlier.
     pub lo_max_points: usize,
     /// Least-squares refits of the final model on its inliers (until the
     /// inlier set settles, at most this many).
     pub final_refits: usize,
     /// Inliers a model needs to be accepted; at least the sample size.
     pub min_inliers: usize,
-    /// Size of the random subset on which every hypothesis is scored first
-    /// (a bail-out test in the spirit of Capel 2005 and Chum & Matas 2008):
-    /// only a hypothesis that beats the best model's score on the subset is
-    /// scored on all the data. 0, or a subset at least as large as the
-    /// data, scores every hypothesis on all the data. Typical 500–5000.
+    /// Size of the random subset (drawn with replacement) on which every
+    /// hypothesis is scored and locally optimised (a bail-out test in the
+    /// spirit of Capel 2005 and Chum & Matas 2008): only an optimised
+    /// hypothesis that beats the best model's score on the subset is scored
+    /// on all the data, and becomes the best model if it beats it there
+    /// too; the final refits use all the data. 0, or a subset at least as
+    /// large as the data, scores and optimises every hypothesis on all the
+    /// data. Typical 500–5000.
     pub preemptive_subset: usize,
     /// Seed of the random sampler.
     pub seed: u64,

@@ -416,3 +416,52 @@ fn parallel_scoring_is_deterministic() {
     };
     assert_eq!(on(1), on(3));
 }
+
+/// A plane's inlier sums (taken about a point of each chunk and merged)
+/// give the two-pass TLS plane, also 10 km from the origin; masked-out
+/// non-finite points leave them unchanged.
+#[test]
+fn point_moments_match_the_two_pass_fit() {
+    let normal = Vector3::new(0.3, -0.1, 1.0).normalize();
+    let truth = Plane::from_point_normal(&Point3::new(1e7, -1e7, 1e7), &normal).unwrap();
+    let (pts, _) = noisy_plane(&truth, 10_000, 0.05, 0.0, 3);
+    let two_pass = fit_plane_tls(&pts).unwrap();
+    let mut all = PointMoments::default();
+    for chunk in pts.chunks(777) {
+        let mut part = PointMoments::about(&chunk[0]);
+        for p in chunk {
+            part.add_masked(p, !0);
+            part.add_masked(&Point3::new(f64::NAN, f64::INFINITY, 1.0), 0);
+        }
+        all.merge(&part);
+    }
+    assert_eq!(all.count(), pts.len());
+    let one_pass = all.plane().unwrap();
+    let angle = one_pass.normal.dot(&two_pass.normal).abs().min(1.0).acos();
+    assert!(angle < 1e-10, "{angle} rad");
+    assert!((one_pass.distance - two_pass.distance).abs() < 1e-6 * two_pass.distance.abs());
+}
+
+/// Non-finite points in a large cloud (scored on all cores, refitted from
+/// inlier sums) are outliers and do not spoil the refits.
+#[test]
+fn plane_ransac_ignores_non_finite_points() {
+    let truth = Plane::from_point_normal(&Point3::new(0.0, 0.0, 500.0), &Vector3::new(0.1, -0.2, 1.0)).unwrap();
+    let (mut pts, mut is_inlier) = noisy_plane(&truth, 120_000, 0.1, 0.4, 6);
+    let bad = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
+    for k in (0..pts.len()).step_by(97) {
+        pts[k].x = bad[k % 3];
+        is_inlier[k] = false;
+    }
+    let true_inliers = is_inlier.iter().filter(|&&b| b).count() as f64;
+    let params = RansacParams {
+        threshold: Threshold::Fixed(0.3),
+        seed: 2,
+        ..Default::default()
+    };
+    let fit = ransac::<Plane>(&pts, &params).unwrap();
+    assert!(fit.inliers.iter().all(|&i| pts[i].x.is_finite()));
+    assert!(fit.inliers.len() as f64 > 0.99 * true_inliers);
+    let angle = fit.model.normal.dot(&truth.normal).abs().min(1.0).acos().to_degrees();
+    assert!(angle < 0.002, "{angle}°");
+}
