@@ -681,6 +681,16 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
         // Scoring gives up once the cost shows the hypothesis cannot win.
         let bound = |b: Option<&Score>| b.map_or(f64::INFINITY, |b| Scorer::bound(b, params.scoring));
         let bar = best.as_ref().map(|(_, full, sub)| if on_subset { sub } else { full });
+        // On the subset, most hypotheses lose: they are first scored alone,
+        // and only the others again with the sums (or indices) of their inliers.
+        if on_subset
+            && let Some(b) = bar
+            && !scorer
+                .pass::<M, false, false>(&model, set, &mut scratch.trial, bound(Some(b)))
+                .is_some_and(|(sc, _)| better(&sc, b))
+        {
+            continue;
+        }
         let Some((sc, sums)) = scorer.refit_pass(&model, set, &mut scratch.current, bound(bar)) else {
             continue;
         };
