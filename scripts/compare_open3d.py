@@ -3,7 +3,7 @@
 
 Run by hand (not by CI), from the repository root:
 
-    python3 -m venv /tmp/o3d && /tmp/o3d/bin/pip install open3d-cpu numpy
+    python3 -m venv /tmp/o3d && /tmp/o3d/bin/pip install open3d numpy
     /tmp/o3d/bin/python scripts/compare_open3d.py [--sizes 100000 1000000] [--repeat 5]
 
 Open3D needs libgomp1 and libusb-1.0-0 (Debian packages). The clouds are
