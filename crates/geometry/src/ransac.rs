@@ -395,7 +395,8 @@ impl Scorer {
     ) -> Option<(Score, M::Sums)> {
         let (mut k, mut cost) = (0usize, 0.0);
         // The sums are taken about the chunk's first inlier (see FitSums::about).
-        let mut sums = match data.iter().find(|d| SUMS && self.judge(model.residual(d)).0 != 0) {
+        let first_inlier = || data.iter().find(|d| self.judge(model.residual(d)).0 != 0);
+        let mut sums = match SUMS.then(first_inlier).flatten() {
             Some(d) => M::Sums::about(d),
             None => M::Sums::default(),
         };
