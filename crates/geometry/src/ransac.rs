@@ -5,16 +5,33 @@
 //!
 //! A model implements [`Model`]: a minimal-sample constructor, a
 //! least-squares fit to many data and a residual. [`ransac`] does the rest.
+//!
+//! On large data sets a pass over the data is what costs (a million points
+//! are 24 MB): hypotheses are scored and optimised on a random subset
+//! ([`RansacParams::preemptive_subset`]) and only the winners on all the
+//! data; scoring is branch-free, in chunks on all cores (`parallel`
+//! feature) summed in a fixed order; and a model with [`Model::Sums`] (a
+//! plane) refits from sums its inliers' pass accumulates, so a refit costs
+//! no pass of its own and inlier indices are collected only by the final
+//! passes.
 
+use nalgebra::Point3;
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
 
-use crate::{GeometryError, ResidualStats};
+use crate::{GeometryError, PointMoments, ResidualStats};
 
 /// A model that can be estimated robustly.
 pub trait Model: Sized + Sync {
     /// One datum (a point, a correspondence, …).
     type Datum: Clone + Sync;
+    /// Sums over data from which [`Model::fit_sums`] fits the model without
+    /// the data (a plane's [`PointMoments`](crate::PointMoments)): the
+    /// scoring passes accumulate them over each hypothesis's inliers, so a
+    /// refit costs no pass of its own. [`NoSums`] for a model without such
+    /// sums: [`ransac`] then collects the inliers' indices and refits with
+    /// [`Model::fit`] / [`Model::fit_indices`].
+    type Sums: FitSums<Self::Datum>;
     /// Size of a minimal sample.
     const SAMPLE_SIZE: usize;
     /// The model through a minimal sample (`SAMPLE_SIZE` data); `None` when
@@ -31,6 +48,59 @@ pub trait Model: Sized + Sync {
     fn fit_indices(data: &[Self::Datum], indices: &[usize]) -> Option<Self> {
         let gathered: Vec<Self::Datum> = indices.iter().map(|&i| data[i].clone()).collect();
         Self::fit(&gathered)
+    }
+    /// The least-squares fit ([`Model::fit`]) of the data whose sums are
+    /// `sums`; `None` when degenerate or too few, and always for a model
+    /// whose sums are [`NoSums`] (the default).
+    fn fit_sums(sums: &Self::Sums) -> Option<Self> {
+        let _ = sums;
+        None
+    }
+}
+
+/// Sums over data that a model's least-squares fit follows from (see
+/// [`Model::Sums`]), accumulated one datum at a time and merged in data
+/// order (so the result does not depend on how a pass is split into
+/// chunks or threads).
+pub trait FitSums<D>: Default + Send + Sync {
+    /// Whether the sums are kept: `false` only for [`NoSums`].
+    const KEPT: bool = true;
+    /// Empty sums of data that will include `datum` (sums about a datum of
+    /// the set lose less precision than sums about the origin); the
+    /// default is empty sums about nothing in particular.
+    fn about(datum: &D) -> Self;
+    /// Adds `datum` if `mask` has all bits set, leaves the sums unchanged
+    /// (even for a non-finite datum) if it has none: a datum masked, not
+    /// skipped, so that a scoring loop needs no branch.
+    fn add_masked(&mut self, datum: &D, mask: u64);
+    /// Adds the sums of data that come after the data of `self`.
+    fn merge(&mut self, later: &Self);
+}
+
+/// The [`Model::Sums`] of a model that keeps none.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct NoSums;
+
+impl<D> FitSums<D> for NoSums {
+    const KEPT: bool = false;
+    fn about(_datum: &D) -> Self {
+        NoSums
+    }
+    #[inline(always)]
+    fn add_masked(&mut self, _datum: &D, _mask: u64) {}
+    fn merge(&mut self, _later: &Self) {}
+}
+
+impl FitSums<Point3<f64>> for PointMoments {
+    fn about(datum: &Point3<f64>) -> Self {
+        PointMoments::about(datum)
+    }
+    #[inline(always)]
+    fn add_masked(&mut self, datum: &Point3<f64>, mask: u64) {
+        PointMoments::add_masked(self, datum, mask);
+    }
+    fn merge(&mut self, later: &Self) {
+        PointMoments::merge(self, later);
     }
 }
 
@@ -74,20 +144,25 @@ pub struct RansacParams {
     /// Refits on the inliers after each new best model (0 disables local
     /// optimisation; the final model is still refitted once).
     pub local_optimization: usize,
-    /// Largest number of inliers each local-optimisation refit uses (a
-    /// random subset when there are more; Lebeda, Matas & Chum 2012). The
-    /// final refit always uses every inlier.
+    /// Largest number of inliers each local-optimisation refit of a model
+    /// without [`Model::Sums`] uses (a random subset when there are more;
+    /// Lebeda, Matas & Chum 2012). A model with sums (a plane) refits on
+    /// all its inliers from their sums, at no extra cost. The final refit
+    /// always uses every inlier.
     pub lo_max_points: usize,
     /// Least-squares refits of the final model on its inliers (until the
     /// inlier set settles, at most this many).
     pub final_refits: usize,
     /// Inliers a model needs to be accepted; at least the sample size.
     pub min_inliers: usize,
-    /// Size of the random subset on which every hypothesis is scored first
-    /// (a bail-out test in the spirit of Capel 2005 and Chum & Matas 2008):
-    /// only a hypothesis that beats the best model's score on the subset is
-    /// scored on all the data. 0, or a subset at least as large as the
-    /// data, scores every hypothesis on all the data. Typical 500–5000.
+    /// Size of the random subset (drawn with replacement) on which every
+    /// hypothesis is scored and locally optimised (a bail-out test in the
+    /// spirit of Capel 2005 and Chum & Matas 2008): only an optimised
+    /// hypothesis that beats the best model's score on the subset is scored
+    /// on all the data, and becomes the best model if it beats it there
+    /// too; the final refits use all the data. 0, or a subset at least as
+    /// large as the data, scores and optimises every hypothesis on all the
+    /// data. Typical 500–5000.
     pub preemptive_subset: usize,
     /// Seed of the random sampler.
     pub seed: u64,
@@ -158,7 +233,8 @@ impl Score {
 /// The inlier threshold and what an outlier costs under a scoring.
 #[derive(Debug, Clone, Copy)]
 struct Scorer {
-    t: f64,
+    /// The bits of the threshold, plus one.
+    t_bits_next: i64,
     outlier_cost: f64,
 }
 
@@ -168,15 +244,25 @@ impl Scorer {
             Scoring::Msac => t * t,
             Scoring::Ransac => 0.0,
         };
-        Self { t, outlier_cost }
+        Self {
+            // t is finite and > 0 (or MIN_POSITIVE): no overflow.
+            t_bits_next: t.to_bits() as i64 + 1,
+            outlier_cost,
+        }
     }
 
-    /// Cost of one residual and whether it is an inlier, without branches
-    /// (a NaN residual is an outlier).
+    /// Whether a residual is an inlier (`r ≤ t`; a NaN residual is not), as
+    /// a mask (all bits set for an inlier, none for an outlier), and its
+    /// cost, both without a comparison: inliers and outliers alternate at
+    /// random in a cloud, and from a comparison the compiler makes branches
+    /// (to select the cost and the data to sum). Non-negative floats, and a
+    /// NaN with its sign cleared, are in the order of their bits.
     #[inline(always)]
-    fn judge(&self, r: f64) -> (bool, f64) {
-        let inlier = r <= self.t;
-        (inlier, if inlier { r * r } else { self.outlier_cost })
+    fn judge(&self, r: f64) -> (u64, f64) {
+        let r = r.abs();
+        let mask = ((r.to_bits() as i64).wrapping_sub(self.t_bits_next) >> 63) as u64;
+        let cost = ((r * r).to_bits() & mask) | (self.outlier_cost.to_bits() & !mask);
+        (mask, f64::from_bits(cost))
     }
 
     /// The cost at or above which a hypothesis cannot beat `best` (MSAC
@@ -189,107 +275,116 @@ impl Scorer {
         }
     }
 
-    /// Score of `model` on `data`: per chunk of [`CHUNK`] data, the chunks'
-    /// scores added in order, so the serial and the parallel path give the
-    /// same bits. `None` once the cost reaches `bound` (see
-    /// [`Scorer::collect_chunk`]).
-    fn score<M: Model>(&self, model: &M, data: &[M::Datum], bound: f64) -> Option<Score> {
-        #[cfg(feature = "parallel")]
-        if data.len() >= PARALLEL_MIN {
-            use rayon::prelude::*;
-            let parts: Vec<Score> = data.par_chunks(CHUNK).map(|c| self.score_chunk(model, c)).collect();
-            return Some(parts.into_iter().fold(Score::ZERO, Score::add));
+    /// The pass a refit needs: the sums of the inliers of a model that
+    /// keeps them, the inliers' indices (in `out`) for one that does not.
+    fn refit_pass<M: Model>(
+        &self,
+        model: &M,
+        data: &[M::Datum],
+        out: &mut Inliers,
+        bound: f64,
+    ) -> Option<(Score, M::Sums)> {
+        if M::Sums::KEPT {
+            self.pass::<M, false, true>(model, data, out, bound)
+        } else {
+            self.pass::<M, true, false>(model, data, out, bound)
         }
-        let mut total = Score::ZERO;
-        for c in data.chunks(CHUNK) {
-            total = total.add(self.score_chunk_bounded(model, c, total.cost, bound)?);
-        }
-        Some(total)
     }
 
-    #[cfg(feature = "parallel")]
-    fn score_chunk<M: Model>(&self, model: &M, data: &[M::Datum]) -> Score {
-        let (mut inliers, mut cost) = (0usize, 0.0);
-        for d in data {
-            let (inlier, c) = self.judge(model.residual(d));
-            inliers += usize::from(inlier);
-            cost += c;
-        }
-        Score { inliers, cost }
-    }
-
-    /// [`Scorer::score_chunk`] that gives up (`None`) once `before` (the
-    /// cost of the chunks before this one) plus the cost so far reaches
-    /// `bound`, checked every [`BOUND_STRIDE`] data.
-    fn score_chunk_bounded<M: Model>(&self, model: &M, data: &[M::Datum], before: f64, bound: f64) -> Option<Score> {
-        let (mut inliers, mut cost) = (0usize, 0.0);
-        for block in data.chunks(BOUND_STRIDE) {
-            for d in block {
-                let (inlier, c) = self.judge(model.residual(d));
-                inliers += usize::from(inlier);
-                cost += c;
-            }
-            if before + cost >= bound {
-                return None;
-            }
-        }
-        Some(Score { inliers, cost })
-    }
-
-    /// [`Scorer::score`] that also writes the inlier indices to `out`
-    /// (left unspecified when it gives up).
-    fn score_collect<M: Model>(&self, model: &M, data: &[M::Datum], out: &mut Inliers, bound: f64) -> Option<Score> {
-        out.reset(data.len());
-        let slots = &mut out.slots[..data.len()];
+    /// One pass of `model` over all `data`: its score, if `SUMS` the
+    /// [`FitSums`] of its inliers and, if `COLLECT`, their indices in `out`
+    /// (left unspecified when it gives up). Chunks of [`CHUNK`] data are scored
+    /// on all cores and their scores and sums added in chunk order, so the
+    /// serial and the parallel path give the same bits. The serial path
+    /// gives up (`None`) once the cost reaches `bound` (see
+    /// [`Scorer::pass_chunk`]).
+    fn pass<M: Model, const COLLECT: bool, const SUMS: bool>(
+        &self,
+        model: &M,
+        data: &[M::Datum],
+        out: &mut Inliers,
+        bound: f64,
+    ) -> Option<(Score, M::Sums)> {
+        let slots: &mut [usize] = if COLLECT {
+            out.reset(data.len());
+            &mut out.slots[..data.len()]
+        } else {
+            &mut []
+        };
         // Each chunk writes its inliers at the start of its own slots.
         #[cfg(feature = "parallel")]
-        let parts: Vec<Score> = if data.len() >= PARALLEL_MIN {
+        let parts: Vec<(Score, M::Sums)> = if data.len() >= PARALLEL_MIN {
             use rayon::prelude::*;
-            data.par_chunks(CHUNK)
-                .zip(slots.par_chunks_mut(CHUNK))
-                .enumerate()
-                .map(|(k, (chunk, slots))| self.collect_chunk(model, chunk, k * CHUNK, slots, 0.0, f64::INFINITY))
-                .collect::<Option<Vec<Score>>>()?
+            let chunk = |k: usize, c: &[M::Datum], s: &mut [usize]| {
+                self.pass_chunk::<M, COLLECT, SUMS>(model, c, k * CHUNK, s, 0.0, f64::INFINITY)
+            };
+            let parts: Vec<Option<(Score, M::Sums)>> = if COLLECT {
+                data.par_chunks(CHUNK)
+                    .zip(slots.par_chunks_mut(CHUNK))
+                    .enumerate()
+                    .map(|(k, (c, s))| chunk(k, c, s))
+                    .collect()
+            } else {
+                data.par_chunks(CHUNK)
+                    .enumerate()
+                    .map(|(k, c)| chunk(k, c, &mut []))
+                    .collect()
+            };
+            parts.into_iter().collect::<Option<_>>()?
         } else {
-            self.collect_serial(model, data, slots, bound)?
+            self.pass_serial::<M, COLLECT, SUMS>(model, data, slots, bound)?
         };
         #[cfg(not(feature = "parallel"))]
-        let parts: Vec<Score> = self.collect_serial(model, data, slots, bound)?;
-        // Close the gaps between the chunks' inliers.
-        let mut len = 0;
-        for (k, part) in parts.iter().enumerate() {
-            out.slots.copy_within(k * CHUNK..k * CHUNK + part.inliers, len);
-            len += part.inliers;
+        let parts: Vec<(Score, M::Sums)> = self.pass_serial::<M, COLLECT, SUMS>(model, data, slots, bound)?;
+        if COLLECT {
+            // Close the gaps between the chunks' inliers.
+            let mut len = 0;
+            for (k, (part, _)) in parts.iter().enumerate() {
+                out.slots.copy_within(k * CHUNK..k * CHUNK + part.inliers, len);
+                len += part.inliers;
+            }
+            out.len = len;
         }
-        out.len = len;
-        Some(parts.into_iter().fold(Score::ZERO, Score::add))
+        let (mut score, mut sums) = (Score::ZERO, M::Sums::default());
+        for (part, part_sums) in parts {
+            score = score.add(part);
+            sums.merge(&part_sums);
+        }
+        Some((score, sums))
     }
 
-    /// The chunks of [`Scorer::score_collect`] one after the other, giving
-    /// up once the cost reaches `bound`.
-    fn collect_serial<M: Model>(
+    /// The chunks of [`Scorer::pass`] one after the other, giving up once
+    /// the cost reaches `bound`.
+    fn pass_serial<M: Model, const COLLECT: bool, const SUMS: bool>(
         &self,
         model: &M,
         data: &[M::Datum],
         slots: &mut [usize],
         bound: f64,
-    ) -> Option<Vec<Score>> {
+    ) -> Option<Vec<(Score, M::Sums)>> {
         let mut parts = Vec::with_capacity(data.len().div_ceil(CHUNK));
         let mut total = Score::ZERO;
-        for (k, (chunk, slots)) in data.chunks(CHUNK).zip(slots.chunks_mut(CHUNK)).enumerate() {
-            let part = self.collect_chunk(model, chunk, k * CHUNK, slots, total.cost, bound)?;
-            total = total.add(part);
+        for (k, chunk) in data.chunks(CHUNK).enumerate() {
+            let first = k * CHUNK;
+            let s = if COLLECT {
+                &mut slots[first..first + chunk.len()]
+            } else {
+                &mut []
+            };
+            let part = self.pass_chunk::<M, COLLECT, SUMS>(model, chunk, first, s, total.cost, bound)?;
+            total = total.add(part.0);
             parts.push(part);
         }
         Some(parts)
     }
 
-    /// One chunk's score and inliers (written from the start of `slots`).
-    /// Gives up (`None`) once `before` plus the cost so far reaches `bound`,
-    /// checked every [`BOUND_STRIDE`] data: costs are non-negative and
-    /// rounding never makes a sum of them smaller, so the full cost would
-    /// reach it too and the hypothesis could not win.
-    fn collect_chunk<M: Model>(
+    /// One chunk's score, if `SUMS` the sums of its inliers and, if `COLLECT`, its
+    /// inliers' indices (the data's from `first`, written from the start of
+    /// `slots`). Gives up (`None`) once `before` plus the cost so far
+    /// reaches `bound`, checked every [`BOUND_STRIDE`] data: costs are
+    /// non-negative and rounding never makes a sum of them smaller, so the
+    /// full cost would reach it too and the hypothesis could not win.
+    fn pass_chunk<M: Model, const COLLECT: bool, const SUMS: bool>(
         &self,
         model: &M,
         data: &[M::Datum],
@@ -297,22 +392,33 @@ impl Scorer {
         slots: &mut [usize],
         before: f64,
         bound: f64,
-    ) -> Option<Score> {
+    ) -> Option<(Score, M::Sums)> {
         let (mut k, mut cost) = (0usize, 0.0);
+        // The sums are taken about the chunk's first inlier (see FitSums::about).
+        let first_inlier = || data.iter().find(|d| self.judge(model.residual(d)).0 != 0);
+        let mut sums = match SUMS.then(first_inlier).flatten() {
+            Some(d) => M::Sums::about(d),
+            None => M::Sums::default(),
+        };
         for (b, block) in data.chunks(BOUND_STRIDE).enumerate() {
             let start = first + b * BOUND_STRIDE;
             for (i, d) in block.iter().enumerate() {
                 let (inlier, c) = self.judge(model.residual(d));
-                // Branch-free compaction: always write, advance on inliers.
-                slots[k] = start + i;
-                k += usize::from(inlier);
+                if COLLECT {
+                    // Branch-free compaction: always write, advance on inliers.
+                    slots[k] = start + i;
+                }
+                k += (inlier & 1) as usize;
                 cost += c;
+                if SUMS {
+                    sums.add_masked(d, inlier);
+                }
             }
             if before + cost >= bound {
                 return None;
             }
         }
-        Some(Score { inliers: k, cost })
+        Some((Score { inliers: k, cost }, sums))
     }
 }
 
@@ -342,7 +448,9 @@ struct Inliers {
 impl Inliers {
     fn reset(&mut self, n: usize) {
         if self.slots.len() < n {
-            self.slots.resize(n, 0);
+            // A fresh zeroed buffer (its pages come zeroed from the system)
+            // rather than `resize`, which would write the zeros.
+            self.slots = vec![0; n];
         }
         self.len = 0;
     }
@@ -407,6 +515,94 @@ fn derived_threshold<M: Model>(data: &[M::Datum], sigmas: f64) -> Result<f64, Ge
     }
 }
 
+/// Scratch buffers of [`ransac`]: the inliers of the current hypothesis
+/// and of a trial refit (when collected), and gathered data.
+struct Scratch<D> {
+    current: Inliers,
+    trial: Inliers,
+    gathered: Vec<D>,
+}
+
+impl<D> Default for Scratch<D> {
+    fn default() -> Self {
+        Self {
+            current: Inliers::default(),
+            trial: Inliers::default(),
+            gathered: Vec::new(),
+        }
+    }
+}
+
+/// Local optimisation (LO-RANSAC) of `fit` (a model, its score on `set`
+/// and the sums of its inliers there, or their indices in
+/// `scratch.current`): refits on the inliers while that improves the score
+/// on `set`, at most `params.local_optimization` times.
+fn local_optimization<M: Model>(
+    scorer: &Scorer,
+    params: &RansacParams,
+    set: &[M::Datum],
+    fit: (M, Score, M::Sums),
+    scratch: &mut Scratch<M::Datum>,
+    rng: &mut Xoshiro256PlusPlus,
+) -> (M, Score, M::Sums) {
+    let s = M::SAMPLE_SIZE;
+    let better = |a: &Score, b: &Score| a.better_than(b, params.scoring);
+    let (mut model, mut sc, mut sums) = fit;
+    for _ in 0..params.local_optimization {
+        if sc.inliers < s {
+            break;
+        }
+        let refit = if M::Sums::KEPT {
+            M::fit_sums(&sums)
+        } else if scratch.current.len > params.lo_max_points.max(s) {
+            let k = params.lo_max_points.max(s);
+            let inl = scratch.current.as_slice();
+            scratch.gathered.clear();
+            scratch
+                .gathered
+                .extend((0..k).map(|_| set[inl[rng.random_range(0..inl.len())]].clone()));
+            M::fit(&scratch.gathered)
+        } else {
+            M::fit_indices(set, scratch.current.as_slice())
+        };
+        let Some(refit) = refit else { break };
+        let Some((rs, refit_sums)) =
+            scorer.refit_pass(&refit, set, &mut scratch.trial, Scorer::bound(&sc, params.scoring))
+        else {
+            break;
+        };
+        if !better(&rs, &sc) {
+            break;
+        }
+        (model, sc, sums) = (refit, rs, refit_sums);
+        std::mem::swap(&mut scratch.current, &mut scratch.trial);
+    }
+    (model, sc, sums)
+}
+
+/// Statistics of the residuals of `model` at `inliers`: per chunk of
+/// [`CHUNK`] inliers (on all cores), merged in order, so the serial and the
+/// parallel path give the same bits.
+fn inlier_stats<M: Model>(model: &M, data: &[M::Datum], inliers: &[usize]) -> Result<ResidualStats, GeometryError> {
+    let chunk = |c: &[usize]| ResidualStats::from_values(c.iter().map(|&i| model.residual(&data[i])));
+    #[cfg(feature = "parallel")]
+    let parts: Vec<ResidualStats> = if inliers.len() >= PARALLEL_MIN {
+        use rayon::prelude::*;
+        inliers.par_chunks(CHUNK).map(chunk).collect::<Result<_, _>>()?
+    } else {
+        inliers.chunks(CHUNK).map(chunk).collect::<Result<_, _>>()?
+    };
+    #[cfg(not(feature = "parallel"))]
+    let parts: Vec<ResidualStats> = inliers.chunks(CHUNK).map(chunk).collect::<Result<_, _>>()?;
+    let mut parts = parts.into_iter();
+    let first = parts.next().ok_or(GeometryError::TooFewPoints {
+        what: "residual statistics",
+        got: 0,
+        need: 1,
+    })?;
+    Ok(parts.fold(first, |all, part| all.merge(&part)))
+}
+
 /// Robust estimation of a [`Model`] from `data`.
 ///
 /// Errors: fewer data than `max(SAMPLE_SIZE, min_inliers)`, invalid
@@ -455,10 +651,17 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
     };
     let mut sample: Vec<M::Datum> = Vec::with_capacity(s);
     let mut indices: Vec<usize> = Vec::with_capacity(s);
-    let mut gathered: Vec<M::Datum> = Vec::new();
-    let (mut current, mut trial, mut best_inliers) = (Inliers::default(), Inliers::default(), Inliers::default());
-    // The best model, its score on all data and on the subset.
+    let mut scratch = Scratch::default();
+    let mut best_inliers = Inliers::default();
+    // A hypothesis is scored and locally optimised on the subset when there
+    // is one (and then scored on all data only if it still beats the best
+    // model there), otherwise on all data.
+    let on_subset = !subset.is_empty();
+    let set: &[M::Datum] = if on_subset { &subset } else { data };
+    // The best model, its score on all data and on the subset (zero without
+    // one), and the sums of its inliers.
     let mut best: Option<(M, Score, Score)> = None;
+    let mut best_sums = M::Sums::default();
     let mut needed = params.max_iterations;
     let mut iterations = 0;
 
@@ -477,56 +680,42 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
             continue;
         };
         // Scoring gives up once the cost shows the hypothesis cannot win.
-        let bound = |b: &Score| Scorer::bound(b, params.scoring);
-        if let Some((_, _, best_subset)) = &best
-            && !subset.is_empty()
+        let bound = |b: Option<&Score>| b.map_or(f64::INFINITY, |b| Scorer::bound(b, params.scoring));
+        let bar = best.as_ref().map(|(_, full, sub)| if on_subset { sub } else { full });
+        // On the subset, most hypotheses lose: they are first scored alone,
+        // and only the others again with the sums (or indices) of their inliers.
+        if on_subset
+            && let Some(b) = bar
             && !scorer
-                .score(&model, &subset, bound(best_subset))
-                .is_some_and(|sc| better(&sc, best_subset))
+                .pass::<M, false, false>(&model, set, &mut scratch.trial, bound(Some(b)))
+                .is_some_and(|(sc, _)| better(&sc, b))
         {
             continue;
         }
-        let Some(sc) = scorer.score_collect(
-            &model,
-            data,
-            &mut current,
-            best.as_ref().map_or(f64::INFINITY, |b| bound(&b.1)),
-        ) else {
+        let Some((sc, sums)) = scorer.refit_pass(&model, set, &mut scratch.current, bound(bar)) else {
             continue;
         };
-        if best.as_ref().is_some_and(|(_, b, _)| !better(&sc, b)) {
+        if bar.is_some_and(|b| !better(&sc, b)) {
             continue;
         }
-        let (mut model, mut sc) = (model, sc);
-        // Local optimisation: refit on the inliers while that improves the score.
-        for _ in 0..params.local_optimization {
-            if current.len < s {
-                break;
-            }
-            let refit = if current.len > params.lo_max_points.max(s) {
-                let k = params.lo_max_points.max(s);
-                let inl = current.as_slice();
-                gathered.clear();
-                gathered.extend((0..k).map(|_| data[inl[rng.random_range(0..inl.len())]].clone()));
-                M::fit(&gathered)
-            } else {
-                M::fit_indices(data, current.as_slice())
+        let (model, sc, sums) = local_optimization(&scorer, params, set, (model, sc, sums), &mut scratch, &mut rng);
+        let (full, sums, subset_score) = if on_subset {
+            let best_full = best.as_ref().map(|b| &b.1);
+            let Some((full, sums)) = scorer.refit_pass(&model, data, &mut scratch.current, bound(best_full)) else {
+                continue;
             };
-            let Some(refit) = refit else { break };
-            let Some(rs) = scorer.score_collect(&refit, data, &mut trial, bound(&sc)) else {
-                break;
-            };
-            if !better(&rs, &sc) {
-                break;
+            if best_full.is_some_and(|b| !better(&full, b)) {
+                continue;
             }
-            (model, sc) = (refit, rs);
-            std::mem::swap(&mut current, &mut trial);
-        }
-        let w = sc.inliers as f64 / data.len() as f64;
+            (full, sums, sc)
+        } else {
+            (sc, sums, Score::ZERO)
+        };
+        let w = full.inliers as f64 / data.len() as f64;
         needed = needed_iterations(params.confidence, w, s);
-        let subset_score = scorer.score(&model, &subset, f64::INFINITY).unwrap_or(Score::ZERO);
-        std::mem::swap(&mut best_inliers, &mut current);
-        best = Some((model, sc, subset_score));
+        std::mem::swap(&mut best_inliers, &mut scratch.current);
+        best_sums = sums;
+        best = Some((model, full, subset_score));
     }
 
     let Some((mut model, mut sc, _)) = best else {
@@ -538,27 +727,57 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
     // Final least-squares refit on all inliers, repeated until the inlier
     // set settles. It is not judged by the truncated score: a model tilted
     // within the threshold band can score marginally better while fitting
-    // the inliers worse.
+    // the inliers worse. These passes collect the inliers' indices.
+    // A model with sums writes a refit's inliers over the best model's (if
+    // the refit is not kept, the best model's are collected again below);
+    // one without needs them for its refit and keeps them until then.
+    let mut collected = !M::Sums::KEPT;
     for _ in 0..params.final_refits {
-        if best_inliers.len < s {
+        if sc.inliers < s {
             break;
         }
-        let Some(refit) = M::fit_indices(data, best_inliers.as_slice()) else {
+        let refit = if M::Sums::KEPT {
+            M::fit_sums(&best_sums)
+        } else {
+            M::fit_indices(data, best_inliers.as_slice())
+        };
+        let Some(refit) = refit else {
             break;
         };
-        let Some(rs) = scorer.score_collect(&refit, data, &mut trial, f64::INFINITY) else {
+        let out = if M::Sums::KEPT {
+            collected = false;
+            &mut best_inliers
+        } else {
+            &mut scratch.trial
+        };
+        let Some((rs, refit_sums)) = scorer.pass::<M, true, true>(&refit, data, out, f64::INFINITY) else {
             break;
         };
         // Keep the refit unless it lost a noticeable share of the inliers.
         if (rs.inliers as f64) < 0.99 * sc.inliers as f64 {
             break;
         }
-        let before = best_inliers.len;
-        (model, sc) = (refit, rs);
-        std::mem::swap(&mut best_inliers, &mut trial);
-        if best_inliers.len == before {
+        let before = sc.inliers;
+        (model, sc, best_sums) = (refit, rs, refit_sums);
+        if !M::Sums::KEPT {
+            std::mem::swap(&mut best_inliers, &mut scratch.trial);
+        }
+        collected = true;
+        if sc.inliers == before {
             break;
         }
+    }
+    // The model kept its sums only: one more pass for its inliers' indices
+    // (the same inliers as its score's, so it cannot give up).
+    if !collected
+        && scorer
+            .pass::<M, true, false>(&model, data, &mut best_inliers, f64::INFINITY)
+            .is_none()
+    {
+        return Err(GeometryError::NoConsensus {
+            best_inliers: 0,
+            need: min_inliers,
+        });
     }
     if sc.inliers < min_inliers {
         return Err(GeometryError::NoConsensus {
@@ -566,8 +785,10 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
             need: min_inliers,
         });
     }
-    let inlier_idx = best_inliers.as_slice().to_vec();
-    let inlier_stats = ResidualStats::from_values(inlier_idx.iter().map(|&i| model.residual(&data[i])))?;
+    let mut inlier_idx = best_inliers.slots;
+    inlier_idx.truncate(best_inliers.len);
+    inlier_idx.shrink_to_fit();
+    let inlier_stats = inlier_stats(&model, data, &inlier_idx)?;
     Ok(RansacResult {
         model,
         inliers: inlier_idx,
