@@ -11,7 +11,7 @@ use super::model::{Start, fit_models};
 use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
 use super::root::{narrow_gap_floor, u_bottom};
-use super::rounded::{rounded_groove, square_butt};
+use super::rounded::{rounded_groove, rounded_under_fill, square_butt};
 use super::thickness::{Supports, supports_beside, underside};
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, segment_profile};
 use crate::{GrooveError, GrooveParameter, NoGrooveReason};
@@ -299,12 +299,16 @@ fn measure_pieces(
             }
         }
     }
-    let class = if bottom.is_some() {
-        JointClass::U
-    } else if fl.is_none() || fr.is_none() {
-        JointClass::SingleBevel
-    } else {
-        JointClass::SingleV
+    // A fill over a rounded root: the flanks are a U's or J's walls (its
+    // depth and area are not the flanks' crossing's).
+    let hidden_round =
+        fill.is_some() && bottom.is_none() && d.thickness.is_some_and(|t| rounded_under_fill(&lines, t, params));
+    let class = match (bottom.is_some(), fl.is_none() || fr.is_none()) {
+        (true, _) => JointClass::U,
+        (false, true) if hidden_round => JointClass::J,
+        (false, true) => JointClass::SingleBevel,
+        (false, false) if hidden_round => JointClass::U,
+        (false, false) => JointClass::SingleV,
     };
     Ok(GrooveMeasurement {
         class,
@@ -326,7 +330,7 @@ fn measure_pieces(
         fill,
         centre: nalgebra::center(&d.left_edge, &d.right_edge),
         standard_errors: se,
-        depth_seen: true,
+        depth_seen: !hidden_round,
         segments: segments.to_vec(),
     })
 }

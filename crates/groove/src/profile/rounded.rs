@@ -9,6 +9,7 @@ use nalgebra::{Point2, Vector2};
 use weldscan_geometry::{Line2, fit_line2_tls};
 
 use super::circle::fit_circle;
+use super::derive::Lines;
 use super::lines::{Project, half_step_beyond, sample_spacing, upward};
 use super::measurement::ParameterValues;
 use super::model::SquareSide;
@@ -26,6 +27,30 @@ struct Arc {
     radius: f64,
     tangent: Point2<f64>,
     bottom: Point2<f64>,
+}
+
+/// Whether a partly filled groove read as a flank pair (V, Y, X, K) or a
+/// flank and a square face (single bevel) has a rounded root hidden under
+/// its fill (U, J): its flank lines, continued down to the plates'
+/// underside (`thickness` below each plate's top), stand farther apart
+/// there than `max_root_gap_mm` (the square face's line for a one-sided
+/// preparation). A V's, Y's, X's, K's or bevel's flanks reach its root
+/// (at most a root gap apart at the root; closer together below it); a
+/// U's walls end on their arcs, which turn in towards the root, so the
+/// walls' lines pass the underside about two radii plus the gap apart.
+pub(super) fn rounded_under_fill(lines: &Lines, thickness: f64, params: &GrooveParams) -> bool {
+    let up = upward(&lines.top_l);
+    let across = Vector2::new(up.y, -up.x); // towards growing s
+    // The plate's underside: its top moved down by the thickness.
+    let underside = |top: &Line2| Line2 {
+        normal: top.normal,
+        distance: top.distance - thickness * top.normal.dot(&up),
+    };
+    let at_bottom = |flank: &Line2, top: &Line2| flank.intersection(&underside(top));
+    match (at_bottom(&lines.flank_l, &lines.top_l), at_bottom(&lines.flank_r, &lines.top_r)) {
+        (Some(a), Some(b)) => (b - a).dot(&across) > params.max_root_gap_mm,
+        _ => false,
+    }
 }
 
 /// The plate tops' facing ends: the last sample plus half a spacing (the
