@@ -11,7 +11,7 @@ use super::model::{Start, fit_models};
 use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
 use super::root::{narrow_gap_floor, u_bottom};
-use super::rounded::{rounded_groove, rounded_under_fill, square_butt};
+use super::rounded::{fill_between_walls, rounded_groove, rounded_under_fill, square_butt};
 use super::thickness::{Supports, supports_beside, underside};
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, segment_profile};
 use crate::{GrooveError, GrooveParameter, NoGrooveReason};
@@ -79,7 +79,13 @@ fn measure_pieces(
                 .windows(2)
                 .zip(&supports)
                 .filter_map(|(w, &beside)| square_butt(points, segments, &flat, w[0], w[1], beside, params))
-                .max_by(|a, b| a.root_gap.total_cmp(&b.root_gap));
+                .max_by(|a, b| a.root_gap.total_cmp(&b.root_gap))
+                // A fill between walls too steep to be seen.
+                .or_else(|| {
+                    top_list.windows(2).zip(&supports).find_map(|(w, &beside)| {
+                        fill_between_walls(points, segments, &flat, w[0], w[1], beside, params)
+                    })
+                });
             return butt.ok_or_else(|| missing_parts(segments, params).map_or(e, no));
         }
         other => other?,
@@ -300,9 +306,15 @@ fn measure_pieces(
         }
     }
     // A fill over a rounded root: the flanks are a U's or J's walls (its
-    // depth and area are not the flanks' crossing's).
-    let hidden_round =
-        fill.is_some() && bottom.is_none() && d.thickness.is_some_and(|t| rounded_under_fill(&lines, t, params));
+    // depth and area are not the flanks' crossing's). The plates'
+    // underside lies at most as deep as the support beside them (plates
+    // on bars: above it): the flanks stand farther apart at the underside
+    // than at that depth.
+    let hidden_round = fill.is_some()
+        && bottom.is_none()
+        && d.thickness
+            .or(d0.thickness)
+            .is_some_and(|t| rounded_under_fill(&lines, t, params));
     let class = match (bottom.is_some(), fl.is_none() || fr.is_none()) {
         (true, _) => JointClass::U,
         (false, true) if hidden_round => JointClass::J,

@@ -5,17 +5,20 @@
 //! seen from above at all: a wall is then the tangent from the plate's top
 //! edge to its arc.
 
+use std::cell::OnceCell;
+
 use nalgebra::{Point2, Vector2};
 use weldscan_geometry::{Line2, fit_line2_tls};
 
 use super::circle::fit_circle;
-use super::derive::Lines;
+use super::derive::{Lines, derive};
+use super::fill::fill_surface;
 use super::lines::{Project, half_step_beyond, sample_spacing, upward};
 use super::measurement::ParameterValues;
 use super::model::SquareSide;
 use super::model_rounded::{FITTED, RoundedShape, RoundedStart, fit_rounded};
 use super::root::flat_floor;
-use super::thickness::Supports;
+use super::thickness::{Supports, underside};
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, ThicknessUnseen};
 use crate::GrooveParameter;
 
@@ -47,7 +50,10 @@ pub(super) fn rounded_under_fill(lines: &Lines, thickness: f64, params: &GrooveP
         distance: top.distance - thickness * top.normal.dot(&up),
     };
     let at_bottom = |flank: &Line2, top: &Line2| flank.intersection(&underside(top));
-    match (at_bottom(&lines.flank_l, &lines.top_l), at_bottom(&lines.flank_r, &lines.top_r)) {
+    match (
+        at_bottom(&lines.flank_l, &lines.top_l),
+        at_bottom(&lines.flank_r, &lines.top_r),
+    ) {
         (Some(a), Some(b)) => (b - a).dot(&across) > params.max_root_gap_mm,
         _ => false,
     }
@@ -299,6 +305,18 @@ fn side_arc(
     (toward_edge * 2 >= kept.len()).then_some(arc)
 }
 
+/// Whether `points` lie within half of `min_arc_sagitta_mm` of their
+/// line (or are fewer than three): no arc curving by `min_arc_sagitta_mm`
+/// from its chord lies among them.
+fn straight(points: &[Point2<f64>], params: &GrooveParams) -> bool {
+    points.len() < 3
+        || fit_line2_tls(points).map_or(true, |l| {
+            points
+                .iter()
+                .all(|p| l.signed_distance(p).abs() <= 0.5 * params.min_arc_sagitta_mm)
+        })
+}
+
 /// RMS distance of `points` from the best pair of lines through them, split
 /// once along `s` (each side at least `min_wall_points` samples): how well
 /// a corner explains them; `None` when too few.
@@ -521,24 +539,41 @@ pub(super) fn rounded_groove(
     let (near_l, near_r) = (segments[l].s_range().1, segments[r].s_range().0);
     let mut wall_l = wall(l + 1, &a.top_l, near_l, a.el, -1.0, None);
     let mut wall_r = wall(r - 1, &a.top_r, near_r, a.er, 1.0, None);
-    // Each side's circle search, once (its walls only pick its points).
-    let search = |pts: &[Point2<f64>], ext: &[Point2<f64>]| msac_circle(if pts.len() >= 3 { pts } else { ext }, params);
-    let (found_l, found_r) = (search(&left_pts, &left_ext), search(&right_pts, &right_ext));
-    let sides = |found: Option<(Point2<f64>, f64)>, pts: &[Point2<f64>], ext: &[Point2<f64>]| {
-        (
-            found.and_then(|c| refit_circle(c, pts, params)),
-            found.and_then(|c| refit_circle(c, ext, params)),
-        )
+    // Each side's circle search, once (its walls only pick its points),
+    // and only where its points curve: not where they and the lowest
+    // points up to the middle each lie on a line (a flank and its
+    // bottom corner or floor; the search costs most of a plain V's
+    // measurement).
+    let (left_rest, right_rest) = (pick(&|x| x >= low_s0 && x < mid), pick(&|x| x > mid && x <= low_s1));
+    let search = |pts: &[Point2<f64>], ext: &[Point2<f64>], rest: &[Point2<f64>]| {
+        let curved = !(straight(pts, params) && straight(rest, params));
+        curved
+            .then(|| msac_circle(if pts.len() >= 3 { pts } else { ext }, params))
+            .flatten()
     };
-    let (circle_l, circle_r) = (
-        sides(found_l, &left_pts, &left_ext),
-        sides(found_r, &right_pts, &right_ext),
+    let (found_l, found_r) = (
+        search(&left_pts, &left_ext, &left_rest),
+        search(&right_pts, &right_ext, &right_rest),
     );
-    let find = |(c, ce): (Option<Circle>, Option<Circle>), pts: &[Point2<f64>], ext: &[Point2<f64>], w: Wall| {
-        side_arc(pts, c, w, a.up, params).or_else(|| side_arc(ext, ce, w, a.up, params))
+    // Refit on the side's points, and on its points up to the middle only
+    // when those are looked at (once).
+    let (circle_l, circle_r) = (
+        found_l.and_then(|c| refit_circle(c, &left_pts, params)),
+        found_r.and_then(|c| refit_circle(c, &right_pts, params)),
+    );
+    let (ext_l, ext_r) = (OnceCell::new(), OnceCell::new());
+    let find = |c: Option<Circle>,
+                (found, cell): (Option<Circle>, &OnceCell<Option<Circle>>),
+                pts: &[Point2<f64>],
+                ext: &[Point2<f64>],
+                w: Wall| {
+        side_arc(pts, c, w, a.up, params).or_else(|| {
+            let ce = *cell.get_or_init(|| found.and_then(|f| refit_circle(f, ext, params)));
+            side_arc(ext, ce, w, a.up, params)
+        })
     };
-    let mut arc_l = find(circle_l, &left_pts, &left_ext, wall_l);
-    let mut arc_r = find(circle_r, &right_pts, &right_ext, wall_r);
+    let mut arc_l = find(circle_l, (found_l, &ext_l), &left_pts, &left_ext, wall_l);
+    let mut arc_r = find(circle_r, (found_r, &ext_r), &right_pts, &right_ext, wall_r);
     // A seen wall's piece holds arc points near the tangent point and top
     // points near the edge: refit it without them, then the arcs again.
     let refit = |k: usize, w: Wall, arc: Option<Arc>| -> Option<Line2> {
@@ -554,11 +589,11 @@ pub(super) fn rounded_groove(
         let (line_l, line_r) = (refit(l + 1, wall_l, arc_l), refit(r - 1, wall_r, arc_r));
         if line_l.is_some() {
             wall_l = wall(l + 1, &a.top_l, near_l, a.el, -1.0, line_l);
-            arc_l = find(circle_l, &left_pts, &left_ext, wall_l);
+            arc_l = find(circle_l, (found_l, &ext_l), &left_pts, &left_ext, wall_l);
         }
         if line_r.is_some() {
             wall_r = wall(r - 1, &a.top_r, near_r, a.er, 1.0, line_r);
-            arc_r = find(circle_r, &right_pts, &right_ext, wall_r);
+            arc_r = find(circle_r, (found_r, &ext_r), &right_pts, &right_ext, wall_r);
         }
     }
     let a = Around {
@@ -722,6 +757,127 @@ pub(super) fn rounded_groove(
         }
     }
     Some(m)
+}
+
+/// A partly filled U or J whose walls are not seen (steeper than the
+/// view: no samples on them, or too few for a piece) between the tops `l`
+/// and `r`: only flat pieces between them (the fill), below both tops,
+/// the edges farther apart than `max_root_gap_mm`. Each side's wall runs
+/// from its edge to the fill's end there (half a sample spacing beyond the
+/// outermost sample below the tops; the wall is steeper than that line
+/// where the fill's end is shadowed, and a wall with a stray sample near
+/// its edge reads as a square face): a square face where that end lies
+/// within `end_hole_mm` of the normal through the edge (as
+/// [`fill_reaches_face`] ends a fill on a bevel's square face), else a
+/// wall. One wall and a square face are a J, two walls a U, both only
+/// where the walls pass the plates' underside farther apart than a root
+/// gap ([`rounded_under_fill`]) and the fill lies above the underside by
+/// more than twice the line threshold (else it is the support seen
+/// between two plates far apart). Depth and area are not seen; the bevels
+/// are the lines' from the edges to the fill's ends. `None` otherwise;
+/// `supports` as for [`rounded_groove`].
+///
+/// [`fill_reaches_face`]: super::fill::fill_reaches_face
+pub(super) fn fill_between_walls(
+    points: &[Point2<f64>],
+    segments: &[Segment],
+    flat: &[bool],
+    l: usize,
+    r: usize,
+    supports: Supports,
+    params: &GrooveParams,
+) -> Option<GrooveMeasurement> {
+    if r <= l + 1 || (l + 1..r).any(|k| !flat[k]) {
+        return None;
+    }
+    let a = around(segments, l, r, supports, params);
+    let across = Vector2::new(a.up.y, -a.up.x); // towards growing s
+    if (a.er - a.el).dot(&across) <= params.max_root_gap_mm {
+        return None;
+    }
+    let level = |p: &Point2<f64>| a.top_l.signed_distance(p) * a.top_l.normal.y.signum();
+    let mut fill: Vec<Point2<f64>> = points
+        .iter()
+        .copied()
+        .filter(|p| p.x > a.el.x && p.x < a.er.x && level(p) < -2.0 * params.line_threshold_mm)
+        .collect();
+    if fill.len() < params.min_segment_points {
+        return None;
+    }
+    fill.sort_by(|p, q| p.x.total_cmp(&q.x));
+    let step = sample_spacing(&fill);
+    let first = half_step_beyond(fill[0], -across, step);
+    let last = half_step_beyond(fill[fill.len() - 1], across, step);
+    // The wall from `edge` to the fill's end `end` (`inward`: the
+    // direction into the groove), or the square face through the edge.
+    let wall = |edge: Point2<f64>, end: Point2<f64>, inward: Vector2<f64>| -> Option<(Line2, bool)> {
+        if (end - edge).dot(&inward) > params.end_hole_mm {
+            Some((Line2::through(&edge, &end).ok()?, true))
+        } else {
+            let n = a.top_l.direction();
+            Some((
+                Line2 {
+                    normal: nalgebra::Unit::new_unchecked(n),
+                    distance: n.dot(&edge.coords),
+                },
+                false,
+            ))
+        }
+    };
+    let (flank_l, wall_l) = wall(a.el, first, across)?;
+    let (flank_r, wall_r) = wall(a.er, last, -across)?;
+    let class = match (wall_l, wall_r) {
+        (true, true) => JointClass::U,
+        (true, false) | (false, true) => JointClass::J,
+        (false, false) => return None,
+    };
+    let lines = Lines {
+        top_l: a.top_l,
+        flank_l,
+        flank_r,
+        top_r: a.top_r,
+        support: supports,
+        ends: None,
+        floor: None,
+        bottom: None,
+        meets_floor: false,
+    };
+    let d0 = derive(&lines)?;
+    let (support, thickness_unseen) = underside(&lines, &d0, params);
+    let lines = Lines { support, ..lines };
+    let d = derive(&lines)?;
+    // The plates' underside lies at most as deep as the support beside them.
+    let bound = d.thickness.or(d0.thickness)?;
+    if !rounded_under_fill(&lines, bound, params) {
+        return None;
+    }
+    let fill = fill_surface(points, &lines, &d, (None, None), a.up, params)?;
+    if fill.depth >= bound - 2.0 * params.line_threshold_mm {
+        return None;
+    }
+    Some(GrooveMeasurement {
+        class,
+        left_edge: d.left_edge,
+        right_edge: d.right_edge,
+        root: d.root,
+        top_width: d.top_width,
+        depth: d.depth,
+        left_bevel: d.left_bevel,
+        right_bevel: d.right_bevel,
+        included_angle: d.included,
+        root_gap: 0.0,
+        root_face: None,
+        bottom_radius: None,
+        misalignment: d.misalignment,
+        area: d.area,
+        thickness: d.thickness,
+        thickness_unseen,
+        fill: Some(fill),
+        centre: nalgebra::center(&d.left_edge, &d.right_edge),
+        standard_errors: ParameterValues::default(),
+        depth_seen: false,
+        segments: segments.to_vec(),
+    })
 }
 
 /// The angle of a plate top's direction towards growing `s`.
