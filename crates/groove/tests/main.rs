@@ -459,10 +459,12 @@ fn filled_u_or_j(j: bool, beta: f64, r: f64, fill: f64, walls_seen: bool) -> Vec
 #[test]
 fn a_filled_u_or_j_is_told_from_a_v_or_bevel_by_where_its_walls_pass_the_underside() {
     let p = GrooveParams::default();
-    let beta = 10f64.to_radians();
-    // Arcs (R 6, tangent 3.5 mm above the root face) under a fill 8.5 mm
-    // above it: the walls' lines pass the underside ~10 mm (U) and ~6.8 mm
-    // (J, from the square face) apart, more than a root gap.
+    // Walls at 14° (a J's wall within `flat_angle`, 10°, of its square
+    // face is taken for a square face when seen).
+    let beta = 14f64.to_radians();
+    // Arcs (R 6, tangent 4.5 mm above the root face) under a fill 8.5 mm
+    // above it: the walls' lines pass the underside ~10.6 mm (U) and ~6.3
+    // mm (J, from the square face) apart, more than a root gap.
     for (j, class) in [(false, JointClass::U), (true, JointClass::J)] {
         for seen in [true, false] {
             let m = measure_profile(&filled_u_or_j(j, beta, 6.0, 10.0, seen), &p)
@@ -483,7 +485,7 @@ fn a_filled_u_or_j_is_told_from_a_v_or_bevel_by_where_its_walls_pass_the_undersi
             }
         }
     }
-    // A V with flanks as steep (10°) reaching its 2 mm gap at the
+    // A V with flanks as steep (14°) reaching its 2 mm gap at the
     // underside, filled as high: a V.
     let v: Vec<Point2<f64>> = (0..1800)
         .map(|k| -45.025 + 0.05 * k as f64)

@@ -306,8 +306,9 @@ fn side_arc(
 }
 
 /// Whether `points` lie within half of `min_arc_sagitta_mm` of their
-/// line (or are fewer than three): no arc curving by `min_arc_sagitta_mm`
-/// from its chord lies among them.
+/// line (or are fewer than three): they show no curvature an arc of
+/// [`side_arc`] needs (its points farther than `min_arc_sagitta_mm` from
+/// their chord).
 fn straight(points: &[Point2<f64>], params: &GrooveParams) -> bool {
     points.len() < 3
         || fit_line2_tls(points).map_or(true, |l| {
