@@ -421,9 +421,8 @@ fn bad_settings_are_refused_by_name_not_by_a_panic() {
 /// (h = −20 beyond |s| = 35), walls at `beta` from the plate normal, arcs
 /// of radius `r` whose lowest points lie on the 1.5 mm root face's top at
 /// the 2 mm gap's edges, filled flat `fill` mm below the tops (the arcs
-/// under the fill), sampled every 0.05 mm over ±45 mm; `walls_seen` false
-/// drops the samples on the walls (too steep to be seen).
-fn filled_u_or_j(j: bool, beta: f64, r: f64, fill: f64, walls_seen: bool) -> Vec<Point2<f64>> {
+/// under the fill), sampled every 0.05 mm over ±45 mm.
+fn filled_u_or_j(j: bool, beta: f64, r: f64, fill: f64) -> Vec<Point2<f64>> {
     let (t, c, b) = (20.0, 1.5, 2.0);
     let xf = 0.5 * b;
     let (ax, ay) = (xf + r * beta.cos(), c + r - r * beta.sin());
@@ -442,7 +441,7 @@ fn filled_u_or_j(j: bool, beta: f64, r: f64, fill: f64, walls_seen: bool) -> Vec
     };
     (0..1800)
         .map(|k| -45.025 + 0.05 * k as f64)
-        .filter_map(|s: f64| {
+        .map(|s: f64| {
             let square = j && s > 0.0;
             let (h, inside) = match (s.abs() > 35.0, square) {
                 (true, _) => (0.0, false),
@@ -450,8 +449,7 @@ fn filled_u_or_j(j: bool, beta: f64, r: f64, fill: f64, walls_seen: bool) -> Vec
                 (false, false) => (rounded(s.abs()), s.abs() < edge),
             };
             let h = if inside { h.max(t - fill) } else { h };
-            let on_wall = inside && h > t - fill + 1e-9;
-            (walls_seen || !on_wall).then_some(Point2::new(s, h - t))
+            Point2::new(s, h - t)
         })
         .collect()
 }
@@ -466,24 +464,19 @@ fn a_filled_u_or_j_is_told_from_a_v_or_bevel_by_where_its_walls_pass_the_undersi
     // above it: the walls' lines pass the underside ~10.6 mm (U) and ~6.3
     // mm (J, from the square face) apart, more than a root gap.
     for (j, class) in [(false, JointClass::U), (true, JointClass::J)] {
-        for seen in [true, false] {
-            let m = measure_profile(&filled_u_or_j(j, beta, 6.0, 10.0, seen), &p)
-                .unwrap_or_else(|e| panic!("J {j} walls seen {seen}: {e}"));
-            assert_eq!(m.class, class, "J {j} walls seen {seen}");
-            assert!(m.fill_surface().is_some());
-            // The root is under the fill: no depth, area or radius.
-            assert_eq!(m.value(GrooveParameter::Depth), None);
-            assert_eq!(m.value(GrooveParameter::Area), None);
-            assert_eq!(m.bottom_radius, None);
-            assert!((m.thickness.unwrap() - 20.0).abs() < 1e-6);
-            if seen {
-                assert!(
-                    (m.left_bevel - beta).abs().to_degrees() < 0.05,
-                    "β {}",
-                    m.left_bevel.to_degrees()
-                );
-            }
-        }
+        let m = measure_profile(&filled_u_or_j(j, beta, 6.0, 10.0), &p).unwrap_or_else(|e| panic!("J {j}: {e}"));
+        assert_eq!(m.class, class, "J {j}");
+        assert!(m.fill_surface().is_some());
+        // The root is under the fill: no depth, area or radius.
+        assert_eq!(m.value(GrooveParameter::Depth), None);
+        assert_eq!(m.value(GrooveParameter::Area), None);
+        assert_eq!(m.bottom_radius, None);
+        assert!((m.thickness.unwrap() - 20.0).abs() < 1e-6);
+        assert!(
+            (m.left_bevel - beta).abs().to_degrees() < 0.05,
+            "β {}",
+            m.left_bevel.to_degrees()
+        );
     }
     // A V with flanks as steep (14°) reaching its 2 mm gap at the
     // underside, filled as high: a V.
@@ -502,13 +495,4 @@ fn a_filled_u_or_j_is_told_from_a_v_or_bevel_by_where_its_walls_pass_the_undersi
     let m = measure_profile(&v, &p).unwrap();
     assert_eq!(m.class, JointClass::SingleV);
     assert!(m.fill_surface().is_some());
-    // Plates 20 mm apart on the table, nothing between: the table, no fill.
-    let apart: Vec<Point2<f64>> = (0..1800)
-        .map(|k| -45.025 + 0.05 * k as f64)
-        .map(|s: f64| Point2::new(s, if s.abs() < 10.0 || s.abs() > 35.0 { -20.0 } else { 0.0 }))
-        .collect();
-    assert!(
-        measure_profile(&apart, &p).is_ok_and(|m| !matches!(m.class, JointClass::U | JointClass::J))
-            || measure_profile(&apart, &p).is_err()
-    );
 }

@@ -11,7 +11,7 @@ use super::model::{Start, fit_models};
 use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
 use super::root::{narrow_gap_floor, u_bottom};
-use super::rounded::{fill_between_walls, rounded_groove, rounded_under_fill, square_butt};
+use super::rounded::{rounded_groove, rounded_under_fill, square_butt};
 use super::thickness::{Supports, supports_beside, underside};
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, segment_profile};
 use crate::{GrooveError, GrooveParameter, NoGrooveReason};
@@ -79,13 +79,7 @@ fn measure_pieces(
                 .windows(2)
                 .zip(&supports)
                 .filter_map(|(w, &beside)| square_butt(points, segments, &flat, w[0], w[1], beside, params))
-                .max_by(|a, b| a.root_gap.total_cmp(&b.root_gap))
-                // A fill between walls too steep to be seen.
-                .or_else(|| {
-                    top_list.windows(2).zip(&supports).find_map(|(w, &beside)| {
-                        fill_between_walls(points, segments, &flat, w[0], w[1], beside, params)
-                    })
-                });
+                .max_by(|a, b| a.root_gap.total_cmp(&b.root_gap));
             return butt.ok_or_else(|| missing_parts(segments, params).map_or(e, no));
         }
         other => other?,

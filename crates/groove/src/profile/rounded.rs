@@ -11,14 +11,13 @@ use nalgebra::{Point2, Vector2};
 use weldscan_geometry::{Line2, fit_line2_tls};
 
 use super::circle::fit_circle;
-use super::derive::{Lines, derive};
-use super::fill::fill_surface;
+use super::derive::Lines;
 use super::lines::{Project, half_step_beyond, sample_spacing, upward};
 use super::measurement::ParameterValues;
 use super::model::SquareSide;
 use super::model_rounded::{FITTED, RoundedShape, RoundedStart, fit_rounded};
 use super::root::flat_floor;
-use super::thickness::{Supports, underside};
+use super::thickness::Supports;
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, ThicknessUnseen};
 use crate::GrooveParameter;
 
@@ -758,127 +757,6 @@ pub(super) fn rounded_groove(
         }
     }
     Some(m)
-}
-
-/// A partly filled U or J whose walls are not seen (steeper than the
-/// view: no samples on them, or too few for a piece) between the tops `l`
-/// and `r`: only flat pieces between them (the fill), below both tops,
-/// the edges farther apart than `max_root_gap_mm`. Each side's wall runs
-/// from its edge to the fill's end there (half a sample spacing beyond the
-/// outermost sample below the tops; the wall is steeper than that line
-/// where the fill's end is shadowed, and a wall with a stray sample near
-/// its edge reads as a square face): a square face where that end lies
-/// within `end_hole_mm` of the normal through the edge (as
-/// [`fill_reaches_face`] ends a fill on a bevel's square face), else a
-/// wall. One wall and a square face are a J, two walls a U, both only
-/// where the walls pass the plates' underside farther apart than a root
-/// gap ([`rounded_under_fill`]) and the fill lies above the underside by
-/// more than twice the line threshold (else it is the support seen
-/// between two plates far apart). Depth and area are not seen; the bevels
-/// are the lines' from the edges to the fill's ends. `None` otherwise;
-/// `supports` as for [`rounded_groove`].
-///
-/// [`fill_reaches_face`]: super::fill::fill_reaches_face
-pub(super) fn fill_between_walls(
-    points: &[Point2<f64>],
-    segments: &[Segment],
-    flat: &[bool],
-    l: usize,
-    r: usize,
-    supports: Supports,
-    params: &GrooveParams,
-) -> Option<GrooveMeasurement> {
-    if r <= l + 1 || (l + 1..r).any(|k| !flat[k]) {
-        return None;
-    }
-    let a = around(segments, l, r, supports, params);
-    let across = Vector2::new(a.up.y, -a.up.x); // towards growing s
-    if (a.er - a.el).dot(&across) <= params.max_root_gap_mm {
-        return None;
-    }
-    let level = |p: &Point2<f64>| a.top_l.signed_distance(p) * a.top_l.normal.y.signum();
-    let mut fill: Vec<Point2<f64>> = points
-        .iter()
-        .copied()
-        .filter(|p| p.x > a.el.x && p.x < a.er.x && level(p) < -2.0 * params.line_threshold_mm)
-        .collect();
-    if fill.len() < params.min_segment_points {
-        return None;
-    }
-    fill.sort_by(|p, q| p.x.total_cmp(&q.x));
-    let step = sample_spacing(&fill);
-    let first = half_step_beyond(fill[0], -across, step);
-    let last = half_step_beyond(fill[fill.len() - 1], across, step);
-    // The wall from `edge` to the fill's end `end` (`inward`: the
-    // direction into the groove), or the square face through the edge.
-    let wall = |edge: Point2<f64>, end: Point2<f64>, inward: Vector2<f64>| -> Option<(Line2, bool)> {
-        if (end - edge).dot(&inward) > params.end_hole_mm {
-            Some((Line2::through(&edge, &end).ok()?, true))
-        } else {
-            let n = a.top_l.direction();
-            Some((
-                Line2 {
-                    normal: nalgebra::Unit::new_unchecked(n),
-                    distance: n.dot(&edge.coords),
-                },
-                false,
-            ))
-        }
-    };
-    let (flank_l, wall_l) = wall(a.el, first, across)?;
-    let (flank_r, wall_r) = wall(a.er, last, -across)?;
-    let class = match (wall_l, wall_r) {
-        (true, true) => JointClass::U,
-        (true, false) | (false, true) => JointClass::J,
-        (false, false) => return None,
-    };
-    let lines = Lines {
-        top_l: a.top_l,
-        flank_l,
-        flank_r,
-        top_r: a.top_r,
-        support: supports,
-        ends: None,
-        floor: None,
-        bottom: None,
-        meets_floor: false,
-    };
-    let d0 = derive(&lines)?;
-    let (support, thickness_unseen) = underside(&lines, &d0, params);
-    let lines = Lines { support, ..lines };
-    let d = derive(&lines)?;
-    // The plates' underside lies at most as deep as the support beside them.
-    let bound = d.thickness.or(d0.thickness)?;
-    if !rounded_under_fill(&lines, bound, params) {
-        return None;
-    }
-    let fill = fill_surface(points, &lines, &d, (None, None), a.up, params)?;
-    if fill.depth >= bound - 2.0 * params.line_threshold_mm {
-        return None;
-    }
-    Some(GrooveMeasurement {
-        class,
-        left_edge: d.left_edge,
-        right_edge: d.right_edge,
-        root: d.root,
-        top_width: d.top_width,
-        depth: d.depth,
-        left_bevel: d.left_bevel,
-        right_bevel: d.right_bevel,
-        included_angle: d.included,
-        root_gap: 0.0,
-        root_face: None,
-        bottom_radius: None,
-        misalignment: d.misalignment,
-        area: d.area,
-        thickness: d.thickness,
-        thickness_unseen,
-        fill: Some(fill),
-        centre: nalgebra::center(&d.left_edge, &d.right_edge),
-        standard_errors: ParameterValues::default(),
-        depth_seen: false,
-        segments: segments.to_vec(),
-    })
 }
 
 /// The angle of a plate top's direction towards growing `s`.
