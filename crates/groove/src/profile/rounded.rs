@@ -5,10 +5,13 @@
 //! seen from above at all: a wall is then the tangent from the plate's top
 //! edge to its arc.
 
+use std::cell::OnceCell;
+
 use nalgebra::{Point2, Vector2};
 use weldscan_geometry::{Line2, fit_line2_tls};
 
 use super::circle::fit_circle;
+use super::derive::Lines;
 use super::lines::{Project, half_step_beyond, sample_spacing, upward};
 use super::measurement::ParameterValues;
 use super::model::SquareSide;
@@ -26,6 +29,33 @@ struct Arc {
     radius: f64,
     tangent: Point2<f64>,
     bottom: Point2<f64>,
+}
+
+/// Whether a partly filled groove read as a flank pair (V, Y, X, K) or a
+/// flank and a square face (single bevel) has a rounded root hidden under
+/// its fill (U, J): its flank lines, continued down to the plates'
+/// underside (`thickness` below each plate's top), stand farther apart
+/// there than `max_root_gap_mm` (the square face's line for a one-sided
+/// preparation). A V's, Y's, X's, K's or bevel's flanks reach its root
+/// (at most a root gap apart at the root; closer together below it); a
+/// U's walls end on their arcs, which turn in towards the root, so the
+/// walls' lines pass the underside about two radii plus the gap apart.
+pub(super) fn rounded_under_fill(lines: &Lines, thickness: f64, params: &GrooveParams) -> bool {
+    let up = upward(&lines.top_l);
+    let across = Vector2::new(up.y, -up.x); // towards growing s
+    // The plate's underside: its top moved down by the thickness.
+    let underside = |top: &Line2| Line2 {
+        normal: top.normal,
+        distance: top.distance - thickness * top.normal.dot(&up),
+    };
+    let at_bottom = |flank: &Line2, top: &Line2| flank.intersection(&underside(top));
+    match (
+        at_bottom(&lines.flank_l, &lines.top_l),
+        at_bottom(&lines.flank_r, &lines.top_r),
+    ) {
+        (Some(a), Some(b)) => (b - a).dot(&across) > params.max_root_gap_mm,
+        _ => false,
+    }
 }
 
 /// The plate tops' facing ends: the last sample plus half a spacing (the
@@ -274,6 +304,19 @@ fn side_arc(
     (toward_edge * 2 >= kept.len()).then_some(arc)
 }
 
+/// Whether `points` lie within half of `min_arc_sagitta_mm` of their
+/// line (or are fewer than three): they show no curvature an arc of
+/// [`side_arc`] needs (its points farther than `min_arc_sagitta_mm` from
+/// their chord).
+fn straight(points: &[Point2<f64>], params: &GrooveParams) -> bool {
+    points.len() < 3
+        || fit_line2_tls(points).map_or(true, |l| {
+            points
+                .iter()
+                .all(|p| l.signed_distance(p).abs() <= 0.5 * params.min_arc_sagitta_mm)
+        })
+}
+
 /// RMS distance of `points` from the best pair of lines through them, split
 /// once along `s` (each side at least `min_wall_points` samples): how well
 /// a corner explains them; `None` when too few.
@@ -496,24 +539,41 @@ pub(super) fn rounded_groove(
     let (near_l, near_r) = (segments[l].s_range().1, segments[r].s_range().0);
     let mut wall_l = wall(l + 1, &a.top_l, near_l, a.el, -1.0, None);
     let mut wall_r = wall(r - 1, &a.top_r, near_r, a.er, 1.0, None);
-    // Each side's circle search, once (its walls only pick its points).
-    let search = |pts: &[Point2<f64>], ext: &[Point2<f64>]| msac_circle(if pts.len() >= 3 { pts } else { ext }, params);
-    let (found_l, found_r) = (search(&left_pts, &left_ext), search(&right_pts, &right_ext));
-    let sides = |found: Option<(Point2<f64>, f64)>, pts: &[Point2<f64>], ext: &[Point2<f64>]| {
-        (
-            found.and_then(|c| refit_circle(c, pts, params)),
-            found.and_then(|c| refit_circle(c, ext, params)),
-        )
+    // Each side's circle search, once (its walls only pick its points),
+    // and only where its points curve: not where they and the lowest
+    // points up to the middle each lie on a line (a flank and its
+    // bottom corner or floor; the search costs most of a plain V's
+    // measurement).
+    let (left_rest, right_rest) = (pick(&|x| x >= low_s0 && x < mid), pick(&|x| x > mid && x <= low_s1));
+    let search = |pts: &[Point2<f64>], ext: &[Point2<f64>], rest: &[Point2<f64>]| {
+        let curved = !(straight(pts, params) && straight(rest, params));
+        curved
+            .then(|| msac_circle(if pts.len() >= 3 { pts } else { ext }, params))
+            .flatten()
     };
-    let (circle_l, circle_r) = (
-        sides(found_l, &left_pts, &left_ext),
-        sides(found_r, &right_pts, &right_ext),
+    let (found_l, found_r) = (
+        search(&left_pts, &left_ext, &left_rest),
+        search(&right_pts, &right_ext, &right_rest),
     );
-    let find = |(c, ce): (Option<Circle>, Option<Circle>), pts: &[Point2<f64>], ext: &[Point2<f64>], w: Wall| {
-        side_arc(pts, c, w, a.up, params).or_else(|| side_arc(ext, ce, w, a.up, params))
+    // Refit on the side's points, and on its points up to the middle only
+    // when those are looked at (once).
+    let (circle_l, circle_r) = (
+        found_l.and_then(|c| refit_circle(c, &left_pts, params)),
+        found_r.and_then(|c| refit_circle(c, &right_pts, params)),
+    );
+    let (ext_l, ext_r) = (OnceCell::new(), OnceCell::new());
+    let find = |c: Option<Circle>,
+                (found, cell): (Option<Circle>, &OnceCell<Option<Circle>>),
+                pts: &[Point2<f64>],
+                ext: &[Point2<f64>],
+                w: Wall| {
+        side_arc(pts, c, w, a.up, params).or_else(|| {
+            let ce = *cell.get_or_init(|| found.and_then(|f| refit_circle(f, ext, params)));
+            side_arc(ext, ce, w, a.up, params)
+        })
     };
-    let mut arc_l = find(circle_l, &left_pts, &left_ext, wall_l);
-    let mut arc_r = find(circle_r, &right_pts, &right_ext, wall_r);
+    let mut arc_l = find(circle_l, (found_l, &ext_l), &left_pts, &left_ext, wall_l);
+    let mut arc_r = find(circle_r, (found_r, &ext_r), &right_pts, &right_ext, wall_r);
     // A seen wall's piece holds arc points near the tangent point and top
     // points near the edge: refit it without them, then the arcs again.
     let refit = |k: usize, w: Wall, arc: Option<Arc>| -> Option<Line2> {
@@ -529,11 +589,11 @@ pub(super) fn rounded_groove(
         let (line_l, line_r) = (refit(l + 1, wall_l, arc_l), refit(r - 1, wall_r, arc_r));
         if line_l.is_some() {
             wall_l = wall(l + 1, &a.top_l, near_l, a.el, -1.0, line_l);
-            arc_l = find(circle_l, &left_pts, &left_ext, wall_l);
+            arc_l = find(circle_l, (found_l, &ext_l), &left_pts, &left_ext, wall_l);
         }
         if line_r.is_some() {
             wall_r = wall(r - 1, &a.top_r, near_r, a.er, 1.0, line_r);
-            arc_r = find(circle_r, &right_pts, &right_ext, wall_r);
+            arc_r = find(circle_r, (found_r, &ext_r), &right_pts, &right_ext, wall_r);
         }
     }
     let a = Around {
