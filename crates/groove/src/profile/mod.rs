@@ -24,6 +24,7 @@ mod params;
 mod root;
 mod rounded;
 mod segment;
+mod square;
 mod template;
 mod thickness;
 

@@ -1,0 +1,184 @@
+//! A square butt (I): a gap between two plate tops, no flanks.
+
+use nalgebra::{Point2, Vector2};
+use weldscan_geometry::Line2;
+
+use super::lines::{Project, half_step_beyond, sample_spacing};
+use super::measurement::ParameterValues;
+use super::rounded::{Around, around, floor_between};
+use super::thickness::Supports;
+use super::{GrooveMeasurement, GrooveParams, JointClass, Segment};
+
+/// The end of a plate top's samples at `edge` (its piece's end, half a
+/// spacing beyond its last sample), towards `other` (the other top's
+/// edge): the samples beyond `edge` within the line threshold of `top`,
+/// each within `max_gap_mm` of the previous, the last one moved on by half
+/// their spacing; `edge` when there are none.
+fn top_end(
+    points: &[Point2<f64>],
+    top: &Line2,
+    edge: Point2<f64>,
+    other: Point2<f64>,
+    params: &GrooveParams,
+) -> Point2<f64> {
+    let side = (other.x - edge.x).signum();
+    let mut beyond: Vec<Point2<f64>> = points
+        .iter()
+        .copied()
+        .filter(|p| (p.x - edge.x) * side > 0.0 && (p.x - other.x) * side < 0.0)
+        .filter(|p| top.signed_distance(p).abs() <= params.line_threshold_mm)
+        .collect();
+    beyond.sort_by(|a, b| ((a.x - edge.x) * side).total_cmp(&((b.x - edge.x) * side)));
+    let mut run = vec![edge];
+    for p in beyond {
+        if (p.x - run[run.len() - 1].x).abs() > params.max_gap_mm {
+            break;
+        }
+        run.push(p);
+    }
+    if run.len() < 2 {
+        return edge;
+    }
+    let last = run[run.len() - 1];
+    let step = sample_spacing(&run[1..]);
+    top.project(&half_step_beyond(last, Vector2::new(side, 0.0), step))
+}
+
+/// A square butt (I) between the tops `l` and `r` with only flat pieces
+/// (a floor) or nothing between them: the gap between their edges, wider
+/// than `min_root_gap_mm` and at most `max_root_gap_mm`. Its depth
+/// is the floor seen through the gap
+/// (the support under the plates) or the thickness to the support beside
+/// them; neither seen (the gap a hole, nothing beside): depth and area
+/// unknown. `supports` as for [`rounded_groove`].
+pub(super) fn square_butt(
+    points: &[Point2<f64>],
+    segments: &[Segment],
+    flat: &[bool],
+    l: usize,
+    r: usize,
+    supports: Supports,
+    params: &GrooveParams,
+) -> Option<GrooveMeasurement> {
+    if (l + 1..r).any(|k| !flat[k]) {
+        return None;
+    }
+    let a = around(segments, l, r, supports, params);
+    // The tops' own samples the pieces left out at the edges (a few points
+    // off a piece's fit) belong to them.
+    let a = Around {
+        el: top_end(points, &a.top_l, a.el, a.er, params),
+        er: top_end(points, &a.top_r, a.er, a.el, params),
+        ..a
+    };
+    let top_l = a.top_l;
+    let gap = (a.er - a.el).dot(&top_l.direction());
+    if gap < params.min_root_gap_mm || gap > params.max_root_gap_mm {
+        return None;
+    }
+    // Nothing at the tops' level between the edges.
+    let level = |p: &Point2<f64>| top_l.signed_distance(p) * top_l.normal.y.signum();
+    if points
+        .iter()
+        .any(|p| p.x > a.el.x && p.x < a.er.x && level(p) > -params.top_band_mm)
+    {
+        return None;
+    }
+    let floor = floor_between(points, a.el, a.er, &top_l, params);
+    let centre = nalgebra::center(&a.el, &a.er);
+    // The floor seen through the gap is the plates' underside; else the
+    // support beside them, where they rest on it (their faces are not
+    // seen: nothing lower than the edges is known).
+    // Depths below the left top (the edges' midpoint lies half the hi-lo
+    // off it).
+    let floor_depth = floor.map(|f| top_l.signed_distance(&f.project(&centre)).abs());
+    let (thickness, thickness_unseen) = match floor_depth {
+        Some(f) => (a.thickness(f, None, params).0.or(Some(f)), None),
+        None => a.thickness(0.0, None, params),
+    };
+    let seen = floor_depth.or(thickness);
+    let depth = seen.unwrap_or(0.0);
+    Some(GrooveMeasurement {
+        class: JointClass::SquareButt,
+        left_edge: a.el,
+        right_edge: a.er,
+        root: top_l.project(&centre) - a.up * depth,
+        top_width: (a.er - a.el).dot(&top_l.direction()).abs(),
+        depth,
+        left_bevel: 0.0,
+        right_bevel: 0.0,
+        included_angle: 0.0,
+        root_gap: gap,
+        root_face: None,
+        bottom_radius: None,
+        misalignment: a.misalignment,
+        // Between the square faces: the left one `depth` high, the right
+        // one higher by the hi-lo.
+        area: gap * (depth + 0.5 * a.misalignment),
+        thickness,
+        thickness_unseen,
+        fill: None,
+        centre,
+        standard_errors: ParameterValues::default(),
+        depth_seen: seen.is_some(),
+        segments: segments.to_vec(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{GrooveParameter, GrooveParams, JointClass, measure_profile};
+    use nalgebra::Point2;
+
+    /// Samples of `h(s)` every 0.05 mm over ±40 mm, offset by half a
+    /// spacing from the integers (an edge at an integer lies midway).
+    fn sampled(h: impl Fn(f64) -> Option<f64>) -> Vec<Point2<f64>> {
+        (0..1600)
+            .map(|k| -40.025 + 0.05 * k as f64)
+            .filter_map(|s| h(s).map(|v| Point2::new(s, v)))
+            .collect()
+    }
+
+    #[test]
+    fn a_square_butt_gap_over_a_floor_is_measured() {
+        // Tops at h = 0 apart by 3 mm, the support seen 8 mm below in the gap.
+        let pts = sampled(|s| Some(if s.abs() < 1.5 { -8.0 } else { 0.0 }));
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::SquareButt);
+        assert!((m.root_gap - 3.0).abs() < 1e-9, "gap {}", m.root_gap);
+        assert!((m.depth - 8.0).abs() < 1e-9 && (m.thickness.unwrap() - 8.0).abs() < 1e-9);
+        assert!((m.area - 24.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_square_butt_with_hi_lo_has_its_depth_below_the_left_top() {
+        // The right top 1.2 mm above the left one, the floor 8 mm below the
+        // left top in the 3 mm gap: depth 8 (not from the edges' midpoint),
+        // area between the faces 3 × (8 + 1.2 / 2).
+        let pts = sampled(|s| {
+            Some(if s.abs() < 1.5 {
+                -8.0
+            } else if s > 0.0 {
+                1.2
+            } else {
+                0.0
+            })
+        });
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::SquareButt);
+        assert!((m.misalignment - 1.2).abs() < 1e-9, "hi-lo {}", m.misalignment);
+        assert!((m.depth - 8.0).abs() < 1e-9, "depth {}", m.depth);
+        assert!((m.area - 3.0 * 8.6).abs() < 1e-6, "area {}", m.area);
+    }
+
+    #[test]
+    fn a_square_butt_over_a_hole_has_no_depth() {
+        let pts = sampled(|s| (s.abs() >= 1.0).then_some(0.0));
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::SquareButt);
+        assert!((m.root_gap - 2.0).abs() < 1e-9);
+        assert_eq!(m.value(GrooveParameter::Depth), None);
+        assert_eq!(m.value(GrooveParameter::Area), None);
+        assert_eq!(m.thickness, None);
+    }
+}
