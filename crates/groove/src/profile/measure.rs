@@ -290,6 +290,22 @@ fn measure_pieces(
         }
         None => d,
     };
+    // A floor seen through the gap farther below the flank ends than the
+    // largest root face (`max_root_face_mm`) is not the root faces' foot:
+    // an X's or K's other side opens below its root face (ISO 9692-1
+    // 2.5.1, 2.9.1), or the plates lie on bars over a table. The root face
+    // is not seen, and the area is the opening above the root.
+    let d = match d.root_face {
+        Some(c) if c > params.max_root_face_mm => {
+            se.set(GrooveParameter::RootFace, None);
+            Derived {
+                area: d.area - d.root_gap * c,
+                root_face: None,
+                ..d
+            }
+        }
+        _ => d,
+    };
     // A square face's edge is known to a column: uniform over the spacing.
     if fl.is_none() || fr.is_none() {
         let top = if fl.is_none() { &segments[l] } else { &segments[r] };

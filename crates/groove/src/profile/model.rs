@@ -415,11 +415,19 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
         max_iterations: params.fit_max_iterations,
     };
     let below = params.line_threshold_mm;
+    // A floor farther below the flank ends than the largest root face
+    // (`max_root_face_mm`) is not the root faces' foot (an X's or K's
+    // other side opening below its root face, a table under bars): the
+    // models leave it out (with it, a flank stretches down to it).
+    let near = |f: f64, (a, b): (Point2<f64>, Point2<f64>)| {
+        up.dot(&a.coords).min(up.dot(&b.coords)) - f <= params.max_root_face_mm
+    };
     let floor_of = |ends: (Point2<f64>, Point2<f64>)| {
         lines
             .floor
             .map(|f| f.distance * f.normal.dot(&up).signum())
             .or_else(|| floor_level(&pts, lines, ends, up, below, 3))
+            .filter(|f| near(*f, ends))
     };
     let mut candidates: Vec<(Shape, Vec<f64>)> = Vec::new();
     let mut add = |shape: Shape, derived: &Derived, floor: Option<f64>| {
@@ -484,7 +492,7 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
             // started at their level is tried too; the criterion chooses,
             // and the fitted floor must keep three points (below).
             if f.is_none()
-                && let Some(f) = floor_level(&pts, lines, ends, up, below, 1)
+                && let Some(f) = floor_level(&pts, lines, ends, up, below, 1).filter(|f| near(*f, ends))
             {
                 add(bevel(true), d, Some(f));
             }
@@ -520,6 +528,17 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
         }
         if shape == Shape::V && !seen_near(&pts, derived.root, params.end_hole_mm) {
             continue;
+        }
+        // Flank ends that crossed (the left one right of the right one, a
+        // flank past the square face) are no groove: two flanks stretched
+        // down to a floor past each other explain its points as well as
+        // root faces do.
+        if let Some((a, b)) = derived.ends {
+            let along = lines.top_l.direction();
+            let along = if along.x < 0.0 { -along } else { along };
+            if (b - a).dot(&along) < -params.line_threshold_mm {
+                continue;
+            }
         }
         // A floor must keep the points it was started from (robust
         // losses let a floor they left drift away).
