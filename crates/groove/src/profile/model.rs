@@ -415,19 +415,20 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
         max_iterations: params.fit_max_iterations,
     };
     let below = params.line_threshold_mm;
-    // A floor farther below the flank ends than the largest root face
-    // (`max_root_face_mm`) is not the root faces' foot (an X's or K's
-    // other side opening below its root face, a table under bars): the
-    // models leave it out (with it, a flank stretches down to it).
-    let near = |f: f64, (a, b): (Point2<f64>, Point2<f64>)| {
-        up.dot(&a.coords).min(up.dot(&b.coords)) - f <= params.max_root_face_mm
-    };
     let floor_of = |ends: (Point2<f64>, Point2<f64>)| {
         lines
             .floor
             .map(|f| f.distance * f.normal.dot(&up).signum())
             .or_else(|| floor_level(&pts, lines, ends, up, below, 3))
-            .filter(|f| near(*f, ends))
+    };
+    // A floor farther below a single bevel's flank end than the largest
+    // root face (`max_root_face_mm`) is not its root face's foot (a K's
+    // other side opening below its root face, a table under bars): the
+    // bevel model leaves it out (with it, the flank stretches down to it;
+    // the gap model keeps its floor, which explains the points seen
+    // through the gap, and its root face is dropped after the fit).
+    let near = |f: f64, (a, b): (Point2<f64>, Point2<f64>)| {
+        up.dot(&a.coords).min(up.dot(&b.coords)) - f <= params.max_root_face_mm
     };
     let mut candidates: Vec<(Shape, Vec<f64>)> = Vec::new();
     let mut add = |shape: Shape, derived: &Derived, floor: Option<f64>| {
@@ -477,7 +478,7 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
             let ends = d.ends.unwrap_or((d.root, d.root));
             // With a floor seen in the gap, the model with the floor (the
             // one without would stretch its flank over the floor's points).
-            let f = floor_of(ends);
+            let f = floor_of(ends).filter(|f| near(*f, ends));
             let bevel = |floor: bool| Shape::Bevel {
                 square,
                 edge,
