@@ -12,7 +12,7 @@ use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
 use super::root::{narrow_gap_floor, u_bottom};
 use super::rounded::rounded_groove;
-use super::square::square_butt;
+use super::square::{split_tops_at_gaps, square_butt};
 use super::thickness::{Supports, supports_beside, underside};
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, segment_profile};
 use crate::{GrooveError, GrooveParameter, NoGrooveReason};
@@ -38,7 +38,15 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         ) => match with_short_walls(points, &segments, params) {
             Some(more) => measure_pieces(points, &more, params).map_err(|_| e),
             None => Err(e),
-        },
+        }
+        .or_else(|e| {
+            // Two level plate tops over a narrow gap make one piece: split
+            // where the floor shows through, a square butt or nothing.
+            split_tops_at_gaps(points, &segments, params)
+                .and_then(|split| measure_pieces(points, &split, params).ok())
+                .filter(|m| m.class == JointClass::SquareButt)
+                .ok_or(e)
+        }),
         other => other,
     }
 }

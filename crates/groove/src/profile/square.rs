@@ -5,6 +5,7 @@ use weldscan_geometry::Line2;
 
 use super::lines::{Project, half_step_beyond, sample_spacing};
 use super::measurement::ParameterValues;
+use super::pairing::tops;
 use super::rounded::{Around, around, floor_between};
 use super::thickness::Supports;
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment};
@@ -123,6 +124,45 @@ pub(super) fn square_butt(
         depth_seen: seen.is_some(),
         segments: segments.to_vec(),
     })
+}
+
+/// The pieces with each plate top split at a hole in its samples wider
+/// than `min_root_gap_mm` through which points are seen lower than the top
+/// by more than `top_band_mm` and none at its level (a narrow square
+/// butt's gap with the floor under it: a piece bridges holes up to
+/// `max_gap_mm`, and two plates meeting level make one piece); each part
+/// keeps at least `min_segment_points`. `None` when no top splits.
+pub(super) fn split_tops_at_gaps(
+    points: &[Point2<f64>],
+    segments: &[Segment],
+    params: &GrooveParams,
+) -> Option<Vec<Segment>> {
+    let (_, top_list, _) = tops(segments, params).ok()?;
+    let mut out = Vec::with_capacity(segments.len() + 1);
+    let mut split = false;
+    for (k, sg) in segments.iter().enumerate() {
+        let level = |p: &Point2<f64>| sg.line.signed_distance(p) * sg.line.normal.y.signum();
+        let at = top_list.contains(&k).then(|| {
+            let n = params.min_segment_points;
+            (n.max(1)..sg.points.len().saturating_sub(n - 1)).find(|&i| {
+                let (a, b) = (sg.points[i - 1], sg.points[i]);
+                if b.x - a.x <= params.min_root_gap_mm {
+                    return false;
+                }
+                let mut between = points.iter().filter(|p| p.x > a.x && p.x < b.x).peekable();
+                between.peek().is_some() && between.all(|p| level(p) < -params.top_band_mm)
+            })
+        });
+        match at.flatten() {
+            Some(i) => {
+                out.push(Segment::from_points(sg.points[..i].to_vec()).ok()?);
+                out.push(Segment::from_points(sg.points[i..].to_vec()).ok()?);
+                split = true;
+            }
+            None => out.push(sg.clone()),
+        }
+    }
+    split.then_some(out)
 }
 
 #[cfg(test)]
