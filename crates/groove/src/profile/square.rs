@@ -8,7 +8,7 @@ use super::measurement::ParameterValues;
 use super::pairing::tops;
 use super::rounded::{Around, around, floor_between};
 use super::thickness::Supports;
-use super::{GrooveMeasurement, GrooveParams, JointClass, Segment};
+use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, ThicknessUnseen};
 
 /// The end of a plate top's samples at `edge` (its piece's end, half a
 /// spacing beyond its last sample), towards `other` (the other top's
@@ -93,8 +93,14 @@ pub(super) fn square_butt(
     // Depths below the left top (the edges' midpoint lies half the hi-lo
     // off it).
     let floor_depth = floor.map(|f| top_l.signed_distance(&f.project(&centre)).abs());
+    // A support beside the plates farther below that floor than
+    // `max_unseen_root_mm` is what they rest on (bars over the table):
+    // what shows in the gap is then no underside (a fill, a tack).
     let (thickness, thickness_unseen) = match floor_depth {
-        Some(f) => (a.thickness(f, None, params).0.or(Some(f)), None),
+        Some(f) => match a.thickness(f, None, params) {
+            (None, Some(ThicknessUnseen::NoSupportInView)) => (Some(f), None),
+            seen => seen,
+        },
         None => a.thickness(0.0, None, params),
     };
     let seen = floor_depth.or(thickness);
