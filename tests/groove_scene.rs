@@ -61,10 +61,13 @@ const GROOVES: [IsoClass; 3] = [IsoClass::V, IsoClass::Y, IsoClass::SingleBevel]
 
 /// Plates on bars (the table 30–80 mm lower beside them): no profile
 /// reads the step to the table as the thickness; each says the support
-/// lies below the groove (by about the bar height). The same joints on a
-/// table: the thickness to the table.
+/// lies below the groove (by about the bar height), or gives the plate's
+/// own thickness (within `TABLE_THICKNESS_P95_MM`: its underside seen
+/// through the gap; the step to the table is 30–80 mm more). The same
+/// joints on a table: the thickness to the table.
 fn thickness_on_bars(seeds: std::ops::Range<u64>) {
     let (mut on_table, mut unseen, mut wrong) = (Vec::new(), 0usize, Vec::new());
+    let mut seen_on_bars = 0usize;
     for seed in seeds {
         let class = GROOVES[(seed % 3) as usize];
         for bars in [true, false] {
@@ -87,6 +90,11 @@ fn thickness_on_bars(seeds: std::ops::Range<u64>) {
                     }
                     // The table out of the sensor's view.
                     (true, None, Some(ThicknessUnseen::NoSupportInView)) => unseen += 1,
+                    // The plate's thickness, not the step to the table (seed
+                    // 146, a single bevel 29.369 mm thick on bars: 29.367–
+                    // 29.369 mm in its three profiles; this test's truth had
+                    // been "no thickness on bars").
+                    (true, Some(v), None) if (v - t.thickness).abs() <= TABLE_THICKNESS_P95_MM => seen_on_bars += 1,
                     (false, Some(v), None) => on_table.push(v - t.thickness),
                     (_, v, why) => wrong.push((seed, bars, v, why)),
                 }
@@ -95,7 +103,7 @@ fn thickness_on_bars(seeds: std::ops::Range<u64>) {
     }
     let (med, p95) = median_p95(&on_table);
     eprintln!(
-        "thickness on bars: {unseen} profiles say the underside is not seen; on a table {} profiles, |error| median {med:.4} mm, p95 {p95:.4} mm; wrong: {wrong:?}",
+        "thickness on bars: {unseen} profiles say the underside is not seen, {seen_on_bars} give the plate's thickness; on a table {} profiles, |error| median {med:.4} mm, p95 {p95:.4} mm; wrong: {wrong:?}",
         on_table.len()
     );
     assert!(wrong.is_empty(), "{wrong:?}");

@@ -741,4 +741,31 @@ mod tests {
             assert!((a - b).abs() < 1e-6, "{:?}", f.p);
         }
     }
+
+    #[test]
+    fn a_floor_far_below_the_root_faces_gives_no_root_face() {
+        // A 90° V opening 22 mm wide, its flanks ending 10 mm down 2 mm
+        // apart, the floor seen through the gap 10 mm lower still (an X's
+        // other side opens below the root face): no root face, and the
+        // area is the trapezoid above the root, (22 + 2) / 2 × 10.
+        let pts: Vec<Point2<f64>> = (0..1600)
+            .map(|k| -40.025 + 0.05 * k as f64)
+            .map(|s: f64| {
+                let h = if s.abs() < 1.0 {
+                    -20.0
+                } else if s.abs() < 11.0 {
+                    -(11.0 - s.abs())
+                } else {
+                    0.0
+                };
+                Point2::new(s, h)
+            })
+            .collect();
+        let m = crate::measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.root_face, None);
+        assert!((m.root_gap - 2.0).abs() < 0.1, "gap {}", m.root_gap);
+        assert!((m.depth - 10.0).abs() < 0.1, "depth {}", m.depth);
+        let trapezoid = 0.5 * (22.0 + 2.0) * 10.0;
+        assert!((m.area / trapezoid - 1.0).abs() < 0.01, "area {}", m.area);
+    }
 }

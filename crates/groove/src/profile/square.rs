@@ -227,4 +227,39 @@ mod tests {
         assert_eq!(m.value(GrooveParameter::Area), None);
         assert_eq!(m.thickness, None);
     }
+
+    #[test]
+    fn level_plates_over_a_narrow_gap_are_a_square_butt() {
+        // Tops at h = 0 on both sides of a 1 mm gap (narrower than
+        // `max_gap_mm`: one piece bridges it), the support 8 mm below
+        // seen through it.
+        let pts = sampled(|s| Some(if s.abs() < 0.5 { -8.0 } else { 0.0 }));
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::SquareButt);
+        assert!((m.root_gap - 1.0).abs() < 1e-9, "gap {}", m.root_gap);
+        assert!((m.depth - 8.0).abs() < 1e-9, "depth {}", m.depth);
+    }
+
+    #[test]
+    fn a_fill_in_the_gap_of_plates_on_bars_is_no_thickness() {
+        // A 3 mm gap with a surface 4 mm down in it, the support beside
+        // the plates (beyond ±30 mm) 50 mm below their tops: the plates do
+        // not rest on what shows in the gap.
+        let pts = sampled(|s| {
+            Some(if s.abs() > 30.0 {
+                -50.0
+            } else if s.abs() < 1.5 {
+                -4.0
+            } else {
+                0.0
+            })
+        });
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::SquareButt);
+        assert_eq!(m.thickness, None);
+        assert!(matches!(
+            m.thickness_unseen,
+            Some(crate::ThicknessUnseen::SupportBelowGroove { .. })
+        ));
+    }
 }
