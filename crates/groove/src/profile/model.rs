@@ -431,6 +431,7 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
         up.dot(&a.coords).min(up.dot(&b.coords)) - f <= params.max_root_face_mm
     };
     let mut candidates: Vec<(Shape, Vec<f64>)> = Vec::new();
+    let mut drop_below: Option<f64> = None;
     let mut add = |shape: Shape, derived: &Derived, floor: Option<f64>| {
         candidates.push((shape, start(&shape, derived, lines, floor)));
     };
@@ -478,7 +479,14 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
             let ends = d.ends.unwrap_or((d.root, d.root));
             // With a floor seen in the gap, the model with the floor (the
             // one without would stretch its flank over the floor's points).
-            let f = floor_of(ends).filter(|f| near(*f, ends));
+            let seen = floor_of(ends);
+            let f = seen.filter(|f| near(*f, ends));
+            // A far floor's points are no part of the model either (the
+            // flank would stretch to them): only points down to the
+            // largest root face below the flank end are fitted.
+            if seen.is_some() && f.is_none() {
+                drop_below = Some(up.dot(&ends.0.coords).min(up.dot(&ends.1.coords)) - params.max_root_face_mm);
+            }
             let bevel = |floor: bool| Shape::Bevel {
                 square,
                 edge,
@@ -499,6 +507,10 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
             }
         }
     }
+    let pts: Vec<Point2<f64>> = match drop_below {
+        Some(h) => pts.into_iter().filter(|q| up.dot(&q.coords) >= h).collect(),
+        None => pts,
+    };
     // Simplest first; a model every fitted point lies within the line
     // threshold of leaves a richer one nothing to explain.
     let mut best: Option<(Model, TemplateFit, Derived, f64)> = None;
