@@ -50,11 +50,6 @@ const KEYS: [(&str, bool); 8] = [
 ];
 
 /// The fast subset's bounds: key, |error| median and p95 (mm, °, area %).
-/// Widened in round 7 (r7-tails): included-angle p95 0.108 → 0.124°, the
-/// measured 0.1123° (the double bevel of seed 504, whose bevel fit no
-/// longer stretches its flank to the floor seen far below; its left bevel
-/// is 0.018° off) with the 10 % margin; on the same run the area p95 is
-/// 4.40 % (bound 39.5) and the depth p95 0.993 mm.
 const BOUNDS: [(&str, f64, f64); 8] = [
     ("thickness_mm", 0.037, 0.063),
     ("top_width_mm", 0.014, 0.093),
@@ -62,7 +57,7 @@ const BOUNDS: [(&str, f64, f64); 8] = [
     ("root_gap_mm", 0.039, 3.03),
     ("left_bevel_deg", 0.008, 0.139),
     ("right_bevel_deg", 0.010, 0.109),
-    ("included_angle_deg", 0.010, 0.124),
+    ("included_angle_deg", 0.010, 0.108),
     ("area_mm2", 0.58, 39.5),
 ];
 
