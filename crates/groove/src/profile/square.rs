@@ -1,7 +1,7 @@
 //! A square butt (I): a gap between two plate tops, no flanks.
 
 use nalgebra::{Point2, Vector2};
-use weldscan_geometry::Line2;
+use weldscan_geometry::{Line2, median};
 
 use super::lines::{Project, half_step_beyond, sample_spacing};
 use super::measurement::ParameterValues;
@@ -133,8 +133,9 @@ pub(super) fn square_butt(
 }
 
 /// The pieces with each plate top split at a hole in its samples wider
-/// than `min_root_gap_mm` through which points are seen lower than the top
-/// by more than `top_band_mm` and none at its level (a narrow square
+/// than `min_root_gap_mm` through which a floor is seen (two samples or
+/// more at one level, within `line_threshold_mm` of their median, lower
+/// than the top by more than `top_band_mm`; a narrow square
 /// butt's gap with the floor under it: a piece bridges holes up to
 /// `max_gap_mm`, and two plates meeting level make one piece); each part
 /// keeps at least `min_segment_points`. `None` when no top splits.
@@ -155,8 +156,13 @@ pub(super) fn split_tops_at_gaps(
                 if b.x - a.x <= params.min_root_gap_mm {
                     return false;
                 }
-                let mut between = points.iter().filter(|p| p.x > a.x && p.x < b.x).peekable();
-                between.peek().is_some() && between.all(|p| level(p) < -params.top_band_mm)
+                let mut between: Vec<f64> = points.iter().filter(|p| p.x > a.x && p.x < b.x).map(level).collect();
+                // A floor: two samples or more, all at one level (within
+                // the line threshold of their median) below the top band.
+                let Some(floor) = (between.len() >= 2).then(|| median(&mut between.clone())).flatten() else {
+                    return false;
+                };
+                floor < -params.top_band_mm && between.iter().all(|h| (h - floor).abs() <= params.line_threshold_mm)
             })
         });
         match at.flatten() {
