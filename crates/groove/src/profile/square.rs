@@ -156,7 +156,7 @@ pub(super) fn split_tops_at_gaps(
                 if b.x - a.x <= params.min_root_gap_mm {
                     return false;
                 }
-                let mut between: Vec<f64> = points.iter().filter(|p| p.x > a.x && p.x < b.x).map(level).collect();
+                let between: Vec<f64> = points.iter().filter(|p| p.x > a.x && p.x < b.x).map(level).collect();
                 // A floor: two samples or more, all at one level (within
                 // the line threshold of their median) below the top band.
                 let Some(floor) = (between.len() >= 2).then(|| median(&mut between.clone())).flatten() else {
