@@ -11,7 +11,8 @@ use super::model::{Start, fit_models};
 use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
 use super::root::{narrow_gap_floor, u_bottom};
-use super::rounded::{rounded_groove, rounded_under_fill, square_butt};
+use super::rounded::{rounded_groove, rounded_under_fill};
+use super::square::{split_tops_at_gaps, square_butt};
 use super::thickness::{Supports, supports_beside, underside};
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, segment_profile};
 use crate::{GrooveError, GrooveParameter, NoGrooveReason};
@@ -37,7 +38,15 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         ) => match with_short_walls(points, &segments, params) {
             Some(more) => measure_pieces(points, &more, params).map_err(|_| e),
             None => Err(e),
-        },
+        }
+        .or_else(|e| {
+            // Two level plate tops over a narrow gap make one piece: split
+            // where the floor shows through, a square butt or nothing.
+            split_tops_at_gaps(points, &segments, params)
+                .and_then(|split| measure_pieces(points, &split, params).ok())
+                .filter(|m| m.class == JointClass::SquareButt)
+                .ok_or(e)
+        }),
         other => other,
     }
 }
@@ -288,6 +297,22 @@ fn measure_pieces(
             }
         }
         None => d,
+    };
+    // A floor seen through the gap farther below the flank ends than the
+    // largest root face (`max_root_face_mm`) is not the root faces' foot:
+    // an X's or K's other side opens below its root face (ISO 9692-1
+    // 2.5.1, 2.9.1), or the plates lie on bars over a table. The root face
+    // is not seen, and the area is the opening above the root.
+    let d = match d.root_face {
+        Some(c) if c > params.max_root_face_mm => {
+            se.set(GrooveParameter::RootFace, None);
+            Derived {
+                area: d.area - d.root_gap * c,
+                root_face: None,
+                ..d
+            }
+        }
+        _ => d,
     };
     // A square face's edge is known to a column: uniform over the spacing.
     if fl.is_none() || fr.is_none() {

@@ -441,7 +441,17 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
             .map(|f| f.distance * f.normal.dot(&up).signum())
             .or_else(|| floor_level(&pts, lines, ends, up, below, 3))
     };
+    // A floor farther below a single bevel's flank end than the largest
+    // root face (`max_root_face_mm`) is not its root face's foot (a K's
+    // other side opening below its root face, a table under bars): the
+    // bevel model leaves it out (with it, the flank stretches down to it;
+    // the gap model keeps its floor, which explains the points seen
+    // through the gap, and its root face is dropped after the fit).
+    let near = |f: f64, (a, b): (Point2<f64>, Point2<f64>)| {
+        up.dot(&a.coords).min(up.dot(&b.coords)) - f <= params.max_root_face_mm
+    };
     let mut candidates: Vec<(Shape, Vec<f64>)> = Vec::new();
+    let mut drop_below: Option<f64> = None;
     let mut add = |shape: Shape, derived: &Derived, floor: Option<f64>| {
         candidates.push((shape, start(&shape, derived, lines, floor)));
     };
@@ -495,7 +505,14 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
             let ends = d.ends.unwrap_or((d.root, d.root));
             // With a floor seen in the gap, the model with the floor (the
             // one without would stretch its flank over the floor's points).
-            let f = floor_of(ends);
+            let seen = floor_of(ends);
+            let f = seen.filter(|f| near(*f, ends));
+            // A far floor's points are no part of the model either (the
+            // flank would stretch to them): only points down to the
+            // largest root face below the flank end are fitted.
+            if seen.is_some() && f.is_none() {
+                drop_below = Some(up.dot(&ends.0.coords).min(up.dot(&ends.1.coords)) - params.max_root_face_mm);
+            }
             let bevel = |floor: bool| Shape::Bevel {
                 square,
                 edge,
@@ -510,12 +527,16 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
             // started at their level is tried too; the criterion chooses,
             // and the fitted floor must keep three points (below).
             if f.is_none()
-                && let Some(f) = floor_level(&pts, lines, ends, up, below, 1)
+                && let Some(f) = floor_level(&pts, lines, ends, up, below, 1).filter(|f| near(*f, ends))
             {
                 add(bevel(true), d, Some(f));
             }
         }
     }
+    let pts: Vec<Point2<f64>> = match drop_below {
+        Some(h) => pts.into_iter().filter(|q| up.dot(&q.coords) >= h).collect(),
+        None => pts,
+    };
     // Simplest first; a model every fitted point lies within the line
     // threshold of leaves a richer one nothing to explain.
     let mut best: Option<(Model, TemplateFit, Derived, f64)> = None;
@@ -546,6 +567,17 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
         }
         if shape == Shape::V && !seen_near(&pts, derived.root, params.end_hole_mm) {
             continue;
+        }
+        // Flank ends that crossed (the left one right of the right one, a
+        // flank past the square face) are no groove: two flanks stretched
+        // down to a floor past each other explain its points as well as
+        // root faces do.
+        if let Some((a, b)) = derived.ends {
+            let along = lines.top_l.direction();
+            let along = if along.x < 0.0 { -along } else { along };
+            if (b - a).dot(&along) < -params.line_threshold_mm {
+                continue;
+            }
         }
         // A floor must keep the points it was started from (robust
         // losses let a floor they left drift away).
@@ -746,5 +778,32 @@ mod tests {
         for (a, b) in f.p.iter().zip(&truth) {
             assert!((a - b).abs() < 1e-6, "{:?}", f.p);
         }
+    }
+
+    #[test]
+    fn a_floor_far_below_the_root_faces_gives_no_root_face() {
+        // A 90° V opening 22 mm wide, its flanks ending 10 mm down 2 mm
+        // apart, the floor seen through the gap 10 mm lower still (an X's
+        // other side opens below the root face): no root face, and the
+        // area is the trapezoid above the root, (22 + 2) / 2 × 10.
+        let pts: Vec<Point2<f64>> = (0..1600)
+            .map(|k| -40.025 + 0.05 * k as f64)
+            .map(|s: f64| {
+                let h = if s.abs() < 1.0 {
+                    -20.0
+                } else if s.abs() < 11.0 {
+                    -(11.0 - s.abs())
+                } else {
+                    0.0
+                };
+                Point2::new(s, h)
+            })
+            .collect();
+        let m = crate::measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.root_face, None);
+        assert!((m.root_gap - 2.0).abs() < 0.1, "gap {}", m.root_gap);
+        assert!((m.depth - 10.0).abs() < 0.1, "depth {}", m.depth);
+        let trapezoid = 0.5 * (22.0 + 2.0) * 10.0;
+        assert!((m.area / trapezoid - 1.0).abs() < 0.01, "area {}", m.area);
     }
 }
