@@ -483,12 +483,6 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
             let f = floor_of(ends);
             if f.is_some() || !root_seen {
                 add(Shape::Gap { floor: f.is_some() }, &g, f);
-            } else if let Some(f) = floor_level(&pts, lines, ends, up, below, 1) {
-                // A narrow gap's floor in fewer than three samples off the
-                // flank lines' bands (as for the single bevel below): the
-                // gap model with a floor at their level is tried beside
-                // the V, which would put its root below the floor seen.
-                add(Shape::Gap { floor: true }, &g, Some(f));
             }
         }
         (fl, _) => {
