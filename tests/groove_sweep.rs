@@ -200,7 +200,16 @@ impl Tally {
             if filled && !visible_when_filled(p) {
                 continue;
             }
-            let (Some(t), Some(v)) = (truth.iter().find(|(k, _)| *k == p.key()).map(|e| e.1), m.value(p)) else {
+            // The area's truth is what the README's area definition says it
+            // measures: down to the root faces' foot where a root face is
+            // reported, else the opening above the root (as
+            // groove_scene_area_definition_matches_the_truth compares).
+            let t = if p == GrooveParameter::Area && m.value(GrooveParameter::RootFace).is_none() {
+                o.truth.area_above_root
+            } else {
+                truth.iter().find(|(k, _)| *k == p.key()).map(|e| e.1)
+            };
+            let (Some(t), Some(v)) = (t, m.value(p)) else {
                 continue;
             };
             let e = if p == GrooveParameter::Area {
