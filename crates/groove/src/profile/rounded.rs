@@ -768,17 +768,8 @@ fn top_angle(top: &Line2) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    use crate::profile::template::testing::sampled;
     use crate::{GrooveParams, JointClass, measure_profile};
-    use nalgebra::Point2;
-
-    /// Samples of `h(s)` every 0.05 mm over ±40 mm, offset by half a
-    /// spacing from the integers (an edge at an integer lies midway).
-    fn sampled(h: impl Fn(f64) -> Option<f64>) -> Vec<Point2<f64>> {
-        (0..1600)
-            .map(|k| -40.025 + 0.05 * k as f64)
-            .filter_map(|s| h(s).map(|v| Point2::new(s, v)))
-            .collect()
-    }
 
     #[test]
     fn a_j_groove_is_measured_from_its_arc_and_square_face() {

@@ -179,17 +179,8 @@ pub(super) fn split_tops_at_gaps(
 
 #[cfg(test)]
 mod tests {
+    use crate::profile::template::testing::sampled;
     use crate::{GrooveParameter, GrooveParams, JointClass, measure_profile};
-    use nalgebra::Point2;
-
-    /// Samples of `h(s)` every 0.05 mm over ±40 mm, offset by half a
-    /// spacing from the integers (an edge at an integer lies midway).
-    fn sampled(h: impl Fn(f64) -> Option<f64>) -> Vec<Point2<f64>> {
-        (0..1600)
-            .map(|k| -40.025 + 0.05 * k as f64)
-            .filter_map(|s| h(s).map(|v| Point2::new(s, v)))
-            .collect()
-    }
 
     #[test]
     fn a_square_butt_gap_over_a_floor_is_measured() {

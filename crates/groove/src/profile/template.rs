@@ -424,6 +424,15 @@ impl Extent {
 pub(super) mod testing {
     use super::*;
 
+    /// Samples of `h(s)` every 0.05 mm over ±40 mm, offset by half a
+    /// spacing from the integers (an edge at an integer lies midway).
+    pub(in crate::profile) fn sampled(h: impl Fn(f64) -> Option<f64>) -> Vec<Point2<f64>> {
+        (0..1600)
+            .map(|k| -40.025 + 0.05 * k as f64)
+            .filter_map(|s| h(s).map(|v| Point2::new(s, v)))
+            .collect()
+    }
+
     /// The surface of template `t` at parameters `p` seen from above:
     /// vertical rays every `step` over ±30 mm, the highest chain or arc
     /// (its lower half, within its span) crossing each.
