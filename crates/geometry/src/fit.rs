@@ -57,6 +57,18 @@ fn coordinate_sum<'a>(points: impl Iterator<Item = &'a Point3<f64>>) -> Vector3<
     total + lanes[0] + lanes[1] + lanes[2] + lanes[3]
 }
 
+/// Adds the upper triangle `[xx, xy, xz, yy, yz, zz]` of the outer
+/// product of `(x, y, z)` with itself to `s`.
+#[inline(always)]
+fn add_outer(s: &mut [f64; 6], x: f64, y: f64, z: f64) {
+    s[0] += x * x;
+    s[1] += x * y;
+    s[2] += x * z;
+    s[3] += y * y;
+    s[4] += y * z;
+    s[5] += z * z;
+}
+
 /// Upper triangle `[xx, xy, xz, yy, yz, zz]` of the scatter matrix
 /// `Σ (p − c)(p − c)ᵀ`, summed like [`coordinate_sum`].
 fn scatter<'a>(points: impl Iterator<Item = &'a Point3<f64>>, c: &Vector3<f64>) -> [f64; 6] {
@@ -66,13 +78,7 @@ fn scatter<'a>(points: impl Iterator<Item = &'a Point3<f64>>, c: &Vector3<f64>) 
     let mut in_block = 0;
     for (i, p) in points.enumerate() {
         let (x, y, z) = (p.x - c.x, p.y - c.y, p.z - c.z);
-        let l = &mut lanes[i & 1];
-        l[0] += x * x;
-        l[1] += x * y;
-        l[2] += x * z;
-        l[3] += y * y;
-        l[4] += y * z;
-        l[5] += z * z;
+        add_outer(&mut lanes[i & 1], x, y, z);
         in_block += 1;
         if in_block == BLOCK {
             let [a, b] = lanes;
@@ -202,13 +208,7 @@ impl PointMoments {
         );
         self.count += (mask & 1) as usize;
         self.sum += Vector3::new(x, y, z);
-        let s = &mut self.scatter;
-        s[0] += x * x;
-        s[1] += x * y;
-        s[2] += x * z;
-        s[3] += y * y;
-        s[4] += y * z;
-        s[5] += z * z;
+        add_outer(&mut self.scatter, x, y, z);
     }
 
     /// Adds the sums of other points (`later`), as if they had been added
