@@ -156,10 +156,10 @@ pub(super) fn split_tops_at_gaps(
                 if b.x - a.x <= params.min_root_gap_mm {
                     return false;
                 }
-                let between: Vec<f64> = points.iter().filter(|p| p.x > a.x && p.x < b.x).map(level).collect();
+                let mut between: Vec<f64> = points.iter().filter(|p| p.x > a.x && p.x < b.x).map(level).collect();
                 // A floor: two samples or more, all at one level (within
                 // the line threshold of their median) below the top band.
-                let Some(floor) = (between.len() >= 2).then(|| median(&mut between.clone())).flatten() else {
+                let Some(floor) = (between.len() >= 2).then(|| median(&mut between)).flatten() else {
                     return false;
                 };
                 floor < -params.top_band_mm && between.iter().all(|h| (h - floor).abs() <= params.line_threshold_mm)
