@@ -1,6 +1,8 @@
 //! A 1000-snap scan through `Scanner::scan` (the path users call): stripe
 //! pixels and flange poses in, cloud and groove report out, on the table
-//! fast path, snaps on all cores.
+//! fast path, snaps on all cores; `Scanner::measure_profiles` (the report
+//! alone, no cloud kept) and the two halves of `scan` (assembly,
+//! measurement) beside it.
 //!
 //! The stripes are extracted (the simulator's `stripe_extraction`) from 10
 //! rendered snaps of the simulator's V-groove, 5 mm apart; snap `k` repeats
@@ -87,6 +89,7 @@ fn bench(c: &mut Criterion) {
     let (_, report) = scanner.scan(&poses, &profiles).unwrap();
     let measured = report.profiles.iter().filter(|p| p.is_ok()).count();
     assert_eq!(measured, SNAPS, "every snap measured");
+    assert_eq!(scanner.measure_profiles(&poses, &profiles).unwrap(), report);
     let mut g = c.benchmark_group("scanner");
     g.sample_size(10);
     g.throughput(Throughput::Elements(SNAPS as u64));
@@ -96,6 +99,19 @@ fn bench(c: &mut Criterion) {
     let one_thread = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
     g.bench_function("scan_1000_snaps_1_thread", |b| {
         b.iter(|| one_thread.install(|| scanner.scan(black_box(&poses), &profiles).unwrap()))
+    });
+    // The groove report alone (no cloud kept).
+    g.bench_function("measure_profiles_1000_snaps", |b| {
+        b.iter(|| scanner.measure_profiles(black_box(&poses), &profiles).unwrap())
+    });
+    // The scan's two halves: assembly (the cloud, dropped in the loop as
+    // in `scan_1000_snaps`) and the groove measurement of that cloud.
+    g.bench_function("assemble_1000_snaps", |b| {
+        b.iter(|| scanner.assemble(black_box(&poses), &profiles).unwrap())
+    });
+    let cloud = scanner.assemble(&poses, &profiles).unwrap();
+    g.bench_function("measure_1000_snaps", |b| {
+        b.iter(|| scanner.measure(black_box(&cloud), &poses).unwrap())
     });
     g.finish();
 }

@@ -7,7 +7,7 @@ use std::sync::OnceLock;
 
 use nalgebra::{Isometry3, Point2};
 use serde::{Deserialize, Serialize};
-use weldscan_groove::{GrooveError, GrooveParams, PointCloud, ScanPoint, SeamReport, measure_scan};
+use weldscan_groove::{GrooveError, GrooveParams, PointCloud, ScanPoint, SeamReport, measure_scan, measure_snaps};
 use weldscan_laser::{LaserSensor, ProfileTriangulator};
 
 use crate::Error;
@@ -182,6 +182,63 @@ impl Scanner {
         base_from_flange: &[Isometry3<f64>],
         profiles: &[Vec<Point2<f64>>],
     ) -> Result<PointCloud, Error> {
+        let base_from_camera = self.cameras(base_from_flange, profiles)?;
+        let snaps: Vec<usize> = (0..profiles.len()).collect();
+        self.with_table(|table| {
+            // Snaps on all cores with the `parallel` feature, written
+            // straight into the cloud in snap order (each snap triangulated
+            // twice, to count and to copy: cheaper than keeping a copy of
+            // every snap's points, or a serial copy of the whole cloud).
+            let (points, counts) = weldscan_numeric::par::flat_map_with(&snaps, Vec::new, |taken, &snap, out| {
+                self.snap_points(table, snap, &base_from_camera[snap], &profiles[snap], taken, out);
+            });
+            let dropouts = profiles.iter().zip(counts).map(|(p, n)| p.len() - n).collect();
+            PointCloud { points, dropouts }
+        })
+    }
+
+    /// Assembles and measures a scan as [`Scanner::scan`] does, without
+    /// keeping the cloud: the same report (bit for bit), at a fraction of
+    /// the memory (each snap's points are triangulated again where the
+    /// measurement needs them, then dropped; a 1000-snap scan's cloud is
+    /// about 130 MB).
+    pub fn measure_profiles(
+        &self,
+        base_from_flange: &[Isometry3<f64>],
+        profiles: &[Vec<Point2<f64>>],
+    ) -> Result<SeamReport, Error> {
+        let base_from_camera = self.cameras(base_from_flange, profiles)?;
+        let c = &self.calibration;
+        self.with_table(|table| {
+            let points = |snap: usize| {
+                let mut out = Vec::with_capacity(profiles[snap].len());
+                self.snap_points(
+                    table,
+                    snap,
+                    &base_from_camera[snap],
+                    &profiles[snap],
+                    &mut Vec::new(),
+                    &mut out,
+                );
+                std::borrow::Cow::Owned(out)
+            };
+            Ok(measure_snaps(
+                &points,
+                &c.sensor.plane,
+                &base_from_camera,
+                &self.params,
+            )?)
+        })?
+    }
+
+    /// The camera pose of every snap, after the checks of
+    /// [`weldscan_groove::assemble`]: as many poses as profiles, at least
+    /// one, and finite poses.
+    fn cameras(
+        &self,
+        base_from_flange: &[Isometry3<f64>],
+        profiles: &[Vec<Point2<f64>>],
+    ) -> Result<Vec<Isometry3<f64>>, Error> {
         if base_from_flange.len() != profiles.len() {
             return Err(GrooveError::CountMismatch {
                 poses: base_from_flange.len(),
@@ -192,93 +249,62 @@ impl Scanner {
         if profiles.is_empty() {
             return Err(GrooveError::Empty { what: "scan" }.into());
         }
-        let width = self.calibration.sensor.camera.image_size.0;
-        let snaps: Vec<usize> = (0..profiles.len()).collect();
-        self.with_table(|table| {
-            // Snaps on all cores with the `parallel` feature (per worker
-            // its row and point buffers), joined in snap order: the same
-            // cloud, and the first snap's error, as the loop over snaps.
-            let per_snap = weldscan_numeric::par::map_with(
-                &snaps,
-                || (vec![f64::NAN; width], vec![None; width]),
-                |(rows, out), &snap| {
-                    self.assemble_snap(table, snap, &base_from_flange[snap], &profiles[snap], rows, out)
-                },
-            );
-            let mut parts = Vec::with_capacity(per_snap.len());
-            let mut dropouts = Vec::with_capacity(per_snap.len());
-            for snap in per_snap {
-                let (points, dropped) = snap?;
-                parts.push(points);
-                dropouts.push(dropped);
-            }
-            // The join copied on all cores too (a serial copy of the whole
-            // cloud would leave the other cores idle).
-            Ok(PointCloud {
-                points: weldscan_numeric::par::concat(&parts),
-                dropouts,
+        base_from_flange
+            .iter()
+            .map(|pose| {
+                if pose
+                    .translation
+                    .vector
+                    .iter()
+                    .chain(pose.rotation.coords.iter())
+                    .any(|v| !v.is_finite())
+                {
+                    return Err(GrooveError::NonFinite { what: "flange pose" }.into());
+                }
+                Ok(pose * self.calibration.flange_from_camera)
             })
-        })?
+            .collect()
     }
 
-    /// One snap of [`Scanner::assemble`]: its points and the number of
-    /// stripe pixels that gave none. `rows` and `out` are scratch, one entry
-    /// per image column.
-    fn assemble_snap(
+    /// One snap's points (into `out`, cleared first) of [`Scanner::assemble`];
+    /// the stripe pixels that give none are the snap's dropouts. `taken`
+    /// is scratch (the columns whose table entry a pixel took).
+    fn snap_points(
         &self,
         table: &ProfileTriangulator,
         snap: usize,
-        pose: &Isometry3<f64>,
+        base_from_camera: &Isometry3<f64>,
         profile: &[Point2<f64>],
-        rows: &mut [f64],
-        out: &mut [Option<nalgebra::Point3<f64>>],
-    ) -> Result<(Vec<ScanPoint>, usize), Error> {
-        let c = self.calibration;
-        let width = rows.len();
-        if pose
-            .translation
-            .vector
-            .iter()
-            .chain(pose.rotation.coords.iter())
-            .any(|v| !v.is_finite())
-        {
-            return Err(GrooveError::NonFinite { what: "flange pose" }.into());
-        }
-        let base_from_camera = pose * c.flange_from_camera;
-        rows.fill(f64::NAN);
-        // Per pixel: Some(column) when it takes the table.
-        let mut on_table = Vec::with_capacity(profile.len());
+        taken: &mut Vec<bool>,
+        out: &mut Vec<ScanPoint>,
+    ) {
+        let sensor = &self.calibration.sensor;
+        let width = sensor.camera.image_size.0;
+        taken.clear();
+        taken.resize(width, false);
+        out.clear();
         for px in profile {
             // The nearest column for a pixel within WHOLE_COLUMN_PX of a
             // column 0 or above (`round` without its library call; any other
-            // pixel fails the test below either way).
+            // pixel fails the test below either way). The first such pixel
+            // of a column with a finite row takes the table; any other pixel
+            // the exact path.
             let u = ((px.x + 0.5) as i64) as f64;
             let whole = (px.x - u).abs() <= WHOLE_COLUMN_PX && u >= 0.0 && (u as usize) < width;
-            if whole && rows[u as usize].is_nan() && px.y.is_finite() {
-                rows[u as usize] = px.y;
-                on_table.push(Some(u as usize));
+            let p = if whole && !taken[u as usize] && px.y.is_finite() {
+                taken[u as usize] = true;
+                table.point(u as usize, px.y)
             } else {
-                on_table.push(None);
-            }
-        }
-        table.triangulate(rows, out)?;
-        let mut points = Vec::with_capacity(profile.len());
-        let mut dropped = 0;
-        for (px, t) in profile.iter().zip(&on_table) {
-            let p = match t {
-                Some(u) => out[*u],
-                None => c.sensor.triangulate(px).ok().flatten(),
+                sensor.triangulate(px).ok().flatten()
             };
-            match p {
-                Some(p) => points.push(ScanPoint {
+            if let Some(p) = p {
+                out.push(ScanPoint {
                     base: base_from_camera * p,
                     camera: p,
                     snap,
                     column: px.x,
-                }),
-                None => dropped += 1,
+                });
             }
         }
-        Ok((points, dropped))
     }
 }

@@ -60,4 +60,4 @@ pub use profile::{
     BackSide, FillSurface, GrooveMeasurement, GrooveParams, JointClass, ProfileFrame, Segment, ThicknessUnseen,
     measure_profile, segment_profile,
 };
-pub use seam::{ParameterStats, SeamPoint, SeamReport, measure_scan};
+pub use seam::{ParameterStats, SeamPoint, SeamReport, measure_scan, measure_snaps};

@@ -138,15 +138,55 @@ fn measure_scan_with(
             profiles: cloud.snaps(),
         });
     }
-    let frame = ProfileFrame::new(plane);
     let by_snap = points_by_snap(cloud);
+    measure_snaps_with(
+        &|s| Cow::Borrowed(by_snap[s].as_ref()),
+        plane,
+        base_from_camera,
+        params,
+        first_snaps,
+    )
+}
+
+/// [`measure_scan`] of a scan kept as no cloud: snap `s`, taken with the
+/// camera at `base_from_camera[s]`, has the points `points(s)` (its points
+/// of a cloud, in column order; `points` is called once or twice per snap
+/// and must give the same points each time). For a caller that makes each
+/// snap's points when they are needed (the facade's
+/// `Scanner::measure_profiles` triangulates them again): the report of
+/// [`measure_scan`] on the cloud of those points, without the memory of
+/// the whole cloud.
+pub fn measure_snaps<'a>(
+    points: &(dyn Fn(usize) -> Cow<'a, [ScanPoint]> + Sync),
+    plane: &Plane,
+    base_from_camera: &[Isometry3<f64>],
+    params: &GrooveParams,
+) -> Result<SeamReport, GrooveError> {
+    params.validate()?;
+    measure_snaps_with(points, plane, base_from_camera, params, FIRST_PASS_SNAPS)
+}
+
+/// The snap points of [`measure_snaps`].
+type SnapPoints<'p, 'a> = &'p (dyn Fn(usize) -> Cow<'a, [ScanPoint]> + Sync);
+
+/// [`measure_snaps`] with pass 1 starting on about `first_snaps` snaps
+/// (`params` validated).
+fn measure_snaps_with(
+    by_snap: SnapPoints<'_, '_>,
+    plane: &Plane,
+    base_from_camera: &[Isometry3<f64>],
+    params: &GrooveParams,
+    first_snaps: usize,
+) -> Result<SeamReport, GrooveError> {
+    let frame = ProfileFrame::new(plane);
+    let n = base_from_camera.len();
     // Pass 1, in the laser plane: the roots lie along the seam whatever the
     // plane's tilt, so they give the seam direction. When a fill or a tack
     // covers the root in some snap, the groove centres (midpoints of the top
     // edges, on the plate surface) give it instead: a root guessed under a
     // fill would tilt the sections out of the plates' normal.
     // (Snaps on all cores with the `parallel` feature, the same results.)
-    let first = first_pass(&by_snap, &frame, base_from_camera, params, first_snaps);
+    let first = first_pass(by_snap, &frame, base_from_camera, params, first_snaps);
     let Guides {
         points: guides,
         snaps: root_snaps,
@@ -176,7 +216,7 @@ fn measure_scan_with(
     let straight = straight_seam(&guides, chord, params);
     // On a bent seam each snap's points are turned into its section about
     // the bend's axis (the nearest local fit's centre of curvature).
-    let locals: Vec<(Vector3<f64>, Option<Bend>)> = (0..by_snap.len())
+    let locals: Vec<(Vector3<f64>, Option<Bend>)> = (0..n)
         .map(|snap| match straight {
             Some(t) => (t, None),
             None => root_snaps
@@ -211,13 +251,12 @@ fn measure_scan_with(
             (across, if up.dot(&(r * frame.e_h)) < 0.0 { -up } else { up })
         })
         .collect();
-    let snaps: Vec<usize> = (0..by_snap.len()).collect();
-    // The seam point of a snap measured in its section.
-    let seam_point = |snap: usize, m: &Joint| {
+    let snaps: Vec<usize> = (0..n).collect();
+    // The seam point of a snap (its points `pts`) measured in its section.
+    let seam_point = |snap: usize, pts: &[ScanPoint], m: &Joint| {
         let (across, up) = axes[snap];
         let tangent = tangents[snap];
         // The section point nearest the snap's own laser line.
-        let pts = &by_snap[snap];
         let along = match locals[snap].1 {
             Some(b) => b.point.coords.dot(&tangent),
             None => pts.iter().map(|p| p.base.coords.dot(&tangent)).sum::<f64>() / pts.len().max(1) as f64,
@@ -243,7 +282,8 @@ fn measure_scan_with(
     let measured: Vec<(Result<Joint, GrooveError>, Option<SeamPoint>)> = weldscan_numeric::par::map(&snaps, |&s| {
         let (across, up) = &axes[s];
         let (_, bend) = &locals[s];
-        let pts: Vec<Point2<f64>> = by_snap[s]
+        let points = by_snap(s);
+        let pts: Vec<Point2<f64>> = points
             .iter()
             .map(|p| {
                 let q = bend.map_or(p.base, |b| b.section_point(&p.base));
@@ -254,7 +294,7 @@ fn measure_scan_with(
             return (Err(GrooveError::Empty { what: "snap profile" }), None);
         }
         let m = classify_profile(&pts, params);
-        let point = m.as_ref().ok().map(|j| seam_point(s, j));
+        let point = m.as_ref().ok().map(|j| seam_point(s, &points, j));
         (m, point)
     });
     let (profiles, points): (Vec<_>, Vec<_>) = measured.into_iter().unzip();
@@ -312,13 +352,13 @@ const DIRECTION_SETTLED_RAD: f64 = 1e-5;
 /// seam, or one whose direction does not settle, has every snap measured,
 /// as a short scan has.
 fn first_pass(
-    by_snap: &[Cow<'_, [ScanPoint]>],
+    by_snap: SnapPoints<'_, '_>,
     frame: &ProfileFrame,
     base_from_camera: &[Isometry3<f64>],
     params: &GrooveParams,
     first_snaps: usize,
 ) -> Vec<Option<Result<Joint, GrooveError>>> {
-    let n = by_snap.len();
+    let n = base_from_camera.len();
     let mut first: Vec<Option<Result<Joint, GrooveError>>> = vec![None; n];
     let mut stride = 1;
     if n > first_snaps.saturating_mul(2) {
@@ -330,7 +370,7 @@ fn first_pass(
     loop {
         let todo: Vec<usize> = (0..n).step_by(stride).filter(|&s| first[s].is_none()).collect();
         let done = weldscan_numeric::par::map(&todo, |&s| {
-            let pts: Vec<_> = by_snap[s].iter().map(|p| frame.to_2d(&p.camera)).collect();
+            let pts: Vec<_> = by_snap(s).iter().map(|p| frame.to_2d(&p.camera)).collect();
             if pts.is_empty() {
                 return Err(GrooveError::Empty { what: "snap profile" });
             }
@@ -711,7 +751,7 @@ mod tests {
         let params = GrooveParams::default();
         let frame = ProfileFrame::new(&plane);
         let by_snap = points_by_snap(&cloud);
-        let measured = first_pass(&by_snap, &frame, &poses, &params, FIRST_PASS_SNAPS)
+        let measured = first_pass(&|s| by_snap[s].clone(), &frame, &poses, &params, FIRST_PASS_SNAPS)
             .iter()
             .filter(|m| m.is_some())
             .count();
@@ -780,7 +820,13 @@ mod tests {
         let (cloud, plane, poses) = straight_v_scan(2 * FIRST_PASS_SNAPS, 2.0, 20f64.to_radians());
         let frame = ProfileFrame::new(&plane);
         let by_snap = points_by_snap(&cloud);
-        let first = first_pass(&by_snap, &frame, &poses, &GrooveParams::default(), FIRST_PASS_SNAPS);
+        let first = first_pass(
+            &|s| by_snap[s].clone(),
+            &frame,
+            &poses,
+            &GrooveParams::default(),
+            FIRST_PASS_SNAPS,
+        );
         assert!(first.iter().all(|m| m.as_ref().is_some_and(|m| m.is_ok())));
     }
 }

@@ -142,23 +142,31 @@ impl ProfileTriangulator {
                 reason: "rows and out must have one entry per image column",
             });
         }
-        let last = (self.height - 1) as f64;
         let mut count = 0;
         for (u, (&v, o)) in rows.iter().zip(out.iter_mut()).enumerate() {
-            *o = None;
-            if !(v >= 0.0 && v <= last) {
-                continue;
-            }
-            // `v` is in [0, last]: the cast truncates to its floor.
-            let v0 = (v as usize).min(self.height - 2);
-            let t = (v - v0 as f64) as f32;
-            let base = u * self.height + v0;
-            let (a, b) = (self.table[base], self.table[base + 1]);
-            let x = a[0] + t * (b[0] - a[0]);
-            let y = a[1] + t * (b[1] - a[1]);
-            *o = self.sensor.point_from_normalized(x as f64, y as f64);
+            *o = self.point(u, v);
             count += usize::from(o.is_some());
         }
         Ok(count)
+    }
+
+    /// The camera-frame point of the stripe at sub-pixel row `v` of image
+    /// column `u` (what [`ProfileTriangulator::triangulate`] gives for
+    /// `rows[u] = v`): `None` for a column outside the image, a row outside
+    /// `[0, height − 1]` (NaN included) or a ray nearly parallel to the
+    /// plane. For callers that look up pixels one at a time (no per-column
+    /// buffers).
+    pub fn point(&self, u: usize, v: f64) -> Option<Point3<f64>> {
+        if u >= self.width || !(v >= 0.0 && v <= (self.height - 1) as f64) {
+            return None;
+        }
+        // `v` is in [0, height − 1]: the cast truncates to its floor.
+        let v0 = (v as usize).min(self.height - 2);
+        let t = (v - v0 as f64) as f32;
+        let base = u * self.height + v0;
+        let (a, b) = (self.table[base], self.table[base + 1]);
+        let x = a[0] + t * (b[0] - a[0]);
+        let y = a[1] + t * (b[1] - a[1]);
+        self.sensor.point_from_normalized(x as f64, y as f64)
     }
 }

@@ -125,6 +125,110 @@ pub fn concat<T: Clone + Send + Sync>(parts: &[Vec<T>]) -> Vec<T> {
     parts.concat()
 }
 
+/// `items.iter().flat_map(…)` with per-worker state: `fill(state, item,
+/// buf)` writes the item's outputs into `buf` (cleared before each call),
+/// and the outputs of all items come back joined in item order, with each
+/// item's count. With the `parallel` feature on all cores and written
+/// straight into the result (no per-item vectors kept: a scan's cloud is
+/// allocated once); for that `fill` runs twice per item, once to count and
+/// once (or twice, for an item split between two workers) to copy, and
+/// must give the same outputs each time (a varying count panics).
+///
+/// ```
+/// let (all, counts) = weldscan_numeric::par::flat_map_with(&[2, 0, 3], || (), |_, &n, buf: &mut Vec<u32>| {
+///     buf.extend(0..n);
+/// });
+/// assert_eq!(all, vec![0, 1, 0, 1, 2]);
+/// assert_eq!(counts, vec![2, 0, 3]);
+/// ```
+#[cfg(feature = "parallel")]
+pub fn flat_map_with<T: Sync, S, R: Clone + Send + Sync>(
+    items: &[T],
+    init: impl Fn() -> S + Sync + Send,
+    fill: impl Fn(&mut S, &T, &mut Vec<R>) + Sync + Send,
+) -> (Vec<R>, Vec<usize>) {
+    use rayon::prelude::*;
+    let counts: Vec<usize> = items
+        .par_iter()
+        .map_init(
+            || (init(), Vec::new()),
+            |(state, buf), item| {
+                buf.clear();
+                fill(state, item, buf);
+                buf.len()
+            },
+        )
+        .collect();
+    // Where each item's outputs start in the result.
+    let starts: Vec<usize> = counts
+        .iter()
+        .scan(0, |at, &c| {
+            let start = *at;
+            *at += c;
+            Some(start)
+        })
+        .collect();
+    let total = counts.iter().sum();
+    // Per worker the item whose outputs it holds: made again (its start
+    // found by a binary search, the last of equal starts being the item
+    // with outputs) only when an output lies outside them.
+    let all = (0..total)
+        .into_par_iter()
+        .with_min_len(4096)
+        .map_init(
+            || (init(), Vec::new(), None::<usize>),
+            |(state, buf, held), i| {
+                let k = match *held {
+                    Some(k) if i >= starts[k] && i < starts[k] + buf.len() => k,
+                    _ => {
+                        let k = starts.partition_point(|&s| s <= i) - 1;
+                        buf.clear();
+                        fill(state, &items[k], buf);
+                        *held = Some(k);
+                        k
+                    }
+                };
+                buf[i - starts[k]].clone()
+            },
+        )
+        .collect();
+    (all, counts)
+}
+
+/// `items.iter().flat_map(…)` with per-worker state: `fill(state, item,
+/// buf)` writes the item's outputs into `buf` (cleared before each call),
+/// and the outputs of all items come back joined in item order, with each
+/// item's count. With the `parallel` feature on all cores and written
+/// straight into the result (no per-item vectors kept: a scan's cloud is
+/// allocated once); for that `fill` runs twice per item, once to count and
+/// once (or twice, for an item split between two workers) to copy, and
+/// must give the same outputs each time (a varying count panics).
+///
+/// ```
+/// let (all, counts) = weldscan_numeric::par::flat_map_with(&[2, 0, 3], || (), |_, &n, buf: &mut Vec<u32>| {
+///     buf.extend(0..n);
+/// });
+/// assert_eq!(all, vec![0, 1, 0, 1, 2]);
+/// assert_eq!(counts, vec![2, 0, 3]);
+/// ```
+#[cfg(not(feature = "parallel"))]
+pub fn flat_map_with<T: Sync, S, R: Clone + Send + Sync>(
+    items: &[T],
+    init: impl Fn() -> S + Sync + Send,
+    fill: impl Fn(&mut S, &T, &mut Vec<R>) + Sync + Send,
+) -> (Vec<R>, Vec<usize>) {
+    let mut state = init();
+    let (mut all, mut counts) = (Vec::new(), Vec::with_capacity(items.len()));
+    let mut buf = Vec::new();
+    for item in items {
+        buf.clear();
+        fill(&mut state, item, &mut buf);
+        counts.push(buf.len());
+        all.extend_from_slice(&buf);
+    }
+    (all, counts)
+}
+
 #[cfg(all(test, feature = "parallel"))]
 mod tests {
     #[test]
@@ -140,6 +244,27 @@ mod tests {
         }
         assert!(super::concat::<u64>(&[]).is_empty());
         assert!(super::concat::<u64>(&[vec![], vec![]]).is_empty());
+    }
+
+    #[test]
+    fn flat_map_with_joins_in_order_on_any_thread_count() {
+        // Items of many output counts, none among them, past a worker's share.
+        let items: Vec<u64> = (0..300).collect();
+        let fill = |calls: &mut usize, &k: &u64, buf: &mut Vec<u64>| {
+            *calls += 1;
+            buf.extend((0..(k * 37) % 211).map(|j| k * 1000 + j));
+        };
+        let serial: Vec<u64> = items
+            .iter()
+            .flat_map(|&k| (0..(k * 37) % 211).map(move |j| k * 1000 + j))
+            .collect();
+        let counts: Vec<usize> = items.iter().map(|&k| ((k * 37) % 211) as usize).collect();
+        for threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let out = pool.install(|| super::flat_map_with(&items, || 0usize, fill));
+            assert_eq!(out, (serial.clone(), counts.clone()), "{threads} threads");
+        }
+        assert_eq!(super::flat_map_with(&[] as &[u64], || 0usize, fill), (vec![], vec![]));
     }
 
     #[test]
