@@ -311,6 +311,17 @@ impl Scorer {
         } else {
             &mut []
         };
+        if data.len() <= CHUNK {
+            // One chunk (a profile's line, a small cloud): as below, without
+            // the list of parts.
+            let (part, part_sums) = self.pass_chunk::<M, COLLECT, SUMS>(model, data, 0, slots, 0.0, bound)?;
+            if COLLECT {
+                out.len = part.inliers;
+            }
+            let mut sums = M::Sums::default();
+            sums.merge(&part_sums);
+            return Some((Score::ZERO.add(part), sums));
+        }
         // Each chunk writes its inliers at the start of its own slots.
         #[cfg(feature = "parallel")]
         let parts: Vec<(Score, M::Sums)> = if data.len() >= PARALLEL_MIN {
@@ -683,8 +694,11 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
         let bound = |b: Option<&Score>| b.map_or(f64::INFINITY, |b| Scorer::bound(b, params.scoring));
         let bar = best.as_ref().map(|(_, full, sub)| if on_subset { sub } else { full });
         // On the subset, most hypotheses lose: they are first scored alone,
-        // and only the others again with the sums (or indices) of their inliers.
-        if on_subset
+        // and only the others again with the sums (or indices) of their
+        // inliers. The same on all data for a model without sums (its
+        // inliers' indices cost a write per datum); both passes give the
+        // same score.
+        if (on_subset || !M::Sums::KEPT)
             && let Some(b) = bar
             && !scorer
                 .pass::<M, false, false>(&model, set, &mut scratch.trial, bound(Some(b)))
