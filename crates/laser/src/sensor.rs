@@ -156,6 +156,7 @@ impl ProfileTriangulator {
     /// `[0, height − 1]` (NaN included) or a ray nearly parallel to the
     /// plane. For callers that look up pixels one at a time (no per-column
     /// buffers).
+    #[inline]
     pub fn point(&self, u: usize, v: f64) -> Option<Point3<f64>> {
         if u >= self.width || !(v >= 0.0 && v <= (self.height - 1) as f64) {
             return None;

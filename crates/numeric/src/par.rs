@@ -168,13 +168,16 @@ pub fn flat_map_with<T: Sync, S, R: Clone + Send + Sync>(
             Some(start)
         })
         .collect();
-    let total = counts.iter().sum();
+    let total: usize = counts.iter().sum();
     // Per worker the item whose outputs it holds: made again (its start
     // found by a binary search, the last of equal starts being the item
-    // with outputs) only when an output lies outside them.
+    // with outputs) only when an output lies outside them. Pieces of at
+    // least an eighth of a worker's share: an item split between two
+    // pieces is made once more, so few pieces make few items twice.
+    let min_len = (total / (8 * rayon::current_num_threads())).max(4096);
     let all = (0..total)
         .into_par_iter()
-        .with_min_len(4096)
+        .with_min_len(min_len)
         .map_init(
             || (init(), Vec::new(), None::<usize>),
             |(state, buf, held), i| {
