@@ -143,7 +143,8 @@ impl Scanner {
     }
 
     /// Assembles and measures a scan: `profiles[i]` are the stripe pixels of
-    /// snap `i`, taken at `base_from_flange[i]`.
+    /// snap `i`, taken at `base_from_flange[i]`. For the report alone,
+    /// [`Scanner::measure_profiles`] is faster (no cloud).
     pub fn scan(
         &self,
         base_from_flange: &[Isometry3<f64>],
