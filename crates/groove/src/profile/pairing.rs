@@ -148,7 +148,8 @@ pub(super) fn flank_end(
 /// line search leaves it out. From each top's facing end the samples not
 /// in any piece are followed down while they stay within
 /// `line_threshold_mm` of their own line; `min_wall_points` or more of
-/// them that slope more than `flat_angle` from the tops make a wall (when
+/// them that slope more than `flat_angle` from the tops, on a line that
+/// meets the top within `max_gap_mm` of its end, make a wall (when
 /// a side's samples make none, that opening is left as it is). The
 /// groove is then found by the same pairing as with long flanks.
 pub(super) fn with_short_walls(
@@ -188,7 +189,7 @@ pub(super) fn with_short_walls(
         {
             continue;
         }
-        for wall in walls {
+        for (wall, (top, end)) in walls.into_iter().zip([(l, after_l), (r, before_r)]) {
             let Some(wall) = wall else {
                 continue;
             };
@@ -200,7 +201,15 @@ pub(super) fn with_short_walls(
                 Ok(sg) => sg,
                 Err(_) => continue,
             };
-            if (sg.slope() - reference).abs() >= params.flat_angle && !added_overlaps(&added, &sg) {
+            // A wall runs down from its top's edge: its line meets the top
+            // within `max_gap_mm` of the top's end (a surface reached far
+            // below the end, such as a fill rising to a square face it
+            // meets under a lower plate, is no wall of that top).
+            let from_edge = sg
+                .line
+                .intersection(&segments[top].line)
+                .is_some_and(|e| (e.x - end).abs() <= params.max_gap_mm);
+            if from_edge && (sg.slope() - reference).abs() >= params.flat_angle && !added_overlaps(&added, &sg) {
                 added.push(sg);
             }
         }

@@ -284,7 +284,12 @@ fn side_arc(
     if !(rms <= params.line_threshold_mm && arc.radius >= rmin && arc.radius <= rmax) {
         return None;
     }
-    let chord = fit_line2_tls(&kept).ok()?;
+    // The chord joins the arc's end points (along `s`): a circular arc's
+    // points lie up to its sagitta from it (from their least-squares line,
+    // only about two thirds of that).
+    let by_s = |a: &&Point2<f64>, b: &&Point2<f64>| a.x.total_cmp(&b.x);
+    let (first, last) = (kept.iter().min_by(by_s)?, kept.iter().max_by(by_s)?);
+    let chord = Line2::through(first, last).ok()?;
     let sagitta = kept.iter().map(|p| chord.signed_distance(p).abs()).fold(0.0, f64::max);
     if sagitta < params.min_arc_sagitta_mm {
         return None;
@@ -643,7 +648,19 @@ pub(super) fn rounded_groove(
         (None, Some(y)) => (square(a.el, &y), y.bottom),
         _ => return None,
     };
-    if (br - bl).dot(&across) < -params.line_threshold_mm {
+    // The arcs' bottoms do not cross (within the line threshold). A square
+    // face's edge is known to a column only (it lies between the top's last
+    // sample and the next column's ray): a J's bottom may cross it by half
+    // a sample spacing more.
+    let square_top = match (left, right) {
+        (Some(_), None) => Some(&segments[r]),
+        (None, Some(_)) => Some(&segments[l]),
+        _ => None,
+    };
+    let edge_slack = square_top
+        .and_then(|t| sample_spacing(&t.points))
+        .map_or(0.0, |step| 0.5 * step);
+    if (br - bl).dot(&across) < -(params.line_threshold_mm + edge_slack) {
         return None;
     }
     let root = nalgebra::center(&bl, &br);
