@@ -785,6 +785,8 @@ fn top_angle(top: &Line2) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    use nalgebra::Point2;
+
     use crate::profile::template::testing::sampled;
     use crate::{GrooveParams, JointClass, measure_profile};
 
@@ -820,5 +822,72 @@ mod tests {
         assert!((m.root_gap - 2.0).abs() < 1e-3, "gap {}", m.root_gap);
         assert!((m.root_face.unwrap() - c).abs() < 1e-3, "face {:?}", m.root_face);
         assert!((m.top_width - (1.0 - edge)).abs() < 1e-3, "width {}", m.top_width);
+    }
+
+    #[test]
+    fn a_j_seen_only_near_its_arcs_bottom_is_a_j() {
+        // An empty J 15 mm deep whose wall and upper arc are in shadow (seen
+        // from the square face's side): only the lowest 2.9 mm (along s) of
+        // its arc (R 3.2, bottom at s = 0) is sampled, the square face's
+        // plate from s = 0.5. Those samples up to the middle of the lowest
+        // ones lie 0.34 mm from their chord (an arc: more than
+        // `min_arc_sagitta_mm`) but only 0.26 mm from their least-squares
+        // line.
+        let (r, depth) = (3.2, 15.0);
+        let pts = sampled(|s| {
+            if s < -8.0 || s >= 0.5 {
+                Some(0.0)
+            } else if s > -2.9 && s < 0.0 {
+                Some(-depth + r - (r * r - s * s).sqrt())
+            } else {
+                None
+            }
+        });
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::J);
+        assert!((m.bottom_radius.unwrap() - r).abs() < 0.05, "R {:?}", m.bottom_radius);
+        assert!((m.depth - depth).abs() < 0.05, "depth {}", m.depth);
+    }
+
+    #[test]
+    fn a_filled_j_beside_a_lower_plate_is_a_j() {
+        // A J (wall 17°, 5 mm of it seen: fewer samples than a piece needs)
+        // filled 5 mm below its top; the square face's plate lies 2 mm
+        // lower, and the fill rises 20° over its last 1.6 mm to that face
+        // (fewer samples than a piece too). Plates 12 mm thick on a table
+        // seen beyond ±30 mm, sampled every 0.2 mm. The fill's rising end
+        // meets the lower plate's top 2 mm below it: no wall of that plate
+        // (its line meets the top far inside the top's samples), so the
+        // groove is the wall and the square face, and the wall's line
+        // passes the underside 6.3 mm from the face (more than a root gap):
+        // a J under its fill.
+        let beta = 17f64.to_radians();
+        let pts: Vec<Point2<f64>> = (0..400)
+            .map(|k| -39.9 + 0.2 * k as f64)
+            .map(|s: f64| {
+                let h = if s.abs() > 30.0 {
+                    -12.0
+                } else if s < -10.0 {
+                    0.0
+                } else if s < -10.0 + 5.0 * beta.tan() {
+                    -(s + 10.0) / beta.tan()
+                } else if s < -1.6 {
+                    -5.0
+                } else if s < 0.0 {
+                    -5.0 + (s + 1.6) * 20f64.to_radians().tan()
+                } else {
+                    -2.0
+                };
+                Point2::new(s, h)
+            })
+            .collect();
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::J);
+        assert!(m.fill_surface().is_some());
+        assert!(
+            (m.left_bevel - beta).abs().to_degrees() < 0.1,
+            "β {}",
+            m.left_bevel.to_degrees()
+        );
     }
 }
