@@ -835,7 +835,7 @@ mod tests {
         // line.
         let (r, depth) = (3.2, 15.0);
         let pts = sampled(|s| {
-            if s < -8.0 || s >= 0.5 {
+            if !(-8.0..0.5).contains(&s) {
                 Some(0.0)
             } else if s > -2.9 && s < 0.0 {
                 Some(-depth + r - (r * r - s * s).sqrt())
