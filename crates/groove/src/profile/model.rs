@@ -29,6 +29,7 @@ use super::derive::{Derived, Lines, derive};
 use super::errors::{PROPAGATED, propagated_values};
 use super::lines::{Project, upward};
 use super::measurement::ParameterValues;
+use super::pairing::flank_end;
 use super::template::{Chains, Extent, FitSettings, Template, TemplateFit, fit_template};
 use super::{GrooveParams, Segment};
 
@@ -416,8 +417,9 @@ pub(super) struct Start<'a> {
 /// the gap model (with the floor when seen); for two flanks meeting, the
 /// V model and the gap model started from the flank pieces' lowest points
 /// (a Y whose root faces the segmentation did not separate) when a floor
-/// shows between them or the V's root is not seen; the V only when a point
-/// is seen near its root.
+/// shows between them (a narrow gap's floor in one or two samples where
+/// both flanks' walked ends reach it) or the V's root is not seen; the V
+/// only when a point is seen near its root.
 pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParams) -> Option<ModelFit> {
     let (lines, d) = (s.lines, s.derived);
     let sign = upward(&lines.top_l).y.signum();
@@ -483,6 +485,25 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
             let f = floor_of(ends);
             if f.is_some() || !root_seen {
                 add(Shape::Gap { floor: f.is_some() }, &g, f);
+            } else if let Some(f) = floor_level(&pts, lines, ends, up, below, 1) {
+                // A narrow gap's floor in fewer than three samples off the
+                // flank lines' bands (as for the single bevel below): the
+                // gap model with a floor at their level is tried beside
+                // the V, which would put its root below the floor seen,
+                // where both flanks reach down to it: each flank's walked
+                // end (`flank_end`) within a sample spacing and the line
+                // threshold of the floor, as for a single bevel's flank on
+                // a narrow floor. A Y's flanks end a root face higher
+                // (the walk backs up over the jump to a floor sample in
+                // line with the flank); the gap model without root faces
+                // would stretch them down to the floor.
+                let reaches = |seg: &Segment, pts: &mut dyn Iterator<Item = Point2<f64>>| {
+                    flank_end(&seg.line, pts, params)
+                        .is_some_and(|(e, step)| (up.dot(&e.coords) - f).abs() <= below + step)
+                };
+                if reaches(fl, &mut fl.points.iter().copied()) && reaches(fr, &mut fr.points.iter().rev().copied()) {
+                    add(Shape::Gap { floor: true }, &g, Some(f));
+                }
             }
         }
         (fl, _) => {
