@@ -730,6 +730,36 @@ mod tests {
         }
     }
 
+    /// A V (30° bevels, 10 mm deep) with a 0.7 mm root gap whose floor is
+    /// seen in vertical rays every 0.2 mm, at several column phases: the
+    /// flanks run down to the floor and the line threshold's bands along
+    /// them leave one or two floor samples off both. The gap model with
+    /// that floor is tried (the V alone put its root 0.6 mm below the
+    /// floor): depth 10 within 0.05 mm, the gap within a sample spacing.
+    #[test]
+    fn a_narrow_v_gap_keeps_its_floor() {
+        let t = 30f64.to_radians().tan();
+        let h = |s: f64| {
+            let flank = 0.35 + 10.0 * t;
+            if s.abs() > flank {
+                0.0
+            } else if s.abs() > 0.35 {
+                -(flank - s.abs()) / t
+            } else {
+                -10.0
+            }
+        };
+        for phase in [0.0, 0.05, 0.1, 0.15] {
+            let pts: Vec<Point2<f64>> = (0..300)
+                .map(|i| -30.0 + phase + 0.2 * i as f64)
+                .map(|s| Point2::new(s, h(s)))
+                .collect();
+            let m = crate::measure_profile(&pts, &GrooveParams::default()).unwrap();
+            assert!((m.depth - 10.0).abs() < 0.05, "phase {phase}: depth {}", m.depth);
+            assert!((m.root_gap - 0.7).abs() < 0.2, "phase {phase}: gap {}", m.root_gap);
+        }
+    }
+
     #[test]
     fn standard_errors_match_the_scatter_of_noisy_draws() {
         // A V sampled every 0.1 mm with 0.02 mm noise, 60 seeded draws: the
