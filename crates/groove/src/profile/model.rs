@@ -29,6 +29,7 @@ use super::derive::{Derived, Lines, derive};
 use super::errors::{PROPAGATED, propagated_values};
 use super::lines::{Project, upward};
 use super::measurement::ParameterValues;
+use super::pairing::flank_end;
 use super::template::{Chains, Extent, FitSettings, Template, TemplateFit, fit_template};
 use super::{GrooveParams, Segment};
 
@@ -416,8 +417,9 @@ pub(super) struct Start<'a> {
 /// the gap model (with the floor when seen); for two flanks meeting, the
 /// V model and the gap model started from the flank pieces' lowest points
 /// (a Y whose root faces the segmentation did not separate) when a floor
-/// shows between them or the V's root is not seen; the V only when a point
-/// is seen near its root.
+/// shows between them (a narrow gap's floor in one or two samples where
+/// both flanks' walked ends reach it) or the V's root is not seen; the V
+/// only when a point is seen near its root.
 pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParams) -> Option<ModelFit> {
     let (lines, d) = (s.lines, s.derived);
     let sign = upward(&lines.top_l).y.signum();
@@ -483,6 +485,25 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
             let f = floor_of(ends);
             if f.is_some() || !root_seen {
                 add(Shape::Gap { floor: f.is_some() }, &g, f);
+            } else if let Some(f) = floor_level(&pts, lines, ends, up, below, 1) {
+                // A narrow gap's floor in fewer than three samples off the
+                // flank lines' bands (as for the single bevel below): the
+                // gap model with a floor at their level is tried beside
+                // the V, which would put its root below the floor seen,
+                // where both flanks reach down to it: each flank's walked
+                // end (`flank_end`) within a sample spacing and the line
+                // threshold of the floor, as for a single bevel's flank on
+                // a narrow floor. A Y's flanks end a root face higher
+                // (the walk backs up over the jump to a floor sample in
+                // line with the flank); the gap model without root faces
+                // would stretch them down to the floor.
+                let reaches = |seg: &Segment, pts: &mut dyn Iterator<Item = Point2<f64>>| {
+                    flank_end(&seg.line, pts, params)
+                        .is_some_and(|(e, step)| (up.dot(&e.coords) - f).abs() <= below + step)
+                };
+                if reaches(fl, &mut fl.points.iter().copied()) && reaches(fr, &mut fr.points.iter().rev().copied()) {
+                    add(Shape::Gap { floor: true }, &g, Some(f));
+                }
             }
         }
         (fl, _) => {
@@ -706,6 +727,36 @@ mod tests {
             let m = crate::measure_profile(&pts, &GrooveParams::default()).unwrap();
             assert!((m.depth - 15.0).abs() < 0.02, "phase {phase}: depth {}", m.depth);
             assert!((m.root_gap - 1.0).abs() < 0.2, "phase {phase}: gap {}", m.root_gap);
+        }
+    }
+
+    /// A V (30° bevels, 10 mm deep) with a 0.7 mm root gap whose floor is
+    /// seen in vertical rays every 0.2 mm, at several column phases: the
+    /// flanks run down to the floor and the line threshold's bands along
+    /// them leave one or two floor samples off both. The gap model with
+    /// that floor is tried (the V alone put its root 0.6 mm below the
+    /// floor): depth 10 within 0.05 mm, the gap within a sample spacing.
+    #[test]
+    fn a_narrow_v_gap_keeps_its_floor() {
+        let t = 30f64.to_radians().tan();
+        let h = |s: f64| {
+            let flank = 0.35 + 10.0 * t;
+            if s.abs() > flank {
+                0.0
+            } else if s.abs() > 0.35 {
+                -(flank - s.abs()) / t
+            } else {
+                -10.0
+            }
+        };
+        for phase in [0.0, 0.05, 0.1, 0.15] {
+            let pts: Vec<Point2<f64>> = (0..300)
+                .map(|i| -30.0 + phase + 0.2 * i as f64)
+                .map(|s| Point2::new(s, h(s)))
+                .collect();
+            let m = crate::measure_profile(&pts, &GrooveParams::default()).unwrap();
+            assert!((m.depth - 10.0).abs() < 0.05, "phase {phase}: depth {}", m.depth);
+            assert!((m.root_gap - 0.7).abs() < 0.2, "phase {phase}: gap {}", m.root_gap);
         }
     }
 
