@@ -194,7 +194,12 @@ impl Tally {
         let Some(m) = o.measured.as_ref().filter(|_| right) else {
             return;
         };
-        let filled = o.truth.fill_depth.is_some();
+        // A pass lies in the section when some of the opening is filled:
+        // the truth's fill depth is taken on the groove's centre line, which
+        // a root pass in a deep single bevel or K (in the corner at the
+        // square face) does not cross.
+        let filled = o.truth.fill_depth.is_some()
+            || matches!((o.truth.remaining_area, o.truth.area), (Some(r), Some(a)) if r < a * (1.0 - 1e-9));
         let truth = o.truth.entries();
         for p in GrooveParameter::ALL {
             if filled && !visible_when_filled(p) {

@@ -135,7 +135,7 @@ pub(super) fn fill_surface(
     let centre = nalgebra::center(&d.left_edge, &d.right_edge);
     let depth = lines
         .top_l
-        .signed_distance(&at_centre(&surface, &lines.top_l, centre)?)
+        .signed_distance(&at_centre(&surface, &lines.top_l, centre))
         .abs();
     Some(FillSurface {
         points: surface,
@@ -145,14 +145,21 @@ pub(super) fn fill_surface(
 }
 
 /// The polyline's point on the normal of `top` through `centre` (the
-/// polyline crosses it once: it runs from one flank to the other).
-fn at_centre(poly: &[Point2<f64>], top: &Line2, centre: Point2<f64>) -> Option<Point2<f64>> {
+/// polyline crosses it once: it runs from one flank to the other), or
+/// its end nearest that normal when it does not cross it (a root pass in
+/// a deep single bevel lies beside the centre line, under the flank).
+fn at_centre(poly: &[Point2<f64>], top: &Line2, centre: Point2<f64>) -> Point2<f64> {
     let dir = top.direction();
     let t = |p: &Point2<f64>| (p - centre).dot(&dir);
-    poly.windows(2).find_map(|w| {
-        let (a, b) = (t(&w[0]), t(&w[1]));
-        (a * b <= 0.0 && a != b).then(|| w[0] + (w[1] - w[0]) * (a / (a - b)))
-    })
+    poly.windows(2)
+        .find_map(|w| {
+            let (a, b) = (t(&w[0]), t(&w[1]));
+            (a * b <= 0.0 && a != b).then(|| w[0] + (w[1] - w[0]) * (a / (a - b)))
+        })
+        .unwrap_or_else(|| {
+            let (first, last) = (poly[0], poly[poly.len() - 1]);
+            if t(&first).abs() <= t(&last).abs() { first } else { last }
+        })
 }
 
 /// Whether a fill surface joins a single bevel's flank to its square face:

@@ -47,6 +47,17 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
                 .filter(|m| m.class == JointClass::SquareButt)
                 .ok_or(e)
         }),
+        // One flank a piece, the other too short to be one (a small
+        // double-V's upper V, a filled V's short walls): the square face
+        // of a single bevel is not seen from above, so a wall of samples
+        // standing where it would be, sloping by more than `flat_angle`
+        // from the square face's normal, is a flank. Measured with the
+        // short walls added, a two-flank groove whose bevels both exceed
+        // `flat_angle` is taken.
+        Ok(m) if m.class == JointClass::SingleBevel => Ok(with_short_walls(points, &segments, params)
+            .and_then(|more| measure_pieces(points, &more, params).ok())
+            .filter(|v| v.class == JointClass::SingleV && v.left_bevel.min(v.right_bevel) > params.flat_angle)
+            .unwrap_or(m)),
         other => other,
     }
 }
