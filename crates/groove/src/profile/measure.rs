@@ -219,6 +219,7 @@ fn measure_pieces(
         meets_floor,
     };
     let d0 = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
+    let seen_beside = lines.support;
     let (support, thickness_unseen) = underside(&lines, &d0, params);
     let lines = Lines { support, ..lines };
     // Points near a corner lie within the threshold of both lines and bias
@@ -283,6 +284,35 @@ fn measure_pieces(
             fit_models(points, &start, params)
         })
         .flatten();
+    // The supports were taken for the lines' root: flanks meeting, when
+    // their ends were not found apart, which lets a support as far below
+    // as an X's or K's back side count. A model whose flanks end apart over
+    // a hole (a root gap wider than `min_root_gap_mm`, no floor seen) shows
+    // plates on bars instead: each support taken is checked again against
+    // the model's root and kept only if it still passes.
+    let hole = |g: f64, floor: Option<Line2>| g > params.min_root_gap_mm && floor.is_none();
+    let (lines, d, thickness_unseen) = match &fitted {
+        Some(m) if hole(m.derived.root_gap, m.floor.or(lines.floor)) && !hole(d0.root_gap, lines.floor) => {
+            let check = Lines {
+                support: seen_beside,
+                ..lines
+            };
+            let (again, unseen) = underside(&check, &m.derived, params);
+            let kept = (
+                lines.support.0.filter(|_| again.0.is_some()),
+                lines.support.1.filter(|_| again.1.is_some()),
+            );
+            if kept == lines.support {
+                (lines, d, thickness_unseen)
+            } else {
+                let lines = Lines { support: kept, ..lines };
+                let d = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
+                se = propagated_errors(&lines, &key, &d);
+                (lines, d, thickness_unseen.or(unseen))
+            }
+        }
+        _ => (lines, d, thickness_unseen),
+    };
     // Hi-lo, thickness and the flank angles stay the lines' (tops and
     // flanks fitted to all their points; the model sees a thinned set).
     let d = match fitted {

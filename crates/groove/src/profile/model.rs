@@ -261,6 +261,8 @@ pub(super) struct ModelFit {
     pub(super) derived: Derived,
     /// Standard errors of the derived values (internal units).
     pub(super) standard_errors: ParameterValues,
+    /// The floor seen through the gap, when the model has one.
+    pub(super) floor: Option<Line2>,
 }
 
 /// The points the models are fitted to: those between the outer ends of
@@ -593,9 +595,11 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
     }
     let (model, fit, derived, _) = best?;
     let standard_errors = standard_errors(&model, &fit, s.lines);
+    let floor = model.lines(&fit.p, lines).and_then(|l| l.floor);
     Some(ModelFit {
         derived,
         standard_errors,
+        floor,
     })
 }
 
@@ -772,6 +776,43 @@ mod tests {
         for (a, b) in f.p.iter().zip(&truth) {
             assert!((a - b).abs() < 1e-6, "{:?}", f.p);
         }
+    }
+
+    #[test]
+    fn plates_on_bars_over_a_root_gap_give_no_thickness() {
+        // A V of 20° bevels on plates 30 mm thick on bars, the flanks ending
+        // 4 mm apart over a hole (nothing seen through the gap), the right
+        // one's last 3 mm in shadow; the table beside the plates 71 mm
+        // below their tops, as far below the flank lines' crossing (35.5
+        // mm deep) as an X's back side would be. The model's root is the
+        // flank ends over a hole: the table is no underside (the thickness
+        // was 71 mm before the supports were checked against the model).
+        let tan = 20f64.to_radians().tan();
+        let edge = 2.0 + 30.0 * tan;
+        let pts: Vec<Point2<f64>> = (0..2400)
+            .map(|k| -60.0 + 0.05 * k as f64)
+            .filter_map(|s: f64| {
+                let h = if s.abs() > 40.0 {
+                    -71.0
+                } else if s.abs() >= edge {
+                    0.0
+                } else if s <= -2.0 {
+                    -30.0 + (-2.0 - s) / tan
+                } else if s >= 2.0 + 3.0 * tan {
+                    -30.0 + (s - 2.0) / tan
+                } else {
+                    return None;
+                };
+                Some(Point2::new(s, h))
+            })
+            .collect();
+        let m = crate::measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert!((m.root_gap - 4.0).abs() < 0.5, "gap {}", m.root_gap);
+        assert_eq!(m.thickness, None);
+        assert!(matches!(
+            m.thickness_unseen,
+            Some(crate::ThicknessUnseen::SupportBelowGroove { .. })
+        ));
     }
 
     #[test]
