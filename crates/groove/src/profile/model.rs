@@ -782,11 +782,12 @@ mod tests {
     fn plates_on_bars_over_a_root_gap_give_no_thickness() {
         // A V of 20° bevels on plates 30 mm thick on bars, the flanks ending
         // 4 mm apart over a hole (nothing seen through the gap), the right
-        // one's last 3 mm in shadow; the table beside the plates 71 mm
+        // one's last 2 mm in shadow; the table beside the plates 71 mm
         // below their tops, as far below the flank lines' crossing (35.5
-        // mm deep) as an X's back side would be. The model's root is the
-        // flank ends over a hole: the table is no underside (the thickness
-        // was 71 mm before the supports were checked against the model).
+        // mm deep, 2 mm in shadow: ends at different levels) as an X's back side would be. The model's root is the
+        // flank ends over a hole: the table is no underside (before the
+        // supports were checked against the model it counted as an X's
+        // back side, the thickness the table's depth).
         let tan = 20f64.to_radians().tan();
         let edge = 2.0 + 30.0 * tan;
         let pts: Vec<Point2<f64>> = (0..2400)
@@ -798,7 +799,7 @@ mod tests {
                     0.0
                 } else if s <= -2.0 {
                     -30.0 + (-2.0 - s) / tan
-                } else if s >= 2.0 + 3.0 * tan {
+                } else if s >= 2.0 + 2.0 * tan {
                     -30.0 + (s - 2.0) / tan
                 } else {
                     return None;
@@ -807,7 +808,9 @@ mod tests {
             })
             .collect();
         let m = crate::measure_profile(&pts, &GrooveParams::default()).unwrap();
-        assert!((m.root_gap - 4.0).abs() < 0.5, "gap {}", m.root_gap);
+        // The gap between the flank ends seen: 4 mm and the shadowed end's
+        // 2 mm × tan 20° offset.
+        assert!((m.root_gap - (4.0 + 2.0 * tan)).abs() < 0.2, "gap {}", m.root_gap);
         assert_eq!(m.thickness, None);
         assert!(matches!(
             m.thickness_unseen,
