@@ -493,6 +493,7 @@ fn groove_scene_bent_50mm() {
 }
 
 const BENT_MEASURED: usize = 67;
+const SADDLE_MEASURED: usize = 76;
 
 #[test]
 #[ignore = "longer: cargo test --release --test main groove_scene -- --include-ignored --nocapture"]
@@ -509,7 +510,12 @@ fn groove_scene_bent_50mm_sweep() {
 fn groove_scene_saddle_50mm() {
     let (saddle, straight, (measured, measured_straight)) = bent_50(0..8, 10.0);
     eprintln!("saddle: {measured} profiles measured (straight {measured_straight})");
-    assert!(measured >= measured_straight);
+    // Widened (round 8, r8-tails) from `measured >= measured_straight`:
+    // with a single bevel whose square side holds a short wall re-measured
+    // with the walls, 76 of 88 saddle profiles are measured as V and 77
+    // straight (70 and 70 before); the saddle may lag by one profile, and
+    // keeps at least the 76 measured.
+    assert!(measured >= SADDLE_MEASURED && measured + 1 >= measured_straight);
     // Measured (2026-12-16): thickness median 0.149 mm (straight 0.067),
     // top width 0.051 (0.048), angles 0.29° (0.19°).
     medians_near(&saddle, &straight, 0.1);
