@@ -12,7 +12,7 @@ use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
 use super::root::{narrow_gap_floor, u_bottom};
 use super::rounded::{rounded_groove, rounded_under_fill};
-use super::square::{split_tops_at_gaps, square_butt};
+use super::square::{GapContents, split_tops_at_gaps, square_butt};
 use super::thickness::{Supports, supports_beside, underside};
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, segment_profile};
 use crate::{GrooveError, GrooveParameter, NoGrooveReason};
@@ -26,7 +26,8 @@ use crate::{GrooveError, GrooveParameter, NoGrooveReason};
 pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<GrooveMeasurement, GrooveError> {
     params.validate()?;
     let segments = segment_profile(points, params)?;
-    match measure_pieces(points, &segments, params) {
+    let strict = GapContents::BelowTopBand;
+    match measure_pieces(points, &segments, strict, params) {
         // Walls too steep or short to be pieces: with them added.
         Err(
             e @ GrooveError::NoGroove {
@@ -36,14 +37,22 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
                     | NoGrooveReason::OutsideView { .. },
             },
         ) => match with_short_walls(points, &segments, params) {
-            Some(more) => measure_pieces(points, &more, params).map_err(|_| e),
+            Some(more) => measure_pieces(points, &more, strict, params).map_err(|_| e),
             None => Err(e),
         }
         .or_else(|e| {
             // Two level plate tops over a narrow gap make one piece: split
             // where the floor shows through, a square butt or nothing.
             split_tops_at_gaps(points, &segments, params)
-                .and_then(|split| measure_pieces(points, &split, params).ok())
+                .and_then(|split| measure_pieces(points, &split, strict, params).ok())
+                .filter(|m| m.class == JointClass::SquareButt)
+                .ok_or(e)
+        })
+        .or_else(|e| {
+            // A square butt whose gap shows a bead within `top_band_mm`
+            // of the tops: the last reading tried.
+            measure_pieces(points, &segments, GapContents::BelowTops, params)
+                .ok()
                 .filter(|m| m.class == JointClass::SquareButt)
                 .ok_or(e)
         }),
@@ -51,10 +60,12 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     }
 }
 
-/// [`measure_profile`] on the profile's pieces.
+/// [`measure_profile`] on the profile's pieces; a square butt's gap shows
+/// nothing higher than `contents` allows.
 fn measure_pieces(
     points: &[Point2<f64>],
     segments: &[Segment],
+    contents: GapContents,
     params: &GrooveParams,
 ) -> Result<GrooveMeasurement, GrooveError> {
     let no = GrooveError::no;
@@ -87,7 +98,7 @@ fn measure_pieces(
             let butt = top_list
                 .windows(2)
                 .zip(&supports)
-                .filter_map(|(w, &beside)| square_butt(points, segments, &flat, w[0], w[1], beside, params))
+                .filter_map(|(w, &beside)| square_butt(points, segments, &flat, w[0], w[1], beside, contents, params))
                 .max_by(|a, b| a.root_gap.total_cmp(&b.root_gap));
             return butt.ok_or_else(|| missing_parts(segments, params).map_or(e, no));
         }

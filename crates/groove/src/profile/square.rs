@@ -14,12 +14,14 @@ use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, ThicknessUnsee
 /// spacing beyond its last sample), towards `other` (the other top's
 /// edge): the samples beyond `edge` within the line threshold of `top`,
 /// each within `max_gap_mm` of the previous, the last one moved on by half
-/// their spacing; `edge` when there are none.
+/// their spacing (`spacing`, the piece's, when one lies beyond); `edge`
+/// when there are none.
 fn top_end(
     points: &[Point2<f64>],
     top: &Line2,
     edge: Point2<f64>,
     other: Point2<f64>,
+    spacing: Option<f64>,
     params: &GrooveParams,
 ) -> Point2<f64> {
     let side = (other.x - edge.x).signum();
@@ -41,13 +43,33 @@ fn top_end(
         return edge;
     }
     let last = run[run.len() - 1];
-    let step = sample_spacing(&run[1..]);
+    // The spacing of the samples beyond the edge; of the piece's own
+    // samples when one lies beyond (the end moves on by half a spacing
+    // either way, past the last sample).
+    let step = sample_spacing(&run[1..]).or(spacing);
     top.project(&half_step_beyond(last, Vector2::new(side, 0.0), step))
+}
+
+/// How far below the plate tops a square butt's gap must show what it
+/// shows ([`square_butt`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum GapContents {
+    /// Lower than the left top by more than `top_band_mm` (a support, a
+    /// fill well down): tried first, so that the samples of a wall near
+    /// the tops (a bevel's flank too short to be a piece) are left to the
+    /// flank search.
+    BelowTopBand,
+    /// Lower than the lower top by more than twice `line_threshold_mm` (a
+    /// bead whose meniscus climbs the faces or whose crown bulges within
+    /// `top_band_mm` of the tops): tried last, when no reading with flanks
+    /// holds.
+    BelowTops,
 }
 
 /// A square butt (I) between the tops `l` and `r` with only flat pieces
 /// (a floor) or nothing between them: the gap between their edges, wider
-/// than `min_root_gap_mm` and at most `max_root_gap_mm`. Its depth
+/// than `min_root_gap_mm` and at most `max_root_gap_mm`, with nothing
+/// between the edges higher than `contents` allows. Its depth
 /// is the floor seen through the gap
 /// (the support under the plates) or the thickness to the support beside
 /// them; neither seen (the gap a hole, nothing beside): depth and area
@@ -59,6 +81,7 @@ pub(super) fn square_butt(
     l: usize,
     r: usize,
     supports: Supports,
+    contents: GapContents,
     params: &GrooveParams,
 ) -> Option<GrooveMeasurement> {
     if (l + 1..r).any(|k| !flat[k]) {
@@ -68,8 +91,22 @@ pub(super) fn square_butt(
     // The tops' own samples the pieces left out at the edges (a few points
     // off a piece's fit) belong to them.
     let a = Around {
-        el: top_end(points, &a.top_l, a.el, a.er, params),
-        er: top_end(points, &a.top_r, a.er, a.el, params),
+        el: top_end(
+            points,
+            &a.top_l,
+            a.el,
+            a.er,
+            sample_spacing(&segments[l].points),
+            params,
+        ),
+        er: top_end(
+            points,
+            &a.top_r,
+            a.er,
+            a.el,
+            sample_spacing(&segments[r].points),
+            params,
+        ),
         ..a
     };
     let top_l = a.top_l;
@@ -77,12 +114,13 @@ pub(super) fn square_butt(
     if gap < params.min_root_gap_mm || gap > params.max_root_gap_mm {
         return None;
     }
-    // Nothing at the tops' level between the edges.
-    let level = |p: &Point2<f64>| top_l.signed_distance(p) * top_l.normal.y.signum();
-    if points
-        .iter()
-        .any(|p| p.x > a.el.x && p.x < a.er.x && level(p) > -params.top_band_mm)
-    {
+    // Nothing between the edges as high as `contents` allows.
+    let height = |top: &Line2, p: &Point2<f64>| top.signed_distance(p) * top.normal.y.signum();
+    let too_high = |p: &Point2<f64>| match contents {
+        GapContents::BelowTopBand => height(&a.top_l, p) > -params.top_band_mm,
+        GapContents::BelowTops => height(&a.top_l, p).max(height(&a.top_r, p)) > -2.0 * params.line_threshold_mm,
+    };
+    if points.iter().any(|p| p.x > a.el.x && p.x < a.er.x && too_high(p)) {
         return None;
     }
     let floor = floor_between(points, a.el, a.er, &top_l, params);
@@ -134,8 +172,9 @@ pub(super) fn square_butt(
 
 /// The pieces with each plate top split at a hole in its samples wider
 /// than `min_root_gap_mm` through which a floor is seen (two samples or
-/// more at one level, within `line_threshold_mm` of their median, lower
-/// than the top by more than `top_band_mm`; a narrow square
+/// more lower than the top by more than `top_band_mm`, within
+/// `line_threshold_mm` of their median or half the hole's width, whichever
+/// is larger; samples in the hole at the top's level are ignored; a narrow square
 /// butt's gap with the floor under it: a piece bridges holes up to
 /// `max_gap_mm`, and two plates meeting level make one piece); each part
 /// keeps at least `min_segment_points`. `None` when no top splits.
@@ -156,13 +195,23 @@ pub(super) fn split_tops_at_gaps(
                 if b.x - a.x <= params.min_root_gap_mm {
                     return false;
                 }
-                let mut between: Vec<f64> = points.iter().filter(|p| p.x > a.x && p.x < b.x).map(level).collect();
-                // A floor: two samples or more, all at one level (within
-                // the line threshold of their median) below the top band.
-                let Some(floor) = (between.len() >= 2).then(|| median(&mut between)).flatten() else {
+                // A floor: the samples in the hole below the top band (those
+                // above are the tops' own that the piece left out, over a
+                // hi-lo), two or more, all within the line threshold of
+                // their median or, for a surface sloping up to 45° across
+                // the hole (a bead's meniscus or crown), within half the
+                // hole's width.
+                let mut below: Vec<f64> = points
+                    .iter()
+                    .filter(|p| p.x > a.x && p.x < b.x)
+                    .map(level)
+                    .filter(|h| *h < -params.top_band_mm)
+                    .collect();
+                let Some(floor) = (below.len() >= 2).then(|| median(&mut below)).flatten() else {
                     return false;
                 };
-                floor < -params.top_band_mm && between.iter().all(|h| (h - floor).abs() <= params.line_threshold_mm)
+                let spread = params.line_threshold_mm.max(0.5 * (b.x - a.x));
+                below.iter().all(|h| (h - floor).abs() <= spread)
             })
         });
         match at.flatten() {
