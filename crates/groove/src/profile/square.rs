@@ -243,6 +243,33 @@ mod tests {
     }
 
     #[test]
+    fn a_square_butt_with_a_bead_just_below_the_tops_is_measured() {
+        // Tops at h = 0 and 0.5 (two pieces) apart by 1.5 mm, sampled every
+        // 0.2 mm (the gap's seven samples make no piece), a bead's crown
+        // 2.7 mm down in the gap, falling to 3 mm at the faces: within
+        // `top_band_mm` of the tops, lower than them by more than twice the
+        // line threshold.
+        let pts: Vec<nalgebra::Point2<f64>> = (0..300)
+            .map(|i| -29.9 + 0.2 * i as f64)
+            .map(|s: f64| {
+                let h = if s.abs() < 0.75 {
+                    -3.0 + 0.3 * (1.0 - (s / 0.75).powi(2))
+                } else if s > 0.0 {
+                    0.5
+                } else {
+                    0.0
+                };
+                nalgebra::Point2::new(s, h)
+            })
+            .collect();
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::SquareButt);
+        // Each edge is known to a sample spacing (half a step past the
+        // last top sample): 1.6 here.
+        assert!((m.root_gap - 1.5).abs() <= 0.2 + 1e-9, "gap {}", m.root_gap);
+    }
+
+    #[test]
     fn a_square_butt_with_hi_lo_has_its_depth_below_the_left_top() {
         // The right top 1.2 mm above the left one, the floor 8 mm below the
         // left top in the 3 mm gap: depth 8 (not from the edges' midpoint),
