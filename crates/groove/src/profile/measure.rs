@@ -98,7 +98,7 @@ fn measure_pieces(
             let butt = top_list
                 .windows(2)
                 .zip(&supports)
-                .filter_map(|(w, &beside)| square_butt(points, segments, &flat, w[0], w[1], beside, contents, params))
+                .filter_map(|(w, &beside)| square_butt(points, segments, &flat, (w[0], w[1]), beside, contents, params))
                 .max_by(|a, b| a.root_gap.total_cmp(&b.root_gap));
             return butt.ok_or_else(|| missing_parts(segments, params).map_or(e, no));
         }

@@ -66,7 +66,7 @@ pub(super) enum GapContents {
     BelowTops,
 }
 
-/// A square butt (I) between the tops `l` and `r` with only flat pieces
+/// A square butt (I) between the tops `(l, r)` with only flat pieces
 /// (a floor) or nothing between them: the gap between their edges, wider
 /// than `min_root_gap_mm` and at most `max_root_gap_mm`, with nothing
 /// between the edges higher than `contents` allows. Its depth
@@ -78,8 +78,7 @@ pub(super) fn square_butt(
     points: &[Point2<f64>],
     segments: &[Segment],
     flat: &[bool],
-    l: usize,
-    r: usize,
+    (l, r): (usize, usize),
     supports: Supports,
     contents: GapContents,
     params: &GrooveParams,
