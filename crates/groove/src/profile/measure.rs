@@ -64,7 +64,7 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         // short walls added, a two-flank groove whose bevels both exceed
         // `flat_angle` is taken.
         Ok(m) if m.class == JointClass::SingleBevel => Ok(with_short_walls(points, &segments, params)
-            .and_then(|more| measure_pieces(points, &more, params).ok())
+            .and_then(|more| measure_pieces(points, &more, strict, params).ok())
             .filter(|v| v.class == JointClass::SingleV && v.left_bevel.min(v.right_bevel) > params.flat_angle)
             .unwrap_or(m)),
         other => other,
