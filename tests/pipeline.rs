@@ -50,3 +50,39 @@ fn calibration_bundle_round_trips_and_checks_its_version() {
     assert!(err.to_string().contains("version 9"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Any laser plane reads back bit for bit: its written unit normal is not
+/// renormalised (which moves the last bits of some normals, and a seam
+/// scanned with the saved bundle then differed from the calibrating run's
+/// by 8.5e-9 mm in depth on a session of the sweep).
+#[test]
+fn every_laser_plane_reads_back_bit_for_bit() {
+    let camera = Camera::new(
+        Intrinsics {
+            fx: 2000.0,
+            fy: 2000.0,
+            cx: 1023.5,
+            cy: 543.5,
+            skew: 0.0,
+        },
+        Distortion::default(),
+        (2048, 1088),
+    )
+    .unwrap();
+    let mut renormalised = 0;
+    for i in 0..500 {
+        let (t, p) = (0.013 * i as f64, 0.4 + 0.0021 * i as f64);
+        let n = Vector3::new(p.sin() * t.cos(), p.sin() * t.sin(), p.cos());
+        let plane = Plane::from_point_normal(&Point3::new(0.0, 0.0, 300.0 + i as f64), &n).unwrap();
+        renormalised += usize::from(plane.normal.into_inner().normalize() != plane.normal.into_inner());
+        let cal = Calibration {
+            sensor: LaserSensor::new(camera.clone(), plane),
+            flange_from_camera: Isometry3::identity(),
+        };
+        let text = cal.to_json_string().unwrap();
+        let back = Calibration::parse(&text, std::path::Path::new("mem")).unwrap();
+        assert_eq!(back.sensor.plane, plane, "plane {i}");
+    }
+    // The case the test is about occurs among these normals.
+    assert!(renormalised > 0);
+}
