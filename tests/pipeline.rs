@@ -76,7 +76,7 @@ fn every_laser_plane_reads_back_bit_for_bit() {
         let plane = Plane::from_point_normal(&Point3::new(0.0, 0.0, 300.0 + i as f64), &n).unwrap();
         renormalised += usize::from(plane.normal.into_inner().normalize() != plane.normal.into_inner());
         let cal = Calibration {
-            sensor: LaserSensor::new(camera.clone(), plane),
+            sensor: LaserSensor::new(camera, plane),
             flange_from_camera: Isometry3::identity(),
         };
         let text = cal.to_json_string().unwrap();
