@@ -7,7 +7,7 @@ use std::sync::OnceLock;
 
 use nalgebra::{Isometry3, Point2};
 use serde::{Deserialize, Serialize};
-use weldscan_groove::{GrooveError, GrooveParams, PointCloud, ScanPoint, SeamReport, measure_scan, measure_snaps};
+use weldscan_groove::{GrooveParams, PointCloud, ScanPoint, SeamReport, measure_scan, measure_snaps};
 use weldscan_laser::{LaserSensor, ProfileTriangulator};
 
 use crate::Error;
@@ -240,31 +240,11 @@ impl Scanner {
         base_from_flange: &[Isometry3<f64>],
         profiles: &[Vec<Point2<f64>>],
     ) -> Result<Vec<Isometry3<f64>>, Error> {
-        if base_from_flange.len() != profiles.len() {
-            return Err(GrooveError::CountMismatch {
-                poses: base_from_flange.len(),
-                profiles: profiles.len(),
-            }
-            .into());
-        }
-        if profiles.is_empty() {
-            return Err(GrooveError::Empty { what: "scan" }.into());
-        }
-        base_from_flange
-            .iter()
-            .map(|pose| {
-                if pose
-                    .translation
-                    .vector
-                    .iter()
-                    .chain(pose.rotation.coords.iter())
-                    .any(|v| !v.is_finite())
-                {
-                    return Err(GrooveError::NonFinite { what: "flange pose" }.into());
-                }
-                Ok(pose * self.calibration.flange_from_camera)
-            })
-            .collect()
+        Ok(weldscan_groove::base_from_camera(
+            &self.calibration.flange_from_camera,
+            base_from_flange,
+            profiles.len(),
+        )?)
     }
 
     /// One snap's points (into `out`, cleared first) of [`Scanner::assemble`];

@@ -40,27 +40,9 @@ pub fn assemble(
     base_from_flange: &[Isometry3<f64>],
     profiles: &[Vec<Point2<f64>>],
 ) -> Result<PointCloud, GrooveError> {
-    if base_from_flange.len() != profiles.len() {
-        return Err(GrooveError::CountMismatch {
-            poses: base_from_flange.len(),
-            profiles: profiles.len(),
-        });
-    }
-    if profiles.is_empty() {
-        return Err(GrooveError::Empty { what: "scan" });
-    }
+    let cameras = base_from_camera(flange_from_camera, base_from_flange, profiles.len())?;
     let mut cloud = PointCloud::default();
-    for (snap, (pose, profile)) in base_from_flange.iter().zip(profiles).enumerate() {
-        if pose
-            .translation
-            .vector
-            .iter()
-            .chain(pose.rotation.coords.iter())
-            .any(|v| !v.is_finite())
-        {
-            return Err(GrooveError::NonFinite { what: "flange pose" });
-        }
-        let base_from_camera = pose * flange_from_camera;
+    for (snap, (base_from_camera, profile)) in cameras.iter().zip(profiles).enumerate() {
         let mut dropped = 0;
         for px in profile {
             match sensor.triangulate(px) {
@@ -76,6 +58,51 @@ pub fn assemble(
         cloud.dropouts.push(dropped);
     }
     Ok(cloud)
+}
+
+/// The camera pose of every snap, `base_from_flange[i] · flange_from_camera`,
+/// after the checks of [`assemble`]: as many poses as profiles
+/// (`profiles`), at least one, every pose finite (the first non-finite one
+/// is the error).
+///
+/// ```
+/// use nalgebra::{Isometry3, Vector3};
+/// let flange_from_camera = Isometry3::translation(0.0, 0.0, 100.0);
+/// let poses = [Isometry3::translation(500.0, 0.0, 0.0)];
+/// let cameras = weldscan_groove::base_from_camera(&flange_from_camera, &poses, 1)?;
+/// assert_eq!(cameras[0].translation.vector, Vector3::new(500.0, 0.0, 100.0));
+/// assert!(weldscan_groove::base_from_camera(&flange_from_camera, &poses, 2).is_err());
+/// # Ok::<(), weldscan_groove::GrooveError>(())
+/// ```
+pub fn base_from_camera(
+    flange_from_camera: &Isometry3<f64>,
+    base_from_flange: &[Isometry3<f64>],
+    profiles: usize,
+) -> Result<Vec<Isometry3<f64>>, GrooveError> {
+    if base_from_flange.len() != profiles {
+        return Err(GrooveError::CountMismatch {
+            poses: base_from_flange.len(),
+            profiles,
+        });
+    }
+    if profiles == 0 {
+        return Err(GrooveError::Empty { what: "scan" });
+    }
+    base_from_flange
+        .iter()
+        .map(|pose| {
+            if pose
+                .translation
+                .vector
+                .iter()
+                .chain(pose.rotation.coords.iter())
+                .any(|v| !v.is_finite())
+            {
+                return Err(GrooveError::NonFinite { what: "flange pose" });
+            }
+            Ok(pose * flange_from_camera)
+        })
+        .collect()
 }
 
 fn io_err(path: &Path, e: std::io::Error) -> GrooveError {

@@ -50,7 +50,7 @@ mod seam;
 
 #[cfg(feature = "cad")]
 pub use cad::{CadComparison, CadParams, compare_with_mesh};
-pub use cloud::{PointCloud, ScanPoint, assemble};
+pub use cloud::{PointCloud, ScanPoint, assemble, base_from_camera};
 pub use error::{GrooveError, MissingParts, NoGrooveReason, Side};
 pub use fillet::{FilletMeasurement, Joint, classify_profile, measure_fillet};
 pub use parameter::{GrooveParameter, ParameterUnit};
