@@ -704,6 +704,18 @@ mod tests {
         );
     }
 
+    /// The measurement of `h(s)` seen by vertical rays every 0.2 mm over
+    /// s ∈ [−30, 30), at four column phases (0, 0.05, 0.1, 0.15 mm).
+    fn at_column_phases(h: impl Fn(f64) -> f64) -> impl Iterator<Item = (f64, crate::GrooveMeasurement)> {
+        [0.0, 0.05, 0.1, 0.15].into_iter().map(move |phase| {
+            let pts: Vec<Point2<f64>> = (0..300)
+                .map(|i| -30.0 + phase + 0.2 * i as f64)
+                .map(|s| Point2::new(s, h(s)))
+                .collect();
+            (phase, crate::measure_profile(&pts, &GrooveParams::default()).unwrap())
+        })
+    }
+
     /// A single bevel (45°, 15 mm deep) with a 1 mm root gap whose floor
     /// is seen in vertical rays every 0.2 mm, at several column phases:
     /// the bands of the line threshold along the flank and the square face
@@ -723,12 +735,7 @@ mod tests {
                 0.0
             }
         };
-        for phase in [0.0, 0.05, 0.1, 0.15] {
-            let pts: Vec<Point2<f64>> = (0..300)
-                .map(|i| -30.0 + phase + 0.2 * i as f64)
-                .map(|s| Point2::new(s, h(s)))
-                .collect();
-            let m = crate::measure_profile(&pts, &GrooveParams::default()).unwrap();
+        for (phase, m) in at_column_phases(h) {
             assert!((m.depth - 15.0).abs() < 0.02, "phase {phase}: depth {}", m.depth);
             assert!((m.root_gap - 1.0).abs() < 0.2, "phase {phase}: gap {}", m.root_gap);
         }
@@ -753,12 +760,7 @@ mod tests {
                 -10.0
             }
         };
-        for phase in [0.0, 0.05, 0.1, 0.15] {
-            let pts: Vec<Point2<f64>> = (0..300)
-                .map(|i| -30.0 + phase + 0.2 * i as f64)
-                .map(|s| Point2::new(s, h(s)))
-                .collect();
-            let m = crate::measure_profile(&pts, &GrooveParams::default()).unwrap();
+        for (phase, m) in at_column_phases(h) {
             assert!((m.depth - 10.0).abs() < 0.05, "phase {phase}: depth {}", m.depth);
             assert!((m.root_gap - 0.7).abs() < 0.2, "phase {phase}: gap {}", m.root_gap);
         }
