@@ -225,16 +225,10 @@ impl SensorFile {
     pub fn sensor(&self) -> Result<weldscan_laser::LaserSensor, Error> {
         let camera = self.camera.camera()?;
         let [a, b, c] = self.normal;
-        let mut plane = weldscan_geometry::Plane::from_abcd([a, b, c, -self.distance_mm])?;
-        // A normal written unit by `from_sensor` is read back bit for bit
-        // (renormalising would move its last bits, and a saved calibration
-        // must scan as the one in memory did); any other length is
-        // normalised as `from_abcd` does.
-        let n = nalgebra::Vector3::new(a, b, c);
-        if (n.norm() - 1.0).abs() <= 4.0 * f64::EPSILON {
-            plane.normal = nalgebra::Unit::new_unchecked(n);
-            plane.distance = self.distance_mm;
-        }
+        // A normal written unit by `from_sensor` reads back bit for bit
+        // (`Plane::from_abcd`): a saved calibration scans as the one in
+        // memory did.
+        let plane = weldscan_geometry::Plane::from_abcd([a, b, c, -self.distance_mm])?;
         Ok(weldscan_laser::LaserSensor::new(camera, plane))
     }
 

@@ -60,7 +60,9 @@ impl Plane {
         })
     }
 
-    /// The plane `a x + b y + c z + d = 0`, normalised so that `|(a, b, c)| = 1`.
+    /// The plane `a x + b y + c z + d = 0`, normalised so that `|(a, b, c)| = 1`
+    /// (a `(a, b, c)` of unit length within 4 ε is kept as it is: the
+    /// plane of [`Plane::abcd`] reads back bit for bit).
     ///
     /// ```
     /// let p = weldscan_geometry::Plane::from_abcd([0.0, 0.0, 2.0, -10.0])?;
@@ -74,6 +76,15 @@ impl Plane {
         let n = Vector3::new(abcd[0], abcd[1], abcd[2]);
         let length = n.norm();
         let normal = unit3(n, "plane normal (a, b, c)")?;
+        if (length - 1.0).abs() <= 4.0 * f64::EPSILON {
+            // Already unit (as `abcd` writes it): kept bit for bit, so a
+            // plane read back from its `abcd` is the plane written
+            // (renormalising moves the last bits of some normals).
+            return Ok(Self {
+                normal: Unit::new_unchecked(n),
+                distance: -abcd[3],
+            });
+        }
         Ok(Self {
             normal,
             distance: -abcd[3] / length,

@@ -73,6 +73,7 @@ proptest! {
             }
             let back = Plane::from_abcd(p.abcd()).unwrap();
             prop_assert!((back.normal.into_inner() - p.normal.into_inner()).norm() < 1e-15);
+            prop_assert_eq!(back, p, "abcd reads back bit for bit");
         }
     }
 
