@@ -11,7 +11,7 @@ use super::model::{Start, fit_models};
 use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
 use super::root::{narrow_gap_floor, u_bottom};
-use super::rounded::{rounded_groove, rounded_under_fill};
+use super::rounded::{hidden_walls_groove, rounded_groove, rounded_under_fill};
 use super::square::{GapContents, split_tops_at_gaps, square_butt};
 use super::thickness::{Supports, supports_beside, underside};
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, segment_profile};
@@ -50,10 +50,24 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         })
         .or_else(|e| {
             // A square butt whose gap shows a bead within `top_band_mm`
-            // of the tops: the last reading tried.
+            // of the tops.
             measure_pieces(points, &segments, GapContents::BelowTops, params)
                 .ok()
                 .filter(|m| m.class == JointClass::SquareButt)
+                .ok_or(e)
+        })
+        .or_else(|e| {
+            // A filled U or J whose steep walls are not seen: the last
+            // reading tried, only when no flank was found.
+            let no_flank = matches!(
+                e,
+                GrooveError::NoGroove {
+                    reason: NoGrooveReason::NoFlankBetweenTops
+                }
+            );
+            no_flank
+                .then(|| hidden_walls_groove(points, &segments, params))
+                .flatten()
                 .ok_or(e)
         }),
         // One flank a piece, the other too short to be one (a small
@@ -414,6 +428,7 @@ fn measure_pieces(
         centre: nalgebra::center(&d.left_edge, &d.right_edge),
         standard_errors: se,
         depth_seen: !hidden_round,
+        walls_seen: true,
         segments: segments.to_vec(),
     })
 }

@@ -119,6 +119,10 @@ pub struct GrooveMeasurement {
     pub(crate) standard_errors: ParameterValues,
     /// Whether the depth was seen (see [`depth`](Self::depth)).
     pub(crate) depth_seen: bool,
+    /// Whether the walls (flanks) were seen: `false` for a partly filled
+    /// groove whose walls show too few samples to be fitted (see
+    /// [`walls_seen`](Self::walls_seen)).
+    pub(crate) walls_seen: bool,
     /// The straight pieces.
     pub segments: Vec<Segment>,
 }
@@ -144,7 +148,8 @@ impl GrooveMeasurement {
     /// The value of a parameter in its JSON unit (mm, mm², degrees; see
     /// [`GrooveParameter::key`]); `None` when the profile does not show it
     /// (no support: no thickness; no floor seen: no root face; no rounded
-    /// bottom: no radius).
+    /// bottom: no radius; walls not seen ([`walls_seen`](Self::walls_seen)):
+    /// no bevels, included angle, root gap, root face or radius).
     ///
     /// ```
     /// use nalgebra::Point2;
@@ -163,16 +168,29 @@ impl GrooveMeasurement {
             GrooveParameter::Thickness => self.thickness,
             GrooveParameter::TopWidth => Some(self.top_width),
             GrooveParameter::Depth => self.depth_seen.then_some(self.depth),
-            GrooveParameter::LeftBevel => Some(self.left_bevel),
-            GrooveParameter::RightBevel => Some(self.right_bevel),
-            GrooveParameter::IncludedAngle => Some(self.included_angle),
-            GrooveParameter::RootGap => Some(self.root_gap),
-            GrooveParameter::RootFace => self.root_face,
+            GrooveParameter::LeftBevel => self.walls_seen.then_some(self.left_bevel),
+            GrooveParameter::RightBevel => self.walls_seen.then_some(self.right_bevel),
+            GrooveParameter::IncludedAngle => self.walls_seen.then_some(self.included_angle),
+            GrooveParameter::RootGap => self.walls_seen.then_some(self.root_gap),
+            GrooveParameter::RootFace => self.root_face.filter(|_| self.walls_seen),
             GrooveParameter::Area => self.depth_seen.then_some(self.area),
             GrooveParameter::Misalignment => Some(self.misalignment),
-            GrooveParameter::BottomRadius => self.bottom_radius,
+            GrooveParameter::BottomRadius => self.bottom_radius.filter(|_| self.walls_seen),
         };
         internal.map(|v| p.to_json_unit(v))
+    }
+
+    /// Whether the groove's walls were seen. `false` for a partly filled U
+    /// or J whose steep walls show too few samples to be fitted (seen from
+    /// above, a wall 5°–20° from the plate normal often shows none): its
+    /// class is read from where the fill meets the plates, and the bevels,
+    /// included angle, root gap, root face and radius under the fill are
+    /// not measured ([`value`](Self::value) gives `None`; the fields
+    /// `left_bevel` and `right_bevel` then hold each wall's steepest
+    /// bound, the angle from the edge to the nearest fill sample, 0 for a
+    /// J's square face). `true` for every other groove.
+    pub fn walls_seen(&self) -> bool {
+        self.walls_seen
     }
 
     /// The first-order standard error of a parameter, in its JSON unit;

@@ -17,7 +17,9 @@ use super::measurement::ParameterValues;
 use super::model::SquareSide;
 use super::model_rounded::{FITTED, RoundedShape, RoundedStart, fit_rounded};
 use super::root::flat_floor;
-use super::thickness::Supports;
+use super::fill::FillSurface;
+use super::pairing::{Pair, tops};
+use super::thickness::{Supports, supports_beside};
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, ThicknessUnseen};
 use crate::GrooveParameter;
 
@@ -713,6 +715,7 @@ pub(super) fn rounded_groove(
         centre: nalgebra::center(&a.el, &a.er),
         standard_errors: ParameterValues::default(),
         depth_seen: true,
+        walls_seen: true,
         segments: segments.to_vec(),
     };
     // The class's model fitted to the points, started from these values.
@@ -776,6 +779,153 @@ pub(super) fn rounded_groove(
     Some(m)
 }
 
+/// A partly filled U or J whose walls are not seen, read last (no other
+/// reading of the profile found a groove): between neighbouring plate
+/// tops, the fill's surface seen whole (no hole wider than `max_gap_mm`
+/// among its samples in the lower half of the opening), wider than
+/// `max_root_gap_mm` (a square butt's gap is narrower) and above every
+/// support seen beside the plates by more than twice the line threshold
+/// (else it is that support seen between two plates). A fill meets each
+/// wall; a side whose fill reaches the normal of its plate's edge (within
+/// half the top's sample spacing, the edge's uncertainty, plus the line
+/// threshold) is a square face: one square face makes a J, none a U, two
+/// no groove. The walls are not fitted ([`GrooveMeasurement::walls_seen`]
+/// is `false`): each bevel is its bound (the steepest line from the edge
+/// with every fill sample on the groove's side), the depth and area are
+/// not seen, nor the thickness (the fill hides the bottom the plates'
+/// underside is judged from).
+pub(super) fn hidden_walls_groove(
+    points: &[Point2<f64>],
+    segments: &[Segment],
+    params: &GrooveParams,
+) -> Option<GrooveMeasurement> {
+    let (flat, top_list, _) = tops(segments, params).ok()?;
+    top_list.windows(2).find_map(|w| {
+        let pair = Pair {
+            l: w[0],
+            fl: None,
+            fr: None,
+            r: w[1],
+            flat: flat.clone(),
+        };
+        let supports = supports_beside(points, segments, &pair, params);
+        hidden_walls_between(points, segments, (w[0], w[1]), supports, params)
+    })
+}
+
+/// [`hidden_walls_groove`] between the tops `l`, `r`.
+fn hidden_walls_between(
+    points: &[Point2<f64>],
+    segments: &[Segment],
+    (l, r): (usize, usize),
+    supports: Supports,
+    params: &GrooveParams,
+) -> Option<GrooveMeasurement> {
+    let a = around(segments, l, r, supports, params);
+    let thr = params.line_threshold_mm;
+    let across = Vector2::new(a.up.y, -a.up.x); // towards growing s
+    // Per point: offsets from the left and right edges' normals (into the
+    // groove) and depths below the left and right tops.
+    let offsets = |p: &Point2<f64>| ((p - a.el).dot(&across), (a.er - p).dot(&across));
+    let depths = |p: &Point2<f64>| (-(p - a.el).dot(&a.up), -(p - a.er).dot(&a.up));
+    let inner: Vec<Point2<f64>> = points
+        .iter()
+        .copied()
+        .filter(|p| {
+            let ((ol, or), (dl, dr)) = (offsets(p), depths(p));
+            ol > 0.0 && or > 0.0 && dl > 2.0 * thr && dr > 2.0 * thr
+        })
+        .collect();
+    if inner.len() < params.min_segment_points {
+        return None;
+    }
+    let deepest = inner.iter().map(|p| depths(p).0).fold(0.0, f64::max);
+    // The fill's surface: its samples in the lower half of the opening.
+    let mut fill: Vec<Point2<f64>> = inner.iter().copied().filter(|p| depths(p).0 >= 0.5 * deepest).collect();
+    fill.sort_by(|p, q| p.coords.dot(&across).total_cmp(&q.coords.dot(&across)));
+    if fill.len() < params.min_segment_points
+        || fill.windows(2).any(|w| (w[1] - w[0]).dot(&across) > params.max_gap_mm)
+        || (fill[fill.len() - 1] - fill[0]).dot(&across) <= params.max_root_gap_mm
+    {
+        return None;
+    }
+    if [a.support.0, a.support.1]
+        .iter()
+        .flatten()
+        .any(|&s| s <= deepest + 2.0 * thr)
+    {
+        return None;
+    }
+    // A square face: the fill reaches the edge's normal.
+    let slack = |k: usize| 0.5 * sample_spacing(&segments[k].points).unwrap_or(0.0) + thr;
+    let nearest_l = fill.iter().map(|p| offsets(p).0).fold(f64::INFINITY, f64::min);
+    let nearest_r = fill.iter().map(|p| offsets(p).1).fold(f64::INFINITY, f64::min);
+    let (square_l, square_r) = (nearest_l <= slack(l), nearest_r <= slack(r));
+    let class = match (square_l, square_r) {
+        (false, false) => JointClass::U,
+        (true, true) => return None,
+        _ => JointClass::J,
+    };
+    // Each wall's bound: the steepest line from its edge with every fill
+    // sample on the groove's side.
+    let bound = |square: bool, of: &dyn Fn(&Point2<f64>) -> (f64, f64)| {
+        if square {
+            0.0
+        } else {
+            inner
+                .iter()
+                .map(|p| of(p).0.atan2(of(p).1))
+                .fold(std::f64::consts::FRAC_PI_2, f64::min)
+        }
+    };
+    let left_bevel = bound(square_l, &|p| (offsets(p).0, depths(p).0));
+    let right_bevel = bound(square_r, &|p| (offsets(p).1, depths(p).1));
+    let centre = nalgebra::center(&a.el, &a.er);
+    let root = *fill
+        .iter()
+        .min_by(|p, q| ((*p - centre).dot(&across).abs()).total_cmp(&(*q - centre).dot(&across).abs()))?;
+    let depth = depths(&root).0;
+    let mut poly = vec![a.el];
+    poly.extend(&fill);
+    poly.push(a.er);
+    let remaining_area = polygon_area(&poly);
+    // The fill hides the groove's bottom: whether the plates rest on a
+    // support seen beside them is not known (plates on bars, a support a
+    // little below their underside), so no thickness.
+    let nearest_support = [a.support.0, a.support.1].into_iter().flatten().reduce(f64::min);
+    let thickness_unseen = Some(nearest_support.map_or(ThicknessUnseen::NoSupportInView, |s| {
+        ThicknessUnseen::SupportBelowGroove { below_mm: s - deepest }
+    }));
+    Some(GrooveMeasurement {
+        class,
+        left_edge: a.el,
+        right_edge: a.er,
+        root,
+        top_width: (a.er - a.el).dot(&a.top_l.direction()).abs(),
+        depth,
+        left_bevel,
+        right_bevel,
+        included_angle: left_bevel + right_bevel,
+        root_gap: 0.0,
+        root_face: None,
+        bottom_radius: None,
+        misalignment: a.misalignment,
+        area: remaining_area,
+        thickness: None,
+        thickness_unseen,
+        fill: Some(FillSurface {
+            points: fill,
+            remaining_area,
+            depth,
+        }),
+        centre,
+        standard_errors: ParameterValues::default(),
+        depth_seen: false,
+        walls_seen: false,
+        segments: segments.to_vec(),
+    })
+}
+
 /// The angle of a plate top's direction towards growing `s`.
 fn top_angle(top: &Line2) -> f64 {
     let v = top.direction();
@@ -788,7 +938,7 @@ mod tests {
     use nalgebra::Point2;
 
     use crate::profile::template::testing::sampled;
-    use crate::{GrooveParams, JointClass, measure_profile};
+    use crate::{GrooveParameter, GrooveParams, JointClass, measure_profile};
 
     #[test]
     fn a_j_groove_is_measured_from_its_arc_and_square_face() {
@@ -889,5 +1039,56 @@ mod tests {
             "β {}",
             m.left_bevel.to_degrees()
         );
+    }
+
+    #[test]
+    fn a_filled_u_or_j_whose_walls_are_not_seen_is_read_from_where_the_fill_meets_them() {
+        // Plates 20 mm thick on a table seen beyond ±30 mm, their edges at
+        // ±7; walls 8° from the plate normal not sampled at all (steep
+        // walls seen from above), the groove filled flat 10 mm deep. A U:
+        // the fill meets both walls 1.4 mm inside the edges' normals; a J:
+        // it meets the right plate's square face under its edge. Sampled
+        // every 0.2 mm.
+        let foot = 7.0 - 10.0 * 8f64.to_radians().tan();
+        let profile = |right_face: f64| -> Vec<Point2<f64>> {
+            (0..400)
+                .map(|k| -39.9 + 0.2 * k as f64)
+                .filter_map(|s: f64| {
+                    let h = if s.abs() > 30.0 {
+                        Some(-20.0)
+                    } else if s <= -7.0 || s >= 7.0 {
+                        Some(0.0)
+                    } else if s > -foot && s < right_face {
+                        Some(-10.0)
+                    } else {
+                        None
+                    };
+                    h.map(|h| Point2::new(s, h))
+                })
+                .collect()
+        };
+        for (right_face, class) in [(foot, JointClass::U), (7.0, JointClass::J)] {
+            let m = measure_profile(&profile(right_face), &GrooveParams::default()).unwrap();
+            assert_eq!(m.class, class);
+            assert!(!m.walls_seen());
+            assert!((m.top_width - 14.0).abs() < 0.15, "width {}", m.top_width);
+            assert!((m.fill_surface().unwrap().depth - 10.0).abs() < 1e-9);
+            // Not seen: the walls' angles, what lies under the fill, and
+            // the thickness (the plates' underside is judged from the
+            // groove's bottom).
+            for p in [
+                GrooveParameter::LeftBevel,
+                GrooveParameter::IncludedAngle,
+                GrooveParameter::RootGap,
+                GrooveParameter::Depth,
+                GrooveParameter::Thickness,
+            ] {
+                assert_eq!(m.value(p), None, "{p}");
+            }
+            // The wall's bound: no steeper than the line from the edge to
+            // the fill's first sample (within a sample spacing of its foot).
+            let bound = (m.left_bevel - 8f64.to_radians()).to_degrees();
+            assert!((0.0..1.2).contains(&bound), "left bound {bound}°");
+        }
     }
 }

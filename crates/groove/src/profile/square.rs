@@ -165,6 +165,7 @@ pub(super) fn square_butt(
         centre,
         standard_errors: ParameterValues::default(),
         depth_seen: seen.is_some(),
+        walls_seen: true,
         segments: segments.to_vec(),
     })
 }
