@@ -263,9 +263,13 @@ const OFFSET_MM: f64 = 185.0;
 
 /// Partly filled grooves (one to three layers up to 60 % of the depth,
 /// flat, crowned or concave): the fill surface's depth at the centre line
-/// and the area still open above it, against the truth.
-fn partial_fill(seeds: std::ops::Range<u64>) -> ((f64, f64), (f64, f64), usize) {
+/// and the area still open above it, against the truth (median and p95
+/// of the area's error over the profiles whose walls are seen, and over
+/// those whose walls are not: U whose steep walls show no samples), and
+/// how many profiles show a groove without a fill surface.
+fn partial_fill(seeds: std::ops::Range<u64>) -> ((f64, f64), (f64, f64), ((f64, f64), usize), usize) {
     let (mut depth, mut area, mut missed, mut no_groove, mut bevel) = (Vec::new(), Vec::new(), 0usize, 0usize, 0usize);
+    let mut area_unseen = Vec::new();
     for seed in seeds {
         let class = [IsoClass::V, IsoClass::Y, IsoClass::U][(seed % 3) as usize];
         let j = IsoJoint::random(class, &ranges(seed % 2 == 0), seed).unwrap();
@@ -291,7 +295,10 @@ fn partial_fill(seeds: std::ops::Range<u64>) -> ((f64, f64), (f64, f64), usize) 
                         );
                     }
                     depth.push(f.depth - t.fill_depth.unwrap());
-                    area.push(100.0 * (m.remaining_area_mm2() / t.remaining_area.unwrap() - 1.0));
+                    let e = 100.0 * (m.remaining_area_mm2() / t.remaining_area.unwrap() - 1.0);
+                    // Walls not seen: the open area is bounded by walls
+                    // from the edges to the fill's ends (kept apart).
+                    if m.walls_seen() { &mut area } else { &mut area_unseen }.push(e);
                 }
                 None if groove(&m).is_none() => no_groove += 1,
                 // A V whose other flank lies wholly in the camera's shadow
@@ -313,22 +320,34 @@ fn partial_fill(seeds: std::ops::Range<u64>) -> ((f64, f64), (f64, f64), usize) 
             }
         }
     }
-    let (d, a) = (median_p95(&depth), median_p95(&area));
+    let (d, a, u) = (median_p95(&depth), median_p95(&area), median_p95(&area_unseen));
     eprintln!(
-        "partial fill: {} profiles with a fill surface, {missed} grooves without, {bevel} read as single bevels, {no_groove} profiles with no groove measured; fill depth |error| median {:.4} mm, p95 {:.4} mm; remaining area |error| median {:.3} %, p95 {:.3} %",
+        "partial fill: {} profiles with a fill surface, {missed} grooves without, {bevel} read as single bevels, {no_groove} profiles with no groove measured; fill depth |error| median {:.4} mm, p95 {:.4} mm; remaining area |error| median {:.3} %, p95 {:.3} % ({} profiles with their walls seen), median {:.3} %, p95 {:.3} % ({} without)",
         depth.len(),
         d.0,
         d.1,
         a.0,
-        a.1
+        a.1,
+        area.len(),
+        u.0,
+        u.1,
+        area_unseen.len()
     );
-    (d, a, missed)
+    (d, a, (u, area_unseen.len()), missed)
 }
 
 #[test]
 fn groove_scene_partial_fill() {
-    let ((depth_med, depth_p95), (area_med, area_p95), missed) = partial_fill(0..12);
+    let ((depth_med, depth_p95), (area_med, area_p95), ((_, unseen_p95), unseen), missed) = partial_fill(0..12);
     assert_eq!(missed, 0);
+    // The U of seeds 2, 5, 8 and 11, whose walls show no samples, are
+    // measured since round 9 (no groove before): 12 profiles, remaining
+    // area |error| p95 0.512 % (median 0.419 %): walls from the edges to
+    // the fill's ends, which a U's arc under a low fill does not follow.
+    // The bounds above stay those of the profiles whose walls are seen
+    // (the same 21 profiles as before).
+    assert!(unseen >= 12, "{unseen}");
+    assert!(unseen_p95 <= FILL_AREA_UNSEEN_P95_PERCENT, "{unseen_p95}");
     assert!(
         depth_med <= FILL_DEPTH_MEDIAN_MM && depth_p95 <= FILL_DEPTH_P95_MM,
         "{depth_p95}"
@@ -352,6 +371,8 @@ const FILL_DEPTH_MEDIAN_MM: f64 = 0.015;
 const FILL_DEPTH_P95_MM: f64 = 0.065;
 const FILL_AREA_MEDIAN_PERCENT: f64 = 0.08;
 const FILL_AREA_P95_PERCENT: f64 = 0.2;
+// Walls not seen (round 9, seeds 0..12): p95 0.512 % over 12 profiles.
+const FILL_AREA_UNSEEN_P95_PERCENT: f64 = 0.6;
 
 /// Joints that fit inside a 50 mm bend (plates reaching less than 30 mm
 /// from the seam): t 6–12, α 30–60°, b 0–2, c 0–2, hi-lo 0–1, 8–12 mm of

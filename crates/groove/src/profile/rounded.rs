@@ -885,8 +885,26 @@ fn hidden_walls_between(
         .iter()
         .min_by(|p, q| ((*p - centre).dot(&across).abs()).total_cmp(&(*q - centre).dot(&across).abs()))?;
     let depth = depths(&root).0;
+    // Where the fill meets each wall: a square face under its edge, a wall
+    // between the outermost fill sample and the next column's ray (half a
+    // spacing beyond that sample on average).
+    let step = sample_spacing(&fill).unwrap_or(0.0);
+    let (first, last) = (fill[0], fill[fill.len() - 1]);
+    let end_l = if square_l {
+        first - across * offsets(&first).0
+    } else {
+        first - across * (0.5 * step).min(offsets(&first).0)
+    };
+    let end_r = if square_r {
+        last + across * offsets(&last).1
+    } else {
+        last + across * (0.5 * step).min(offsets(&last).1)
+    };
+    let mut surface = vec![end_l];
+    surface.extend(&fill);
+    surface.push(end_r);
     let mut poly = vec![a.el];
-    poly.extend(&fill);
+    poly.extend(&surface);
     poly.push(a.er);
     let remaining_area = polygon_area(&poly);
     // The fill hides the groove's bottom: whether the plates rest on a
@@ -914,7 +932,7 @@ fn hidden_walls_between(
         thickness: None,
         thickness_unseen,
         fill: Some(FillSurface {
-            points: fill,
+            points: surface,
             remaining_area,
             depth,
         }),
