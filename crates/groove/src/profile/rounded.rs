@@ -12,13 +12,13 @@ use weldscan_geometry::{Line2, fit_line2_tls};
 
 use super::circle::fit_circle;
 use super::derive::Lines;
+use super::fill::FillSurface;
 use super::lines::{Project, half_step_beyond, sample_spacing, upward};
 use super::measurement::ParameterValues;
 use super::model::SquareSide;
 use super::model_rounded::{FITTED, RoundedShape, RoundedStart, fit_rounded};
-use super::root::flat_floor;
-use super::fill::FillSurface;
 use super::pairing::{Pair, tops};
+use super::root::flat_floor;
 use super::thickness::{Supports, supports_beside};
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, ThicknessUnseen};
 use crate::GrooveParameter;
