@@ -261,13 +261,16 @@ fn groove_scene_groove_at_the_image_edge() {
 /// field of view at 560 mm is about 190 mm.
 const OFFSET_MM: f64 = 185.0;
 
+/// Median and p95 of an |error|.
+type Spread = (f64, f64);
+
 /// Partly filled grooves (one to three layers up to 60 % of the depth,
 /// flat, crowned or concave): the fill surface's depth at the centre line
 /// and the area still open above it, against the truth (median and p95
 /// of the area's error over the profiles whose walls are seen, and over
 /// those whose walls are not: U whose steep walls show no samples), and
 /// how many profiles show a groove without a fill surface.
-fn partial_fill(seeds: std::ops::Range<u64>) -> ((f64, f64), (f64, f64), ((f64, f64), usize), usize) {
+fn partial_fill(seeds: std::ops::Range<u64>) -> (Spread, Spread, (Spread, usize), usize) {
     let (mut depth, mut area, mut missed, mut no_groove, mut bevel) = (Vec::new(), Vec::new(), 0usize, 0usize, 0usize);
     let mut area_unseen = Vec::new();
     for seed in seeds {
