@@ -106,6 +106,11 @@ fn measure_scene(rig: &Rig, seed: u64, class: Option<IsoClass>, snaps: usize, sp
     let report = cloud.map_err(|e| e.to_string()).and_then(|cloud| {
         measure_scan(&cloud, &rig.laser_plane, &cams, &GrooveParams::default()).map_err(|e| e.to_string())
     });
+    if std::env::var_os("GROOVE_SWEEP_SECTIONS").is_some()
+        && let Ok(r) = &report
+    {
+        print_sections(class, seed, &w, &scan, r);
+    }
     scan.truth
         .into_iter()
         .enumerate()
@@ -128,6 +133,55 @@ fn measure_scene(rig: &Rig, seed: u64, class: Option<IsoClass>, snaps: usize, sp
             }
         })
         .collect()
+}
+
+/// With `GROOVE_SWEEP_SECTIONS` set, prints one line per snap measured:
+/// the seam's true radius (0: straight), the estimated section's tangent
+/// error in the true section's frame (yaw about the true groove normal,
+/// positive towards +across; pitch towards the normal), its roll (the
+/// estimated up turned about the tangent from the true normal, positive
+/// towards +across), and the signed errors of the left and right bevel and
+/// the included angle (measured − true, degrees). For finding which error
+/// of the section moves the angles (not used by the assertions).
+fn print_sections(
+    class: IsoClass,
+    seed: u64,
+    w: &weldscan::sim::Workpiece,
+    scan: &weldscan::sim::WorkpieceScan,
+    report: &weldscan::groove::SeamReport,
+) {
+    let radius = if w.seam.curvature() == 0.0 { 0.0 } else { 1.0 / w.seam.curvature() };
+    if let [a, b, c] = report.seam.as_slice() {
+        let chord = (c.root - a.root).normalize();
+        let off = b.root - a.root;
+        let bow = off - chord * off.dot(&chord);
+        eprintln!("bow: {class} {seed} {radius:.1} {:.4} {:.4}", bow.norm(), (c.root - a.root).norm());
+    }
+    for p in &report.seam {
+        let Some(truth) = scan.truth.get(p.snap) else { continue };
+        let Some(Ok(j)) = report.profiles.get(p.snap) else { continue };
+        if Some(joint_class(j)) != expected_class(class) {
+            continue;
+        }
+        let r = (scan.base_from_workpiece * w.seam.workpiece_from_section(truth.s)).rotation;
+        let (x, y, z) = (r * nalgebra::Vector3::x(), r * nalgebra::Vector3::y(), r * nalgebra::Vector3::z());
+        let yaw = p.tangent.dot(&x).atan2(p.tangent.dot(&y)).to_degrees();
+        let pitch = p.tangent.dot(&z).atan2(p.tangent.dot(&y)).to_degrees();
+        let roll = p.normal.dot(&x).atan2(p.normal.dot(&z)).to_degrees();
+        let err = |q: GrooveParameter| {
+            let t = truth.entries().into_iter().find(|(k, _)| *k == q.key())?.1;
+            Some(j.value(q)? - t)
+        };
+        let show = |v: Option<f64>| v.map_or("nan".to_string(), |v| format!("{v:.4}"));
+        eprintln!(
+            "section: {class} {seed} {} {radius:.1} {yaw:.4} {pitch:.4} {roll:.4} {} {} {} {}",
+            p.snap,
+            show(err(GrooveParameter::LeftBevel)),
+            show(err(GrooveParameter::RightBevel)),
+            show(err(GrooveParameter::IncludedAngle)),
+            show(err(GrooveParameter::TopWidth)),
+        );
+    }
 }
 
 /// Per parameter, the absolute errors (area: relative, %), over profiles

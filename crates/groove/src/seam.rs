@@ -187,10 +187,8 @@ fn measure_snaps_with(
     // fill would tilt the sections out of the plates' normal.
     // (Snaps on all cores with the `parallel` feature, the same results.)
     let first = first_pass(by_snap, &frame, base_from_camera, params, first_snaps);
-    let Guides {
-        points: guides,
-        snaps: root_snaps,
-    } = guides(&first, &frame, base_from_camera);
+    let g = guides(&first, &frame, base_from_camera);
+    let (guides, root_snaps) = (&g.points, &g.snaps);
     if guides.len() < 2 {
         // Without a seam direction the laser-plane section is all there is
         // (`first_pass` measured every snap).
@@ -207,13 +205,13 @@ fn measure_snaps_with(
     // The seam direction per snap from a local fit of the guides around it
     // (a curved seam has no one direction); the chord through all guides
     // where no local fit exists.
-    let chord = chord_of(&guides);
-    let fits = local_seam_fits(&guides, chord, params);
+    let chord = chord_of(guides);
+    let fits = local_seam_fits(guides, chord, params, SeamFit::Sections);
     // A straight seam keeps one direction for every snap (a local fit only
     // adds the guides' noise to it): straight when the quadratic through all
     // guides (refit without those off it) bows less than
     // `seam_threshold_mm` from its chord over the guides' span.
-    let straight = straight_seam(&guides, chord, params);
+    let straight = straight_seam(&g, chord, params);
     // On a bent seam each snap's points are turned into its section about
     // the bend's axis (the nearest local fit's centre of curvature).
     let locals: Vec<(Vector3<f64>, Option<Bend>)> = (0..n)
@@ -384,7 +382,7 @@ fn first_pass(
         }
         let g = guides(&first, frame, base_from_camera);
         let direction = (g.points.len() >= 2)
-            .then(|| straight_seam(&g.points, chord_of(&g.points), params))
+            .then(|| straight_seam(&g, chord_of(&g.points), params))
             .flatten();
         if let (Some(a), Some(b)) = (previous, direction)
             && a.dot(&b) > 0.0
@@ -404,6 +402,13 @@ struct Guides {
     points: Vec<Point3<f64>>,
     /// Those snaps.
     snaps: Vec<usize>,
+    /// Two more seam-parallel curves to check a short scan's bow by (see
+    /// [`short_bow_is_significant`]): the left and the right top edges,
+    /// when every snap measured is a groove.
+    edges: Option<[Vec<Point3<f64>>; 2]>,
+    /// The guides' position standard error (mm, RMS over the guides) when
+    /// every guide is a fillet's corner (from its legs' fits).
+    corner_standard_error: Option<f64>,
 }
 
 /// The guides of the snaps pass 1 measured (see [`measure_scan`]).
@@ -419,14 +424,33 @@ fn guides(
             .filter_map(|(s, m)| Some((s, m.as_ref()?.as_ref().ok()?)))
     };
     let filled = measured().any(|(_, m)| m.groove().is_some_and(|g| g.fill.is_some()));
-    let (points, snaps) = measured()
+    let (points, snaps): (Vec<Point3<f64>>, Vec<usize>) = measured()
         .map(|(s, m)| {
             let g = base_from_camera[s] * frame.to_3d(&if filled { m.centre() } else { m.root() });
             (g, s)
         })
         .unzip();
-    Guides { points, snaps }
+    let edge = |left: bool| -> Option<Vec<Point3<f64>>> {
+        measured()
+            .map(|(s, m)| {
+                let g = m.groove()?;
+                Some(base_from_camera[s] * frame.to_3d(if left { &g.left_edge } else { &g.right_edge }))
+            })
+            .collect()
+    };
+    let edges = edge(true).zip(edge(false)).map(|(l, r)| [l, r]);
+    let corner_standard_error = measured()
+        .map(|(_, m)| m.fillet().map(|f| f.corner_standard_error.powi(2)))
+        .sum::<Option<f64>>()
+        .map(|sum| (sum / snaps.len().max(1) as f64).sqrt());
+    Guides {
+        points,
+        snaps,
+        edges,
+        corner_standard_error,
+    }
 }
+
 
 /// The unit direction of the line through `guides` (at least two),
 /// oriented from the first towards the last.
@@ -446,7 +470,7 @@ fn smooth_seam(seam: &mut [SeamPoint], params: &GrooveParams) {
     let Some(first) = seam.first() else {
         return;
     };
-    let fits = local_seam_fits(&roots, first.tangent, params);
+    let fits = local_seam_fits(&roots, first.tangent, params, SeamFit::Smoothing);
     for (p, fit) in seam.iter_mut().zip(fits) {
         if let Some(f) = fit {
             p.smoothed_root = f.point;
@@ -456,9 +480,11 @@ fn smooth_seam(seam: &mut [SeamPoint], params: &GrooveParams) {
 }
 
 /// The seam's direction when it is straight (see [`measure_scan`]): the
-/// line through the roots within `seam_threshold_mm` of their quadratic
-/// fit along `chord`, oriented along it; `None` for a curved seam.
-fn straight_seam(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GrooveParams) -> Option<Vector3<f64>> {
+/// line through the guides within `seam_threshold_mm` of their quadratic
+/// fit along `chord`, oriented along it; `None` for a curved seam (from
+/// three or four guides: see [`short_bow_is_significant`]).
+fn straight_seam(guides: &Guides, chord: Vector3<f64>, params: &GrooveParams) -> Option<Vector3<f64>> {
+    let roots = guides.points.as_slice();
     let mid = Point3::from(roots.iter().fold(Vector3::zeros(), |a, r| a + r.coords) / roots.len() as f64);
     let along: Vec<f64> = roots.iter().map(|r| (r - mid).dot(&chord)).collect();
     let (lo, hi) = along
@@ -489,7 +515,8 @@ fn straight_seam(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GroovePara
     if coef.get(2).is_some_and(|c2| {
         c2.norm() > params.seam_threshold_mm
             || bow_is_significant(roots, &t, if refit { &on } else { &all }, &coef, params.seam_bow_sigmas)
-    }) {
+    }) || short_bow_is_significant(guides, &t, half, params.seam_bow_sigmas)
+    {
         return None;
     }
     let kept: Vec<Point3<f64>> = roots.iter().zip(&on).filter(|(_, k)| **k).map(|(r, _)| *r).collect();
@@ -527,7 +554,75 @@ fn bow_is_significant(points: &[Point3<f64>], t: &[f64], keep: &[bool], coef: &[
     };
     let se = (variance * inverse[(2, 2)]).sqrt();
 
+    if std::env::var_os("SEAM_DEBUG").is_some() {
+        eprintln!("shortbow c2 {:?} se {se}", c2.as_slice());
+    }
     c2.norm() > sigmas * se
+}
+
+/// Whether the bow of a scan of three or four guides at `t` (along the
+/// chord, in units of `half` mm; too few for [`bow_is_significant`]'s
+/// scatter: a quadratic through three leaves none) stands more than
+/// `sigmas` standard errors out of the guides' noise, judged by what else
+/// pass 1 measured at the same snaps:
+///
+/// - grooves: the left and right top edges lie on two more seam-parallel
+///   curves. On a bend each curve's quadratic (in the guides' `t`) bows
+///   as the guides' scaled by `1 − d·κ` (`d` the curve's mean offset from
+///   the guides, `κ` the guides' curvature vector: a parallel curve
+///   nearer the bend's centre bows less), so each gives an estimate of the
+///   guides' bow; the three estimates' scatter is their noise, the
+///   standard error of one. A stray guide (a tack, a misread snap) bows
+///   alone and is not taken for a bend;
+/// - fillet corners: their standard error from the legs' fits, through
+///   the least-squares covariance of the quadratic term.
+///
+/// `false` for any other count or mix of snaps: those scans stay
+/// straight.
+fn short_bow_is_significant(guides: &Guides, t: &[f64], half: f64, sigmas: f64) -> bool {
+    let roots = guides.points.as_slice();
+    if !(3..5).contains(&roots.len()) {
+        return false;
+    }
+    let all = vec![true; roots.len()];
+    let bow = |points: &[Point3<f64>]| polynomial_fit(points, t, &all, 2).and_then(|c| c.get(2).copied());
+    let Some(c2) = bow(roots) else {
+        return false;
+    };
+    let (estimate, se) = if let Some(edges) = &guides.edges {
+        // t is the distance along the chord in units of `half` mm: the
+        // curvature vector is 2 c₂ / half².
+        let kappa = 2.0 * c2 / (half * half);
+        let mut estimates = vec![c2];
+        for curve in edges {
+            let Some(c) = bow(curve) else {
+                return false;
+            };
+            let offset = curve.iter().zip(roots).map(|(e, r)| e - r).sum::<Vector3<f64>>() / roots.len() as f64;
+            let scale = 1.0 - offset.dot(&kappa);
+            if scale <= 0.0 {
+                return false;
+            }
+            estimates.push(c / scale);
+        }
+        let mean = estimates.iter().sum::<Vector3<f64>>() / estimates.len() as f64;
+        // The bows lie across the chord: two coordinates per estimate.
+        let dof = 2.0 * (estimates.len() - 1) as f64;
+        let variance = estimates.iter().map(|e| (e - mean).norm_squared()).sum::<f64>() / dof;
+        (mean, variance.sqrt())
+    } else if let Some(sigma) = guides.corner_standard_error {
+        let a = DMatrix::from_fn(roots.len(), 3, |i, k| t[i].powi(k as i32));
+        let Some(inverse) = (a.transpose() * a).try_inverse() else {
+            return false;
+        };
+        (c2, sigma * inverse[(2, 2)].sqrt())
+    } else {
+        return false;
+    };
+    if std::env::var_os("SEAM_DEBUG").is_some() {
+        eprintln!("shortbow est {:?} se {se}", estimate.as_slice());
+    }
+    estimate.norm() > sigmas * se
 }
 
 /// The seam around one root, fitted through the roots near it.
@@ -569,6 +664,20 @@ impl Bend {
     }
 }
 
+/// What [`local_seam_fits`] fits for.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum SeamFit {
+    /// The sections of a curved seam (pass 1's guides): the tangent and
+    /// curvature at each root, a quadratic also through three roots
+    /// around it (the line through them has the chord's direction, and no
+    /// curvature for the bend's mapping; a short scan's middle snap).
+    Sections,
+    /// The smoothed roots and the off-seam flags of pass 2's roots: a
+    /// line through three roots around it (a quadratic through three
+    /// would pass through each and flag none).
+    Smoothing,
+}
+
 /// Per root, the seam fitted through the roots within half
 /// `seam_window_mm` of it (the three nearest when fewer lie there): a
 /// quadratic in the distance along their line (a line for three roots
@@ -579,8 +688,14 @@ impl Bend {
 /// than two others within the window is also off the seam when it lies
 /// farther than `seam_threshold_mm` from the line through its three
 /// nearest others. Tangents are oriented along
-/// `chord`; `None` with fewer than three roots.
-fn local_seam_fits(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GrooveParams) -> Vec<Option<LocalSeam>> {
+/// `chord`; `None` with fewer than three roots. With
+/// [`SeamFit::Sections`] three roots around it give a quadratic too.
+fn local_seam_fits(
+    roots: &[Point3<f64>],
+    chord: Vector3<f64>,
+    params: &GrooveParams,
+    fit: SeamFit,
+) -> Vec<Option<LocalSeam>> {
     let half = 0.5 * params.seam_window_mm;
     // Roots on all cores with the `parallel` feature (each fit depends on
     // its root only: the same fits).
@@ -616,7 +731,11 @@ fn local_seam_fits(roots: &[Point3<f64>], chord: Vector3<f64>, params: &GroovePa
         // (a line through them has the chord's direction, the tangent
         // at their middle, not at the root), so a quadratic too.
         let one_sided = t.iter().all(|&x| x >= -1e-9) || t.iter().all(|&x| x <= 1e-9);
-        let degree = if near.len() >= 4 || one_sided { 2 } else { 1 };
+        let degree = if near.len() >= 4 || one_sided || fit == SeamFit::Sections {
+            2
+        } else {
+            1
+        };
         let all = vec![true; near.len()];
         // Trimmed fit: the root farthest from the fit is left out while
         // it lies beyond `seam_threshold_mm` and more than `degree + 2`
