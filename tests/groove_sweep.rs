@@ -150,21 +150,35 @@ fn print_sections(
     scan: &weldscan::sim::WorkpieceScan,
     report: &weldscan::groove::SeamReport,
 ) {
-    let radius = if w.seam.curvature() == 0.0 { 0.0 } else { 1.0 / w.seam.curvature() };
+    let radius = if w.seam.curvature() == 0.0 {
+        0.0
+    } else {
+        1.0 / w.seam.curvature()
+    };
     if let [a, b, c] = report.seam.as_slice() {
         let chord = (c.root - a.root).normalize();
         let off = b.root - a.root;
         let bow = off - chord * off.dot(&chord);
-        eprintln!("bow: {class} {seed} {radius:.1} {:.4} {:.4}", bow.norm(), (c.root - a.root).norm());
+        eprintln!(
+            "bow: {class} {seed} {radius:.1} {:.4} {:.4}",
+            bow.norm(),
+            (c.root - a.root).norm()
+        );
     }
     for p in &report.seam {
         let Some(truth) = scan.truth.get(p.snap) else { continue };
-        let Some(Ok(j)) = report.profiles.get(p.snap) else { continue };
+        let Some(Ok(j)) = report.profiles.get(p.snap) else {
+            continue;
+        };
         if Some(joint_class(j)) != expected_class(class) {
             continue;
         }
         let r = (scan.base_from_workpiece * w.seam.workpiece_from_section(truth.s)).rotation;
-        let (x, y, z) = (r * nalgebra::Vector3::x(), r * nalgebra::Vector3::y(), r * nalgebra::Vector3::z());
+        let (x, y, z) = (
+            r * nalgebra::Vector3::x(),
+            r * nalgebra::Vector3::y(),
+            r * nalgebra::Vector3::z(),
+        );
         let yaw = p.tangent.dot(&x).atan2(p.tangent.dot(&y)).to_degrees();
         let pitch = p.tangent.dot(&z).atan2(p.tangent.dot(&y)).to_degrees();
         let roll = p.normal.dot(&x).atan2(p.normal.dot(&z)).to_degrees();

@@ -451,7 +451,6 @@ fn guides(
     }
 }
 
-
 /// The unit direction of the line through `guides` (at least two),
 /// oriented from the first towards the last.
 fn chord_of(guides: &[Point3<f64>]) -> Vector3<f64> {
@@ -554,9 +553,6 @@ fn bow_is_significant(points: &[Point3<f64>], t: &[f64], keep: &[bool], coef: &[
     };
     let se = (variance * inverse[(2, 2)]).sqrt();
 
-    if std::env::var_os("SEAM_DEBUG").is_some() {
-        eprintln!("shortbow c2 {:?} se {se}", c2.as_slice());
-    }
     c2.norm() > sigmas * se
 }
 
@@ -619,9 +615,6 @@ fn short_bow_is_significant(guides: &Guides, t: &[f64], half: f64, sigmas: f64) 
     } else {
         return false;
     };
-    if std::env::var_os("SEAM_DEBUG").is_some() {
-        eprintln!("shortbow est {:?} se {se}", estimate.as_slice());
-    }
     estimate.norm() > sigmas * se
 }
 
