@@ -391,6 +391,38 @@ fn a_seam_bent_to_a_50_mm_radius_is_measured_in_its_local_cross_sections() {
 }
 
 #[test]
+fn a_short_scan_of_a_bend_is_cut_along_its_local_tangents() {
+    // Three or four snaps 15 mm apart on a 100 mm bend: too few roots for
+    // their scatter to judge the bow by; the top edges' bows agree with
+    // the roots', so the seam is taken for curved. Taken for straight (as
+    // before), the end snaps' sections were the chord's, 8.6° (3 snaps)
+    // off their tangents.
+    for snaps in [3, 4] {
+        let (cloud, plane, poses) = curved_v_scan(100.0, snaps, 15.0, 5f64.to_radians());
+        let report = measure_scan(&cloud, &plane, &poses, &GrooveParams::default()).unwrap();
+        assert_eq!(report.seam.len(), snaps);
+        let mut worst = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        for (p, j) in report.seam.iter().zip(&report.profiles) {
+            let m = j.as_ref().unwrap().groove().unwrap();
+            let theta = p.root.coords.xy().y.atan2(p.root.coords.xy().x);
+            let true_tangent = Vector3::new(-theta.sin(), theta.cos(), 0.0);
+            worst.0 = worst.0.max((m.top_width - 20.0).abs());
+            worst.1 = worst.1.max((m.depth - 10.0).abs());
+            worst.2 = worst.2.max((m.included_angle.to_degrees() - 90.0).abs());
+            worst.3 = worst.3.max(p.tangent.dot(&true_tangent).min(1.0).acos().to_degrees());
+        }
+        eprintln!(
+            "{snaps} snaps on a 100 mm bend: worst width error {:.4} mm, depth {:.4} mm, included angle {:.4}°, tangent {:.4}°",
+            worst.0, worst.1, worst.2, worst.3
+        );
+        assert!(
+            worst.0 < 0.05 && worst.1 < 0.05 && worst.2 < 0.1 && worst.3 < 0.2,
+            "{snaps} snaps: {worst:?}"
+        );
+    }
+}
+
+#[test]
 fn bad_settings_are_refused_by_name_not_by_a_panic() {
     let cases = [
         GrooveParams {
