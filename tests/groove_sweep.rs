@@ -140,9 +140,13 @@ fn measure_scene(rig: &Rig, seed: u64, class: Option<IsoClass>, snaps: usize, sp
 /// error in the true section's frame (yaw about the true groove normal,
 /// positive towards +across; pitch towards the normal), its roll (the
 /// estimated up turned about the tangent from the true normal, positive
-/// towards +across), and the signed errors of the left and right bevel and
-/// the included angle (measured − true, degrees). For finding which error
-/// of the section moves the angles (not used by the assertions).
+/// towards +across), all in the true section through the snap's root, the
+/// signed errors (measured − true) of the left and right bevel and the
+/// included angle (degrees), of the top width, thickness, depth and root
+/// face (mm), and whether the seam was taken for straight (one tangent).
+/// With three snaps also a `bow:` line per scene (the middle root's
+/// distance from the end roots' line, mm). For finding which error of
+/// the section moves the angles (not used by the assertions).
 fn print_sections(
     class: IsoClass,
     seed: u64,
@@ -173,7 +177,15 @@ fn print_sections(
         if Some(joint_class(j)) != expected_class(class) {
             continue;
         }
-        let r = (scan.base_from_workpiece * w.seam.workpiece_from_section(truth.s)).rotation;
+        // The true section through the snap's root (the laser plane meets
+        // the root some way along the seam from the aim's section `truth.s`).
+        let frame = |s: f64| scan.base_from_workpiece * w.seam.workpiece_from_section(s);
+        let mut s = truth.s;
+        for _ in 0..8 {
+            let f = frame(s);
+            s += (p.root - f.translation.vector).coords.dot(&(f.rotation * nalgebra::Vector3::y()));
+        }
+        let r = frame(s).rotation;
         let (x, y, z) = (
             r * nalgebra::Vector3::x(),
             r * nalgebra::Vector3::y(),
@@ -187,13 +199,18 @@ fn print_sections(
             Some(j.value(q)? - t)
         };
         let show = |v: Option<f64>| v.map_or("nan".to_string(), |v| format!("{v:.4}"));
+        let straight = report.seam.iter().all(|q| q.tangent == p.tangent);
         eprintln!(
-            "section: {class} {seed} {} {radius:.1} {yaw:.4} {pitch:.4} {roll:.4} {} {} {} {}",
+            "section: {class} {seed} {} {radius:.1} {yaw:.4} {pitch:.4} {roll:.4} {} {} {} {} {} {} {} {}",
             p.snap,
             show(err(GrooveParameter::LeftBevel)),
             show(err(GrooveParameter::RightBevel)),
             show(err(GrooveParameter::IncludedAngle)),
             show(err(GrooveParameter::TopWidth)),
+            show(err(GrooveParameter::Thickness)),
+            show(err(GrooveParameter::Depth)),
+            show(err(GrooveParameter::RootFace)),
+            if straight { "straight" } else { "curved" },
         );
     }
 }
