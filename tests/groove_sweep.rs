@@ -183,7 +183,9 @@ fn print_sections(
         let mut s = truth.s;
         for _ in 0..8 {
             let f = frame(s);
-            s += (p.root - f.translation.vector).coords.dot(&(f.rotation * nalgebra::Vector3::y()));
+            s += (p.root - f.translation.vector)
+                .coords
+                .dot(&(f.rotation * nalgebra::Vector3::y()));
         }
         let r = frame(s).rotation;
         let (x, y, z) = (

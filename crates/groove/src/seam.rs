@@ -206,12 +206,17 @@ fn measure_snaps_with(
     // (a curved seam has no one direction); the chord through all guides
     // where no local fit exists.
     let chord = chord_of(guides);
-    let fits = local_seam_fits(guides, chord, params, SeamFit::Sections);
     // A straight seam keeps one direction for every snap (a local fit only
     // adds the guides' noise to it): straight when the quadratic through all
     // guides (refit without those off it) bows less than
     // `seam_threshold_mm` from its chord over the guides' span.
     let straight = straight_seam(&g, chord, params);
+    // A short groove scan taken for curved by its top edges' bows is fitted
+    // through the groove centres between them (see
+    // [`short_bow_is_significant`]): what was judged, and on the plate
+    // surface, where a root's height may scatter.
+    let centres = g.short_scan_centres().filter(|_| straight.is_none());
+    let fits = local_seam_fits(centres.as_deref().unwrap_or(guides), chord, params, SeamFit::Sections);
     // On a bent seam each snap's points are turned into its section about
     // the bend's axis (the nearest local fit's centre of curvature).
     let locals: Vec<(Vector3<f64>, Option<Bend>)> = (0..n)
@@ -411,6 +416,15 @@ struct Guides {
     corner_standard_error: Option<f64>,
 }
 
+impl Guides {
+    /// The groove centres (the midpoints of the top edges) of a scan of
+    /// three or four guides whose snaps are all grooves.
+    fn short_scan_centres(&self) -> Option<Vec<Point3<f64>>> {
+        let [left, right] = self.edges.as_ref().filter(|_| (3..5).contains(&self.points.len()))?;
+        Some(left.iter().zip(right).map(|(l, r)| nalgebra::center(l, r)).collect())
+    }
+}
+
 /// The guides of the snaps pass 1 measured (see [`measure_scan`]).
 fn guides(
     first: &[Option<Result<Joint, GrooveError>>],
@@ -582,19 +596,19 @@ fn short_bow_is_significant(guides: &Guides, t: &[f64], half: f64, sigmas: f64) 
     }
     let all = vec![true; roots.len()];
     let bow = |points: &[Point3<f64>]| polynomial_fit(points, t, &all, 2).and_then(|c| c.get(2).copied());
-    let Some(c2) = bow(roots) else {
-        return false;
-    };
-    let (estimate, se) = if let Some(edges) = &guides.edges {
+    let (estimate, se) = if let (Some(edges), Some(centres)) = (&guides.edges, guides.short_scan_centres()) {
+        let Some(c2) = bow(&centres) else {
+            return false;
+        };
         // t is the distance along the chord in units of `half` mm: the
         // curvature vector is 2 c₂ / half².
         let kappa = 2.0 * c2 / (half * half);
-        let mut estimates = vec![c2];
+        let mut estimates = Vec::new();
         for curve in edges {
             let Some(c) = bow(curve) else {
                 return false;
             };
-            let offset = curve.iter().zip(roots).map(|(e, r)| e - r).sum::<Vector3<f64>>() / roots.len() as f64;
+            let offset = curve.iter().zip(&centres).map(|(e, m)| e - m).sum::<Vector3<f64>>() / centres.len() as f64;
             let scale = 1.0 - offset.dot(&kappa);
             if scale <= 0.0 {
                 return false;
@@ -607,6 +621,9 @@ fn short_bow_is_significant(guides: &Guides, t: &[f64], half: f64, sigmas: f64) 
         let variance = estimates.iter().map(|e| (e - mean).norm_squared()).sum::<f64>() / dof;
         (mean, variance.sqrt())
     } else if let Some(sigma) = guides.corner_standard_error {
+        let Some(c2) = bow(roots) else {
+            return false;
+        };
         let a = DMatrix::from_fn(roots.len(), 3, |i, k| t[i].powi(k as i32));
         let Some(inverse) = (a.transpose() * a).try_inverse() else {
             return false;
