@@ -73,7 +73,8 @@ pub struct SeamPoint {
     /// normal to it): the line through the on-seam roots (the groove
     /// centres when a fill covers the root in some snap) when they all lie
     /// within `seam_threshold_mm` of it, else their local fit within
-    /// `seam_window_mm`; the roots of the snaps [`measure_scan`]'s first
+    /// `seam_window_mm` (a scan of three or four grooves whose top edges
+    /// bow alike: the local fit of its groove centres); the roots of the snaps [`measure_scan`]'s first
     /// pass measured (every snap, but on a long straight scan those it
     /// needed for the direction to settle).
     pub tangent: Vector3<f64>,
@@ -407,9 +408,9 @@ struct Guides {
     points: Vec<Point3<f64>>,
     /// Those snaps.
     snaps: Vec<usize>,
-    /// Two more seam-parallel curves to check a short scan's bow by (see
+    /// Two seam-parallel curves to check a short scan's bow by (see
     /// [`short_bow_is_significant`]): the left and the right top edges,
-    /// when every snap measured is a groove.
+    /// when every snap measured is a groove (the snaps of `points`).
     edges: Option<[Vec<Point3<f64>>; 2]>,
     /// The guides' position standard error (mm, RMS over the guides) when
     /// every guide is a fillet's corner (from its legs' fits).
@@ -576,14 +577,17 @@ fn bow_is_significant(points: &[Point3<f64>], t: &[f64], keep: &[bool], coef: &[
 /// `sigmas` standard errors out of the guides' noise, judged by what else
 /// pass 1 measured at the same snaps:
 ///
-/// - grooves: the left and right top edges lie on two more seam-parallel
-///   curves. On a bend each curve's quadratic (in the guides' `t`) bows
-///   as the guides' scaled by `1 − d·κ` (`d` the curve's mean offset from
-///   the guides, `κ` the guides' curvature vector: a parallel curve
-///   nearer the bend's centre bows less), so each gives an estimate of the
-///   guides' bow; the three estimates' scatter is their noise, the
-///   standard error of one. A stray guide (a tack, a misread snap) bows
-///   alone and is not taken for a bend;
+/// - grooves: the left and right top edges lie on two seam-parallel
+///   curves either side of the groove centres' (their midpoints). On a
+///   bend each edge's quadratic (in the guides' `t`) bows as the centres'
+///   scaled by `1 − d·κ` (`d` the edge's mean offset from the centres,
+///   `κ` the centres' curvature vector: a parallel curve nearer the
+///   bend's centre bows less), so each gives an estimate of the centres'
+///   bow; the two estimates' scatter is their noise, the standard error
+///   of one, and the bow tested is their mean. The roots take no part (a
+///   curved short groove scan is fitted through the centres): a stray
+///   root (a tack) or a root's height scatter does not decide. A misread
+///   snap moves its edges apart and keeps the scan straight;
 /// - fillet corners: their standard error from the legs' fits, through
 ///   the least-squares covariance of the quadratic term.
 ///
