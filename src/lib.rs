@@ -264,6 +264,9 @@ pub enum Error {
     /// From `weldscan-geometry`.
     #[error(transparent)]
     Geometry(#[from] weldscan_geometry::GeometryError),
+    /// From `weldscan-numeric`.
+    #[error(transparent)]
+    Numeric(#[from] weldscan_numeric::NumericError),
     /// From `weldscan-report` (feature `report`).
     #[cfg(feature = "report")]
     #[error(transparent)]

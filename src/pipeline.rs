@@ -192,10 +192,10 @@ impl Scanner {
             // every snap's points, or a serial copy of the whole cloud).
             let (points, counts) = weldscan_numeric::par::flat_map_with(&snaps, Vec::new, |taken, &snap, out| {
                 self.snap_points(table, snap, &base_from_camera[snap], &profiles[snap], taken, out);
-            });
+            })?;
             let dropouts = profiles.iter().zip(counts).map(|(p, n)| p.len() - n).collect();
-            PointCloud { points, dropouts }
-        })
+            Ok(PointCloud { points, dropouts })
+        })?
     }
 
     /// Assembles and measures a scan as [`Scanner::scan`] does, without
@@ -267,16 +267,21 @@ impl Scanner {
         for px in profile {
             // The nearest column for a pixel within WHOLE_COLUMN_PX of a
             // column 0 or above (`round` without its library call; any other
-            // pixel fails the test below either way). The first such pixel
-            // of a column with a finite row takes the table; any other pixel
-            // the exact path.
-            let u = ((px.x + 0.5) as i64) as f64;
-            let whole = (px.x - u).abs() <= WHOLE_COLUMN_PX && u >= 0.0 && (u as usize) < width;
-            let p = if whole && !taken[u as usize] && px.y.is_finite() {
-                taken[u as usize] = true;
-                table.point(u as usize, px.y)
-            } else {
-                sensor.triangulate(px).ok().flatten()
+            // pixel fails the test below either way; the column kept as an
+            // integer, one conversion per pixel). The first such pixel of a
+            // column with a finite row takes the table; any other pixel the
+            // exact path.
+            let u = (px.x + 0.5) as i64;
+            let free = usize::try_from(u)
+                .ok()
+                .filter(|_| (px.x - u as f64).abs() <= WHOLE_COLUMN_PX && px.y.is_finite())
+                .and_then(|c| taken.get_mut(c).filter(|t| !**t).map(|t| (c, t)));
+            let p = match free {
+                Some((column, t)) => {
+                    *t = true;
+                    table.point(column, px.y)
+                }
+                None => sensor.triangulate(px).ok().flatten(),
             };
             if let Some(p) = p {
                 out.push(ScanPoint {

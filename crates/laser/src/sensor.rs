@@ -45,6 +45,7 @@ impl LaserSensor {
     /// Intersection of the ray through normalised undistorted coordinates
     /// `(x, y)` with the plane; `None` when the ray is within
     /// [`MIN_RAY_PLANE_ANGLE`] of parallel or meets the plane behind the camera.
+    #[inline]
     pub fn point_from_normalized(&self, x: f64, y: f64) -> Option<Point3<f64>> {
         let ray = Vector3::new(x, y, 1.0);
         let n = self.plane.normal;
@@ -164,8 +165,8 @@ impl ProfileTriangulator {
         // `v` is in [0, height − 1]: the cast truncates to its floor.
         let v0 = (v as usize).min(self.height - 2);
         let t = (v - v0 as f64) as f32;
-        let base = u * self.height + v0;
-        let (a, b) = (self.table[base], self.table[base + 1]);
+        let column = &self.table[u * self.height..(u + 1) * self.height];
+        let (a, b) = (column[v0], column[v0 + 1]);
         let x = a[0] + t * (b[0] - a[0]);
         let y = a[1] + t * (b[1] - a[1]);
         self.sensor.point_from_normalized(x as f64, y as f64)

@@ -23,6 +23,18 @@ pub enum NumericError {
         /// Parameter whose perturbation gave it.
         parameter: usize,
     },
+    /// A [`par::flat_map_with`](crate::par::flat_map_with) closure gave an
+    /// item another number of outputs when it was called again (its
+    /// outputs must depend on the item only).
+    #[error("item {item} gave {counted} outputs, then {got} when called again")]
+    ItemCountChanged {
+        /// The item (its index).
+        item: usize,
+        /// Its outputs on the first call.
+        counted: usize,
+        /// Its outputs on a later call.
+        got: usize,
+    },
     /// The residual function returned NaN or an infinite value.
     #[error("residual {row} is not finite when parameter {parameter} is perturbed")]
     NonFinite {

@@ -8,6 +8,8 @@
 //! (the camera, profile, groove and facade crates do by default) turns it
 //! on for every user of this module in the build.
 
+use crate::NumericError;
+
 /// `items.iter().map(f).collect()`, on all cores with the `parallel` feature.
 ///
 /// ```
@@ -132,22 +134,30 @@ pub fn concat<T: Clone + Send + Sync>(parts: &[Vec<T>]) -> Vec<T> {
 /// straight into the result (no per-item vectors kept: a scan's cloud is
 /// allocated once); for that `fill` runs twice per item, once to count and
 /// once (or twice, for an item split between two workers) to copy, and
-/// must give the same outputs each time (a varying count panics).
+/// must give the same outputs each time: an item whose count changes gives
+/// [`NumericError::ItemCountChanged`] (the first such item; never a panic).
 ///
 /// ```
 /// let (all, counts) = weldscan_numeric::par::flat_map_with(&[2, 0, 3], || (), |_, &n, buf: &mut Vec<u32>| {
 ///     buf.extend(0..n);
-/// });
+/// })?;
 /// assert_eq!(all, vec![0, 1, 0, 1, 2]);
 /// assert_eq!(counts, vec![2, 0, 3]);
+/// # Ok::<(), weldscan_numeric::NumericError>(())
 /// ```
 #[cfg(feature = "parallel")]
 pub fn flat_map_with<T: Sync, S, R: Clone + Send + Sync>(
     items: &[T],
     init: impl Fn() -> S + Sync + Send,
     fill: impl Fn(&mut S, &T, &mut Vec<R>) + Sync + Send,
-) -> (Vec<R>, Vec<usize>) {
+) -> Result<(Vec<R>, Vec<usize>), NumericError> {
     use rayon::prelude::*;
+    use std::sync::OnceLock;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    // One output of the first pass, written where a changed count leaves
+    // an output missing (the result is an error then, but the copy needs
+    // a value to write without a panic).
+    let any_output: OnceLock<R> = OnceLock::new();
     let counts: Vec<usize> = items
         .par_iter()
         .map_init(
@@ -155,6 +165,11 @@ pub fn flat_map_with<T: Sync, S, R: Clone + Send + Sync>(
             |(state, buf), item| {
                 buf.clear();
                 fill(state, item, buf);
+                if let Some(first) = buf.first()
+                    && any_output.get().is_none()
+                {
+                    let _ = any_output.set(first.clone());
+                }
                 buf.len()
             },
         )
@@ -169,10 +184,16 @@ pub fn flat_map_with<T: Sync, S, R: Clone + Send + Sync>(
         })
         .collect();
     let total: usize = counts.iter().sum();
+    // Without outputs there is nothing to copy (and no count to change).
+    let Some(any_output) = any_output.get() else {
+        return Ok((Vec::new(), counts));
+    };
+    // The first item whose count changed (`usize::MAX`: none).
+    let changed = AtomicUsize::new(usize::MAX);
     // Per worker the item whose outputs it holds: made again (its start
     // found by a binary search, the last of equal starts being the item
-    // with outputs) only when an output lies outside them. Pieces of at
-    // least an eighth of a worker's share: an item split between two
+    // with outputs) only when an output lies outside its count. Pieces of
+    // at least an eighth of a worker's share: an item split between two
     // pieces is made once more, so few pieces make few items twice.
     let min_len = (total / (8 * rayon::current_num_threads())).max(4096);
     let all = (0..total)
@@ -182,20 +203,35 @@ pub fn flat_map_with<T: Sync, S, R: Clone + Send + Sync>(
             || (init(), Vec::new(), None::<usize>),
             |(state, buf, held), i| {
                 let k = match *held {
-                    Some(k) if i >= starts[k] && i < starts[k] + buf.len() => k,
+                    Some(k) if i >= starts[k] && i < starts[k] + counts[k] => k,
                     _ => {
                         let k = starts.partition_point(|&s| s <= i) - 1;
                         buf.clear();
                         fill(state, &items[k], buf);
+                        if buf.len() != counts[k] {
+                            changed.fetch_min(k, Ordering::Relaxed);
+                        }
                         *held = Some(k);
                         k
                     }
                 };
-                buf[i - starts[k]].clone()
+                buf.get(i - starts[k]).unwrap_or(any_output).clone()
             },
         )
         .collect();
-    (all, counts)
+    match changed.into_inner() {
+        usize::MAX => Ok((all, counts)),
+        item => {
+            // The count it gives when called again (for the error).
+            let (mut state, mut buf) = (init(), Vec::new());
+            fill(&mut state, &items[item], &mut buf);
+            Err(NumericError::ItemCountChanged {
+                item,
+                counted: counts[item],
+                got: buf.len(),
+            })
+        }
+    }
 }
 
 /// `items.iter().flat_map(…)` with per-worker state: `fill(state, item,
@@ -205,21 +241,23 @@ pub fn flat_map_with<T: Sync, S, R: Clone + Send + Sync>(
 /// straight into the result (no per-item vectors kept: a scan's cloud is
 /// allocated once); for that `fill` runs twice per item, once to count and
 /// once (or twice, for an item split between two workers) to copy, and
-/// must give the same outputs each time (a varying count panics).
+/// must give the same outputs each time: an item whose count changes gives
+/// [`NumericError::ItemCountChanged`] (the first such item; never a panic).
 ///
 /// ```
 /// let (all, counts) = weldscan_numeric::par::flat_map_with(&[2, 0, 3], || (), |_, &n, buf: &mut Vec<u32>| {
 ///     buf.extend(0..n);
-/// });
+/// })?;
 /// assert_eq!(all, vec![0, 1, 0, 1, 2]);
 /// assert_eq!(counts, vec![2, 0, 3]);
+/// # Ok::<(), weldscan_numeric::NumericError>(())
 /// ```
 #[cfg(not(feature = "parallel"))]
 pub fn flat_map_with<T: Sync, S, R: Clone + Send + Sync>(
     items: &[T],
     init: impl Fn() -> S + Sync + Send,
     fill: impl Fn(&mut S, &T, &mut Vec<R>) + Sync + Send,
-) -> (Vec<R>, Vec<usize>) {
+) -> Result<(Vec<R>, Vec<usize>), NumericError> {
     let mut state = init();
     let (mut all, mut counts) = (Vec::new(), Vec::with_capacity(items.len()));
     let mut buf = Vec::new();
@@ -229,7 +267,7 @@ pub fn flat_map_with<T: Sync, S, R: Clone + Send + Sync>(
         counts.push(buf.len());
         all.extend_from_slice(&buf);
     }
-    (all, counts)
+    Ok((all, counts))
 }
 
 #[cfg(all(test, feature = "parallel"))]
@@ -265,9 +303,38 @@ mod tests {
         for threads in [1, 2, 3] {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
             let out = pool.install(|| super::flat_map_with(&items, || 0usize, fill));
-            assert_eq!(out, (serial.clone(), counts.clone()), "{threads} threads");
+            assert_eq!(out, Ok((serial.clone(), counts.clone())), "{threads} threads");
         }
-        assert_eq!(super::flat_map_with(&[] as &[u64], || 0usize, fill), (vec![], vec![]));
+        assert_eq!(super::flat_map_with(&[] as &[u64], || 0usize, fill), Ok((vec![], vec![])));
+    }
+
+    #[test]
+    fn a_count_that_changes_between_calls_is_an_error_not_a_panic() {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        // Item 150 gives one output fewer, one more, or none from its
+        // second call on; every other item 40 outputs each time.
+        for change in [-1i64, 1, -40] {
+            let calls = AtomicUsize::new(0);
+            let items: Vec<u64> = (0..300).collect();
+            let fill = |_: &mut (), &k: &u64, buf: &mut Vec<u64>| {
+                let mut n = 40i64;
+                if k == 150 && calls.fetch_add(1, Ordering::Relaxed) > 0 {
+                    n += change;
+                }
+                buf.extend((0..n as u64).map(|j| k * 1000 + j));
+            };
+            for threads in [1, 2, 3] {
+                calls.store(0, Ordering::Relaxed);
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+                let out = pool.install(|| super::flat_map_with(&items, || (), fill));
+                let expected = crate::NumericError::ItemCountChanged {
+                    item: 150,
+                    counted: 40,
+                    got: (40 + change) as usize,
+                };
+                assert_eq!(out, Err(expected), "{threads} threads, change {change}");
+            }
+        }
     }
 
     #[test]
