@@ -86,7 +86,10 @@ pub struct ProfileTriangulator {
     sensor: LaserSensor,
     width: usize,
     height: usize,
-    /// `table[u * height + v] = (x, y)` of pixel `(u, v)`.
+    /// `table[v * width + u] = (x, y)` of pixel `(u, v)`: row after row, so
+    /// that a profile (one row per column, rows changing little from
+    /// column to column) reads neighbouring entries, not one cache line and
+    /// page per column.
     table: Vec<[f32; 2]>,
 }
 
@@ -103,21 +106,36 @@ impl ProfileTriangulator {
             });
         }
         sensor.camera.pixel_count()?;
-        // Columns on all cores with the `parallel` feature of
+        // Rows on all cores with the `parallel` feature of
         // `weldscan-numeric` (each pixel's entry depends on that pixel only:
-        // the same table, and the first failing pixel's error, as the loop
-        // over columns).
-        let columns: Vec<usize> = (0..width).collect();
-        let per_column = weldscan_numeric::par::map(&columns, |&u| {
-            (0..height)
-                .map(|v| {
-                    let xy = sensor.camera.undistort_normalized(&Point2::new(u as f64, v as f64))?;
+        // the same table as a loop over the pixels). A row stops at its
+        // first failing pixel; the error is that of the first failing pixel
+        // column by column (the least column, then the least row).
+        let rows: Vec<usize> = (0..height).collect();
+        let per_row = weldscan_numeric::par::map(&rows, |&v| {
+            (0..width)
+                .map(|u| {
+                    let xy = sensor
+                        .camera
+                        .undistort_normalized(&Point2::new(u as f64, v as f64))
+                        .map_err(|e| (u, LaserError::from(e)))?;
                     Ok([xy.x as f32, xy.y as f32])
                 })
-                .collect::<Result<Vec<[f32; 2]>, LaserError>>()
+                .collect::<Result<Vec<[f32; 2]>, (usize, LaserError)>>()
         });
-        let per_column = per_column.into_iter().collect::<Result<Vec<_>, _>>()?;
-        let table = weldscan_numeric::par::concat(&per_column);
+        let mut table_rows = Vec::with_capacity(height);
+        let mut first_error: Option<(usize, LaserError)> = None;
+        for row in per_row {
+            match row {
+                Ok(r) => table_rows.push(r),
+                Err((u, e)) if first_error.as_ref().is_none_or(|(f, _)| u < *f) => first_error = Some((u, e)),
+                Err(_) => {}
+            }
+        }
+        if let Some((_, e)) = first_error {
+            return Err(e);
+        }
+        let table = weldscan_numeric::par::concat(&table_rows);
         Ok(Self {
             sensor,
             width,
@@ -165,8 +183,8 @@ impl ProfileTriangulator {
         // `v` is in [0, height − 1]: the cast truncates to its floor.
         let v0 = (v as usize).min(self.height - 2);
         let t = (v - v0 as f64) as f32;
-        let column = &self.table[u * self.height..(u + 1) * self.height];
-        let (a, b) = (column[v0], column[v0 + 1]);
+        let at = v0 * self.width + u;
+        let (a, b) = (self.table[at], self.table[at + self.width]);
         let x = a[0] + t * (b[0] - a[0]);
         let y = a[1] + t * (b[1] - a[1]);
         self.sensor.point_from_normalized(x as f64, y as f64)

@@ -240,7 +240,9 @@ fn measure_pieces(
         let trim = segments[k].corner_trim(params);
         segments[k].refit_keeping(
             |p| {
-                corners.iter().all(|c| (p - c).norm() > trim)
+                // (A point farther along `s` than `trim` is farther in all:
+                // `sqrt(fl(x²) + y²) ≥ |x|` in floating point too.)
+                corners.iter().all(|c| (p.x - c.x).abs() > trim || (p - c).norm() > trim)
                     // A U's flanks without the start of the arc: only points
                     // above the tangent point by more than the trim distance.
                     && match bottom {

@@ -35,7 +35,8 @@ impl Segment {
     /// within the threshold of two lines and bias a fit); the piece itself
     /// when fewer than `min_points` remain or the refit fails.
     pub(crate) fn refit_keeping(&self, keep: impl Fn(&Point2<f64>) -> bool, min_points: usize) -> Segment {
-        let pts: Vec<Point2<f64>> = self.points.iter().copied().filter(|p| keep(p)).collect();
+        let mut pts: Vec<Point2<f64>> = Vec::with_capacity(self.points.len());
+        pts.extend(self.points.iter().copied().filter(|p| keep(p)));
         if pts.len() < min_points {
             return self.clone();
         }

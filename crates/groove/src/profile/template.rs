@@ -222,22 +222,6 @@ fn normal_equations(
         }
     }
     let segments = Segments::new(&chains, arcs);
-    // Per segment (chain, first vertex) the parameters that move either of
-    // its vertices: the others give a point on it a zero derivative, which
-    // is skipped below anyway (found once here, not tried per point).
-    let moved: Vec<Vec<Vec<usize>>> = dv
-        .iter()
-        .map(|ch| {
-            (0..ch.len())
-                .map(|i| {
-                    let (a, b) = (&ch[i], &ch[(i + 1).min(ch.len() - 1)]);
-                    (0..k)
-                        .filter(|&j| a[j] != Vector2::zeros() || b[j] != Vector2::zeros())
-                        .collect()
-                })
-                .collect()
-        })
-        .collect();
     // Accumulated in plain arrays over each row's non-zero entries (a
     // point moves with the few parameters of its segment's two vertices).
     let mut jtj = vec![0.0; k * k];
@@ -257,18 +241,11 @@ fn normal_equations(
                 let (ia, ib) = (i, (i + 1).min(last));
                 // ∂r/∂a = −(1 − u) g, ∂r/∂b = −u g (an end point: all on it).
                 let (wa, wb) = if ia == ib { (1.0, 0.0) } else { (1.0 - u, u) };
-                let mut entry = |j: usize| {
-                    let v = -(wa * g.dot(&ch[ia][j]) + wb * g.dot(&ch[ib][j]));
+                for (j, (da, db)) in ch[ia].iter().zip(&ch[ib]).enumerate() {
+                    let v = -(wa * g.dot(da) + wb * g.dot(db));
                     if v != 0.0 {
                         nz.push((j, v));
                     }
-                };
-                // With a finite foot and gradient a parameter that moves
-                // neither vertex gives ±0 (skipped): only the others are
-                // tried. (A non-finite one gives NaN entries: all tried.)
-                match moved[ci].get(i) {
-                    Some(m) if u.is_finite() && g.x.is_finite() && g.y.is_finite() => m.iter().for_each(|&j| entry(j)),
-                    _ => (0..k).for_each(entry),
                 }
             }
             // ∂r/∂c = −g, ∂r/∂R = −1.

@@ -38,9 +38,10 @@ fn support_beside(
     let up = if line.normal.y >= 0.0 { 1.0 } else { -1.0 };
     let mut band: Vec<(Point2<f64>, f64)> = points
         .iter()
+        .filter(|p| outside(p.x))
         .filter_map(|p| {
             let d = up * line.signed_distance(p);
-            (outside(p.x) && d >= -params.line_threshold_mm && d <= params.support_band_mm).then_some((*p, d))
+            (d >= -params.line_threshold_mm && d <= params.support_band_mm).then_some((*p, d))
         })
         .collect();
     band.sort_by(|a, b| a.0.x.total_cmp(&b.0.x));
