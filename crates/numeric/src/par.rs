@@ -305,7 +305,10 @@ mod tests {
             let out = pool.install(|| super::flat_map_with(&items, || 0usize, fill));
             assert_eq!(out, Ok((serial.clone(), counts.clone())), "{threads} threads");
         }
-        assert_eq!(super::flat_map_with(&[] as &[u64], || 0usize, fill), Ok((vec![], vec![])));
+        assert_eq!(
+            super::flat_map_with(&[] as &[u64], || 0usize, fill),
+            Ok((vec![], vec![]))
+        );
     }
 
     #[test]
