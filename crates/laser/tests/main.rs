@@ -175,6 +175,41 @@ fn bad_input_is_a_typed_error() {
 }
 
 #[test]
+fn the_table_fails_with_the_first_failing_pixel_column_by_column() {
+    // A small wide-angle camera whose strong barrel distortion folds over
+    // away from the principal point (near the top left corner):
+    // undistortion fails on the pixels far from it. The table (built row by
+    // row) reports the error of the least failing column, its least failing
+    // row, as a loop over the columns would (not the first failing pixel
+    // row by row, another pixel here).
+    let cam = Camera::new(
+        Intrinsics {
+            fx: 12.0,
+            fy: 12.0,
+            cx: 2.0,
+            cy: 2.0,
+            skew: 0.0,
+        },
+        Distortion {
+            k1: -0.6,
+            ..Default::default()
+        },
+        (40, 30),
+    )
+    .unwrap();
+    let first = (0..40)
+        .flat_map(|u| (0..30).map(move |v| Point2::new(u as f64, v as f64)))
+        .find_map(|px| cam.undistort_normalized(&px).err())
+        .expect("some pixel fails to undistort");
+    let first_by_rows = (0..30)
+        .flat_map(|v| (0..40).map(move |u| Point2::new(u as f64, v as f64)))
+        .find_map(|px| cam.undistort_normalized(&px).err());
+    assert_ne!(first_by_rows, Some(first.clone()));
+    let got = ProfileTriangulator::new(LaserSensor::new(cam, laser())).unwrap_err();
+    assert_eq!(got, LaserError::Camera(first));
+}
+
+#[test]
 fn design_figures_of_the_2019_rig() {
     use weldscan_laser::design::*;
     let o = Optics::rig_2019();
