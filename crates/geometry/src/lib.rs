@@ -30,7 +30,7 @@
 //! pts[7].z += 40.0;
 //! let fit = ransac::<Plane>(&pts, &RansacParams { threshold: Threshold::Fixed(0.05), ..Default::default() })?;
 //! assert_eq!(fit.inliers.len(), 399);
-//! assert!(fit.inlier_stats.max_abs < 1e-9);
+//! assert!(fit.inlier_stats(&pts)?.max_abs < 1e-9);
 //! # Ok::<(), weldscan_geometry::GeometryError>(())
 //! ```
 

@@ -200,8 +200,26 @@ pub struct RansacResult<M> {
     pub threshold: f64,
     /// Samples drawn.
     pub iterations: usize,
-    /// Statistics of the inliers' residuals.
-    pub inlier_stats: ResidualStats,
+}
+
+impl<M: Model> RansacResult<M> {
+    /// Statistics of the inliers' residuals under [`RansacResult::model`],
+    /// computed on demand (a pass over the inliers that a caller reading
+    /// only the model and the inliers does not pay for). `data` must be
+    /// the data [`ransac`] was given; errors if it is shorter than the
+    /// inliers' indices need ([`GeometryError::TooFewPoints`]) or there are
+    /// no inliers.
+    pub fn inlier_stats(&self, data: &[M::Datum]) -> Result<ResidualStats, GeometryError> {
+        let need = self.inliers.last().map_or(0, |&i| i + 1);
+        if need > data.len() {
+            return Err(GeometryError::TooFewPoints {
+                what: "data of the inlier statistics",
+                got: data.len(),
+                need,
+            });
+        }
+        inlier_stats(&self.model, data, &self.inliers)
+    }
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -431,6 +449,64 @@ impl Scorer {
         }
         Some((Score { inliers: k, cost }, sums))
     }
+}
+
+impl Scorer {
+    /// The scores of two hypotheses on `data` (at most [`CHUNK`] data) in
+    /// one pass, each as [`Scorer::pass`] without sums or indices gives it
+    /// (`None` once its cost reaches `bound`): two independent chains of
+    /// additions, each hypothesis's in data order as in
+    /// [`Scorer::pass_chunk`], so each score and each giving up is bit for
+    /// bit the one of its own pass, while the two chains' latencies overlap.
+    fn pre_score_pair<M: Model>(&self, models: [&M; 2], data: &[M::Datum], bound: f64) -> [Option<Score>; 2] {
+        debug_assert!(data.len() <= CHUNK);
+        let (mut k, mut cost, mut alive) = ([0usize; 2], [0.0f64; 2], [true; 2]);
+        for block in data.chunks(BOUND_STRIDE) {
+            match alive {
+                [true, true] => {
+                    for d in block {
+                        let (in0, c0) = self.judge(models[0].residual(d));
+                        let (in1, c1) = self.judge(models[1].residual(d));
+                        k[0] += (in0 & 1) as usize;
+                        k[1] += (in1 & 1) as usize;
+                        cost[0] += c0;
+                        cost[1] += c1;
+                    }
+                }
+                [false, false] => return [None, None],
+                _ => {
+                    let h = usize::from(alive[1]);
+                    for d in block {
+                        let (inlier, c) = self.judge(models[h].residual(d));
+                        k[h] += (inlier & 1) as usize;
+                        cost[h] += c;
+                    }
+                }
+            }
+            for h in 0..2 {
+                // As pass_chunk's check with nothing before the chunk.
+                alive[h] &= 0.0 + cost[h] < bound;
+            }
+        }
+        [0, 1].map(|h| {
+            alive[h].then(|| {
+                Score::ZERO.add(Score {
+                    inliers: k[h],
+                    cost: cost[h],
+                })
+            })
+        })
+    }
+}
+
+/// A hypothesis drawn ahead of its iteration of [`ransac`], pre-scored
+/// beside the one before it (see [`Scorer::pre_score_pair`]).
+enum Drawn<M> {
+    /// Its sample was degenerate.
+    Degenerate,
+    /// The model and its pre-score against a bar at least as loose as the
+    /// best score when its iteration comes (`None`: it gave up).
+    Scored(M, Option<Score>),
 }
 
 /// Data between two checks of a scoring pass against the bound of the
@@ -676,8 +752,22 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
     let mut needed = params.max_iterations;
     let mut iterations = 0;
 
-    while iterations < params.max_iterations && (iterations < params.min_iterations || iterations < needed) {
-        iterations += 1;
+    let go_on = |iterations: usize, needed: usize| {
+        iterations < params.max_iterations && (iterations < params.min_iterations || iterations < needed)
+    };
+    // A hypothesis is drawn one iteration ahead and pre-scored in the pass
+    // of the one before it when nothing between the two draws uses the
+    // random generator (the local optimisation draws only when it gathers
+    // more inliers than `lo_max_points`, impossible on a set no larger) and
+    // the set is one chunk. Its iteration then decides as its own pass
+    // would: a new best between the two only lowers the bar (MSAC costs
+    // only fall), and a pass that gave up against the looser bar would
+    // have given up against the lower one; one that did not has the same
+    // score. It is dropped unused if the loop ends first (the generator
+    // draws nothing after the loop).
+    let pairs = set.len() <= CHUNK && (M::Sums::KEPT || set.len() <= params.lo_max_points.max(s));
+    let mut ahead: Option<Drawn<M>> = None;
+    let draw = |rng: &mut Xoshiro256PlusPlus, indices: &mut Vec<usize>, sample: &mut Vec<M::Datum>| {
         indices.clear();
         while indices.len() < s {
             let i = rng.random_range(0..data.len());
@@ -687,8 +777,18 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
         }
         sample.clear();
         sample.extend(indices.iter().map(|&i| data[i].clone()));
-        let Some(model) = M::from_sample(&sample) else {
-            continue;
+        M::from_sample(sample)
+    };
+
+    while go_on(iterations, needed) {
+        iterations += 1;
+        let (model, pre_score) = match ahead.take() {
+            Some(Drawn::Degenerate) => continue,
+            Some(Drawn::Scored(model, pre)) => (model, Some(pre)),
+            None => match draw(&mut rng, &mut indices, &mut sample) {
+                Some(model) => (model, None),
+                None => continue,
+            },
         };
         // Scoring gives up once the cost shows the hypothesis cannot win.
         let bound = |b: Option<&Score>| b.map_or(f64::INFINITY, |b| Scorer::bound(b, params.scoring));
@@ -700,11 +800,32 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
         // same score.
         if (on_subset || !M::Sums::KEPT)
             && let Some(b) = bar
-            && !scorer
-                .pass::<M, false, false>(&model, set, &mut scratch.trial, bound(Some(b)))
-                .is_some_and(|(sc, _)| better(&sc, b))
         {
-            continue;
+            let pre = match pre_score {
+                Some(pre) => pre,
+                None if pairs && go_on(iterations, needed) => {
+                    // Draw the next hypothesis now and score both in one pass.
+                    match draw(&mut rng, &mut indices, &mut sample) {
+                        Some(next) => {
+                            let [pre, next_pre] = scorer.pre_score_pair([&model, &next], set, bound(Some(b)));
+                            ahead = Some(Drawn::Scored(next, next_pre));
+                            pre
+                        }
+                        None => {
+                            ahead = Some(Drawn::Degenerate);
+                            scorer
+                                .pass::<M, false, false>(&model, set, &mut scratch.trial, bound(Some(b)))
+                                .map(|(sc, _)| sc)
+                        }
+                    }
+                }
+                None => scorer
+                    .pass::<M, false, false>(&model, set, &mut scratch.trial, bound(Some(b)))
+                    .map(|(sc, _)| sc),
+            };
+            if !pre.is_some_and(|sc| better(&sc, b)) {
+                continue;
+            }
         }
         let Some((sc, sums)) = scorer.refit_pass(&model, set, &mut scratch.current, bound(bar)) else {
             continue;
@@ -802,12 +923,63 @@ pub fn ransac<M: Model>(data: &[M::Datum], params: &RansacParams) -> Result<Rans
     let mut inlier_idx = best_inliers.slots;
     inlier_idx.truncate(best_inliers.len);
     inlier_idx.shrink_to_fit();
-    let inlier_stats = inlier_stats(&model, data, &inlier_idx)?;
     Ok(RansacResult {
         model,
         inliers: inlier_idx,
         threshold: t,
         iterations,
-        inlier_stats,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Point2;
+    use rand::rngs::Xoshiro256PlusPlus;
+    use rand::{RngExt, SeedableRng};
+
+    use super::{BOUND_STRIDE, Inliers, Model, Scorer};
+    use crate::{Line2, Scoring};
+
+    /// Two hypotheses scored in one pass give, each, the bits and the
+    /// giving up of its own pass, at bounds that stop neither, one or both
+    /// (and a pass shorter than a block), under both scorings.
+    #[test]
+    fn a_pair_scores_as_two_passes() {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
+        let point =
+            |rng: &mut Xoshiro256PlusPlus| Point2::new(rng.random_range(-50.0..50.0), rng.random_range(-5.0..5.0));
+        let mut gave_up = [0usize; 2];
+        for trial in 0..400 {
+            let n = [BOUND_STRIDE / 2, 300, 1000][trial % 3];
+            let data: Vec<Point2<f64>> = (0..n)
+                .map(|_| {
+                    let p = point(&mut rng);
+                    Point2::new(p.x, if rng.random_bool(0.6) { 0.01 * p.y } else { p.y })
+                })
+                .collect();
+            let models: Vec<Line2> = (0..2)
+                .map(|_| Line2::from_sample(&[point(&mut rng), point(&mut rng)]).unwrap())
+                .collect();
+            let scoring = if trial % 2 == 0 { Scoring::Msac } else { Scoring::Ransac };
+            let scorer = Scorer::new(rng.random_range(0.05..1.0), scoring);
+            let bound = match trial % 5 {
+                0 => f64::INFINITY,
+                _ => rng.random_range(0.0..(n as f64)),
+            };
+            let pair = scorer.pre_score_pair([&models[0], &models[1]], &data, bound);
+            for (h, m) in models.iter().enumerate() {
+                let alone = scorer
+                    .pass::<Line2, false, false>(m, &data, &mut Inliers::default(), bound)
+                    .map(|(sc, _)| (sc.inliers, sc.cost.to_bits()));
+                assert_eq!(
+                    pair[h].map(|sc| (sc.inliers, sc.cost.to_bits())),
+                    alone,
+                    "trial {trial}, hypothesis {h}"
+                );
+                gave_up[h] += usize::from(alone.is_none());
+            }
+        }
+        // Both hypotheses gave up in some trials and not in others.
+        assert!(gave_up.iter().all(|&g| g > 20 && g < 380), "{gave_up:?}");
+    }
 }

@@ -97,7 +97,7 @@ pub fn segment_planes(points: &[Point3<f64>], params: &SegmentParams) -> Result<
         planes.push(PlaneSegment {
             plane: result.model,
             inliers,
-            stats: result.inlier_stats,
+            stats: result.inlier_stats(&subset)?,
         });
     }
     Ok(Segmentation {

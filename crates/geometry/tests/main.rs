@@ -466,3 +466,29 @@ fn plane_ransac_ignores_non_finite_points() {
     let angle = fit.model.normal.dot(&truth.normal).abs().min(1.0).acos().to_degrees();
     assert!(angle < 0.002, "{angle}°");
 }
+
+#[test]
+fn inlier_stats_are_the_inliers_residuals_on_demand() {
+    let mut pts: Vec<Point2<f64>> = (0..200)
+        .map(|i| Point2::new(i as f64, 0.5 * i as f64 + 0.01 * ((i * 7 % 11) as f64 - 5.0)))
+        .collect();
+    pts[13].y += 30.0;
+    let params = RansacParams {
+        threshold: Threshold::Fixed(0.2),
+        ..Default::default()
+    };
+    let fit = ransac::<Line2>(&pts, &params).unwrap();
+    assert_eq!(fit.inliers.len(), 199);
+    let expected = ResidualStats::from_values(fit.inliers.iter().map(|&i| fit.model.residual(&pts[i]))).unwrap();
+    assert_eq!(fit.inlier_stats(&pts).unwrap(), expected);
+    assert!(expected.max_abs > 0.0 && expected.max_abs < 0.2);
+    // Data shorter than the inliers' indices is a typed error.
+    assert!(matches!(
+        fit.inlier_stats(&pts[..100]),
+        Err(GeometryError::TooFewPoints {
+            got: 100,
+            need: 200,
+            ..
+        })
+    ));
+}
