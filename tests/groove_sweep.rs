@@ -19,6 +19,11 @@
 //! ```text
 //! GROOVE_SWEEP_SNAPS=9 GROOVE_SWEEP_SPACING_MM=5 cargo test --release --test main groove_sweep_200 -- --ignored --nocapture
 //! ```
+//!
+//! `GROOVE_SWEEP_FAILURES=1` also lists every profile whose class is wrong
+//! and the errors per class; `GROOVE_SWEEP_OUTLIERS=F` every error beyond
+//! F times the issue's tolerance (seed, snap, class, parameter, measured,
+//! truth; `0`: every error).
 
 use weldscan::groove::{GrooveParameter, GrooveParams, Joint, JointClass, measure_scan};
 use weldscan::sim::{IsoClass, Rig, SceneParams, SectionTruth, random_workpiece, scan_workpiece, scene_view};
@@ -146,6 +151,45 @@ struct Tally {
     /// One line per profile whose class is wrong: seed, snap, class, what
     /// was measured (or why not).
     failures: Vec<String>,
+    /// One line per error beyond the issue's tolerance times
+    /// [`outlier_factor`]: seed, snap, class, parameter, error, measured and
+    /// true value.
+    outliers: Vec<String>,
+}
+
+/// `GROOVE_SWEEP_OUTLIERS=F` lists the errors beyond `F` times the issue's
+/// tolerance (`1` the outliers, `0` every error).
+fn outlier_factor() -> Option<f64> {
+    std::env::var("GROOVE_SWEEP_OUTLIERS")
+        .ok()
+        .map(|v| v.parse().expect("GROOVE_SWEEP_OUTLIERS=F"))
+}
+
+/// The issue's tolerance of a parameter's |error| (area: %), for listing
+/// outliers.
+fn tolerance(p: GrooveParameter) -> f64 {
+    match p {
+        GrooveParameter::Thickness => 0.05,
+        GrooveParameter::LeftBevel | GrooveParameter::RightBevel | GrooveParameter::IncludedAngle => 0.2,
+        GrooveParameter::Area => 1.0,
+        _ => 0.1,
+    }
+}
+
+/// The truth of the groove crate's depth from the simulator's: the left
+/// plate top to the midpoint of the flank ends (`GrooveMeasurement::depth`),
+/// where the simulator gives the left plate top to the left root face's
+/// top. They differ for an X only: each of its halves is half its own
+/// plate (`IsoJoint::section`: root face tops at `(t + c)/2` and `(t + m +
+/// c)/2`), so with hi-lo `m` the right root face's top lies `m/2` above the
+/// left one's and the midpoint `m/4` above it. (The session sweep takes the
+/// same definition.)
+pub(crate) fn measured_depth_truth(class: IsoClass, depth: f64, misalignment: f64) -> f64 {
+    if class == IsoClass::DoubleV {
+        depth - 0.25 * misalignment
+    } else {
+        depth
+    }
 }
 
 fn visible_when_filled(p: GrooveParameter) -> bool {
@@ -211,6 +255,10 @@ impl Tally {
             // groove_scene_area_definition_matches_the_truth compares).
             let t = if p == GrooveParameter::Area && m.value(GrooveParameter::RootFace).is_none() {
                 o.truth.area_above_root
+            } else if p == GrooveParameter::Depth {
+                o.truth
+                    .depth
+                    .map(|d| measured_depth_truth(o.class, d, o.truth.misalignment))
             } else {
                 truth.iter().find(|(k, _)| *k == p.key()).map(|e| e.1)
             };
@@ -222,6 +270,15 @@ impl Tally {
             } else {
                 (v - t).abs()
             };
+            if outlier_factor().is_some_and(|f| e > f * tolerance(p)) {
+                self.outliers.push(format!(
+                    "seed {} snap {} {} {p}: error {e:.3} measured {v:.3} truth {t:.3}{}",
+                    o.seed,
+                    o.snap,
+                    o.class,
+                    if filled { " (filled)" } else { "" }
+                ));
+            }
             match self.errors.iter_mut().find(|(q, _)| *q == p) {
                 Some((_, v)) => v.push(e),
                 None => self.errors.push((p, vec![e])),
@@ -264,6 +321,11 @@ impl Tally {
             if let Some((n, med, p95)) = self.stats(p) {
                 let unit = if p == GrooveParameter::Area { "%" } else { "" };
                 eprintln!("| {} | {n} | {med:.3}{unit} | {p95:.3}{unit} |", p.key());
+            }
+        }
+        if outlier_factor().is_some() {
+            for f in &self.outliers {
+                eprintln!("outlier: {f}");
             }
         }
         if std::env::var_os("GROOVE_SWEEP_FAILURES").is_some() {

@@ -145,7 +145,7 @@ fn render(d: &Draw, views: usize, snaps: usize) -> PathBuf {
 /// The errors of one run, by key (None: the truth has it, the run not).
 type Errors = BTreeMap<&'static str, Option<f64>>;
 
-fn errors(run: &GrooveRun, dir: &Path) -> Errors {
+fn errors(run: &GrooveRun, dir: &Path, class: IsoClass) -> Errors {
     let text = std::fs::read_to_string(dir.join("ground_truth.json")).unwrap();
     let truth = serde_json::from_str::<serde_json::Value>(&text).unwrap()["groove"].clone();
     let mut out = Errors::new();
@@ -153,6 +153,11 @@ fn errors(run: &GrooveRun, dir: &Path) -> Errors {
         let want = if relative { "top_area_mm2" } else { k };
         let Some(w) = truth.get(want).and_then(|v| v.as_f64()) else {
             continue;
+        };
+        // The depth to the flank ends' midpoint (an X's differs with hi-lo).
+        let w = match truth.get("misalignment_mm").and_then(|v| v.as_f64()) {
+            Some(m) if k == "depth_mm" => super::groove_sweep::measured_depth_truth(class, w, m),
+            _ => w,
         };
         out.insert(
             k,
@@ -377,7 +382,7 @@ fn sweep(seeds: std::ops::Range<u64>, views: usize, snaps: usize, binary_every: 
         let bundle = exact.then(|| exact_bundle(&dir));
         match scan(&dir, &d, bundle.as_deref()) {
             Ok(run) => {
-                table.add(&d, &errors(&run, &dir));
+                table.add(&d, &errors(&run, &dir, d.class));
                 dump_profiles(&d, &run, &dir);
                 if !exact && seed % binary_every == 0 {
                     let bundle = dir.join("calibration.json");
@@ -431,7 +436,7 @@ fn session_sweep_fast() {
         let d = draw(seed);
         let dir = render(&d, 8, 3);
         let run = scan(&dir, &d, None).unwrap_or_else(|e| panic!("{d}: {e}"));
-        table.add(&d, &errors(&run, &dir));
+        table.add(&d, &errors(&run, &dir, d.class));
         let bundle = keep.join(format!("{seed}.json"));
         run.calibration.save(&bundle).unwrap();
         if seed == 500 {
@@ -446,7 +451,7 @@ fn session_sweep_fast() {
         let dir = render(&d, 0, 3);
         let bundle = &bundles[(seed % 2) as usize];
         match scan(&dir, &d, Some(bundle)) {
-            Ok(run) => table.add(&d, &errors(&run, &dir)),
+            Ok(run) => table.add(&d, &errors(&run, &dir, d.class)),
             Err(e) => table.failed.push(format!("{d}: {e}")),
         }
         std::fs::remove_dir_all(&dir).ok();

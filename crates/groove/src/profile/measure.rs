@@ -10,7 +10,7 @@ use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upwar
 use super::model::{Start, fit_models};
 use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
-use super::root::{narrow_gap_floor, u_bottom};
+use super::root::{flat_floor, narrow_gap_floor, u_bottom};
 use super::rounded::{rounded_groove, rounded_under_fill};
 use super::square::{GapContents, split_tops_at_gaps, square_butt};
 use super::thickness::{Supports, supports_beside, underside};
@@ -157,16 +157,43 @@ fn measure_pieces(
     // Flank ends apart by a root gap's size (farther apart with a surface
     // between, they end on a fill).
     let gap_size = |g: f64| g > params.min_root_gap_mm && g <= params.max_root_gap_mm;
-    // Flank ends apart at one level with nothing seen between them: a root
-    // gap over a hole (plates on bars) or over root faces not seen.
-    let level_ends = match (end_l, end_r) {
+    // Flank ends apart at one level with nothing seen between them but
+    // what is seen through a gap: a root gap over a hole (plates on bars),
+    // over root faces not seen, or over samples lower than both ends by
+    // more than the line threshold and off both flank lines (or below
+    // their crossing, within the threshold): a floor whose samples near
+    // the crossing joined the flank pieces, the table under an X's other
+    // side. A flank sample below its walked end is no such sample (the
+    // walk stopped early). At least three samples seen through the gap
+    // prove one of any width (a V's solid root shows nothing below its
+    // flank ends); a hole proves one wider than `min_root_gap_mm`. The ends
+    // lie at one level but for the hi-lo (each plate's root face may lie as
+    // far off the other's as its top: an X's halves are each half their
+    // plate).
+    // `Some` with the floor the samples seen through the gap make (a line
+    // through three or more, flat: `flat_floor`), if any.
+    let level_ends: Option<Option<Line2>> = match (end_l, end_r) {
         (Some((a, sa)), Some((b, sb))) => {
-            let between = points.iter().any(|p| p.x > a.x && p.x < b.x);
-            gap_size((b - a).dot(&segments[l].line.direction()))
-                && (b - a).dot(&up).abs() <= params.line_threshold_mm + sa.max(sb)
-                && !between
+            let thr = params.line_threshold_mm;
+            let low = up.dot(&a.coords).min(up.dot(&b.coords)) - thr;
+            let crossing = flank_l.intersection(&flank_r).map(|c| up.dot(&c.coords));
+            let through = |p: &Point2<f64>| {
+                let h = up.dot(&p.coords);
+                h < low
+                    && (crossing.is_some_and(|c| h < c + thr)
+                        || (flank_l.signed_distance(p).abs() > thr && flank_r.signed_distance(p).abs() > thr))
+            };
+            let inside: Vec<Point2<f64>> = points.iter().copied().filter(|p| p.x > a.x && p.x < b.x).collect();
+            let between = inside.iter().any(|p| !through(p));
+            let gap = (b - a).dot(&segments[l].line.direction());
+            let mid = nalgebra::center(&a, &b);
+            let hilo = segments[r].line.signed_distance(&segments[l].line.project(&mid)).abs();
+            ((gap_size(gap) || (inside.len() >= 3 && gap > 0.0 && gap <= params.max_root_gap_mm))
+                && (b - a).dot(&up).abs() <= thr + sa.max(sb) + hilo
+                && !between)
+                .then(|| flat_floor(&inside, &segments[l].line, params))
         }
-        _ => false,
+        _ => None,
     };
     let (end_l, end_r) = (end_l.map(|e| e.0), end_r.map(|e| e.0));
     // A single bevel's flank must reach down to the square face; a V whose
@@ -202,14 +229,17 @@ fn measure_pieces(
         (Some(a), Some(b)) if gap_size((b - a).dot(&segments[l].line.direction())) && floor_below(a, b).is_some() => {
             Some((a, b))
         }
-        (Some(a), Some(b)) if level_ends => Some((a, b)),
+        (Some(a), Some(b)) if level_ends.is_some() => Some((a, b)),
         // A bevel's flank ending farther from its face than a root gap
         // ends on a fill.
         (Some(a), None) if at_face(a, &flank_r) => Some((a, flank_r.project(&a))),
         (None, Some(b)) if at_face(b, &flank_l) => Some((flank_l.project(&b), b)),
         _ => None,
     };
-    let floor = ends.and_then(|(a, b)| floor_below(a, b)).or(narrow_floor);
+    let floor = ends
+        .and_then(|(a, b)| floor_below(a, b))
+        .or(narrow_floor)
+        .or(level_ends.flatten().filter(|_| ends.is_some()));
     let support = top_list
         .windows(2)
         .zip(&supports)
@@ -416,4 +446,81 @@ fn measure_pieces(
         depth_seen: !hidden_round,
         segments: segments.to_vec(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::template::testing::normal;
+    use super::*;
+
+    /// `h(s)` seen by vertical rays every 0.19 mm over s ∈ [−60, 60),
+    /// shifted by 777 mm along `s` (a section frame's coordinates lie far
+    /// from its origin), with 0.01 mm of seeded noise; `None`: nothing seen.
+    fn rays(h: impl Fn(f64) -> Option<f64>) -> Vec<Point2<f64>> {
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        (0..632)
+            .map(|k| -60.0 + 0.19 * k as f64)
+            .filter_map(|s| h(s).map(|v| Point2::new(777.0 + s, v + 0.01 * normal(&mut state))))
+            .collect()
+    }
+
+    /// An X's upper V (30° bevels) with 2 mm hi-lo, its flanks ending 1.5
+    /// mm apart over a hole: each half is half its plate, so the right
+    /// flank ends 1 mm (half the hi-lo) higher than the left one. The ends
+    /// are a root gap (before, only ends at one level were: the V's root
+    /// 1.3 mm below them was taken, gap 0) and the depth is their
+    /// midpoint's, 6 − 0.5 mm.
+    #[test]
+    fn an_x_with_hi_lo_keeps_its_root_gap_over_a_hole() {
+        let (t, g, m) = (30f64.to_radians().tan(), 1.5, 2.0);
+        let (el, er) = (-0.5 * g - 6.0 * t, 0.5 * g + 5.0 * t + m * t);
+        let pts = rays(|s| {
+            if s <= el {
+                Some(0.0)
+            } else if s < -0.5 * g {
+                Some(-(s - el) / t)
+            } else if s <= 0.5 * g {
+                None
+            } else if s < er {
+                Some(-5.0 + (s - 0.5 * g) / t)
+            } else {
+                Some(m)
+            }
+        });
+        let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(got.class, JointClass::SingleV);
+        assert!((got.root_gap - g).abs() < 0.2, "gap {}", got.root_gap);
+        assert!((got.depth - 5.5).abs() < 0.1, "depth {}", got.depth);
+    }
+
+    /// A Y (37.5° bevels, 1.5 mm root faces, 2.15 mm gap) on a table 30 mm
+    /// below its tops, the table seen through the gap: the flank lines
+    /// cross 0.1 mm above the table, so the table's samples near their
+    /// crossing join the flank pieces and no floor piece remains. The ends
+    /// stand over what is seen through the gap, below them: depth 28.5,
+    /// the gap and the root face (before: the V's crossing, depth 29.9, no
+    /// gap).
+    #[test]
+    fn a_y_whose_floor_samples_join_its_flanks_keeps_its_root_faces() {
+        let (t, g, c, depth) = (37.5f64.to_radians().tan(), 2.15, 1.5, 28.5);
+        let edge = 0.5 * g + depth * t;
+        let pts = rays(|s: f64| {
+            Some(if s.abs() >= edge {
+                0.0
+            } else if s.abs() > 0.5 * g {
+                -(edge - s.abs()) / t
+            } else {
+                -depth - c
+            })
+        });
+        let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(got.class, JointClass::SingleV);
+        assert!((got.depth - depth).abs() < 0.1, "depth {}", got.depth);
+        assert!((got.root_gap - g).abs() < 0.2, "gap {}", got.root_gap);
+        assert!(
+            got.root_face.is_some_and(|f| (f - c).abs() < 0.1),
+            "root face {:?}",
+            got.root_face
+        );
+    }
 }

@@ -439,10 +439,13 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
         max_iterations: params.fit_max_iterations,
     };
     let below = params.line_threshold_mm;
+    // A floor line's level along `up` where it lies under the gap (its
+    // normal may lean off `up`: its distance from the origin is no level
+    // there).
     let floor_of = |ends: (Point2<f64>, Point2<f64>)| {
         lines
             .floor
-            .map(|f| f.distance * f.normal.dot(&up).signum())
+            .map(|f| up.dot(&f.project(&nalgebra::center(&ends.0, &ends.1)).coords))
             .or_else(|| floor_level(&pts, lines, ends, up, below, 3))
     };
     // A floor farther below a single bevel's flank end than the largest

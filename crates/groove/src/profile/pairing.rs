@@ -193,11 +193,15 @@ pub(super) fn with_short_walls(
             let Some(wall) = wall else {
                 continue;
             };
-            let sg = match Segment::from_points({
-                let mut p = wall;
-                p.sort_by(|a, b| a.x.total_cmp(&b.x));
-                p
-            }) {
+            // A wall grown over samples an added one holds (the left and
+            // the right wall meeting at a narrow bottom) keeps the rest
+            // when that still makes a wall.
+            let mut wall: Vec<Point2<f64>> = wall.into_iter().filter(|p| !held_by(&added, p)).collect();
+            if wall.len() < params.min_wall_points {
+                continue;
+            }
+            wall.sort_by(|a, b| a.x.total_cmp(&b.x));
+            let sg = match Segment::from_points(wall) {
                 Ok(sg) => sg,
                 Err(_) => continue,
             };
@@ -209,7 +213,7 @@ pub(super) fn with_short_walls(
                 .line
                 .intersection(&segments[top].line)
                 .is_some_and(|e| (e.x - end).abs() <= params.max_gap_mm);
-            if from_edge && (sg.slope() - reference).abs() >= params.flat_angle && !added_overlaps(&added, &sg) {
+            if from_edge && (sg.slope() - reference).abs() >= params.flat_angle {
                 added.push(sg);
             }
         }
@@ -223,13 +227,12 @@ pub(super) fn with_short_walls(
     Some(all)
 }
 
-/// Whether `sg` shares samples with one of `added` (the left and the
-/// right wall grown towards each other over the same samples).
-fn added_overlaps(added: &[Segment], sg: &Segment) -> bool {
-    let (a0, a1) = sg.s_range();
+/// Whether the sample `p` lies within the span of one of `added` (the left
+/// and the right wall grown towards each other over the same samples).
+fn held_by(added: &[Segment], p: &Point2<f64>) -> bool {
     added.iter().any(|o| {
         let (b0, b1) = o.s_range();
-        a0 <= b1 && b0 <= a1
+        p.x >= b0 && p.x <= b1
     })
 }
 
@@ -303,6 +306,31 @@ pub(crate) fn floor_then_flank(segments: &[Segment], a: usize, b: usize, params:
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A small V (12° bevels, 6 mm deep) seen by vertical rays every 0.19
+    /// mm at several column phases: each flank holds five or six samples,
+    /// too few for a piece, and the walls grown down from the tops meet at
+    /// the bottom, the first one grown over the other's lowest samples. The
+    /// second wall keeps its other samples (before, it was dropped and the
+    /// V read as a single bevel or not at all).
+    #[test]
+    fn short_walls_meeting_at_a_narrow_bottom_are_both_kept() {
+        let t = 12f64.to_radians().tan();
+        let edge = 6.0 * t;
+        for phase in [0.0, 0.05, 0.1, 0.15] {
+            let pts: Vec<Point2<f64>> = (0..400)
+                .map(|k| -38.0 + phase + 0.19 * k as f64)
+                .map(|s: f64| Point2::new(s, if s.abs() >= edge { 0.0 } else { -(edge - s.abs()) / t }))
+                .collect();
+            let m = crate::measure_profile(&pts, &GrooveParams::default()).unwrap();
+            assert_eq!(m.class, crate::JointClass::SingleV, "phase {phase}");
+            assert!(
+                (m.included_angle.to_degrees() - 24.0).abs() < 1.0,
+                "phase {phase}: {}",
+                m.included_angle.to_degrees()
+            );
+        }
+    }
 
     /// A Y's left flank (45°, ending 1 mm above the floor at −15 over an
     /// unseen root face at s = −1.5) sampled by vertical rays every 0.2 mm
