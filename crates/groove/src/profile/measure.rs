@@ -523,4 +523,33 @@ mod tests {
             got.root_face
         );
     }
+
+    /// A Y (30° bevels, 1.5 mm root faces, a 3 mm gap) whose floor, seen
+    /// through the gap as a piece, leans 0.002 rad off the plate tops, in a
+    /// frame whose `s` lies 777 mm out: the floor line's distance from the
+    /// origin is 1.55 mm off its level under the gap. The gap model starts
+    /// from the level under the gap and keeps the floor (root face 1.5, depth
+    /// 20).
+    #[test]
+    fn a_leaning_floor_far_from_the_origin_starts_at_its_level_under_the_gap() {
+        let (t, g, c, depth) = (30f64.to_radians().tan(), 3.0, 1.5, 20.0);
+        let edge = 0.5 * g + depth * t;
+        let pts = rays(|s: f64| {
+            Some(if s.abs() >= edge {
+                0.0
+            } else if s.abs() > 0.5 * g {
+                -(edge - s.abs()) / t
+            } else {
+                -depth - c + 0.002 * s
+            })
+        });
+        let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert!((got.depth - depth).abs() < 0.1, "depth {}", got.depth);
+        assert!((got.root_gap - g).abs() < 0.2, "gap {}", got.root_gap);
+        assert!(
+            got.root_face.is_some_and(|f| (f - c).abs() < 0.1),
+            "root face {:?}",
+            got.root_face
+        );
+    }
 }
