@@ -160,11 +160,12 @@ fn measure_pieces(
     // Flank ends apart at one level with nothing seen between them but
     // what is seen through a gap: a root gap over a hole (plates on bars),
     // over root faces not seen, or over samples lower than both ends by
-    // more than the line threshold and off both flank lines (or below
-    // their crossing, within the threshold): a floor whose samples near
-    // the crossing joined the flank pieces, the table under an X's other
-    // side. A flank sample below its walked end is no such sample (the
-    // walk stopped early). At least three samples seen through the gap
+    // more than the line threshold that make a flat floor (`flat_floor`)
+    // or lie off both flank lines (or below their crossing, within the
+    // threshold): a floor whose samples near the crossing joined the flank
+    // pieces, the table under an X's other side. A flank sample below its
+    // walked end is no such sample (the walk stopped early; a flank's
+    // samples make no flat floor). At least three samples seen through the gap
     // prove one of any width (a V's solid root shows nothing below its
     // flank ends); a hole proves one wider than `min_root_gap_mm`. The ends
     // lie at one level but for the hi-lo (each plate's root face may lie as
@@ -184,14 +185,16 @@ fn measure_pieces(
                         || (flank_l.signed_distance(p).abs() > thr && flank_r.signed_distance(p).abs() > thr))
             };
             let inside: Vec<Point2<f64>> = points.iter().copied().filter(|p| p.x > a.x && p.x < b.x).collect();
-            let between = inside.iter().any(|p| !through(p));
+            let floor = flat_floor(&inside, &segments[l].line, params);
+            let between = inside.iter().any(|p| up.dot(&p.coords) >= low)
+                || (floor.is_none() && inside.iter().any(|p| !through(p)));
             let gap = (b - a).dot(&segments[l].line.direction());
             let mid = nalgebra::center(&a, &b);
             let hilo = segments[r].line.signed_distance(&segments[l].line.project(&mid)).abs();
             ((gap_size(gap) || (inside.len() >= 3 && gap > 0.0 && gap <= params.max_root_gap_mm))
                 && (b - a).dot(&up).abs() <= thr + sa.max(sb) + hilo
                 && !between)
-                .then(|| flat_floor(&inside, &segments[l].line, params))
+                .then_some(floor)
         }
         _ => None,
     };
@@ -541,6 +544,36 @@ mod tests {
                 -(edge - s.abs()) / t
             } else {
                 -depth - c + 0.002 * s
+            })
+        });
+        let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert!((got.depth - depth).abs() < 0.1, "depth {}", got.depth);
+        assert!((got.root_gap - g).abs() < 0.2, "gap {}", got.root_gap);
+        assert!(
+            got.root_face.is_some_and(|f| (f - c).abs() < 0.1),
+            "root face {:?}",
+            got.root_face
+        );
+    }
+
+    /// A Y (37.5° bevels, 2.15 mm gap) whose root faces (1.1 mm) are
+    /// shorter than the flank lines' drop to their crossing (1.4 mm): the
+    /// floor seen through the gap lies 0.3 mm above the crossing, its
+    /// samples near the middle within the line threshold of both flank
+    /// lines. They make a flat floor, which is what is seen through a gap
+    /// (before, they stood in the gap as flank samples and the V's
+    /// crossing was taken).
+    #[test]
+    fn a_flat_floor_above_the_flank_lines_crossing_is_seen_through_the_gap() {
+        let (t, g, c, depth) = (37.5f64.to_radians().tan(), 2.15, 1.1, 28.5);
+        let edge = 0.5 * g + depth * t;
+        let pts = rays(|s: f64| {
+            Some(if s.abs() >= edge {
+                0.0
+            } else if s.abs() > 0.5 * g {
+                -(edge - s.abs()) / t
+            } else {
+                -depth - c
             })
         });
         let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
