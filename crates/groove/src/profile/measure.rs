@@ -602,4 +602,73 @@ mod tests {
             got.root_face
         );
     }
+
+    /// A thin X's upper V (42° bevels) with the lower plate 1.3 mm down
+    /// (hi-lo), filled to 2.65 mm below the higher top: the fill lies within
+    /// `top_band_mm` of both tops and the lower plate's flank (1.35 mm, six
+    /// samples) is too short for a piece. The fill is no plate top (it lies
+    /// lower than a top on each side): the groove opens between the plates,
+    /// one flank a piece and the other a short wall, a V (before, the fill
+    /// ended the opening at the higher plate's flank: a single bevel).
+    #[test]
+    fn a_fill_lower_than_both_tops_is_no_top_of_its_own() {
+        let t = 42f64.to_radians().tan();
+        let (el, fill, lo) = (-5.9, -2.65, -1.3);
+        let (fl, fr) = (el - fill * t, 0.5);
+        let er = fr + (lo - fill) * t;
+        let pts = rays(|s| {
+            Some(if s <= el {
+                0.0
+            } else if s < fl {
+                -(s - el) / t
+            } else if s <= fr {
+                fill
+            } else if s < er {
+                fill + (s - fr) / t
+            } else {
+                lo
+            })
+        });
+        let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(got.class, JointClass::SingleV);
+        for b in [got.left_bevel, got.right_bevel] {
+            assert!((b.to_degrees() - 42.0).abs() < 2.0, "bevel {}", b.to_degrees());
+        }
+    }
+
+    /// An empty J (R 3 mm, 36.5 mm deep, the square face 0.2 mm beyond the
+    /// arc's bottom, 0.47 mm hi-lo) whose wall is not seen (the camera's
+    /// view of it is blocked): only the arc's lower part is, from 2.8 mm
+    /// beside its bottom, at the sensor's spacing (0.19 mm; sampled every
+    /// 0.05 mm, rounded.rs's `a_j_seen_only_near_its_arcs_bottom_is_a_j`
+    /// holds more): nine samples above its lowest points' band, too
+    /// few and too short to curve by half `min_arc_sagitta_mm` apart from
+    /// that band. The circle is searched all the same: a J, its depth and
+    /// radius the arc's (before: no circle was searched, the arc was taken
+    /// for a straight flank, a single bevel).
+    #[test]
+    fn a_j_seen_only_near_its_bottom_is_a_j() {
+        let (r, depth, xb, face) = (3.0, 36.5, -1.75, -1.55);
+        let pts = rays(|s| {
+            if s <= -11.4 {
+                Some(0.0)
+            } else if s < -4.55 {
+                None
+            } else if s <= -1.85 {
+                Some(-depth + r - (r * r - (s - xb).powi(2)).sqrt())
+            } else if s < face {
+                None
+            } else {
+                Some(-0.47)
+            }
+        });
+        let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(got.class, JointClass::J);
+        assert!((got.depth - depth).abs() < 0.2, "depth {}", got.depth);
+        assert!(
+            got.bottom_radius.is_some_and(|b| (b - r).abs() < 0.3),
+            "radius {:?}",
+            got.bottom_radius
+        );
+    }
 }

@@ -20,12 +20,11 @@ pub(super) struct Pair {
     pub(super) flat: Vec<bool>,
 }
 
-/// Finds the plate tops (the flat pieces within `top_band_mm` of the
-/// highest flat level) with sloping flanks between them; the widest such
-/// opening.
 /// The pieces' flat flags (within `flat_angle` of the longest piece:
 /// tops, table, floor) and the plate tops among them (flat pieces within
-/// `top_band_mm` of the highest flat level), in `s` order.
+/// `top_band_mm` of the highest flat level, but for those lying in an
+/// opening: lower than a top on each side by more than
+/// `line_threshold_mm`), in `s` order.
 pub(super) fn tops(segments: &[Segment], params: &GrooveParams) -> Result<(Vec<bool>, Vec<usize>, f64), GrooveError> {
     // Reference direction: the longest piece.
     let longest = segments
@@ -44,10 +43,27 @@ pub(super) fn tops(segments: &[Segment], params: &GrooveParams) -> Result<(Vec<b
         .map(|(s, _)| mean_height(s))
         .fold(f64::NEG_INFINITY, f64::max);
     let top_floor = top_level - params.top_band_mm;
-    let tops = (0..segments.len())
+    let band: Vec<usize> = (0..segments.len())
         .filter(|&i| flat[i] && mean_height(&segments[i]) > top_floor)
         .collect();
+    // A flat piece lower than a plate top on each side of it lies in the
+    // groove's opening between them: a fill or a floor within `top_band_mm`
+    // of the tops (a thin plate's X or a shallow groove filled nearly to
+    // the lower plate's top with hi-lo), no plate top of its own (taken
+    // for one, it ends the opening there: one flank, a single bevel).
+    let below = |k: usize, i: usize| {
+        let top = &segments[i].line;
+        top.signed_distance(&centroid(&segments[k])) * top.normal.y.signum() < -params.line_threshold_mm
+    };
+    let inside = |k: usize| band.iter().any(|&i| i < k && below(k, i)) && band.iter().any(|&j| j > k && below(k, j));
+    let tops = band.iter().copied().filter(|&k| !inside(k)).collect();
     Ok((flat, tops, reference))
+}
+
+/// The mean of a piece's points.
+fn centroid(sg: &Segment) -> Point2<f64> {
+    let n = sg.points.len().max(1) as f64;
+    Point2::from(sg.points.iter().map(|p| p.coords).sum::<Vector2<f64>>() / n)
 }
 
 /// Finds the plate tops ([`tops`]) with sloping flanks between them; the

@@ -73,6 +73,47 @@ fn edges(top_l: &Segment, top_r: &Segment) -> (Point2<f64>, Point2<f64>) {
     (el, er)
 }
 
+/// A plate top's edge `edge` (facing `other`, the other top's edge) moved
+/// over the samples next to it that lie on the top's line `top` but in no
+/// piece (the piece search sets aside a run too short for a piece, such as
+/// a hi-lo's lower top's last samples with a line through them), each
+/// within one and a half sample spacings of the last: half a spacing
+/// beyond the last of them.
+fn edge_over_set_aside(
+    points: &[Point2<f64>],
+    piece: &Segment,
+    top: Line2,
+    edge: Point2<f64>,
+    other: Point2<f64>,
+    params: &GrooveParams,
+) -> Point2<f64> {
+    let Some(step) = sample_spacing(&piece.points) else {
+        return edge;
+    };
+    let towards = (other.x - edge.x).signum();
+    let mut run: Vec<Point2<f64>> = points
+        .iter()
+        .copied()
+        .filter(|p| (p.x - edge.x) * towards > 0.0 && (other.x - p.x) * towards > 0.0)
+        .collect();
+    run.sort_by(|a, b| ((a.x - edge.x) * towards).total_cmp(&((b.x - edge.x) * towards)));
+    // From the piece's last sample (half a spacing before the edge).
+    let mut last = edge - Vector2::new(towards * 0.5 * step, 0.0);
+    let mut moved = false;
+    for p in run {
+        if (p.x - last.x).abs() > 1.5 * step || top.signed_distance(&p).abs() > params.line_threshold_mm {
+            break;
+        }
+        last = p;
+        moved = true;
+    }
+    if moved {
+        top.project(&(last + Vector2::new(towards * 0.5 * step, 0.0)))
+    } else {
+        edge
+    }
+}
+
 /// The circle through three points; `None` when they are (nearly) collinear.
 fn circumcircle(a: Point2<f64>, b: Point2<f64>, c: Point2<f64>) -> Option<(Point2<f64>, f64)> {
     let (ab, ac) = (b - a, c - a);
@@ -496,6 +537,14 @@ pub(super) fn rounded_groove(
     params: &GrooveParams,
 ) -> Option<GrooveMeasurement> {
     let a = around(segments, l, r, supports, params);
+    // With hi-lo, the lower plate's top samples next to its edge that are
+    // in no piece lie below the higher top's level: left inside the edges,
+    // they would rise on that side like a U's other wall.
+    let a = Around {
+        el: edge_over_set_aside(points, &segments[l], a.top_l, a.el, a.er, params),
+        er: edge_over_set_aside(points, &segments[r], a.top_r, a.er, a.el, params),
+        ..a
+    };
     let top_l = a.top_l;
     let level = |p: &Point2<f64>| top_l.signed_distance(p) * top_l.normal.y.signum();
     let inner: Vec<Point2<f64>> = points
@@ -550,10 +599,12 @@ pub(super) fn rounded_groove(
     // and only where its points curve: not where they and the lowest
     // points up to the middle each lie on a line (a flank and its
     // bottom corner or floor; the search costs most of a plain V's
-    // measurement).
+    // measurement). Fewer points than a piece holds (`min_segment_points`)
+    // are too short an arc to show their curvature apart from the lowest
+    // points (a J's bottom seen without its wall): searched.
     let (left_rest, right_rest) = (pick(&|x| x >= low_s0 && x < mid), pick(&|x| x > mid && x <= low_s1));
     let search = |pts: &[Point2<f64>], ext: &[Point2<f64>], rest: &[Point2<f64>]| {
-        let curved = !(straight(pts, params) && straight(rest, params));
+        let curved = pts.len() < params.min_segment_points || !(straight(pts, params) && straight(rest, params));
         curved
             .then(|| msac_circle(if pts.len() >= 3 { pts } else { ext }, params))
             .flatten()
@@ -955,6 +1006,7 @@ fn top_angle(top: &Line2) -> f64 {
 mod tests {
     use nalgebra::Point2;
 
+    use super::{Segment, rounded_groove};
     use crate::profile::template::testing::sampled;
     use crate::{GrooveParameter, GrooveParams, JointClass, measure_profile};
 
@@ -1108,5 +1160,44 @@ mod tests {
             let bound = (m.left_bevel - 8f64.to_radians()).to_degrees();
             assert!((0.0..1.2).contains(&bound), "left bound {bound}°");
         }
+    }
+
+    /// An empty J (t 20, R 5, wall 10°, J face at −1, square face at +1,
+    /// the support seen through the gap) beside a plate 0.55 mm lower, the
+    /// lower plate's first 1.3 mm of samples in no piece (the piece search
+    /// sets such a run aside when a line through it is too short for a
+    /// piece). Those samples lie below the higher top's level but on the
+    /// lower top's line: the edge moves over them, the top width is the
+    /// groove's (before, left inside the edges, they rose like a U's other
+    /// wall: no rounded root).
+    #[test]
+    fn a_lower_tops_samples_set_aside_are_its_top_not_a_wall() {
+        let (t, c, r, beta, xf, m) = (20.0, 1.5, 5.0, 10f64.to_radians(), -1.0, 0.55);
+        let end = std::f64::consts::FRAC_PI_2 - beta;
+        let (ax, ay) = (xf - r * end.sin(), c + r - r * end.cos());
+        let edge = ax - (t - ay) * beta.tan();
+        let h = |s: f64| {
+            if s <= edge {
+                t
+            } else if s >= 1.0 {
+                t - m
+            } else if s <= ax {
+                ay + (ax - s) / beta.tan()
+            } else if s <= xf {
+                c + r - (r * r - (s - xf).powi(2)).sqrt()
+            } else {
+                0.0
+            }
+        };
+        let pts = sampled(|s| Some(h(s) - t));
+        let piece = |keep: &dyn Fn(f64) -> bool| {
+            Segment::from_points(pts.iter().copied().filter(|p| keep(p.x)).collect()).unwrap()
+        };
+        let segments = [piece(&|s| s <= edge), piece(&|s| s >= 2.3)];
+        let params = GrooveParams::default();
+        let got = rounded_groove(&pts, &segments, &[true, true], 0, 1, (None, None), &params).unwrap();
+        assert_eq!(got.class, JointClass::J);
+        assert!((got.top_width - (1.0 - edge)).abs() < 0.05, "width {}", got.top_width);
+        assert!((got.misalignment + m).abs() < 0.01, "hi-lo {}", got.misalignment);
     }
 }
