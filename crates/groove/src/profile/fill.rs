@@ -78,8 +78,11 @@ pub(super) fn fill_surface(
     let thr = params.line_threshold_mm;
     let chord = Line2::through(&d.left_edge, &d.right_edge).ok()?;
     let inside = Point2::from((d.left_edge.coords + d.right_edge.coords + d.root.coords) / 3.0);
-    let within = |l: &Line2, p: &Point2<f64>| {
-        let (a, b) = (l.signed_distance(p), l.signed_distance(&inside));
+    // Each line with the inside's signed distance to it, taken once.
+    let side = |l: Line2| (l, l.signed_distance(&inside));
+    let (flank_l, flank_r, chord) = (side(lines.flank_l), side(lines.flank_r), side(chord));
+    let within = |(l, b): &(Line2, f64), p: &Point2<f64>| {
+        let a = l.signed_distance(p);
         a * b > 0.0 && a.abs() > thr
     };
     let ends = match ends {
@@ -91,17 +94,19 @@ pub(super) fn fill_surface(
     let gap_floor = ends
         .filter(|(a, b)| (b - a).dot(&lines.top_l.direction()).abs() <= params.max_root_gap_mm)
         .map(|(a, b)| a.coords.dot(&up).max(b.coords.dot(&up)) + thr);
-    let mut fill: Vec<Point2<f64>> = points
-        .iter()
-        .copied()
-        .filter(|p| {
-            within(&lines.flank_l, p)
-                && within(&lines.flank_r, p)
-                && within(&chord, p)
-                && gap_floor.is_none_or(|h| p.coords.dot(&up) > h)
-                && lines.bottom.is_none_or(|(c, r)| ((p - c).norm() - r).abs() > thr)
-        })
-        .collect();
+    // A plain loop: the test is inlined (as a filter's closure it was a
+    // call per point).
+    let mut fill: Vec<Point2<f64>> = Vec::new();
+    for p in points {
+        if within(&flank_l, p)
+            && within(&flank_r, p)
+            && within(&chord, p)
+            && gap_floor.is_none_or(|h| p.coords.dot(&up) > h)
+            && lines.bottom.is_none_or(|(c, r)| ((p - c).norm() - r).abs() > thr)
+        {
+            fill.push(*p);
+        }
+    }
     if fill.len() < params.min_segment_points {
         return None;
     }

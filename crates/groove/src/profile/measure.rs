@@ -85,6 +85,29 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     }
 }
 
+/// Which of a key piece's points its refit keeps besides the corner trim
+/// (heights along the profile's `up`).
+#[derive(Clone, Copy)]
+enum Beyond {
+    /// All.
+    All,
+    /// Those higher than the point by more than the distance.
+    AboveBy(Point2<f64>, f64),
+    /// Those not lower than the point.
+    NotBelow(Point2<f64>),
+}
+
+impl Beyond {
+    #[inline]
+    fn keeps(self, p: &Point2<f64>, up: Vector2<f64>) -> bool {
+        match self {
+            Beyond::All => true,
+            Beyond::AboveBy(a, by) => (p - a).dot(&up) > by,
+            Beyond::NotBelow(e) => (p - e).dot(&up) >= 0.0,
+        }
+    }
+}
+
 /// [`measure_profile`] on the profile's pieces; a square butt's gap shows
 /// nothing higher than `contents` allows.
 fn measure_pieces(
@@ -285,23 +308,25 @@ fn measure_pieces(
     let corners = [d0.left_edge, d0.right_edge, d0.root];
     let trimmed = |k: usize| -> Segment {
         let trim = segments[k].corner_trim(params);
+        // The piece's own test beside the corners, chosen once per piece:
+        // a U's flanks without the start of the arc (only points above the
+        // tangent point by more than the trim distance); other flanks
+        // without the points past their lower end (floor points in line
+        // with the flank); the tops keep all.
+        let beyond = match bottom {
+            Some((c, _)) if Some(k) == fl || Some(k) == fr => Beyond::AboveBy(segments[k].line.project(&c), trim),
+            None if Some(k) == fl => end_l.map_or(Beyond::All, Beyond::NotBelow),
+            None if Some(k) == fr => end_r.map_or(Beyond::All, Beyond::NotBelow),
+            _ => Beyond::All,
+        };
         segments[k].refit_keeping(
             |p| {
                 // (A point farther along `s` than `trim` is farther in all:
                 // `sqrt(fl(x²) + y²) ≥ |x|` in floating point too.)
-                corners.iter().all(|c| (p.x - c.x).abs() > trim || (p - c).norm() > trim)
-                    // A U's flanks without the start of the arc: only points
-                    // above the tangent point by more than the trim distance.
-                    && match bottom {
-                        Some((c, _)) if Some(k) == fl || Some(k) == fr => {
-                            (p - segments[k].line.project(&c)).dot(&up) > trim
-                        }
-                        // Other flanks without the points past their lower
-                        // end (floor points in line with the flank).
-                        None if Some(k) == fl => end_l.is_none_or(|e| (p - e).dot(&up) >= 0.0),
-                        None if Some(k) == fr => end_r.is_none_or(|e| (p - e).dot(&up) >= 0.0),
-                        _ => true,
-                    }
+                corners
+                    .iter()
+                    .all(|c| (p.x - c.x).abs() > trim || (p - c).norm() > trim)
+                    && beyond.keeps(p, up)
             },
             params.min_segment_points,
         )

@@ -36,7 +36,11 @@ impl Segment {
     /// when fewer than `min_points` remain or the refit fails.
     pub(crate) fn refit_keeping(&self, keep: impl Fn(&Point2<f64>) -> bool, min_points: usize) -> Segment {
         let mut pts: Vec<Point2<f64>> = Vec::with_capacity(self.points.len());
-        pts.extend(self.points.iter().copied().filter(|p| keep(p)));
+        for p in &self.points {
+            if keep(p) {
+                pts.push(*p);
+            }
+        }
         if pts.len() < min_points {
             return self.clone();
         }

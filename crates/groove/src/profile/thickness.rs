@@ -36,14 +36,17 @@ fn support_beside(
     }
     let line = fit_line2_tls(&piece_points).ok()?;
     let up = if line.normal.y >= 0.0 { 1.0 } else { -1.0 };
-    let mut band: Vec<(Point2<f64>, f64)> = points
-        .iter()
-        .filter(|p| outside(p.x))
-        .filter_map(|p| {
+    // A plain loop: the tests are inlined (as iterator closures they were
+    // calls per point).
+    let mut band: Vec<(Point2<f64>, f64)> = Vec::new();
+    for p in points {
+        if outside(p.x) {
             let d = up * line.signed_distance(p);
-            (d >= -params.line_threshold_mm && d <= params.support_band_mm).then_some((*p, d))
-        })
-        .collect();
+            if d >= -params.line_threshold_mm && d <= params.support_band_mm {
+                band.push((*p, d));
+            }
+        }
+    }
     band.sort_by(|a, b| a.0.x.total_cmp(&b.0.x));
     let samples: Vec<(f64, f64)> = band.iter().map(|(p, d)| (p.x, *d)).collect();
     let found = crests(
