@@ -287,13 +287,12 @@ fn measure_snaps_with(
         let (across, up) = &axes[s];
         let (_, bend) = &locals[s];
         let points = by_snap(s);
-        let pts: Vec<Point2<f64>> = points
-            .iter()
-            .map(|p| {
-                let q = bend.map_or(p.base, |b| b.section_point(&p.base));
-                Point2::new(q.coords.dot(across), q.coords.dot(up))
-            })
-            .collect();
+        let section = |q: &Point3<f64>| Point2::new(q.coords.dot(across), q.coords.dot(up));
+        // (The bend chosen once per snap, not per point.)
+        let pts: Vec<Point2<f64>> = match bend {
+            None => points.iter().map(|p| section(&p.base)).collect(),
+            Some(b) => points.iter().map(|p| section(&b.section_point(&p.base))).collect(),
+        };
         if pts.is_empty() {
             return (Err(GrooveError::Empty { what: "snap profile" }), None);
         }
