@@ -83,7 +83,11 @@ pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     if points.is_empty() {
         return Err(GrooveError::Empty { what: "profile" });
     }
-    if points.iter().any(|p| !(p.x.is_finite() && p.y.is_finite())) {
+    // (A fold without short cuts: the compiler vectorises it.)
+    if points
+        .iter()
+        .fold(false, |bad, p| bad | !(p.x.is_finite() & p.y.is_finite()))
+    {
         return Err(GrooveError::NonFinite { what: "profile point" });
     }
     let mut remaining: Vec<Point2<f64>> = points.to_vec();
@@ -129,25 +133,31 @@ pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
                 .iter()
                 .map(|p| fit.model.signed_distance(p).abs() <= params.line_threshold_mm),
         );
-        let (mut best, mut best_count) = ((0usize, 0usize), 0usize);
-        let (mut start, mut count) = (0usize, 0usize);
-        let mut last_in: Option<(usize, f64)> = None;
-        for (i, (p, _)) in remaining
+        // The inliers (index, `s`) in order; each run is walked to the
+        // inlier that does not join it (the next run's first), and the
+        // first longest run is kept.
+        let mut inliers = remaining
             .iter()
             .zip(&is_in)
             .enumerate()
             .filter(|(_, (_, inlier))| **inlier)
-        {
-            match last_in {
-                Some((l, x)) if p.x - x <= params.max_gap_mm && i - l - 1 < params.min_segment_points => count += 1,
-                _ => {
-                    start = i;
-                    count = 1;
+            .map(|(i, (p, _))| (i, p.x));
+        let (mut best, mut best_count) = ((0usize, 0usize), 0usize);
+        let mut next = inliers.next();
+        while let Some((start, start_x)) = next {
+            let (mut last, mut last_x, mut count) = (start, start_x, 1usize);
+            next = None;
+            for (i, x) in inliers.by_ref() {
+                if x - last_x <= params.max_gap_mm && i - last - 1 < params.min_segment_points {
+                    (last, last_x) = (i, x);
+                    count += 1;
+                } else {
+                    next = Some((i, x));
+                    break;
                 }
             }
-            last_in = Some((i, p.x));
             if count > best_count {
-                best = (start, i);
+                best = (start, last);
                 best_count = count;
             }
         }
