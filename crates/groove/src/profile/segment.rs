@@ -163,30 +163,26 @@ pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         }
         let run = best.0..=best.1;
         // `best_count` is the number of inliers from the run's first to its
-        // last point.
-        if best_count < params.min_segment_points {
-            misses += 1;
-        } else {
-            let mut pts: Vec<Point2<f64>> = Vec::with_capacity(best_count);
-            pts.extend(
-                remaining[run.clone()]
-                    .iter()
-                    .zip(&is_in[run.clone()])
-                    .filter_map(|(p, &inlier)| inlier.then_some(*p)),
-            );
-            segments.push(Segment::from_points(pts)?);
-        }
-        // The run (the inliers from its first to its last point) removed:
-        // the points off the line between them close up, then the rest
-        // moves down.
+        // last point. The run is taken out in one pass: its inliers
+        // gathered, the points off the line between them closed up
+        // (written at or before the point read), then the rest moves down.
+        let mut pts: Vec<Point2<f64>> = Vec::with_capacity(best_count);
         let mut kept = best.0;
         for k in run {
-            if !is_in[k] {
-                remaining[kept] = remaining[k];
+            let p = remaining[k];
+            if is_in[k] {
+                pts.push(p);
+            } else {
+                remaining[kept] = p;
                 kept += 1;
             }
         }
         remaining.drain(kept..=best.1);
+        if best_count < params.min_segment_points {
+            misses += 1;
+        } else {
+            segments.push(Segment::from_points(pts)?);
+        }
     }
     segments.sort_by(|a, b| a.s_range().0.total_cmp(&b.s_range().0));
     if segments.is_empty() {
