@@ -498,11 +498,14 @@ pub(super) fn rounded_groove(
     let a = around(segments, l, r, supports, params);
     let top_l = a.top_l;
     let level = |p: &Point2<f64>| top_l.signed_distance(p) * top_l.normal.y.signum();
-    let inner: Vec<Point2<f64>> = points
-        .iter()
-        .copied()
-        .filter(|p| p.x > a.el.x && p.x < a.er.x && level(p) < -2.0 * params.line_threshold_mm)
-        .collect();
+    // (Plain loops here: as iterator closures the tests were calls per
+    // point.)
+    let mut inner: Vec<Point2<f64>> = Vec::new();
+    for p in points {
+        if p.x > a.el.x && p.x < a.er.x && level(p) < -2.0 * params.line_threshold_mm {
+            inner.push(*p);
+        }
+    }
     if inner.len() < params.min_segment_points {
         return None;
     }
@@ -521,10 +524,19 @@ pub(super) fn rounded_groove(
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
     let mid = 0.5 * (low_s0 + low_s1);
-    let pick =
-        |keep: &dyn Fn(f64) -> bool| -> Vec<Point2<f64>> { inner.iter().copied().filter(|p| keep(p.x)).collect() };
-    let (left_pts, right_pts) = (pick(&|x| x < low_s0), pick(&|x| x > low_s1));
-    let (left_ext, right_ext) = (pick(&|x| x < mid), pick(&|x| x > mid));
+    // The inner points whose `s` passes `keep` (a plain loop, each test
+    // inlined).
+    fn pick(inner: &[Point2<f64>], keep: impl Fn(f64) -> bool) -> Vec<Point2<f64>> {
+        let mut out = Vec::new();
+        for p in inner {
+            if keep(p.x) {
+                out.push(*p);
+            }
+        }
+        out
+    }
+    let (left_pts, right_pts) = (pick(&inner, |x| x < low_s0), pick(&inner, |x| x > low_s1));
+    let (left_ext, right_ext) = (pick(&inner, |x| x < mid), pick(&inner, |x| x > mid));
     // A wall seen as a straight piece next to its top: the edge is where
     // their lines cross (within `max_gap_mm` of the top's end).
     let wall = |k: usize, top: &Line2, near: f64, fallback: Point2<f64>, side: f64, line: Option<Line2>| {
@@ -551,7 +563,10 @@ pub(super) fn rounded_groove(
     // points up to the middle each lie on a line (a flank and its
     // bottom corner or floor; the search costs most of a plain V's
     // measurement).
-    let (left_rest, right_rest) = (pick(&|x| x >= low_s0 && x < mid), pick(&|x| x > mid && x <= low_s1));
+    let (left_rest, right_rest) = (
+        pick(&inner, |x| x >= low_s0 && x < mid),
+        pick(&inner, |x| x > mid && x <= low_s1),
+    );
     let search = |pts: &[Point2<f64>], ext: &[Point2<f64>], rest: &[Point2<f64>]| {
         let curved = !(straight(pts, params) && straight(rest, params));
         curved
