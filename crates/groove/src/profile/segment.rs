@@ -36,7 +36,11 @@ impl Segment {
     /// when fewer than `min_points` remain or the refit fails.
     pub(crate) fn refit_keeping(&self, keep: impl Fn(&Point2<f64>) -> bool, min_points: usize) -> Segment {
         let mut pts: Vec<Point2<f64>> = Vec::with_capacity(self.points.len());
-        pts.extend(self.points.iter().copied().filter(|p| keep(p)));
+        for p in &self.points {
+            if keep(p) {
+                pts.push(*p);
+            }
+        }
         if pts.len() < min_points {
             return self.clone();
         }
@@ -79,7 +83,11 @@ pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     if points.is_empty() {
         return Err(GrooveError::Empty { what: "profile" });
     }
-    if points.iter().any(|p| !(p.x.is_finite() && p.y.is_finite())) {
+    // (A fold without short cuts: the compiler vectorises it.)
+    if points
+        .iter()
+        .fold(false, |bad, p| bad | !(p.x.is_finite() & p.y.is_finite()))
+    {
         return Err(GrooveError::NonFinite { what: "profile point" });
     }
     let mut remaining: Vec<Point2<f64>> = points.to_vec();
@@ -125,54 +133,56 @@ pub fn segment_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
                 .iter()
                 .map(|p| fit.model.signed_distance(p).abs() <= params.line_threshold_mm),
         );
-        let (mut best, mut best_count) = ((0usize, 0usize), 0usize);
-        let (mut start, mut count) = (0usize, 0usize);
-        let mut last_in: Option<(usize, f64)> = None;
-        for (i, (p, _)) in remaining
+        // The inliers (index, `s`) in order; each run is walked to the
+        // inlier that does not join it (the next run's first), and the
+        // first longest run is kept.
+        let mut inliers = remaining
             .iter()
             .zip(&is_in)
             .enumerate()
             .filter(|(_, (_, inlier))| **inlier)
-        {
-            match last_in {
-                Some((l, x)) if p.x - x <= params.max_gap_mm && i - l - 1 < params.min_segment_points => count += 1,
-                _ => {
-                    start = i;
-                    count = 1;
+            .map(|(i, (p, _))| (i, p.x));
+        let (mut best, mut best_count) = ((0usize, 0usize), 0usize);
+        let mut next = inliers.next();
+        while let Some((start, start_x)) = next {
+            let (mut last, mut last_x, mut count) = (start, start_x, 1usize);
+            next = None;
+            for (i, x) in inliers.by_ref() {
+                if x - last_x <= params.max_gap_mm && i - last - 1 < params.min_segment_points {
+                    (last, last_x) = (i, x);
+                    count += 1;
+                } else {
+                    next = Some((i, x));
+                    break;
                 }
             }
-            last_in = Some((i, p.x));
             if count > best_count {
-                best = (start, i);
+                best = (start, last);
                 best_count = count;
             }
         }
         let run = best.0..=best.1;
         // `best_count` is the number of inliers from the run's first to its
-        // last point.
-        if best_count < params.min_segment_points {
-            misses += 1;
-        } else {
-            let mut pts: Vec<Point2<f64>> = Vec::with_capacity(best_count);
-            pts.extend(
-                remaining[run.clone()]
-                    .iter()
-                    .zip(&is_in[run.clone()])
-                    .filter_map(|(p, &inlier)| inlier.then_some(*p)),
-            );
-            segments.push(Segment::from_points(pts)?);
-        }
-        // The run (the inliers from its first to its last point) removed:
-        // the points off the line between them close up, then the rest
-        // moves down.
+        // last point. The run is taken out in one pass: its inliers
+        // gathered, the points off the line between them closed up
+        // (written at or before the point read), then the rest moves down.
+        let mut pts: Vec<Point2<f64>> = Vec::with_capacity(best_count);
         let mut kept = best.0;
         for k in run {
-            if !is_in[k] {
-                remaining[kept] = remaining[k];
+            let p = remaining[k];
+            if is_in[k] {
+                pts.push(p);
+            } else {
+                remaining[kept] = p;
                 kept += 1;
             }
         }
         remaining.drain(kept..=best.1);
+        if best_count < params.min_segment_points {
+            misses += 1;
+        } else {
+            segments.push(Segment::from_points(pts)?);
+        }
     }
     segments.sort_by(|a, b| a.s_range().0.total_cmp(&b.s_range().0));
     if segments.is_empty() {
