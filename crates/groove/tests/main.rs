@@ -361,12 +361,10 @@ fn curved_v_scan(radius: f64, snaps: usize, spacing: f64, tilt: f64) -> (PointCl
     (cloud, plane, poses)
 }
 
-#[test]
-fn a_seam_bent_to_a_50_mm_radius_is_measured_in_its_local_cross_sections() {
-    // 21 snaps over 50 mm of arc (±29° of turn), the laser 5° off normal.
-    let (cloud, plane, poses) = curved_v_scan(50.0, 21, 2.5, 5f64.to_radians());
-    let report = measure_scan(&cloud, &plane, &poses, &GrooveParams::default()).unwrap();
-    assert_eq!(report.seam.len(), 21);
+/// The worst |error| over the profiles of a `curved_v_scan` (a 20 mm wide,
+/// 10 mm deep 90° V around the z axis): top width (mm), depth (mm),
+/// included angle (°) and the seam tangent's angle to the circle's (°).
+fn worst_bend_errors(report: &SeamReport) -> (f64, f64, f64, f64) {
     let mut worst = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     for (p, j) in report.seam.iter().zip(&report.profiles) {
         let m = j.as_ref().unwrap().groove().unwrap();
@@ -376,6 +374,18 @@ fn a_seam_bent_to_a_50_mm_radius_is_measured_in_its_local_cross_sections() {
         worst.1 = worst.1.max((m.depth - 10.0).abs());
         worst.2 = worst.2.max((m.included_angle.to_degrees() - 90.0).abs());
         worst.3 = worst.3.max(p.tangent.dot(&true_tangent).min(1.0).acos().to_degrees());
+    }
+    worst
+}
+
+#[test]
+fn a_seam_bent_to_a_50_mm_radius_is_measured_in_its_local_cross_sections() {
+    // 21 snaps over 50 mm of arc (±29° of turn), the laser 5° off normal.
+    let (cloud, plane, poses) = curved_v_scan(50.0, 21, 2.5, 5f64.to_radians());
+    let report = measure_scan(&cloud, &plane, &poses, &GrooveParams::default()).unwrap();
+    assert_eq!(report.seam.len(), 21);
+    let worst = worst_bend_errors(&report);
+    for p in &report.seam {
         assert!(!p.off_seam, "snap {} off the seam", p.snap);
         assert!((p.smoothed_root.coords.xy().norm() - 50.0).abs() < 0.01);
     }
@@ -401,16 +411,7 @@ fn a_short_scan_of_a_bend_is_cut_along_its_local_tangents() {
         let (cloud, plane, poses) = curved_v_scan(100.0, snaps, 15.0, 5f64.to_radians());
         let report = measure_scan(&cloud, &plane, &poses, &GrooveParams::default()).unwrap();
         assert_eq!(report.seam.len(), snaps);
-        let mut worst = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-        for (p, j) in report.seam.iter().zip(&report.profiles) {
-            let m = j.as_ref().unwrap().groove().unwrap();
-            let theta = p.root.coords.xy().y.atan2(p.root.coords.xy().x);
-            let true_tangent = Vector3::new(-theta.sin(), theta.cos(), 0.0);
-            worst.0 = worst.0.max((m.top_width - 20.0).abs());
-            worst.1 = worst.1.max((m.depth - 10.0).abs());
-            worst.2 = worst.2.max((m.included_angle.to_degrees() - 90.0).abs());
-            worst.3 = worst.3.max(p.tangent.dot(&true_tangent).min(1.0).acos().to_degrees());
-        }
+        let worst = worst_bend_errors(&report);
         eprintln!(
             "{snaps} snaps on a 100 mm bend: worst width error {:.4} mm, depth {:.4} mm, included angle {:.4}°, tangent {:.4}°",
             worst.0, worst.1, worst.2, worst.3

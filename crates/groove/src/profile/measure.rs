@@ -124,13 +124,7 @@ fn measure_pieces(
     // measurement (its tops are neighbours) all need them.
     let mut supports: Vec<Supports> = Vec::with_capacity(top_list.len().saturating_sub(1));
     for w in top_list.windows(2) {
-        let pair = Pair {
-            l: w[0],
-            fl: None,
-            fr: None,
-            r: w[1],
-            flat: flat.clone(),
-        };
+        let pair = Pair::neighbours(w[0], w[1], &flat);
         let beside = supports_beside(points, segments, &pair, params);
         supports.push(beside);
         if let Some(m) = rounded_groove(points, segments, &flat, w[0], w[1], beside, params) {
@@ -509,6 +503,35 @@ mod tests {
             .collect()
     }
 
+    /// A Y measured: tops at 0, flanks of slope `1/t` (t the bevel's
+    /// tangent) down to its root faces (`c`) over a gap `g` at `depth`,
+    /// the floor seen through the gap leaning `lean` rad.
+    fn measure_y(t: f64, g: f64, c: f64, depth: f64, lean: f64) -> GrooveMeasurement {
+        let edge = 0.5 * g + depth * t;
+        let pts = rays(|s: f64| {
+            Some(if s.abs() >= edge {
+                0.0
+            } else if s.abs() > 0.5 * g {
+                -(edge - s.abs()) / t
+            } else {
+                -depth - c + lean * s
+            })
+        });
+        measure_profile(&pts, &GrooveParams::default()).unwrap()
+    }
+
+    /// The depth within 0.1 mm, the gap within 0.2 and the root face within
+    /// 0.1 of a Y's.
+    fn assert_root(got: &GrooveMeasurement, depth: f64, g: f64, c: f64) {
+        assert!((got.depth - depth).abs() < 0.1, "depth {}", got.depth);
+        assert!((got.root_gap - g).abs() < 0.2, "gap {}", got.root_gap);
+        assert!(
+            got.root_face.is_some_and(|f| (f - c).abs() < 0.1),
+            "root face {:?}",
+            got.root_face
+        );
+    }
+
     /// An X's upper V (30° bevels) with 2 mm hi-lo, its flanks ending 1.5
     /// mm apart over a hole: each half is half its plate, so the right
     /// flank ends 1 mm (half the hi-lo) higher than the left one. The ends
@@ -548,25 +571,9 @@ mod tests {
     #[test]
     fn a_y_whose_floor_samples_join_its_flanks_keeps_its_root_faces() {
         let (t, g, c, depth) = (37.5f64.to_radians().tan(), 2.15, 1.5, 28.5);
-        let edge = 0.5 * g + depth * t;
-        let pts = rays(|s: f64| {
-            Some(if s.abs() >= edge {
-                0.0
-            } else if s.abs() > 0.5 * g {
-                -(edge - s.abs()) / t
-            } else {
-                -depth - c
-            })
-        });
-        let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        let got = measure_y(t, g, c, depth, 0.0);
         assert_eq!(got.class, JointClass::SingleV);
-        assert!((got.depth - depth).abs() < 0.1, "depth {}", got.depth);
-        assert!((got.root_gap - g).abs() < 0.2, "gap {}", got.root_gap);
-        assert!(
-            got.root_face.is_some_and(|f| (f - c).abs() < 0.1),
-            "root face {:?}",
-            got.root_face
-        );
+        assert_root(&got, depth, g, c);
     }
 
     /// A Y (30° bevels, 1.5 mm root faces, a 3 mm gap) whose floor, seen
@@ -578,24 +585,8 @@ mod tests {
     #[test]
     fn a_leaning_floor_far_from_the_origin_starts_at_its_level_under_the_gap() {
         let (t, g, c, depth) = (30f64.to_radians().tan(), 3.0, 1.5, 20.0);
-        let edge = 0.5 * g + depth * t;
-        let pts = rays(|s: f64| {
-            Some(if s.abs() >= edge {
-                0.0
-            } else if s.abs() > 0.5 * g {
-                -(edge - s.abs()) / t
-            } else {
-                -depth - c + 0.002 * s
-            })
-        });
-        let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
-        assert!((got.depth - depth).abs() < 0.1, "depth {}", got.depth);
-        assert!((got.root_gap - g).abs() < 0.2, "gap {}", got.root_gap);
-        assert!(
-            got.root_face.is_some_and(|f| (f - c).abs() < 0.1),
-            "root face {:?}",
-            got.root_face
-        );
+        let got = measure_y(t, g, c, depth, 0.002);
+        assert_root(&got, depth, g, c);
     }
 
     /// A Y (37.5° bevels, 2.15 mm gap) whose root faces (1.1 mm) are
@@ -608,24 +599,8 @@ mod tests {
     #[test]
     fn a_flat_floor_above_the_flank_lines_crossing_is_seen_through_the_gap() {
         let (t, g, c, depth) = (37.5f64.to_radians().tan(), 2.15, 1.1, 28.5);
-        let edge = 0.5 * g + depth * t;
-        let pts = rays(|s: f64| {
-            Some(if s.abs() >= edge {
-                0.0
-            } else if s.abs() > 0.5 * g {
-                -(edge - s.abs()) / t
-            } else {
-                -depth - c
-            })
-        });
-        let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
-        assert!((got.depth - depth).abs() < 0.1, "depth {}", got.depth);
-        assert!((got.root_gap - g).abs() < 0.2, "gap {}", got.root_gap);
-        assert!(
-            got.root_face.is_some_and(|f| (f - c).abs() < 0.1),
-            "root face {:?}",
-            got.root_face
-        );
+        let got = measure_y(t, g, c, depth, 0.0);
+        assert_root(&got, depth, g, c);
     }
 
     /// A thin X's upper V (42° bevels) with the lower plate 1.3 mm down

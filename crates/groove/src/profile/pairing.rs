@@ -20,6 +20,21 @@ pub(super) struct Pair {
     pub(super) flat: Vec<bool>,
 }
 
+impl Pair {
+    /// Two neighbouring plate tops `l`, `r` with no flank piece between
+    /// them named (the pair a rounded root, a square butt or the supports
+    /// beside the plates are judged on).
+    pub(super) fn neighbours(l: usize, r: usize, flat: &[bool]) -> Pair {
+        Pair {
+            l,
+            fl: None,
+            fr: None,
+            r,
+            flat: flat.to_vec(),
+        }
+    }
+}
+
 /// The pieces' flat flags (within `flat_angle` of the longest piece:
 /// tops, table, floor) and the plate tops among them (flat pieces within
 /// `top_band_mm` of the highest flat level, but for those lying in an

@@ -867,13 +867,7 @@ pub(super) fn hidden_walls_groove(
 ) -> Option<GrooveMeasurement> {
     let (flat, top_list, _) = tops(segments, params).ok()?;
     top_list.windows(2).find_map(|w| {
-        let pair = Pair {
-            l: w[0],
-            fl: None,
-            fr: None,
-            r: w[1],
-            flat: flat.clone(),
-        };
+        let pair = Pair::neighbours(w[0], w[1], &flat);
         let supports = supports_beside(points, segments, &pair, params);
         hidden_walls_between(points, segments, (w[0], w[1]), supports, params)
     })
@@ -1025,26 +1019,42 @@ mod tests {
     use crate::profile::template::testing::sampled;
     use crate::{GrooveParameter, GrooveParams, JointClass, measure_profile};
 
-    #[test]
-    fn a_j_groove_is_measured_from_its_arc_and_square_face() {
-        // t 20, root face 1.5, R 5, wall 10°, gap 2 (the J's face at −1,
-        // the square face at +1), the support seen through the gap.
-        let (t, c, r, beta, xf) = (20.0, 1.5, 5.0, 10f64.to_radians(), -1.0);
+    // The J of these tests: t 20 mm, root face 1.5, R 5, wall 10°, gap 2
+    // (the J's face at −1, the square face at +1), the support seen
+    // through the gap at 0.
+    const J_T: f64 = 20.0;
+    const J_C: f64 = 1.5;
+    const J_R: f64 = 5.0;
+    const J_BETA: f64 = 10.0;
+
+    /// The J's height over `s` with the square face's plate `hi_lo` lower,
+    /// and the J's top edge.
+    fn j_section(hi_lo: f64) -> (impl Fn(f64) -> f64, f64) {
+        let (t, c, r, beta, xf) = (J_T, J_C, J_R, J_BETA.to_radians(), -1.0);
         let end = std::f64::consts::FRAC_PI_2 - beta;
         let (ax, ay) = (xf - r * end.sin(), c + r - r * end.cos());
         let edge = ax - (t - ay) * beta.tan();
-        let pts = sampled(|s| {
-            let up = if s <= edge || s >= 1.0 {
+        let h = move |s: f64| {
+            if s <= edge {
                 t
+            } else if s >= 1.0 {
+                t - hi_lo
             } else if s <= ax {
                 ay + (ax - s) / beta.tan()
             } else if s <= xf {
                 c + r - (r * r - (s - xf).powi(2)).sqrt()
             } else {
                 0.0
-            };
-            Some(up - t)
-        });
+            }
+        };
+        (h, edge)
+    }
+
+    #[test]
+    fn a_j_groove_is_measured_from_its_arc_and_square_face() {
+        let (t, c, r, beta) = (J_T, J_C, J_R, J_BETA.to_radians());
+        let (h, edge) = j_section(0.0);
+        let pts = sampled(|s| Some(h(s) - t));
         let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
         assert_eq!(m.class, JointClass::J);
         assert!((m.bottom_radius.unwrap() - r).abs() < 1e-3, "R {:?}", m.bottom_radius);
@@ -1187,23 +1197,8 @@ mod tests {
     /// wall: no rounded root).
     #[test]
     fn a_lower_tops_samples_set_aside_are_its_top_not_a_wall() {
-        let (t, c, r, beta, xf, m) = (20.0, 1.5, 5.0, 10f64.to_radians(), -1.0, 0.55);
-        let end = std::f64::consts::FRAC_PI_2 - beta;
-        let (ax, ay) = (xf - r * end.sin(), c + r - r * end.cos());
-        let edge = ax - (t - ay) * beta.tan();
-        let h = |s: f64| {
-            if s <= edge {
-                t
-            } else if s >= 1.0 {
-                t - m
-            } else if s <= ax {
-                ay + (ax - s) / beta.tan()
-            } else if s <= xf {
-                c + r - (r * r - (s - xf).powi(2)).sqrt()
-            } else {
-                0.0
-            }
-        };
+        let (t, m) = (J_T, 0.55);
+        let (h, edge) = j_section(m);
         let pts = sampled(|s| Some(h(s) - t));
         let piece = |keep: &dyn Fn(f64) -> bool| {
             Segment::from_points(pts.iter().copied().filter(|p| keep(p.x)).collect()).unwrap()
