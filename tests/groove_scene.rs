@@ -699,3 +699,63 @@ fn groove_scene_spatter_on_the_plates() {
     assert!(same + 1 >= clean_measured, "{same} of {clean_measured}");
     assert!(p95 <= 0.035, "{p95}");
 }
+
+/// Y joints with steep flanks (bevels 15°–18°) down to root faces of
+/// 1.5–3 mm over a 2–4 mm gap, on a table seen through the gap. Seen from
+/// above, a steep flank's samples lie far apart along it (about three
+/// times their spacing along the stripe): one missed sample leaves a step
+/// longer than `end_hole_mm`, which ends the walk down the flank mm above
+/// its root face; and a floor sample in line with a flank's extension
+/// joins its piece as the piece's last. The walk stops before a step over
+/// the floor's samples, and an end above the floor seen through the gap
+/// moves down its flank line to where that floor begins: every profile
+/// keeps its root faces, depth and gap (before: depth p95 2.74 mm, seed 5
+/// snap 1 without root face). Seed 0 finds no flank pair (no sloping
+/// flank between two plate tops), on main too: not this test's mechanism.
+#[test]
+fn groove_scene_steep_y_keeps_its_root_faces() {
+    let ranges = JointRanges {
+        included_angle: (30f64.to_radians(), 36f64.to_radians()),
+        root_gap_mm: (2.0, 4.0),
+        root_face_mm: (1.5, 3.0),
+        bars_probability: 0.0,
+        ..Default::default()
+    };
+    let (mut depth, mut gap, mut face) = (Vec::new(), Vec::new(), Vec::new());
+    let mut wrong = Vec::new();
+    for seed in 1..7 {
+        let j = IsoJoint::random(IsoClass::Y, &ranges, seed).unwrap();
+        let w = Workpiece::new(j, SeamPath::Straight { length: 100.0 }).unwrap();
+        for (k, (t, m)) in scan(&w, 3, 15.0, seed).into_iter().enumerate() {
+            match (groove(&m), t.depth, t.root_gap, t.root_face) {
+                (Some(m), Some(d), Some(g), Some(c)) if m.class == JointClass::SingleV && m.root_face.is_some() => {
+                    depth.push(m.depth - d);
+                    gap.push(m.root_gap - g);
+                    face.push(m.root_face.unwrap_or(0.0) - c);
+                }
+                (m, ..) => wrong.push((
+                    seed,
+                    k,
+                    m.map(|m| (m.class, m.depth - t.depth.unwrap_or(0.0), m.root_face)),
+                )),
+            }
+        }
+    }
+    let (d, g, c) = (median_p95(&depth), median_p95(&gap), median_p95(&face));
+    eprintln!(
+        "steep Y: {} profiles with root faces; |error| median/p95 depth {:.3}/{:.3}, gap {:.3}/{:.3}, root face {:.3}/{:.3} mm; wrong: {wrong:?}",
+        depth.len(),
+        d.0,
+        d.1,
+        g.0,
+        g.1,
+        c.0,
+        c.1
+    );
+    assert!(wrong.is_empty(), "{wrong:?}");
+    // Measured (2026-12-22): p95 depth 0.300, gap 0.182, root face 0.290
+    // mm (the floor's edge is known to a sample along `s`, 0.19 mm, which
+    // is 0.6 mm of height on a 17° flank; not the issue's ±0.1). Bounds
+    // with a small margin.
+    assert!(d.1 <= 0.35 && c.1 <= 0.35 && g.1 <= 0.22, "{d:?} {g:?} {c:?}");
+}

@@ -10,7 +10,7 @@ use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upwar
 use super::model::{Start, fit_models};
 use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
-use super::root::{flat_floor, narrow_gap_floor, u_bottom};
+use super::root::{end_at_floor_edge, flat_floor, narrow_gap_floor, u_bottom};
 use super::rounded::{hidden_walls_groove, rounded_groove, rounded_under_fill};
 use super::square::{GapContents, split_tops_at_gaps, square_butt};
 use super::thickness::{Supports, supports_beside, underside};
@@ -170,8 +170,31 @@ fn measure_pieces(
         Some(k) => segments[k].line,
         None => square(&segments[r], &mut segments[r].points.iter().copied()),
     };
-    let end_l = fl.and_then(|k| flank_end(&segments[k].line, &mut segments[k].points.iter().copied(), params));
-    let end_r = fr.and_then(|k| flank_end(&segments[k].line, &mut segments[k].points.iter().rev().copied(), params));
+    let end_l = fl.and_then(|k| {
+        flank_end(
+            &segments[k].line,
+            &mut segments[k].points.iter().copied(),
+            points,
+            params,
+        )
+    });
+    let end_r = fr.and_then(|k| {
+        flank_end(
+            &segments[k].line,
+            &mut segments[k].points.iter().rev().copied(),
+            points,
+            params,
+        )
+    });
+    // A walk that stopped above the floor seen through the gap (a hole in
+    // the flank) ends where that floor begins on its side.
+    let (end_l, end_r) = match (end_l, end_r) {
+        (Some(a), Some(b)) => (
+            Some(end_at_floor_edge(points, &flank_l, a, b.0, &segments[l].line, params).map_or(a, |e| (e, a.1))),
+            Some(end_at_floor_edge(points, &flank_r, b, a.0, &segments[l].line, params).map_or(b, |e| (e, b.1))),
+        ),
+        ends => ends,
+    };
     // A single bevel's flank ends on the floor seen in its narrow gap when
     // its last sample lies within a sample spacing of it (else the floor
     // lies below a root face).
@@ -601,6 +624,40 @@ mod tests {
         let (t, g, c, depth) = (37.5f64.to_radians().tan(), 2.15, 1.1, 28.5);
         let got = measure_y(t, g, c, depth, 0.0);
         assert_root(&got, depth, g, c);
+    }
+
+    /// A Y with steep flanks (15° bevels, 2 mm root faces over a 3 mm gap,
+    /// 20 mm deep) whose right flank is not seen over 2.5 mm along `s`
+    /// above its lowest 0.5 mm: its piece ends at that hole, about 10 mm above
+    /// the root face's top, with the floor seen through the gap below.
+    /// The end is put where the floor begins on that side, on the flank
+    /// line: the root faces, the depth and the gap are kept, to a sample
+    /// along the steep flank (before, its end stayed at the hole).
+    #[test]
+    fn a_flank_whose_walk_stops_at_a_hole_ends_where_the_floor_begins() {
+        let (t, g, c, depth) = (15f64.to_radians().tan(), 3.0, 2.0, 20.0);
+        let edge = 0.5 * g + depth * t;
+        let pts = rays(|s: f64| {
+            if s > 0.5 * g + 0.5 * t && s < 0.5 * g + 0.5 * t + 2.5 {
+                None
+            } else if s.abs() >= edge {
+                Some(0.0)
+            } else if s.abs() > 0.5 * g {
+                Some(-(edge - s.abs()) / t)
+            } else {
+                Some(-depth - c)
+            }
+        });
+        let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(got.class, JointClass::SingleV);
+        // A sample (0.19 mm) along `s` of a 15° flank is 0.7 mm of height.
+        assert!((got.depth - depth).abs() < 0.4, "depth {}", got.depth);
+        assert!((got.root_gap - g).abs() < 0.2, "gap {}", got.root_gap);
+        assert!(
+            got.root_face.is_some_and(|f| (f - c).abs() < 0.4),
+            "root face {:?}",
+            got.root_face
+        );
     }
 
     /// A thin X's upper V (42° bevels) with the lower plate 1.3 mm down

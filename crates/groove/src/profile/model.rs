@@ -503,7 +503,7 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
                 // line with the flank); the gap model without root faces
                 // would stretch them down to the floor.
                 let reaches = |seg: &Segment, pts: &mut dyn Iterator<Item = Point2<f64>>| {
-                    flank_end(&seg.line, pts, params)
+                    flank_end(&seg.line, pts, points, params)
                         .is_some_and(|(e, step)| (up.dot(&e.coords) - f).abs() <= below + step)
                 };
                 if reaches(fl, &mut fl.points.iter().copied()) && reaches(fr, &mut fr.points.iter().rev().copied()) {

@@ -122,14 +122,17 @@ pub(super) fn flank_pair(segments: &[Segment], params: &GrooveParams) -> Result<
 
 /// The lower end of a flank, walking down its points from the top edge
 /// (from the first step along its line), and the sample spacing there. It ends at a hole wider than
-/// `end_hole_mm`, or where the samples turn more than `end_turn_angle`
-/// away from its line (floor points near the corner lie within the
-/// threshold of the flank line too). The flank goes on past its last
-/// sample by half a spacing on average (the next column's ray misses it),
-/// so the end is put there.
+/// `end_hole_mm`, where the samples turn more than `end_turn_angle` away
+/// from its line (floor points near the corner lie within the threshold
+/// of the flank line too), or before a step over samples of `profile` off
+/// its line (between the two along `s`): a floor sample in line with the
+/// flank reached over the floor seen below an unseen root face, the
+/// piece's last. The flank goes on past its last sample by half a spacing
+/// on average (the next column's ray misses it), so the end is put there.
 pub(super) fn flank_end(
     line: &Line2,
     pts: &mut dyn Iterator<Item = Point2<f64>>,
+    profile: &[Point2<f64>],
     params: &GrooveParams,
 ) -> Option<(Point2<f64>, f64)> {
     let along = line.direction();
@@ -161,6 +164,16 @@ pub(super) fn flank_end(
                     (last, dir) = before;
                 }
             }
+            break;
+        }
+        // Only a step longer than the one before can pass over samples
+        // (checked on those alone: the profile is searched).
+        let (s0, s1) = (last.x.min(p.x), last.x.max(p.x));
+        if steps.last().is_some_and(|&before| n > 1.5 * before)
+            && profile
+                .iter()
+                .any(|q| q.x > s0 && q.x < s1 && line.signed_distance(q).abs() > params.line_threshold_mm)
+        {
             break;
         }
         steps.push(n);
@@ -381,8 +394,35 @@ mod tests {
                 .map(|s| Point2::new(s, h(s)))
                 .filter(|p| line.signed_distance(p).abs() <= params.line_threshold_mm)
                 .collect();
-            let (end, _) = flank_end(&line, &mut piece.iter().copied(), &params).unwrap();
+            let (end, _) = flank_end(&line, &mut piece.iter().copied(), &piece, &params).unwrap();
             assert!(end.y > -14.0 - 0.2, "phase {phase}: end {end:?}");
         }
+    }
+
+    /// A flank 65° from the plate top over a root face 1 mm high (its top
+    /// at h −10), the floor at h −11 seen through the gap, sampled every
+    /// 0.25 mm along `s`: the floor sample in line with the flank's
+    /// extension is its piece's last, reached (1.14 mm, within
+    /// `end_hole_mm`) over a floor sample that is not in it, and no turn
+    /// follows. The walk stops before that step (before, the flank ended
+    /// on the floor: no root face).
+    #[test]
+    fn a_flank_stops_before_a_step_over_floor_samples() {
+        let params = GrooveParams::default();
+        let slope = 65f64.to_radians().tan();
+        let line = Line2::from_point_direction(&Point2::new(0.0, 0.0), &Vector2::new(1.0, -slope)).unwrap();
+        let face = 10.0 / slope;
+        let profile: Vec<Point2<f64>> = (0..30)
+            .map(|i| 0.25 * i as f64 + 0.15)
+            .map(|s| Point2::new(s, if s < face { -slope * s } else { -11.0 }))
+            .collect();
+        let piece: Vec<Point2<f64>> = profile
+            .iter()
+            .copied()
+            .filter(|p| line.signed_distance(p).abs() <= params.line_threshold_mm)
+            .collect();
+        assert!(piece.last().is_some_and(|p| p.y == -11.0), "{piece:?}");
+        let (end, _) = flank_end(&line, &mut piece.iter().copied(), &profile, &params).unwrap();
+        assert!(end.y > -10.5, "end {end:?}");
     }
 }

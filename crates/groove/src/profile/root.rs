@@ -1,6 +1,6 @@
 //! The root region: the floor seen in a narrow gap, a U's rounded bottom.
 
-use nalgebra::{Point2, Vector2};
+use nalgebra::{Point2, Unit, Vector2};
 use weldscan_geometry::{Line2, fit_line2_tls};
 
 use super::circle::fit_circle;
@@ -34,6 +34,72 @@ pub(super) fn narrow_gap_floor(
         })
         .collect();
     flat_floor(&pts, top, params)
+}
+
+/// A flank's walked end `end` moved down its line to where the floor
+/// seen through the gap begins on its side, when the walk stopped higher
+/// (a hole in the flank, a steep flank's samples far apart along it). The
+/// floor: the samples between `end` and the other flank's end `other`
+/// (along `s`) within twice the line threshold of the lowest of them,
+/// flat (`flat_floor`); its outermost sample towards the flank stands
+/// beside the root face, which lies within the next sample spacing (half
+/// of it on average). The flank line there is the end when it lies lower
+/// than `end` by more than the line threshold and the walk's step `step`,
+/// above the floor by at most `max_root_face_mm` (a root face's height:
+/// a table far below, seen through a hole, is no root face's foot), and
+/// nothing is seen between the two off the flank line but on the floor.
+pub(super) fn end_at_floor_edge(
+    points: &[Point2<f64>],
+    flank: &Line2,
+    (end, step): (Point2<f64>, f64),
+    other: Point2<f64>,
+    top: &Line2,
+    params: &GrooveParams,
+) -> Option<Point2<f64>> {
+    let thr = params.line_threshold_mm;
+    let up = upward(top);
+    let h = |p: &Point2<f64>| up.dot(&p.coords);
+    let (s0, s1) = (end.x.min(other.x), end.x.max(other.x));
+    let low = h(&end).min(h(&other)) - thr;
+    let below: Vec<Point2<f64>> = points
+        .iter()
+        .copied()
+        .filter(|p| p.x > s0 && p.x < s1 && h(p) < low)
+        .collect();
+    let lowest = below.iter().map(h).fold(f64::INFINITY, f64::min);
+    let band: Vec<Point2<f64>> = below.iter().copied().filter(|p| h(p) < lowest + 2.0 * thr).collect();
+    let floor = flat_floor(&band, top, params)?;
+    let on: Vec<Point2<f64>> = below
+        .iter()
+        .copied()
+        .filter(|p| floor.signed_distance(p).abs() <= thr)
+        .collect();
+    let left = end.x < other.x;
+    let edge = on
+        .iter()
+        .copied()
+        .reduce(|a, b| if (b.x < a.x) == left { b } else { a })?;
+    let mut xs: Vec<f64> = on.iter().map(|p| p.x).collect();
+    xs.sort_by(f64::total_cmp);
+    let mut gaps: Vec<f64> = xs.windows(2).map(|w| w[1] - w[0]).collect();
+    let spacing = weldscan_geometry::median(&mut gaps)?;
+    let along = top.direction();
+    let along = if along.x < 0.0 { -along } else { along };
+    let at = edge + along * (if left { -0.5 } else { 0.5 } * spacing);
+    let across = Line2 {
+        normal: Unit::new_normalize(along),
+        distance: along.dot(&at.coords),
+    };
+    let candidate = flank.intersection(&across)?;
+    let level = h(&floor.project(&at));
+    let rise = h(&candidate) - level;
+    let between = |p: &Point2<f64>| p.x > end.x.min(candidate.x) && p.x < end.x.max(candidate.x);
+    let clear = points
+        .iter()
+        .filter(|p| between(p))
+        .all(|p| flank.signed_distance(p).abs() <= thr || floor.signed_distance(p).abs() <= thr);
+    (h(&candidate) < h(&end) - thr - step && rise >= -thr && rise <= params.max_root_face_mm && clear)
+        .then_some(candidate)
 }
 
 /// The line through floor points: at least three, RMS within the line
