@@ -168,15 +168,18 @@ fn at_centre(poly: &[Point2<f64>], top: &Line2, centre: Point2<f64>) -> Point2<f
 }
 
 /// Whether a fill surface joins a single bevel's flank to its square face:
-/// the samples from the flank's lower end `end` to the face `face` (in
-/// `s`) leave no hole wider than `end_hole_mm`, stay below the plate top
-/// `top` by more than `top_band_mm`, and the last of them lies within
-/// `end_hole_mm` of the face. A partly filled bevel's flank ends on the
-/// fill, not at the root.
+/// the samples from the flank's lower end `end` to the face (`face`, and
+/// the plate top it stands under, `face_top`; in `s`) leave no hole wider
+/// than `end_hole_mm`, stay below the plate top `top` by more than
+/// `top_band_mm`, and the last of them lies within `end_hole_mm` of the
+/// face. A partly filled bevel's flank ends on the fill, not at the root.
+/// Samples within `line_threshold_mm` of the face's top are that top's
+/// own, left out of its piece at the edge (the face is put at the piece's
+/// end): no fill.
 pub(super) fn fill_reaches_face(
     points: &[Point2<f64>],
     end: Point2<f64>,
-    face: &Line2,
+    (face, face_top): (&Line2, &Line2),
     top: &Line2,
     params: &GrooveParams,
 ) -> bool {
@@ -186,7 +189,7 @@ pub(super) fn fill_reaches_face(
         .copied()
         .filter(|p| {
             let d = face.signed_distance(p);
-            d * toward > 0.0 && d.abs() < toward.abs()
+            d * toward > 0.0 && d.abs() < toward.abs() && face_top.signed_distance(p).abs() > params.line_threshold_mm
         })
         .collect();
     if between.len() < params.min_wall_points {
@@ -204,4 +207,33 @@ pub(super) fn fill_reaches_face(
         && between
             .last()
             .is_some_and(|p| face.signed_distance(p).abs() <= params.end_hole_mm)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A partly filled single bevel: its flank ends at (−10, −20) on a fill
+    /// reaching to 0.6 mm from the square face, put half a sample spacing
+    /// before the right top's piece (s −1.5); two of that top's samples,
+    /// at its level, lie beyond the piece's start (the line search left
+    /// them out). They are the top's own, not the fill's: the fill reaches
+    /// the face (before, they stood between the end and the face above the
+    /// band and the flank was taken for one not reaching the face).
+    #[test]
+    fn the_face_tops_own_samples_beyond_its_piece_are_no_fill() {
+        let params = GrooveParams::default();
+        let horizontal = |h: f64| Line2::from_point_direction(&Point2::new(0.0, h), &Vector2::new(1.0, 0.0)).unwrap();
+        let face = Line2::from_point_direction(&Point2::new(-1.5, 0.0), &Vector2::new(0.0, 1.0)).unwrap();
+        let mut points: Vec<Point2<f64>> = (0..42).map(|k| Point2::new(-10.0 + 0.19 * k as f64, -20.0)).collect();
+        points.extend([Point2::new(-1.9, 0.5), Point2::new(-1.71, 0.5)]);
+        let end = Point2::new(-10.1, -20.0);
+        assert!(fill_reaches_face(
+            &points,
+            end,
+            (&face, &horizontal(0.5)),
+            &horizontal(0.0),
+            &params
+        ));
+    }
 }

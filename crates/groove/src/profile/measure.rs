@@ -77,6 +77,18 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         // from the square face's normal, is a flank. Measured with the
         // short walls added, a two-flank groove whose bevels both exceed
         // `flat_angle` is taken.
+        // A square butt whose gap holds a wall of samples from a top's edge
+        // (a bevel's steep flank whose upper samples were missed, lower
+        // than `top_band_mm`): measured with the walls added, a bevel or a
+        // V whose bevels exceed `flat_angle` is taken (a square face's
+        // samples make a wall within it: no groove opens).
+        Ok(m) if m.class == JointClass::SquareButt => Ok(with_short_walls(points, &segments, params)
+            .and_then(|more| measure_pieces(points, &more, strict, params).ok())
+            .filter(|b| {
+                matches!(b.class, JointClass::SingleBevel | JointClass::SingleV)
+                    && b.left_bevel.max(b.right_bevel) > params.flat_angle
+            })
+            .unwrap_or(m)),
         Ok(m) if m.class == JointClass::SingleBevel => Ok(with_short_walls(points, &segments, params)
             .and_then(|more| measure_pieces(points, &more, strict, params).ok())
             .filter(|v| v.class == JointClass::SingleV && v.left_bevel.min(v.right_bevel) > params.flat_angle)
@@ -233,10 +245,13 @@ fn measure_pieces(
     // A single bevel's flank must reach down to the square face; a V whose
     // other flank was not seen is not a bevel.
     let at_face = |e: Point2<f64>, square: &Line2| square.signed_distance(&e).abs() <= params.max_bevel_root_gap_mm;
-    let bevel_ok = |end: Option<Point2<f64>>, square: &Line2| {
-        end.is_some_and(|e| at_face(e, square) || fill_reaches_face(points, e, square, &segments[l].line, params))
+    let bevel_ok = |end: Option<Point2<f64>>, square: &Line2, face_top: usize| {
+        end.is_some_and(|e| {
+            at_face(e, square)
+                || fill_reaches_face(points, e, (square, &segments[face_top].line), &segments[l].line, params)
+        })
     };
-    if (fl.is_none() && !bevel_ok(end_r, &flank_l)) || (fr.is_none() && !bevel_ok(end_l, &flank_r)) {
+    if (fl.is_none() && !bevel_ok(end_r, &flank_l, l)) || (fr.is_none() && !bevel_ok(end_l, &flank_r, r)) {
         return Err(no(NoGrooveReason::FlankMissesFace));
     }
     // The floor seen through a gap: a flat piece between the tops, below
@@ -634,6 +649,90 @@ mod tests {
         for b in [got.left_bevel, got.right_bevel] {
             assert!((b.to_degrees() - 42.0).abs() < 2.0, "bevel {}", b.to_degrees());
         }
+    }
+
+    /// A single bevel (24° bevel, 18 mm down to a fill) whose fill slopes
+    /// down by 12° to the square face at s = 0: the fill is a second piece
+    /// sloping the same way as the flank, but its line meets the left top
+    /// far from its edge, so it lies inside the opening, not a flank. A
+    /// single bevel (before: "the flanks slope the same way", no groove).
+    #[test]
+    fn a_fill_sloping_down_to_the_square_face_is_no_second_flank() {
+        let t = 24f64.to_radians().tan();
+        let (edge, down) = (-12.4, 12f64.to_radians().tan());
+        let foot = edge + 18.0 * t;
+        let pts = rays(|s| {
+            Some(if s <= edge {
+                0.0
+            } else if s < foot {
+                -(s - edge) / t
+            } else if s < 0.0 {
+                -18.0 - (s - foot) * down
+            } else {
+                -0.5
+            })
+        });
+        let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(got.class, JointClass::SingleBevel);
+        assert!(
+            (got.left_bevel.to_degrees() - 24.0).abs() < 0.5,
+            "bevel {}",
+            got.left_bevel.to_degrees()
+        );
+    }
+
+    /// A square butt (4.6 mm gap over a hole, the tops level) whose gap
+    /// holds a bead crowned 5 mm down, its apex 0.8 mm left of the gap's
+    /// middle: the bead's longer side (3.1 mm, sloping 15°) is a piece,
+    /// the shorter one too short to be one. That side's line meets neither
+    /// top near its edge: no flank, the bead is the gap's contents. A
+    /// square butt of gap 4.6 (before: a single bevel whose flank was the
+    /// bead's side).
+    #[test]
+    fn a_bead_crowned_in_a_square_butts_gap_is_no_flank() {
+        let (half, apex, slope) = (2.3, -0.8, 15f64.to_radians().tan());
+        let pts = rays(|s| {
+            Some(if s.abs() >= half {
+                0.0
+            } else {
+                -5.0 - slope * (s - apex).abs()
+            })
+        });
+        let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(got.class, JointClass::SquareButt);
+        assert!((got.root_gap - 2.0 * half).abs() < 0.2, "gap {}", got.root_gap);
+    }
+
+    /// A thin single bevel (16° bevel, 7.4 mm deep, 0.25 mm gap over a
+    /// hole, the right top 0.3 mm higher) whose flank's upper samples are
+    /// missed (nothing seen above 4.4 mm down): the five lower ones are too
+    /// few for a piece and lie lower than `top_band_mm`, as a square butt's
+    /// gap contents would. They make a wall from the left top's edge: a
+    /// single bevel (before: a square butt of gap 2.4).
+    #[test]
+    fn a_steep_flanks_lower_samples_in_a_gap_are_a_bevel() {
+        let t = 16f64.to_radians().tan();
+        let (edge, depth, gap) = (-2.0, 7.4, 0.25);
+        let foot = edge + depth * t;
+        let pts = rays(|s| {
+            if s <= edge {
+                Some(0.0)
+            } else if s < foot {
+                let h = -(s - edge) / t;
+                (h < -4.4).then_some(h)
+            } else if s < foot + gap {
+                None
+            } else {
+                Some(0.3)
+            }
+        });
+        let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(got.class, JointClass::SingleBevel);
+        assert!(
+            (got.left_bevel.to_degrees() - 16.0).abs() < 2.0,
+            "bevel {}",
+            got.left_bevel.to_degrees()
+        );
     }
 
     /// An empty J (R 3 mm, 36.5 mm deep, the square face 0.2 mm beyond the

@@ -91,6 +91,7 @@ pub(super) fn flank_pair(segments: &[Segment], params: &GrooveParams) -> Result<
     // single sloping piece is a single-bevel joint: its square face is
     // (nearly) parallel to the view and stands in as a virtual flank.
     let mut best: Option<(usize, Option<usize>, Option<usize>, usize)> = None;
+    let mut crossed = false;
     for l in 0..segments.len() {
         if !is_top(l) {
             continue;
@@ -98,26 +99,60 @@ pub(super) fn flank_pair(segments: &[Segment], params: &GrooveParams) -> Result<
         let Some(r) = (l + 1..segments.len()).find(|&r| is_top(r)) else {
             continue;
         };
-        let inclined: Vec<usize> = (l + 1..r).filter(|&k| !flat[k]).collect();
-        let (fl, fr) = match inclined.len() {
-            0 => continue,
-            1 if segments[inclined[0]].slope() - reference < 0.0 => (Some(inclined[0]), None),
-            1 => (None, Some(inclined[0])),
-            _ => (Some(inclined[0]), Some(inclined[inclined.len() - 1])),
+        let (fl, fr) = match edge_flanks(segments, &flat, (l, r), reference, params) {
+            (None, None) => continue,
+            // Each piece slopes away from the other: no opening.
+            (Some(a), Some(b)) if a > b => {
+                crossed = true;
+                continue;
+            }
+            pair => pair,
         };
         let width = segments[r].s_range().0 - segments[l].s_range().1;
         if best.is_none_or(|b| width > segments[b.3].s_range().0 - segments[b.0].s_range().1) {
             best = Some((l, fl, fr, r));
         }
     }
-    let (l, fl, fr, r) = best.ok_or_else(|| no(NoGrooveReason::NoFlankBetweenTops))?;
-    if let (Some(a), Some(b)) = (fl, fr) {
-        let (sl, sr) = (segments[a].slope() - reference, segments[b].slope() - reference);
-        if sl * sr >= 0.0 {
-            return Err(no(NoGrooveReason::FlanksSlopeSameWay));
-        }
-    }
+    let (l, fl, fr, r) = best.ok_or_else(|| {
+        no(if crossed {
+            NoGrooveReason::FlanksSlopeSameWay
+        } else {
+            NoGrooveReason::NoFlankBetweenTops
+        })
+    })?;
     Ok(Pair { l, fl, fr, r, flat })
+}
+
+/// The flanks between the neighbouring plate tops `(l, r)`: the first
+/// piece sloping down from the left top's edge and the last one sloping up
+/// to the right top's (more than `flat_angle` from `reference`, the
+/// pieces' flat slope), `None` where there is none. A flank runs down from
+/// its top's edge: its line meets the top's between the top's facing end
+/// and the piece's upper end (within `max_gap_mm` beyond either; the
+/// samples near the corner may belong to neither piece). An inclined
+/// piece whose line does not (the side of a bead crowned in a square
+/// butt's gap, a fill sloping down to a single bevel's square face) lies
+/// inside the opening, between the flanks.
+pub(super) fn edge_flanks(
+    segments: &[Segment],
+    flat: &[bool],
+    (l, r): (usize, usize),
+    reference: f64,
+    params: &GrooveParams,
+) -> (Option<usize>, Option<usize>) {
+    let from_edge = |k: usize, top: usize, (a, b): (f64, f64)| {
+        segments[k]
+            .line
+            .intersection(&segments[top].line)
+            .is_some_and(|e| e.x >= a.min(b) - params.max_gap_mm && e.x <= a.max(b) + params.max_gap_mm)
+    };
+    let slope = |k: usize| segments[k].slope() - reference;
+    let falling = (l + 1..r)
+        .find(|&k| !flat[k] && slope(k) < 0.0 && from_edge(k, l, (segments[l].s_range().1, segments[k].s_range().0)));
+    let rising = (l + 1..r)
+        .rev()
+        .find(|&k| !flat[k] && slope(k) > 0.0 && from_edge(k, r, (segments[k].s_range().1, segments[r].s_range().0)));
+    (falling, rising)
 }
 
 /// The lower end of a flank, walking down its points from the top edge
@@ -133,18 +168,41 @@ pub(super) fn flank_end(
     params: &GrooveParams,
 ) -> Option<(Point2<f64>, f64)> {
     let along = line.direction();
-    let mut last = pts.next()?;
+    let pts: Vec<Point2<f64>> = pts.collect();
+    let mut last = *pts.first()?;
     let mut steps: Vec<f64> = Vec::new();
     let mut dir = Vector2::zeros();
     // The point and direction before the last step.
     let mut before = (last, dir);
-    for p in pts {
+    let turning = |step: Vector2<f64>| {
+        let n = step.norm();
+        n > 0.0 && step.dot(&along).abs() < n * params.end_turn_angle.cos()
+    };
+    for (i, &p) in pts.iter().enumerate().skip(1) {
         let step = p - last;
         let n = step.norm();
-        let turns = n > 0.0 && step.dot(&along).abs() < n * params.end_turn_angle.cos();
+        let turns = turning(step);
         // Plate-top samples near the edge lie within the threshold of the
         // flank line too: the walk starts where the steps follow the line.
         if turns && steps.is_empty() && n <= params.end_hole_mm {
+            last = p;
+            continue;
+        }
+        // Columns missed on a steep flank: a long step along the line that
+        // spans no more than `end_hole_mm` across the profile (in `s`),
+        // followed by `min_wall_points` samples on along the line (a root
+        // gap opens across the profile; a floor sample in line with the
+        // flank is followed by the floor's, which turn).
+        let missed = |run: &[Point2<f64>]| {
+            step.x.abs() <= params.end_hole_mm
+                && run.len() >= params.min_wall_points
+                && run[..params.min_wall_points]
+                    .windows(2)
+                    .all(|w| (w[1] - w[0]).norm() <= params.end_hole_mm && !turning(w[1] - w[0]))
+        };
+        if n > params.end_hole_mm && !turns && missed(&pts[i..]) {
+            before = (last, dir);
+            dir = step;
             last = p;
             continue;
         }
@@ -361,6 +419,28 @@ mod tests {
                 m.included_angle.to_degrees()
             );
         }
+    }
+
+    /// A steep flank (15° from the vertical, 31 mm deep) seen in clumps of
+    /// four columns 0.185 mm apart with three columns missed between them
+    /// (steps of 2.8 mm along the flank, 0.74 mm across the profile): the
+    /// walk goes on over the missed columns to the last clump (before, it
+    /// stopped at the first one, 28 mm above the flank's end, and a single
+    /// bevel's flank did not reach its square face).
+    #[test]
+    fn a_walk_goes_on_over_columns_missed_on_a_steep_flank() {
+        let params = GrooveParams::default();
+        let t = 15f64.to_radians().tan();
+        let line = Line2::from_point_direction(&Point2::new(0.0, 0.0), &Vector2::new(t, -1.0)).unwrap();
+        let piece: Vec<Point2<f64>> = (0..160)
+            .filter(|k| k % 7 < 4)
+            .map(|k| 0.185 * k as f64)
+            .filter(|s| s / t <= 31.1)
+            .map(|s| Point2::new(s, -s / t))
+            .collect();
+        let last = piece[piece.len() - 1];
+        let (end, _) = flank_end(&line, &mut piece.iter().copied(), &params).unwrap();
+        assert!((end - last).norm() < 1.0, "end {end:?}, last sample {last:?}");
     }
 
     /// A Y's left flank (45°, ending 1 mm above the floor at −15 over an

@@ -5,7 +5,7 @@ use weldscan_geometry::{Line2, median};
 
 use super::lines::{Project, half_step_beyond, sample_spacing};
 use super::measurement::ParameterValues;
-use super::pairing::tops;
+use super::pairing::{edge_flanks, tops};
 use super::rounded::{Around, around, floor_between};
 use super::thickness::Supports;
 use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, ThicknessUnseen};
@@ -66,8 +66,8 @@ pub(super) enum GapContents {
     BelowTops,
 }
 
-/// A square butt (I) between the tops `(l, r)` with only flat pieces
-/// (a floor) or nothing between them: the gap between their edges, wider
+/// A square butt (I) between the tops `(l, r)` with no flank between
+/// them ([`edge_flanks`]; flat pieces, a floor, or nothing): the gap between their edges, wider
 /// than `min_root_gap_mm` and at most `max_root_gap_mm`, with nothing
 /// between the edges higher than `contents` allows. Its depth
 /// is the floor seen through the gap
@@ -83,7 +83,10 @@ pub(super) fn square_butt(
     contents: GapContents,
     params: &GrooveParams,
 ) -> Option<GrooveMeasurement> {
-    if (l + 1..r).any(|k| !flat[k]) {
+    // Inclined pieces inside the gap (a crowned bead's sides) are gap
+    // contents; a flank from a top's edge is no square face.
+    let reference = tops(segments, params).ok()?.2;
+    if edge_flanks(segments, flat, (l, r), reference, params) != (None, None) {
         return None;
     }
     let a = around(segments, l, r, supports, params);
