@@ -682,15 +682,14 @@ mod tests {
     }
 
     /// A square butt (4.6 mm gap over a hole, the tops level) whose gap
-    /// holds a bead crowned 5 mm down, its apex 0.8 mm left of the gap's
-    /// middle: the bead's longer side (3.1 mm, sloping 15°) is a piece,
-    /// the shorter one too short to be one. That side's line meets neither
-    /// top near its edge: no flank, the bead is the gap's contents. A
-    /// square butt of gap 4.6 (before: a single bevel whose flank was the
-    /// bead's side).
+    /// holds a bead crowned 5 mm down: each side of the bead (2.3 mm,
+    /// sloping 15°) is a piece, a rising one before a falling one. Their
+    /// lines meet neither top near its edge: no flanks, the bead is the
+    /// gap's contents. A square butt of gap 4.6 (before: the bead's sides
+    /// were taken for the flanks).
     #[test]
     fn a_bead_crowned_in_a_square_butts_gap_is_no_flank() {
-        let (half, apex, slope) = (2.3, -0.8, 15f64.to_radians().tan());
+        let (half, apex, slope) = (2.3, 0.0, 15f64.to_radians().tan());
         let pts = rays(|s| {
             Some(if s.abs() >= half {
                 0.0

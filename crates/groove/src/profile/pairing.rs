@@ -99,7 +99,16 @@ pub(super) fn flank_pair(segments: &[Segment], params: &GrooveParams) -> Result<
         let Some(r) = (l + 1..segments.len()).find(|&r| is_top(r)) else {
             continue;
         };
+        let inclined: Vec<usize> = (l + 1..r).filter(|&k| !flat[k]).collect();
         let (fl, fr) = match edge_flanks(segments, &flat, (l, r), reference, params) {
+            // A single sloping piece is a single-bevel joint's flank, from
+            // the edge or not (a fill may hide the flank's upper part and
+            // lean the piece's line): only among two or more are the
+            // flanks told from the opening's contents.
+            (None, None) if inclined.len() == 1 => match segments[inclined[0]].slope() - reference < 0.0 {
+                true => (Some(inclined[0]), None),
+                false => (None, Some(inclined[0])),
+            },
             (None, None) => continue,
             // Each piece slopes away from the other: no opening.
             (Some(a), Some(b)) if a > b => {
