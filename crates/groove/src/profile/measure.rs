@@ -681,22 +681,16 @@ mod tests {
         );
     }
 
-    /// A square butt (4.6 mm gap over a hole, the tops level) whose gap
-    /// holds a bead crowned 5 mm down: each side of the bead (2.3 mm,
-    /// sloping 15°) is a piece, a rising one before a falling one. Their
+    /// A square butt (4.9 mm gap over a hole, the tops level) whose gap
+    /// holds a bead crowned 5 mm down: each side of the bead (2.45 mm,
+    /// sloping 30°) is a piece, a rising one before a falling one. Their
     /// lines meet neither top near its edge: no flanks, the bead is the
-    /// gap's contents. A square butt of gap 4.6 (before: the bead's sides
+    /// gap's contents. A square butt of gap 4.9 (before: the bead's sides
     /// were taken for the flanks).
     #[test]
     fn a_bead_crowned_in_a_square_butts_gap_is_no_flank() {
-        let (half, apex, slope) = (2.3, 0.0, 15f64.to_radians().tan());
-        let pts = rays(|s| {
-            Some(if s.abs() >= half {
-                0.0
-            } else {
-                -5.0 - slope * (s - apex).abs()
-            })
-        });
+        let (half, slope) = (2.45, 30f64.to_radians().tan());
+        let pts = rays(|s| Some(if s.abs() >= half { 0.0 } else { -5.0 - slope * s.abs() }));
         let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
         assert_eq!(got.class, JointClass::SquareButt);
         assert!((got.root_gap - 2.0 * half).abs() < 0.2, "gap {}", got.root_gap);
