@@ -18,6 +18,14 @@
 //! - **J**: the rounded side's edge `(s, h)`, the square edge's height
 //!   along its top's normal, `φ_l, φ_r, β, R, h_b`, plus the floor's level.
 //!
+//! A rounded side whose wall shows no sample (a steep wall in the view's
+//! shadow: the top's last sample, then the arc) has its edge held along
+//! the top like a square edge ([`HeldEdge`]): only its height is fitted,
+//! one parameter instead of two. Nothing seen fixes where such an edge
+//! lies between the top's last sample and the next column's ray; free, the
+//! fit moved it onto the last sample (half a spacing out, the wall's angle
+//! by that over the wall's height).
+//!
 //! The arcs are the template's arc primitives (exact distances); the
 //! derived values (width, depth, wall angles, gap, root face, R, area) have standard
 //! errors by first-order propagation of the fit's covariance.
@@ -41,6 +49,17 @@ const RAY_MM: f64 = 1.0e3;
 /// errors or less.
 const STOP_VARIANCE: f64 = 1e-2;
 
+/// A rounded side's edge held along its top (its wall shows no sample):
+/// the edge's starting position, moved along `normal` (its top's upward
+/// normal) only.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct HeldEdge {
+    /// The edge's starting position.
+    pub(super) edge: Point2<f64>,
+    /// The edge's top's upward normal.
+    pub(super) normal: Vector2<f64>,
+}
+
 /// A rounded-root groove model's shape.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) enum RoundedShape {
@@ -48,6 +67,8 @@ pub(super) enum RoundedShape {
     U {
         /// Whether the floor seen through the gap is part of the model.
         floor: bool,
+        /// The left and right edges held along their tops, if so.
+        held: (Option<HeldEdge>, Option<HeldEdge>),
     },
     /// An arc on one side, a square face on the other (`square`; its edge
     /// at `edge`, moved along `normal` only).
@@ -60,7 +81,20 @@ pub(super) enum RoundedShape {
         normal: Vector2<f64>,
         /// Whether the floor seen through the gap is part of the model.
         floor: bool,
+        /// The rounded side's edge held along its top, if so.
+        held: Option<HeldEdge>,
     },
+}
+
+impl RoundedShape {
+    /// Parameters of the rounded sides' edges: two each, one each held.
+    fn edge_parameters(&self) -> usize {
+        let n = |h: &Option<HeldEdge>| if h.is_some() { 1 } else { 2 };
+        match self {
+            RoundedShape::U { held, .. } => n(&held.0) + n(&held.1),
+            RoundedShape::J { held, .. } => n(held),
+        }
+    }
 }
 
 /// One side of a rounded-root groove's geometry.
@@ -163,21 +197,35 @@ impl RoundedModel {
         if p.len() != Template::len(self) || p.iter().any(|v| !v.is_finite()) {
             return None;
         }
-        let pt = |i: usize| Point2::new(p[i], p[i + 1]);
+        // A rounded side's edge from the parameters at `i`: a held edge
+        // moved along its normal (one), else its `(s, h)` (two); and the
+        // index after them.
+        let edge_at = |i: usize, held: Option<HeldEdge>| match held {
+            Some(h) => (h.edge + h.normal * p[i], i + 1),
+            None => (Point2::new(p[i], p[i + 1]), i + 2),
+        };
         let (el, er, phi_l, phi_r, bevels, radius, level, floor) = match self.shape {
-            RoundedShape::U { floor } => (pt(0), pt(2), p[4], p[5], (p[6], p[7]), p[8], p[9], floor.then(|| p[10])),
+            RoundedShape::U { floor, held } => {
+                let (el, i) = edge_at(0, held.0);
+                let (er, i) = edge_at(i, held.1);
+                let q = &p[i..];
+                (el, er, q[0], q[1], (q[2], q[3]), q[4], q[5], floor.then(|| q[6]))
+            }
             RoundedShape::J {
                 square,
                 edge,
                 normal,
                 floor,
+                held,
             } => {
                 let moved = edge + normal * p[0];
+                let (rounded, i) = edge_at(1, held);
+                let q = &p[i..];
                 let (el, er, bevels) = match square {
-                    SquareSide::Right => (pt(1), moved, (p[5], 0.0)),
-                    SquareSide::Left => (moved, pt(1), (0.0, p[5])),
+                    SquareSide::Right => (rounded, moved, (q[2], 0.0)),
+                    SquareSide::Left => (moved, rounded, (0.0, q[2])),
                 };
-                (el, er, p[3], p[4], bevels, p[6], p[7], floor.then(|| p[8]))
+                (el, er, q[0], q[1], bevels, q[3], q[4], floor.then(|| q[5]))
             }
         };
         let (rmin, rmax) = (1e-3, 1e4);
@@ -287,10 +335,10 @@ fn polygon_area(poly: &[Point2<f64>]) -> f64 {
 
 impl Template for RoundedModel {
     fn len(&self) -> usize {
-        match self.shape {
-            RoundedShape::U { floor } => 10 + usize::from(floor),
-            RoundedShape::J { floor, .. } => 8 + usize::from(floor),
-        }
+        let floor = match self.shape {
+            RoundedShape::U { floor, .. } | RoundedShape::J { floor, .. } => floor,
+        };
+        6 + self.shape.edge_parameters() + usize::from(floor)
     }
 
     fn chains(&self, p: &[f64]) -> Option<Chains> {
@@ -415,20 +463,33 @@ pub(super) struct RoundedStart<'a> {
 pub(super) fn fit_rounded(points: &[Point2<f64>], s: &RoundedStart, params: &GrooveParams) -> Option<RoundedFit> {
     let model = RoundedModel::new(s.shape, s.sign);
     let (el, er) = s.edges;
+    // A rounded side's edge: held (its offset along the normal, from its
+    // starting position), else its `(s, h)`.
+    let edge = |e: Point2<f64>, held: Option<HeldEdge>| match held {
+        Some(_) => vec![0.0],
+        None => vec![e.x, e.y],
+    };
     let mut p0 = match s.shape {
-        RoundedShape::U { .. } => vec![el.x, el.y, er.x, er.y, s.phis.0, s.phis.1, s.bevels.0, s.bevels.1],
+        RoundedShape::U { held, .. } => [
+            edge(el, held.0),
+            edge(er, held.1),
+            vec![s.phis.0, s.phis.1, s.bevels.0, s.bevels.1],
+        ]
+        .concat(),
         RoundedShape::J {
             square: SquareSide::Right,
+            held,
             ..
-        } => vec![0.0, el.x, el.y, s.phis.0, s.phis.1, s.bevels.0],
+        } => [vec![0.0], edge(el, held), vec![s.phis.0, s.phis.1, s.bevels.0]].concat(),
         RoundedShape::J {
             square: SquareSide::Left,
+            held,
             ..
-        } => vec![0.0, er.x, er.y, s.phis.0, s.phis.1, s.bevels.1],
+        } => [vec![0.0], edge(er, held), vec![s.phis.0, s.phis.1, s.bevels.1]].concat(),
     };
     p0.extend([s.radius, s.level]);
     let with_floor = match s.shape {
-        RoundedShape::U { floor } | RoundedShape::J { floor, .. } => floor,
+        RoundedShape::U { floor, .. } | RoundedShape::J { floor, .. } => floor,
     };
     if with_floor {
         p0.push(s.floor?);
@@ -509,8 +570,20 @@ mod tests {
 
     #[test]
     fn u_and_j_models_are_recovered_exactly_from_their_own_samples() {
-        recovers(RoundedShape::U { floor: true }, &U);
-        recovers(RoundedShape::U { floor: false }, &U[..10]);
+        recovers(
+            RoundedShape::U {
+                floor: true,
+                held: (None, None),
+            },
+            &U,
+        );
+        recovers(
+            RoundedShape::U {
+                floor: false,
+                held: (None, None),
+            },
+            &U[..10],
+        );
         // A J whose square face is the right plate's at s = 1.5 (edge
         // height 0.3), over a hole; its mirror over a floor.
         let right = RoundedShape::J {
@@ -518,6 +591,7 @@ mod tests {
             edge: Point2::new(1.5, 0.0),
             normal: Vector2::y(),
             floor: false,
+            held: None,
         };
         recovers(right, &[0.3, -8.0, 0.0, 0.0, 0.0, 0.15, 6.0, -15.0]);
         let left = RoundedShape::J {
@@ -525,6 +599,7 @@ mod tests {
             edge: Point2::new(-1.0, 0.0),
             normal: Vector2::y(),
             floor: true,
+            held: None,
         };
         recovers(left, &[-0.2, 9.0, 0.0, 0.0, 0.0, 0.3, 4.0, -12.0, -13.0]);
     }
@@ -532,7 +607,13 @@ mod tests {
     #[test]
     fn derived_values_of_a_u_are_its_iso_dimensions() {
         // Symmetric U: walls 10°, R 5, root face 1.5 below the bottoms.
-        let m = RoundedModel::new(RoundedShape::U { floor: true }, 1.0);
+        let m = RoundedModel::new(
+            RoundedShape::U {
+                floor: true,
+                held: (None, None),
+            },
+            1.0,
+        );
         let beta = 10f64.to_radians();
         let p = [-9.0, 0.0, 9.0, 0.0, 0.0, 0.0, beta, beta, 5.0, -18.0, -19.5];
         let v = m.values(&p).unwrap();
@@ -582,7 +663,13 @@ mod tests {
         // times the scatter), 60 seeded draws: the reported standard errors
         // of width, depth, gap and R are within a factor 1.5 of the draws'
         // standard deviations.
-        let m = RoundedModel::new(RoundedShape::U { floor: true }, 1.0);
+        let m = RoundedModel::new(
+            RoundedShape::U {
+                floor: true,
+                held: (None, None),
+            },
+            1.0,
+        );
         let clean = ray_profile(&m, &U, 0.1);
         let mut state = 0x9E37_79B9_7F4A_7C15u64;
         let (mut values, mut errors) = (Vec::new(), Vec::new());
@@ -613,7 +700,13 @@ mod tests {
 
     #[test]
     fn parameters_outside_the_domain_give_no_chains() {
-        let m = RoundedModel::new(RoundedShape::U { floor: false }, 1.0);
+        let m = RoundedModel::new(
+            RoundedShape::U {
+                floor: false,
+                held: (None, None),
+            },
+            1.0,
+        );
         let mut p = U[..10].to_vec();
         p[8] = -1.0;
         assert!(m.chains(&p).is_none());

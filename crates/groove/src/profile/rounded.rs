@@ -16,7 +16,7 @@ use super::fill::FillSurface;
 use super::lines::{Project, half_step_beyond, sample_spacing, upward};
 use super::measurement::ParameterValues;
 use super::model::SquareSide;
-use super::model_rounded::{FITTED, RoundedShape, RoundedStart, fit_rounded};
+use super::model_rounded::{FITTED, HeldEdge, RoundedShape, RoundedStart, fit_rounded};
 use super::pairing::{Pair, tops};
 use super::root::flat_floor;
 use super::thickness::{Supports, supports_beside};
@@ -408,6 +408,23 @@ fn arc_with_wall(c: Point2<f64>, r: f64, edge: Point2<f64>, side: f64, up: Vecto
     })
 }
 
+/// Whether the wall from `edge` down to the tangent point of `arc` shows
+/// no sample: no point lies between the two across the groove and, in
+/// height, above the tangent point by more than the line threshold and
+/// below the edge by more than twice it (the arc's and the top's own
+/// samples lie within those bands).
+fn wall_unseen(points: &[Point2<f64>], edge: Point2<f64>, arc: &Arc, up: Vector2<f64>, params: &GrooveParams) -> bool {
+    let thr = params.line_threshold_mm;
+    let across = Vector2::new(up.y, -up.x);
+    let (a0, a1) = (edge.coords.dot(&across), arc.tangent.coords.dot(&across));
+    let (lo, hi) = (a0.min(a1), a0.max(a1));
+    let (bottom, top) = (arc.tangent.coords.dot(&up) + thr, edge.coords.dot(&up) - 2.0 * thr);
+    !points.iter().any(|p| {
+        let (x, h) = (p.coords.dot(&across), p.coords.dot(&up));
+        x > lo && x < hi && h > bottom && h < top
+    })
+}
+
 /// The floor seen between `a` and `b` (along `s`), lower than both by more
 /// than the line threshold ([`flat_floor`]).
 pub(super) fn floor_between(
@@ -788,19 +805,34 @@ pub(super) fn rounded_groove(
     // The floor's level at the root (the section frame's coordinates are
     // far from its origin: a slightly tilted floor's offset is not it).
     let floor_level = floor.map(|f| f.project(&root).coords.dot(&a.up));
+    // A rounded side whose wall shows no sample keeps its edge along the
+    // top (where the top's last sample and the next column's ray put it).
+    let held = |arc: Option<Arc>, wall: &Wall, top: &Line2| {
+        arc.filter(|x| wall.line.is_none() && wall_unseen(points, wall.edge, x, a.up, params))
+            .map(|_| HeldEdge {
+                edge: wall.edge,
+                normal: upward(top),
+            })
+    };
+    let (held_l, held_r) = (held(left, &wall_l, &a.top_l), held(right, &wall_r, &a.top_r));
     let shape = match (left, right) {
-        (Some(_), Some(_)) => RoundedShape::U { floor: floor.is_some() },
+        (Some(_), Some(_)) => RoundedShape::U {
+            floor: floor.is_some(),
+            held: (held_l, held_r),
+        },
         (Some(_), None) => RoundedShape::J {
             square: SquareSide::Right,
             edge: a.er,
             normal: upward(&a.top_r),
             floor: floor.is_some(),
+            held: held_l,
         },
         _ => RoundedShape::J {
             square: SquareSide::Left,
             edge: a.el,
             normal: upward(&a.top_l),
             floor: floor.is_some(),
+            held: held_r,
         },
     };
     let level = [left, right]
@@ -1016,7 +1048,7 @@ mod tests {
     use nalgebra::Point2;
 
     use super::{Segment, rounded_groove};
-    use crate::profile::template::testing::sampled;
+    use crate::profile::template::testing::{normal, sampled};
     use crate::{GrooveParameter, GrooveParams, JointClass, measure_profile};
 
     // The J of these tests: t 20 mm, root face 1.5, R 5, wall 10°, gap 2
@@ -1185,6 +1217,59 @@ mod tests {
             let bound = (m.left_bevel - 8f64.to_radians()).to_degrees();
             assert!((0.0..1.2).contains(&bound), "left bound {bound}°");
         }
+    }
+
+    /// An empty U (walls 9°, R 5, its arcs' bottoms 14 mm deep and 1.2 mm
+    /// apart over a floor 0.1 mm lower) whose walls show no sample (in the
+    /// view's shadow with the arcs' first 0.3 mm: each top's last sample,
+    /// then the arc), sampled every 0.185 mm with 0.01 mm of noise, the
+    /// left edge 0.6 of a spacing beyond its top's last sample (the right
+    /// one's phase as it falls). Nothing seen tells where an edge lies
+    /// between that sample and the next column's ray: held half a spacing
+    /// beyond it, each wall's angle is within half a spacing over the
+    /// wall's height of the truth (0.54°; here 0.32° and 0.49°), the width
+    /// within a spacing (+0.07 mm). Before, the fit moved the edges out
+    /// onto the last samples (the floor's samples pull the arcs' level
+    /// down): bevels 0.85° and 1.02° too wide, the width 0.26 mm.
+    #[test]
+    fn a_u_whose_walls_show_no_sample_holds_its_edges_beyond_the_last_top_samples() {
+        let (beta, r, depth, half_gap, step) = (9f64.to_radians(), 5.0, 14.0, 0.6, 0.185);
+        // The left arc's centre, the wall's tangent point on it and its
+        // edge on the top (h = 0); the right side mirrors them.
+        let (cx, cy) = (-half_gap, -depth + r);
+        let (tx, ty) = (cx - r * beta.cos(), cy - r * beta.sin());
+        let ex = tx + ty * beta.tan();
+        // Columns every `step` over ±40 mm (in a frame 777 mm out along
+        // `s`), phased so that the left top's last sample lies 0.6 of a
+        // spacing beyond its edge.
+        let (edge, tangent) = (-ex, -tx);
+        let first = -(edge + 0.6 * step) - step * (40.0 / step).floor();
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        let pts: Vec<Point2<f64>> = (0..)
+            .map(|k| first + step * k as f64)
+            .take_while(|s| *s < 40.0)
+            .filter_map(|s: f64| {
+                let a = s.abs();
+                let h = if a >= edge {
+                    Some(0.0)
+                } else if a > tangent - 0.3 {
+                    None
+                } else if a > half_gap {
+                    Some(cy - (r * r - (a - half_gap).powi(2)).sqrt())
+                } else {
+                    Some(-depth - 0.1)
+                };
+                h.map(|h| Point2::new(777.0 + s, 300.0 + h + 0.01 * normal(&mut state)))
+            })
+            .collect();
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::U);
+        let bound = (0.5 * step / -ty).to_degrees();
+        for (side, b) in [("left", m.left_bevel), ("right", m.right_bevel)] {
+            let err = (b - beta).to_degrees();
+            assert!(err.abs() < bound, "{side} bevel error {err}° (bound {bound}°)");
+        }
+        assert!((m.top_width - 2.0 * edge).abs() < step, "width {}", m.top_width);
     }
 
     /// An empty J (t 20, R 5, wall 10°, J face at −1, square face at +1,
