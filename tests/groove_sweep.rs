@@ -20,12 +20,21 @@
 //! GROOVE_SWEEP_SNAPS=9 GROOVE_SWEEP_SPACING_MM=5 cargo test --release --test main groove_sweep_200 -- --ignored --nocapture
 //! ```
 //!
+//! A profile whose measurement leaves its class undecided
+//! (`GrooveMeasurement::class_undecided`: a fill hides the root and the
+//! plates' thickness is not seen, a V's and a U's walls alike above it)
+//! counts as measured but never as class right, whichever of its two
+//! classes it names; a table after the classes' counts them (with how
+//! many of them the true class is one of the two: their errors are
+//! tallied, a filled section's visible parameters do not depend on
+//! which of the two it is).
+//!
 //! `GROOVE_SWEEP_FAILURES=1` also lists every profile whose class is wrong
 //! and the errors per class; `GROOVE_SWEEP_OUTLIERS=F` every error beyond
 //! F times the issue's tolerance (seed, snap, class, parameter, measured,
 //! truth; `0`: every error).
 
-use weldscan::groove::{GrooveParameter, GrooveParams, Joint, JointClass, measure_scan};
+use weldscan::groove::{ClassUndecided, GrooveParameter, GrooveParams, Joint, JointClass, measure_scan};
 use weldscan::sim::{IsoClass, Rig, SceneParams, SectionTruth, random_workpiece, scan_workpiece, scene_view};
 
 use crate::common::sim_cloud;
@@ -51,6 +60,14 @@ fn joint_class(j: &Joint) -> JointClass {
     match j {
         Joint::Groove(m) => m.class,
         Joint::Fillet(_) => JointClass::Fillet,
+    }
+}
+
+/// Why a measured joint's class is not decided, if so.
+fn undecided(j: &Joint) -> Option<ClassUndecided> {
+    match j {
+        Joint::Groove(m) => m.class_undecided(),
+        Joint::Fillet(_) => None,
     }
 }
 
@@ -223,14 +240,20 @@ fn print_sections(
 }
 
 /// Per parameter, the absolute errors (area: relative, %), over profiles
-/// whose class is right; filled sections compare only what the fill leaves
+/// whose class is right or undecided between the true class and another;
+/// filled sections compare only what the fill leaves
 /// visible (t, top width, bevels, included angle, hi-lo).
 #[derive(Default)]
 struct Tally {
     profiles: usize,
     ambiguous: usize,
-    /// Per class: profiles, measured at all, class right.
+    /// Per class: profiles, measured at all, class right (decided and
+    /// right).
     per_class: Vec<(IsoClass, usize, usize, usize)>,
+    /// Per class: profiles measured whose class is undecided
+    /// (`GrooveMeasurement::class_undecided`; none of them class right),
+    /// and of those, the profiles whose true class is one of the two.
+    undecided: Vec<(IsoClass, usize, usize)>,
     errors: Vec<(GrooveParameter, Vec<f64>)>,
     /// Per class and parameter, the same errors (printed with
     /// `GROOVE_SWEEP_FAILURES` set).
@@ -298,10 +321,25 @@ impl Tally {
             return;
         }
         self.profiles += 1;
-        let right = o
-            .measured
-            .as_ref()
-            .is_some_and(|m| Some(joint_class(m)) == expected_class(o.class));
+        // An undecided class is no class right, whichever of its two
+        // classes the measurement names.
+        let open = o.measured.as_ref().and_then(undecided);
+        let right = open.is_none()
+            && o.measured
+                .as_ref()
+                .is_some_and(|m| Some(joint_class(m)) == expected_class(o.class));
+        // An undecided profile whose true class is one of its two: its
+        // parameters (those a fill leaves visible) are tallied.
+        let mut fits = false;
+        if let (Some(ClassUndecided::RootUnderFill { or }), Some(m)) = (open, &o.measured) {
+            fits = [joint_class(m), or]
+                .into_iter()
+                .any(|c| Some(c) == expected_class(o.class));
+            match self.undecided.iter_mut().find(|u| u.0 == o.class) {
+                Some(u) => (u.1, u.2) = (u.1 + 1, u.2 + usize::from(fits)),
+                None => self.undecided.push((o.class, 1, usize::from(fits))),
+            }
+        }
         let slot = match self.per_class.iter().position(|c| c.0 == o.class) {
             Some(i) => i,
             None => {
@@ -315,14 +353,20 @@ impl Tally {
         c.3 += usize::from(right);
         if !right {
             let got = match (&o.measured, &o.error) {
-                (Some(m), _) => format!("{:?}", joint_class(m)),
+                (Some(m), _) => match undecided(m) {
+                    Some(ClassUndecided::RootUnderFill { or }) => format!(
+                        "{:?} or {or:?} (undecided: a fill covers the root, the thickness is not seen)",
+                        joint_class(m)
+                    ),
+                    None => format!("{:?}", joint_class(m)),
+                },
                 (None, Some(e)) => e.clone(),
                 (None, None) => "nothing".to_string(),
             };
             self.failures
                 .push(format!("seed {} snap {} {}: {got}", o.seed, o.snap, o.class));
         }
-        let Some(m) = o.measured.as_ref().filter(|_| right) else {
+        let Some(m) = o.measured.as_ref().filter(|_| right || fits) else {
             return;
         };
         // A pass lies in the section when some of the opening is filled:
@@ -402,6 +446,13 @@ impl Tally {
                 100.0 * *right as f64 / (*n).max(1) as f64
             );
         }
+        if !self.undecided.is_empty() {
+            eprintln!("| class | undecided (in no class right; true class one of the two: errors tallied) |");
+            eprintln!("| --- | ---: |");
+            for (c, n, fits) in &self.undecided {
+                eprintln!("| {c} | {n} ({fits}) |");
+            }
+        }
         eprintln!("| parameter | n | median abs error | p95 abs error |");
         eprintln!("| --- | ---: | ---: | ---: |");
         for p in GrooveParameter::ALL {
@@ -480,19 +531,24 @@ fn groove_sweep_held_out() {
 
 /// Fast seeded subset in the default suite: one scene per class (seeds
 /// 0..10), 2 profiles each; asserts what the groove crate achieves on them
-/// today (medians over the profiles whose class is right).
+/// today (medians over the profiles whose class is right or undecided
+/// between the true class and another). The class bound counts the
+/// profiles not read as a wrong class: class right, or undecided with the
+/// true class one of the two (the filled bevel of seed 3 and the filled X
+/// of seed 6, whose plates' underside is not seen: their class is not
+/// decidable from the profile).
 #[test]
 fn groove_sweep_fast_subset() {
     let t = sweep(0..10, 2);
     t.print("groove sweep, fast subset (seeds 0..10)");
-    let right: usize = t.per_class.iter().map(|c| c.3).sum();
+    let right: usize = t.per_class.iter().map(|c| c.3).sum::<usize>() + t.undecided.iter().map(|u| u.2).sum::<usize>();
     let supported: usize = t
         .per_class
         .iter()
         .filter(|c| expected_class(c.0).is_some())
         .map(|c| c.1)
         .sum();
-    eprintln!("class right in {right} of {supported} profiles of supported classes");
+    eprintln!("class right or undecided with the true class in {right} of {supported} profiles of supported classes");
     for (p, bound) in [
         (GrooveParameter::TopWidth, FAST_MEDIAN_WIDTH_MM),
         (GrooveParameter::Misalignment, FAST_MEDIAN_HILO_MM),

@@ -57,7 +57,7 @@ pub use parameter::{GrooveParameter, ParameterUnit};
 pub use pcd::{PcdEncoding, PcdPoint, parse_pcd, read_pcd};
 pub use planes::{PlaneMethodParams, PlaneMethodResult, measure_planes};
 pub use profile::{
-    BackSide, FillSurface, GrooveMeasurement, GrooveParams, JointClass, ProfileFrame, Segment, ThicknessUnseen,
-    measure_profile, segment_profile,
+    BackSide, ClassUndecided, FillSurface, GrooveMeasurement, GrooveParams, JointClass, ProfileFrame, Segment,
+    ThicknessUnseen, measure_profile, segment_profile,
 };
 pub use seam::{ParameterStats, SeamPoint, SeamReport, measure_scan, measure_snaps};

@@ -14,7 +14,7 @@ use super::root::{flat_floor, narrow_gap_floor, u_bottom};
 use super::rounded::{hidden_walls_groove, rounded_groove, rounded_under_fill};
 use super::square::{GapContents, split_tops_at_gaps, square_butt};
 use super::thickness::{Supports, supports_beside, underside};
-use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, segment_profile};
+use super::{ClassUndecided, GrooveMeasurement, GrooveParams, JointClass, Segment, segment_profile};
 use crate::{GrooveError, GrooveParameter, NoGrooveReason};
 
 /// Measures the groove of one profile (points in the profile frame).
@@ -461,6 +461,32 @@ fn measure_pieces(
         (false, false) if hidden_round => JointClass::U,
         (false, false) => JointClass::SingleV,
     };
+    // A fill over the groove's bottom with the plates' underside not seen
+    // (a support seen below them only bounds it: `hidden_round` takes a
+    // U or J when the flanks stand apart even there): the flanks above
+    // the fill are a V's (bevel's) and a U's (J's) walls alike, unless the
+    // fill is too narrow for a rounded root under it (each arc spans at
+    // least the smallest radius times the cosine of its wall's angle
+    // across the groove at the fill's level).
+    let class_undecided = match &fill {
+        Some(f) if !hidden_round && bottom.is_none() && d.thickness.is_none() => {
+            let (rmin, _) = params.bottom_radius_range_mm;
+            let room: f64 = [(fl, d.left_bevel), (fr, d.right_bevel)]
+                .iter()
+                .filter(|(k, _)| k.is_some())
+                .map(|(_, b)| rmin * b.cos())
+                .sum();
+            let (first, last) = (f.points[0], f.points[f.points.len() - 1]);
+            let width = (last - first).dot(&lines.top_l.direction()).abs();
+            let or = if fl.is_none() || fr.is_none() {
+                JointClass::J
+            } else {
+                JointClass::U
+            };
+            (width > room).then_some(ClassUndecided::RootUnderFill { or })
+        }
+        _ => None,
+    };
     Ok(GrooveMeasurement {
         class,
         left_edge: d.left_edge,
@@ -483,6 +509,7 @@ fn measure_pieces(
         standard_errors: se,
         depth_seen: !hidden_round,
         walls_seen: true,
+        class_undecided,
         segments: segments.to_vec(),
     })
 }
@@ -633,6 +660,49 @@ mod tests {
         assert_eq!(got.class, JointClass::SingleV);
         for b in [got.left_bevel, got.right_bevel] {
             assert!((b.to_degrees() - 42.0).abs() < 2.0, "bevel {}", b.to_degrees());
+        }
+    }
+
+    /// A groove 20 mm wide at the top filled flat 8 mm deep, its flanks
+    /// `bevel` from the plate normal, the rest hidden under the fill; the
+    /// plates 20 mm thick on a table seen beyond ±45 mm, or no support in
+    /// view. Above the fill a V's flanks (30°: they meet 17.3 mm deep) and a
+    /// U's walls (15°: continued, they pass the plates' underside 9.3 mm
+    /// apart) look alike: with the table in view the thickness tells them
+    /// apart (a V, a U), without it the class is undecided, the flank
+    /// reading named (a single V, or a U). Before, both read as decided V's
+    /// without the table (a filled U on bars: seeds 424, 444, 554 of the
+    /// groove sweep).
+    #[test]
+    fn a_fill_over_the_root_without_the_thickness_leaves_v_or_u_undecided() {
+        let profile = |bevel: f64, table: bool| {
+            let t = bevel.to_radians().tan();
+            rays(|s| {
+                if s.abs() > 45.0 {
+                    table.then_some(-20.0)
+                } else if s.abs() >= 10.0 {
+                    Some(0.0)
+                } else {
+                    Some((-(10.0 - s.abs()) / t).max(-8.0))
+                }
+            })
+        };
+        let undecided = Some(ClassUndecided::RootUnderFill { or: JointClass::U });
+        for (bevel, table, class, open) in [
+            (30.0, false, JointClass::SingleV, undecided),
+            (15.0, false, JointClass::SingleV, undecided),
+            (30.0, true, JointClass::SingleV, None),
+            (15.0, true, JointClass::U, None),
+        ] {
+            let got = measure_profile(&profile(bevel, table), &GrooveParams::default()).unwrap();
+            assert_eq!(
+                (got.class, got.class_undecided()),
+                (class, open),
+                "{bevel}°, table {table}"
+            );
+            assert!(got.fill_surface().is_some());
+            let b = got.left_bevel.to_degrees();
+            assert!((b - bevel).abs() < 0.2, "{bevel}°: bevel {b}");
         }
     }
 

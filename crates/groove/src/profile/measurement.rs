@@ -60,6 +60,25 @@ impl JointClass {
     }
 }
 
+/// Why a profile's class is not decided: what it shows fits two classes
+/// ([`GrooveMeasurement::class_undecided`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ClassUndecided {
+    /// A fill covers the groove's bottom and the plates' underside is not
+    /// seen (plates on bars, no support in view): the flanks seen above the
+    /// fill are a V's (single bevel's) and a U's (J's) walls alike. What
+    /// tells them apart lies under the fill (a V's flanks meet at its root,
+    /// a U's walls end on arcs), or is the plates' thickness (a U's walls,
+    /// continued, pass the underside farther apart than a root gap). The
+    /// measurement's `class` is the flank reading (single V or single
+    /// bevel); `or` the rounded-root class the groove may be as well.
+    RootUnderFill {
+        /// The other class the profile fits (U for a single V, J for a
+        /// single bevel).
+        or: JointClass,
+    },
+}
+
 /// Parameters of a groove in one profile. Lengths in mm, angles in rad,
 /// points in the profile frame `(s, h)`.
 #[derive(Debug, Clone, PartialEq)]
@@ -123,6 +142,9 @@ pub struct GrooveMeasurement {
     /// groove whose walls show too few samples to be fitted (see
     /// [`walls_seen`](Self::walls_seen)).
     pub(crate) walls_seen: bool,
+    /// Why the class is not decided, if so (see
+    /// [`class_undecided`](Self::class_undecided)).
+    pub(crate) class_undecided: Option<ClassUndecided>,
     /// The straight pieces.
     pub segments: Vec<Segment>,
 }
@@ -191,6 +213,15 @@ impl GrooveMeasurement {
     /// J's square face). `true` for every other groove.
     pub fn walls_seen(&self) -> bool {
         self.walls_seen
+    }
+
+    /// `Some` when the profile fits two classes and shows nothing that
+    /// tells them apart ([`ClassUndecided`]): [`class`](Self::class) is
+    /// then one of them, not a decision; the parameters seen (top width,
+    /// bevels and included angle of the flanks above the fill, hi-lo, the
+    /// fill) are measured all the same. `None` when the class is decided.
+    pub fn class_undecided(&self) -> Option<ClassUndecided> {
+        self.class_undecided
     }
 
     /// The first-order standard error of a parameter, in its JSON unit;

@@ -33,7 +33,7 @@ pub use fill::FillSurface;
 pub use frame::ProfileFrame;
 pub(crate) use lines::angle_between;
 pub use measure::measure_profile;
-pub use measurement::{GrooveMeasurement, JointClass};
+pub use measurement::{ClassUndecided, GrooveMeasurement, JointClass};
 pub(crate) use pairing::{floor_then_flank, inside_opening};
 pub use params::GrooveParams;
 pub use segment::{Segment, segment_profile};

@@ -799,6 +799,7 @@ pub(super) fn rounded_groove(
         standard_errors: ParameterValues::default(),
         depth_seen: true,
         walls_seen: true,
+        class_undecided: None,
         segments: segments.to_vec(),
     };
     // The class's model fitted to the points, started from these values.
@@ -1032,6 +1033,7 @@ fn hidden_walls_between(
         standard_errors: ParameterValues::default(),
         depth_seen: false,
         walls_seen: false,
+        class_undecided: None,
         segments: segments.to_vec(),
     })
 }

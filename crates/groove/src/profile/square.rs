@@ -166,6 +166,7 @@ pub(super) fn square_butt(
         standard_errors: ParameterValues::default(),
         depth_seen: seen.is_some(),
         walls_seen: true,
+        class_undecided: None,
         segments: segments.to_vec(),
     })
 }
