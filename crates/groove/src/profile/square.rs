@@ -313,6 +313,112 @@ mod tests {
         assert!((m.depth - 8.0).abs() < 1e-9, "depth {}", m.depth);
     }
 
+    /// The sweep rig's column spacing on the plate tops (mm).
+    const SPACING: f64 = 0.185;
+    /// Offsets of the sample grid tried, evenly across one spacing.
+    const PHASES: usize = 40;
+
+    /// `h(s)` sampled every [`SPACING`] over ±40 mm, the grid shifted by
+    /// `k / PHASES` of a spacing, measured.
+    fn at_phase(k: usize, h: impl Fn(f64) -> Option<f64>) -> crate::GrooveMeasurement {
+        let phase = SPACING * k as f64 / PHASES as f64;
+        let pts: Vec<nalgebra::Point2<f64>> = (0..430)
+            .map(|i| -40.0 + phase + SPACING * i as f64)
+            .filter_map(|s| h(s).map(|v| nalgebra::Point2::new(s, v)))
+            .collect();
+        measure_profile(&pts, &GrooveParams::default()).unwrap()
+    }
+
+    /// The mean of each column of `errors` (one row per phase) within
+    /// `SPACING / 50`: a bias of a sample spacing (the last sample taken
+    /// for the edge) gives half a spacing.
+    fn assert_unbiased(errors: &[[f64; 3]], what: [&str; 3], at: &str) {
+        for (j, name) in what.iter().enumerate() {
+            let mean = errors.iter().map(|e| e[j]).sum::<f64>() / errors.len() as f64;
+            assert!(mean.abs() <= SPACING / 50.0, "{at}: mean {name} error {mean}");
+        }
+    }
+
+    #[test]
+    fn square_butt_edges_are_unbiased_over_the_sample_phase() {
+        // Column rays are point samples parallel to the square faces: each
+        // edge lies somewhere between its top's last sample and the next
+        // column, unseen. Half a spacing beyond the last sample is the
+        // unbiased estimate: each edge within half a spacing of the truth,
+        // the gap within a spacing (the two edges' errors add), the mean
+        // signed error of each over the grid's phase near zero. Gaps 1–3.2
+        // mm with hi-lo either way, over a floor and a hole.
+        let d = SPACING;
+        for g in [1.0, 1.53, 2.2, 3.23] {
+            for (hilo, floor) in [(0.0, Some(-8.0)), (1.4, Some(-8.0)), (-1.4, None), (1.4, None)] {
+                let (l, r) = (0.13 - 0.5 * g, 0.13 + 0.5 * g);
+                let at = format!("gap {g} hi-lo {hilo} floor {floor:?}");
+                let errors: Vec<[f64; 3]> = (0..PHASES)
+                    .map(|k| {
+                        let m = at_phase(k, |s| {
+                            if s < l {
+                                Some(0.0)
+                            } else if s > r {
+                                Some(hilo)
+                            } else {
+                                floor
+                            }
+                        });
+                        assert_eq!(m.class, JointClass::SquareButt, "{at}");
+                        let e = [m.root_gap - g, m.left_edge.x - l, m.right_edge.x - r];
+                        assert!(
+                            e[1].abs() <= 0.5 * d + 1e-9 && e[2].abs() <= 0.5 * d + 1e-9,
+                            "{at} {k}: edges {e:?}"
+                        );
+                        assert!(e[0].abs() < d, "{at} {k}: gap error {}", e[0]);
+                        e
+                    })
+                    .collect();
+                assert_unbiased(&errors, ["gap", "left edge", "right edge"], &at);
+            }
+        }
+    }
+
+    #[test]
+    fn a_single_bevels_square_face_edge_is_unbiased_over_the_sample_phase() {
+        // A 45° bevel on the left plate (root face `c`, gap `b`), the right
+        // plate's square face unseen: the top width (its square side's edge
+        // half a spacing past the last sample) within half a spacing, the
+        // gap (between two unseen vertical faces) within a spacing, both
+        // unbiased over the grid's phase.
+        let d = SPACING;
+        for (t, c, b, hilo, floor) in [
+            (12.0, 1.5, 2.0, 0.0, Some(-12.0)),
+            (12.0, 0.0, 1.0, 1.2, None),
+            (20.0, 2.0, 3.0, -1.0, Some(-20.0)),
+        ] {
+            let a = -4.93;
+            let (foot, r) = (a + t - c, a + t - c + b);
+            let at = format!("t {t} c {c} b {b} hi-lo {hilo} floor {floor:?}");
+            let errors: Vec<[f64; 3]> = (0..PHASES)
+                .map(|k| {
+                    let m = at_phase(k, |s| {
+                        if s < a {
+                            Some(0.0)
+                        } else if s < foot {
+                            Some(a - s)
+                        } else if s < r {
+                            floor
+                        } else {
+                            Some(hilo)
+                        }
+                    });
+                    assert_eq!(m.class, JointClass::SingleBevel, "{at}");
+                    let e = [m.top_width - (r - a), m.root_gap - b, m.right_edge.x - r];
+                    assert!(e[0].abs() <= 0.5 * d + 1e-6, "{at} {k}: top width error {}", e[0]);
+                    assert!(e[1].abs() < d, "{at} {k}: gap error {}", e[1]);
+                    e
+                })
+                .collect();
+            assert_unbiased(&errors, ["top width", "gap", "right edge"], &at);
+        }
+    }
+
     #[test]
     fn a_fill_in_the_gap_of_plates_on_bars_is_no_thickness() {
         // A 3 mm gap with a surface 4 mm down in it, the support beside
