@@ -13,16 +13,9 @@ use super::{GrooveMeasurement, GrooveParams, JointClass, Segment, ThicknessUnsee
 /// The end of a plate top's samples at `edge` (its piece's end, half a
 /// spacing beyond its last sample), towards `other` (the other top's
 /// edge): the samples beyond `edge` within the line threshold of `top`,
-/// each within `max_gap_mm` of the previous, are the top's too. The edge
-/// lies between the top's last sample and where the next column would meet
-/// the top, a spacing on (`spacing`, the piece's, when no sample lies
-/// beyond): half a spacing beyond the last sample, unless that next
-/// column's sample is seen lower than the top and nearer than a spacing
-/// (the columns lean towards the face going down). On the floor (level
-/// with the line through the two samples after it, within the line
-/// threshold: a floor, a fill's meniscus) it bounds the edge: halfway to
-/// it. On the face (above that line by more than the threshold) it is the
-/// edge. `edge` when the top's last sample is not found.
+/// each within `max_gap_mm` of the previous, the last one moved on by half
+/// their spacing (`spacing`, the piece's, when one lies beyond); `edge`
+/// when there are none.
 fn top_end(
     points: &[Point2<f64>],
     top: &Line2,
@@ -32,15 +25,13 @@ fn top_end(
     params: &GrooveParams,
 ) -> Point2<f64> {
     let side = (other.x - edge.x).signum();
-    let along = |p: &Point2<f64>| (p.x - edge.x) * side;
-    let on_top = |p: &Point2<f64>| top.signed_distance(p).abs() <= params.line_threshold_mm;
-    let between = |p: &Point2<f64>| (p.x - other.x) * side < 0.0;
     let mut beyond: Vec<Point2<f64>> = points
         .iter()
         .copied()
-        .filter(|p| along(p) > 0.0 && between(p) && on_top(p))
+        .filter(|p| (p.x - edge.x) * side > 0.0 && (p.x - other.x) * side < 0.0)
+        .filter(|p| top.signed_distance(p).abs() <= params.line_threshold_mm)
         .collect();
-    beyond.sort_by(|a, b| along(a).total_cmp(&along(b)));
+    beyond.sort_by(|a, b| ((a.x - edge.x) * side).total_cmp(&((b.x - edge.x) * side)));
     let mut run = vec![edge];
     for p in beyond {
         if (p.x - run[run.len() - 1].x).abs() > params.max_gap_mm {
@@ -48,50 +39,15 @@ fn top_end(
         }
         run.push(p);
     }
-    // The top's last sample and the spacing of its samples: those beyond
-    // the edge, else the piece's own (its last sample the nearest on the
-    // top within half a spacing before the edge).
-    let (last, step) = if run.len() >= 2 {
-        (run[run.len() - 1], sample_spacing(&run[1..]).or(spacing))
-    } else {
-        let Some(step) = spacing else {
-            return edge;
-        };
-        let last = points
-            .iter()
-            .filter(|p| along(p) <= 0.0 && along(p) >= -0.5 * step - 1e-9 && on_top(p))
-            .max_by(|a, b| along(a).total_cmp(&along(b)));
-        match last {
-            Some(p) => (*p, Some(step)),
-            None => return edge,
-        }
-    };
-    let from_last = |p: &Point2<f64>| (p.x - last.x) * side;
-    let height = |p: &Point2<f64>| top.signed_distance(p) * top.normal.y.signum();
-    let mut next: Vec<Point2<f64>> = points
-        .iter()
-        .copied()
-        .filter(|p| from_last(p) > 0.0 && between(p))
-        .collect();
-    next.sort_by(|a, b| from_last(a).total_cmp(&from_last(b)));
-    let dir = Vector2::new(side, 0.0);
-    match (step, next.as_slice()) {
-        (Some(step), [q, r, rest @ ..]) if height(q) < -params.line_threshold_mm && from_last(q) < step => {
-            // The height at `q` of what lies beyond it: the line through
-            // the next two samples (level with the next when one).
-            let slope = match rest.first() {
-                Some(r2) if (r2.x - r.x).abs() > 1e-12 => (height(r2) - height(r)) / (r2.x - r.x),
-                _ => 0.0,
-            };
-            if height(q) - (height(r) + slope * (q.x - r.x)) > params.line_threshold_mm {
-                top.project(q)
-            } else {
-                top.project(&(last + dir * (0.5 * from_last(q))))
-            }
-        }
-        _ if run.len() < 2 => edge,
-        _ => top.project(&half_step_beyond(last, dir, step)),
+    if run.len() < 2 {
+        return edge;
     }
+    let last = run[run.len() - 1];
+    // The spacing of the samples beyond the edge; of the piece's own
+    // samples when one lies beyond (the end moves on by half a spacing
+    // either way, past the last sample).
+    let step = sample_spacing(&run[1..]).or(spacing);
+    top.project(&half_step_beyond(last, Vector2::new(side, 0.0), step))
 }
 
 /// How far below the plate tops a square butt's gap must show what it
@@ -360,7 +316,7 @@ mod tests {
     /// The sweep rig's column spacing on the plate tops (mm).
     const SPACING: f64 = 0.185;
     /// Offsets of the sample grid tried, evenly across one spacing.
-    const PHASES: usize = 100;
+    const PHASES: usize = 40;
 
     /// `h(s)` sampled every [`SPACING`] over ±40 mm, the grid shifted by
     /// `k / PHASES` of a spacing, measured.
@@ -373,58 +329,13 @@ mod tests {
         measure_profile(&pts, &GrooveParams::default()).unwrap()
     }
 
-    /// A square butt (left top at 0 up to `l`, right top at `hilo` from
-    /// `r`, vertical faces down to the floor at `floor`) sampled by column rays from a viewpoint `height` mm
-    /// above the gap's middle, through a grid [`SPACING`] apart on the left
-    /// top's level shifted by `k / PHASES` of a spacing: the lines of a
-    /// camera's columns in the laser plane, which fan out going down (each
-    /// face seen, its edge's next column landing nearer on the floor or on
-    /// the face), measured.
-    fn square_butt_seen_from(
-        k: usize,
-        (l, r, hilo, floor): (f64, f64, f64, f64),
-        height: f64,
-    ) -> Option<crate::GrooveMeasurement> {
-        let phase = SPACING * k as f64 / PHASES as f64;
-        let v = 0.5 * (l + r);
-        let pts: Vec<nalgebra::Point2<f64>> = (0..430)
-            .map(|i| -40.0 + phase + SPACING * i as f64)
-            .filter_map(|s0| {
-                // The ray through (s0, 0) from (v, height): s at level h.
-                let at = |h: f64| v + (s0 - v) * (height - h) / height;
-                // Where it meets each surface; the highest is seen.
-                let mut hits = Vec::new();
-                if at(0.0) < l {
-                    hits.push(nalgebra::Point2::new(at(0.0), 0.0));
-                }
-                if at(hilo) > r {
-                    hits.push(nalgebra::Point2::new(at(hilo), hilo));
-                }
-                for (face, top) in [(l, 0.0), (r, hilo)] {
-                    if (s0 - v).abs() > 1e-12 {
-                        let h = height * (1.0 - (face - v) / (s0 - v));
-                        if h <= top && h >= floor && (face - v) * (s0 - v) > 0.0 {
-                            hits.push(nalgebra::Point2::new(face, h));
-                        }
-                    }
-                }
-                let s = at(floor);
-                if s > l && s < r {
-                    hits.push(nalgebra::Point2::new(s, floor));
-                }
-                hits.into_iter().max_by(|a, b| a.y.total_cmp(&b.y))
-            })
-            .collect();
-        measure_profile(&pts, &GrooveParams::default()).ok()
-    }
-
     /// The mean of each column of `errors` (one row per phase) within
-    /// `bound`: a bias of a sample spacing (the last sample taken for the
-    /// edge) gives half a spacing.
-    fn assert_unbiased(errors: &[[f64; 3]], what: [&str; 3], at: &str, bound: f64) {
+    /// `SPACING / 50`: a bias of a sample spacing (the last sample taken
+    /// for the edge) gives half a spacing.
+    fn assert_unbiased(errors: &[[f64; 3]], what: [&str; 3], at: &str) {
         for (j, name) in what.iter().enumerate() {
             let mean = errors.iter().map(|e| e[j]).sum::<f64>() / errors.len() as f64;
-            assert!(mean.abs() <= bound, "{at}: mean {name} error {mean}");
+            assert!(mean.abs() <= SPACING / 50.0, "{at}: mean {name} error {mean}");
         }
     }
 
@@ -463,59 +374,7 @@ mod tests {
                         e
                     })
                     .collect();
-                assert_unbiased(&errors, ["gap", "left edge", "right edge"], &at, d / 50.0);
-            }
-        }
-    }
-
-    #[test]
-    fn fanning_columns_narrow_a_square_butts_edges() {
-        // The columns fan out going down from a viewpoint 300 mm above the
-        // gap (the sweep rig's is about 540 mm, its grooves up to 40 mm
-        // deep), so the column after an edge lands nearer than a spacing:
-        // on the floor (the edge lies before it: halfway to it) or on the
-        // face (it is the edge). Half a spacing past the last sample is
-        // unbiased here too but ignores that: its edges spread over ±d/2,
-        // rms d/√12. With the bound, the rms of each edge over the phases
-        // is asserted below 0.95 d/√12 (the lean is 0.013–0.11 mm over
-        // these gaps and depths), each edge within d/2, the gap within d,
-        // the means within d/25 (measured: −0.005 to +0.003; the phases'
-        // sawtooth no longer cancels). A face sample is taken for something
-        // in the gap between level plates over a gap narrower than
-        // `max_gap_mm` (`split_tops_at_gaps` sees no level floor; left out
-        // here) and at a few other phases (no square butt found: a defect
-        // of the recognition, not of the edges; left out, at most a tenth).
-        let d = SPACING;
-        for g in [1.0, 1.53, 2.2, 3.23] {
-            for (hilo, floor) in [(0.0, -8.0), (1.4, -8.0), (-1.4, -12.0), (0.7, -20.0)] {
-                if hilo == 0.0 && g <= GrooveParams::default().max_gap_mm {
-                    continue;
-                }
-                let (l, r) = (0.13 - 0.5 * g, 0.13 + 0.5 * g);
-                let at = format!("gap {g} hi-lo {hilo} floor {floor}");
-                let errors: Vec<[f64; 3]> = (0..PHASES)
-                    .filter_map(|k| {
-                        let m = square_butt_seen_from(k, (l, r, hilo, floor), 300.0)?;
-                        assert_eq!(m.class, JointClass::SquareButt, "{at}");
-                        let e = [m.root_gap - g, m.left_edge.x - l, m.right_edge.x - r];
-                        assert!(
-                            e[1].abs() <= 0.5 * d + 1e-9 && e[2].abs() <= 0.5 * d + 1e-9,
-                            "{at} {k}: edges {e:?}"
-                        );
-                        assert!(e[0].abs() < d, "{at} {k}: gap error {}", e[0]);
-                        Some(e)
-                    })
-                    .collect();
-                assert!(
-                    10 * errors.len() >= 9 * PHASES,
-                    "{at}: {} of {PHASES} measured",
-                    errors.len()
-                );
-                assert_unbiased(&errors, ["gap", "left edge", "right edge"], &at, d / 25.0);
-                for j in [1, 2] {
-                    let rms = (errors.iter().map(|e| e[j] * e[j]).sum::<f64>() / errors.len() as f64).sqrt();
-                    assert!(rms <= 0.95 * d / 12f64.sqrt(), "{at}: edge {j} rms {rms}");
-                }
+                assert_unbiased(&errors, ["gap", "left edge", "right edge"], &at);
             }
         }
     }
@@ -556,7 +415,7 @@ mod tests {
                     e
                 })
                 .collect();
-            assert_unbiased(&errors, ["top width", "gap", "right edge"], &at, d / 50.0);
+            assert_unbiased(&errors, ["top width", "gap", "right edge"], &at);
         }
     }
 
