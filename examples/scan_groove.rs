@@ -59,7 +59,9 @@ OPTIONS:
                             area_mm2, misalignment_mm (medians over the profiles; null when
                             no profile gave the value), profiles_measured, profiles: [per snap: class
                             (SingleV, SingleBevel, U; Fillet with corner_mm in the
-                            cross-section, included_angle_deg, bisector), the parameters,
+                            cross-section, included_angle_deg, bisector), class_undecided
+                            ({reason: root_under_fill, or: the other class} when a fill
+                            hides the root and the thickness is not seen), the parameters,
                             bottom_radius_mm, standard_errors, or error], seam: [per measured snap: root_mm,
                             smoothed_root_mm, centre_mm (robot base frame), tangent,
                             normal, bisector, off_seam], points, calibration: {camera (model,

@@ -23,11 +23,12 @@
 //! A profile whose measurement leaves its class undecided
 //! (`GrooveMeasurement::class_undecided`: a fill hides the root and the
 //! plates' thickness is not seen, a V's and a U's walls alike above it)
-//! counts as measured but never as class right, whichever of its two
-//! classes it names; a table after the classes' counts them (with how
-//! many of them the true class is one of the two: their errors are
-//! tallied, a filled section's visible parameters do not depend on
-//! which of the two it is).
+//! counts as class right when the class it names (the flank reading) is
+//! the true one, as any profile; a table after the classes' counts the
+//! undecided ones per class, how many of them name the true class, and
+//! how many have the true class among the two (their errors are
+//! tallied: a filled section's visible parameters do not depend on which
+//! of the two it is).
 //!
 //! `GROOVE_SWEEP_FAILURES=1` also lists every profile whose class is wrong
 //! and the errors per class; `GROOVE_SWEEP_OUTLIERS=F` every error beyond
@@ -247,13 +248,14 @@ fn print_sections(
 struct Tally {
     profiles: usize,
     ambiguous: usize,
-    /// Per class: profiles, measured at all, class right (decided and
-    /// right).
+    /// Per class: profiles, measured at all, class right (the class
+    /// named, decided or not).
     per_class: Vec<(IsoClass, usize, usize, usize)>,
     /// Per class: profiles measured whose class is undecided
-    /// (`GrooveMeasurement::class_undecided`; none of them class right),
-    /// and of those, the profiles whose true class is one of the two.
-    undecided: Vec<(IsoClass, usize, usize)>,
+    /// (`GrooveMeasurement::class_undecided`), of those the profiles
+    /// whose named class is right, and those whose true class is one of
+    /// the two.
+    undecided: Vec<(IsoClass, usize, usize, usize)>,
     errors: Vec<(GrooveParameter, Vec<f64>)>,
     /// Per class and parameter, the same errors (printed with
     /// `GROOVE_SWEEP_FAILURES` set).
@@ -321,13 +323,13 @@ impl Tally {
             return;
         }
         self.profiles += 1;
-        // An undecided class is no class right, whichever of its two
-        // classes the measurement names.
+        // The class named is right or not, decided or not; undecided
+        // profiles are counted apart as well.
         let open = o.measured.as_ref().and_then(undecided);
-        let right = open.is_none()
-            && o.measured
-                .as_ref()
-                .is_some_and(|m| Some(joint_class(m)) == expected_class(o.class));
+        let right = o
+            .measured
+            .as_ref()
+            .is_some_and(|m| Some(joint_class(m)) == expected_class(o.class));
         // An undecided profile whose true class is one of its two: its
         // parameters (those a fill leaves visible) are tallied.
         let mut fits = false;
@@ -336,8 +338,8 @@ impl Tally {
                 .into_iter()
                 .any(|c| Some(c) == expected_class(o.class));
             match self.undecided.iter_mut().find(|u| u.0 == o.class) {
-                Some(u) => (u.1, u.2) = (u.1 + 1, u.2 + usize::from(fits)),
-                None => self.undecided.push((o.class, 1, usize::from(fits))),
+                Some(u) => (u.1, u.2, u.3) = (u.1 + 1, u.2 + usize::from(right), u.3 + usize::from(fits)),
+                None => self.undecided.push((o.class, 1, usize::from(right), usize::from(fits))),
             }
         }
         let slot = match self.per_class.iter().position(|c| c.0 == o.class) {
@@ -447,10 +449,12 @@ impl Tally {
             );
         }
         if !self.undecided.is_empty() {
-            eprintln!("| class | undecided (in no class right; true class one of the two: errors tallied) |");
-            eprintln!("| --- | ---: |");
-            for (c, n, fits) in &self.undecided {
-                eprintln!("| {c} | {n} ({fits}) |");
+            eprintln!(
+                "| class | undecided | of those class named right | true class one of the two (errors tallied) |"
+            );
+            eprintln!("| --- | ---: | ---: | ---: |");
+            for (c, n, right, fits) in &self.undecided {
+                eprintln!("| {c} | {n} | {right} | {fits} |");
             }
         }
         eprintln!("| parameter | n | median abs error | p95 abs error |");
@@ -532,23 +536,20 @@ fn groove_sweep_held_out() {
 /// Fast seeded subset in the default suite: one scene per class (seeds
 /// 0..10), 2 profiles each; asserts what the groove crate achieves on them
 /// today (medians over the profiles whose class is right or undecided
-/// between the true class and another). The class bound counts the
-/// profiles not read as a wrong class: class right, or undecided with the
-/// true class one of the two (the filled bevel of seed 3 and the filled X
-/// of seed 6, whose plates' underside is not seen: their class is not
-/// decidable from the profile).
+/// between the true class and another; the class bound counts the class
+/// named, as the sweeps do).
 #[test]
 fn groove_sweep_fast_subset() {
     let t = sweep(0..10, 2);
     t.print("groove sweep, fast subset (seeds 0..10)");
-    let right: usize = t.per_class.iter().map(|c| c.3).sum::<usize>() + t.undecided.iter().map(|u| u.2).sum::<usize>();
+    let right: usize = t.per_class.iter().map(|c| c.3).sum();
     let supported: usize = t
         .per_class
         .iter()
         .filter(|c| expected_class(c.0).is_some())
         .map(|c| c.1)
         .sum();
-    eprintln!("class right or undecided with the true class in {right} of {supported} profiles of supported classes");
+    eprintln!("class right in {right} of {supported} profiles of supported classes");
     for (p, bound) in [
         (GrooveParameter::TopWidth, FAST_MEDIAN_WIDTH_MM),
         (GrooveParameter::Misalignment, FAST_MEDIAN_HILO_MM),

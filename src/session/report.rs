@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Isometry3;
 use serde_json::json;
-use weldscan_groove::{GrooveParameter, Joint, PointCloud, SeamReport};
+use weldscan_groove::{ClassUndecided, GrooveParameter, Joint, PointCloud, SeamReport};
 
 use super::{CalibrateParams, PlausibilityParams, Session, SessionOverrides, calibrate_session};
 use crate::Error;
@@ -207,6 +207,12 @@ impl GrooveRun {
                         let mut o = serde_json::Map::new();
                         o.insert("snap".into(), json!(snap));
                         o.insert("class".into(), json!(format!("{:?}", m.class)));
+                        if let Some(ClassUndecided::RootUnderFill { or }) = m.class_undecided() {
+                            o.insert(
+                                "class_undecided".into(),
+                                json!({"reason": "root_under_fill", "or": format!("{or:?}")}),
+                            );
+                        }
                         let mut se = serde_json::Map::new();
                         for p in GrooveParameter::ALL {
                             o.insert(p.key().into(), json!(m.value(p)));

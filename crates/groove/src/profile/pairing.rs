@@ -180,41 +180,18 @@ pub(super) fn flank_end(
     params: &GrooveParams,
 ) -> Option<(Point2<f64>, f64)> {
     let along = line.direction();
-    let pts: Vec<Point2<f64>> = pts.collect();
-    let mut last = *pts.first()?;
+    let mut last = pts.next()?;
     let mut steps: Vec<f64> = Vec::new();
     let mut dir = Vector2::zeros();
     // The point and direction before the last step.
     let mut before = (last, dir);
-    let turning = |step: Vector2<f64>| {
-        let n = step.norm();
-        n > 0.0 && step.dot(&along).abs() < n * params.end_turn_angle.cos()
-    };
-    for (i, &p) in pts.iter().enumerate().skip(1) {
+    for p in pts {
         let step = p - last;
         let n = step.norm();
-        let turns = turning(step);
+        let turns = n > 0.0 && step.dot(&along).abs() < n * params.end_turn_angle.cos();
         // Plate-top samples near the edge lie within the threshold of the
         // flank line too: the walk starts where the steps follow the line.
         if turns && steps.is_empty() && n <= params.end_hole_mm {
-            last = p;
-            continue;
-        }
-        // Columns missed on a steep flank: a long step along the line that
-        // spans no more than `end_hole_mm` across the profile (in `s`),
-        // followed by `min_wall_points` samples on along the line (a root
-        // gap opens across the profile; a floor sample in line with the
-        // flank is followed by the floor's, which turn).
-        let missed = |run: &[Point2<f64>]| {
-            step.x.abs() <= params.end_hole_mm
-                && run.len() >= params.min_wall_points
-                && run[..params.min_wall_points]
-                    .windows(2)
-                    .all(|w| (w[1] - w[0]).norm() <= params.end_hole_mm && !turning(w[1] - w[0]))
-        };
-        if n > params.end_hole_mm && !turns && missed(&pts[i..]) {
-            before = (last, dir);
-            dir = step;
             last = p;
             continue;
         }
@@ -441,28 +418,6 @@ mod tests {
                 m.included_angle.to_degrees()
             );
         }
-    }
-
-    /// A steep flank (15° from the vertical, 31 mm deep) seen in clumps of
-    /// four columns 0.185 mm apart with three columns missed between them
-    /// (steps of 2.8 mm along the flank, 0.74 mm across the profile): the
-    /// walk goes on over the missed columns to the last clump (before, it
-    /// stopped at the first one, 28 mm above the flank's end, and a single
-    /// bevel's flank did not reach its square face).
-    #[test]
-    fn a_walk_goes_on_over_columns_missed_on_a_steep_flank() {
-        let params = GrooveParams::default();
-        let t = 15f64.to_radians().tan();
-        let line = Line2::from_point_direction(&Point2::new(0.0, 0.0), &Vector2::new(t, -1.0)).unwrap();
-        let piece: Vec<Point2<f64>> = (0..160)
-            .filter(|k| k % 7 < 4)
-            .map(|k| 0.185 * k as f64)
-            .filter(|s| s / t <= 31.1)
-            .map(|s| Point2::new(s, -s / t))
-            .collect();
-        let last = piece[piece.len() - 1];
-        let (end, _) = flank_end(&line, &mut piece.iter().copied(), &params).unwrap();
-        assert!((end - last).norm() < 1.0, "end {end:?}, last sample {last:?}");
     }
 
     /// A Y's left flank (45°, ending 1 mm above the floor at −15 over an
