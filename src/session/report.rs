@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Isometry3;
 use serde_json::json;
-use weldscan_groove::{ClassUndecided, GrooveParameter, Joint, PointCloud, SeamReport};
+use weldscan_groove::{ClassUndecided, GrooveError, GrooveParameter, Joint, PointCloud, SeamReport};
 
 use super::{CalibrateParams, PlausibilityParams, Session, SessionOverrides, calibrate_session};
 use crate::Error;
@@ -194,38 +194,7 @@ impl GrooveRun {
             .profiles
             .iter()
             .enumerate()
-            .map(|(k, p)| {
-                let snap = ids[k];
-                match p {
-                    Ok(Joint::Fillet(f)) => {
-                        json!({"snap": snap, "class": "Fillet", "corner_mm": [f.corner.x, f.corner.y],
-                        "included_angle_deg": f.included_angle.to_degrees(), "bisector": [f.bisector.x, f.bisector.y],
-                        "standard_errors": {"corner_mm": f.corner_standard_error,
-                                            "included_angle_deg": f.included_angle_standard_error.to_degrees()}})
-                    }
-                    Ok(Joint::Groove(m)) => {
-                        let mut o = serde_json::Map::new();
-                        o.insert("snap".into(), json!(snap));
-                        o.insert("class".into(), json!(format!("{:?}", m.class)));
-                        if let Some(ClassUndecided::RootUnderFill { or }) = m.class_undecided() {
-                            o.insert(
-                                "class_undecided".into(),
-                                json!({"reason": "root_under_fill", "or": format!("{or:?}")}),
-                            );
-                        }
-                        let mut se = serde_json::Map::new();
-                        for p in GrooveParameter::ALL {
-                            o.insert(p.key().into(), json!(m.value(p)));
-                            if let Some(e) = m.standard_error(p) {
-                                se.insert(p.key().into(), json!(e));
-                            }
-                        }
-                        o.insert("standard_errors".into(), serde_json::Value::Object(se));
-                        serde_json::Value::Object(o)
-                    }
-                    Err(e) => json!({"snap": snap, "error": e.to_string()}),
-                }
-            })
+            .map(|(k, p)| profile_json(ids[k], p))
             .collect();
         let v3 = |v: &nalgebra::Vector3<f64>| [v.x, v.y, v.z];
         let seam: Vec<_> = r
@@ -285,5 +254,81 @@ impl GrooveRun {
             let _ = writeln!(s, "reference: {}", x.source);
         }
         s
+    }
+}
+
+/// One profile of `scan_groove --json`: its snap id, class and parameters
+/// (or its error).
+fn profile_json(snap: usize, p: &Result<Joint, GrooveError>) -> serde_json::Value {
+    match p {
+        Ok(Joint::Fillet(f)) => {
+            json!({"snap": snap, "class": "Fillet", "corner_mm": [f.corner.x, f.corner.y],
+            "included_angle_deg": f.included_angle.to_degrees(), "bisector": [f.bisector.x, f.bisector.y],
+            "standard_errors": {"corner_mm": f.corner_standard_error,
+                                "included_angle_deg": f.included_angle_standard_error.to_degrees()}})
+        }
+        Ok(Joint::Groove(m)) => {
+            let mut o = serde_json::Map::new();
+            o.insert("snap".into(), json!(snap));
+            o.insert("class".into(), json!(format!("{:?}", m.class)));
+            if let Some(ClassUndecided::RootUnderFill { or }) = m.class_undecided() {
+                o.insert(
+                    "class_undecided".into(),
+                    json!({"reason": "root_under_fill", "or": format!("{or:?}")}),
+                );
+            }
+            let mut se = serde_json::Map::new();
+            for p in GrooveParameter::ALL {
+                o.insert(p.key().into(), json!(m.value(p)));
+                if let Some(e) = m.standard_error(p) {
+                    se.insert(p.key().into(), json!(e));
+                }
+            }
+            o.insert("standard_errors".into(), serde_json::Value::Object(se));
+            serde_json::Value::Object(o)
+        }
+        Err(e) => json!({"snap": snap, "error": e.to_string()}),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Point2;
+    use weldscan_groove::{GrooveParams, measure_profile};
+
+    use super::*;
+
+    /// A groove 20 mm wide at the top, flanks 30° from the plate normal,
+    /// filled flat 8 mm deep, sampled every 0.19 mm; the plates 20 mm thick
+    /// on a table seen beyond ±45 mm, or with no support in view.
+    fn filled_v(table: bool) -> Joint {
+        let t = 30f64.to_radians().tan();
+        let pts: Vec<Point2<f64>> = (0..632)
+            .map(|k| -60.0 + 0.19 * k as f64)
+            .filter_map(|s: f64| {
+                let h = if s.abs() > 45.0 {
+                    table.then_some(-20.0)?
+                } else if s.abs() >= 10.0 {
+                    0.0
+                } else {
+                    (-(10.0 - s.abs()) / t).max(-8.0)
+                };
+                Some(Point2::new(s, h))
+            })
+            .collect();
+        Joint::Groove(measure_profile(&pts, &GrooveParams::default()).unwrap())
+    }
+
+    #[test]
+    fn an_undecided_class_is_in_the_profiles_json_and_a_decided_one_is_not() {
+        let open = profile_json(3, &Ok(filled_v(false)));
+        assert_eq!(open["snap"], 3);
+        assert_eq!(open["class"], "SingleV");
+        assert_eq!(open["class_undecided"]["reason"], "root_under_fill");
+        assert_eq!(open["class_undecided"]["or"], "U");
+        let decided = profile_json(4, &Ok(filled_v(true)));
+        assert_eq!(decided["class"], "SingleV");
+        assert!(decided.get("class_undecided").is_none(), "{decided}");
+        assert!(decided["top_width_mm"].as_f64().is_some_and(|w| (w - 20.0).abs() < 0.2));
     }
 }
