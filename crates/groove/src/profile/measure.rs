@@ -15,7 +15,7 @@ use super::rounded::{hidden_walls_groove, rounded_groove, rounded_under_fill};
 use super::square::{GapContents, split_tops_at_gaps, square_butt};
 use super::thickness::{Supports, supports_beside, underside};
 use super::{ClassUndecided, GrooveMeasurement, GrooveParams, JointClass, Segment, segment_profile};
-use crate::{GrooveError, GrooveParameter, NoGrooveReason};
+use crate::{GrooveError, GrooveParameter, NoGrooveReason, ThicknessUnseen};
 
 /// Measures the groove of one profile (points in the profile frame).
 ///
@@ -426,6 +426,28 @@ fn measure_pieces(
                 let d = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
                 se = propagated_errors(&lines, &key, &d);
                 (lines, d, thickness_unseen.or(unseen))
+            }
+        }
+        // The other way round: a support taken for lying too far below the
+        // lines' root (their flank ends found above the real ones, at a
+        // hole the walk down a flank stopped at) is checked again against
+        // the model's root, and taken if it passes there.
+        Some(m) if matches!(thickness_unseen, Some(ThicknessUnseen::SupportBelowGroove { .. })) => {
+            let check = Lines {
+                support: seen_beside,
+                ..lines
+            };
+            match underside(&check, &m.derived, params) {
+                (again, None) => {
+                    let lines = Lines {
+                        support: again,
+                        ..lines
+                    };
+                    let d = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
+                    se = propagated_errors(&lines, &key, &d);
+                    (lines, d, None)
+                }
+                _ => (lines, d, thickness_unseen),
             }
         }
         _ => (lines, d, thickness_unseen),
