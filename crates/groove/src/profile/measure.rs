@@ -70,29 +70,32 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
                 .flatten()
                 .ok_or(e)
         }),
-        // One flank a piece, the other too short to be one (a small
-        // double-V's upper V, a filled V's short walls): the square face
-        // of a single bevel is not seen from above, so a wall of samples
-        // standing where it would be, sloping by more than `flat_angle`
-        // from the square face's normal, is a flank. Measured with the
-        // short walls added, a two-flank groove whose bevels both exceed
-        // `flat_angle` is taken.
-        // A square butt whose gap holds a wall of samples from a top's edge
-        // (a bevel's steep flank whose upper samples were missed, lower
-        // than `top_band_mm`): measured with the walls added, a bevel or a
-        // V whose bevels exceed `flat_angle` is taken (a square face's
-        // samples make a wall within it: no groove opens).
-        Ok(m) if m.class == JointClass::SquareButt => Ok(with_short_walls(points, &segments, params)
-            .and_then(|more| measure_pieces(points, &more, strict, params).ok())
-            .filter(|b| {
-                matches!(b.class, JointClass::SingleBevel | JointClass::SingleV)
-                    && b.left_bevel.max(b.right_bevel) > params.flat_angle
-            })
-            .unwrap_or(m)),
-        Ok(m) if m.class == JointClass::SingleBevel => Ok(with_short_walls(points, &segments, params)
-            .and_then(|more| measure_pieces(points, &more, strict, params).ok())
-            .filter(|v| v.class == JointClass::SingleV && v.left_bevel.min(v.right_bevel) > params.flat_angle)
-            .unwrap_or(m)),
+        // Measured again with the short walls added (the steep or short
+        // walls no piece holds), a single bevel or a square butt may show
+        // the groove it is. One flank a piece, the other too short to be
+        // one (a small double-V's upper V, a filled V's short walls): the
+        // square face of a single bevel is not seen from above, so a wall
+        // of samples standing where it would be, sloping by more than
+        // `flat_angle` from the square face's normal, is a flank; a V
+        // whose bevels both exceed `flat_angle` is taken. A square butt
+        // whose gap holds a wall of samples from a top's edge (a bevel's
+        // steep flank whose upper samples were missed, lower than
+        // `top_band_mm`): a bevel or a V whose bevels exceed `flat_angle`
+        // is taken (a square face's samples make a wall within it: no
+        // groove opens).
+        Ok(m) if matches!(m.class, JointClass::SquareButt | JointClass::SingleBevel) => {
+            let takes = |w: &GrooveMeasurement| match m.class {
+                JointClass::SquareButt => {
+                    matches!(w.class, JointClass::SingleBevel | JointClass::SingleV)
+                        && w.left_bevel.max(w.right_bevel) > params.flat_angle
+                }
+                _ => w.class == JointClass::SingleV && w.left_bevel.min(w.right_bevel) > params.flat_angle,
+            };
+            Ok(with_short_walls(points, &segments, params)
+                .and_then(|more| measure_pieces(points, &more, strict, params).ok())
+                .filter(takes)
+                .unwrap_or(m))
+        }
         other => other,
     }
 }
@@ -130,7 +133,7 @@ fn measure_pieces(
 ) -> Result<GrooveMeasurement, GrooveError> {
     let no = GrooveError::no;
     // A rounded root (U, J) or a square butt (I) between neighbouring tops.
-    let (flat, top_list, _) = tops(segments, params)?;
+    let (flat, top_list, reference) = tops(segments, params)?;
     // The supports beside each pair of neighbouring tops, found once: the
     // rounded-root search, the square butt and the flank pair's
     // measurement (its tops are neighbours) all need them.
@@ -152,7 +155,17 @@ fn measure_pieces(
             let butt = top_list
                 .windows(2)
                 .zip(&supports)
-                .filter_map(|(w, &beside)| square_butt(points, segments, &flat, (w[0], w[1]), beside, contents, params))
+                .filter_map(|(w, &beside)| {
+                    square_butt(
+                        points,
+                        segments,
+                        (&flat, reference),
+                        (w[0], w[1]),
+                        beside,
+                        contents,
+                        params,
+                    )
+                })
                 .max_by(|a, b| a.root_gap.total_cmp(&b.root_gap));
             return butt.ok_or_else(|| missing_parts(segments, params).map_or(e, no));
         }
@@ -407,50 +420,42 @@ fn measure_pieces(
     // a hole (a root gap wider than `min_root_gap_mm`, no floor seen) shows
     // plates on bars instead: each support taken is checked again against
     // the model's root and kept only if it still passes.
+    // The other way round: a support set aside for lying too far below
+    // the lines' root (their flank ends found above the real ones, at a
+    // hole the walk down a flank stopped at) is checked again against the
+    // model's root, and taken if it passes there.
     let hole = |g: f64, floor: Option<Line2>| g > params.min_root_gap_mm && floor.is_none();
-    let (lines, d, thickness_unseen) = match &fitted {
+    let check = Lines {
+        support: seen_beside,
+        ..lines
+    };
+    let recheck = |model: &Derived| underside(&check, model, params);
+    let changed = match &fitted {
         Some(m) if hole(m.derived.root_gap, m.floor.or(lines.floor)) && !hole(d0.root_gap, lines.floor) => {
-            let check = Lines {
-                support: seen_beside,
-                ..lines
-            };
-            let (again, unseen) = underside(&check, &m.derived, params);
+            let (again, unseen) = recheck(&m.derived);
             let kept = (
                 lines.support.0.filter(|_| again.0.is_some()),
                 lines.support.1.filter(|_| again.1.is_some()),
             );
-            if kept == lines.support {
-                (lines, d, thickness_unseen)
-            } else {
-                let lines = Lines { support: kept, ..lines };
-                let d = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
-                se = propagated_errors(&lines, &key, &d);
-                (lines, d, thickness_unseen.or(unseen))
-            }
+            Some((kept, thickness_unseen.or(unseen)))
         }
-        // The other way round: a support taken for lying too far below the
-        // lines' root (their flank ends found above the real ones, at a
-        // hole the walk down a flank stopped at) is checked again against
-        // the model's root, and taken if it passes there.
         Some(m) if matches!(thickness_unseen, Some(ThicknessUnseen::SupportBelowGroove { .. })) => {
-            let check = Lines {
-                support: seen_beside,
-                ..lines
-            };
-            match underside(&check, &m.derived, params) {
-                (again, None) => {
-                    let lines = Lines {
-                        support: again,
-                        ..lines
-                    };
-                    let d = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
-                    se = propagated_errors(&lines, &key, &d);
-                    (lines, d, None)
-                }
-                _ => (lines, d, thickness_unseen),
+            match recheck(&m.derived) {
+                (again, None) => Some((again, None)),
+                _ => None,
             }
         }
-        _ => (lines, d, thickness_unseen),
+        _ => None,
+    }
+    .filter(|(support, _)| *support != lines.support);
+    let (lines, d, thickness_unseen) = match changed {
+        Some((support, unseen)) => {
+            let lines = Lines { support, ..lines };
+            let d = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
+            se = propagated_errors(&lines, &key, &d);
+            (lines, d, unseen)
+        }
+        None => (lines, d, thickness_unseen),
     };
     // Hi-lo, thickness and the flank angles stay the lines' (tops and
     // flanks fitted to all their points; the model sees a thinned set).
@@ -605,6 +610,15 @@ mod tests {
             })
         });
         measure_profile(&pts, &GrooveParams::default()).unwrap()
+    }
+
+    /// `pts` measured as a single bevel whose (left) bevel lies within `tol`
+    /// of `deg` degrees.
+    fn assert_single_bevel(pts: &[Point2<f64>], deg: f64, tol: f64) {
+        let got = measure_profile(pts, &GrooveParams::default()).unwrap();
+        assert_eq!(got.class, JointClass::SingleBevel);
+        let b = got.left_bevel.to_degrees();
+        assert!((b - deg).abs() < tol, "bevel {b}");
     }
 
     /// The depth within 0.1 mm, the gap within 0.2 and the root face within
@@ -778,13 +792,7 @@ mod tests {
                 -0.5
             })
         });
-        let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
-        assert_eq!(got.class, JointClass::SingleBevel);
-        assert!(
-            (got.left_bevel.to_degrees() - 24.0).abs() < 0.5,
-            "bevel {}",
-            got.left_bevel.to_degrees()
-        );
+        assert_single_bevel(&pts, 24.0, 0.5);
     }
 
     /// A square butt (4.9 mm gap over a hole, the tops level) whose gap
@@ -825,13 +833,7 @@ mod tests {
                 Some(0.3)
             }
         });
-        let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
-        assert_eq!(got.class, JointClass::SingleBevel);
-        assert!(
-            (got.left_bevel.to_degrees() - 16.0).abs() < 2.0,
-            "bevel {}",
-            got.left_bevel.to_degrees()
-        );
+        assert_single_bevel(&pts, 16.0, 2.0);
     }
 
     /// A groove 20 mm wide at the top filled flat 8 mm deep, its flanks

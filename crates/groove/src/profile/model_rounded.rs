@@ -541,6 +541,14 @@ mod tests {
     use super::super::template::testing::{normal, ray_profile};
     use super::*;
 
+    /// A U whose edges are both fitted (none held).
+    fn free_u(floor: bool) -> RoundedShape {
+        RoundedShape::U {
+            floor,
+            held: (None, None),
+        }
+    }
+
     fn settings() -> FitSettings {
         FitSettings {
             cauchy_mm: 0.1,
@@ -570,20 +578,8 @@ mod tests {
 
     #[test]
     fn u_and_j_models_are_recovered_exactly_from_their_own_samples() {
-        recovers(
-            RoundedShape::U {
-                floor: true,
-                held: (None, None),
-            },
-            &U,
-        );
-        recovers(
-            RoundedShape::U {
-                floor: false,
-                held: (None, None),
-            },
-            &U[..10],
-        );
+        recovers(free_u(true), &U);
+        recovers(free_u(false), &U[..10]);
         // A J whose square face is the right plate's at s = 1.5 (edge
         // height 0.3), over a hole; its mirror over a floor.
         let right = RoundedShape::J {
@@ -607,13 +603,7 @@ mod tests {
     #[test]
     fn derived_values_of_a_u_are_its_iso_dimensions() {
         // Symmetric U: walls 10°, R 5, root face 1.5 below the bottoms.
-        let m = RoundedModel::new(
-            RoundedShape::U {
-                floor: true,
-                held: (None, None),
-            },
-            1.0,
-        );
+        let m = RoundedModel::new(free_u(true), 1.0);
         let beta = 10f64.to_radians();
         let p = [-9.0, 0.0, 9.0, 0.0, 0.0, 0.0, beta, beta, 5.0, -18.0, -19.5];
         let v = m.values(&p).unwrap();
@@ -663,13 +653,7 @@ mod tests {
         // times the scatter), 60 seeded draws: the reported standard errors
         // of width, depth, gap and R are within a factor 1.5 of the draws'
         // standard deviations.
-        let m = RoundedModel::new(
-            RoundedShape::U {
-                floor: true,
-                held: (None, None),
-            },
-            1.0,
-        );
+        let m = RoundedModel::new(free_u(true), 1.0);
         let clean = ray_profile(&m, &U, 0.1);
         let mut state = 0x9E37_79B9_7F4A_7C15u64;
         let (mut values, mut errors) = (Vec::new(), Vec::new());
@@ -700,13 +684,7 @@ mod tests {
 
     #[test]
     fn parameters_outside_the_domain_give_no_chains() {
-        let m = RoundedModel::new(
-            RoundedShape::U {
-                floor: false,
-                held: (None, None),
-            },
-            1.0,
-        );
+        let m = RoundedModel::new(free_u(false), 1.0);
         let mut p = U[..10].to_vec();
         p[8] = -1.0;
         assert!(m.chains(&p).is_none());

@@ -73,11 +73,12 @@ pub(super) enum GapContents {
 /// is the floor seen through the gap
 /// (the support under the plates) or the thickness to the support beside
 /// them; neither seen (the gap a hole, nothing beside): depth and area
-/// unknown. `supports` as for [`rounded_groove`].
+/// unknown. `flat` and `reference` are the pieces' flatness and their flat
+/// slope, as [`tops`] gives them; `supports` as for [`rounded_groove`].
 pub(super) fn square_butt(
     points: &[Point2<f64>],
     segments: &[Segment],
-    flat: &[bool],
+    (flat, reference): (&[bool], f64),
     (l, r): (usize, usize),
     supports: Supports,
     contents: GapContents,
@@ -85,7 +86,6 @@ pub(super) fn square_butt(
 ) -> Option<GrooveMeasurement> {
     // Inclined pieces inside the gap (a crowned bead's sides) are gap
     // contents; a flank from a top's edge is no square face.
-    let reference = tops(segments, params).ok()?.2;
     if edge_flanks(segments, flat, (l, r), reference, params) != (None, None) {
         return None;
     }
