@@ -875,6 +875,33 @@ pub(super) fn rounded_groove(
             m.standard_errors.set(GrooveParameter::RootFace, None);
         }
     }
+    // A U whose walls both show no sample: each wall's angle is the
+    // tangent from its edge, known to a column (`HeldEdge`), so off by up
+    // to half a sample spacing over the wall's height, the two sides'
+    // errors independent (each edge has its own sampling phase). ISO
+    // 9692-1 gives the U one `β`: both walls take the two angles' mean
+    // weighted by their walls' squared heights (the inverse of each
+    // angle's variance), with its standard error.
+    if let (Some(x), Some(y), Some(_), Some(_)) = (left, right, held_l, held_r) {
+        let height = |arc: &Arc, edge: Point2<f64>| (edge - arc.tangent).dot(&a.up).max(0.0);
+        let (wl, wr) = (height(&x, m.left_edge).powi(2), height(&y, m.right_edge).powi(2));
+        if wl + wr > 0.0 {
+            let (wl, wr) = (wl / (wl + wr), wr / (wl + wr));
+            let beta = wl * m.left_bevel + wr * m.right_bevel;
+            let se = |p: GrooveParameter| m.standard_errors.get(p);
+            let beta_se = se(GrooveParameter::LeftBevel)
+                .zip(se(GrooveParameter::RightBevel))
+                .map(|(l, r)| (wl * l).hypot(wr * r));
+            (m.left_bevel, m.right_bevel, m.included_angle) = (beta, beta, 2.0 * beta);
+            for (p, k) in [
+                (GrooveParameter::LeftBevel, 1.0),
+                (GrooveParameter::RightBevel, 1.0),
+                (GrooveParameter::IncludedAngle, 2.0),
+            ] {
+                m.standard_errors.set(p, beta_se.map(|e| k * e));
+            }
+        }
+    }
     Some(m)
 }
 
@@ -1272,6 +1299,57 @@ mod tests {
             assert!(err.abs() < bound, "{side} bevel error {err}° (bound {bound}°)");
         }
         assert!((m.top_width - 2.0 * edge).abs() < step, "width {}", m.top_width);
+    }
+
+    /// An empty U (walls 9°, R 5, bottoms 14 mm deep and 1.2 mm apart over
+    /// a floor 0.1 mm lower) whose walls show no sample, sampled with
+    /// 0.01 mm of noise every `step` ≈ 0.185 mm, chosen so that the edges
+    /// lie a whole number of spacings apart: the left edge 0.95 of a
+    /// spacing beyond its top's last sample, the right top's first sample
+    /// 0.05 of a spacing beyond its edge. Held half a spacing beyond
+    /// (before) those samples, the left edge lies 0.45 of a spacing
+    /// outside its true place and the right one as far inside: each
+    /// wall's angle alone is off by about that over the wall's height,
+    /// the two in opposite directions (before: +0.61° and −0.35°, the
+    /// bound 0.54°). Their mean, weighted by the walls' squared heights, is
+    /// the U's one `β` (ISO 9692-1): +0.14° on both walls (within 0.3 of
+    /// the bound), the included angle as before (+0.27°, the width right).
+    #[test]
+    fn a_u_whose_walls_show_no_sample_takes_the_mean_of_its_walls_angles() {
+        let (beta, r, depth, half_gap) = (9f64.to_radians(), 5.0, 14.0, 0.6);
+        let (cx, cy) = (-half_gap, -depth + r);
+        let (tx, ty) = (cx - r * beta.cos(), cy - r * beta.sin());
+        let edge = -(tx + ty * beta.tan());
+        let tangent = -tx;
+        let step = 2.0 * edge / (2.0 * edge / 0.185).round();
+        let first = -(edge + 0.95 * step) - step * (40.0 / step).floor();
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        let pts: Vec<Point2<f64>> = (0..)
+            .map(|k| first + step * k as f64)
+            .take_while(|s| *s < 40.0)
+            .filter_map(|s: f64| {
+                let a = s.abs();
+                let h = if a >= edge - 1e-9 {
+                    Some(0.0)
+                } else if a > tangent - 0.3 {
+                    None
+                } else if a > half_gap {
+                    Some(cy - (r * r - (a - half_gap).powi(2)).sqrt())
+                } else {
+                    Some(-depth - 0.1)
+                };
+                h.map(|h| Point2::new(777.0 + s, 300.0 + h + 0.01 * normal(&mut state)))
+            })
+            .collect();
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::U);
+        let bound = (0.5 * step / -ty).to_degrees();
+        for (side, b) in [("left", m.left_bevel), ("right", m.right_bevel)] {
+            let err = (b - beta).to_degrees();
+            assert!(err.abs() < 0.3 * bound, "{side} bevel error {err}° (bound {bound}°)");
+        }
+        let inc = (m.included_angle - 2.0 * beta).to_degrees();
+        assert!(inc.abs() < 0.6 * bound, "included angle error {inc}°");
     }
 
     /// An empty J (t 20, R 5, wall 10°, J face at −1, square face at +1,
