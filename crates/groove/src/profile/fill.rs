@@ -175,7 +175,11 @@ fn at_centre(poly: &[Point2<f64>], top: &Line2, centre: Point2<f64>) -> Point2<f
 /// face. A partly filled bevel's flank ends on the fill, not at the root.
 /// Samples within `line_threshold_mm` of the face's top are that top's
 /// own, left out of its piece at the edge (the face is put at the piece's
-/// end): no fill.
+/// end): no fill. A sample that rises from the one before it (towards
+/// the face) by more than the line threshold and more than its step
+/// across (steeper than 45°, more wall than fill), off the face's line by
+/// more than the threshold, stands on a wall over the fill: the fill
+/// meets that wall (a U's), not a square face.
 pub(super) fn fill_reaches_face(
     points: &[Point2<f64>],
     end: Point2<f64>,
@@ -202,7 +206,15 @@ pub(super) fn fill_reaches_face(
         .collect::<Vec<_>>()
         .windows(2)
         .all(|w| (w[1].x - w[0].x).abs() <= params.end_hole_mm);
+    // A wall standing over the fill (seen at a sample or two below its
+    // edge), not the square face.
+    let wall = between.windows(2).any(|w| {
+        let run = (face.signed_distance(&w[0]).abs() - face.signed_distance(&w[1]).abs()).abs();
+        let rise = (w[1] - w[0]).dot(&top.normal) * top.normal.y.signum();
+        rise > params.line_threshold_mm.max(run) && face.signed_distance(&w[1]).abs() > params.line_threshold_mm
+    });
     joined
+        && !wall
         && between.iter().all(below)
         && between
             .last()

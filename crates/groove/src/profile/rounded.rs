@@ -1248,6 +1248,45 @@ mod tests {
         }
     }
 
+    /// A U (walls 12°, edges at ±7) filled flat 8 mm deep, plates 20 mm
+    /// thick on a table seen beyond ±30 mm, sampled every 0.2 mm: the left
+    /// wall shows six samples below its edge (a short wall, fewer than a
+    /// piece), the right wall one, 4.2 mm below its edge and 0.9 mm inside
+    /// its normal, the fill is seen from 0.2 mm off each wall's foot. Read
+    /// from the left wall and a square face under the right edge, the fill
+    /// and that one sample reach the face (within `end_hole_mm`): before, a
+    /// J (the left wall's line passes the underside 9.8 mm from the face).
+    /// The sample rises from the fill's last one by 3.8 mm over 1.0 mm: a
+    /// wall over the fill, no square face; a U read from where the fill
+    /// meets its walls.
+    #[test]
+    fn a_wall_sample_over_a_fill_is_no_square_face() {
+        let tan = 12f64.to_radians().tan();
+        let foot = 7.0 - 8.0 * tan;
+        let pts: Vec<Point2<f64>> = (0..400)
+            .map(|k| -39.9 + 0.2 * k as f64)
+            .filter_map(|s: f64| {
+                let wall = (7.0 - s.abs()) / tan;
+                let h = if s.abs() > 30.0 {
+                    Some(-20.0)
+                } else if s.abs() >= 7.0 {
+                    Some(0.0)
+                } else if (-7.0..-5.8).contains(&s) || (6.0..6.2).contains(&s) {
+                    Some(-wall)
+                } else if s.abs() < foot - 0.2 {
+                    Some(-8.0)
+                } else {
+                    None
+                };
+                h.map(|h| Point2::new(s, h))
+            })
+            .collect();
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::U);
+        assert!((m.fill_surface().unwrap().depth - 8.0).abs() < 1e-9);
+        assert!((m.top_width - 14.0).abs() < 0.2, "width {}", m.top_width);
+    }
+
     /// An empty U (walls 9°, R 5, its arcs' bottoms 14 mm deep and 1.2 mm
     /// apart over a floor 0.1 mm lower) whose walls show no sample (in the
     /// view's shadow with the arcs' first 0.3 mm: each top's last sample,
