@@ -10,7 +10,7 @@ use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upwar
 use super::model::{Start, fit_models};
 use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
-use super::root::{end_at_floor_edge, flat_floor, narrow_gap_floor, u_bottom};
+use super::root::{columns_missed_between, end_at_floor_edge, flat_floor, narrow_gap_floor, u_bottom};
 use super::rounded::{hidden_walls_groove, rounded_groove, rounded_under_fill};
 use super::square::{GapContents, split_tops_at_gaps, square_butt};
 use super::thickness::{Supports, supports_beside, underside};
@@ -246,7 +246,10 @@ fn measure_pieces(
     // walked end is no such sample (the walk stopped early; a flank's
     // samples make no flat floor). At least three samples seen through the gap
     // prove one of any width (a V's solid root shows nothing below its
-    // flank ends); a hole proves one wider than `min_root_gap_mm`. The ends
+    // flank ends); a hole proves one wider than `min_root_gap_mm`, or one
+    // of any width when it holds no sample and at least two columns went
+    // unseen between the ends (`columns_missed_between`: the rays passed
+    // into the gap; a V's flanks without a gap meet). The ends
     // lie at one level but for the hi-lo (each plate's root face may lie as
     // far off the other's as its top: an X's halves are each half their
     // plate).
@@ -270,7 +273,8 @@ fn measure_pieces(
             let gap = (b - a).dot(&segments[l].line.direction());
             let mid = nalgebra::center(&a, &b);
             let hilo = segments[r].line.signed_distance(&segments[l].line.project(&mid)).abs();
-            ((gap_size(gap) || (inside.len() >= 3 && gap > 0.0 && gap <= params.max_root_gap_mm))
+            let seen_gap = inside.len() >= 3 || (inside.is_empty() && columns_missed_between(points, a, b));
+            ((gap_size(gap) || (seen_gap && gap > 0.0 && gap <= params.max_root_gap_mm))
                 && (b - a).dot(&up).abs() <= thr + sa.max(sb) + hilo
                 && !between)
                 .then_some(floor)
@@ -660,6 +664,31 @@ mod tests {
         assert_eq!(got.class, JointClass::SingleV);
         assert!((got.root_gap - g).abs() < 0.2, "gap {}", got.root_gap);
         assert!((got.depth - 5.5).abs() < 0.1, "depth {}", got.depth);
+    }
+
+    /// A Y (20° bevels, 12 mm deep) whose root faces stand 0.45 mm apart
+    /// over a hole: nothing is seen through the gap, narrower than
+    /// `min_root_gap_mm`, but its two or three columns are missed between
+    /// the flank ends, where a V's flanks meet. The ends are a root gap:
+    /// depth 12, the gap to a sample (before: the flanks' crossing 0.62 mm
+    /// lower, gap 0).
+    #[test]
+    fn a_y_whose_narrow_gap_hides_columns_keeps_its_root_faces() {
+        let (t, g, depth) = (20f64.to_radians().tan(), 0.45, 12.0);
+        let edge = 0.5 * g + depth * t;
+        let pts = rays(|s| {
+            if s.abs() >= edge {
+                Some(0.0)
+            } else if s.abs() > 0.5 * g {
+                Some(-(edge - s.abs()) / t)
+            } else {
+                None
+            }
+        });
+        let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(got.class, JointClass::SingleV);
+        assert!((got.root_gap - g).abs() < 0.2, "gap {}", got.root_gap);
+        assert!((got.depth - depth).abs() < 0.1, "depth {}", got.depth);
     }
 
     /// A Y (37.5° bevels, 1.5 mm root faces, 2.15 mm gap) on a table 30 mm

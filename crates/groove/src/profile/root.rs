@@ -1,7 +1,7 @@
 //! The root region: the floor seen in a narrow gap, a U's rounded bottom.
 
 use nalgebra::{Point2, Unit, Vector2};
-use weldscan_geometry::{Line2, fit_line2_tls};
+use weldscan_geometry::{Line2, fit_line2_tls, median};
 
 use super::circle::fit_circle;
 use super::lines::{Project, angle_between, upward};
@@ -100,6 +100,30 @@ pub(super) fn end_at_floor_edge(
         .all(|p| flank.signed_distance(p).abs() <= thr || floor.signed_distance(p).abs() <= thr);
     (h(&candidate) < h(&end) - thr - step && rise >= -thr && rise <= params.max_root_face_mm && clear)
         .then_some(candidate)
+}
+
+/// Whether the columns between two flank ends `a` and `b` (`a` the
+/// lower `s`) went unseen: the samples nearest the ends on either side lie
+/// farther apart along `s` than two and a half times the `s` spacing of
+/// the samples next to them (at least two columns missed). The rays of
+/// those columns passed between the flanks into a gap (a narrow root gap
+/// over a hole or over root faces not seen); the flanks of a V without a
+/// gap meet, and their columns run on from one flank to the other.
+pub(super) fn columns_missed_between(points: &[Point2<f64>], a: Point2<f64>, b: Point2<f64>) -> bool {
+    let mut left: Vec<f64> = points.iter().map(|p| p.x).filter(|&x| x <= a.x).collect();
+    let mut right: Vec<f64> = points.iter().map(|p| p.x).filter(|&x| x >= b.x).collect();
+    left.sort_by(|p, q| q.total_cmp(p));
+    right.sort_by(f64::total_cmp);
+    let (Some(&xl), Some(&xr)) = (left.first(), right.first()) else {
+        return false;
+    };
+    let mut steps: Vec<f64> = left
+        .windows(2)
+        .take(5)
+        .chain(right.windows(2).take(5))
+        .map(|w| (w[1] - w[0]).abs())
+        .collect();
+    median(&mut steps).is_some_and(|ds| ds > 0.0 && xr - xl > 2.5 * ds)
 }
 
 /// The line through floor points: at least three, RMS within the line
