@@ -478,3 +478,62 @@ fn session_sweep_fast() {
         );
     }
 }
+
+/// Why every J session's top width and gap were short (round 12): no
+/// bias. The square face's top edge is not seen from above; the groove
+/// crate puts it half a sample spacing beyond the plate top's first
+/// sample, an error within half a spacing (0.185 mm here) set by where the
+/// edge falls between two columns. A session's three snaps of a straight,
+/// plain seam see the same section through the same columns (the same
+/// measurement to 1e-9), so its median is one profile's error; over J
+/// scenes the edge's error spreads over ± half a spacing about zero.
+/// Measured against the ray-cast edge in the laser plane (the section's
+/// edge line crossing the plane), from the exact rig's ray-cast points.
+#[test]
+fn j_square_face_edge_is_within_half_a_spacing_and_unbiased() {
+    use nalgebra::{Point2, Point3, Vector3};
+    use weldscan::groove::{GrooveParams, ProfileFrame, measure_profile};
+    use weldscan::sim::{Rig, scan_workpiece, scene_view};
+    let rig = Rig::rig_2019();
+    let frame = ProfileFrame::new(&rig.laser_plane);
+    let mut errors = Vec::new();
+    for seed in 0..24 {
+        let w = iso_scene(IsoClass::J, 3, seed, true).unwrap();
+        let scan = scan_workpiece(&rig, &w, &scene_view(&w, 3, 5.0, seed)).unwrap();
+        let mut per_snap = Vec::new();
+        for (snap, t) in scan.snaps.iter().zip(&scan.truth) {
+            let camera_from_section = (snap.base_from_flange * rig.flange_from_camera).inverse()
+                * scan.base_from_workpiece
+                * w.seam.workpiece_from_section(t.s);
+            // The section's right (square face) edge, a line along the
+            // seam, where it crosses the laser plane.
+            let p0 = camera_from_section * Point3::new(t.right_edge.x, 0.0, t.right_edge.y);
+            let d = camera_from_section * Vector3::y();
+            let n = rig.laser_plane.normal.into_inner();
+            let edge = frame.to_2d(&(p0 + d * ((rig.laser_plane.distance - n.dot(&p0.coords)) / n.dot(&d))));
+            let pts: Vec<Point2<f64>> = snap
+                .image
+                .truth
+                .iter()
+                .flatten()
+                .map(|c| frame.to_2d(&c.point_camera))
+                .collect();
+            let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+            per_snap.push(m.right_edge.x - edge.x);
+        }
+        assert!(
+            per_snap.iter().all(|e| (e - per_snap[0]).abs() < 1e-9),
+            "seed {seed}: snaps {per_snap:?}"
+        );
+        errors.push(per_snap[0]);
+    }
+    let mean = errors.iter().sum::<f64>() / errors.len() as f64;
+    let worst = errors.iter().fold(0.0f64, |a, e| a.max(e.abs()));
+    eprintln!(
+        "J square face edge: mean {mean:+.4} mm, worst {worst:.4} over {}",
+        errors.len()
+    );
+    assert!(worst < 0.5 * 0.19, "worst {worst}");
+    assert!(mean.abs() < 0.03, "mean {mean}");
+    assert!(errors.iter().any(|&e| e > 0.05) && errors.iter().any(|&e| e < -0.05));
+}

@@ -247,8 +247,8 @@ fn measure_pieces(
     // samples make no flat floor). At least three samples seen through the gap
     // prove one of any width (a V's solid root shows nothing below its
     // flank ends); a hole proves one wider than `min_root_gap_mm`, or one
-    // of any width when it holds no sample and at least two columns went
-    // unseen between the ends (`columns_missed_between`: the rays passed
+    // of any width when it holds no sample and columns went unseen
+    // between the ends (`columns_missed_between`: the rays passed
     // into the gap; a V's flanks without a gap meet). The ends
     // lie at one level but for the hi-lo (each plate's root face may lie as
     // far off the other's as its top: an X's halves are each half their

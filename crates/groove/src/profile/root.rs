@@ -104,8 +104,9 @@ pub(super) fn end_at_floor_edge(
 
 /// Whether the columns between two flank ends `a` and `b` (`a` the
 /// lower `s`) went unseen: the samples nearest the ends on either side lie
-/// farther apart along `s` than two and a half times the `s` spacing of
-/// the samples next to them (at least two columns missed). The rays of
+/// farther apart along `s` than one and a half times the `s` spacing of
+/// the samples next to them (a column missed, as a flank walk's step over
+/// missed samples in `flank_end`). The rays of
 /// those columns passed between the flanks into a gap (a narrow root gap
 /// over a hole or over root faces not seen); the flanks of a V without a
 /// gap meet, and their columns run on from one flank to the other.
@@ -123,7 +124,7 @@ pub(super) fn columns_missed_between(points: &[Point2<f64>], a: Point2<f64>, b: 
         .chain(right.windows(2).take(5))
         .map(|w| (w[1] - w[0]).abs())
         .collect();
-    median(&mut steps).is_some_and(|ds| ds > 0.0 && xr - xl > 2.5 * ds)
+    median(&mut steps).is_some_and(|ds| ds > 0.0 && xr - xl > 1.5 * ds)
 }
 
 /// The line through floor points: at least three, RMS within the line
