@@ -213,13 +213,17 @@ fn measure_pieces(
     });
     // A walk that stopped above the floor seen through the gap (a hole in
     // the flank) ends where that floor begins on its side.
-    let (end_l, end_r) = match (end_l, end_r) {
+    let floor_edges = match (end_l, end_r) {
         (Some(a), Some(b)) => (
-            Some(end_at_floor_edge(points, &flank_l, a, b.0, &segments[l].line, params).map_or(a, |e| (e, a.1))),
-            Some(end_at_floor_edge(points, &flank_r, b, a.0, &segments[l].line, params).map_or(b, |e| (e, b.1))),
+            end_at_floor_edge(points, &flank_l, a.0, b.0, &segments[l].line, params),
+            end_at_floor_edge(points, &flank_r, b.0, a.0, &segments[l].line, params),
         ),
-        ends => ends,
+        _ => (None, None),
     };
+    let (end_l, end_r) = (
+        end_l.map(|a| floor_edges.0.map_or(a, |e| (e, a.1))),
+        end_r.map(|b| floor_edges.1.map_or(b, |e| (e, b.1))),
+    );
     // A single bevel's flank ends on the floor seen in its narrow gap when
     // its last sample lies within a sample spacing of it (else the floor
     // lies below a root face).
@@ -410,6 +414,7 @@ fn measure_pieces(
                 derived: &d,
                 tops: (&segments[l], &segments[r]),
                 flanks: (fl.map(|k| &segments[k]), fr.map(|k| &segments[k])),
+                floor_edges,
             };
             fit_models(points, &start, params)
         })

@@ -27,9 +27,10 @@ use weldscan_geometry::Line2;
 
 use super::derive::{Derived, Lines, derive};
 use super::errors::{PROPAGATED, propagated_values};
-use super::lines::{Project, upward};
+use super::lines::{Project, sample_spacing, upward};
 use super::measurement::ParameterValues;
 use super::pairing::flank_end;
+use super::root::ends_at_one_level;
 use super::template::{Chains, Extent, FitSettings, Template, TemplateFit, fit_template};
 use super::{GrooveParams, Segment};
 
@@ -409,6 +410,9 @@ pub(super) struct Start<'a> {
     pub(super) tops: (&'a Segment, &'a Segment),
     /// Left and right flank pieces (`None`: a square face).
     pub(super) flanks: (Option<&'a Segment>, Option<&'a Segment>),
+    /// The flanks' walked lower ends moved down to where the floor seen
+    /// through the gap begins (`end_at_floor_edge`), when they were.
+    pub(super) floor_edges: (Option<Point2<f64>>, Option<Point2<f64>>),
 }
 
 /// Fits the candidate models of the joint the lines show and returns the
@@ -462,10 +466,29 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
     let mut add = |shape: Shape, derived: &Derived, floor: Option<f64>| {
         candidates.push((shape, start(&shape, derived, lines, floor)));
     };
+    // Two flanks' ends at one level where one stopped over a hole
+    // (`ends_at_one_level`).
+    let one_level = |(a, b): (Point2<f64>, Point2<f64>), fl: &Segment, fr: &Segment| {
+        let spacing = |sg: &Segment| sample_spacing(&sg.points).unwrap_or(0.0);
+        ends_at_one_level(
+            points,
+            (&lines.flank_l, &lines.flank_r),
+            (a, b),
+            up,
+            d.misalignment,
+            (spacing(fl), spacing(fr)),
+            params,
+        )
+    };
     match s.flanks {
-        (Some(_), Some(_)) if d.ends.is_some() => {
-            let f = floor_of(d.ends?);
-            add(Shape::Gap { floor: f.is_some() }, d, f);
+        (Some(fl), Some(fr)) if d.ends.is_some() => {
+            let ends = one_level(d.ends?, fl, fr);
+            let g = Derived {
+                ends: Some(ends),
+                ..d.clone()
+            };
+            let f = floor_of(ends);
+            add(Shape::Gap { floor: f.is_some() }, &g, f);
         }
         (Some(fl), Some(fr)) => {
             // Flanks meet only where that is seen: a V whose root has no
@@ -477,9 +500,20 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
             if root_seen {
                 add(Shape::V, d, None);
             }
-            let ends = (
-                lines.flank_l.project(fl.points.last()?),
-                lines.flank_r.project(fr.points.first()?),
+            // Each flank's end: its piece's lowest point, or lower where
+            // its walk was moved down to the floor's edge (past samples no
+            // piece holds: a hole in the flank), at one level.
+            let lower = |p: Point2<f64>, edge: Option<Point2<f64>>| match edge {
+                Some(e) if up.dot(&e.coords) < up.dot(&p.coords) => e,
+                _ => p,
+            };
+            let ends = one_level(
+                (
+                    lower(lines.flank_l.project(fl.points.last()?), s.floor_edges.0),
+                    lower(lines.flank_r.project(fr.points.first()?), s.floor_edges.1),
+                ),
+                fl,
+                fr,
             );
             let g = Derived {
                 ends: Some(ends),
@@ -744,6 +778,39 @@ mod tests {
         }
     }
 
+    /// A V through a 15 mm plate on bars (30° bevels, a 2 mm root gap, no
+    /// root face: nothing seen below the flanks) in vertical rays every
+    /// 0.2 mm, at several column phases, the right flank's last 3 mm not
+    /// seen (a steep flank misses samples near the root). Its end is put at
+    /// the left one's level: depth 15 within 0.4 mm (the left flank's
+    /// sample step in height), the gap 2 within 0.45 mm (each end known to
+    /// a column of 0.2 mm; before, the right end stayed at its last
+    /// sample: depth 1.5 mm short, the gap 1.7 mm wide).
+    #[test]
+    fn a_flank_end_over_a_hole_is_put_at_the_other_ones_level() {
+        let t = 30f64.to_radians().tan();
+        let edge = 1.0 + 15.0 * t;
+        let h = |s: f64| -> Option<f64> {
+            if s.abs() >= edge {
+                Some(0.0)
+            } else if s.abs() > 1.0 {
+                let v = -(edge - s.abs()) / t;
+                (s < 0.0 || v > -12.0).then_some(v)
+            } else {
+                None
+            }
+        };
+        for phase in [0.0, 0.05, 0.1, 0.15] {
+            let pts: Vec<Point2<f64>> = (0..300)
+                .map(|i| -30.0 + phase + 0.2 * i as f64)
+                .filter_map(|s| Some(Point2::new(s, h(s)?)))
+                .collect();
+            let m = crate::measure_profile(&pts, &GrooveParams::default()).unwrap();
+            assert!((m.depth - 15.0).abs() < 0.4, "phase {phase}: depth {}", m.depth);
+            assert!((m.root_gap - 2.0).abs() < 0.45, "phase {phase}: gap {}", m.root_gap);
+        }
+    }
+
     /// A V (30° bevels, 10 mm deep) with a 0.7 mm root gap whose floor is
     /// seen in vertical rays every 0.2 mm, at several column phases: the
     /// flanks run down to the floor and the line threshold's bands along
@@ -843,7 +910,8 @@ mod tests {
         // mm deep, 2 mm in shadow: ends at different levels) as an X's back side would be. The model's root is the
         // flank ends over a hole: the table is no underside (before the
         // supports were checked against the model it counted as an X's
-        // back side, the thickness the table's depth).
+        // back side, the thickness the table's depth). The shadowed end is
+        // put at the other one's level (`ends_at_one_level`).
         let tan = 20f64.to_radians().tan();
         let edge = 2.0 + 30.0 * tan;
         let pts: Vec<Point2<f64>> = (0..2400)
@@ -864,9 +932,9 @@ mod tests {
             })
             .collect();
         let m = crate::measure_profile(&pts, &GrooveParams::default()).unwrap();
-        // The gap between the flank ends seen: 4 mm and the shadowed end's
-        // 2 mm × tan 20° offset.
-        assert!((m.root_gap - (4.0 + 2.0 * tan)).abs() < 0.2, "gap {}", m.root_gap);
+        // The gap between the flank ends at one level: 4 mm (before, the
+        // shadowed end's 2 mm × tan 20° offset was added).
+        assert!((m.root_gap - 4.0).abs() < 0.2, "gap {}", m.root_gap);
         assert_eq!(m.thickness, None);
         assert!(matches!(
             m.thickness_unseen,

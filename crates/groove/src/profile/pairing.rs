@@ -166,7 +166,7 @@ pub(super) fn edge_flanks(
 
 /// The lower end of a flank, walking down its points from the top edge
 /// (from the first step along its line), and the sample spacing there. It ends at a hole wider than
-/// `end_hole_mm`, where the samples turn more than `end_turn_angle` away
+/// `end_hole_mm` and than `end_hole_steps` of its mean step so far, where the samples turn more than `end_turn_angle` away
 /// from its line (floor points near the corner lie within the threshold
 /// of the flank line too), or before a step over samples of `profile` off
 /// its line (between the two along `s`): a floor sample in line with the
@@ -195,7 +195,14 @@ pub(super) fn flank_end(
             last = p;
             continue;
         }
-        if n > params.end_hole_mm || turns {
+        // A hole: a step longer than `end_hole_mm` and than
+        // `end_hole_steps` of the walk's mean step so far (a steep flank
+        // seen from above holds its samples a millimetre and more apart
+        // along it, short and long steps mixed: one missed sample is no
+        // end).
+        let mean = steps.iter().sum::<f64>() / steps.len().max(1) as f64;
+        let hole = n > params.end_hole_mm && n > params.end_hole_steps * mean;
+        if hole || turns {
             // A sample reached over missed ones (a step longer than one and
             // a half of the usual) that the walk leaves by a turn is no
             // flank sample: a floor sample in line with the flank below an
@@ -441,6 +448,27 @@ mod tests {
             let (end, _) = flank_end(&line, &mut piece.iter().copied(), &piece, &params).unwrap();
             assert!(end.y > -14.0 - 0.2, "phase {phase}: end {end:?}");
         }
+    }
+
+    /// A steep flank (75° from the plate top, 15 mm high) sampled every
+    /// 0.3 mm along `s`, 1.16 mm apart along it, one sample missed halfway
+    /// down (a step of 2.3 mm, longer than `end_hole_mm` but within
+    /// `end_hole_steps` of the walk's mean step): the walk goes on to the
+    /// flank's foot (before, it ended at the missed sample, 7 mm up).
+    #[test]
+    fn a_steep_flank_walks_on_over_one_missed_sample() {
+        let params = GrooveParams::default();
+        let slope = 75f64.to_radians().tan();
+        let line = Line2::from_point_direction(&Point2::new(0.0, 0.0), &Vector2::new(1.0, -slope)).unwrap();
+        let foot = 15.0 / slope;
+        let piece: Vec<Point2<f64>> = (0..40)
+            .map(|i| 0.3 * i as f64 + 0.05)
+            .filter(|&s| s < foot && (s - 0.5 * foot).abs() > 0.15)
+            .map(|s| Point2::new(s, -slope * s))
+            .collect();
+        assert!(piece.windows(2).any(|w| (w[1] - w[0]).norm() > params.end_hole_mm));
+        let (end, _) = flank_end(&line, &mut piece.iter().copied(), &piece, &params).unwrap();
+        assert!(end.y < -14.0, "end {end:?}");
     }
 
     /// A flank 65° from the plate top over a root face 1 mm high (its top

@@ -25,6 +25,12 @@ pub struct GrooveParams {
     pub corner_trim_mm: f64,
     /// A hole wider than this (mm) ends a flank at the root.
     pub end_hole_mm: f64,
+    /// ... and wider than this many of the flank's usual sample steps
+    /// (the mean step of the walk down it so far): a steep flank seen
+    /// from above holds its samples 0.5–1.5 mm apart along it, and one
+    /// missed sample is no end. Range: finite, ≥ 1 (1: `end_hole_mm`
+    /// alone; sensible 2–4).
+    pub end_hole_steps: f64,
     /// Largest root gap (mm) of a single-bevel joint.
     pub max_bevel_root_gap_mm: f64,
     /// Flank ends farther apart than this (mm) make a root gap.
@@ -136,6 +142,7 @@ impl Default for GrooveParams {
             seed: 0,
             corner_trim_mm: 1.0,
             end_hole_mm: 1.5,
+            end_hole_steps: 2.5,
             min_root_gap_mm: 0.5,
             max_bevel_root_gap_mm: 5.0,
             ransac_points: 300,
@@ -207,6 +214,9 @@ impl GrooveParams {
         }
         if !(self.seam_bow_sigmas.is_finite() && self.seam_bow_sigmas > 0.0) {
             return bad("seam_bow_sigmas", self.seam_bow_sigmas, "finite and > 0");
+        }
+        if !(self.end_hole_steps.is_finite() && self.end_hole_steps >= 1.0) {
+            return bad("end_hole_steps", self.end_hole_steps, "finite and >= 1");
         }
         if !(self.model_penalty.is_finite() && self.model_penalty >= 0.0) {
             return bad("model_penalty", self.model_penalty, "finite and >= 0");

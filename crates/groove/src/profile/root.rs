@@ -44,14 +44,16 @@ pub(super) fn narrow_gap_floor(
 /// flat (`flat_floor`); its outermost sample towards the flank stands
 /// beside the root face, which lies within the next sample spacing (half
 /// of it on average). The flank line there is the end when it lies lower
-/// than `end` by more than the line threshold and the walk's step `step`,
+/// than `end` by more than the line threshold (the floor's edge places
+/// the root face to a column; a steep flank's walk, to a step of a
+/// millimetre and more along it, and its last sample may be missed),
 /// above the floor by at most `max_root_face_mm` (a root face's height:
 /// a table far below, seen through a hole, is no root face's foot), and
 /// nothing is seen between the two off the flank line but on the floor.
 pub(super) fn end_at_floor_edge(
     points: &[Point2<f64>],
     flank: &Line2,
-    (end, step): (Point2<f64>, f64),
+    end: Point2<f64>,
     other: Point2<f64>,
     top: &Line2,
     params: &GrooveParams,
@@ -98,8 +100,7 @@ pub(super) fn end_at_floor_edge(
         .iter()
         .filter(|p| between(p))
         .all(|p| flank.signed_distance(p).abs() <= thr || floor.signed_distance(p).abs() <= thr);
-    (h(&candidate) < h(&end) - thr - step && rise >= -thr && rise <= params.max_root_face_mm && clear)
-        .then_some(candidate)
+    (h(&candidate) < h(&end) - thr && rise >= -thr && rise <= params.max_root_face_mm && clear).then_some(candidate)
 }
 
 /// The line through floor points: at least three, RMS within the line
@@ -144,4 +145,56 @@ pub(super) fn u_bottom(
         && tangent(flank_r)
         && rounded)
         .then_some((c, r))
+}
+
+/// Two flanks' lower ends `(a, b)` (left, right) put at one level where
+/// the higher one stopped over a hole. Both plates rest on one support
+/// and their root faces are alike (ISO 9692-1), so both flanks end at one
+/// height; a steep flank seen from above misses samples, most often
+/// near the root, and its last sample seen lies above its end. An end
+/// higher than the other by more than the line threshold, the hi-lo
+/// `hilo` and its flank's sample spacing (`spacings`: left, right) is
+/// moved down its flank line to the other's level, when nothing is seen
+/// between the two (along `s`) off its flank line (a sample seen there
+/// shows what stops the flank: a root face, a fill, the floor seen
+/// through the gap beside it), the flank lines cross below that level
+/// and the ends stay apart. `up`: the plate top's upward normal.
+pub(super) fn ends_at_one_level(
+    points: &[Point2<f64>],
+    (flank_l, flank_r): (&Line2, &Line2),
+    (a, b): (Point2<f64>, Point2<f64>),
+    up: Vector2<f64>,
+    hilo: f64,
+    spacings: (f64, f64),
+    params: &GrooveParams,
+) -> (Point2<f64>, Point2<f64>) {
+    let thr = params.line_threshold_mm;
+    let h = |p: &Point2<f64>| up.dot(&p.coords);
+    let left_higher = h(&a) > h(&b);
+    let (high, low, flank, spacing) = match left_higher {
+        true => (a, b, flank_l, spacings.0),
+        false => (b, a, flank_r, spacings.1),
+    };
+    if h(&high) - h(&low) <= thr + hilo.abs() + spacing {
+        return (a, b);
+    }
+    let level = Line2 {
+        normal: Unit::new_normalize(up),
+        distance: h(&low),
+    };
+    let Some(q) = flank.intersection(&level) else {
+        return (a, b);
+    };
+    let crosses_below = flank_l.intersection(flank_r).is_none_or(|c| h(&c) < h(&low));
+    let (s0, s1) = (high.x.min(q.x), high.x.max(q.x));
+    let clear = points
+        .iter()
+        .all(|p| p.x <= s0 || p.x >= s1 || flank.signed_distance(p).abs() <= thr);
+    let moved = if left_higher { (q, b) } else { (a, q) };
+    // (`up` points to growing `h`: its turn clockwise to growing `s`.)
+    let apart = (moved.1 - moved.0).dot(&Vector2::new(up.y, -up.x)) > 0.0;
+    match crosses_below && clear && apart {
+        true => moved,
+        false => (a, b),
+    }
 }
