@@ -281,15 +281,52 @@ fn measure_pieces(
     // A single bevel's flank must reach down to the square face; a V whose
     // other flank was not seen is not a bevel.
     let at_face = |e: Point2<f64>, square: &Line2| square.signed_distance(&e).abs() <= params.max_bevel_root_gap_mm;
-    let bevel_ok = |end: Option<Point2<f64>>, square: &Line2, face_top: usize| {
-        end.is_some_and(|e| {
-            at_face(e, square)
-                || fill_reaches_face(points, e, (square, &segments[face_top].line), &segments[l].line, params)
+    // A steep flank is seen in runs of samples with holes between them
+    // (the columns between miss it): its walk ends at the first hole, its
+    // piece holds the runs below. Its lowest sample at the face reaches
+    // it as well, but where it ends is not seen (its lower end lies in a
+    // hole, or under the other plate's edge seen from the camera): no
+    // depth, area, root gap or root face (`root_seen`).
+    let lowest = |k: usize| {
+        segments[k]
+            .points
+            .iter()
+            .copied()
+            .min_by(|a, b| up.dot(&a.coords).total_cmp(&up.dot(&b.coords)))
+    };
+    // Nothing seen between the sample `e` and the face `square` stands
+    // higher than `e` less `line_threshold_mm` (a hole, or a floor seen
+    // through the gap: no fill, no other wall rising to the other top;
+    // the face top's own samples beyond its piece left aside).
+    let open_to_face = |e: Point2<f64>, square: &Line2, face_top: &Line2| {
+        let toward = square.signed_distance(&e);
+        points.iter().all(|p| {
+            let d = square.signed_distance(p);
+            !(d * toward > 0.0 && d.abs() < toward.abs())
+                || face_top.signed_distance(p).abs() <= params.line_threshold_mm
+                || up.dot(&(p - e)) < -params.line_threshold_mm
         })
     };
-    if (fl.is_none() && !bevel_ok(end_r, &flank_l, l)) || (fr.is_none() && !bevel_ok(end_l, &flank_r, r)) {
+    // `Some(true)`: the flank's end reaches the face, `Some(false)`: only
+    // its lowest sample does, `None`: it does not reach it.
+    let bevel_reach = |end: Option<Point2<f64>>, flank: Option<usize>, square: &Line2, face_top: usize| {
+        let seen = end.is_some_and(|e| {
+            at_face(e, square)
+                || fill_reaches_face(points, e, (square, &segments[face_top].line), &segments[l].line, params)
+        });
+        let runs = flank
+            .and_then(lowest)
+            .is_some_and(|e| at_face(e, square) && open_to_face(e, square, &segments[face_top].line));
+        (seen || runs).then_some(seen)
+    };
+    let reach = match (fl, fr) {
+        (None, _) => bevel_reach(end_r, fr, &flank_l, l),
+        (_, None) => bevel_reach(end_l, fl, &flank_r, r),
+        _ => Some(true),
+    };
+    let Some(root_seen) = reach else {
         return Err(no(NoGrooveReason::FlankMissesFace));
-    }
+    };
     // The floor seen through a gap: a flat piece between the tops, below
     // both flank ends.
     let floor_below = |a: Point2<f64>, b: Point2<f64>| {
@@ -346,7 +383,7 @@ fn measure_pieces(
     };
     let d0 = derive(&lines).ok_or_else(|| no(NoGrooveReason::ParallelLines))?;
     let seen_beside = lines.support;
-    let (support, thickness_unseen) = underside(&lines, &d0, params);
+    let (support, thickness_unseen) = underside(&lines, &d0, root_seen, params);
     let lines = Lines { support, ..lines };
     // Points near a corner lie within the threshold of both lines and bias
     // the fits: refit the four key lines without them.
@@ -402,8 +439,9 @@ fn measure_pieces(
     });
     // An empty V, Y or single bevel: the values of the class's model fitted
     // to the points (started from the lines), its standard errors from the
-    // fit's covariance.
-    let fitted = (fill.is_none() && bottom.is_none())
+    // fit's covariance. Not with the root unseen: nothing seen holds the
+    // model's root, and the supports are not judged against it.
+    let fitted = (fill.is_none() && bottom.is_none() && root_seen)
         .then(|| {
             let start = Start {
                 lines: &lines,
@@ -429,7 +467,7 @@ fn measure_pieces(
         support: seen_beside,
         ..lines
     };
-    let recheck = |model: &Derived| underside(&check, model, params);
+    let recheck = |model: &Derived| underside(&check, model, root_seen, params);
     let changed = match &fitted {
         Some(m) if hole(m.derived.root_gap, m.floor.or(lines.floor)) && !hole(d0.root_gap, lines.floor) => {
             let (again, unseen) = recheck(&m.derived);
@@ -574,6 +612,7 @@ fn measure_pieces(
         standard_errors: se,
         depth_seen: !hidden_round,
         walls_seen: true,
+        root_seen,
         class_undecided,
         segments: segments.to_vec(),
     })
@@ -631,6 +670,44 @@ mod tests {
             "root face {:?}",
             got.root_face
         );
+    }
+
+    /// A single bevel (15° flank, 30 mm deep, a 1 mm gap over a hole, the
+    /// square face at s = 0) whose steep flank is seen in runs of four
+    /// samples with four columns missed between them (3.7 mm along the
+    /// flank), its lowest 6 mm not seen: the walk down the flank ends at
+    /// the first hole, 8 mm from the face, the piece's lowest sample lies
+    /// 2.6 mm from it. A single bevel with its flank's angle whose root is
+    /// not seen: no depth, area, root gap or root face (before: "one
+    /// sloping flank that does not reach the other plate's face").
+    #[test]
+    fn a_steep_flank_seen_in_runs_reaches_its_square_face() {
+        let (t, depth, gap) = (15f64.to_radians().tan(), 30.0, 1.0);
+        let edge = -gap - depth * t;
+        let pts = rays(|s| {
+            let column = ((s + 60.0) / 0.19).round() as i64;
+            let h = -(s - edge) / t;
+            if s <= edge || s >= 0.0 {
+                Some(0.0)
+            } else {
+                (s < -gap && h > 6.0 - depth && column % 8 < 4).then_some(h)
+            }
+        });
+        let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(got.class, JointClass::SingleBevel);
+        assert!(
+            (got.left_bevel.to_degrees() - 15.0).abs() < 0.5,
+            "bevel {}",
+            got.left_bevel.to_degrees()
+        );
+        for p in [
+            GrooveParameter::Depth,
+            GrooveParameter::Area,
+            GrooveParameter::RootGap,
+            GrooveParameter::RootFace,
+        ] {
+            assert_eq!(got.value(p), None, "{p:?}");
+        }
     }
 
     /// An X's upper V (30° bevels) with 2 mm hi-lo, its flanks ending 1.5

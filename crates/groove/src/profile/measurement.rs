@@ -142,6 +142,12 @@ pub struct GrooveMeasurement {
     /// groove whose walls show too few samples to be fitted (see
     /// [`walls_seen`](Self::walls_seen)).
     pub(crate) walls_seen: bool,
+    /// Whether the flanks' lower ends were seen: `false` for a single
+    /// bevel whose steep flank reaches its square face only in runs of
+    /// samples with holes between them, its lower end in a hole (depth,
+    /// area, root gap and root face are not measured; see
+    /// [`value`](Self::value)).
+    pub(crate) root_seen: bool,
     /// Why the class is not decided, if so (see
     /// [`class_undecided`](Self::class_undecided)).
     pub(crate) class_undecided: Option<ClassUndecided>,
@@ -171,7 +177,9 @@ impl GrooveMeasurement {
     /// [`GrooveParameter::key`]); `None` when the profile does not show it
     /// (no support: no thickness; no floor seen: no root face; no rounded
     /// bottom: no radius; walls not seen ([`walls_seen`](Self::walls_seen)):
-    /// no bevels, included angle, root gap, root face or radius).
+    /// no bevels, included angle, root gap, root face or radius; a single
+    /// bevel's flank seen down to its square face only in runs of samples,
+    /// its lower end not seen: no depth, area, root gap or root face).
     ///
     /// ```
     /// use nalgebra::Point2;
@@ -189,13 +197,13 @@ impl GrooveMeasurement {
         let internal = match p {
             GrooveParameter::Thickness => self.thickness,
             GrooveParameter::TopWidth => Some(self.top_width),
-            GrooveParameter::Depth => self.depth_seen.then_some(self.depth),
+            GrooveParameter::Depth => (self.depth_seen && self.root_seen).then_some(self.depth),
             GrooveParameter::LeftBevel => self.walls_seen.then_some(self.left_bevel),
             GrooveParameter::RightBevel => self.walls_seen.then_some(self.right_bevel),
             GrooveParameter::IncludedAngle => self.walls_seen.then_some(self.included_angle),
-            GrooveParameter::RootGap => self.walls_seen.then_some(self.root_gap),
-            GrooveParameter::RootFace => self.root_face.filter(|_| self.walls_seen),
-            GrooveParameter::Area => self.depth_seen.then_some(self.area),
+            GrooveParameter::RootGap => (self.walls_seen && self.root_seen).then_some(self.root_gap),
+            GrooveParameter::RootFace => self.root_face.filter(|_| self.walls_seen && self.root_seen),
+            GrooveParameter::Area => (self.depth_seen && self.root_seen).then_some(self.area),
             GrooveParameter::Misalignment => Some(self.misalignment),
             GrooveParameter::BottomRadius => self.bottom_radius.filter(|_| self.walls_seen),
         };

@@ -799,6 +799,7 @@ pub(super) fn rounded_groove(
         standard_errors: ParameterValues::default(),
         depth_seen: true,
         walls_seen: true,
+        root_seen: true,
         class_undecided: None,
         segments: segments.to_vec(),
     };
@@ -1033,6 +1034,7 @@ fn hidden_walls_between(
         standard_errors: ParameterValues::default(),
         depth_seen: false,
         walls_seen: false,
+        root_seen: true,
         class_undecided: None,
         segments: segments.to_vec(),
     })

@@ -169,6 +169,7 @@ pub(super) fn square_butt(
         standard_errors: ParameterValues::default(),
         depth_seen: seen.is_some(),
         walls_seen: true,
+        root_seen: true,
         class_undecided: None,
         segments: segments.to_vec(),
     })

@@ -130,10 +130,16 @@ pub(super) type Supports = (Option<Point2<f64>>, Option<Point2<f64>>);
 /// `max_root_face_mm` of the groove's depth (a double-sided preparation, X
 /// or K, as ISO 9692-1 draws it: the other side's groove as deep as the one
 /// scanned, a root face between them) and the root shows no hole (no root
-/// gap wider than `min_root_gap_mm`, or the floor seen through it); failing both sides, the floor seen directly under the groove when
+/// gap wider than `min_root_gap_mm`, or the floor seen through it; a root
+/// not seen, `root_seen` false, shows nothing); failing both sides, the floor seen directly under the groove when
 /// it lies within that distance of the flank ends (the support under the
 /// plates, seen through the gap). Otherwise no support, and why.
-pub(super) fn underside(lines: &Lines, d: &Derived, params: &GrooveParams) -> (Supports, Option<ThicknessUnseen>) {
+pub(super) fn underside(
+    lines: &Lines,
+    d: &Derived,
+    root_seen: bool,
+    params: &GrooveParams,
+) -> (Supports, Option<ThicknessUnseen>) {
     // A floor far below the flank ends is not the root face's foot (a
     // table seen through the gap of plates on bars).
     let face = d.root_face.filter(|f| *f <= params.max_unseen_root_mm);
@@ -144,7 +150,7 @@ pub(super) fn underside(lines: &Lines, d: &Derived, params: &GrooveParams) -> (S
     // flanks meeting (no root gap), or the floor seen through the gap. A
     // gap with nothing seen through it is what plates on bars show (a Y
     // on bars as high as its groove is deep looks like an X otherwise).
-    let no_hole = d.root_gap <= params.min_root_gap_mm || lines.floor.is_some();
+    let no_hole = root_seen && (d.root_gap <= params.min_root_gap_mm || lines.floor.is_some());
     let back_side = |c: &Point2<f64>| no_hole && (below(c) - d.depth).abs() <= params.max_root_face_mm;
     let rests_on = |c: Option<Point2<f64>>| c.filter(|c| below(c) <= params.max_unseen_root_mm || back_side(c));
     let beside = (rests_on(lines.support.0), rests_on(lines.support.1));
@@ -230,7 +236,7 @@ impl GrooveMeasurement {
         if self.fill.is_some() {
             return BackSide::Unknown { thickness_unseen: None };
         }
-        match (self.thickness, self.depth_seen) {
+        match (self.thickness, self.depth_seen && self.root_seen) {
             (Some(t), true) => {
                 let below_root_mm = (t - self.depth).max(0.0);
                 if below_root_mm > params.max_root_face_mm {
