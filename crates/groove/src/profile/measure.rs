@@ -100,6 +100,40 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
     }
 }
 
+/// Fewest points a line refit on a flank's own samples keeps: two fix a
+/// line, a third gives its fit a residual (its standard errors).
+const MIN_LINE_POINTS: usize = 3;
+
+/// `flank` refit without its trailing points (from its lower end: the
+/// last points along `s` for a left flank, the first for a right one,
+/// `right`) reached by steps that each turn off its line by more than
+/// `end_turn_angle`; `None` when no step there turns or fewer than
+/// [`MIN_LINE_POINTS`] would remain.
+fn before_turn(flank: &Segment, right: bool, params: &GrooveParams) -> Option<Segment> {
+    let mut pts = flank.points.clone();
+    if right {
+        pts.reverse();
+    }
+    let along = flank.line.direction();
+    let turns = |a: &Point2<f64>, b: &Point2<f64>| {
+        let step = b - a;
+        let n = step.norm();
+        n > 0.0 && step.dot(&along).abs() < n * params.end_turn_angle.cos()
+    };
+    let mut keep = pts.len();
+    while keep >= 2 && turns(&pts[keep - 2], &pts[keep - 1]) {
+        keep -= 1;
+    }
+    if keep == pts.len() || keep < MIN_LINE_POINTS {
+        return None;
+    }
+    pts.truncate(keep);
+    if right {
+        pts.reverse();
+    }
+    Segment::from_points(pts).ok()
+}
+
 /// Which of a key piece's points its refit keeps besides the corner trim
 /// (heights along the profile's `up`).
 #[derive(Clone, Copy)]
@@ -364,7 +398,18 @@ fn measure_pieces(
             None if Some(k) == fr => end_r.map_or(Beyond::All, Beyond::NotBelow),
             _ => Beyond::All,
         };
-        segments[k].refit_keeping(
+        // A flank's lower points whose steps all turn off its line lie on
+        // what it meets (a fill, a floor, an arc's bottom): left out
+        // however few remain (a steep wall seen at a few samples over a
+        // fill, which the walk down it ends at its first sample); the
+        // corner trim keeps a piece of `min_segment_points`.
+        let own = match beyond {
+            Beyond::NotBelow(_) | Beyond::All if bottom.is_none() && (Some(k) == fl || Some(k) == fr) => {
+                before_turn(&segments[k], Some(k) == fr, params).unwrap_or_else(|| segments[k].clone())
+            }
+            _ => segments[k].clone(),
+        };
+        own.refit_keeping(
             |p| {
                 // (A point farther along `s` than `trim` is farther in all:
                 // `sqrt(fl(x²) + y²) ≥ |x|` in floating point too.)
@@ -912,6 +957,32 @@ mod tests {
             got.bottom_radius.is_some_and(|b| (b - r).abs() < 0.3),
             "radius {:?}",
             got.bottom_radius
+        );
+    }
+
+    /// A J (left bevel 12.4°) filled to 0.9 mm below its wall's foot whose
+    /// wall the sensor sees at two samples only (a simulated scene of the
+    /// groove sweep): the flank piece holds them and three samples of the
+    /// arc and fill beyond them, too few for the corner trim's refit. Its
+    /// line is the wall's without the three (main: 15.85°, 3.4° off).
+    #[test]
+    fn a_steep_wall_seen_at_a_few_samples_over_a_fill_is_read_without_them() {
+        let profile: Vec<Point2<f64>> = include_str!("testdata/j_steep_wall_over_fill.txt")
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .filter_map(|l| {
+                let mut v = l.split_whitespace().filter_map(|x| x.parse::<f64>().ok());
+                Some(Point2::new(v.next()?, v.next()?))
+            })
+            .collect();
+        let m = measure_profile(&profile, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::J);
+        assert!(m.fill_surface().is_some());
+        let truth = 12.415f64;
+        assert!(
+            (m.left_bevel.to_degrees() - truth).abs() < 0.5,
+            "left bevel {:.3} deg",
+            m.left_bevel.to_degrees()
         );
     }
 }
