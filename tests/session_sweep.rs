@@ -492,6 +492,7 @@ fn session_sweep_fast() {
 #[test]
 fn j_square_face_edge_is_within_half_a_spacing_and_unbiased() {
     use nalgebra::{Point2, Point3, Vector3};
+    use weldscan::geometry::{Line3, LinePlaneIntersection, intersect_line_plane};
     use weldscan::groove::{GrooveParams, ProfileFrame, measure_profile};
     use weldscan::sim::{Rig, scan_workpiece, scene_view};
     let rig = Rig::rig_2019();
@@ -507,10 +508,15 @@ fn j_square_face_edge_is_within_half_a_spacing_and_unbiased() {
                 * w.seam.workpiece_from_section(t.s);
             // The section's right (square face) edge, a line along the
             // seam, where it crosses the laser plane.
-            let p0 = camera_from_section * Point3::new(t.right_edge.x, 0.0, t.right_edge.y);
-            let d = camera_from_section * Vector3::y();
-            let n = rig.laser_plane.normal.into_inner();
-            let edge = frame.to_2d(&(p0 + d * ((rig.laser_plane.distance - n.dot(&p0.coords)) / n.dot(&d))));
+            let line = Line3::new(
+                camera_from_section * Point3::new(t.right_edge.x, 0.0, t.right_edge.y),
+                camera_from_section * Vector3::y(),
+            )
+            .unwrap();
+            let LinePlaneIntersection::Point { point, .. } = intersect_line_plane(&line, &rig.laser_plane) else {
+                panic!("seed {seed}: the edge line does not cross the laser plane");
+            };
+            let edge = frame.to_2d(&point);
             let pts: Vec<Point2<f64>> = snap
                 .image
                 .truth

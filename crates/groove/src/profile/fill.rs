@@ -167,6 +167,23 @@ fn at_centre(poly: &[Point2<f64>], top: &Line2, centre: Point2<f64>) -> Point2<f
         })
 }
 
+/// The samples of `points` between `end` and the face `face` (nearer the
+/// face than `end` on its side), those within `line_threshold_mm` of the
+/// plate top the face stands under (`face_top`) left out: that top's own
+/// samples beyond its piece's end, where the face is put.
+pub(super) fn toward_face<'a>(
+    points: &'a [Point2<f64>],
+    end: Point2<f64>,
+    (face, face_top): (&'a Line2, &'a Line2),
+    params: &'a GrooveParams,
+) -> impl Iterator<Item = Point2<f64>> + 'a {
+    let toward = face.signed_distance(&end);
+    points.iter().copied().filter(move |p| {
+        let d = face.signed_distance(p);
+        d * toward > 0.0 && d.abs() < toward.abs() && face_top.signed_distance(p).abs() > params.line_threshold_mm
+    })
+}
+
 /// Whether a fill surface joins a single bevel's flank to its square face:
 /// the samples from the flank's lower end `end` to the face (`face`, and
 /// the plate top it stands under, `face_top`; in `s`) leave no hole wider
@@ -187,15 +204,7 @@ pub(super) fn fill_reaches_face(
     top: &Line2,
     params: &GrooveParams,
 ) -> bool {
-    let toward = face.signed_distance(&end);
-    let mut between: Vec<Point2<f64>> = points
-        .iter()
-        .copied()
-        .filter(|p| {
-            let d = face.signed_distance(p);
-            d * toward > 0.0 && d.abs() < toward.abs() && face_top.signed_distance(p).abs() > params.line_threshold_mm
-        })
-        .collect();
+    let mut between: Vec<Point2<f64>> = toward_face(points, end, (face, face_top), params).collect();
     if between.len() < params.min_wall_points {
         return false;
     }

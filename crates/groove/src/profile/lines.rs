@@ -60,3 +60,15 @@ pub(super) fn mean_height(s: &Segment) -> f64 {
 pub(super) fn upward(top: &Line2) -> Vector2<f64> {
     top.normal.into_inner() * top.normal.y.signum()
 }
+
+/// A line's unit direction towards growing `s`.
+pub(super) fn along_s(line: &Line2) -> Vector2<f64> {
+    let v = line.direction();
+    if v.x < 0.0 { -v } else { v }
+}
+
+/// The angle of a plate top's direction towards growing `s`.
+pub(super) fn top_angle(top: &Line2) -> f64 {
+    let v = along_s(top);
+    v.y.atan2(v.x)
+}

@@ -5,7 +5,7 @@ use weldscan_geometry::Line2;
 
 use super::derive::{Derived, Lines, derive};
 use super::errors::propagated_errors;
-use super::fill::{fill_reaches_face, fill_surface};
+use super::fill::{fill_reaches_face, fill_surface, toward_face};
 use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upward};
 use super::model::{Start, fit_models};
 use super::outside::missing_parts;
@@ -341,13 +341,7 @@ fn measure_pieces(
     // through the gap: no fill, no other wall rising to the other top;
     // the face top's own samples beyond its piece left aside).
     let open_to_face = |e: Point2<f64>, square: &Line2, face_top: &Line2| {
-        let toward = square.signed_distance(&e);
-        points.iter().all(|p| {
-            let d = square.signed_distance(p);
-            !(d * toward > 0.0 && d.abs() < toward.abs())
-                || face_top.signed_distance(p).abs() <= params.line_threshold_mm
-                || up.dot(&(p - e)) < -params.line_threshold_mm
-        })
+        toward_face(points, e, (square, face_top), params).all(|p| up.dot(&(p - e)) < -params.line_threshold_mm)
     };
     // `Some(true)`: the flank's end reaches the face, `Some(false)`: only
     // its lowest sample does, `None`: it does not reach it.
@@ -717,10 +711,16 @@ mod tests {
     /// The depth within 0.1 mm, the gap within 0.2 and the root face within
     /// 0.1 of a Y's.
     fn assert_root(got: &GrooveMeasurement, depth: f64, g: f64, c: f64) {
-        assert!((got.depth - depth).abs() < 0.1, "depth {}", got.depth);
+        assert_root_within(got, (depth, g, c), 0.1);
+    }
+
+    /// The depth and the root face within `tol` mm, the gap within 0.2 of
+    /// a Y's `(depth, gap, root face)`.
+    fn assert_root_within(got: &GrooveMeasurement, (depth, g, c): (f64, f64, f64), tol: f64) {
+        assert!((got.depth - depth).abs() < tol, "depth {}", got.depth);
         assert!((got.root_gap - g).abs() < 0.2, "gap {}", got.root_gap);
         assert!(
-            got.root_face.is_some_and(|f| (f - c).abs() < 0.1),
+            got.root_face.is_some_and(|f| (f - c).abs() < tol),
             "root face {:?}",
             got.root_face
         );
@@ -885,13 +885,7 @@ mod tests {
         let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
         assert_eq!(got.class, JointClass::SingleV);
         // A sample (0.19 mm) along `s` of a 15° flank is 0.7 mm of height.
-        assert!((got.depth - depth).abs() < 0.4, "depth {}", got.depth);
-        assert!((got.root_gap - g).abs() < 0.2, "gap {}", got.root_gap);
-        assert!(
-            got.root_face.is_some_and(|f| (f - c).abs() < 0.4),
-            "root face {:?}",
-            got.root_face
-        );
+        assert_root_within(&got, (depth, g, c), 0.4);
     }
 
     /// A thin X's upper V (42° bevels) with the lower plate 1.3 mm down

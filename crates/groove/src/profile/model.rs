@@ -27,7 +27,7 @@ use weldscan_geometry::Line2;
 
 use super::derive::{Derived, Lines, derive};
 use super::errors::{PROPAGATED, propagated_values};
-use super::lines::{Project, sample_spacing, upward};
+use super::lines::{Project, along_s, sample_spacing, top_angle, upward};
 use super::measurement::ParameterValues;
 use super::pairing::flank_end;
 use super::root::ends_at_one_level;
@@ -323,12 +323,7 @@ pub(super) fn fit_points(
 
 /// The starting parameters of `shape` from the lines' key points.
 fn start(shape: &Shape, d: &Derived, lines: &Lines, floor: Option<f64>) -> Vec<f64> {
-    let phi = |l: &Line2| {
-        let v = l.direction();
-        let v = if v.x < 0.0 { -v } else { v };
-        v.y.atan2(v.x)
-    };
-    let (phi_l, phi_r) = (phi(&lines.top_l), phi(&lines.top_r));
+    let (phi_l, phi_r) = (top_angle(&lines.top_l), top_angle(&lines.top_r));
     let (al, ar) = d.ends.unwrap_or((d.root, d.root));
     let f = floor.unwrap_or(0.0);
     let mut p = match shape {
@@ -626,12 +621,10 @@ pub(super) fn fit_models(points: &[Point2<f64>], s: &Start, params: &GrooveParam
         // flank past the square face) are no groove: two flanks stretched
         // down to a floor past each other explain its points as well as
         // root faces do.
-        if let Some((a, b)) = derived.ends {
-            let along = lines.top_l.direction();
-            let along = if along.x < 0.0 { -along } else { along };
-            if (b - a).dot(&along) < -params.line_threshold_mm {
-                continue;
-            }
+        if let Some((a, b)) = derived.ends
+            && (b - a).dot(&along_s(&lines.top_l)) < -params.line_threshold_mm
+        {
+            continue;
         }
         // A floor must keep the points it was started from (robust
         // losses let a floor they left drift away).

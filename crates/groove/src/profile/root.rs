@@ -4,7 +4,7 @@ use nalgebra::{Point2, Unit, Vector2};
 use weldscan_geometry::{Line2, fit_line2_tls, median};
 
 use super::circle::fit_circle;
-use super::lines::{Project, angle_between, upward};
+use super::lines::{Project, along_s, angle_between, upward};
 use super::{GrooveParams, Segment};
 
 /// The floor in a single bevel's narrow gap (too few points for a piece):
@@ -84,9 +84,8 @@ pub(super) fn end_at_floor_edge(
     let mut xs: Vec<f64> = on.iter().map(|p| p.x).collect();
     xs.sort_by(f64::total_cmp);
     let mut gaps: Vec<f64> = xs.windows(2).map(|w| w[1] - w[0]).collect();
-    let spacing = weldscan_geometry::median(&mut gaps)?;
-    let along = top.direction();
-    let along = if along.x < 0.0 { -along } else { along };
+    let spacing = median(&mut gaps)?;
+    let along = along_s(top);
     let at = edge + along * (if left { -0.5 } else { 0.5 } * spacing);
     let across = Line2 {
         normal: Unit::new_normalize(along),

@@ -13,7 +13,7 @@ use weldscan_geometry::{Line2, fit_line2_tls};
 use super::circle::fit_circle;
 use super::derive::Lines;
 use super::fill::FillSurface;
-use super::lines::{Project, half_step_beyond, sample_spacing, upward};
+use super::lines::{Project, half_step_beyond, sample_spacing, top_angle, upward};
 use super::measurement::ParameterValues;
 use super::model::SquareSide;
 use super::model_rounded::{FITTED, HeldEdge, RoundedShape, RoundedStart, fit_rounded};
@@ -1067,13 +1067,6 @@ fn hidden_walls_between(
     })
 }
 
-/// The angle of a plate top's direction towards growing `s`.
-fn top_angle(top: &Line2) -> f64 {
-    let v = top.direction();
-    let v = if v.x < 0.0 { -v } else { v };
-    v.y.atan2(v.x)
-}
-
 #[cfg(test)]
 mod tests {
     use nalgebra::Point2;
@@ -1303,43 +1296,82 @@ mod tests {
     /// down): bevels 0.85° and 1.02° too wide, the width 0.26 mm.
     #[test]
     fn a_u_whose_walls_show_no_sample_holds_its_edges_beyond_the_last_top_samples() {
-        let (beta, r, depth, half_gap, step) = (9f64.to_radians(), 5.0, 14.0, 0.6, 0.185);
-        // The left arc's centre, the wall's tangent point on it and its
-        // edge on the top (h = 0); the right side mirrors them.
-        let (cx, cy) = (-half_gap, -depth + r);
-        let (tx, ty) = (cx - r * beta.cos(), cy - r * beta.sin());
-        let ex = tx + ty * beta.tan();
-        // Columns every `step` over ±40 mm (in a frame 777 mm out along
-        // `s`), phased so that the left top's last sample lies 0.6 of a
-        // spacing beyond its edge.
-        let (edge, tangent) = (-ex, -tx);
-        let first = -(edge + 0.6 * step) - step * (40.0 / step).floor();
-        let mut state = 0x2545_F491_4F6C_DD1Du64;
-        let pts: Vec<Point2<f64>> = (0..)
-            .map(|k| first + step * k as f64)
-            .take_while(|s| *s < 40.0)
-            .filter_map(|s: f64| {
-                let a = s.abs();
-                let h = if a >= edge {
-                    Some(0.0)
-                } else if a > tangent - 0.3 {
-                    None
-                } else if a > half_gap {
-                    Some(cy - (r * r - (a - half_gap).powi(2)).sqrt())
-                } else {
-                    Some(-depth - 0.1)
-                };
-                h.map(|h| Point2::new(777.0 + s, 300.0 + h + 0.01 * normal(&mut state)))
-            })
-            .collect();
+        let (u, step) = (UnseenWallsU::new(), 0.185);
+        let pts = u.sampled(step, 0.6);
         let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
         assert_eq!(m.class, JointClass::U);
-        let bound = (0.5 * step / -ty).to_degrees();
+        let bound = (0.5 * step / u.wall_height).to_degrees();
         for (side, b) in [("left", m.left_bevel), ("right", m.right_bevel)] {
-            let err = (b - beta).to_degrees();
+            let err = (b - u.beta).to_degrees();
             assert!(err.abs() < bound, "{side} bevel error {err}° (bound {bound}°)");
         }
-        assert!((m.top_width - 2.0 * edge).abs() < step, "width {}", m.top_width);
+        assert!((m.top_width - 2.0 * u.edge).abs() < step, "width {}", m.top_width);
+    }
+
+    /// The empty U of the two tests beside this one: walls 9°, R 5,
+    /// bottoms 14 mm deep and 1.2 mm apart over a floor 0.1 mm lower.
+    struct UnseenWallsU {
+        /// The walls' angle (rad).
+        beta: f64,
+        /// Each edge's distance from the groove's centre along `s`.
+        edge: f64,
+        /// Each wall's tangent point on its arc, its distance from the
+        /// centre along `s`.
+        tangent: f64,
+        /// Each wall's height from its tangent point to its edge on the top
+        /// (h = 0).
+        wall_height: f64,
+        /// The arcs' radius, the bottoms' depth and half their distance.
+        r: f64,
+        depth: f64,
+        half_gap: f64,
+    }
+
+    impl UnseenWallsU {
+        fn new() -> Self {
+            let (beta, r, depth, half_gap) = (9f64.to_radians(), 5.0, 14.0, 0.6);
+            // The left arc's centre, the wall's tangent point on it and its
+            // edge on the top (h = 0); the right side mirrors them.
+            let (cx, cy) = (-half_gap, -depth + r);
+            let (tx, ty) = (cx - r * beta.cos(), cy - r * beta.sin());
+            UnseenWallsU {
+                beta,
+                edge: -(tx + ty * beta.tan()),
+                tangent: -tx,
+                wall_height: -ty,
+                r,
+                depth,
+                half_gap,
+            }
+        }
+
+        /// Its walls showing no sample, sampled with 0.01 mm of noise in
+        /// columns every `step` over ±40 mm (in a frame 777 mm out along
+        /// `s`), phased so that the left top's last sample lies `phase` of
+        /// a spacing beyond its edge.
+        fn sampled(&self, step: f64, phase: f64) -> Vec<Point2<f64>> {
+            let (r, depth, half_gap) = (self.r, self.depth, self.half_gap);
+            let cy = -depth + r;
+            let first = -(self.edge + phase * step) - step * (40.0 / step).floor();
+            let mut state = 0x2545_F491_4F6C_DD1Du64;
+            (0..)
+                .map(|k| first + step * k as f64)
+                .take_while(|s| *s < 40.0)
+                .filter_map(|s: f64| {
+                    let a = s.abs();
+                    let h = if a >= self.edge - 1e-9 {
+                        Some(0.0)
+                    } else if a > self.tangent - 0.3 {
+                        None
+                    } else if a > half_gap {
+                        Some(cy - (r * r - (a - half_gap).powi(2)).sqrt())
+                    } else {
+                        Some(-depth - 0.1)
+                    };
+                    h.map(|h| Point2::new(777.0 + s, 300.0 + h + 0.01 * normal(&mut state)))
+                })
+                .collect()
+        }
     }
 
     /// An empty U (walls 9°, R 5, bottoms 14 mm deep and 1.2 mm apart over
@@ -1357,39 +1389,17 @@ mod tests {
     /// the bound), the included angle as before (+0.27°, the width right).
     #[test]
     fn a_u_whose_walls_show_no_sample_takes_the_mean_of_its_walls_angles() {
-        let (beta, r, depth, half_gap) = (9f64.to_radians(), 5.0, 14.0, 0.6);
-        let (cx, cy) = (-half_gap, -depth + r);
-        let (tx, ty) = (cx - r * beta.cos(), cy - r * beta.sin());
-        let edge = -(tx + ty * beta.tan());
-        let tangent = -tx;
-        let step = 2.0 * edge / (2.0 * edge / 0.185).round();
-        let first = -(edge + 0.95 * step) - step * (40.0 / step).floor();
-        let mut state = 0x2545_F491_4F6C_DD1Du64;
-        let pts: Vec<Point2<f64>> = (0..)
-            .map(|k| first + step * k as f64)
-            .take_while(|s| *s < 40.0)
-            .filter_map(|s: f64| {
-                let a = s.abs();
-                let h = if a >= edge - 1e-9 {
-                    Some(0.0)
-                } else if a > tangent - 0.3 {
-                    None
-                } else if a > half_gap {
-                    Some(cy - (r * r - (a - half_gap).powi(2)).sqrt())
-                } else {
-                    Some(-depth - 0.1)
-                };
-                h.map(|h| Point2::new(777.0 + s, 300.0 + h + 0.01 * normal(&mut state)))
-            })
-            .collect();
+        let u = UnseenWallsU::new();
+        let step = 2.0 * u.edge / (2.0 * u.edge / 0.185).round();
+        let pts = u.sampled(step, 0.95);
         let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
         assert_eq!(m.class, JointClass::U);
-        let bound = (0.5 * step / -ty).to_degrees();
+        let bound = (0.5 * step / u.wall_height).to_degrees();
         for (side, b) in [("left", m.left_bevel), ("right", m.right_bevel)] {
-            let err = (b - beta).to_degrees();
+            let err = (b - u.beta).to_degrees();
             assert!(err.abs() < 0.3 * bound, "{side} bevel error {err}° (bound {bound}°)");
         }
-        let inc = (m.included_angle - 2.0 * beta).to_degrees();
+        let inc = (m.included_angle - 2.0 * u.beta).to_degrees();
         assert!(inc.abs() < 0.6 * bound, "included angle error {inc}°");
     }
 
