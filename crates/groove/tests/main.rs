@@ -450,6 +450,33 @@ fn bad_settings_are_refused_by_name_not_by_a_panic() {
     }
 }
 
+/// `end_hole_steps` (round 12) below 1 or not finite is refused by its name.
+#[test]
+fn end_hole_steps_below_one_or_nan_is_refused_by_name() {
+    for v in [0.5, f64::NAN, f64::INFINITY] {
+        let p = GrooveParams {
+            end_hole_steps: v,
+            ..Default::default()
+        };
+        let r = measure_profile(&v_profile(), &p).err();
+        assert!(
+            matches!(
+                r,
+                Some(GrooveError::InvalidParameter {
+                    name: "end_hole_steps",
+                    ..
+                })
+            ),
+            "{v}: {r:?}"
+        );
+    }
+    let p = GrooveParams {
+        end_hole_steps: 1.0,
+        ..Default::default()
+    };
+    assert!(p.validate().is_ok());
+}
+
 /// A U (`j` false) or J (its right face square) 20 mm thick on a table
 /// (h = −20 beyond |s| = 35), walls at `beta` from the plate normal, arcs
 /// of radius `r` whose lowest points lie on the 1.5 mm root face's top at
