@@ -515,7 +515,10 @@ fn groove_sweep_200_random_scenes() {
         Ok(range) => {
             let (a, b) = range.split_once("..").expect("GROOVE_SWEEP_SEEDS is A..B");
             let (a, b) = (a.parse::<u64>().expect("A"), b.parse::<u64>().expect("B"));
-            assert!(a < b && b <= 1_000_000, "GROOVE_SWEEP_SEEDS below the held-out seeds");
+            assert!(
+                a < b && b <= HELD_OUT.start,
+                "GROOVE_SWEEP_SEEDS below the held-out seeds"
+            );
             (a, b)
         }
         Err(_) => (0, 200),
@@ -525,12 +528,21 @@ fn groove_sweep_200_random_scenes() {
     assert!(t.profiles as u64 >= 2 * (to - from));
 }
 
-/// Held-out seeds, not looked at during development: run last.
+/// Held-out seeds, not looked at during development: run last. Rounds 8–12
+/// held out 1000000..1000100; round 12 ran them on each branch to attribute
+/// two regressions, so from round 13 they are development seeds
+/// (`GROOVE_SWEEP_SEEDS=1000000..1000100`) and these are held out.
+const HELD_OUT: std::ops::Range<u64> = 2_000_000..2_000_100;
+
+/// The held-out sweep: [`HELD_OUT`], 3 profiles each.
 #[test]
 #[ignore = "held-out seeds: cargo test --release --test main groove_sweep_held_out -- --ignored --nocapture"]
 fn groove_sweep_held_out() {
-    let t = sweep(1_000_000..1_000_100, 3);
-    t.print("groove sweep, held-out seeds 1000000..1000100");
+    let t = sweep(HELD_OUT, 3);
+    t.print(&format!(
+        "groove sweep, held-out seeds {}..{}",
+        HELD_OUT.start, HELD_OUT.end
+    ));
 }
 
 /// Fast seeded subset in the default suite: one scene per class (seeds
