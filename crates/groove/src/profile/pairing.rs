@@ -258,21 +258,29 @@ pub(super) fn with_short_walls(
     let mut added = Vec::new();
     for w in top_list.windows(2) {
         let (l, r) = (w[0], w[1]);
-        // Unassigned samples next to each top: up to the next piece.
+        // Unassigned samples next to each top: up to the next piece. Those
+        // next to the top's end that lie on its line (within
+        // `line_threshold_mm`) are the top's (the line search left them to
+        // no piece, a run too short on its own): a wall grown from them
+        // would be a fragment of the top, its slope set by a corner sample
+        // and the noise of a few, and not the wall below them.
         let after_l = segments[l].s_range().1;
         let before_next = segments.get(l + 1).map_or(f64::INFINITY, |s| s.s_range().0);
         let before_r = segments[r].s_range().0;
         let after_prev = segments[r - 1].s_range().1;
+        let on_top = |top: usize, p: &Point2<f64>| segments[top].line.signed_distance(p).abs() <= params.line_threshold_mm;
         let left: Vec<Point2<f64>> = sorted
             .iter()
             .copied()
             .filter(|p| p.x > after_l && p.x < before_next)
+            .skip_while(|p| on_top(l, p))
             .collect();
         let right: Vec<Point2<f64>> = sorted
             .iter()
             .rev()
             .copied()
             .filter(|p| p.x < before_r && p.x > after_prev)
+            .skip_while(|p| on_top(r, p))
             .collect();
         // A side whose samples make no wall has some other shape: no walls
         // are added between these tops.
