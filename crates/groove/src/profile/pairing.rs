@@ -268,7 +268,8 @@ pub(super) fn with_short_walls(
         let before_next = segments.get(l + 1).map_or(f64::INFINITY, |s| s.s_range().0);
         let before_r = segments[r].s_range().0;
         let after_prev = segments[r - 1].s_range().1;
-        let on_top = |top: usize, p: &Point2<f64>| segments[top].line.signed_distance(p).abs() <= params.line_threshold_mm;
+        let on_top =
+            |top: usize, p: &Point2<f64>| segments[top].line.signed_distance(p).abs() <= params.line_threshold_mm;
         let left: Vec<Point2<f64>> = sorted
             .iter()
             .copied()
@@ -433,6 +434,31 @@ mod tests {
                 m.included_angle.to_degrees()
             );
         }
+    }
+
+    /// A Y (bevels 16.1°, 12.4 mm deep; a simulated scene of the groove
+    /// sweep, its laser-plane profile) whose right flank is seen at eight
+    /// samples in runs of one or two over missed columns (0.2–0.75 mm
+    /// apart in `s`), too few for a piece, and whose right top's first
+    /// three samples are in no piece either. The wall is grown from the
+    /// first sample off the top's line: the flank (before, the three top
+    /// samples and the flank's highest made a 4-sample "wall" sloping
+    /// 13°, and the V read right bevel 89.8°, 0.6 mm deep).
+    #[test]
+    fn a_wall_is_grown_below_the_samples_on_its_tops_line() {
+        let profile: Vec<Point2<f64>> = include_str!("testdata/y_steep_flank_missed_columns.txt")
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .filter_map(|l| {
+                let mut v = l.split_whitespace().filter_map(|x| x.parse::<f64>().ok());
+                Some(Point2::new(v.next()?, v.next()?))
+            })
+            .collect();
+        let m = crate::measure_profile(&profile, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, crate::JointClass::SingleV);
+        let (left, right) = (m.left_bevel.to_degrees(), m.right_bevel.to_degrees());
+        assert!((right - left).abs() < 1.5, "bevels {left:.2} {right:.2} deg");
+        assert!((m.depth - 12.379).abs() < 1.0, "depth {:.3}", m.depth);
     }
 
     /// A Y's left flank (45°, ending 1 mm above the floor at −15 over an
