@@ -263,33 +263,39 @@ pub(super) fn with_short_walls(
         // `line_threshold_mm`) are the top's (the line search left them to
         // no piece, a run too short on its own): a wall grown from them
         // would be a fragment of the top, its slope set by a corner sample
-        // and the noise of a few, and not the wall below them.
+        // and the noise of a few, and not the wall below them. The wall is
+        // grown from the first sample off the top's line; the last one on
+        // it (the corner, near both lines) joins it when it lies on the
+        // wall's line.
         let after_l = segments[l].s_range().1;
         let before_next = segments.get(l + 1).map_or(f64::INFINITY, |s| s.s_range().0);
         let before_r = segments[r].s_range().0;
         let after_prev = segments[r - 1].s_range().1;
-        let on_top =
-            |top: usize, p: &Point2<f64>| segments[top].line.signed_distance(p).abs() <= params.line_threshold_mm;
         let left: Vec<Point2<f64>> = sorted
             .iter()
             .copied()
             .filter(|p| p.x > after_l && p.x < before_next)
-            .skip_while(|p| on_top(l, p))
             .collect();
         let right: Vec<Point2<f64>> = sorted
             .iter()
             .rev()
             .copied()
             .filter(|p| p.x < before_r && p.x > after_prev)
-            .skip_while(|p| on_top(r, p))
             .collect();
+        let on_top = |run: &[Point2<f64>], top: usize| {
+            let line = &segments[top].line;
+            run.iter()
+                .take_while(|p| line.signed_distance(p).abs() <= params.line_threshold_mm)
+                .count()
+        };
+        let (left, right) = ((&left[..], on_top(&left, l)), (&right[..], on_top(&right, r)));
         // A side whose samples make no wall has some other shape: no walls
         // are added between these tops.
-        let walls = [&left, &right].map(|run| grow_wall(run, params));
-        if [&left, &right]
+        let walls = [left, right].map(|(run, k)| grow_wall(&run[k..], k.checked_sub(1).map(|c| run[c]), params));
+        if [left, right]
             .iter()
             .zip(&walls)
-            .any(|(run, w)| w.is_none() && run.len() >= params.min_wall_points)
+            .any(|((run, k), w)| w.is_none() && run.len() - k >= params.min_wall_points)
         {
             continue;
         }
@@ -344,8 +350,10 @@ fn held_by(added: &[Segment], p: &Point2<f64>) -> bool {
 /// while they lie within `line_threshold_mm` of the line through them and
 /// no hole wider than `max_gap_mm` along `s` parts them (a steep wall's
 /// samples lie far apart in height, close in `s`); `None` with fewer than
-/// `min_wall_points`.
-fn grow_wall(run: &[Point2<f64>], params: &GrooveParams) -> Option<Vec<Point2<f64>>> {
+/// `min_wall_points`. The `corner` sample before the run (the last on the
+/// top's line) leads the wall when the wall's line refit with it still
+/// holds every sample within the threshold.
+fn grow_wall(run: &[Point2<f64>], corner: Option<Point2<f64>>, params: &GrooveParams) -> Option<Vec<Point2<f64>>> {
     let k = params.min_wall_points;
     if run.len() < k {
         return None;
@@ -364,7 +372,13 @@ fn grow_wall(run: &[Point2<f64>], params: &GrooveParams) -> Option<Vec<Point2<f6
     while n < run.len() && (run[n].x - run[n - 1].x).abs() <= params.max_gap_mm && fits(&run[..=n]) {
         n += 1;
     }
-    Some(run[..n].to_vec())
+    let mut wall = Vec::with_capacity(n + 1);
+    wall.extend(corner);
+    wall.extend_from_slice(&run[..n]);
+    Some(match fits(&wall) && joined(&wall) {
+        true => wall,
+        false => run[..n].to_vec(),
+    })
 }
 
 /// Whether `p` lies inside a groove opening: between the facing ends of
