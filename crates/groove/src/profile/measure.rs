@@ -42,7 +42,8 @@ pub fn measure_profile(points: &[Point2<f64>], params: &GrooveParams) -> Result<
         }
         .or_else(|e| {
             // Two level plate tops over a narrow gap make one piece: split
-            // where the floor shows through, a square butt or nothing.
+            // where the floor shows through or the tops step across a
+            // hole, a square butt or nothing.
             split_tops_at_gaps(points, &segments, params)
                 .and_then(|split| measure_pieces(points, &split, strict, params).ok())
                 .filter(|m| m.class == JointClass::SquareButt)
@@ -180,7 +181,7 @@ fn measure_pieces(
             return Ok(m);
         }
     }
-    let pair = match flank_pair(segments, params) {
+    let pair = match flank_pair(points, segments, params) {
         Err(
             e @ GrooveError::NoGroove {
                 reason: NoGrooveReason::NoFlankBetweenTops,
@@ -960,6 +961,39 @@ mod tests {
         assert!((got.root_gap - 2.0 * half).abs() < 0.2, "gap {}", got.root_gap);
     }
 
+    /// A simulated profile of `testdata/` (`s h` lines, `#` comments).
+    fn testdata(text: &str) -> Vec<Point2<f64>> {
+        text.lines()
+            .filter(|l| !l.starts_with('#'))
+            .filter_map(|l| {
+                let mut v = l.split_whitespace().filter_map(|x| x.parse::<f64>().ok());
+                Some(Point2::new(v.next()?, v.next()?))
+            })
+            .collect()
+    }
+
+    /// A square butt (3.58 mm gap, the right top 1.71 mm higher) whose gap
+    /// holds a bead crowned 4.6 mm below the left top, between the square
+    /// faces; the camera looks past the right face, which hides the bead's
+    /// last 0.9 mm (a hole). The bead's falling side is the one sloping
+    /// piece between the tops, its line meeting neither top near its edge,
+    /// and nothing stands above the bead's fall towards either face: a
+    /// square butt of gap 3.6 (before: a single bevel of 72°, groove sweep
+    /// seed 370). A filled single bevel alike but for one sample of its
+    /// steep flank seen past the hole at the bevel's side, above the
+    /// bead's fall there (`groove_scene_filled_bevels` seed 0): a single
+    /// bevel still.
+    #[test]
+    fn a_bead_in_a_square_butts_gap_with_one_side_hidden_is_no_flank() {
+        let butt = testdata(include_str!("testdata/i_bead_one_side_hidden.txt"));
+        let got = measure_profile(&butt, &GrooveParams::default()).unwrap();
+        assert_eq!(got.class, JointClass::SquareButt);
+        assert!((got.root_gap - 3.58).abs() < 0.2, "gap {}", got.root_gap);
+        let bevel = testdata(include_str!("testdata/bevel_bead_wall_sample.txt"));
+        let got = measure_profile(&bevel, &GrooveParams::default()).unwrap();
+        assert_eq!(got.class, JointClass::SingleBevel);
+    }
+
     /// A thin single bevel (16° bevel, 7.4 mm deep, 0.25 mm gap over a
     /// hole, the right top 0.3 mm higher) whose flank's upper samples are
     /// missed (nothing seen above 4.4 mm down): the five lower ones are too
@@ -1072,14 +1106,7 @@ mod tests {
     /// line is the wall's without the three (main: 15.85°, 3.4° off).
     #[test]
     fn a_steep_wall_seen_at_a_few_samples_over_a_fill_is_read_without_them() {
-        let profile: Vec<Point2<f64>> = include_str!("testdata/j_steep_wall_over_fill.txt")
-            .lines()
-            .filter(|l| !l.starts_with('#'))
-            .filter_map(|l| {
-                let mut v = l.split_whitespace().filter_map(|x| x.parse::<f64>().ok());
-                Some(Point2::new(v.next()?, v.next()?))
-            })
-            .collect();
+        let profile = testdata(include_str!("testdata/j_steep_wall_over_fill.txt"));
         let m = measure_profile(&profile, &GrooveParams::default()).unwrap();
         assert_eq!(m.class, JointClass::J);
         assert!(m.fill_surface().is_some());

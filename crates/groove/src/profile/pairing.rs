@@ -82,8 +82,14 @@ fn centroid(sg: &Segment) -> Point2<f64> {
 }
 
 /// Finds the plate tops ([`tops`]) with sloping flanks between them; the
-/// widest such opening.
-pub(super) fn flank_pair(segments: &[Segment], params: &GrooveParams) -> Result<Pair, GrooveError> {
+/// widest such opening. `points` are the profile's samples (a single
+/// sloping piece from neither top's edge is a flank only where a wall is
+/// seen: [`wall_seen`]).
+pub(super) fn flank_pair(
+    points: &[Point2<f64>],
+    segments: &[Segment],
+    params: &GrooveParams,
+) -> Result<Pair, GrooveError> {
     let no = GrooveError::no;
     let (flat, top_list, reference) = tops(segments, params)?;
     let is_top = |i: usize| top_list.contains(&i);
@@ -104,7 +110,11 @@ pub(super) fn flank_pair(segments: &[Segment], params: &GrooveParams) -> Result<
             // A single sloping piece is a single-bevel joint's flank, from
             // the edge or not (a fill may hide the flank's upper part and
             // lean the piece's line): only among two or more are the
-            // flanks told from the opening's contents.
+            // flanks told from the opening's contents. From neither edge
+            // it is one side of a crowned bead unless a wall is seen
+            // between the tops (a square butt's gap holds a bead between
+            // two square faces, whose samples lie under the tops' edges).
+            (None, None) if inclined.len() == 1 && !wall_seen(points, segments, (l, r), params) => continue,
             (None, None) if inclined.len() == 1 => match segments[inclined[0]].slope() - reference < 0.0 {
                 true => (Some(inclined[0]), None),
                 false => (None, Some(inclined[0])),
@@ -130,6 +140,37 @@ pub(super) fn flank_pair(segments: &[Segment], params: &GrooveParams) -> Result<
         })
     })?;
     Ok(Pair { l, fl, fr, r, flat })
+}
+
+/// Whether the samples between the plate tops `(l, r)` (lower than both
+/// by more than `line_threshold_mm`) show a wall: at an end of the
+/// opening, its sample nearest a top stands higher than the next one
+/// inwards by more than `line_threshold_mm` (the surface falls away from
+/// the top: a flank's lower samples seen past the hole its upper part
+/// leaves). A bead between two square faces falls towards each face from
+/// its crown (the far side of the face the camera looks past is hidden,
+/// a hole): its samples show no wall.
+fn wall_seen(points: &[Point2<f64>], segments: &[Segment], (l, r): (usize, usize), params: &GrooveParams) -> bool {
+    let (a, b) = (segments[l].s_range().1, segments[r].s_range().0);
+    let height = |t: &Line2, p: &Point2<f64>| t.signed_distance(p) * t.normal.y.signum();
+    let below = |p: &Point2<f64>| {
+        [&segments[l].line, &segments[r].line]
+            .iter()
+            .all(|t| height(t, p) < -params.line_threshold_mm)
+    };
+    let mut inside: Vec<Point2<f64>> = points
+        .iter()
+        .copied()
+        .filter(|p| p.x > a && p.x < b && below(p))
+        .collect();
+    inside.sort_by(|p, q| p.x.total_cmp(&q.x));
+    let falls = |p: &Point2<f64>, q: &Point2<f64>| {
+        height(&segments[l].line, p) - height(&segments[l].line, q) > params.line_threshold_mm
+    };
+    match inside.as_slice() {
+        [p, q, .., y, z] => falls(p, q) || falls(z, y),
+        _ => false,
+    }
 }
 
 /// The flanks between the neighbouring plate tops `(l, r)`: the first

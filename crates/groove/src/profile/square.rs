@@ -175,14 +175,35 @@ pub(super) fn square_butt(
     })
 }
 
+/// Whether the samples either side of a hole in a plate top, each fitted
+/// with a line, lie apart by more than `line_threshold_mm` at the hole's
+/// middle: two plates' tops, one higher than the other (the hi-lo), not
+/// one top with a dropout (a dropout leaves one surface either side).
+fn stepped(before: &[Point2<f64>], after: &[Point2<f64>], params: &GrooveParams) -> bool {
+    let (Some(a), Some(b)) = (before.last(), after.first()) else {
+        return false;
+    };
+    let (Ok(l), Ok(r)) = (
+        Segment::from_points(before.to_vec()),
+        Segment::from_points(after.to_vec()),
+    ) else {
+        return false;
+    };
+    let mid = nalgebra::center(a, b);
+    l.line.signed_distance(&r.line.project(&mid)).abs() > params.line_threshold_mm
+}
+
 /// The pieces with each plate top split at a hole in its samples wider
 /// than `min_root_gap_mm` through which a floor is seen (two samples or
 /// more lower than the top by more than `top_band_mm`, within
 /// `line_threshold_mm` of their median or half the hole's width, whichever
 /// is larger; samples in the hole at the top's level are ignored; a narrow square
 /// butt's gap with the floor under it: a piece bridges holes up to
-/// `max_gap_mm`, and two plates meeting level make one piece); each part
-/// keeps at least `min_segment_points`. `None` when no top splits.
+/// `max_gap_mm`, and two plates meeting level make one piece), or that
+/// holds no sample with the top's samples either side apart by more than
+/// `line_threshold_mm` ([`stepped`]: a narrow gap over a hole between
+/// plates with hi-lo); each part keeps at least `min_segment_points`.
+/// `None` when no top splits.
 pub(super) fn split_tops_at_gaps(
     points: &[Point2<f64>],
     segments: &[Segment],
@@ -213,7 +234,7 @@ pub(super) fn split_tops_at_gaps(
                     .filter(|h| *h < -params.top_band_mm)
                     .collect();
                 let Some(floor) = (below.len() >= 2).then(|| median(&mut below)).flatten() else {
-                    return false;
+                    return below.is_empty() && stepped(&sg.points[..i], &sg.points[i..], params);
                 };
                 let spread = params.line_threshold_mm.max(0.5 * (b.x - a.x));
                 below.iter().all(|h| (h - floor).abs() <= spread)
@@ -304,6 +325,28 @@ mod tests {
         assert_eq!(m.value(GrooveParameter::Depth), None);
         assert_eq!(m.value(GrooveParameter::Area), None);
         assert_eq!(m.thickness, None);
+    }
+
+    /// Plates 0.35 mm apart in height (hi-lo) over a 1.2 mm gap that
+    /// shows nothing (a hole, nothing beside the plates): one piece
+    /// bridges the gap (its line passes within `line_threshold_mm` of both
+    /// tops), and no floor is seen through it. The tops either side step
+    /// across the hole, which a dropout in one top does not: a square butt
+    /// of gap 1.2 (before: no groove; groove sweep seed 500 snap 0). The
+    /// same hole in one level top is a dropout still.
+    #[test]
+    fn plates_stepping_across_a_narrow_hole_are_a_square_butt() {
+        let pts = sampled(|s| match s {
+            s if s.abs() < 0.6 => None,
+            s if s < 0.0 => Some(0.0),
+            _ => Some(0.35),
+        });
+        let m = measure_profile(&pts, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::SquareButt);
+        assert!((m.root_gap - 1.2).abs() < 0.06, "gap {}", m.root_gap);
+        assert!((m.misalignment - 0.35).abs() < 0.01, "hi-lo {}", m.misalignment);
+        let level = sampled(|s| (s.abs() >= 0.6).then_some(0.0));
+        assert!(measure_profile(&level, &GrooveParams::default()).is_err());
     }
 
     #[test]
