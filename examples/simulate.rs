@@ -36,8 +36,9 @@ OPTIONS:
                     scanned straight down from 600 mm) |
                     iso:CLASS, CLASS one of i, v, y, single_bevel, u, j, double_v,
                     double_bevel, fillet, lap: an ISO 9692-1 joint with dimensions drawn
-                    from --seed (t 6-40 mm, included angle 30-90°, gap 0-4, root face
-                    0-3, radius 3-8, hi-lo 0-2), finite plates (their edges and the
+                    from --seed (t 6-40 mm, included angle 30-90°, gap 0-4 (closed,
+                    0, with probability 0.15 but for I), root face 0-3, radius 3-8,
+                    hi-lo 0-2), finite plates (their edges and the
                     support beside them in view; table or bars), the seam bent with
                     probability 0.3, earlier passes 0.3, a tack 0.2; grooves scanned
                     straight down from 560 mm, T and lap corners from the side

@@ -50,9 +50,12 @@ fn median_p95(v: &[f64]) -> (f64, f64) {
     (a[n / 2], a[((0.95 * n as f64).ceil() as usize).clamp(1, n) - 1])
 }
 
+/// The joints of these tests are open (`closed_probability` 0: the
+/// populations they were written for; closed roots are in the sweeps).
 fn ranges(support_bars: bool) -> JointRanges {
     JointRanges {
         bars_probability: if support_bars { 1.0 } else { 0.0 },
+        closed_probability: 0.0,
         ..Default::default()
     }
 }
@@ -389,6 +392,7 @@ fn bend_ranges() -> JointRanges {
         misalignment_mm: (0.0, 1.0),
         plate_margin_mm: (8.0, 12.0),
         bars_probability: 0.0,
+        closed_probability: 0.0,
         ..Default::default()
     }
 }
@@ -719,6 +723,7 @@ fn groove_scene_steep_y_keeps_its_root_faces() {
         root_gap_mm: (2.0, 4.0),
         root_face_mm: (1.5, 3.0),
         bars_probability: 0.0,
+        closed_probability: 0.0,
         ..Default::default()
     };
     let (mut depth, mut gap, mut face) = (Vec::new(), Vec::new(), Vec::new());

@@ -1,6 +1,7 @@
 //! Randomized sweep of the groove measurement over simulated ISO 9692-1
-//! scenes: every class, random dimensions (t 6–40 mm, α 30–90°, b 0–4, c
-//! 0–3, R 3–8, hi-lo 0–2), plate edges and the table in view, gaps with a
+//! scenes: every class, random dimensions (t 6–40 mm, α 30–90°, b 0–4 and
+//! closed, b = 0, for 15 % of the joints but I, T and lap, c 0–3, R 3–8,
+//! hi-lo 0–2), plate edges and the table in view, gaps with a
 //! floor or a hole, partial fills and tacks, straight and bent seams (radius
 //! down to 50 mm). Each scene is rendered, its stripes extracted as a real
 //! sensor would, assembled with the true calibration and measured by
@@ -36,7 +37,9 @@
 //! truth; `0`: every error).
 
 use weldscan::groove::{ClassUndecided, GrooveParameter, GrooveParams, Joint, JointClass, measure_scan};
-use weldscan::sim::{IsoClass, Rig, SceneParams, SectionTruth, random_workpiece, scan_workpiece, scene_view};
+use weldscan::sim::{
+    IsoClass, JointRanges, Rig, SceneParams, SectionTruth, random_workpiece, scan_workpiece, scene_view,
+};
 
 use crate::common::sim_cloud;
 
@@ -117,9 +120,16 @@ fn dump_profiles(
 /// (the sweeps: 3 profiles 15 mm apart, or N profiles D mm apart with
 /// `GROOVE_SWEEP_SNAPS=N` and `GROOVE_SWEEP_SPACING_MM=D` set: a denser
 /// scan steadies the seam fit on bends).
-fn measure_scene(rig: &Rig, seed: u64, class: Option<IsoClass>, snaps: usize, spacing: f64) -> Vec<Outcome> {
+fn measure_scene(
+    rig: &Rig,
+    scene: &SceneParams,
+    seed: u64,
+    class: Option<IsoClass>,
+    snaps: usize,
+    spacing: f64,
+) -> Vec<Outcome> {
     let class = class.unwrap_or(IsoClass::ALL[(seed % IsoClass::ALL.len() as u64) as usize]);
-    let w = random_workpiece(class, &SceneParams::default(), seed).unwrap();
+    let w = random_workpiece(class, scene, seed).unwrap();
     let view = scene_view(&w, snaps, spacing, seed);
     let scan = scan_workpiece(rig, &w, &view).unwrap();
     let (cloud, cams) = sim_cloud(rig, &scan.snaps);
@@ -489,7 +499,7 @@ impl Tally {
     }
 }
 
-fn sweep(seeds: impl Iterator<Item = u64>, snaps: usize) -> Tally {
+fn sweep(seeds: impl Iterator<Item = u64>, snaps: usize, scene: &SceneParams) -> Tally {
     let rig = Rig::rig_2019();
     let mut tally = Tally::default();
     let env = |name: &str| std::env::var(name).ok().map(|v| v.parse::<f64>().expect(name));
@@ -498,7 +508,7 @@ fn sweep(seeds: impl Iterator<Item = u64>, snaps: usize) -> Tally {
         _ => (snaps, 15.0),
     };
     for seed in seeds {
-        for o in measure_scene(&rig, seed, None, snaps, spacing) {
+        for o in measure_scene(&rig, scene, seed, None, snaps, spacing) {
             tally.add(&o);
         }
     }
@@ -523,7 +533,7 @@ fn groove_sweep_200_random_scenes() {
         }
         Err(_) => (0, 200),
     };
-    let t = sweep(from..to, 3);
+    let t = sweep(from..to, 3, &SceneParams::default());
     t.print(&format!("groove sweep, seeds {from}..{to}"));
     assert!(t.profiles as u64 >= 2 * (to - from));
 }
@@ -538,7 +548,7 @@ const HELD_OUT: std::ops::Range<u64> = 2_000_000..2_000_100;
 #[test]
 #[ignore = "held-out seeds: cargo test --release --test main groove_sweep_held_out -- --ignored --nocapture"]
 fn groove_sweep_held_out() {
-    let t = sweep(HELD_OUT, 3);
+    let t = sweep(HELD_OUT, 3, &SceneParams::default());
     t.print(&format!(
         "groove sweep, held-out seeds {}..{}",
         HELD_OUT.start, HELD_OUT.end
@@ -549,10 +559,18 @@ fn groove_sweep_held_out() {
 /// 0..10), 2 profiles each; asserts what the groove crate achieves on them
 /// today (medians over the profiles whose class is right or undecided
 /// between the true class and another; the class bound counts the class
-/// named, as the sweeps do).
+/// named, as the sweeps do). Its joints are open (`closed_probability` 0,
+/// the scenes its bounds were set on); the sweeps hold closed roots.
 #[test]
 fn groove_sweep_fast_subset() {
-    let t = sweep(0..10, 2);
+    let open = SceneParams {
+        joint: JointRanges {
+            closed_probability: 0.0,
+            ..JointRanges::default()
+        },
+        ..SceneParams::default()
+    };
+    let t = sweep(0..10, 2, &open);
     t.print("groove sweep, fast subset (seeds 0..10)");
     let right: usize = t.per_class.iter().map(|c| c.3).sum();
     let supported: usize = t

@@ -25,10 +25,10 @@ use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
 use weldscan::recording::{LengthUnit, PoseLayout};
 use weldscan::session::{
-    BoardSpec, GrooveRun, ScanGrooveOptions, ScanSource, SessionOverrides, SimulatedScene, SimulatedSession, iso_scene,
-    scan_groove, write_simulated_session,
+    BoardSpec, GrooveRun, SNAP_STEP_MM, ScanGrooveOptions, ScanSource, SessionOverrides, SimulatedScene,
+    SimulatedSession, scan_groove, write_simulated_session,
 };
-use weldscan::sim::IsoClass;
+use weldscan::sim::{IsoClass, JointRanges, SceneParams, Workpiece, random_workpiece};
 
 use super::boards_sim::median_p95;
 use super::session::binary_json;
@@ -119,12 +119,31 @@ impl std::fmt::Display for Draw {
     }
 }
 
+/// The scene of `weldscan::session::iso_scene(class, snaps, seed, true)`
+/// (straight, empty) with an open root (`closed_probability` 0): the
+/// population this sweep's bounds and README rows were measured on; closed
+/// roots are in the groove sweeps.
+fn open_scene(class: IsoClass, snaps: usize, seed: u64) -> Workpiece {
+    let params = SceneParams {
+        joint: JointRanges {
+            closed_probability: 0.0,
+            ..JointRanges::default()
+        },
+        length_mm: (SNAP_STEP_MM * snaps.saturating_sub(1) as f64 + 20.0).max(100.0),
+        bent_probability: 0.0,
+        fill_probability: 0.0,
+        tack_probability: 0.0,
+        ..SceneParams::default()
+    };
+    random_workpiece(class, &params, seed).unwrap()
+}
+
 /// Renders `d` (with `views` calibration views, 0: none) into a fresh folder.
 fn render(d: &Draw, views: usize, snaps: usize) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("weldscan-sweep-{}-{}", d.seed, std::process::id()));
     std::fs::remove_dir_all(&dir).ok();
     std::fs::create_dir_all(&dir).unwrap();
-    let workpiece = iso_scene(d.class, snaps, d.seed, true).unwrap();
+    let workpiece = open_scene(d.class, snaps, d.seed);
     write_simulated_session(
         &dir,
         &SimulatedSession {
@@ -499,7 +518,7 @@ fn j_square_face_edge_is_within_half_a_spacing_and_unbiased() {
     let frame = ProfileFrame::new(&rig.laser_plane);
     let mut errors = Vec::new();
     for seed in 0..24 {
-        let w = iso_scene(IsoClass::J, 3, seed, true).unwrap();
+        let w = open_scene(IsoClass::J, 3, seed);
         let scan = scan_workpiece(&rig, &w, &scene_view(&w, 3, 5.0, seed)).unwrap();
         let mut per_snap = Vec::new();
         for (snap, t) in scan.snaps.iter().zip(&scan.truth) {

@@ -512,6 +512,9 @@ impl IsoJoint {
     /// reach `plate_margin_mm` beyond the groove's top edge (so plate edges
     /// and the table beside them are in view of a sensor over the groove),
     /// and rest on bars (the gap a hole) with probability `bars_probability`.
+    /// A V, Y, single bevel, U, J, X or K is closed (b = 0) with probability
+    /// `closed_probability`, decided from a stream of its own after every
+    /// other draw: a joint left open has the dimensions it had without it.
     ///
     /// ```
     /// use weldscan_sim::{IsoClass, IsoJoint, JointRanges};
@@ -585,6 +588,11 @@ impl IsoJoint {
             }
             IsoClass::SingleBevel => {}
         }
+        let mut closing = Xoshiro256PlusPlus::seed_from_u64(seed ^ CLOSED_STREAM);
+        let closed: f64 = closing.random_range(0.0..1.0);
+        if class.is_groove() && class != IsoClass::I && closed < ranges.closed_probability {
+            j.root_gap = 0.0;
+        }
         j.misalignment = j.misalignment.clamp(-0.25 * j.thickness, 0.25 * j.thickness);
         // Plate widths: the groove face's run plus the margin.
         let (l, r) = j.sides();
@@ -599,6 +607,10 @@ impl IsoJoint {
         Ok(j)
     }
 }
+
+/// Mixed into the seed of [`IsoJoint::random`]'s stream that decides a
+/// closed root, so that decision is independent of the dimensions' draws.
+const CLOSED_STREAM: u64 = 0xc105_ed00_b0b0_0000;
 
 /// Default chord tolerance of arcs in cross-sections (mm).
 pub const DEFAULT_CHORD_MM: f64 = 0.002;
@@ -622,7 +634,7 @@ pub struct JointRanges {
     pub included_angle: (f64, f64),
     /// The straight wall of U and J above the arc (default 5°–20°).
     pub wall_angle: (f64, f64),
-    /// b (default 0–4 mm).
+    /// b (default 0–4 mm; b = 0 also with `closed_probability`).
     pub root_gap_mm: (f64, f64),
     /// c (default 0–3 mm).
     pub root_face_mm: (f64, f64),
@@ -636,6 +648,14 @@ pub struct JointRanges {
     pub second_thickness_mm: (f64, f64),
     /// Probability of plates on bars, the gap a hole (default 0.5).
     pub bars_probability: f64,
+    /// Probability (0–1) that a V, Y, single bevel, U, J, X or K is closed,
+    /// b = 0, its root faces (or a V's flanks) touching (default 0.15: ISO
+    /// 9692-1 gives b ≤ 4 or 0–3 mm for these classes, and a closed root is
+    /// a common preparation, on backing or for partial penetration; at 0.15
+    /// a class of 20 scenes has about three closed ones, the rest keep b drawn
+    /// from `root_gap_mm`). An I keeps its gap of at least 1 mm, T and lap
+    /// have none.
+    pub closed_probability: f64,
 }
 
 impl Default for JointRanges {
@@ -651,6 +671,7 @@ impl Default for JointRanges {
             plate_margin_mm: (15.0, 60.0),
             second_thickness_mm: (6.0, 20.0),
             bars_probability: 0.5,
+            closed_probability: 0.15,
         }
     }
 }
@@ -681,6 +702,12 @@ impl JointRanges {
         check(
             "bars_probability",
             (self.bars_probability, self.bars_probability),
+            0.0,
+            1.0,
+        )?;
+        check(
+            "closed_probability",
+            (self.closed_probability, self.closed_probability),
             0.0,
             1.0,
         )

@@ -17,10 +17,21 @@ fn u_side_area(t: f64, c: f64, r: f64, beta: f64) -> f64 {
     arc + 0.5 * (t - za) * (2.0 * x0 + (t - za) * beta.tan())
 }
 
+/// The classes [`JointRanges::closed_probability`] closes.
+fn closable(class: IsoClass) -> bool {
+    !matches!(class, IsoClass::I | IsoClass::Fillet | IsoClass::Lap)
+}
+
+/// Every class with its nominal dimensions, and closed (b = 0) where it can be.
 #[test]
 fn every_class_matches_its_analytic_cross_section() {
-    for class in IsoClass::ALL {
-        let j = IsoJoint::nominal(class);
+    let closed = |class| IsoJoint {
+        root_gap: 0.0,
+        ..IsoJoint::nominal(class)
+    };
+    let joints = IsoClass::ALL.into_iter().map(IsoJoint::nominal);
+    for j in joints.chain(IsoClass::ALL.into_iter().filter(|&c| closable(c)).map(closed)) {
+        let class = j.class;
         let w = Workpiece::new(j, straight()).unwrap();
         let tr = w.truth_at(0.0).unwrap();
         let (t, b, c, r) = (j.thickness, j.root_gap, j.root_face, j.radius);
@@ -115,6 +126,95 @@ fn random_joints_are_valid_in_range_and_reproducible() {
         )
         .is_err()
     );
+}
+
+/// `closed_probability` 1 closes every V, Y, single bevel, U, J, X and K
+/// (b = 0) and changes nothing else of the joint drawn with 0; an I keeps
+/// its gap, T and lap are the same; 0.15 (the default) closes some of the
+/// closable joints of seeds 0..100 and no other; outside 0..1 it is refused.
+/// Rendered on a table and on bars, a vertical ray at the seam and 0.05 mm
+/// either side stops on the closed root or above it (the root face's top, a
+/// V's flanks, a square face grazed), never in the hole under it.
+#[test]
+fn closed_joints_keep_their_other_dimensions_and_render_closed() {
+    let open = JointRanges {
+        closed_probability: 0.0,
+        ..JointRanges::default()
+    };
+    // The plate widths are the face's run (the same) plus the margin, to rounding.
+    let same_but_gap = |j: IsoJoint, o: IsoJoint| {
+        let w = (j.plate_widths.0 - o.plate_widths.0)
+            .abs()
+            .max((j.plate_widths.1 - o.plate_widths.1).abs());
+        w < 1e-9
+            && IsoJoint {
+                root_gap: o.root_gap,
+                plate_widths: o.plate_widths,
+                ..j
+            } == o
+    };
+    let (mut closed_by_default, mut open_by_default) = (0, 0);
+    for class in IsoClass::ALL {
+        for seed in 0..100 {
+            let o = IsoJoint::random(class, &open, seed).unwrap();
+            let j = IsoJoint::random(class, &JointRanges::default(), seed).unwrap();
+            if j == o {
+                open_by_default += 1;
+            } else {
+                assert!(closable(class), "{class} seed {seed}");
+                assert!(same_but_gap(j, o), "{class} seed {seed}: {j:?} for {o:?}");
+                assert_eq!(j.root_gap, 0.0);
+                closed_by_default += 1;
+            }
+            if seed >= 12 {
+                continue;
+            }
+            let all = JointRanges {
+                closed_probability: 1.0,
+                ..open
+            };
+            let c = IsoJoint::random(class, &all, seed).unwrap();
+            assert!(same_but_gap(c, o), "{class} seed {seed}: {c:?} for {o:?}");
+            if !closable(class) {
+                assert_eq!(c, o, "{class} seed {seed}");
+                continue;
+            }
+            assert_eq!(c.root_gap, 0.0, "{class} seed {seed}");
+            let w = Workpiece::new(c, straight()).unwrap();
+            assert_eq!(w.truth_at(0.0).unwrap().root_gap, Some(0.0));
+            let scene = Scene::new(w.mesh().unwrap()).unwrap();
+            // An X's right root face, on the plate raised by hi-lo, starts
+            // at half its own groove's depth.
+            let right = 0.5 * (c.thickness + c.misalignment - c.root_face) + c.root_face;
+            let floor = match class {
+                IsoClass::DoubleV => w.section().root_face_top.min(right),
+                _ => w.section().root_face_top,
+            };
+            for x in [-0.05, 0.0, 0.05] {
+                let hit = scene.cast(&Point3::new(x, 0.0, 100.0), &-Vector3::z(), 300.0);
+                let z = 100.0 - hit.map_or(f64::INFINITY, |h| h.t);
+                assert!(
+                    z >= floor - 1e-6,
+                    "{class} seed {seed} {:?} at x {x}: hit at {z}, the closed root at {floor}",
+                    c.support
+                );
+            }
+        }
+    }
+    assert!(closed_by_default > 0 && open_by_default > closed_by_default);
+    for p in [-0.1, 1.5, f64::NAN] {
+        let bad = JointRanges {
+            closed_probability: p,
+            ..open
+        };
+        assert!(matches!(
+            IsoJoint::random(IsoClass::V, &bad, 1),
+            Err(SimError::InvalidParameter {
+                name: "closed_probability",
+                ..
+            })
+        ));
+    }
 }
 
 #[test]
