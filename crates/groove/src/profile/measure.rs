@@ -10,7 +10,9 @@ use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upwar
 use super::model::{Start, fit_models};
 use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
-use super::root::{columns_missed_between, end_at_floor_edge, flat_floor, narrow_gap_floor, u_bottom};
+use super::root::{
+    columns_missed_between, end_at_floor_edge, flat_floor, narrow_gap_floor, seen_below_crossing, u_bottom,
+};
 use super::rounded::{hidden_walls_groove, rounded_groove, rounded_under_fill};
 use super::square::{GapContents, split_tops_at_gaps, square_butt};
 use super::thickness::{Supports, supports_beside, underside};
@@ -284,7 +286,10 @@ fn measure_pieces(
     // walked end is no such sample (the walk stopped early; a flank's
     // samples make no flat floor). At least three samples seen through the gap
     // prove one of any width (a V's solid root shows nothing below its
-    // flank ends); a hole proves one wider than `min_root_gap_mm`, or one
+    // flank ends), and so does one sample seen below the flanks' crossing
+    // off both flank lines, the others on a flank line or below the
+    // crossing too (`seen_below_crossing`: a closed root's flanks meet
+    // there); a hole proves one wider than `min_root_gap_mm`, or one
     // of any width when it holds no sample and columns went unseen
     // between the ends (`columns_missed_between`: the rays passed
     // into the gap; a V's flanks without a gap meet). The ends
@@ -306,12 +311,15 @@ fn measure_pieces(
             };
             let inside: Vec<Point2<f64>> = points.iter().copied().filter(|p| p.x > a.x && p.x < b.x).collect();
             let floor = flat_floor(&inside, &segments[l].line, params);
-            let between = inside.iter().any(|p| up.dot(&p.coords) >= low)
-                || (floor.is_none() && inside.iter().any(|p| !through(p)));
+            let below_crossing = seen_below_crossing(&inside, (&flank_l, &flank_r), up, params);
+            let between = !below_crossing
+                && (inside.iter().any(|p| up.dot(&p.coords) >= low)
+                    || (floor.is_none() && inside.iter().any(|p| !through(p))));
             let gap = (b - a).dot(&segments[l].line.direction());
             let mid = nalgebra::center(&a, &b);
             let hilo = segments[r].line.signed_distance(&segments[l].line.project(&mid)).abs();
-            let seen_gap = inside.len() >= 3 || (inside.is_empty() && columns_missed_between(points, a, b));
+            let seen_gap =
+                inside.len() >= 3 || below_crossing || (inside.is_empty() && columns_missed_between(points, a, b));
             ((gap_size(gap) || (seen_gap && gap > 0.0 && gap <= params.max_root_gap_mm))
                 && (b - a).dot(&up).abs() <= thr + sa.max(sb) + hilo
                 && !between)
@@ -791,6 +799,36 @@ mod tests {
         assert_eq!(got.class, JointClass::SingleV);
         assert!((got.root_gap - g).abs() < 0.2, "gap {}", got.root_gap);
         assert!((got.depth - 5.5).abs() < 0.1, "depth {}", got.depth);
+    }
+
+    /// A Y (30° bevels, 12 mm deep) whose root faces stand 0.26 mm apart,
+    /// narrower than `min_root_gap_mm` and than two sample spacings: one
+    /// ray passes between them onto the floor 1 mm lower, or onto the
+    /// table 30 mm lower through a hole, below the flanks' crossing and
+    /// off both flank lines, where a closed root shows nothing. The ends
+    /// are a root gap: depth 12, the gap to a sample (before: the flanks'
+    /// crossing 0.23 mm lower, gap 0). The same Y closed (gap 0) keeps
+    /// gap 0 and its depth.
+    #[test]
+    fn a_narrow_gap_seen_below_the_crossing_is_a_gap_and_a_closed_root_is_none() {
+        let (t, g, depth) = (30f64.to_radians().tan(), 0.26, 12.0);
+        for c in [1.0, 30.0] {
+            let got = measure_y(t, g, c, depth, 0.0);
+            assert_eq!(got.class, JointClass::SingleV);
+            assert!(
+                got.root_gap > 0.0 && (got.root_gap - g).abs() < 0.2,
+                "c {c}: gap {}",
+                got.root_gap
+            );
+            assert!((got.depth - depth).abs() < 0.1, "c {c}: depth {}", got.depth);
+            let closed = measure_y(t, 0.0, c, depth, 0.0);
+            assert_eq!(closed.root_gap, 0.0, "c {c}: closed");
+            assert!(
+                (closed.depth - depth).abs() < 0.1,
+                "c {c}: closed depth {}",
+                closed.depth
+            );
+        }
     }
 
     /// A Y (20° bevels, 12 mm deep) whose root faces stand 0.45 mm apart

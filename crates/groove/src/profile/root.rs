@@ -127,6 +127,31 @@ pub(super) fn columns_missed_between(points: &[Point2<f64>], a: Point2<f64>, b: 
     median(&mut steps).is_some_and(|ds| ds > 0.0 && xr - xl > 1.5 * ds)
 }
 
+/// Whether `inside`, the samples between two flank ends, show a root gap
+/// however narrow: one at least lies lower than the flank lines' crossing
+/// by more than the line threshold and off both lines by more than it
+/// (the floor, a root face or the support seen through the gap), and
+/// each of the others lies on a flank line (a flank's samples past its
+/// walked end) or lower than the crossing by more than the threshold. A
+/// closed root shows nothing below its flanks' crossing: its flanks
+/// (a V's, or a Y's and an X's down to their touching root faces) meet
+/// there, and every ray between them comes back from one of them.
+/// `up`: the plate top's upward normal.
+pub(super) fn seen_below_crossing(
+    inside: &[Point2<f64>],
+    (flank_l, flank_r): (&Line2, &Line2),
+    up: Vector2<f64>,
+    params: &GrooveParams,
+) -> bool {
+    let thr = params.line_threshold_mm;
+    let Some(crossing) = flank_l.intersection(flank_r) else {
+        return false;
+    };
+    let below = |p: &Point2<f64>| up.dot(&(p - crossing)) < -thr;
+    let on_flank = |p: &Point2<f64>| flank_l.signed_distance(p).abs() <= thr || flank_r.signed_distance(p).abs() <= thr;
+    inside.iter().any(|p| below(p) && !on_flank(p)) && inside.iter().all(|p| below(p) || on_flank(p))
+}
+
 /// The line through floor points: at least three, RMS within the line
 /// threshold, within `flat_angle` of the plate top `top`.
 pub(super) fn flat_floor(pts: &[Point2<f64>], top: &Line2, params: &GrooveParams) -> Option<Line2> {
