@@ -618,3 +618,43 @@ const FAST_MEDIAN_ANGLE_DEG: f64 = 0.05;
 const FAST_MEDIAN_DEPTH_MM: f64 = 0.12;
 const FAST_MEDIAN_GAP_MM: f64 = 0.09;
 const FAST_CLASS_RIGHT_PERCENT: usize = 85;
+
+/// Fast closed-root subset in the default suite: the V, Y and X of seeds
+/// 0..40 drawn closed (`closed_probability` 1, b = 0), 2 profiles each.
+/// A closed root shows no gap: every profile must be class right and read
+/// no gap wider than [`FAST_CLOSED_MAX_GAP_MM`].
+#[test]
+fn groove_sweep_fast_closed_roots() {
+    let closed = SceneParams {
+        joint: JointRanges {
+            closed_probability: 1.0,
+            ..JointRanges::default()
+        },
+        ..SceneParams::default()
+    };
+    let seeds = (0..40u64).filter(|s| {
+        matches!(
+            IsoClass::ALL[(s % IsoClass::ALL.len() as u64) as usize],
+            IsoClass::V | IsoClass::Y | IsoClass::DoubleV
+        )
+    });
+    let t = sweep(seeds, 2, &closed);
+    t.print("groove sweep, closed V, Y and X of seeds 0..40");
+    let (profiles, right): (usize, usize) = t.per_class.iter().fold((0, 0), |(p, r), c| (p + c.1, r + c.3));
+    assert!(
+        profiles >= 20 && right == profiles,
+        "class right in {right} of {profiles}"
+    );
+    let gaps = &t.errors.iter().find(|(p, _)| *p == GrooveParameter::RootGap).unwrap().1;
+    let worst = gaps.iter().fold(0.0f64, |m, e| m.max(e.abs()));
+    assert!(
+        !gaps.is_empty() && worst <= FAST_CLOSED_MAX_GAP_MM,
+        "worst gap error {worst} over {}",
+        gaps.len()
+    );
+}
+
+// What the closed subset measured on 2026-12-22 (round 13, r13-closed
+// merged): 24 of 24 class right, every one of the 18 root gaps read 0.000
+// (depth p95 0.044 mm); the bound is a fifth of the issue's ±0.1 mm.
+const FAST_CLOSED_MAX_GAP_MM: f64 = 0.02;
