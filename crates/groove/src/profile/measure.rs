@@ -249,8 +249,8 @@ fn measure_pieces(
     // the flank) ends where that floor begins on its side.
     let floor_edges = match (end_l, end_r) {
         (Some(a), Some(b)) => (
-            end_at_floor_edge(points, &flank_l, a.0, b.0, &segments[l].line, params),
-            end_at_floor_edge(points, &flank_r, b.0, a.0, &segments[l].line, params),
+            end_at_floor_edge(points, &flank_l, a, b.0, &segments[l].line, params),
+            end_at_floor_edge(points, &flank_r, b, a.0, &segments[l].line, params),
         ),
         _ => (None, None),
     };

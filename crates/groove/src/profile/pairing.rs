@@ -172,7 +172,9 @@ pub(super) fn edge_flanks(
 /// its line (between the two along `s`): a floor sample in line with the
 /// flank reached over the floor seen below an unseen root face, the
 /// piece's last. The flank goes on past its last sample by half a spacing
-/// on average (the next column's ray misses it), so the end is put there.
+/// on average (the next column's ray misses it), so the end is put there,
+/// but no farther along `s` than half way to the next sample of `profile`
+/// beyond it (that column's ray passed the flank's end).
 pub(super) fn flank_end(
     line: &Line2,
     pts: &mut dyn Iterator<Item = Point2<f64>>,
@@ -233,7 +235,21 @@ pub(super) fn flank_end(
         last = p;
     }
     let step = median(&mut steps);
-    Some((half_step_beyond(last, dir, step), step.unwrap_or(0.0)))
+    let end = half_step_beyond(last, dir, step);
+    // The next column's ray hit what lies beyond (the floor seen through
+    // the gap beside an unseen root face, the other flank): the flank
+    // ended before that sample's column, half way there on average.
+    let next = profile
+        .iter()
+        .map(|q| (q.x - last.x) * dir.x.signum())
+        .filter(|&ds| ds > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let reach = (end.x - last.x).abs();
+    let end = match reach > 0.5 * next {
+        true => last + (end - last) * (0.5 * next / reach),
+        false => end,
+    };
+    Some((end, step.unwrap_or(0.0)))
 }
 
 /// The pieces with the steep or short walls between neighbouring plate
@@ -496,5 +512,43 @@ mod tests {
         assert!(piece.last().is_some_and(|p| p.y == -11.0), "{piece:?}");
         let (end, _) = flank_end(&line, &mut piece.iter().copied(), &profile, &params).unwrap();
         assert!(end.y > -10.5, "end {end:?}");
+    }
+
+    /// A Y's steep left flank (75° from the plate top) down to its root
+    /// face's top at h −10, sampled every 0.19 mm along `s` at three of
+    /// five columns (steps of 0.73 and 1.47 mm along it, as a steep flank
+    /// seen from above: its median step two columns), the floor at h
+    /// −12.6 seen from the first column past the unseen root face on, at
+    /// several column phases. The end lies before the column that saw the
+    /// floor (half way there from the flank's last sample); before, half
+    /// the median step past the last sample put it on that column when the
+    /// last sample was the column before, 0.7 mm below it.
+    #[test]
+    fn a_flank_end_stays_before_the_column_that_sees_the_floor() {
+        let params = GrooveParams::default();
+        let slope = 75f64.to_radians().tan();
+        let line = Line2::from_point_direction(&Point2::new(0.0, 0.0), &Vector2::new(1.0, -slope)).unwrap();
+        let face = 10.0 / slope;
+        let mut last_column_before = 0;
+        for phase in [0.0, 0.04, 0.08, 0.12, 0.16] {
+            let profile: Vec<Point2<f64>> = (0..30)
+                .map(|i| (i, 0.05 + phase + 0.19 * i as f64))
+                .filter(|&(i, s)| s >= face || [0, 2, 4].contains(&(i % 5)))
+                .map(|(_, s)| Point2::new(s, if s < face { -slope * s } else { -12.6 }))
+                .collect();
+            let piece: Vec<Point2<f64>> = profile.iter().copied().filter(|p| p.x < face).collect();
+            let floor = profile.iter().find(|p| p.x >= face).unwrap();
+            let last = piece.last().unwrap();
+            if floor.x - last.x < 0.2 {
+                last_column_before += 1;
+            }
+            let (end, _) = flank_end(&line, &mut piece.iter().copied(), &profile, &params).unwrap();
+            assert!(
+                end.x < floor.x - 0.09,
+                "phase {phase}: end {end:?}, floor from {floor:?}"
+            );
+            assert!(end.y > -10.0 - 0.19 * slope, "phase {phase}: end {end:?}");
+        }
+        assert!(last_column_before > 0);
     }
 }
