@@ -247,10 +247,11 @@ fn measure_pieces(
     });
     // A walk that stopped above the floor seen through the gap (a hole in
     // the flank) ends where that floor begins on its side.
+    let spacing = |k: Option<usize>| k.and_then(|k| sample_spacing(&segments[k].points)).unwrap_or(0.0);
     let floor_edges = match (end_l, end_r) {
-        (Some(a), Some(b)) => (
-            end_at_floor_edge(points, &flank_l, a, b.0, &segments[l].line, params),
-            end_at_floor_edge(points, &flank_r, b, a.0, &segments[l].line, params),
+        (Some((a, _)), Some((b, _))) => (
+            end_at_floor_edge(points, &flank_l, (a, spacing(fl)), b, &segments[l].line, params),
+            end_at_floor_edge(points, &flank_r, (b, spacing(fr)), a, &segments[l].line, params),
         ),
         _ => (None, None),
     };

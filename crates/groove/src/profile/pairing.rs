@@ -236,11 +236,16 @@ pub(super) fn flank_end(
     }
     let step = median(&mut steps);
     let end = half_step_beyond(last, dir, step);
-    // The next column's ray hit what lies beyond (the floor seen through
-    // the gap beside an unseen root face, the other flank): the flank
-    // ended before that sample's column, half way there on average.
+    // The next column's ray hit what lies beyond near the flank's foot
+    // (the floor seen through the gap beside an unseen root face, the
+    // other flank): the flank ended before that sample's column, half way
+    // there on average. A sample lower (along `h`) than the last by more
+    // than a root face's height (`max_root_face_mm`: a table seen through
+    // the gap below an X's or a K's other side) tells less: its column
+    // runs through the gap obliquely.
     let next = profile
         .iter()
+        .filter(|q| q.y - last.y >= -params.max_root_face_mm)
         .map(|q| (q.x - last.x) * dir.x.signum())
         .filter(|&ds| ds > 0.0)
         .fold(f64::INFINITY, f64::min);
@@ -550,5 +555,30 @@ mod tests {
             assert!(end.y > -10.0 - 0.19 * slope, "phase {phase}: end {end:?}");
         }
         assert!(last_column_before > 0);
+    }
+
+    /// The same flank over a K's other side: the table seen through the
+    /// gap lies 12 mm below its end, farther than a root face's height
+    /// (`max_root_face_mm`), and its columns run through the gap
+    /// obliquely: the end is put half the median step past the last
+    /// sample (here the column before the table's first), as over a
+    /// hole.
+    #[test]
+    fn a_table_far_below_the_flank_end_does_not_stop_it_short() {
+        let params = GrooveParams::default();
+        let slope = 75f64.to_radians().tan();
+        let line = Line2::from_point_direction(&Point2::new(0.0, 0.0), &Vector2::new(1.0, -slope)).unwrap();
+        let face = 10.0 / slope;
+        let profile: Vec<Point2<f64>> = (0..30)
+            .map(|i| (i, 0.01 + 0.19 * i as f64))
+            .filter(|&(i, s)| s >= face || [0, 2, 4].contains(&(i % 5)))
+            .map(|(_, s)| Point2::new(s, if s < face { -slope * s } else { -22.0 }))
+            .collect();
+        let piece: Vec<Point2<f64>> = profile.iter().copied().filter(|p| p.x < face).collect();
+        let table = profile.iter().find(|p| p.x >= face).unwrap();
+        assert!(table.x - piece.last().unwrap().x < 0.2);
+        let over_hole = flank_end(&line, &mut piece.iter().copied(), &piece, &params).unwrap();
+        let over_table = flank_end(&line, &mut piece.iter().copied(), &profile, &params).unwrap();
+        assert_eq!(over_table, over_hole);
     }
 }

@@ -49,12 +49,13 @@ pub(super) fn narrow_gap_floor(
 /// millimetre and more along it, and its last sample may be missed),
 /// above the floor by at most `max_root_face_mm` (a root face's height:
 /// a table far below, seen through a hole, is no root face's foot),
-/// within a step the walk passes over (`end_hole_mm` or `end_hole_steps`
-/// of the flank's sample step `step`, the larger) of the flank's sample
-/// nearest it, or of `end` (farther on, unseen, the flank's columns would
-/// have seen it: an X's flank line runs on past its root face down to
-/// the table seen through the gap), and nothing is seen between the two
-/// off the flank line but on the floor.
+/// within a hole a walk passes over (`end_hole_mm` or `end_hole_steps`
+/// of the flank piece's sample spacing `step`, the larger) and half a
+/// step of the flank's sample nearest it, or of `end` (a walk over
+/// its unseen samples would end there; farther on, unseen, the flank's
+/// columns would have seen it: an X's flank line runs on past its root
+/// face down to the table seen through the gap), and nothing is seen
+/// between the two off the flank line but on the floor.
 pub(super) fn end_at_floor_edge(
     points: &[Point2<f64>],
     flank: &Line2,
@@ -105,7 +106,7 @@ pub(super) fn end_at_floor_edge(
         .filter(|p| between(p))
         .all(|p| flank.signed_distance(p).abs() <= thr || floor.signed_distance(p).abs() <= thr);
     // The flank's last sample seen towards the candidate (or the walked
-    // end): the candidate lies within a step the walk takes of it.
+    // end): the candidate lies within a hole and half a spacing of it.
     let seen = points
         .iter()
         .copied()
@@ -113,7 +114,8 @@ pub(super) fn end_at_floor_edge(
         .chain(std::iter::once(end))
         .min_by(|p, q| (p.x - candidate.x).abs().total_cmp(&(q.x - candidate.x).abs()))
         .unwrap_or(end);
-    let reach = (candidate - seen).norm() <= params.end_hole_mm.max(params.end_hole_steps * step);
+    let hole = params.end_hole_mm.max(params.end_hole_steps * step);
+    let reach = (candidate - seen).norm() <= hole + 0.5 * step;
     (h(&candidate) < h(&end) - thr && rise >= -thr && rise <= params.max_root_face_mm && reach && clear)
         .then_some(candidate)
 }
@@ -252,8 +254,8 @@ mod tests {
     /// past its last sample before `flank_to`; the floor at h `floor` is
     /// seen only from `floor_from` to s 3.7 (the other flank's end at h
     /// −5). Returns the
-    /// flank line, the profile, the walked end with its step along the
-    /// flank, and the other end.
+    /// flank line, the profile, the walked end with its sample spacing
+    /// along the flank, and the other end.
     fn flank_over(
         floor: f64,
         floor_from: f64,
