@@ -10,7 +10,9 @@ use super::lines::{Project, half_step_beyond, mean_height, sample_spacing, upwar
 use super::model::{Start, fit_models};
 use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
-use super::root::{columns_missed_between, end_at_floor_edge, flat_floor, narrow_gap_floor, u_bottom};
+use super::root::{
+    columns_missed_between, end_at_floor_edge, flat_floor, floor_edges_at_one_level, narrow_gap_floor, u_bottom,
+};
 use super::rounded::{hidden_walls_groove, rounded_groove, rounded_under_fill};
 use super::square::{GapContents, split_tops_at_gaps, square_butt};
 use super::thickness::{Supports, supports_beside, underside};
@@ -247,12 +249,17 @@ fn measure_pieces(
     });
     // A walk that stopped above the floor seen through the gap (a hole in
     // the flank) ends where that floor begins on its side.
-    let spacing = |k: Option<usize>| k.and_then(|k| sample_spacing(&segments[k].points)).unwrap_or(0.0);
+    // Both at one level (`floor_edges_at_one_level`).
     let floor_edges = match (end_l, end_r) {
-        (Some((a, _)), Some((b, _))) => (
-            end_at_floor_edge(points, &flank_l, (a, spacing(fl)), b, &segments[l].line, params),
-            end_at_floor_edge(points, &flank_r, (b, spacing(fr)), a, &segments[l].line, params),
-        ),
+        (Some(a), Some(b)) => {
+            let mid = nalgebra::center(&a.0, &b.0);
+            let hilo = segments[r].line.signed_distance(&segments[l].line.project(&mid));
+            let edges = (
+                end_at_floor_edge(points, &flank_l, a.0, b.0, &segments[l].line, params),
+                end_at_floor_edge(points, &flank_r, b.0, a.0, &segments[l].line, params),
+            );
+            floor_edges_at_one_level(edges, (a, b), up, hilo, params)
+        }
         _ => (None, None),
     };
     let (end_l, end_r) = (

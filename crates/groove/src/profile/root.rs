@@ -48,18 +48,12 @@ pub(super) fn narrow_gap_floor(
 /// the root face to a column; a steep flank's walk, to a step of a
 /// millimetre and more along it, and its last sample may be missed),
 /// above the floor by at most `max_root_face_mm` (a root face's height:
-/// a table far below, seen through a hole, is no root face's foot),
-/// within a hole a walk passes over (`end_hole_mm` or `end_hole_steps`
-/// of the flank piece's sample spacing `step`, the larger) and half a
-/// step of the flank's sample nearest it, or of `end` (a walk over
-/// its unseen samples would end there; farther on, unseen, the flank's
-/// columns would have seen it: an X's flank line runs on past its root
-/// face down to the table seen through the gap), and nothing is seen
-/// between the two off the flank line but on the floor.
+/// a table far below, seen through a hole, is no root face's foot), and
+/// nothing is seen between the two off the flank line but on the floor.
 pub(super) fn end_at_floor_edge(
     points: &[Point2<f64>],
     flank: &Line2,
-    (end, step): (Point2<f64>, f64),
+    end: Point2<f64>,
     other: Point2<f64>,
     top: &Line2,
     params: &GrooveParams,
@@ -105,19 +99,7 @@ pub(super) fn end_at_floor_edge(
         .iter()
         .filter(|p| between(p))
         .all(|p| flank.signed_distance(p).abs() <= thr || floor.signed_distance(p).abs() <= thr);
-    // The flank's last sample seen towards the candidate (or the walked
-    // end): the candidate lies within a hole and half a spacing of it.
-    let seen = points
-        .iter()
-        .copied()
-        .filter(|p| between(p) && flank.signed_distance(p).abs() <= thr)
-        .chain(std::iter::once(end))
-        .min_by(|p, q| (p.x - candidate.x).abs().total_cmp(&(q.x - candidate.x).abs()))
-        .unwrap_or(end);
-    let hole = params.end_hole_mm.max(params.end_hole_steps * step);
-    let reach = (candidate - seen).norm() <= hole + 0.5 * step;
-    (h(&candidate) < h(&end) - thr && rise >= -thr && rise <= params.max_root_face_mm && reach && clear)
-        .then_some(candidate)
+    (h(&candidate) < h(&end) - thr && rise >= -thr && rise <= params.max_root_face_mm && clear).then_some(candidate)
 }
 
 /// Whether the columns between two flank ends `a` and `b` (`a` the
@@ -241,73 +223,72 @@ pub(super) fn ends_at_one_level(
     }
 }
 
+/// Two flanks' ends moved to the floor's edge (`end_at_floor_edge`;
+/// `None`: not moved) kept where they lie at one level with the other
+/// flank's end (its floor's edge, else its walked end `a` or `b`, each
+/// with its walk's step): both plates' root faces are alike (ISO 9692-1),
+/// so an edge lower than the other end by more than the line threshold,
+/// the longer step and the hi-lo `hilo` is no root face's foot (an X's
+/// flank line runs on past its root face down to the table seen through
+/// the gap, which lies within a root face's height of it). `up`: the
+/// plate top's upward normal.
+pub(super) fn floor_edges_at_one_level(
+    (edge_l, edge_r): (Option<Point2<f64>>, Option<Point2<f64>>),
+    (a, b): ((Point2<f64>, f64), (Point2<f64>, f64)),
+    up: Vector2<f64>,
+    hilo: f64,
+    params: &GrooveParams,
+) -> (Option<Point2<f64>>, Option<Point2<f64>>) {
+    let h = |p: &Point2<f64>| up.dot(&p.coords);
+    let slack = params.line_threshold_mm + a.1.max(b.1) + hilo.abs();
+    let (end_l, end_r) = (edge_l.unwrap_or(a.0), edge_r.unwrap_or(b.0));
+    (
+        edge_l.filter(|e| h(e) >= h(&end_r) - slack),
+        edge_r.filter(|e| h(e) >= h(&end_l) - slack),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use nalgebra::{Point2, Vector2};
-    use weldscan_geometry::Line2;
 
-    use super::end_at_floor_edge;
+    use super::floor_edges_at_one_level;
     use crate::GrooveParams;
 
-    /// A flank 72° from the plate top (h 0) down to its root face's top at
-    /// (0, −5), sampled every 0.19 mm along `s`, its walked end half a step
-    /// past its last sample before `flank_to`; the floor at h `floor` is
-    /// seen only from `floor_from` to s 3.7 (the other flank's end at h
-    /// −5). Returns the
-    /// flank line, the profile, the walked end with its sample spacing
-    /// along the flank, and the other end.
-    fn flank_over(
-        floor: f64,
-        floor_from: f64,
-        flank_to: f64,
-    ) -> (Line2, Vec<Point2<f64>>, (Point2<f64>, f64), Point2<f64>) {
-        let slope = 72f64.to_radians().tan();
-        let flank = Line2::from_point_direction(&Point2::new(0.0, -5.0), &Vector2::new(1.0, -slope)).unwrap();
-        let h = |s: f64| -5.0 - slope * s;
-        let profile: Vec<Point2<f64>> = (0..60)
-            .map(|i| -7.0 + 0.03 + 0.19 * i as f64)
-            .filter_map(|s| match s {
-                s if s < 0.0 && s >= -5.0 / slope => Some(Point2::new(s, h(s))),
-                s if s >= floor_from && s < 3.7 => Some(Point2::new(s, floor)),
-                _ => None,
-            })
-            .collect();
-        let step = 0.19 * (1.0 + slope * slope).sqrt();
-        let last = profile.iter().copied().filter(|p| p.x < flank_to).last().unwrap();
-        let end = last + Vector2::new(1.0, -slope).normalize() * (0.5 * step);
-        (flank, profile, (end, step), Point2::new(3.7, -5.0))
+    /// An X (sweep seed 1000096, snap 0): the left flank's walk ends at its
+    /// root face's top (h −497.7), the right one's at h −497.8; the left
+    /// flank line run on meets the table seen through the gap (h −505.2)
+    /// 1 mm above it, 6.4 mm below the right end (steps 1 and 0.6 mm, hi-lo
+    /// 1.4 mm). That edge is dropped (before, the left end was put there:
+    /// depth 3 mm too deep).
+    #[test]
+    fn an_x_flank_end_is_not_moved_below_the_other_ones_level() {
+        let params = GrooveParams::default();
+        let (a, b) = ((Point2::new(-3.67, -497.66), 0.97), (Point2::new(0.04, -497.83), 0.60));
+        let edge = Point2::new(-1.64, -504.14);
+        let up = Vector2::new(0.0, 1.0);
+        assert_eq!(
+            floor_edges_at_one_level((Some(edge), None), (a, b), up, 1.42, &params),
+            (None, None)
+        );
     }
 
-    /// An X's upper flank over its root face (its lower half opens below
-    /// it): the table at h −12.6 is seen through the gap only from 2.2 mm
-    /// past the flank's end on (the plate hides the rest). The flank line
-    /// run on meets the table's edge 1 mm above it, within a root face's
-    /// height, but 6.8 mm along the flank from its walked end over columns
-    /// that saw nothing (no step of the walk): the end stays (before, it
-    /// was put there, 6.7 mm too deep: sweep seed 1000096, snap 0).
+    /// A Y's two walks stopped near the plate tops over missed samples,
+    /// both moved down to the floor's edges at their root faces' tops (0.3
+    /// mm apart): both are kept. One moved alone to 0.4 mm below the
+    /// other's walked end is kept too.
     #[test]
-    fn an_x_flank_end_is_not_moved_down_its_line_to_a_table_far_below() {
+    fn floor_edges_at_one_level_are_kept() {
         let params = GrooveParams::default();
-        let top = Line2::from_point_direction(&Point2::origin(), &Vector2::new(1.0, 0.0)).unwrap();
-        let (flank, profile, end, other) = flank_over(-12.6, 2.2, 0.0);
-        assert_eq!(end_at_floor_edge(&profile, &flank, end, other, &top, &params), None);
-    }
-
-    /// The same flank over a root face 2.6 mm high, the floor seen from the
-    /// first column past its foot, its walk stopped 3 mm higher (a hole it did not pass): its
-    /// samples on the line run on down to the root face, and the end is
-    /// put where the floor begins, below its last sample by less than a
-    /// column's drop.
-    #[test]
-    fn a_walk_stopped_above_its_samples_on_the_line_ends_at_the_floor_edge() {
-        let params = GrooveParams::default();
-        let top = Line2::from_point_direction(&Point2::origin(), &Vector2::new(1.0, 0.0)).unwrap();
-        let (flank, profile, end, other) = flank_over(-7.6, 0.0, -1.0);
-        let e = end_at_floor_edge(&profile, &flank, end, other, &top, &params).unwrap();
-        let last = profile.iter().filter(|p| p.x < 0.0).last().unwrap();
-        assert!(
-            e.y < last.y && e.y > last.y - 0.19 * 72f64.to_radians().tan(),
-            "end {e:?}, last {last:?}"
+        let (a, b) = ((Point2::new(-11.9, -493.8), 0.7), (Point2::new(8.2, -493.6), 2.3));
+        let edges = (Some(Point2::new(-3.0, -528.5)), Some(Point2::new(-0.8, -528.8)));
+        let up = Vector2::new(0.0, 1.0);
+        assert_eq!(floor_edges_at_one_level(edges, (a, b), up, 0.0, &params), edges);
+        let (a, b) = ((Point2::new(-3.66, -512.8), 1.37), (Point2::new(-0.1, -512.8), 1.4));
+        let edge = Some(Point2::new(-3.56, -513.2));
+        assert_eq!(
+            floor_edges_at_one_level((edge, None), (a, b), up, 0.0, &params),
+            (edge, None)
         );
     }
 }
