@@ -248,8 +248,8 @@ fn measure_pieces(
         )
     });
     // A walk that stopped above the floor seen through the gap (a hole in
-    // the flank) ends where that floor begins on its side.
-    // Both at one level (`floor_edges_at_one_level`).
+    // the flank) ends where that floor begins on its side, both flanks'
+    // ends at one level (`floor_edges_at_one_level`).
     let floor_edges = match (end_l, end_r) {
         (Some(a), Some(b)) => {
             let mid = nalgebra::center(&a.0, &b.0);

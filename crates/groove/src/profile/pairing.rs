@@ -174,7 +174,8 @@ pub(super) fn edge_flanks(
 /// piece's last. The flank goes on past its last sample by half a spacing
 /// on average (the next column's ray misses it), so the end is put there,
 /// but no farther along `s` than half way to the next sample of `profile`
-/// beyond it (that column's ray passed the flank's end).
+/// beyond it, when that one lies within `max_root_face_mm` below the last
+/// (that column's ray passed the flank's end).
 pub(super) fn flank_end(
     line: &Line2,
     pts: &mut dyn Iterator<Item = Point2<f64>>,
