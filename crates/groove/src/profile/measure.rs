@@ -11,7 +11,8 @@ use super::model::{Start, fit_models};
 use super::outside::missing_parts;
 use super::pairing::{Pair, flank_end, flank_pair, tops, with_short_walls};
 use super::root::{
-    columns_missed_between, end_at_floor_edge, flat_floor, narrow_gap_floor, seen_below_crossing, u_bottom,
+    columns_missed_between, end_at_floor_edge, flat_floor, floor_edges_at_one_level, narrow_gap_floor,
+    seen_below_crossing, u_bottom,
 };
 use super::rounded::{hidden_walls_groove, rounded_groove, rounded_under_fill};
 use super::square::{GapContents, split_tops_at_gaps, square_butt};
@@ -249,12 +250,18 @@ fn measure_pieces(
         )
     });
     // A walk that stopped above the floor seen through the gap (a hole in
-    // the flank) ends where that floor begins on its side.
+    // the flank) ends where that floor begins on its side, both flanks'
+    // ends at one level (`floor_edges_at_one_level`).
     let floor_edges = match (end_l, end_r) {
-        (Some(a), Some(b)) => (
-            end_at_floor_edge(points, &flank_l, a.0, b.0, &segments[l].line, params),
-            end_at_floor_edge(points, &flank_r, b.0, a.0, &segments[l].line, params),
-        ),
+        (Some(a), Some(b)) => {
+            let mid = nalgebra::center(&a.0, &b.0);
+            let hilo = segments[r].line.signed_distance(&segments[l].line.project(&mid));
+            let edges = (
+                end_at_floor_edge(points, &flank_l, a.0, b.0, &segments[l].line, params),
+                end_at_floor_edge(points, &flank_r, b.0, a.0, &segments[l].line, params),
+            );
+            floor_edges_at_one_level(edges, (a, b), up, hilo, params)
+        }
         _ => (None, None),
     };
     let (end_l, end_r) = (

@@ -247,3 +247,73 @@ pub(super) fn ends_at_one_level(
         false => (a, b),
     }
 }
+
+/// Two flanks' ends moved to the floor's edge (`end_at_floor_edge`;
+/// `None`: not moved) kept where they lie at one level with the other
+/// flank's end (its floor's edge, else its walked end `a` or `b`, each
+/// with its walk's step): both plates' root faces are alike (ISO 9692-1),
+/// so an edge lower than the other end by more than the line threshold,
+/// the longer step and the hi-lo `hilo` is no root face's foot (an X's
+/// flank line runs on past its root face down to the table seen through
+/// the gap, which lies within a root face's height of it). `up`: the
+/// plate top's upward normal.
+pub(super) fn floor_edges_at_one_level(
+    (edge_l, edge_r): (Option<Point2<f64>>, Option<Point2<f64>>),
+    (a, b): ((Point2<f64>, f64), (Point2<f64>, f64)),
+    up: Vector2<f64>,
+    hilo: f64,
+    params: &GrooveParams,
+) -> (Option<Point2<f64>>, Option<Point2<f64>>) {
+    let h = |p: &Point2<f64>| up.dot(&p.coords);
+    let slack = params.line_threshold_mm + a.1.max(b.1) + hilo.abs();
+    let (end_l, end_r) = (edge_l.unwrap_or(a.0), edge_r.unwrap_or(b.0));
+    (
+        edge_l.filter(|e| h(e) >= h(&end_r) - slack),
+        edge_r.filter(|e| h(e) >= h(&end_l) - slack),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Point2, Vector2};
+
+    use super::floor_edges_at_one_level;
+    use crate::GrooveParams;
+
+    /// An X (sweep seed 1000096, snap 0): the left flank's walk ends at its
+    /// root face's top (h −497.7), the right one's at h −497.8; the left
+    /// flank line run on meets the table seen through the gap (h −505.2)
+    /// 1 mm above it, 6.4 mm below the right end (steps 1 and 0.6 mm, hi-lo
+    /// 1.4 mm). That edge is dropped (before, the left end was put there:
+    /// depth 3 mm too deep).
+    #[test]
+    fn an_x_flank_end_is_not_moved_below_the_other_ones_level() {
+        let params = GrooveParams::default();
+        let (a, b) = ((Point2::new(-3.67, -497.66), 0.97), (Point2::new(0.04, -497.83), 0.60));
+        let edge = Point2::new(-1.64, -504.14);
+        let up = Vector2::new(0.0, 1.0);
+        assert_eq!(
+            floor_edges_at_one_level((Some(edge), None), (a, b), up, 1.42, &params),
+            (None, None)
+        );
+    }
+
+    /// A Y's two walks stopped near the plate tops over missed samples,
+    /// both moved down to the floor's edges at their root faces' tops (0.3
+    /// mm apart): both are kept. One moved alone to 0.4 mm below the
+    /// other's walked end is kept too.
+    #[test]
+    fn floor_edges_at_one_level_are_kept() {
+        let params = GrooveParams::default();
+        let (a, b) = ((Point2::new(-11.9, -493.8), 0.7), (Point2::new(8.2, -493.6), 2.3));
+        let edges = (Some(Point2::new(-3.0, -528.5)), Some(Point2::new(-0.8, -528.8)));
+        let up = Vector2::new(0.0, 1.0);
+        assert_eq!(floor_edges_at_one_level(edges, (a, b), up, 0.0, &params), edges);
+        let (a, b) = ((Point2::new(-3.66, -512.8), 1.37), (Point2::new(-0.1, -512.8), 1.4));
+        let edge = Some(Point2::new(-3.56, -513.2));
+        assert_eq!(
+            floor_edges_at_one_level((edge, None), (a, b), up, 0.0, &params),
+            (edge, None)
+        );
+    }
+}
