@@ -34,7 +34,10 @@
 //! `GROOVE_SWEEP_FAILURES=1` also lists every profile whose class is wrong
 //! and the errors per class; `GROOVE_SWEEP_OUTLIERS=F` every error beyond
 //! F times the tolerance (seed, snap, class, parameter, measured,
-//! truth; `0`: every error).
+//! truth; `0`: every error). `GROOVE_SWEEP_CLOSED=P` sets the
+//! probability of a closed root (b = 0) of the full and held-out sweeps
+//! (`JointRanges::closed_probability`, default 0.15; `0` gives the open
+//! scenes of rounds up to 12, bit for bit).
 
 use weldscan::groove::{ClassUndecided, GrooveParameter, GrooveParams, Joint, JointClass, measure_scan};
 use weldscan::sim::{
@@ -515,6 +518,16 @@ fn sweep(seeds: impl Iterator<Item = u64>, snaps: usize, scene: &SceneParams) ->
     tally
 }
 
+/// The scenes of the full and held-out sweeps: the default ones, with
+/// `GROOVE_SWEEP_CLOSED=P` the probability of a closed root.
+fn sweep_scene() -> SceneParams {
+    let mut scene = SceneParams::default();
+    if let Ok(p) = std::env::var("GROOVE_SWEEP_CLOSED") {
+        scene.joint.closed_probability = p.parse().expect("GROOVE_SWEEP_CLOSED is a probability");
+    }
+    scene
+}
+
 /// The full sweep: 200 scenes (20 per class), 3 profiles each.
 #[test]
 #[ignore = "slow (a few minutes in release): cargo test --release --test main groove_sweep_200 -- --ignored --nocapture"]
@@ -533,7 +546,7 @@ fn groove_sweep_200_random_scenes() {
         }
         Err(_) => (0, 200),
     };
-    let t = sweep(from..to, 3, &SceneParams::default());
+    let t = sweep(from..to, 3, &sweep_scene());
     t.print(&format!("groove sweep, seeds {from}..{to}"));
     assert!(t.profiles as u64 >= 2 * (to - from));
 }
@@ -548,7 +561,7 @@ const HELD_OUT: std::ops::Range<u64> = 2_000_000..2_000_100;
 #[test]
 #[ignore = "held-out seeds: cargo test --release --test main groove_sweep_held_out -- --ignored --nocapture"]
 fn groove_sweep_held_out() {
-    let t = sweep(HELD_OUT, 3, &SceneParams::default());
+    let t = sweep(HELD_OUT, 3, &sweep_scene());
     t.print(&format!(
         "groove sweep, held-out seeds {}..{}",
         HELD_OUT.start, HELD_OUT.end
