@@ -652,16 +652,15 @@ pub(super) fn rounded_groove(
         found_r.and_then(|c| refit_circle(c, &right_pts, params)),
     );
     let (ext_l, ext_r) = (OnceCell::new(), OnceCell::new());
+    let ext_arc = |found: Option<Circle>, cell: &OnceCell<Option<Circle>>, ext: &[Point2<f64>], w: Wall| {
+        let ce = *cell.get_or_init(|| found.and_then(|f| refit_circle(f, ext, params)));
+        side_arc(ext, ce, w, a.up, params)
+    };
     let find = |c: Option<Circle>,
                 (found, cell): (Option<Circle>, &OnceCell<Option<Circle>>),
                 pts: &[Point2<f64>],
                 ext: &[Point2<f64>],
-                w: Wall| {
-        side_arc(pts, c, w, a.up, params).or_else(|| {
-            let ce = *cell.get_or_init(|| found.and_then(|f| refit_circle(f, ext, params)));
-            side_arc(ext, ce, w, a.up, params)
-        })
-    };
+                w: Wall| { side_arc(pts, c, w, a.up, params).or_else(|| ext_arc(found, cell, ext, w)) };
     let mut arc_l = find(circle_l, (found_l, &ext_l), &left_pts, &left_ext, wall_l);
     let mut arc_r = find(circle_r, (found_r, &ext_r), &right_pts, &right_ext, wall_r);
     // A seen wall's piece holds arc points near the tangent point and top
@@ -727,12 +726,6 @@ pub(super) fn rounded_groove(
     };
     // A square face: normal to its plate top through its edge.
     let square = |edge: Point2<f64>, other: &Arc| edge - a.up * (edge - other.bottom).dot(&a.up);
-    let (bl, br) = match (left, right) {
-        (Some(x), Some(y)) => (x.bottom, y.bottom),
-        (Some(x), None) => (x.bottom, square(a.er, &x)),
-        (None, Some(y)) => (square(a.el, &y), y.bottom),
-        _ => return None,
-    };
     // The arcs' bottoms do not cross (within the line threshold). A square
     // face's edge is known to a column only (it lies between the top's last
     // sample and the next column's ray): a J's bottom may cross it by half
@@ -745,9 +738,32 @@ pub(super) fn rounded_groove(
     let edge_slack = square_top
         .and_then(|t| sample_spacing(&t.points))
         .map_or(0.0, |step| 0.5 * step);
-    if (br - bl).dot(&across) < -(params.line_threshold_mm + edge_slack) {
-        return None;
-    }
+    let bottoms = |left: Option<Arc>, right: Option<Arc>| {
+        let (bl, br) = match (left, right) {
+            (Some(x), Some(y)) => (x.bottom, y.bottom),
+            (Some(x), None) => (x.bottom, square(a.er, &x)),
+            (None, Some(y)) => (square(a.el, &y), y.bottom),
+            _ => return None,
+        };
+        ((br - bl).dot(&across) >= -(params.line_threshold_mm + edge_slack)).then_some((bl, br))
+    };
+    // A J's arc fitted on its points above the lowest ones continues its
+    // circle down to a bottom it does not see: a short arc (its wall not
+    // seen) may put that bottom under the square face's edge though its
+    // samples end inside. It is fitted again on its points up to the
+    // lowest points' middle, which hold its bottom.
+    let refit_j = |left: Option<Arc>, right: Option<Arc>| match (left, right) {
+        (Some(_), None) => ext_arc(found_l, &ext_l, &left_ext, wall_l).map(|x| (Some(x), None)),
+        (None, Some(_)) => ext_arc(found_r, &ext_r, &right_ext, wall_r).map(|y| (None, Some(y))),
+        _ => None,
+    };
+    let ((left, right), (bl, br)) = match bottoms(left, right) {
+        Some(b) => ((left, right), b),
+        None => {
+            let (left, right) = refit_j(left, right)?;
+            ((left, right), bottoms(left, right)?)
+        }
+    };
     let root = nalgebra::center(&bl, &br);
     let depth = top_l.signed_distance(&root).abs();
     let root_gap = (br.x - bl.x).abs();
@@ -1425,5 +1441,33 @@ mod tests {
         assert_eq!(got.class, JointClass::J);
         assert!((got.top_width - (1.0 - edge)).abs() < 0.05, "width {}", got.top_width);
         assert!((got.misalignment + m).abs() < 0.01, "hi-lo {}", got.misalignment);
+    }
+
+    /// A narrow J (seed 695 snap 1 of the groove sweep, its laser-plane
+    /// profile: wall 10.1° not seen, R 4.04, root gap 0.17) seen at its
+    /// arc's upper 3.8 mm and its bottom next to the square face. The
+    /// circle of the arc's samples above the lowest ones (R 4.33) puts its
+    /// bottom 0.28 mm under the square face's edge, past the half spacing
+    /// a J's bottom may cross it by: refit with its samples up to the
+    /// lowest ones' middle, it is a J (main: a 60.6° single bevel from the
+    /// arc's samples).
+    #[test]
+    fn a_short_arc_whose_circle_passes_the_square_face_is_refit_with_its_bottom() {
+        let profile: Vec<Point2<f64>> = include_str!("testdata/j_short_arc_at_square_face.txt")
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .filter_map(|l| {
+                let mut v = l.split_whitespace().filter_map(|x| x.parse::<f64>().ok());
+                Some(Point2::new(v.next()?, v.next()?))
+            })
+            .collect();
+        let m = measure_profile(&profile, &GrooveParams::default()).unwrap();
+        assert_eq!(m.class, JointClass::J);
+        assert!(m.root_gap < 0.5, "gap {}", m.root_gap);
+        assert!(
+            m.left_bevel.to_degrees() < 12.0,
+            "wall {:.3} deg",
+            m.left_bevel.to_degrees()
+        );
     }
 }
