@@ -6,7 +6,10 @@ use std::collections::BTreeMap;
 use nalgebra::{DMatrix, Isometry3, Point2, Point3, Vector3};
 use weldscan_geometry::{Plane, fit_line3_tls};
 
-use crate::{GrooveError, GrooveParameter, GrooveParams, Joint, PointCloud, ProfileFrame, ScanPoint, classify_profile};
+use crate::{
+    ClassUndecided, GrooveError, GrooveParameter, GrooveParams, Joint, JointClass, PointCloud, ProfileFrame, ScanPoint,
+    classify_profile,
+};
 
 /// Statistics of one parameter over the profiles measured.
 #[derive(Debug, Clone, PartialEq)]
@@ -76,7 +79,9 @@ pub struct SeamPoint {
     /// `seam_window_mm` (a scan of three or four grooves whose top edges
     /// bow alike: the local fit of its groove centres); the roots of the snaps [`measure_scan`]'s first
     /// pass measured (every snap, but on a long straight scan those it
-    /// needed for the direction to settle).
+    /// needed for the direction to settle; when more than half of those
+    /// share a class, only theirs: a snap read as another class puts its
+    /// root and edges elsewhere).
     pub tangent: Vector3<f64>,
     /// Unit normal of the groove (out of the part, orthogonal to the tangent).
     pub normal: Vector3<f64>,
@@ -402,8 +407,9 @@ fn first_pass(
 
 /// What pass 1 gives the seam fit.
 struct Guides {
-    /// Per snap measured, its root (its groove centre when some snap's
-    /// groove holds a fill), base frame.
+    /// Per snap measured (of the class most snaps share, when more than
+    /// half do), its root (its groove centre when some snap's groove holds
+    /// a fill, of whichever class), base frame.
     points: Vec<Point3<f64>>,
     /// Those snaps.
     snaps: Vec<usize>,
@@ -431,13 +437,38 @@ fn guides(
     frame: &ProfileFrame,
     base_from_camera: &[Isometry3<f64>],
 ) -> Guides {
-    let measured = || {
+    let all = || {
         first
             .iter()
             .enumerate()
             .filter_map(|(s, m)| Some((s, m.as_ref()?.as_ref().ok()?)))
     };
-    let filled = measured().any(|(_, m)| m.groove().is_some_and(|g| g.fill.is_some()));
+    // A snap read as another class than most snaps (a misread profile: a
+    // fill's slope or an arc taken for a flank) puts its root and edges
+    // elsewhere in the groove: when more than half the snaps measured
+    // fit one class, only those guide the seam. A snap whose class is
+    // undecided fits both of its classes (a fill over a U's root reads as
+    // a V or a U).
+    let fits = |m: &Joint, c: JointClass| {
+        m.class() == c
+            || m.groove()
+                .and_then(|g| g.class_undecided())
+                .is_some_and(|ClassUndecided::RootUnderFill { or }| or == c)
+    };
+    // The class (named, or the other of an undecided snap) most snaps fit.
+    let named = all().map(|(_, m)| m.class());
+    let other = all()
+        .filter_map(|(_, m)| m.groove()?.class_undecided())
+        .map(|ClassUndecided::RootUnderFill { or }| or);
+    let count = |c: JointClass| all().filter(|(_, m)| fits(m, c)).count();
+    let most = named
+        .chain(other)
+        .map(|c| (count(c), c))
+        .max_by_key(|(n, _)| *n)
+        .filter(|(n, _)| 2 * n > all().count())
+        .map(|(_, c)| c);
+    let measured = || all().filter(move |(_, m)| most.is_none_or(|c| fits(m, c)));
+    let filled = all().any(|(_, m)| m.groove().is_some_and(|g| g.fill.is_some()));
     let (points, snaps): (Vec<Point3<f64>>, Vec<usize>) = measured()
         .map(|(s, m)| {
             let g = base_from_camera[s] * frame.to_3d(&if filled { m.centre() } else { m.root() });
@@ -838,6 +869,18 @@ mod tests {
     /// from across the seam; heights with ±0.01 mm of noise and the seam
     /// wandering ±0.02 mm across from snap to snap (a fixed sequence).
     fn straight_v_scan(snaps: usize, spacing: f64, yaw: f64) -> (PointCloud, Plane, Vec<Isometry3<f64>>) {
+        let v = |_: usize, u: f64| if u.abs() < 10.0 { -10.0 + u.abs() } else { 0.0 };
+        straight_scan(snaps, spacing, yaw, &v)
+    }
+
+    /// The scan of [`straight_v_scan`] with snap `k`'s section `height(k,
+    /// u)` (`u` across from the seam, tops at 0).
+    fn straight_scan(
+        snaps: usize,
+        spacing: f64,
+        yaw: f64,
+        height: &dyn Fn(usize, f64) -> f64,
+    ) -> (PointCloud, Plane, Vec<Isometry3<f64>>) {
         // A fixed pseudo-random sequence in [-1, 1).
         let noise = |i: u64| {
             let x = i
@@ -859,8 +902,7 @@ mod tests {
             );
             for i in 0..=600 {
                 let q = seam + d * (-30.0 + 0.1 * i as f64);
-                let u = (q.x - seam.x).abs();
-                let z = if u < 10.0 { -10.0 + u } else { 0.0 } + 0.01 * noise(1_000_003 * k as u64 + i);
+                let z = height(k, q.x - seam.x) + 0.01 * noise(1_000_003 * k as u64 + i);
                 let base = Point3::new(q.x, q.y, z);
                 cloud.points.push(ScanPoint {
                     base,
@@ -960,5 +1002,34 @@ mod tests {
             FIRST_PASS_SNAPS,
         );
         assert!(first.iter().all(|m| m.as_ref().is_some_and(|m| m.is_ok())));
+    }
+
+    /// Three snaps 15 mm apart of the V of [`straight_v_scan`] (bevels
+    /// 45°, the laser line 20° from across the seam), the last one read as
+    /// another class: a single bevel (its flank from the left edge down to
+    /// a square face 2 mm right of the V's root). Its root and centre lie
+    /// off the V's seam: the seam's direction is the two V snaps' (main:
+    /// the bevel's guide turned the sections, snap 0's left bevel read
+    /// 44.22°).
+    #[test]
+    fn a_snap_read_as_another_class_does_not_guide_the_seam() {
+        let height = |k: usize, u: f64| match k {
+            2 if u > -10.0 && u < 2.0 => -10.0 * (u + 10.0) / 12.0,
+            2 => 0.0,
+            _ if u.abs() < 10.0 => -10.0 + u.abs(),
+            _ => 0.0,
+        };
+        let (cloud, plane, poses) = straight_scan(3, 15.0, 20f64.to_radians(), &height);
+        let report = measure_scan(&cloud, &plane, &poses, &GrooveParams::default()).unwrap();
+        let class = |k: usize| report.profiles[k].as_ref().map(Joint::class).ok();
+        assert_eq!(class(2), Some(JointClass::SingleBevel));
+        for k in 0..2 {
+            assert_eq!(class(k), Some(JointClass::SingleV), "snap {k}");
+            let j = report.profiles[k].as_ref().unwrap();
+            for p in [GrooveParameter::LeftBevel, GrooveParameter::RightBevel] {
+                let got = j.value(p).unwrap();
+                assert!((got - 45.0).abs() < 0.1, "snap {k} {p}: {got:.3}°");
+            }
+        }
     }
 }
