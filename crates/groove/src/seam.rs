@@ -79,9 +79,9 @@ pub struct SeamPoint {
     /// `seam_window_mm` (a scan of three or four grooves whose top edges
     /// bow alike: the local fit of its groove centres); the roots of the snaps [`measure_scan`]'s first
     /// pass measured (every snap, but on a long straight scan those it
-    /// needed for the direction to settle; when more than half of those
-    /// share a class, only theirs: a snap read as another class puts its
-    /// root and edges elsewhere).
+    /// needed for the direction to settle; of three or four, when more
+    /// than half fit a class, only theirs: a snap read as another class
+    /// puts its root and edges elsewhere).
     pub tangent: Vector3<f64>,
     /// Unit normal of the groove (out of the part, orthogonal to the tangent).
     pub normal: Vector3<f64>,
@@ -407,8 +407,8 @@ fn first_pass(
 
 /// What pass 1 gives the seam fit.
 struct Guides {
-    /// Per snap measured (of the class most snaps share, when more than
-    /// half do), its root (its groove centre when some snap's groove holds
+    /// Per snap measured (of three or four: of the class more than half
+    /// of them fit, if any), its root (its groove centre when some snap's groove holds
     /// a fill, of whichever class), base frame.
     points: Vec<Point3<f64>>,
     /// Those snaps.
@@ -445,10 +445,12 @@ fn guides(
     };
     // A snap read as another class than most snaps (a misread profile: a
     // fill's slope or an arc taken for a flank) puts its root and edges
-    // elsewhere in the groove: when more than half the snaps measured
-    // fit one class, only those guide the seam. A snap whose class is
-    // undecided fits both of its classes (a fill over a U's root reads as
-    // a V or a U).
+    // elsewhere in the groove. Of a short scan (three or four snaps
+    // measured; a longer one's straight line leaves out guides off the
+    // others' quadratic), when more than half the snaps fit one
+    // class, only those guide the seam. A snap whose class is undecided
+    // fits both of its classes (a fill over a U's root reads as a V or a
+    // U).
     let fits = |m: &Joint, c: JointClass| {
         m.class() == c
             || m.groove()
@@ -465,7 +467,7 @@ fn guides(
         .chain(other)
         .map(|c| (count(c), c))
         .max_by_key(|(n, _)| *n)
-        .filter(|(n, _)| 2 * n > all().count())
+        .filter(|(n, _)| 2 * n > all().count() && (3..5).contains(&all().count()))
         .map(|(_, c)| c);
     let measured = || all().filter(move |(_, m)| most.is_none_or(|c| fits(m, c)));
     let filled = all().any(|(_, m)| m.groove().is_some_and(|g| g.fill.is_some()));
