@@ -347,6 +347,10 @@ mod tests {
         assert!((m.misalignment - 0.35).abs() < 0.01, "hi-lo {}", m.misalignment);
         let level = sampled(|s| (s.abs() >= 0.6).then_some(0.0));
         assert!(measure_profile(&level, &GrooveParams::default()).is_err());
+        // A dropout off the crown of a pipe's top (radius 100 mm) is one
+        // surface too (a top piece is a line: the crown is several).
+        let pipe = sampled(|s| ((s - 15.0).abs() >= 0.6).then(|| (100f64.powi(2) - s * s).sqrt() - 100.0));
+        assert!(measure_profile(&pipe, &GrooveParams::default()).is_err());
     }
 
     #[test]
