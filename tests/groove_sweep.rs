@@ -94,7 +94,7 @@ struct Outcome {
 /// at failures; not used by the assertions). These are the first pass's
 /// profiles, in the laser plane's own frame: `measure_scan`'s second pass
 /// measures sections normal to the seam, and a laser plane tilted to the
-/// section stretches a profile's lengths by the inverse cosine of the tilt
+/// section stretches a profile's heights by the inverse cosine of the tilt
 /// (about 9 % in some sweep scenes), so a case read only by the second pass
 /// may not reproduce from its dump.
 fn dump_profiles(
