@@ -16,7 +16,8 @@
 //! `cargo build --release --example scan_groove && cargo test --release --test main session_sweep_long -- --ignored --nocapture`.
 //! The fast subset in the default suite (`session_sweep_fast`) calibrates
 //! two sessions from their board views and scans more joints with those
-//! calibrations (`--calibration`).
+//! calibrations (`--calibration`). The sessions' roots are open unless
+//! `WELDSCAN_SWEEP_CLOSED=P` sets the probability of a closed one.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -120,13 +121,14 @@ impl std::fmt::Display for Draw {
 }
 
 /// The scene of `weldscan::session::iso_scene(class, snaps, seed, true)`
-/// (straight, empty) with an open root (`closed_probability` 0): the
-/// population this sweep's bounds and README rows were measured on; closed
-/// roots are in the groove sweeps.
-fn open_scene(class: IsoClass, snaps: usize, seed: u64) -> Workpiece {
+/// (straight, empty) with a closed root with probability `closed`. The
+/// sweeps' sessions are open (0: the population their bounds and README
+/// rows were measured on) unless `WELDSCAN_SWEEP_CLOSED=P` is set
+/// ([`sweep_closed`]); closed roots are in the groove sweeps.
+fn session_scene(class: IsoClass, snaps: usize, seed: u64, closed: f64) -> Workpiece {
     let params = SceneParams {
         joint: JointRanges {
-            closed_probability: 0.0,
+            closed_probability: closed,
             ..JointRanges::default()
         },
         length_mm: (SNAP_STEP_MM * snaps.saturating_sub(1) as f64 + 20.0).max(100.0),
@@ -138,12 +140,18 @@ fn open_scene(class: IsoClass, snaps: usize, seed: u64) -> Workpiece {
     random_workpiece(class, &params, seed).unwrap()
 }
 
+/// `WELDSCAN_SWEEP_CLOSED=P`: the probability of a closed root (b = 0) of
+/// the swept sessions' V, Y, single bevel, U, J, X and K (default 0).
+fn sweep_closed() -> f64 {
+    std::env::var("WELDSCAN_SWEEP_CLOSED").map_or(0.0, |p| p.parse().expect("WELDSCAN_SWEEP_CLOSED is a probability"))
+}
+
 /// Renders `d` (with `views` calibration views, 0: none) into a fresh folder.
 fn render(d: &Draw, views: usize, snaps: usize) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("weldscan-sweep-{}-{}", d.seed, std::process::id()));
     std::fs::remove_dir_all(&dir).ok();
     std::fs::create_dir_all(&dir).unwrap();
-    let workpiece = open_scene(d.class, snaps, d.seed);
+    let workpiece = session_scene(d.class, snaps, d.seed, sweep_closed());
     write_simulated_session(
         &dir,
         &SimulatedSession {
@@ -518,7 +526,7 @@ fn j_square_face_edge_is_within_half_a_spacing_and_unbiased() {
     let frame = ProfileFrame::new(&rig.laser_plane);
     let mut errors = Vec::new();
     for seed in 0..24 {
-        let w = open_scene(IsoClass::J, 3, seed);
+        let w = session_scene(IsoClass::J, 3, seed, 0.0);
         let scan = scan_workpiece(&rig, &w, &scene_view(&w, 3, 5.0, seed)).unwrap();
         let mut per_snap = Vec::new();
         for (snap, t) in scan.snaps.iter().zip(&scan.truth) {
