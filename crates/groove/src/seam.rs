@@ -405,6 +405,12 @@ fn first_pass(
     }
 }
 
+/// How many snaps measured in pass 1 make a short scan: three or four,
+/// too few for a longer scan's straight line to leave out a guide off
+/// the others' quadratic (a short scan's bow is tested, its centres may
+/// guide the seam, and its snaps of the class most of them fit guide it).
+const SHORT_SCAN_SNAPS: std::ops::Range<usize> = 3..5;
+
 /// What pass 1 gives the seam fit.
 struct Guides {
     /// Per snap measured (of three or four: of the class more than half
@@ -426,7 +432,10 @@ impl Guides {
     /// The groove centres (the midpoints of the top edges) of a scan of
     /// three or four guides whose snaps are all grooves.
     fn short_scan_centres(&self) -> Option<Vec<Point3<f64>>> {
-        let [left, right] = self.edges.as_ref().filter(|_| (3..5).contains(&self.points.len()))?;
+        let [left, right] = self
+            .edges
+            .as_ref()
+            .filter(|_| SHORT_SCAN_SNAPS.contains(&self.points.len()))?;
         Some(left.iter().zip(right).map(|(l, r)| nalgebra::center(l, r)).collect())
     }
 }
@@ -467,7 +476,7 @@ fn guides(
         .chain(other)
         .map(|c| (count(c), c))
         .max_by_key(|(n, _)| *n)
-        .filter(|(n, _)| 2 * n > all().count() && (3..5).contains(&all().count()))
+        .filter(|(n, _)| 2 * n > all().count() && SHORT_SCAN_SNAPS.contains(&all().count()))
         .map(|(_, c)| c);
     let measured = || all().filter(move |(_, m)| most.is_none_or(|c| fits(m, c)));
     let filled = all().any(|(_, m)| m.groove().is_some_and(|g| g.fill.is_some()));
@@ -627,7 +636,7 @@ fn bow_is_significant(points: &[Point3<f64>], t: &[f64], keep: &[bool], coef: &[
 /// straight.
 fn short_bow_is_significant(guides: &Guides, t: &[f64], half: f64, sigmas: f64) -> bool {
     let roots = guides.points.as_slice();
-    if !(3..5).contains(&roots.len()) {
+    if !SHORT_SCAN_SNAPS.contains(&roots.len()) {
         return false;
     }
     let all = vec![true; roots.len()];
