@@ -684,7 +684,7 @@ fn measure_pieces(
 
 #[cfg(test)]
 mod tests {
-    use super::super::template::testing::normal;
+    use super::super::template::testing::{normal, testdata};
     use super::*;
 
     /// `h(s)` seen by vertical rays every 0.19 mm over s ∈ [−60, 60),
@@ -1004,17 +1004,6 @@ mod tests {
         let got = measure_profile(&pts, &GrooveParams::default()).unwrap();
         assert_eq!(got.class, JointClass::SquareButt);
         assert!((got.root_gap - 2.0 * half).abs() < 0.2, "gap {}", got.root_gap);
-    }
-
-    /// A simulated profile of `testdata/` (`s h` lines, `#` comments).
-    fn testdata(text: &str) -> Vec<Point2<f64>> {
-        text.lines()
-            .filter(|l| !l.starts_with('#'))
-            .filter_map(|l| {
-                let mut v = l.split_whitespace().filter_map(|x| x.parse::<f64>().ok());
-                Some(Point2::new(v.next()?, v.next()?))
-            })
-            .collect()
     }
 
     /// A square butt (3.58 mm gap, the right top 1.71 mm higher) whose gap

@@ -523,14 +523,8 @@ mod tests {
     /// 13°, and the V read right bevel 89.8°, 0.6 mm deep).
     #[test]
     fn a_wall_is_grown_below_the_samples_on_its_tops_line() {
-        let profile: Vec<Point2<f64>> = include_str!("testdata/y_steep_flank_missed_columns.txt")
-            .lines()
-            .filter(|l| !l.starts_with('#'))
-            .filter_map(|l| {
-                let mut v = l.split_whitespace().filter_map(|x| x.parse::<f64>().ok());
-                Some(Point2::new(v.next()?, v.next()?))
-            })
-            .collect();
+        let profile =
+            crate::profile::template::testing::testdata(include_str!("testdata/y_steep_flank_missed_columns.txt"));
         let m = crate::measure_profile(&profile, &GrooveParams::default()).unwrap();
         assert_eq!(m.class, crate::JointClass::SingleV);
         let (left, right) = (m.left_bevel.to_degrees(), m.right_bevel.to_degrees());

@@ -1088,7 +1088,7 @@ mod tests {
     use nalgebra::Point2;
 
     use super::{Segment, rounded_groove};
-    use crate::profile::template::testing::{normal, sampled};
+    use crate::profile::template::testing::{normal, sampled, testdata};
     use crate::{GrooveParameter, GrooveParams, JointClass, measure_profile};
 
     // The J of these tests: t 20 mm, root face 1.5, R 5, wall 10°, gap 2
@@ -1453,14 +1453,7 @@ mod tests {
     /// arc's samples).
     #[test]
     fn a_short_arc_whose_circle_passes_the_square_face_is_refit_with_its_bottom() {
-        let profile: Vec<Point2<f64>> = include_str!("testdata/j_short_arc_at_square_face.txt")
-            .lines()
-            .filter(|l| !l.starts_with('#'))
-            .filter_map(|l| {
-                let mut v = l.split_whitespace().filter_map(|x| x.parse::<f64>().ok());
-                Some(Point2::new(v.next()?, v.next()?))
-            })
-            .collect();
+        let profile = testdata(include_str!("testdata/j_short_arc_at_square_face.txt"));
         let m = measure_profile(&profile, &GrooveParams::default()).unwrap();
         assert_eq!(m.class, JointClass::J);
         assert!(m.root_gap < 0.5, "gap {}", m.root_gap);

@@ -424,6 +424,18 @@ impl Extent {
 pub(super) mod testing {
     use super::*;
 
+    /// A simulated profile of `profile/testdata/` (`s h` lines, `#`
+    /// comments).
+    pub(in crate::profile) fn testdata(text: &str) -> Vec<Point2<f64>> {
+        text.lines()
+            .filter(|l| !l.starts_with('#'))
+            .filter_map(|l| {
+                let mut v = l.split_whitespace().filter_map(|x| x.parse::<f64>().ok());
+                Some(Point2::new(v.next()?, v.next()?))
+            })
+            .collect()
+    }
+
     /// Samples of `h(s)` every 0.05 mm over ±40 mm, offset by half a
     /// spacing from the integers (an edge at an integer lies midway).
     pub(in crate::profile) fn sampled(h: impl Fn(f64) -> Option<f64>) -> Vec<Point2<f64>> {
