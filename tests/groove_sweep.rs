@@ -523,14 +523,24 @@ fn sweep(seeds: impl Iterator<Item = u64>, snaps: usize, scene: &SceneParams) ->
     tally
 }
 
+/// The default scenes with a closed root (b = 0) with probability `closed`.
+fn scenes_closed(closed: f64) -> SceneParams {
+    SceneParams {
+        joint: JointRanges {
+            closed_probability: closed,
+            ..JointRanges::default()
+        },
+        ..SceneParams::default()
+    }
+}
+
 /// The scenes of the full and held-out sweeps: the default ones, with
 /// `GROOVE_SWEEP_CLOSED=P` the probability of a closed root.
 fn sweep_scene() -> SceneParams {
-    let mut scene = SceneParams::default();
-    if let Ok(p) = std::env::var("GROOVE_SWEEP_CLOSED") {
-        scene.joint.closed_probability = p.parse().expect("GROOVE_SWEEP_CLOSED is a probability");
+    match std::env::var("GROOVE_SWEEP_CLOSED") {
+        Ok(p) => scenes_closed(p.parse().expect("GROOVE_SWEEP_CLOSED is a probability")),
+        Err(_) => SceneParams::default(),
     }
-    scene
 }
 
 /// The full sweep: 200 scenes (20 per class), 3 profiles each.
@@ -581,13 +591,7 @@ fn groove_sweep_held_out() {
 /// the scenes its bounds were set on); the sweeps hold closed roots.
 #[test]
 fn groove_sweep_fast_subset() {
-    let open = SceneParams {
-        joint: JointRanges {
-            closed_probability: 0.0,
-            ..JointRanges::default()
-        },
-        ..SceneParams::default()
-    };
+    let open = scenes_closed(0.0);
     let t = sweep(0..10, 2, &open);
     t.print("groove sweep, fast subset (seeds 0..10)");
     let right: usize = t.per_class.iter().map(|c| c.3).sum();
@@ -643,13 +647,7 @@ const FAST_CLASS_RIGHT_PERCENT: usize = 85;
 /// no gap wider than [`FAST_CLOSED_MAX_GAP_MM`].
 #[test]
 fn groove_sweep_fast_closed_roots() {
-    let closed = SceneParams {
-        joint: JointRanges {
-            closed_probability: 1.0,
-            ..JointRanges::default()
-        },
-        ..SceneParams::default()
-    };
+    let closed = scenes_closed(1.0);
     let seeds = (0..40u64).filter(|s| {
         matches!(
             IsoClass::ALL[(s % IsoClass::ALL.len() as u64) as usize],
