@@ -5,7 +5,7 @@ use nalgebra::{Point2, Vector2};
 use weldscan_geometry::Line2;
 
 use super::derive::{Derived, Lines};
-use super::lines::Project;
+use super::lines::{Project, height_above};
 use super::{GrooveMeasurement, GrooveParams};
 
 /// The fill surface of a partly filled groove (earlier passes, a tack):
@@ -209,7 +209,7 @@ pub(super) fn fill_reaches_face(
         return false;
     }
     between.sort_by(|a, b| (face.signed_distance(b).abs()).total_cmp(&face.signed_distance(a).abs()));
-    let below = |p: &Point2<f64>| top.signed_distance(p) * top.normal.y.signum() < -params.top_band_mm;
+    let below = |p: &Point2<f64>| height_above(top, p) < -params.top_band_mm;
     let joined = std::iter::once(end)
         .chain(between.iter().copied())
         .collect::<Vec<_>>()

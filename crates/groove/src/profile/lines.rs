@@ -61,6 +61,12 @@ pub(super) fn upward(top: &Line2) -> Vector2<f64> {
     top.normal.into_inner() * top.normal.y.signum()
 }
 
+/// The height of `p` above the plate top `top` (along its upward normal;
+/// negative below it).
+pub(super) fn height_above(top: &Line2, p: &Point2<f64>) -> f64 {
+    top.signed_distance(p) * top.normal.y.signum()
+}
+
 /// A line's unit direction towards growing `s`.
 pub(super) fn along_s(line: &Line2) -> Vector2<f64> {
     let v = line.direction();

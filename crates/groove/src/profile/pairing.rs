@@ -4,7 +4,7 @@
 use nalgebra::{Point2, Vector2};
 use weldscan_geometry::{Line2, median};
 
-use super::lines::{half_step_beyond, mean_height};
+use super::lines::{half_step_beyond, height_above, mean_height};
 use super::{GrooveParams, Segment};
 use crate::{GrooveError, NoGrooveReason};
 
@@ -66,10 +66,8 @@ pub(super) fn tops(segments: &[Segment], params: &GrooveParams) -> Result<(Vec<b
     // of the tops (a thin plate's X or a shallow groove filled nearly to
     // the lower plate's top with hi-lo), no plate top of its own (taken
     // for one, it ends the opening there: one flank, a single bevel).
-    let below = |k: usize, i: usize| {
-        let top = &segments[i].line;
-        top.signed_distance(&centroid(&segments[k])) * top.normal.y.signum() < -params.line_threshold_mm
-    };
+    let below =
+        |k: usize, i: usize| height_above(&segments[i].line, &centroid(&segments[k])) < -params.line_threshold_mm;
     let inside = |k: usize| band.iter().any(|&i| i < k && below(k, i)) && band.iter().any(|&j| j > k && below(k, j));
     let tops = band.iter().copied().filter(|&k| !inside(k)).collect();
     Ok((flat, tops, reference))
@@ -152,11 +150,10 @@ pub(super) fn flank_pair(
 /// a hole): its samples show no wall.
 fn wall_seen(points: &[Point2<f64>], segments: &[Segment], (l, r): (usize, usize), params: &GrooveParams) -> bool {
     let (a, b) = (segments[l].s_range().1, segments[r].s_range().0);
-    let height = |t: &Line2, p: &Point2<f64>| t.signed_distance(p) * t.normal.y.signum();
     let below = |p: &Point2<f64>| {
         [&segments[l].line, &segments[r].line]
             .iter()
-            .all(|t| height(t, p) < -params.line_threshold_mm)
+            .all(|t| height_above(t, p) < -params.line_threshold_mm)
     };
     let mut inside: Vec<Point2<f64>> = points
         .iter()
@@ -165,7 +162,7 @@ fn wall_seen(points: &[Point2<f64>], segments: &[Segment], (l, r): (usize, usize
         .collect();
     inside.sort_by(|p, q| p.x.total_cmp(&q.x));
     let falls = |p: &Point2<f64>, q: &Point2<f64>| {
-        height(&segments[l].line, p) - height(&segments[l].line, q) > params.line_threshold_mm
+        height_above(&segments[l].line, p) - height_above(&segments[l].line, q) > params.line_threshold_mm
     };
     match inside.as_slice() {
         [p, q, .., y, z] => falls(p, q) || falls(z, y),
@@ -454,7 +451,7 @@ pub(crate) fn inside_opening(segments: &[Segment], p: &Point2<f64>, params: &Gro
     };
     top_list.windows(2).any(|w| {
         let (a, b) = (&segments[w[0]], &segments[w[1]]);
-        let below = |sg: &Segment| sg.line.signed_distance(p) * sg.line.normal.y.signum() < -params.top_band_mm;
+        let below = |sg: &Segment| height_above(&sg.line, p) < -params.top_band_mm;
         p.x > a.s_range().1 && p.x < b.s_range().0 && below(a) && below(b)
     })
 }

@@ -13,7 +13,7 @@ use weldscan_geometry::{Line2, fit_line2_tls};
 use super::circle::fit_circle;
 use super::derive::Lines;
 use super::fill::FillSurface;
-use super::lines::{Project, half_step_beyond, sample_spacing, top_angle, upward};
+use super::lines::{Project, half_step_beyond, height_above, sample_spacing, top_angle, upward};
 use super::measurement::ParameterValues;
 use super::model::SquareSide;
 use super::model_rounded::{FITTED, HeldEdge, RoundedShape, RoundedStart, fit_rounded};
@@ -563,7 +563,7 @@ pub(super) fn rounded_groove(
         ..a
     };
     let top_l = a.top_l;
-    let level = |p: &Point2<f64>| top_l.signed_distance(p) * top_l.normal.y.signum();
+    let level = |p: &Point2<f64>| height_above(&top_l, p);
     // (Plain loops here: as iterator closures the tests were calls per
     // point.)
     let mut inner: Vec<Point2<f64>> = Vec::new();
