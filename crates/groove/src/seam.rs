@@ -472,11 +472,13 @@ fn guides(
         .filter_map(|(_, m)| m.groove()?.class_undecided())
         .map(|ClassUndecided::RootUnderFill { or }| or);
     let count = |c: JointClass| all().filter(|(_, m)| fits(m, c)).count();
-    let most = named
-        .chain(other)
-        .map(|c| (count(c), c))
-        .max_by_key(|(n, _)| *n)
-        .filter(|(n, _)| 2 * n > all().count() && SHORT_SCAN_SNAPS.contains(&all().count()))
+    // Counted on a short scan only (a long one's snaps are not).
+    let snaps = all().count();
+    let most = SHORT_SCAN_SNAPS
+        .contains(&snaps)
+        .then(|| named.chain(other).map(|c| (count(c), c)).max_by_key(|(n, _)| *n))
+        .flatten()
+        .filter(|(n, _)| 2 * n > snaps)
         .map(|(_, c)| c);
     let measured = || all().filter(move |(_, m)| most.is_none_or(|c| fits(m, c)));
     let filled = all().any(|(_, m)| m.groove().is_some_and(|g| g.fill.is_some()));
